@@ -18,6 +18,7 @@ mod matrix;
 mod normalise;
 mod outputs;
 mod quantities;
+mod response;
 mod scalar;
 mod statics;
 mod symbolic;
@@ -31,6 +32,7 @@ pub use matrix::Matrix;
 pub use normalise::{Normalised, normalise};
 pub use outputs::{NamedOutput, OutputKind, named_output, output_names};
 pub use quantities::{Numeric, Quantities};
+pub use response::{Channel, ChannelRow, Measure, Response, Subject, channels};
 pub use scalar::Scalar;
 pub use statics::{LinkLoad, StaticEquilibrium, static_equilibrium};
 pub use symbolic::{

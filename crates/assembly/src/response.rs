@@ -1,0 +1,243 @@
+//! Response channels and the response type shared by both time-response
+//! paths (the closed form in `railmodal-duhamel`, the stepper in
+//! `railmodal-timestep`), so that any two responses compare channel by
+//! channel.
+//!
+//! Every channel is linear in the DOF displacements, velocities and
+//! accelerations and in the rail heights and their rates, plus a constant
+//! (the static preload of a link force): a [`ChannelRow`]. A response path
+//! computes `q, q', q'', h, h'` its own way and applies the rows.
+
+use faer::Mat;
+use railmodal_model::{DofKind, Model};
+
+use crate::assemble::{link_deflection_row, sensor_row};
+use crate::quantities::Numeric;
+use crate::statics::StaticEquilibrium;
+
+/// What a channel measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Measure {
+    /// Displacement of a DOF or a sensor point from static equilibrium.
+    Displacement,
+    /// Its first time derivative.
+    Velocity,
+    /// Its second time derivative.
+    Acceleration,
+    /// The deflection `u_upper − u_lower` of a link from static equilibrium.
+    Deflection,
+    /// The total compressive force of a link (static preload + dynamic),
+    /// without the impulse a damper passes at a jump of the track height.
+    Force,
+}
+
+impl Measure {
+    /// Every measure, in channel order.
+    pub const ALL: [Measure; 5] = [
+        Measure::Displacement,
+        Measure::Velocity,
+        Measure::Acceleration,
+        Measure::Deflection,
+        Measure::Force,
+    ];
+
+    /// The lower-case name used in channel names and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Measure::Displacement => "displacement",
+            Measure::Velocity => "velocity",
+            Measure::Acceleration => "acceleration",
+            Measure::Deflection => "deflection",
+            Measure::Force => "force",
+        }
+    }
+}
+
+/// What a channel belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Subject {
+    /// A generalised coordinate, by index into the DOFs.
+    Dof(usize),
+    /// A sensor point, by index into [`Model::sensors`].
+    Sensor(usize),
+    /// A link, by index into [`Model::links`].
+    Link(usize),
+}
+
+/// A channel `y = displacement·q + velocity·q' + acceleration·q'' + input·h
+/// + input_rate·h' + constant`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChannelRow {
+    /// Coefficients of q (n).
+    pub displacement: Vec<f64>,
+    /// Coefficients of q' (n).
+    pub velocity: Vec<f64>,
+    /// Coefficients of q'' (n).
+    pub acceleration: Vec<f64>,
+    /// Coefficients of the rail heights h (r).
+    pub input: Vec<f64>,
+    /// Coefficients of the rail height rates h' (r).
+    pub input_rate: Vec<f64>,
+    /// The constant part (a link's static force).
+    pub constant: f64,
+}
+
+impl ChannelRow {
+    fn zero(n: usize, r: usize) -> Self {
+        ChannelRow {
+            displacement: vec![0.0; n],
+            velocity: vec![0.0; n],
+            acceleration: vec![0.0; n],
+            input: vec![0.0; r],
+            input_rate: vec![0.0; r],
+            constant: 0.0,
+        }
+    }
+
+    /// The channel's value for the given state and inputs.
+    pub fn apply(&self, q: &[f64], velocity: &[f64], acceleration: &[f64], h: &[f64], rate: &[f64]) -> f64 {
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| a * b).sum::<f64>();
+        dot(&self.displacement, q)
+            + dot(&self.velocity, velocity)
+            + dot(&self.acceleration, acceleration)
+            + dot(&self.input, h)
+            + dot(&self.input_rate, rate)
+            + self.constant
+    }
+}
+
+/// One output channel of a time response.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Channel {
+    /// The column name: a DOF or sensor name for a displacement, a link name
+    /// with `:deflection` or `:force`, a DOF or sensor name with
+    /// `:velocity` or `:acceleration`.
+    pub name: String,
+    /// What it measures.
+    pub measure: Measure,
+    /// What it belongs to.
+    pub subject: Subject,
+    /// SI unit: m, rad, m/s, rad/s, m/s², rad/s², N.
+    pub unit: &'static str,
+    /// The linear map that computes it.
+    pub row: ChannelRow,
+}
+
+/// Every channel of `model`, in the order: DOF displacements, velocities and
+/// accelerations; sensor displacements, velocities and accelerations; link
+/// deflections; link forces. The first n are the contract's CSV columns.
+///
+/// `statics` gives each link force its preload.
+pub fn channels(model: &Model, statics: &StaticEquilibrium) -> Vec<Channel> {
+    let n = model.dofs.len();
+    let r = model.rail_links().len();
+    let quantities = Numeric::new(model);
+    let unit = |kind: DofKind, measure: Measure| match (kind, measure) {
+        (DofKind::Bounce, Measure::Displacement) => "m",
+        (DofKind::Bounce, Measure::Velocity) => "m/s",
+        (DofKind::Bounce, _) => "m/s²",
+        (_, Measure::Displacement) => "rad",
+        (_, Measure::Velocity) => "rad/s",
+        _ => "rad/s²",
+    };
+    let motion = [Measure::Displacement, Measure::Velocity, Measure::Acceleration];
+    let suffixed = |name: &str, measure: Measure| match measure {
+        Measure::Displacement => name.to_owned(),
+        other => format!("{name}:{}", other.as_str()),
+    };
+    let place = |row: &mut ChannelRow, measure: Measure, coefficients: &[f64]| {
+        let target = match measure {
+            Measure::Displacement => &mut row.displacement,
+            Measure::Velocity => &mut row.velocity,
+            _ => &mut row.acceleration,
+        };
+        target.copy_from_slice(coefficients);
+    };
+
+    let mut list = Vec::new();
+    let names = model.dof_names();
+    for measure in motion {
+        for (index, dof) in model.dofs.iter().enumerate() {
+            let mut row = ChannelRow::zero(n, r);
+            let mut unit_vector = vec![0.0; n];
+            unit_vector[index] = 1.0;
+            place(&mut row, measure, &unit_vector);
+            list.push(Channel {
+                name: suffixed(&names[index], measure),
+                measure,
+                subject: Subject::Dof(index),
+                unit: unit(dof.kind, measure),
+                row,
+            });
+        }
+    }
+    for measure in motion {
+        for (index, sensor) in model.sensors.iter().enumerate() {
+            let mut row = ChannelRow::zero(n, r);
+            place(&mut row, measure, &sensor_row(model, &quantities, index));
+            list.push(Channel {
+                name: suffixed(&sensor.name, measure),
+                measure,
+                subject: Subject::Sensor(index),
+                unit: unit(DofKind::Bounce, measure),
+                row,
+            });
+        }
+    }
+    for measure in [Measure::Deflection, Measure::Force] {
+        for (index, link) in model.links.iter().enumerate() {
+            let deflection = link_deflection_row(model, &quantities, index);
+            let mut row = ChannelRow::zero(n, r);
+            match measure {
+                Measure::Deflection => {
+                    row.displacement = deflection.dofs;
+                    row.input = deflection.inputs;
+                }
+                _ => {
+                    // N = −(k δ + b δ') + N_static, positive in compression.
+                    let (k, b) = (link.stiffness.value, link.damping.value);
+                    row.displacement = deflection.dofs.iter().map(|a| -k * a).collect();
+                    row.velocity = deflection.dofs.iter().map(|a| -b * a).collect();
+                    row.input = deflection.inputs.iter().map(|a| -k * a).collect();
+                    row.input_rate = deflection.inputs.iter().map(|a| -b * a).collect();
+                    row.constant = statics.links[index].force;
+                }
+            }
+            list.push(Channel {
+                name: format!("{}:{}", link.name, measure.as_str()),
+                measure,
+                subject: Subject::Link(index),
+                unit: if measure == Measure::Force { "N" } else { "m" },
+                row,
+            });
+        }
+    }
+    list
+}
+
+/// A time response: channel values at a list of times.
+#[derive(Clone, Debug)]
+pub struct Response {
+    /// The times, s.
+    pub times: Vec<f64>,
+    /// The channels, one column of `values` each.
+    pub channels: Vec<Channel>,
+    /// `values[(sample, channel)]`.
+    pub values: Mat<f64>,
+}
+
+impl Response {
+    /// The samples of channel `index`.
+    pub fn channel(&self, index: usize) -> &[f64] {
+        let column = self.values.col(index);
+        match column.try_as_col_major() {
+            Some(column) => column.as_slice(),
+            None => unreachable!("faer stores the columns of an owned matrix contiguously"),
+        }
+    }
+
+    /// The index of the channel called `name`.
+    pub fn find(&self, name: &str) -> Option<usize> {
+        self.channels.iter().position(|channel| channel.name == name)
+    }
+}

@@ -1,0 +1,196 @@
+//! Responses from a trajectory: at any list of instants (exact formula at
+//! each), or on a uniform grid by the fast path.
+//!
+//! The fast path re-anchors every [`BLOCK`] samples: at a block's first
+//! sample the modal state comes from the exact formula, and from there
+//! `z(τₐ + jΔ) = E_j z(τₐ) + P_j g(τₐ) + Q_j g₁` with
+//! `E_j = e^{λjΔ}`, `P_j = jΔ φ₁(λjΔ)`, `Q_j = (jΔ)² φ₂(λjΔ)` tabulated
+//! once per mode. Each sample is thus a fixed handful of roundings away
+//! from the exact formula, whatever the length of the record (no recurrence
+//! carries error from sample to sample), and there is no cancellation for
+//! small λjΔ. A breakpoint between samples starts a new block at the first
+//! sample after it. The channels then come out of one small matrix product
+//! per block (faer's kernel, single-threaded).
+
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, Par, c64};
+use railmodal_assembly::{Channel, Response};
+
+use crate::map::{Feature, OutputMap};
+use crate::phi::phi;
+use crate::trajectory::{Instant, Trajectory, propagate};
+
+/// Samples per block of the fast path: large enough that the per-block
+/// anchor (one complex exponential per mode) and the matrix product's
+/// overhead are small against the samples, small enough that a block's
+/// features stay in cache (256 × 36 doubles = 72 kB for the damped wagon).
+pub const BLOCK: usize = 256;
+
+/// A uniform time grid: `t_s = s · step`, s = 0 … count − 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid {
+    /// The sampling step, s (> 0).
+    pub step: f64,
+    /// The number of samples.
+    pub count: usize,
+}
+
+impl Grid {
+    /// The last time of the grid.
+    pub fn end(&self) -> f64 {
+        self.count.saturating_sub(1) as f64 * self.step
+    }
+
+    /// The index of the first sample at or after `time`.
+    fn first_at_or_after(&self, time: f64) -> usize {
+        let mut index = (time / self.step).ceil().max(0.0) as usize;
+        while index > 0 && (index - 1) as f64 * self.step >= time {
+            index -= 1;
+        }
+        while (index as f64) * self.step < time {
+            index += 1;
+        }
+        index.min(self.count)
+    }
+}
+
+impl Trajectory<'_> {
+    /// The channels at each instant, each by the exact formula.
+    ///
+    /// # Panics
+    /// If an instant lies outside the run.
+    pub fn evaluate(&self, instants: &[Instant], channels: &[Channel]) -> Response {
+        let map = OutputMap::new(self.basis, channels);
+        let mut values = Mat::<f64>::zeros(instants.len(), channels.len());
+        for (row, &instant) in instants.iter().enumerate() {
+            for (c, value) in map.apply(&self.state(instant)).into_iter().enumerate() {
+                values[(row, c)] = value;
+            }
+        }
+        Response {
+            times: instants.iter().map(|instant| instant.time).collect(),
+            channels: channels.to_vec(),
+            values,
+        }
+    }
+
+    /// The channels on a uniform grid, by the fast path.
+    ///
+    /// # Panics
+    /// If the grid extends beyond the run or its step is not positive.
+    pub fn sample(&self, grid: Grid, channels: &[Channel]) -> Response {
+        assert!(grid.step > 0.0, "the grid step must be positive");
+        assert!(
+            grid.end() <= self.end(),
+            "the grid ends at {} after the run's end {}",
+            grid.end(),
+            self.end()
+        );
+        let map = OutputMap::new(self.basis, channels);
+        let tables: Vec<ModeTable> =
+            self.basis.eigenvalues.iter().map(|&lambda| ModeTable::new(lambda, grid.step)).collect();
+        let mut values = Mat::<f64>::zeros(grid.count, channels.len());
+        let mut block = Mat::<f64>::zeros(BLOCK, map.features.len());
+        for (index, anchor) in self.anchors.iter().enumerate() {
+            let first = if index == 0 { 0 } else { grid.first_at_or_after(anchor.time) };
+            let last = match self.anchors.get(index + 1) {
+                Some(next) => grid.first_at_or_after(next.time),
+                None => grid.count,
+            };
+            let mut start = first;
+            while start < last {
+                let length = BLOCK.min(last - start);
+                let tau = start as f64 * grid.step - anchor.time;
+                let state = propagate(self.basis, anchor, tau);
+                for (column, feature) in map.features.iter().enumerate() {
+                    let target = &mut block
+                        .col_mut(column)
+                        .try_as_col_major_mut()
+                        .unwrap_or_else(|| unreachable!())
+                        .as_slice_mut()[..length];
+                    match *feature {
+                        Feature::Real(k) | Feature::Imaginary(k) => {
+                            let forcing = anchor.forcing[k] + anchor.forcing_slope[k] * tau;
+                            let real = matches!(feature, Feature::Real(_));
+                            tables[k].fill(target, real, state[k], forcing, anchor.forcing_slope[k]);
+                        }
+                        Feature::Height(r) => {
+                            let (height, rate) = (anchor.heights[r] + anchor.rates[r] * tau, anchor.rates[r]);
+                            for (j, value) in target.iter_mut().enumerate() {
+                                *value = height + rate * (j as f64 * grid.step);
+                            }
+                        }
+                        Feature::Rate(r) => target.fill(anchor.rates[r]),
+                    }
+                }
+                let mut rows = values.as_mut().subrows_mut(start, length);
+                matmul(
+                    rows.as_mut(),
+                    Accum::Replace,
+                    block.as_ref().subrows(0, length),
+                    map.coefficients.as_ref(),
+                    1.0,
+                    Par::Seq,
+                );
+                for (c, &constant) in map.constants.iter().enumerate() {
+                    if constant != 0.0 {
+                        rows.as_mut().col_mut(c).iter_mut().for_each(|value| *value += constant);
+                    }
+                }
+                start += length;
+            }
+        }
+        let times = (0..grid.count).map(|s| s as f64 * grid.step).collect();
+        Response { times, channels: channels.to_vec(), values }
+    }
+}
+
+/// `E_j, P_j, Q_j` of one mode for j = 0 … BLOCK − 1, as separate real and
+/// imaginary arrays so that the loop over samples vectorises.
+struct ModeTable {
+    exp: [Vec<f64>; 2],
+    first: [Vec<f64>; 2],
+    second: [Vec<f64>; 2],
+}
+
+impl ModeTable {
+    fn new(lambda: c64, step: f64) -> Self {
+        let mut table = ModeTable {
+            exp: [vec![0.0; BLOCK], vec![0.0; BLOCK]],
+            first: [vec![0.0; BLOCK], vec![0.0; BLOCK]],
+            second: [vec![0.0; BLOCK], vec![0.0; BLOCK]],
+        };
+        for j in 0..BLOCK {
+            let s = j as f64 * step;
+            let x = lambda * s;
+            let (phi1, phi2) = phi(x);
+            let (e, p, q) = (x.exp(), phi1 * s, phi2 * (s * s));
+            for (slot, value) in [(&mut table.exp, e), (&mut table.first, p), (&mut table.second, q)] {
+                slot[0][j] = value.re;
+                slot[1][j] = value.im;
+            }
+        }
+        table
+    }
+
+    /// `Re` (or `Im`) of `E_j z + P_j g + Q_j g₁` into `target`.
+    fn fill(&self, target: &mut [f64], real: bool, z: c64, g: c64, g1: c64) {
+        let [er, ei] = &self.exp;
+        let [pr, pi] = &self.first;
+        let [qr, qi] = &self.second;
+        let length = target.len();
+        let (er, ei, pr, pi, qr, qi) =
+            (&er[..length], &ei[..length], &pr[..length], &pi[..length], &qr[..length], &qi[..length]);
+        if real {
+            for j in 0..length {
+                target[j] =
+                    er[j] * z.re - ei[j] * z.im + pr[j] * g.re - pi[j] * g.im + qr[j] * g1.re - qi[j] * g1.im;
+            }
+        } else {
+            for j in 0..length {
+                target[j] =
+                    er[j] * z.im + ei[j] * z.re + pr[j] * g.im + pi[j] * g.re + qr[j] * g1.im + qi[j] * g1.re;
+            }
+        }
+    }
+}

@@ -1,0 +1,98 @@
+//! The exponential-integrator functions
+//! `φ₁(x) = (eˣ − 1)/x` and `φ₂(x) = (eˣ − 1 − x)/x²`, for complex x,
+//! without the cancellation of their defining formulas near x = 0.
+//!
+//! A first-order mode `z' = λ z + g₀ + g₁ τ` has the exact solution
+//! `z(τ) = e^{λτ} z(0) + τ φ₁(λτ) g₀ + τ² φ₂(λτ) g₁`: the convolution of a
+//! linear input with the mode's impulse response.
+
+use faer::c64;
+
+/// Below this |x| the Taylor series is used. With |x| < 1 the series'
+/// terms fall faster than 1/k!, so [`TERMS`] terms reach ε; above it the
+/// closed formulas lose at most a few ulps (|eˣ − 1| and |eˣ − 1 − x| stay
+/// of order |x|, not small).
+const SERIES_RADIUS: f64 = 1.0;
+
+/// Series terms: 1/20! ≈ 4·10⁻¹⁹ < ε/100.
+const TERMS: usize = 20;
+
+/// `eˣ − 1`, accurate also where the real part is small.
+fn exp_minus_one(x: c64) -> c64 {
+    let (sin, cos) = x.im.sin_cos();
+    let half_sin = (0.5 * x.im).sin();
+    // e^a cos b − 1 = (e^a − 1) cos b + (cos b − 1), cos b − 1 = −2 sin²(b/2).
+    c64::new(x.re.exp_m1() * cos - 2.0 * half_sin * half_sin, x.re.exp() * sin)
+}
+
+/// `(φ₁(x), φ₂(x))`.
+pub(crate) fn phi(x: c64) -> (c64, c64) {
+    if x.norm() < SERIES_RADIUS {
+        // φ₁ = Σ xᵏ/(k+1)!, φ₂ = Σ xᵏ/(k+2)!, summed from the smallest term.
+        let mut phi1 = c64::new(0.0, 0.0);
+        let mut phi2 = c64::new(0.0, 0.0);
+        for k in (0..TERMS).rev() {
+            phi1 = phi1 * x / ((k + 2) as f64) + 1.0;
+            phi2 = phi2 * x / ((k + 3) as f64) + 1.0;
+        }
+        (phi1, phi2 * 0.5)
+    } else {
+        let phi1 = exp_minus_one(x) / x;
+        (phi1, (phi1 - 1.0) / x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// φ₁ and φ₂ at points where the closed formulas are well conditioned,
+    /// and the series agrees with them at the switch-over radius.
+    #[test]
+    fn series_and_closed_formulas_agree() {
+        for &(re, im) in &[(0.3, 0.4), (-0.5, 0.8), (0.0, 0.99), (-0.999, 0.0), (0.1, -0.7)] {
+            let x = c64::new(re, im);
+            let (phi1, phi2) = phi(x);
+            let direct1 = (x.exp() - 1.0) / x;
+            let direct2 = (x.exp() - 1.0 - x) / (x * x);
+            // The direct formulas lose about ε/|x|² to cancellation here.
+            let tolerance = 1e-14 / (x.norm() * x.norm());
+            assert!((phi1 - direct1).norm() <= tolerance * direct1.norm(), "φ₁({x})");
+            assert!((phi2 - direct2).norm() <= tolerance * direct2.norm(), "φ₂({x})");
+        }
+        for &(re, im) in &[(0.0, 0.999_999), (0.0, 1.000_001), (-0.707, 0.707_2), (-0.707, 0.707_01)] {
+            let below = phi(c64::new(re, im));
+            let above = phi(c64::new(re * (1.0 + 1e-12), im * (1.0 + 1e-12)));
+            assert!((below.0 - above.0).norm() < 1e-11 && (below.1 - above.1).norm() < 1e-11);
+        }
+    }
+
+    /// Near 0, φ₁ ≈ 1 + x/2 + x²/6 and φ₂ ≈ 1/2 + x/6 + x²/24, which the
+    /// defining formulas cannot deliver in floating point.
+    #[test]
+    fn tiny_arguments_keep_full_precision() {
+        let x = c64::new(-1e-9, 3e-9);
+        let (phi1, phi2) = phi(x);
+        let expected1 = c64::new(1.0, 0.0) + x / 2.0 + x * x / 6.0;
+        let expected2 = c64::new(0.5, 0.0) + x / 6.0 + x * x / 24.0;
+        assert!((phi1 - expected1).norm() <= 2.0 * f64::EPSILON);
+        assert!((phi2 - expected2).norm() <= 2.0 * f64::EPSILON);
+        let (zero1, zero2) = phi(c64::new(0.0, 0.0));
+        assert_eq!((zero1, zero2), (c64::new(1.0, 0.0), c64::new(0.5, 0.0)));
+    }
+
+    /// Large arguments: the undamped oscillator's x = iωτ with ωτ ≫ 1, and
+    /// strong decay.
+    #[test]
+    fn large_arguments() {
+        let x = c64::new(0.0, 2000.0);
+        let (phi1, phi2) = phi(x);
+        let expected1 = c64::new(2000f64.sin(), 1.0 - 2000f64.cos()) / 2000.0;
+        assert!((phi1 - expected1).norm() < 1e-15);
+        assert!((phi2 - (phi1 - 1.0) / x).norm() < 1e-18);
+        let (decayed1, decayed2) = phi(c64::new(-800.0, 0.0));
+        // φ₁(−800) = (1 − e⁻⁸⁰⁰)/800, φ₂(−800) = (800 − 1 + e⁻⁸⁰⁰)/800².
+        assert!((decayed1.re - 1.0 / 800.0).abs() <= f64::EPSILON / 800.0);
+        assert!((decayed2.re - 799.0 / 640_000.0).abs() <= f64::EPSILON / 800.0);
+    }
+}

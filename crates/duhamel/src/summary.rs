@@ -1,0 +1,218 @@
+//! What a researcher reads first: each channel's extremes, and for every
+//! wheel (rail link) its smallest force, largest unloading and the
+//! intervals in which its force would be negative — loss of wheel–rail
+//! contact, which the linear model does not itself represent (it keeps the
+//! wheel on the rail and reports a tensile force instead).
+//!
+//! Extremes are taken over the output grid and both limits of every
+//! breakpoint in the record: the largest unloading of a wheel often sits
+//! exactly at a wedge's drop, between two samples. Contact-loss boundaries
+//! are refined from the grid by bisection on the exact response to the
+//! resolution of f64 time.
+
+use railmodal_assembly::{Channel, Response};
+
+use crate::evaluate::Grid;
+use crate::trajectory::{Instant, Side, Trajectory};
+
+/// The extremes of one channel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Extremes {
+    /// The smallest value.
+    pub minimum: f64,
+    /// Where it occurs (the first occurrence).
+    pub time_of_minimum: f64,
+    /// Whether the minimum is a left limit at a jump.
+    pub minimum_before_jump: bool,
+    /// The largest value.
+    pub maximum: f64,
+    /// Where it occurs.
+    pub time_of_maximum: f64,
+    /// Whether the maximum is a left limit at a jump.
+    pub maximum_before_jump: bool,
+}
+
+impl Extremes {
+    /// The larger magnitude of the two.
+    pub fn peak(&self) -> f64 {
+        self.minimum.abs().max(self.maximum.abs())
+    }
+}
+
+/// One interval with a negative wheel force.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactLoss {
+    /// Where the force falls below zero, s.
+    pub start: f64,
+    /// Where it is back at zero, s, or the end of the record.
+    pub end: f64,
+    /// Whether the force is still negative at the end of the record.
+    pub open: bool,
+}
+
+/// One wheel's (rail link's) contact summary.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WheelContact {
+    /// The force channel's name.
+    pub channel: String,
+    /// The static wheel force Q₀, N.
+    pub static_force: f64,
+    /// The smallest total force, N, and when.
+    pub minimum_force: f64,
+    /// When the smallest force occurs.
+    pub time_of_minimum: f64,
+    /// The largest unloading ratio ΔQ/Q₀ = (Q₀ − Q_min)/Q₀ (≥ 1: contact is
+    /// lost); `None` where Q₀ ≤ 0.
+    pub unloading_ratio: Option<f64>,
+    /// The intervals of negative force.
+    pub losses: Vec<ContactLoss>,
+}
+
+/// The points at which a channel is inspected: the grid, and both limits of
+/// each breakpoint, in time order (a left limit before the value at the
+/// same time).
+fn inspection_points(trajectory: &Trajectory<'_>, grid: Grid) -> Vec<(Instant, Option<usize>)> {
+    let mut points: Vec<(Instant, Option<usize>)> =
+        (0..grid.count).map(|s| (Instant::at(s as f64 * grid.step), Some(s))).collect();
+    for time in trajectory.breakpoints().filter(|&t| t <= grid.end()) {
+        points.push((Instant::before(time), None));
+        points.push((Instant::at(time), None));
+    }
+    let order = |side: Side| u8::from(side == Side::After);
+    points.sort_by(|a, b| a.0.time.total_cmp(&b.0.time).then(order(a.0.side).cmp(&order(b.0.side))));
+    points
+}
+
+/// Each channel's values at the inspection points.
+fn inspected(trajectory: &Trajectory<'_>, grid: Grid, response: &Response) -> (Vec<Instant>, Vec<Vec<f64>>) {
+    let points = inspection_points(trajectory, grid);
+    let extra: Vec<Instant> =
+        points.iter().filter(|(_, sample)| sample.is_none()).map(|(instant, _)| *instant).collect();
+    let at_breakpoints = trajectory.evaluate(&extra, &response.channels);
+    let mut series = vec![Vec::with_capacity(points.len()); response.channels.len()];
+    let mut next_extra = 0;
+    for (_, sample) in &points {
+        for (c, values) in series.iter_mut().enumerate() {
+            values.push(match sample {
+                Some(s) => response.channel(c)[*s],
+                None => at_breakpoints.values[(next_extra, c)],
+            });
+        }
+        if sample.is_none() {
+            next_extra += 1;
+        }
+    }
+    (points.into_iter().map(|(instant, _)| instant).collect(), series)
+}
+
+/// The extremes of every channel of `response` (sampled on `grid` from
+/// `trajectory`), including both limits at every breakpoint.
+pub fn extremes(trajectory: &Trajectory<'_>, grid: Grid, response: &Response) -> Vec<Extremes> {
+    let (instants, series) = inspected(trajectory, grid, response);
+    series
+        .iter()
+        .map(|values| {
+            let mut result = Extremes {
+                minimum: f64::INFINITY,
+                time_of_minimum: 0.0,
+                minimum_before_jump: false,
+                maximum: f64::NEG_INFINITY,
+                time_of_maximum: 0.0,
+                maximum_before_jump: false,
+            };
+            for (instant, &value) in instants.iter().zip(values) {
+                if value < result.minimum {
+                    (result.minimum, result.time_of_minimum) = (value, instant.time);
+                    result.minimum_before_jump = instant.side == Side::Before;
+                }
+                if value > result.maximum {
+                    (result.maximum, result.time_of_maximum) = (value, instant.time);
+                    result.maximum_before_jump = instant.side == Side::Before;
+                }
+            }
+            result
+        })
+        .collect()
+}
+
+/// The contact summary of each wheel, given the total-force channels of the
+/// rail links (`forces`, whose constants are the static forces).
+pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -> Vec<WheelContact> {
+    let response = trajectory.sample(grid, forces);
+    let (instants, series) = inspected(trajectory, grid, &response);
+    let extremes = extremes(trajectory, grid, &response);
+    forces
+        .iter()
+        .enumerate()
+        .map(|(c, channel)| {
+            let values = &series[c];
+            let value_at = |time: f64| {
+                trajectory.evaluate(&[Instant::at(time)], std::slice::from_ref(channel)).values[(0, 0)]
+            };
+            let mut losses = Vec::new();
+            let mut start: Option<f64> = None;
+            for i in 0..values.len() {
+                let negative = values[i] < 0.0;
+                match (start, negative) {
+                    (None, true) => {
+                        start = Some(if i == 0 {
+                            instants[0].time
+                        } else {
+                            crossing(&value_at, instants[i - 1], instants[i], true)
+                        });
+                    }
+                    (Some(begin), false) => {
+                        losses.push(ContactLoss {
+                            start: begin,
+                            end: crossing(&value_at, instants[i - 1], instants[i], false),
+                            open: false,
+                        });
+                        start = None;
+                    }
+                    _ => {}
+                }
+            }
+            if let Some(begin) = start {
+                losses.push(ContactLoss { start: begin, end: grid.end(), open: true });
+            }
+            let static_force = channel.row.constant;
+            let minimum = extremes[c];
+            WheelContact {
+                channel: channel.name.clone(),
+                static_force,
+                minimum_force: minimum.minimum,
+                time_of_minimum: minimum.time_of_minimum,
+                unloading_ratio: (static_force > 0.0)
+                    .then(|| (static_force - minimum.minimum) / static_force),
+                losses,
+            }
+        })
+        .collect()
+}
+
+/// Where the force changes sign between two inspection points: at the jump
+/// if both are limits of the same breakpoint, otherwise by bisection on the
+/// exact response (`falling`: from ≥ 0 to < 0).
+fn crossing(value_at: &dyn Fn(f64) -> f64, from: Instant, to: Instant, falling: bool) -> f64 {
+    if from.time == to.time {
+        return to.time;
+    }
+    // The signs at the ends as inspected; a jump at `to` (inspected as a left
+    // limit then the value) is a separate pair of points, so the open
+    // interval (from, to) holds no jump of its own.
+    let (mut low, mut high) = (from.time, to.time);
+    for _ in 0..200 {
+        let middle = 0.5 * (low + high);
+        if middle <= low || middle >= high {
+            break;
+        }
+        let negative = value_at(middle) < 0.0;
+        if negative == falling {
+            high = middle;
+        } else {
+            low = middle;
+        }
+    }
+    // The first time with the new sign.
+    high
+}

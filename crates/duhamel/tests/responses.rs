@@ -1,0 +1,288 @@
+//! The closed form on the catalogue's fixtures and on random models:
+//! grid independence, Newton's law for the whole vehicle, superposition,
+//! time shift, and the physics of the source's measured cases.
+
+use proptest::prelude::*;
+use railmodal_assembly::{Channel, Measure, Subject, System, channels, static_equilibrium};
+use railmodal_catalogue::{self as catalogue, random};
+use railmodal_duhamel::{Grid, Instant, ModalBasis, Trajectory, wheel_contact};
+use railmodal_model::{Model, RailProfile, Scenario};
+
+fn all_channels(model: &Model, system: &System) -> Vec<Channel> {
+    channels(model, &static_equilibrium(model, system).expect("statics"))
+}
+
+fn largest(values: &[f64]) -> f64 {
+    values.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// A value does not depend on how it was reached: on a 10 ms grid, on a
+/// 1 ms grid (every tenth sample) and alone at its instant, every channel of
+/// the damped and the undamped wagon crossing wedges agrees to 10⁻¹² of the
+/// channel's peak (each path is a few roundings from the same exact formula).
+#[test]
+fn values_do_not_depend_on_the_grid_that_reaches_them() {
+    for stem in ["wagon-B", "wagon-D-damped"] {
+        let model = catalogue::model(stem);
+        let scenario = catalogue::scenario("wedges-III", &model);
+        let system = System::new(&model);
+        let basis = ModalBasis::new(&system).expect("basis");
+        let chosen = all_channels(&model, &system);
+        let fine = Grid { step: 0.001, count: 20_001 };
+        let coarse = Grid { step: 0.01, count: 2_001 };
+        let trajectory = Trajectory::new(&basis, &scenario.signals(&model), fine.end());
+        let fine_response = trajectory.sample(fine, &chosen);
+        let coarse_response = trajectory.sample(coarse, &chosen);
+        let picked: Vec<usize> = (0..coarse.count).step_by(37).collect();
+        let instants: Vec<Instant> = picked.iter().map(|&s| Instant::at(coarse_response.times[s])).collect();
+        let alone = trajectory.evaluate(&instants, &chosen);
+        for c in 0..chosen.len() {
+            let peak = largest(fine_response.channel(c)).max(f64::MIN_POSITIVE);
+            for s in 0..coarse.count {
+                let (a, b) = (coarse_response.channel(c)[s], fine_response.channel(c)[10 * s]);
+                assert!(
+                    (a - b).abs() <= 1e-12 * peak,
+                    "{stem} {} at t = {}: {a} vs {b}",
+                    chosen[c].name,
+                    s as f64 * 0.01
+                );
+            }
+            for (row, &s) in picked.iter().enumerate() {
+                let (a, b) = (alone.values[(row, c)], coarse_response.channel(c)[s]);
+                assert!(
+                    (a - b).abs() <= 1e-12 * peak,
+                    "{stem} {} alone at t = {}: {a} vs {b}",
+                    chosen[c].name,
+                    s as f64 * 0.01
+                );
+            }
+        }
+    }
+}
+
+/// Newton's second law for the whole vehicle: the wheel forces (static +
+/// dynamic, positive in compression) minus the weight equal Σ m ẅ over the
+/// bodies, at every sample, to 10⁻¹⁰ of the weight (the forces are sums of
+/// terms as large as k·h ≈ 0.3 of the weight; the acceleration route and the
+/// force route share only the modal state).
+#[test]
+fn wheel_forces_balance_weight_and_inertia() {
+    for stem in ["wagon-B", "wagon-D-damped", "spatial"] {
+        let model = catalogue::model(stem);
+        let scenario_stem = if stem == "spatial" { "plate-wedge" } else { "wedges-IV" };
+        let scenario = catalogue::scenario(scenario_stem, &model);
+        let system = System::new(&model);
+        let basis = ModalBasis::new(&system).expect("basis");
+        let all = all_channels(&model, &system);
+        let grid = Grid { step: scenario.step * 7.0, count: scenario.sample_count() / 7 };
+        let trajectory = Trajectory::new(&basis, &scenario.signals(&model), grid.end());
+        let response = trajectory.sample(grid, &all);
+        let weight = model.total_mass() * model.gravity;
+        let bounce_channels: Vec<(usize, f64)> = all
+            .iter()
+            .enumerate()
+            .filter_map(|(c, channel)| match (channel.measure, channel.subject) {
+                (Measure::Acceleration, Subject::Dof(dof))
+                    if channel.name.ends_with(".bounce:acceleration") =>
+                {
+                    Some((c, model.bodies[model.dofs[dof].body].mass_properties.mass))
+                }
+                _ => None,
+            })
+            .collect();
+        assert_eq!(bounce_channels.len(), model.bodies.len(), "{stem}: every body bounces");
+        let wheel_forces: Vec<usize> = all
+            .iter()
+            .enumerate()
+            .filter(|(_, channel)| {
+                channel.measure == Measure::Force
+                    && matches!(channel.subject, Subject::Link(link) if model.links[link].rail().is_some())
+            })
+            .map(|(c, _)| c)
+            .collect();
+        for s in 0..grid.count {
+            let forces: f64 = wheel_forces.iter().map(|&c| response.channel(c)[s]).sum();
+            let inertia: f64 = bounce_channels.iter().map(|&(c, mass)| mass * response.channel(c)[s]).sum();
+            assert!(
+                (forces - weight - inertia).abs() <= 1e-10 * weight,
+                "{stem} at t = {}: Σ Q − W = {} but Σ m ẅ = {inertia}",
+                response.times[s],
+                forces - weight
+            );
+        }
+    }
+}
+
+fn scenario_from(
+    left: Vec<railmodal_model::ProfileElement>,
+    right: Vec<railmodal_model::ProfileElement>,
+    start: f64,
+) -> Scenario {
+    Scenario {
+        name: "random".to_owned(),
+        speed: 2.0,
+        start,
+        duration: 6.0,
+        step: 0.01,
+        left: RailProfile::new(left),
+        right: RailProfile::new(right),
+    }
+}
+
+/// Channels without their constants (a force's preload), so that the
+/// response is linear in the inputs.
+fn linear_channels(model: &Model, system: &System) -> Vec<Channel> {
+    all_channels(model, system)
+        .into_iter()
+        .map(|mut channel| {
+            channel.row.constant = 0.0;
+            channel
+        })
+        .collect()
+}
+
+fn elements() -> impl Strategy<Value = Vec<railmodal_model::ProfileElement>> {
+    proptest::collection::vec(random::profile_element(), 0..3)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// The response to two profiles added is the sum of the responses, to
+    /// 10⁻¹¹·κ of the channel's peak (κ: the modal basis's condition number,
+    /// which multiplies the rounding of the modal state).
+    #[test]
+    fn responses_superpose(
+        model in random::model(random::Damping::Either),
+        first in (elements(), elements()),
+        second in (elements(), elements()),
+    ) {
+        let system = System::new(&model);
+        let basis = match ModalBasis::new(&system) { Ok(basis) => basis, Err(_) => return Err(TestCaseError::reject("refused")) };
+        let chosen = linear_channels(&model, &system);
+        let both = scenario_from(
+            first.0.iter().chain(&second.0).cloned().collect(),
+            first.1.iter().chain(&second.1).cloned().collect(),
+            -3.0,
+        );
+        let one = scenario_from(first.0.clone(), first.1.clone(), -3.0);
+        let other = scenario_from(second.0.clone(), second.1.clone(), -3.0);
+        let grid = Grid { step: both.step, count: both.sample_count() };
+        let respond = |scenario: &Scenario| Trajectory::new(&basis, &scenario.signals(&model), grid.end()).sample(grid, &chosen);
+        let (sum, a, b) = (respond(&both), respond(&one), respond(&other));
+        for c in 0..chosen.len() {
+            let peak = largest(sum.channel(c)).max(largest(a.channel(c))).max(largest(b.channel(c)));
+            for s in 0..grid.count {
+                let difference = sum.channel(c)[s] - a.channel(c)[s] - b.channel(c)[s];
+                prop_assert!(
+                    difference.abs() <= 1e-11 * basis.condition.max(1.0) * peak,
+                    "{} at t = {}: difference {difference:e}, peak {peak:e}", chosen[c].name, sum.times[s]
+                );
+            }
+        }
+    }
+
+    /// Delaying the track (the vehicle starting further back) delays the
+    /// response: r_delayed(t + d) = r(t), with every breakpoint after t = 0.
+    #[test]
+    fn delaying_the_track_delays_the_response(
+        model in random::model(random::Damping::Either),
+        profile in (elements(), elements()),
+        delay in 0.05..1.5f64,
+    ) {
+        let system = System::new(&model);
+        let basis = match ModalBasis::new(&system) { Ok(basis) => basis, Err(_) => return Err(TestCaseError::reject("refused")) };
+        let chosen = linear_channels(&model, &system);
+        // Wheels stand within ±6 m of the origin and profiles start after
+        // s = −2: starting at −9 puts every breakpoint after t = 0.
+        let original = scenario_from(profile.0.clone(), profile.1.clone(), -9.0);
+        let delayed = scenario_from(profile.0.clone(), profile.1.clone(), -9.0 - original.speed * delay);
+        let times: Vec<f64> = (0..120).map(|i| i as f64 * 0.04).collect();
+        let end = 5.0 + delay;
+        let first = Trajectory::new(&basis, &original.signals(&model), end)
+            .evaluate(&times.iter().map(|&t| Instant::at(t)).collect::<Vec<_>>(), &chosen);
+        let second = Trajectory::new(&basis, &delayed.signals(&model), end)
+            .evaluate(&times.iter().map(|&t| Instant::at(t + delay)).collect::<Vec<_>>(), &chosen);
+        for c in 0..chosen.len() {
+            let column: Vec<f64> = (0..times.len()).map(|row| first.values[(row, c)]).collect();
+            let peak = largest(&column);
+            for row in 0..times.len() {
+                let (a, b) = (first.values[(row, c)], second.values[(row, c)]);
+                // The shifted times and breakpoints differ by rounding (ε·t),
+                // which a channel's rate turns into a difference: allow
+                // 10⁻⁹ of the peak (ω up to 10⁴ rad/s in random models).
+                prop_assert!((a - b).abs() <= 1e-9 * basis.condition.max(1.0) * peak + 1e-300,
+                    "{} at t = {}: {a:e} vs {b:e}", chosen[c].name, times[row]);
+            }
+        }
+    }
+}
+
+fn forces_of_wheels(model: &Model, system: &System) -> Vec<Channel> {
+    all_channels(model, system)
+        .into_iter()
+        .filter(|c| {
+            c.measure == Measure::Force
+                && matches!(c.subject, Subject::Link(l) if model.links[l].rail().is_some())
+        })
+        .collect()
+}
+
+/// The source's measured cases A-I, A-IV, B-III, D-I, D-IV give plausible
+/// physics: load B (both units on the right) leaves the left wheels less
+/// loaded, and they unload relatively more and lose contact first; the wedge
+/// drop changes the slope of the undamped response at once (and the
+/// velocity of the damped one).
+#[test]
+fn the_measured_cases_behave_like_the_wagon() {
+    for (stem, scenario_stem) in [
+        ("wagon-A", "wedges-I"),
+        ("wagon-A", "wedges-IV"),
+        ("wagon-B", "wedges-III"),
+        ("wagon-D", "wedges-I"),
+        ("wagon-D", "wedges-IV"),
+    ] {
+        let model = catalogue::model(stem);
+        let scenario = catalogue::scenario(scenario_stem, &model);
+        let system = System::new(&model);
+        let basis = ModalBasis::new(&system).expect("basis");
+        let grid = Grid { step: scenario.step, count: scenario.sample_count() };
+        let trajectory = Trajectory::new(&basis, &scenario.signals(&model), grid.end());
+        let contact = wheel_contact(&trajectory, grid, &forces_of_wheels(&model, &system));
+        assert_eq!(contact.len(), 8, "{stem}");
+        for wheel in &contact {
+            assert!(
+                wheel.static_force > 0.0 && wheel.minimum_force < wheel.static_force,
+                "{stem}: {wheel:?}"
+            );
+            let ratio = wheel.unloading_ratio.expect("loaded wheel");
+            assert!(ratio > 0.0, "{stem} {scenario_stem} {}: the wedge must unload the wheel", wheel.channel);
+            assert_eq!(
+                wheel.losses.is_empty(),
+                ratio < 1.0,
+                "{stem} {}: losses iff ΔQ/Q₀ ≥ 1",
+                wheel.channel
+            );
+        }
+        if stem == "wagon-B" {
+            // Left wheels carry less and unload relatively more.
+            let side =
+                |suffix: &str| contact.iter().filter(|w| w.channel.contains(suffix)).collect::<Vec<_>>();
+            let (left, right) = (side("L:force"), side("R:force"));
+            let left_ratio = left.iter().map(|w| w.unloading_ratio.unwrap_or(0.0)).fold(0.0, f64::max);
+            let right_ratio = right.iter().map(|w| w.unloading_ratio.unwrap_or(0.0)).fold(0.0, f64::max);
+            assert!(
+                left.iter().zip(&right).all(|(l, r)| l.static_force < r.static_force),
+                "B loads the right wheels"
+            );
+            assert!(left_ratio > right_ratio, "B-III: left ΔQ/Q₀ {left_ratio} ≤ right {right_ratio}");
+            let first_loss = |wheels: &[&railmodal_duhamel::WheelContact]| {
+                wheels
+                    .iter()
+                    .flat_map(|w| w.losses.first().map(|loss| loss.start))
+                    .fold(f64::INFINITY, f64::min)
+            };
+            assert!(first_loss(&left) < first_loss(&right), "B-III: the left wheels lose contact first");
+        }
+    }
+}
