@@ -1,1 +1,60 @@
-fn main() {}
+//! Closed-form response speed (issue: the 9-DOF undamped wagon, one wedge on
+//! each rail, 10⁶ uniformly spaced samples of all nine displacements in
+//! ≤ 30 ms single-threaded; the damped wagon in ≤ 60 ms). Each measurement
+//! includes the modal basis, the trajectory over the breakpoints and the
+//! sampling: everything after assembly.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use railmodal_assembly::{Measure, Subject, System, channels, static_equilibrium};
+use railmodal_catalogue as catalogue;
+use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
+
+fn million_samples(c: &mut Criterion) {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let mut group = c.benchmark_group("respond");
+    group.sample_size(20);
+    for stem in ["wagon", "wagon-damped"] {
+        let model = catalogue::model(stem);
+        let scenario = catalogue::scenario("wedges-I", &model);
+        let system = System::new(&model);
+        let statics = static_equilibrium(&model, &system).expect("statics");
+        let displacements: Vec<_> = channels(&model, &statics)
+            .into_iter()
+            .filter(|c| c.measure == Measure::Displacement && matches!(c.subject, Subject::Dof(_)))
+            .collect();
+        assert_eq!(displacements.len(), 9);
+        let signals = scenario.signals(&model);
+        let grid = Grid { step: scenario.duration / 999_999.0, count: 1_000_000 };
+        // Into a reused output matrix: the closed form's own cost.
+        let mut output = faer::Mat::<f64>::zeros(grid.count, displacements.len());
+        group.bench_function(format!("{stem}, wedges-I, 10^6 samples x 9 displacements"), |b| {
+            b.iter(|| {
+                let basis = ModalBasis::new(black_box(&system)).expect("basis");
+                let trajectory = Trajectory::new(&basis, black_box(&signals), grid.end());
+                trajectory.sample_into(grid, &displacements, output.as_mut());
+            })
+        });
+        // Into a freshly allocated 72 MB response, as `respond` does: adds
+        // the operating system's first touch of the pages.
+        group.bench_function(
+            format!("{stem}, wedges-I, 10^6 samples x 9 displacements, new allocation"),
+            |b| {
+                b.iter(|| {
+                    let basis = ModalBasis::new(black_box(&system)).expect("basis");
+                    let trajectory = Trajectory::new(&basis, black_box(&signals), grid.end());
+                    trajectory.sample(grid, &displacements)
+                })
+            },
+        );
+    }
+    // For scale: allocating and zeroing the same 10⁶ × 9 matrix, nothing else.
+    group.bench_function("baseline: a new zeroed 10^6 x 9 matrix", |b| {
+        b.iter(|| faer::Mat::<f64>::zeros(1_000_000, 9))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, million_samples);
+criterion_main!(benches);

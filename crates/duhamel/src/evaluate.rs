@@ -13,18 +13,19 @@
 //! per block (faer's kernel, single-threaded).
 
 use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, Par, c64};
+use faer::{Accum, Mat, MatMut, Par, c64};
 use railmodal_assembly::{Channel, Response};
 
 use crate::map::{Feature, OutputMap};
-use crate::phi::phi;
+use crate::phi::exp_phi;
 use crate::trajectory::{Instant, Trajectory, propagate};
 
 /// Samples per block of the fast path: large enough that the per-block
 /// anchor (one complex exponential per mode) and the matrix product's
 /// overhead are small against the samples, small enough that a block's
-/// features stay in cache (256 × 36 doubles = 72 kB for the damped wagon).
-pub const BLOCK: usize = 256;
+/// features stay in cache (1024 × 18 doubles = 147 kB for the damped
+/// wagon's displacements).
+pub const BLOCK: usize = 1024;
 
 /// A uniform time grid: `t_s = s · step`, s = 0 … count − 1.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,6 +80,19 @@ impl Trajectory<'_> {
     /// # Panics
     /// If the grid extends beyond the run or its step is not positive.
     pub fn sample(&self, grid: Grid, channels: &[Channel]) -> Response {
+        let mut values = Mat::<f64>::zeros(grid.count, channels.len());
+        self.sample_into(grid, channels, values.as_mut());
+        let times = (0..grid.count).map(|s| s as f64 * grid.step).collect();
+        Response { times, channels: channels.to_vec(), values }
+    }
+
+    /// [`sample`](Self::sample) into a caller's matrix (grid.count ×
+    /// channels), which may be reused from run to run.
+    ///
+    /// # Panics
+    /// If the grid extends beyond the run, its step is not positive, or
+    /// `values` has the wrong shape.
+    pub fn sample_into(&self, grid: Grid, channels: &[Channel], mut values: MatMut<'_, f64>) {
         assert!(grid.step > 0.0, "the grid step must be positive");
         assert!(
             grid.end() <= self.end(),
@@ -86,10 +100,14 @@ impl Trajectory<'_> {
             grid.end(),
             self.end()
         );
+        assert_eq!(
+            (values.nrows(), values.ncols()),
+            (grid.count, channels.len()),
+            "one row per sample, one column per channel"
+        );
         let map = OutputMap::new(self.basis, channels);
         let tables: Vec<ModeTable> =
             self.basis.eigenvalues.iter().map(|&lambda| ModeTable::new(lambda, grid.step)).collect();
-        let mut values = Mat::<f64>::zeros(grid.count, channels.len());
         let mut block = Mat::<f64>::zeros(BLOCK, map.features.len());
         for (index, anchor) in self.anchors.iter().enumerate() {
             let first = if index == 0 { 0 } else { grid.first_at_or_after(anchor.time) };
@@ -140,8 +158,6 @@ impl Trajectory<'_> {
                 start += length;
             }
         }
-        let times = (0..grid.count).map(|s| s as f64 * grid.step).collect();
-        Response { times, channels: channels.to_vec(), values }
     }
 }
 
@@ -163,8 +179,8 @@ impl ModeTable {
         for j in 0..BLOCK {
             let s = j as f64 * step;
             let x = lambda * s;
-            let (phi1, phi2) = phi(x);
-            let (e, p, q) = (x.exp(), phi1 * s, phi2 * (s * s));
+            let (exp, phi1, phi2) = exp_phi(x);
+            let (e, p, q) = (exp, phi1 * s, phi2 * (s * s));
             for (slot, value) in [(&mut table.exp, e), (&mut table.first, p), (&mut table.second, q)] {
                 slot[0][j] = value.re;
                 slot[1][j] = value.im;

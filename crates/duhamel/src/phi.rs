@@ -8,25 +8,20 @@
 
 use faer::c64;
 
-/// Below this |x| the Taylor series is used. With |x| < 1 the series'
-/// terms fall faster than 1/k!, so [`TERMS`] terms reach ε; above it the
-/// closed formulas lose at most a few ulps (|eˣ − 1| and |eˣ − 1 − x| stay
-/// of order |x|, not small).
+/// Below this |x| the Taylor series is used: with |x| < 1 its terms fall
+/// faster than 1/k!, so [`TERMS`] terms reach ε. At and above it the
+/// defining formulas are used with eˣ computed once: `eˣ − 1` then has an
+/// absolute error of a few ε·max(1, |eˣ|), which is a few ulps of φ₁'s own
+/// scale max(1, |eˣ|)/|x| — the terms of `z(τ)` it enters are of that scale
+/// (the quasi-static response `g/λ`), so nothing is lost that the response
+/// could show.
 const SERIES_RADIUS: f64 = 1.0;
 
 /// Series terms: 1/20! ≈ 4·10⁻¹⁹ < ε/100.
 const TERMS: usize = 20;
 
-/// `eˣ − 1`, accurate also where the real part is small.
-fn exp_minus_one(x: c64) -> c64 {
-    let (sin, cos) = x.im.sin_cos();
-    let half_sin = (0.5 * x.im).sin();
-    // e^a cos b − 1 = (e^a − 1) cos b + (cos b − 1), cos b − 1 = −2 sin²(b/2).
-    c64::new(x.re.exp_m1() * cos - 2.0 * half_sin * half_sin, x.re.exp() * sin)
-}
-
-/// `(φ₁(x), φ₂(x))`.
-pub(crate) fn phi(x: c64) -> (c64, c64) {
+/// `(eˣ, φ₁(x), φ₂(x))`.
+pub(crate) fn exp_phi(x: c64) -> (c64, c64, c64) {
     if x.norm() < SERIES_RADIUS {
         // φ₁ = Σ xᵏ/(k+1)!, φ₂ = Σ xᵏ/(k+2)!, summed from the smallest term.
         let mut phi1 = c64::new(0.0, 0.0);
@@ -35,10 +30,11 @@ pub(crate) fn phi(x: c64) -> (c64, c64) {
             phi1 = phi1 * x / ((k + 2) as f64) + 1.0;
             phi2 = phi2 * x / ((k + 3) as f64) + 1.0;
         }
-        (phi1, phi2 * 0.5)
+        (x.exp(), phi1, phi2 * 0.5)
     } else {
-        let phi1 = exp_minus_one(x) / x;
-        (phi1, (phi1 - 1.0) / x)
+        let exp = x.exp();
+        let phi1 = (exp - 1.0) / x;
+        (exp, phi1, (phi1 - 1.0) / x)
     }
 }
 
@@ -52,7 +48,7 @@ mod tests {
     fn series_and_closed_formulas_agree() {
         for &(re, im) in &[(0.3, 0.4), (-0.5, 0.8), (0.0, 0.99), (-0.999, 0.0), (0.1, -0.7)] {
             let x = c64::new(re, im);
-            let (phi1, phi2) = phi(x);
+            let (_, phi1, phi2) = exp_phi(x);
             let direct1 = (x.exp() - 1.0) / x;
             let direct2 = (x.exp() - 1.0 - x) / (x * x);
             // The direct formulas lose about ε/|x|² to cancellation here.
@@ -61,9 +57,9 @@ mod tests {
             assert!((phi2 - direct2).norm() <= tolerance * direct2.norm(), "φ₂({x})");
         }
         for &(re, im) in &[(0.0, 0.999_999), (0.0, 1.000_001), (-0.707, 0.707_2), (-0.707, 0.707_01)] {
-            let below = phi(c64::new(re, im));
-            let above = phi(c64::new(re * (1.0 + 1e-12), im * (1.0 + 1e-12)));
-            assert!((below.0 - above.0).norm() < 1e-11 && (below.1 - above.1).norm() < 1e-11);
+            let below = exp_phi(c64::new(re, im));
+            let above = exp_phi(c64::new(re * (1.0 + 1e-12), im * (1.0 + 1e-12)));
+            assert!((below.1 - above.1).norm() < 1e-11 && (below.2 - above.2).norm() < 1e-11);
         }
     }
 
@@ -72,12 +68,12 @@ mod tests {
     #[test]
     fn tiny_arguments_keep_full_precision() {
         let x = c64::new(-1e-9, 3e-9);
-        let (phi1, phi2) = phi(x);
+        let (_, phi1, phi2) = exp_phi(x);
         let expected1 = c64::new(1.0, 0.0) + x / 2.0 + x * x / 6.0;
         let expected2 = c64::new(0.5, 0.0) + x / 6.0 + x * x / 24.0;
         assert!((phi1 - expected1).norm() <= 2.0 * f64::EPSILON);
         assert!((phi2 - expected2).norm() <= 2.0 * f64::EPSILON);
-        let (zero1, zero2) = phi(c64::new(0.0, 0.0));
+        let (_, zero1, zero2) = exp_phi(c64::new(0.0, 0.0));
         assert_eq!((zero1, zero2), (c64::new(1.0, 0.0), c64::new(0.5, 0.0)));
     }
 
@@ -86,11 +82,11 @@ mod tests {
     #[test]
     fn large_arguments() {
         let x = c64::new(0.0, 2000.0);
-        let (phi1, phi2) = phi(x);
+        let (_, phi1, phi2) = exp_phi(x);
         let expected1 = c64::new(2000f64.sin(), 1.0 - 2000f64.cos()) / 2000.0;
         assert!((phi1 - expected1).norm() < 1e-15);
         assert!((phi2 - (phi1 - 1.0) / x).norm() < 1e-18);
-        let (decayed1, decayed2) = phi(c64::new(-800.0, 0.0));
+        let (_, decayed1, decayed2) = exp_phi(c64::new(-800.0, 0.0));
         // φ₁(−800) = (1 − e⁻⁸⁰⁰)/800, φ₂(−800) = (800 − 1 + e⁻⁸⁰⁰)/800².
         assert!((decayed1.re - 1.0 / 800.0).abs() <= f64::EPSILON / 800.0);
         assert!((decayed2.re - 799.0 / 640_000.0).abs() <= f64::EPSILON / 800.0);

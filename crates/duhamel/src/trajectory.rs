@@ -14,7 +14,7 @@ use faer::c64;
 use railmodal_model::Signal;
 
 use crate::basis::ModalBasis;
-use crate::phi::phi;
+use crate::phi::exp_phi;
 
 /// Which limit of a value that jumps at a breakpoint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -187,8 +187,8 @@ pub(crate) fn propagate(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> Vec<c6
     (0..basis.len())
         .map(|k| {
             let x = basis.eigenvalues[k] * tau;
-            let (phi1, phi2) = phi(x);
-            x.exp() * anchor.state[k]
+            let (exp, phi1, phi2) = exp_phi(x);
+            exp * anchor.state[k]
                 + anchor.forcing[k] * (phi1 * tau)
                 + anchor.forcing_slope[k] * (phi2 * (tau * tau))
         })
