@@ -121,6 +121,48 @@ pub(crate) enum Command {
         #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
         format: SweepFormat,
     },
+    /// The closed-form time response to the scenario's track: displacements,
+    /// velocities and accelerations of every DOF and sensor, deflections and
+    /// total forces of every link, exact at every jump; CSV columns `t`,
+    /// then the channels (DOF displacements first, named as the DOFs). A
+    /// summary with each wheel's smallest force and any loss of contact goes
+    /// to standard error.
+    Respond {
+        /// The model file (RON).
+        model: PathBuf,
+        /// The scenario file (RON).
+        scenario: PathBuf,
+        /// Channels to write (comma-separated): groups `all`, `displacement`,
+        /// `velocity`, `acceleration`, `deflection`, `force`, or channel names
+        /// (`body.bounce`, `3L:acceleration`, `primary-11L:force`, …).
+        #[arg(long, value_delimiter = ',', default_value = "all")]
+        outputs: Vec<String>,
+        /// Evaluate at these times (s, comma-separated) instead of the
+        /// scenario's grid; `T-` is the value just before T.
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        at: Option<Vec<String>>,
+        /// Print the summary (every chosen channel's extremes, the wheels'
+        /// forces and contact) instead of the samples.
+        #[arg(long)]
+        summary: bool,
+        /// No summary on standard error.
+        #[arg(long)]
+        quiet: bool,
+        /// Also draw channels against time to this SVG file (written whole or not at all).
+        #[arg(long, value_name = "FILE.svg")]
+        plot: Option<PathBuf>,
+        /// With --plot: the channels to draw (groups or names; default the
+        /// DOF displacements among --outputs).
+        #[arg(long, value_delimiter = ',', requires = "plot")]
+        plot_channels: Option<Vec<String>>,
+        /// Write the samples (or the summary) to this file instead of
+        /// standard output: whole or not at all.
+        #[arg(long, value_name = "FILE")]
+        output: Option<PathBuf>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = RespondFormat::Csv)]
+        format: RespondFormat,
+    },
     /// Static equilibrium under gravity on level track: DOF displacements,
     /// each link's deflection and compressive force.
     Static {
@@ -211,6 +253,17 @@ pub(crate) enum SweepFormat {
     Csv,
     /// JSON on standard output.
     Json,
+}
+
+/// Output formats of `respond`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum RespondFormat {
+    /// CSV: a header row, then one row per sample, SI units.
+    Csv,
+    /// JSON on standard output, SI units.
+    Json,
+    /// An aligned, readable table.
+    Text,
 }
 
 /// Slice `index` (1-based) of `count`.

@@ -112,6 +112,14 @@ pub(crate) fn exact(value: f64) -> String {
     }
 }
 
+/// A time of a uniform grid, `s·step`: to 15 significant digits, so that
+/// 9 × 0.001 reads 0.009 rather than 0.009000000000000001 (the two differ
+/// by less than one part in 10¹⁵, far below any step).
+pub(crate) fn grid_time(value: f64) -> String {
+    let rounded: f64 = format!("{value:.14e}").parse().unwrap_or(value);
+    exact(rounded)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -130,6 +138,15 @@ mod tests {
         for value in [0.1, -1.0 / 3.0, 1.2e6, 5e-324, 9000.0] {
             assert_eq!(exact(value).parse::<f64>().ok(), Some(value));
         }
+    }
+
+    #[test]
+    fn grid_times_read_as_their_decimal_multiples() {
+        assert_eq!(grid_time(9.0 * 0.001), "0.009");
+        assert_eq!(grid_time(13.0 * 0.001), "0.013");
+        assert_eq!(grid_time(29_999.0 * 0.001), "29.999");
+        assert_eq!(grid_time(0.0), "0");
+        assert_eq!(grid_time(1.0 / 3.0), "0.333333333333333");
     }
 
     #[test]

@@ -23,6 +23,8 @@ pub(crate) enum Failure {
     Argument { message: String, help: Option<String> },
     /// A modal solve failed.
     Modal { file: String, error: railmodal_modal::ModalError },
+    /// The closed-form response cannot be computed.
+    Response { file: String, error: railmodal_duhamel::DuhamelError },
     /// An output file could not be written.
     Write { path: PathBuf, reason: String },
 }
@@ -70,6 +72,18 @@ impl Failure {
                 }
             }
             Failure::Modal { file, error } => format!("error: {file}: {error}\n"),
+            Failure::Response { file, error } => {
+                let help = match error {
+                    railmodal_duhamel::DuhamelError::ZeroFrequency { .. } => {
+                        "\n  = help: hold every motion with a spring (see `railmodal static`)"
+                    }
+                    railmodal_duhamel::DuhamelError::Defective { .. } => {
+                        "\n  = help: move the damping away from critical, or integrate numerically"
+                    }
+                    _ => "",
+                };
+                format!("error: {file}: {error}{help}\n")
+            }
             Failure::Write { path, reason } => format!(
                 "error: cannot write `{}`: {reason}\n  = help: name a file in an existing, writable directory\n",
                 path.display()

@@ -57,6 +57,30 @@ fn main() -> ExitCode {
             let grid = commands::frf::Grid { from: *from, to: *to, points: *points, log: *log };
             commands::frf::run(model, input, output, &grid, plot.as_deref(), *format)
         }
+        Command::Respond {
+            model,
+            scenario,
+            outputs,
+            at,
+            summary,
+            quiet,
+            plot,
+            plot_channels,
+            output,
+            format,
+        } => {
+            let request = commands::respond::Request {
+                outputs: outputs.clone(),
+                at: at.clone(),
+                summary: *summary,
+                quiet: *quiet,
+                plot: plot.clone(),
+                plot_channels: plot_channels.clone(),
+                output: output.clone(),
+                format: *format,
+            };
+            commands::respond::run(model, scenario, &request)
+        }
         Command::Static { model, format } => commands::statics::run(model, *format).map(Outcome::from),
         Command::Sweep { model, parameter, from, to, steps, shard, plot, format } => {
             let range = commands::sweep::Range { from: *from, to: *to, steps: *steps };

@@ -5,6 +5,7 @@ pub(crate) mod frf;
 pub(crate) mod matrices;
 pub(crate) mod modes;
 pub(crate) mod polynomial;
+pub(crate) mod respond;
 pub(crate) mod statics;
 pub(crate) mod sweep;
 pub(crate) mod symbolic;

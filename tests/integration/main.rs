@@ -5,5 +5,6 @@ mod commands;
 mod fixtures;
 mod plots;
 mod properties;
+mod respond;
 mod support;
 mod symbolic;

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::support::{model_fixture, railmodal, write_temp};
+use crate::support::{model_fixture, railmodal, scenario_fixture, write_temp};
 
 /// A fresh, empty directory for one test's files.
 fn fresh_directory(name: &str) -> PathBuf {
@@ -153,4 +153,30 @@ fn a_plot_path_that_is_a_directory_is_refused() {
     ]);
     assert_eq!(run.status, Some(2));
     assert!(run.stderr.contains("is a directory"), "{}", run.stderr);
+}
+
+#[test]
+fn respond_plot_draws_the_chosen_channels_one_panel_per_measure() {
+    let directory = fresh_directory("plot");
+    let path = directory.join("forces.svg");
+    let run = railmodal([
+        "respond",
+        &model_fixture("wagon-B-damped"),
+        &scenario_fixture("wedges-III"),
+        "--quiet",
+        "--outputs",
+        "body.bounce",
+        "--plot",
+        path.to_str().expect("utf-8"),
+        "--plot-channels",
+        "primary-11L:force,primary-11R:force,bogie-1.bounce",
+    ]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let svg = svg(&path);
+    // One curve per channel, and a legend line for each curve of the force
+    // panel, the one panel with more than one curve.
+    assert_eq!(curves(&svg), 3 + 2);
+    assert!(
+        svg.contains("primary-11L:force") && svg.contains("force [N]") && svg.contains("displacement [m]")
+    );
 }

@@ -225,3 +225,60 @@ fn the_drop_of_a_wedge_jumps_the_velocity_through_the_damper() {
         );
     }
 }
+
+/// Critical damping makes the state matrix defective (one double root with
+/// one eigenvector): the basis refuses it and says why, rather than return
+/// a response with half its digits lost. A part in 10¹² above critical the
+/// roots split by √(2·10⁻¹²) ≈ 1.4·10⁻⁶ relative, κ ≈ 10⁶, and the answer
+/// keeps about κ·ε ≈ 10⁻¹⁰: accepted, and its step response is the
+/// critically damped one, `x = 1 − e^{−ωτ}(1 − ωτ)` (with the damper's
+/// velocity jump 2ω), to 10⁻⁹.
+#[test]
+fn a_critically_damped_oscillator_is_refused_as_defective() {
+    let critical = 2.0 * (STIFFNESS * MASS).sqrt();
+    match ModalBasis::new(&System::new(&oscillator(critical))) {
+        Err(railmodal_duhamel::DuhamelError::Defective { condition, limit, ref detail, .. }) => {
+            assert!(condition > limit, "κ = {condition}");
+            assert!(detail.contains("damping ratios"), "{detail}");
+        }
+        other => panic!("critical damping: expected a refusal, got {other:?}"),
+    }
+    let model = oscillator(critical * (1.0 + 1e-12));
+    let system = System::new(&model);
+    let basis = ModalBasis::new(&system).expect("just above critical is accepted");
+    assert!((1e5..1e8).contains(&basis.condition), "κ = {}", basis.condition);
+    let step = Signal::from_knots(vec![Knot { at: 0.1, before: 0.0, after: 1.0, slope_after: 0.0 }]);
+    let trajectory = Trajectory::new(&basis, std::slice::from_ref(&step), 1.0);
+    let response =
+        trajectory.sample(Grid { step: 0.001, count: 1001 }, &motion_channels(&model, &system)[..1]);
+    let omega = (STIFFNESS / MASS).sqrt();
+    for (s, &t) in response.times.iter().enumerate() {
+        let tau = t - 0.1;
+        let expected = if tau < 0.0 { 0.0 } else { 1.0 - (-omega * tau).exp() * (1.0 - omega * tau) };
+        assert!(
+            (response.channel(0)[s] - expected).abs() <= 1e-9,
+            "t = {t}: {} vs {expected}",
+            response.channel(0)[s]
+        );
+    }
+    let basis = ModalBasis::new(&System::new(&oscillator(critical * 1.1))).expect("overdamped is fine");
+    assert!(basis.condition < 100.0, "κ = {}", basis.condition);
+    assert!(basis.eigenvalues.iter().all(|lambda| lambda.im == 0.0 && lambda.re < 0.0));
+}
+
+/// A body that no spring holds has a zero-frequency mode: refused with the
+/// mode named.
+#[test]
+fn a_free_rigid_body_motion_is_refused() {
+    let text = "Model(name: \"loose\", bodies: [
+        Body(name: \"held\", dofs: [Bounce], mass: 10.0, centre_of_mass: (0.0, 0.0, 0.0)),
+        Body(name: \"free\", dofs: [Bounce], mass: 3.0, centre_of_mass: (0.0, 0.0, 0.0))],
+        links: [Link(name: \"spring\", at: (0.0, 0.0), upper: \"held\", lower: Rail(Left), stiffness: 1000.0)])";
+    let model = Model::from_ron("loose.ron", text).expect("valid file").0;
+    match ModalBasis::new(&System::new(&model)) {
+        Err(error @ railmodal_duhamel::DuhamelError::ZeroFrequency { mode: 1, .. }) => {
+            assert!(error.to_string().contains("free rigid-body motion"), "{error}");
+        }
+        other => panic!("expected a zero-frequency refusal, got {other:?}"),
+    }
+}

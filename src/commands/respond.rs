@@ -1,0 +1,475 @@
+//! `railmodal respond MODEL SCENARIO`: the closed-form time response.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use railmodal_assembly::{Channel, Measure, Response, Subject, System, channels, static_equilibrium};
+use railmodal_duhamel::{
+    BasisKind, Extremes, Grid, Instant, ModalBasis, Side, Trajectory, WheelContact, extremes, wheel_contact,
+};
+use serde_json::{Value, json};
+
+use crate::cli::RespondFormat;
+use crate::commands::json_text;
+use crate::format::{Table, csv_field, exact, grid_time, significant};
+use crate::input::{self, Failure};
+use crate::output::{self, Outcome};
+use crate::plot;
+
+/// The most values (samples × channels) one run holds in memory: 5·10⁷
+/// doubles are 400 MB, and their CSV text about 1 GB.
+const MAX_VALUES: usize = 50_000_000;
+
+/// Points per curve beyond which a plot shows each pixel column's minimum
+/// and maximum instead of every sample (peaks stay visible).
+const PLOT_POINTS: usize = 4000;
+
+/// What the user asked for.
+pub(crate) struct Request {
+    pub(crate) outputs: Vec<String>,
+    pub(crate) at: Option<Vec<String>>,
+    pub(crate) summary: bool,
+    pub(crate) quiet: bool,
+    pub(crate) plot: Option<PathBuf>,
+    pub(crate) plot_channels: Option<Vec<String>>,
+    pub(crate) output: Option<PathBuf>,
+    pub(crate) format: RespondFormat,
+}
+
+/// The channel groups `--outputs` accepts besides channel names.
+const GROUPS: [&str; 6] = ["all", "displacement", "velocity", "acceleration", "deflection", "force"];
+
+fn select(all: &[Channel], names: &[String], option: &str) -> Result<Vec<Channel>, Failure> {
+    let mut chosen = vec![false; all.len()];
+    for name in names {
+        let name = name.trim();
+        let group = Measure::ALL.iter().find(|measure| measure.as_str() == name);
+        let mut found = false;
+        for (index, channel) in all.iter().enumerate() {
+            if name == "all" || group == Some(&channel.measure) || channel.name == name {
+                chosen[index] = true;
+                found = true;
+            }
+        }
+        if !found && !GROUPS.contains(&name) {
+            let examples: Vec<&str> = all
+                .iter()
+                .filter(|c| matches!(c.subject, Subject::Dof(0) | Subject::Sensor(0) | Subject::Link(0)))
+                .map(|c| c.name.as_str())
+                .take(6)
+                .collect();
+            return Err(Failure::Argument {
+                message: format!("{option} `{name}` is neither a channel group nor a channel"),
+                help: Some(format!(
+                    "groups: {}; channels are named like {}",
+                    GROUPS.join(", "),
+                    examples.join(", ")
+                )),
+            });
+        }
+    }
+    Ok(all.iter().zip(&chosen).filter(|(_, chosen)| **chosen).map(|(c, _)| c.clone()).collect())
+}
+
+/// `T` (the value at T, after a jump) or `T-` (just before T).
+fn parse_instant(text: &str) -> Result<Instant, Failure> {
+    let text = text.trim();
+    let (number, side) = match text.strip_suffix('-') {
+        Some(number) => (number, Side::Before),
+        None => (text, Side::After),
+    };
+    match number.parse::<f64>() {
+        Ok(time) if time.is_finite() && time >= 0.0 => Ok(Instant { time, side }),
+        _ => Err(Failure::Argument {
+            message: format!("--at `{text}` is not a time ≥ 0 in seconds"),
+            help: Some("write times like 11.7, or 11.7- for the value just before 11.7 s".to_owned()),
+        }),
+    }
+}
+
+pub(crate) fn run(model_path: &Path, scenario_path: &Path, request: &Request) -> Result<Outcome, Failure> {
+    let instants = match &request.at {
+        Some(times) => Some(times.iter().map(|text| parse_instant(text)).collect::<Result<Vec<_>, _>>()?),
+        None => None,
+    };
+    for path in [&request.plot, &request.output].into_iter().flatten() {
+        output::check_destination(path)?;
+    }
+    let loaded = input::model(model_path)?;
+    let model = &loaded.model;
+    let scenario = input::scenario(scenario_path, model)?;
+    let system = System::new(model);
+    let statics = static_equilibrium(model, &system).map_err(|error| loaded.failure(error))?;
+    let all = channels(model, &statics);
+    let chosen = select(&all, &request.outputs, "--outputs")?;
+    if chosen.is_empty() {
+        return Err(Failure::Argument {
+            message: "--outputs selects no channel".to_owned(),
+            help: Some("this model has no sensors or links of the kind asked for".to_owned()),
+        });
+    }
+    let grid = Grid { step: scenario.step, count: scenario.sample_count() };
+    let rows = instants.as_ref().map_or(grid.count, Vec::len);
+    if rows.saturating_mul(chosen.len()) > MAX_VALUES {
+        return Err(Failure::Argument {
+            message: format!(
+                "{rows} samples × {} channels = {} values is more than one run holds ({MAX_VALUES})",
+                chosen.len(),
+                rows.saturating_mul(chosen.len())
+            ),
+            help: Some("choose fewer channels with --outputs, or a larger `step` in the scenario".to_owned()),
+        });
+    }
+
+    let basis =
+        ModalBasis::new(&system).map_err(|error| Failure::Response { file: loaded.file.clone(), error })?;
+    let end = instants.iter().flatten().map(|instant| instant.time).fold(grid.end(), f64::max);
+    let trajectory = Trajectory::new(&basis, &scenario.signals(model), end);
+    let response = match &instants {
+        Some(instants) => trajectory.evaluate(instants, &chosen),
+        None => trajectory.sample(grid, &chosen),
+    };
+    let wheels: Vec<Channel> = all
+        .iter()
+        .filter(|c| {
+            c.measure == Measure::Force
+                && matches!(c.subject, Subject::Link(link) if model.links[link].rail().is_some())
+        })
+        .cloned()
+        .collect();
+    let contact = wheel_contact(&trajectory, grid, &wheels);
+    let summary = Summary {
+        model: &model.name,
+        scenario: &scenario.name,
+        grid,
+        basis: &basis,
+        breakpoints: trajectory.breakpoints().filter(|&t| t <= grid.end()).count(),
+        contact: &contact,
+    };
+
+    let mut files = Vec::new();
+    if let Some(path) = &request.plot {
+        let plotted = match &request.plot_channels {
+            Some(names) => select(&all, names, "--plot-channels")?,
+            None => default_plot_channels(&chosen),
+        };
+        let plotted_response = trajectory.sample(grid, &plotted);
+        let svg = plot_response(&plotted_response, &model.name, &scenario.name)
+            .map_err(|message| Failure::Argument { message, help: None })?;
+        files.push((path.clone(), svg));
+    }
+
+    let text = if request.summary {
+        // Extremes over the grid whatever --at asked for: they describe the run.
+        let sampled = if instants.is_some() { trajectory.sample(grid, &chosen) } else { response.clone() };
+        let peaks = extremes(&trajectory, grid, &sampled);
+        match request.format {
+            RespondFormat::Json => json_text(&summary.json(&chosen, Some(&peaks))),
+            _ => summary.text(&chosen, Some(&peaks)),
+        }
+    } else {
+        let limits = instants.as_ref().filter(|list| list.iter().any(|i| i.side == Side::Before));
+        match request.format {
+            RespondFormat::Csv => csv(&response, limits.map(Vec::as_slice), instants.is_none()),
+            RespondFormat::Json => json_text(&json_response(&response, instants.as_deref(), &summary)),
+            RespondFormat::Text => table(&response, limits.map(Vec::as_slice)),
+        }
+    };
+    if !request.summary && !request.quiet {
+        eprint!("{}", summary.text(&chosen, None));
+    }
+    match &request.output {
+        Some(path) => {
+            files.push((path.clone(), text));
+            Ok(Outcome { stdout: String::new(), files })
+        }
+        None => Ok(Outcome { stdout: text, files }),
+    }
+}
+
+fn limit_name(side: Side) -> &'static str {
+    match side {
+        Side::Before => "before",
+        Side::After => "at",
+    }
+}
+
+/// The contract's CSV: `t`, then one column per channel (with `--at` and a
+/// left limit among the instants, a `limit` column after `t`).
+/// Grid times are printed as their decimal multiples of the step, times
+/// given with `--at` exactly.
+fn csv(response: &Response, limits: Option<&[Instant]>, on_grid: bool) -> String {
+    let mut out = String::with_capacity(response.times.len() * response.channels.len() * 22);
+    out.push('t');
+    if limits.is_some() {
+        out.push_str(",limit");
+    }
+    for channel in &response.channels {
+        out.push(',');
+        out.push_str(&csv_field(&channel.name));
+    }
+    out.push('\n');
+    for (row, &t) in response.times.iter().enumerate() {
+        out.push_str(&if on_grid { grid_time(t) } else { exact(t) });
+        if let Some(limits) = limits {
+            out.push(',');
+            out.push_str(limit_name(limits[row].side));
+        }
+        for c in 0..response.channels.len() {
+            out.push(',');
+            out.push_str(&exact(response.values[(row, c)]));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn table(response: &Response, limits: Option<&[Instant]>) -> String {
+    let mut headers = vec!["t [s]".to_owned()];
+    if limits.is_some() {
+        headers.push("limit".to_owned());
+    }
+    headers.extend(response.channels.iter().map(|c| format!("{} [{}]", c.name, c.unit)));
+    let mut table = Table::new(headers);
+    for (row, &t) in response.times.iter().enumerate() {
+        let mut cells = vec![significant(t, 6)];
+        if let Some(limits) = limits {
+            cells.push(limit_name(limits[row].side).to_owned());
+        }
+        cells.extend((0..response.channels.len()).map(|c| significant(response.values[(row, c)], 6)));
+        table.row(cells);
+    }
+    let mut out = String::new();
+    table.render(&mut out);
+    out
+}
+
+fn json_response(response: &Response, instants: Option<&[Instant]>, summary: &Summary<'_>) -> Value {
+    let channels: Vec<Value> = (0..response.channels.len())
+        .map(|c| {
+            let channel = &response.channels[c];
+            json!({
+                "name": channel.name,
+                "measure": channel.measure.as_str(),
+                "unit": channel.unit,
+                "values": response.channel(c),
+            })
+        })
+        .collect();
+    let mut value = json!({
+        "model": summary.model,
+        "scenario": summary.scenario,
+        "t": response.times,
+        "channels": channels,
+        "summary": summary.json(&response.channels, None),
+    });
+    if let Some(instants) = instants {
+        value["limit"] = json!(instants.iter().map(|i| limit_name(i.side)).collect::<Vec<_>>());
+    }
+    value
+}
+
+/// The run's summary: the modal basis, wheel contact, and (with --summary)
+/// every channel's extremes.
+struct Summary<'a> {
+    model: &'a str,
+    scenario: &'a str,
+    grid: Grid,
+    basis: &'a ModalBasis,
+    breakpoints: usize,
+    contact: &'a [WheelContact],
+}
+
+impl Summary<'_> {
+    fn basis_name(&self) -> &'static str {
+        match self.basis.kind {
+            BasisKind::Undamped => "undamped real modes",
+            BasisKind::Damped => "damped complex modes",
+        }
+    }
+
+    fn text(&self, chosen: &[Channel], peaks: Option<&[Extremes]>) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "respond: `{}` over `{}`: {} samples, t = 0 … {} s, {} breakpoints; {} (κ = {})",
+            self.model,
+            self.scenario,
+            self.grid.count,
+            significant(self.grid.end(), 6),
+            self.breakpoints,
+            self.basis_name(),
+            significant(self.basis.condition, 3)
+        );
+        if let Some(peaks) = peaks {
+            let _ = writeln!(
+                out,
+                "\nExtremes over the grid and both limits of every breakpoint (`-`: just before):"
+            );
+            let mut table = Table::new(["channel", "unit", "min", "at t [s]", "max", "at t [s]"]);
+            for (channel, peak) in chosen.iter().zip(peaks) {
+                let time =
+                    |t: f64, before: bool| format!("{}{}", significant(t, 6), if before { "-" } else { "" });
+                table.row(vec![
+                    channel.name.clone(),
+                    channel.unit.to_owned(),
+                    significant(peak.minimum, 5),
+                    time(peak.time_of_minimum, peak.minimum_before_jump),
+                    significant(peak.maximum, 5),
+                    time(peak.time_of_maximum, peak.maximum_before_jump),
+                ]);
+            }
+            table.render(&mut out);
+        }
+        if !self.contact.is_empty() {
+            let _ = writeln!(out, "\nWheel–rail forces (static + dynamic, compression positive):");
+            let mut table =
+                Table::new(["wheel", "Q₀ [kN]", "Q_min [kN]", "at t [s]", "ΔQ/Q₀", "contact lost"]);
+            for wheel in self.contact {
+                table.row(vec![
+                    wheel.channel.trim_end_matches(":force").to_owned(),
+                    significant(wheel.static_force / 1e3, 5),
+                    significant(wheel.minimum_force / 1e3, 5),
+                    significant(wheel.time_of_minimum, 6),
+                    wheel.unloading_ratio.map_or("—".to_owned(), |ratio| format!("{ratio:.3}")),
+                    losses_text(wheel),
+                ]);
+            }
+            table.render(&mut out);
+        }
+        out
+    }
+
+    fn json(&self, chosen: &[Channel], peaks: Option<&[Extremes]>) -> Value {
+        let contact: Vec<Value> = self
+            .contact
+            .iter()
+            .map(|wheel| {
+                json!({
+                    "link": wheel.channel.trim_end_matches(":force"),
+                    "static_force": wheel.static_force,
+                    "minimum_force": wheel.minimum_force,
+                    "time_of_minimum": wheel.time_of_minimum,
+                    "unloading_ratio": wheel.unloading_ratio,
+                    "contact_lost": wheel.losses.iter().map(|loss| json!({
+                        "start": loss.start, "end": loss.end, "until_end_of_record": loss.open,
+                    })).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        let mut value = json!({
+            "model": self.model,
+            "scenario": self.scenario,
+            "samples": self.grid.count,
+            "step": self.grid.step,
+            "breakpoints": self.breakpoints,
+            "modal_basis": self.basis_name(),
+            "modal_condition_number": self.basis.condition,
+            "wheels": contact,
+        });
+        if let Some(peaks) = peaks {
+            value["extremes"] = json!(
+                chosen
+                    .iter()
+                    .zip(peaks)
+                    .map(|(channel, peak)| json!({
+                        "name": channel.name,
+                        "unit": channel.unit,
+                        "minimum": peak.minimum,
+                        "time_of_minimum": peak.time_of_minimum,
+                        "minimum_just_before": peak.minimum_before_jump,
+                        "maximum": peak.maximum,
+                        "time_of_maximum": peak.time_of_maximum,
+                        "maximum_just_before": peak.maximum_before_jump,
+                    }))
+                    .collect::<Vec<_>>()
+            );
+        }
+        value
+    }
+}
+
+fn losses_text(wheel: &WheelContact) -> String {
+    if wheel.losses.is_empty() {
+        return "no".to_owned();
+    }
+    let intervals: Vec<String> = wheel
+        .losses
+        .iter()
+        .take(3)
+        .map(|loss| {
+            let end = if loss.open { "end".to_owned() } else { significant(loss.end, 6) };
+            format!("{}–{end} s", significant(loss.start, 6))
+        })
+        .collect();
+    let more = wheel.losses.len().saturating_sub(3);
+    if more > 0 { format!("{} (+{more} more)", intervals.join(", ")) } else { intervals.join(", ") }
+}
+
+/// Without --plot-channels: the chosen DOF displacements, or else the first
+/// four chosen channels.
+fn default_plot_channels(chosen: &[Channel]) -> Vec<Channel> {
+    let displacements: Vec<Channel> = chosen
+        .iter()
+        .filter(|c| c.measure == Measure::Displacement && matches!(c.subject, Subject::Dof(_)))
+        .cloned()
+        .collect();
+    if displacements.is_empty() { chosen.iter().take(4).cloned().collect() } else { displacements }
+}
+
+/// One panel per measure and unit, channels against time.
+fn plot_response(response: &Response, model: &str, scenario: &str) -> Result<String, String> {
+    let mut keys: Vec<(Measure, &str)> = Vec::new();
+    for channel in &response.channels {
+        if !keys.contains(&(channel.measure, channel.unit)) {
+            keys.push((channel.measure, channel.unit));
+        }
+    }
+    let panels: Vec<plot::LinePanel> = keys
+        .iter()
+        .enumerate()
+        .map(|(index, &(measure, unit))| plot::LinePanel {
+            title: if index == 0 {
+                format!("{model} over {scenario}: {}", measure.as_str())
+            } else {
+                measure.as_str().to_owned()
+            },
+            x: plot::Axis { label: "t [s]".to_owned(), log: false },
+            y: plot::Axis { label: format!("{} [{unit}]", measure.as_str()), log: false },
+            series: (0..response.channels.len())
+                .filter(|&c| response.channels[c].measure == measure && response.channels[c].unit == unit)
+                .map(|c| plot::Series {
+                    name: response.channels[c].name.clone(),
+                    points: thinned(&response.times, response.channel(c)),
+                })
+                .collect(),
+        })
+        .collect();
+    plot::line_panels(&panels)
+}
+
+/// Every sample, or each bucket's minimum and maximum in time order.
+fn thinned(times: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
+    if values.len() <= PLOT_POINTS {
+        return times.iter().copied().zip(values.iter().copied()).collect();
+    }
+    let buckets = PLOT_POINTS / 2;
+    let size = values.len().div_ceil(buckets);
+    let mut points = Vec::with_capacity(PLOT_POINTS);
+    for start in (0..values.len()).step_by(size) {
+        let end = (start + size).min(values.len());
+        let (mut low, mut high) = (start, start);
+        for i in start..end {
+            if values[i] < values[low] {
+                low = i;
+            }
+            if values[i] > values[high] {
+                high = i;
+            }
+        }
+        for i in if low <= high { [low, high] } else { [high, low] } {
+            points.push((times[i], values[i]));
+        }
+    }
+    points
+}

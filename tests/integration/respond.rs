@@ -1,0 +1,237 @@
+//! `railmodal respond`: the CSV and JSON contracts, exact instants and jump
+//! limits, atomic output files, plots, the summary and argument errors.
+
+use std::path::PathBuf;
+
+use railmodal_assembly::{Measure, Subject, System, channels, static_equilibrium};
+use railmodal_catalogue as catalogue;
+use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
+
+use crate::support::{json, model_fixture, railmodal, scenario_fixture, write_temp};
+
+fn respond(model: &str, scenario: &str, extra: &[&str]) -> crate::support::Run {
+    let mut args = vec!["respond".to_owned(), model_fixture(model), scenario_fixture(scenario)];
+    args.extend(extra.iter().map(|s| (*s).to_owned()));
+    railmodal(args)
+}
+
+fn fresh_directory(name: &str) -> PathBuf {
+    let directory =
+        PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("respond-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&directory);
+    std::fs::create_dir_all(&directory).expect("test directory");
+    directory
+}
+
+/// The contract: a header row whose first column is `t` and whose next
+/// columns are the DOFs by name, then one row per sample of the scenario's
+/// grid, numbers that read back to the library's values bit for bit.
+#[test]
+fn csv_has_the_contract_columns_and_the_library_values() {
+    let run = respond("wagon-B", "wedges-III", &["--quiet"]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    assert!(run.stderr.is_empty(), "--quiet: {}", run.stderr);
+    let mut lines = run.stdout.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let model = catalogue::model("wagon-B");
+    let dofs = model.dof_names();
+    assert_eq!(header[0], "t");
+    assert_eq!(&header[1..=dofs.len()], dofs.iter().map(String::as_str).collect::<Vec<_>>().as_slice());
+    assert!(header.contains(&"3L:acceleration") && header.contains(&"primary-11L:force"));
+    assert!(header.contains(&"secondary-1L:deflection") && header.contains(&"body.roll:velocity"));
+    let rows: Vec<Vec<f64>> =
+        lines.map(|line| line.split(',').map(|v| v.parse().expect("a number")).collect()).collect();
+    let scenario = catalogue::scenario("wedges-III", &model);
+    assert_eq!(rows.len(), scenario.sample_count());
+    assert_eq!(rows[9][0], 0.009, "grid times read as decimal multiples of the step");
+
+    let system = System::new(&model);
+    let all = channels(&model, &static_equilibrium(&model, &system).expect("statics"));
+    let basis = ModalBasis::new(&system).expect("basis");
+    let grid = Grid { step: scenario.step, count: scenario.sample_count() };
+    let expected = Trajectory::new(&basis, &scenario.signals(&model), grid.end()).sample(grid, &all);
+    assert_eq!(header.len(), all.len() + 1);
+    for s in (0..rows.len()).step_by(997) {
+        for c in 0..all.len() {
+            assert_eq!(rows[s][c + 1], expected.channel(c)[s], "{} at sample {s}", all[c].name);
+        }
+    }
+}
+
+#[test]
+fn outputs_select_groups_and_channels_in_catalogue_order() {
+    let run = respond("wagon-D", "wedges-I", &["--quiet", "--outputs", "primary-11L:force,displacement"]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let header = run.stdout.lines().next().expect("header");
+    assert!(header.starts_with("t,body.bounce,body.roll,"), "{header}");
+    assert!(header.ends_with(",3L,3R,primary-11L:force"), "{header}");
+    let unknown = respond("wagon-D", "wedges-I", &["--outputs", "body.bouncy"]);
+    assert_eq!(unknown.status, Some(2));
+    assert!(
+        unknown.stderr.contains("`body.bouncy` is neither a channel group nor a channel"),
+        "{}",
+        unknown.stderr
+    );
+    assert!(unknown.stderr.contains("help: groups: all, displacement"), "{}", unknown.stderr);
+    assert!(unknown.stdout.is_empty());
+}
+
+/// `--at` evaluates exactly at any time; `T-` gives the left limit, so the
+/// damper's velocity jump at a wedge drop shows as two rows at one time.
+#[test]
+fn instants_and_the_limits_of_a_jump() {
+    // The leading wheels drop off the wedges at t = 1.5 s (start −6.35, x = 5.35, 0.5 m wedge at 1 m/s).
+    let run = respond(
+        "wagon-D-damped",
+        "wedges-I",
+        &["--quiet", "--at", "1.5-,1.5,2.25", "--outputs", "bogie-1.bounce,bogie-1.bounce:velocity"],
+    );
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    assert_eq!(lines[0], "t,limit,bogie-1.bounce,bogie-1.bounce:velocity");
+    let field = |row: usize, column: usize| lines[row].split(',').nth(column).expect("field").to_owned();
+    assert_eq!((field(1, 0), field(1, 1)), ("1.5".to_owned(), "before".to_owned()));
+    assert_eq!((field(2, 0), field(2, 1)), ("1.5".to_owned(), "at".to_owned()));
+    let number = |row: usize, column: usize| field(row, column).parse::<f64>().expect("number");
+    assert!((number(1, 2) - number(2, 2)).abs() < 1e-15, "displacement is continuous");
+    // Δq' = M⁻¹ Be Δh: the two leading wheels' 5 kN·s/m primary dampers
+    // each pass 5000·(−0.03) N·s into bogie 1 (2200 kg), centred between
+    // them, so its bounce velocity drops by 0.3/2.2 m/s (to 10⁻¹² of it;
+    // the bogie's pitch and roll take no part by symmetry of that pair).
+    let model = catalogue::model("wagon-D-damped");
+    let bogie = &model.bodies[model.body_index("bogie-1").expect("bogie-1")];
+    let expected = -2.0 * 5000.0 * 0.03 / bogie.mass_properties.mass;
+    let jump = number(2, 3) - number(1, 3);
+    assert!((jump - expected).abs() <= 1e-12 * expected.abs(), "velocity jump {jump} ≠ {expected}");
+    // Grid-independent: the value at 2.25 s alone is the grid's.
+    let grid = respond("wagon-D-damped", "wedges-I", &["--quiet", "--outputs", "bogie-1.bounce"]);
+    let sample = grid.stdout.lines().nth(2251).expect("row of t = 2.25");
+    assert!(sample.starts_with("2.25,"), "{sample}");
+    let on_grid: f64 = sample.split(',').nth(1).expect("value").parse().expect("number");
+    assert!((on_grid - number(3, 2)).abs() <= 1e-12 * on_grid.abs(), "{on_grid} vs {}", number(3, 2));
+    let bad = respond("wagon-D", "wedges-I", &["--at", "-1"]);
+    assert_eq!(bad.status, Some(2));
+    assert!(bad.stderr.contains("--at `-1` is not a time ≥ 0"), "{}", bad.stderr);
+}
+
+#[test]
+fn json_holds_times_channels_and_the_summary() {
+    let run = respond(
+        "quarter",
+        "plate-wedge",
+        &["--quiet", "--format", "json", "--outputs", "displacement,force"],
+    );
+    let value = json(&run);
+    let times = value["t"].as_array().expect("t");
+    let channels = value["channels"].as_array().expect("channels");
+    assert_eq!(channels[0]["name"], "plate.bounce");
+    assert_eq!(channels[0]["unit"], "m");
+    assert_eq!(channels[0]["values"].as_array().expect("values").len(), times.len());
+    let wheels = value["summary"]["wheels"].as_array().expect("wheels");
+    assert_eq!(wheels.len(), 4);
+    assert!(wheels[0]["static_force"].as_f64().expect("Q0") > 0.0);
+    assert_eq!(value["summary"]["modal_basis"], "damped complex modes");
+}
+
+/// The summary names each wheel's smallest force and, in case B-III
+/// (undamped: the oscillation persists), the left wheels' loss of contact
+/// at the first wedge drop, t = 1.5 s.
+#[test]
+fn the_summary_reports_extremes_and_loss_of_contact() {
+    let run = respond("wagon-B", "wedges-III", &["--summary", "--outputs", "displacement"]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    assert!(run.stderr.is_empty(), "the summary goes to standard output with --summary: {}", run.stderr);
+    assert!(run.stdout.contains("Extremes over the grid"), "{}", run.stdout);
+    let wheel = run.stdout.lines().find(|line| line.starts_with("primary-11L ")).expect("wheel row");
+    assert!(wheel.contains("1.50000–"), "contact lost from the drop at 1.5 s: {wheel}");
+    let right = run.stdout.lines().find(|line| line.starts_with("primary-11R ")).expect("wheel row");
+    assert!(right.trim_end().ends_with("no"), "{right}");
+    let json_summary =
+        respond("wagon-B", "wedges-III", &["--summary", "--format", "json", "--outputs", "body.bounce"]);
+    let value = json(&json_summary);
+    assert_eq!(value["extremes"][0]["name"], "body.bounce");
+    let first = &value["wheels"][0];
+    assert_eq!(first["link"], "primary-11L");
+    assert_eq!(first["contact_lost"][0]["start"], 1.5);
+    // Without --summary the short summary goes to standard error.
+    let plain = respond("wagon-B", "wedges-III", &["--outputs", "body.bounce"]);
+    assert!(
+        plain.stderr.contains("Wheel–rail forces") && plain.stderr.contains("primary-11L"),
+        "{}",
+        plain.stderr
+    );
+}
+
+/// `--output` writes the samples whole or not at all; a failed run leaves
+/// an existing file as it was; a missing directory is refused before work.
+#[test]
+fn output_files_are_written_whole_or_not_at_all() {
+    let directory = fresh_directory("output");
+    let path = directory.join("b3.csv");
+    let run = respond(
+        "wagon-B",
+        "wedges-III",
+        &["--quiet", "--outputs", "displacement", "--output", path.to_str().expect("utf-8")],
+    );
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    assert!(run.stdout.is_empty());
+    let written = std::fs::read_to_string(&path).expect("written");
+    assert!(written.starts_with("t,body.bounce,") && written.lines().count() == 30_002);
+    std::fs::write(&path, "an earlier result").expect("seed");
+    let broken = write_temp(
+        "broken-scenario",
+        "Scenario(name: \"x\", speed: -1.0, duration: 1.0, step: 0.1, track: (left: [], right: []))",
+    );
+    let failed = railmodal([
+        "respond",
+        &model_fixture("wagon-B"),
+        broken.to_str().expect("utf-8"),
+        "--output",
+        path.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(failed.status, Some(2), "{}", failed.stderr);
+    assert_eq!(std::fs::read_to_string(&path).expect("read"), "an earlier result");
+    let missing = directory.join("no-such-directory").join("out.csv");
+    let refused = respond("wagon-B", "wedges-III", &["--output", missing.to_str().expect("utf-8")]);
+    assert_eq!(refused.status, Some(2));
+    assert!(refused.stderr.contains("does not exist"), "{}", refused.stderr);
+    let mut entries: Vec<String> = std::fs::read_dir(&directory)
+        .expect("list")
+        .map(|entry| entry.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    entries.sort();
+    assert_eq!(entries, ["b3.csv"], "no temporary file left behind");
+}
+
+/// More values than a run may hold are refused before anything is
+/// allocated, with what to change.
+#[test]
+fn too_many_values_are_refused_before_allocating() {
+    let scenario = write_temp(
+        "dense",
+        "Scenario(name: \"dense\", speed: 1.0, duration: 10.0, step: 1e-6, track: (left: [], right: []))",
+    );
+    let run = railmodal(["respond", &model_fixture("wagon"), scenario.to_str().expect("utf-8")]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("values is more than one run holds"), "{}", run.stderr);
+    assert!(run.stderr.contains("help: choose fewer channels with --outputs"), "{}", run.stderr);
+}
+
+/// The channel catalogue used by the CLI: every measure of every DOF,
+/// sensor and link, DOF displacements first.
+#[test]
+fn every_channel_of_the_wagon_is_offered() {
+    let model = catalogue::model("wagon");
+    let system = System::new(&model);
+    let all = channels(&model, &static_equilibrium(&model, &system).expect("statics"));
+    let count = |measure: Measure| all.iter().filter(|c| c.measure == measure).count();
+    let (dofs, sensors, links) = (model.dofs.len(), model.sensors.len(), model.links.len());
+    assert_eq!(count(Measure::Displacement), dofs + sensors);
+    assert_eq!(count(Measure::Acceleration), dofs + sensors);
+    assert_eq!(count(Measure::Force), links);
+    assert!(
+        all[..dofs]
+            .iter()
+            .all(|c| matches!(c.subject, Subject::Dof(_)) && c.measure == Measure::Displacement)
+    );
+}
