@@ -239,7 +239,13 @@ fn a_critically_damped_oscillator_is_refused_as_defective() {
     match ModalBasis::new(&System::new(&oscillator(critical))) {
         Err(railmodal_duhamel::DuhamelError::Defective { condition, limit, ref detail, .. }) => {
             assert!(condition > limit, "κ = {condition}");
-            assert!(detail.contains("damping ratios"), "{detail}");
+            // Either the double root is found with one eigenvector, or its
+            // two computed roots get nearly parallel vectors: both refusals
+            // name the roots.
+            assert!(
+                detail.contains("fewer independent eigenvectors") || detail.contains("damping ratios"),
+                "{detail}"
+            );
         }
         other => panic!("critical damping: expected a refusal, got {other:?}"),
     }
