@@ -163,6 +163,56 @@ pub(crate) enum Command {
         #[arg(long, value_enum, default_value_t = RespondFormat::Csv)]
         format: RespondFormat,
     },
+    /// The closed form against an independent numeric stepper (no modes),
+    /// channel by channel on the scenario's grid: the largest absolute and
+    /// relative (to the channel's peak) difference and when it occurs; exit
+    /// status 1 when a difference is above --tolerance.
+    Verify {
+        /// The model file (RON).
+        model: PathBuf,
+        /// The scenario file (RON).
+        scenario: PathBuf,
+        /// The stepper.
+        #[arg(long, value_enum, default_value_t = StepperMethod::Rk45)]
+        method: StepperMethod,
+        /// The largest accepted difference, relative to each channel's peak.
+        #[arg(long, default_value_t = 1e-6)]
+        tolerance: f64,
+        /// RK45's own error tolerance per step.
+        #[arg(long, default_value_t = crate::commands::verify::DEFAULT_RK45_TOLERANCE)]
+        rk45_tolerance: f64,
+        /// Newmark's step, s (default a tenth of the scenario's step).
+        #[arg(long)]
+        step: Option<f64>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
+    /// The stepper's error against the closed form as its step (Newmark,
+    /// halved at each level) or tolerance (RK45, divided by ten) is refined,
+    /// with the observed order of convergence.
+    Converge {
+        /// The model file (RON).
+        model: PathBuf,
+        /// The scenario file (RON).
+        scenario: PathBuf,
+        /// The stepper.
+        #[arg(long, value_enum, default_value_t = StepperMethod::Newmark)]
+        method: StepperMethod,
+        /// Number of refinement levels.
+        #[arg(long, default_value_t = 5)]
+        levels: usize,
+        /// The first level's step (Newmark, s; default a fifth of the
+        /// scenario's step) or tolerance (RK45; default 1e-4).
+        #[arg(long)]
+        start: Option<f64>,
+        /// Also draw the error against the step or tolerance to this SVG file.
+        #[arg(long, value_name = "FILE.svg")]
+        plot: Option<PathBuf>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = Format::Text)]
+        format: Format,
+    },
     /// Static equilibrium under gravity on level track: DOF displacements,
     /// each link's deflection and compressive force.
     Static {
@@ -253,6 +303,24 @@ pub(crate) enum SweepFormat {
     Csv,
     /// JSON on standard output.
     Json,
+}
+
+/// The numeric integration scheme of `verify` and `converge`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum StepperMethod {
+    /// Dormand–Prince 5(4), adaptive, with dense output.
+    Rk45,
+    /// Newmark average acceleration, fixed step.
+    Newmark,
+}
+
+impl StepperMethod {
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            StepperMethod::Rk45 => "rk45",
+            StepperMethod::Newmark => "newmark",
+        }
+    }
 }
 
 /// Output formats of `respond`.

@@ -25,6 +25,8 @@ pub(crate) enum Failure {
     Modal { file: String, error: railmodal_modal::ModalError },
     /// The closed-form response cannot be computed.
     Response { file: String, error: railmodal_duhamel::DuhamelError },
+    /// The numeric stepper failed.
+    Stepper { file: String, error: railmodal_timestep::TimestepError },
     /// An output file could not be written.
     Write { path: PathBuf, reason: String },
 }
@@ -83,6 +85,9 @@ impl Failure {
                     _ => "",
                 };
                 format!("error: {file}: {error}{help}\n")
+            }
+            Failure::Stepper { file, error } => {
+                format!("error: {file}: the numeric stepper failed: {error}\n")
             }
             Failure::Write { path, reason } => format!(
                 "error: cannot write `{}`: {reason}\n  = help: name a file in an existing, writable directory\n",

@@ -21,6 +21,9 @@ use crate::output::Outcome;
 /// Exit status for input the tool cannot accept.
 const BAD_INPUT: u8 = 2;
 
+/// Exit status of a check (`verify`) that ran and found a difference.
+const CHECK_FAILED: u8 = 1;
+
 /// The numeric counterpart of a `matrices`/`polynomial` format: LaTeX is
 /// for formulas only.
 fn numeric_format(format: cli::MatrixFormat) -> Result<cli::Format, input::Failure> {
@@ -81,6 +84,29 @@ fn main() -> ExitCode {
             };
             commands::respond::run(model, scenario, &request)
         }
+        Command::Verify { model, scenario, method, tolerance, rk45_tolerance, step, format } => {
+            let request = commands::verify::VerifyRequest {
+                method: *method,
+                tolerance: *tolerance,
+                rk45_tolerance: Some(*rk45_tolerance),
+                step: *step,
+                format: *format,
+            };
+            commands::verify::verify(model, scenario, &request).map(|(mut outcome, passed)| {
+                outcome.check_failed = !passed;
+                outcome
+            })
+        }
+        Command::Converge { model, scenario, method, levels, start, plot, format } => {
+            let request = commands::verify::ConvergeRequest {
+                method: *method,
+                levels: *levels,
+                start: *start,
+                plot: plot.clone(),
+                format: *format,
+            };
+            commands::verify::converge(model, scenario, &request)
+        }
         Command::Static { model, format } => commands::statics::run(model, *format).map(Outcome::from),
         Command::Sweep { model, parameter, from, to, steps, shard, plot, format } => {
             let range = commands::sweep::Range { from: *from, to: *to, steps: *steps };
@@ -104,15 +130,16 @@ fn main() -> ExitCode {
         for (path, contents) in &outcome.files {
             output::write_atomically(path, contents)?;
         }
-        Ok(outcome.stdout)
+        Ok(outcome)
     });
     match result {
-        Ok(output) => {
+        Ok(outcome) => {
+            let status = if outcome.check_failed { ExitCode::from(CHECK_FAILED) } else { ExitCode::SUCCESS };
             let mut stdout = std::io::stdout().lock();
-            match stdout.write_all(output.as_bytes()).and_then(|()| stdout.flush()) {
+            match stdout.write_all(outcome.stdout.as_bytes()).and_then(|()| stdout.flush()) {
                 // A closed pipe (`railmodal … | head`) is the reader's choice, not an error.
-                Ok(()) => ExitCode::SUCCESS,
-                Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Ok(()) => status,
+                Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => status,
                 Err(error) => {
                     eprintln!("error: cannot write the output: {error}");
                     ExitCode::from(BAD_INPUT)

@@ -17,11 +17,13 @@ use crate::input::{Failure, io_reason};
 pub(crate) struct Outcome {
     pub(crate) stdout: String,
     pub(crate) files: Vec<(PathBuf, String)>,
+    /// A check ran and failed (`verify` over its tolerance): exit status 1.
+    pub(crate) check_failed: bool,
 }
 
 impl From<String> for Outcome {
     fn from(stdout: String) -> Self {
-        Outcome { stdout, files: Vec::new() }
+        Outcome { stdout, ..Outcome::default() }
     }
 }
 

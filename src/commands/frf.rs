@@ -163,5 +163,5 @@ pub(crate) fn run(
             "imaginary": response.iter().map(|z| z.im).collect::<Vec<_>>(),
         })),
     };
-    Ok(Outcome { stdout, files })
+    Ok(Outcome { stdout, files, ..Outcome::default() })
 }

@@ -9,6 +9,7 @@ pub(crate) mod respond;
 pub(crate) mod statics;
 pub(crate) mod sweep;
 pub(crate) mod symbolic;
+pub(crate) mod verify;
 
 /// The unit of a DOF's displacement and the factor to show it in
 /// readable units (mm, mrad).

@@ -181,9 +181,9 @@ pub(crate) fn run(model_path: &Path, scenario_path: &Path, request: &Request) ->
     match &request.output {
         Some(path) => {
             files.push((path.clone(), text));
-            Ok(Outcome { stdout: String::new(), files })
+            Ok(Outcome { stdout: String::new(), files, ..Outcome::default() })
         }
-        None => Ok(Outcome { stdout: text, files }),
+        None => Ok(Outcome { stdout: text, files, ..Outcome::default() }),
     }
 }
 

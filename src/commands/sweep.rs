@@ -113,7 +113,7 @@ pub(crate) fn run(
             "frequencies_hz": (0..modes).map(|c| rows.iter().map(|row| row.frequencies_hz[c]).collect::<Vec<_>>()).collect::<Vec<_>>(),
         })),
     };
-    Ok(Outcome { stdout, files })
+    Ok(Outcome { stdout, files, ..Outcome::default() })
 }
 
 fn csv(parameter: &str, modes: usize, header: bool, rows: &[SweepRow]) -> String {

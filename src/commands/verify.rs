@@ -1,0 +1,408 @@
+//! `railmodal verify MODEL SCENARIO`: the closed form against the numeric
+//! stepper, channel by channel; and `railmodal converge`: the stepper's error
+//! against the closed form as its step or tolerance is refined.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use railmodal_assembly::{Channel, Response, System, channels, static_equilibrium};
+use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
+use railmodal_model::{Model, Scenario, Signal};
+use railmodal_timestep::{Method, Statistics, integrate};
+use serde_json::json;
+
+use crate::cli::{Format, StepperMethod};
+use crate::commands::json_text;
+use crate::format::{Table, exact, significant};
+use crate::input::{self, Failure, LoadedModel};
+use crate::output::{self, Outcome};
+use crate::plot;
+
+/// The most samples a `verify` or `converge` run integrates (each stepper
+/// run holds every channel at every sample).
+const MAX_SAMPLES: usize = 2_000_000;
+
+/// The RK45 tolerance `verify` uses unless told: on every fixture the
+/// routes then agree to about 10⁻⁷ of a channel's peak or better (the
+/// undamped wagon's 30 s of free oscillation is the hardest), ten times
+/// inside the default `--tolerance` 10⁻⁶.
+pub(crate) const DEFAULT_RK45_TOLERANCE: f64 = 1e-11;
+
+/// The largest difference of one channel.
+pub(crate) struct Difference {
+    pub(crate) name: String,
+    pub(crate) unit: &'static str,
+    pub(crate) peak: f64,
+    pub(crate) max_abs: f64,
+    pub(crate) max_relative: f64,
+    pub(crate) time: f64,
+}
+
+/// A channel this many times smaller than the largest of its measure and
+/// unit is compared against that fraction of the largest instead of its own
+/// peak: a channel that is zero by symmetry (a symmetric wagon's bogie roll
+/// on symmetric wedges) holds only rounding on both routes, whose ratio means
+/// nothing.
+pub(crate) const PEAK_FLOOR: f64 = 1e-3;
+
+/// Per channel: the largest |closed − stepped|, and that relative to the
+/// closed form's peak |value| (floored at [`PEAK_FLOOR`] of the largest peak
+/// of the same measure and unit).
+pub(crate) fn differences(closed: &Response, stepped: &Response) -> Vec<Difference> {
+    let peaks: Vec<f64> = (0..closed.channels.len())
+        .map(|c| closed.channel(c).iter().fold(0.0f64, |m, v| m.max(v.abs())))
+        .collect();
+    (0..closed.channels.len())
+        .map(|c| {
+            let channel = &closed.channels[c];
+            let family = (0..closed.channels.len())
+                .filter(|&o| {
+                    closed.channels[o].measure == channel.measure && closed.channels[o].unit == channel.unit
+                })
+                .map(|o| peaks[o])
+                .fold(0.0f64, f64::max);
+            let reference = peaks[c].max(PEAK_FLOOR * family);
+            let (a, b) = (closed.channel(c), stepped.channel(c));
+            let (mut max_abs, mut time) = (0.0f64, 0.0);
+            for (s, (x, y)) in a.iter().zip(b).enumerate() {
+                let difference = (x - y).abs();
+                if difference > max_abs || difference.is_nan() {
+                    (max_abs, time) = (difference, closed.times[s]);
+                }
+            }
+            Difference {
+                name: channel.name.clone(),
+                unit: channel.unit,
+                peak: peaks[c],
+                max_abs,
+                max_relative: if reference > 0.0 { max_abs / reference } else { max_abs },
+                time,
+            }
+        })
+        .collect()
+}
+
+/// A model and scenario ready for both paths.
+struct Case {
+    loaded: LoadedModel,
+    scenario: Scenario,
+    system: System,
+    channels: Vec<Channel>,
+    signals: Vec<Signal>,
+    times: Vec<f64>,
+}
+
+fn prepare(model_path: &Path, scenario_path: &Path) -> Result<Case, Failure> {
+    let loaded = input::model(model_path)?;
+    let scenario = input::scenario(scenario_path, &loaded.model)?;
+    if scenario.sample_count() > MAX_SAMPLES {
+        return Err(Failure::Argument {
+            message: format!(
+                "the scenario has {} samples; verify integrates at most {MAX_SAMPLES}",
+                scenario.sample_count()
+            ),
+            help: Some(
+                "verify on a shorter or coarser scenario: the check does not need every sample".to_owned(),
+            ),
+        });
+    }
+    let system = System::new(&loaded.model);
+    let statics = static_equilibrium(&loaded.model, &system).map_err(|error| loaded.failure(error))?;
+    let channels = channels(&loaded.model, &statics);
+    let signals = scenario.signals(&loaded.model);
+    let times = scenario.times().collect();
+    Ok(Case { loaded, scenario, system, channels, signals, times })
+}
+
+impl Case {
+    fn model(&self) -> &Model {
+        &self.loaded.model
+    }
+
+    fn closed_form(&self) -> Result<(Response, f64), Failure> {
+        let basis = ModalBasis::new(&self.system)
+            .map_err(|error| Failure::Response { file: self.loaded.file.clone(), error })?;
+        let grid = Grid { step: self.scenario.step, count: self.scenario.sample_count() };
+        let trajectory = Trajectory::new(&basis, &self.signals, grid.end());
+        Ok((trajectory.sample(grid, &self.channels), basis.condition))
+    }
+
+    fn stepped(&self, method: Method) -> Result<(Response, Statistics), Failure> {
+        let stepped = integrate(&self.system, &self.signals, &self.times, &self.channels, method)
+            .map_err(|error| Failure::Stepper { file: self.loaded.file.clone(), error })?;
+        Ok((stepped.response, stepped.statistics))
+    }
+}
+
+fn method_of(
+    method: StepperMethod,
+    tolerance: Option<f64>,
+    step: Option<f64>,
+    scenario: &Scenario,
+) -> Method {
+    match method {
+        StepperMethod::Rk45 => Method::Rk45 { tolerance: tolerance.unwrap_or(DEFAULT_RK45_TOLERANCE) },
+        // A tenth of the output step resolves the wagon's modes (up to
+        // about 15 Hz) with hundreds of steps per period.
+        StepperMethod::Newmark => Method::Newmark { step: step.unwrap_or(scenario.step / 10.0) },
+    }
+}
+
+/// What `verify` was asked.
+pub(crate) struct VerifyRequest {
+    pub(crate) method: StepperMethod,
+    pub(crate) tolerance: f64,
+    pub(crate) rk45_tolerance: Option<f64>,
+    pub(crate) step: Option<f64>,
+    pub(crate) format: Format,
+}
+
+/// The outcome and whether every channel is within the tolerance.
+pub(crate) fn verify(
+    model_path: &Path,
+    scenario_path: &Path,
+    request: &VerifyRequest,
+) -> Result<(Outcome, bool), Failure> {
+    if !(request.tolerance > 0.0 && request.tolerance.is_finite()) {
+        return Err(Failure::Argument {
+            message: format!("--tolerance {} must be a positive number", request.tolerance),
+            help: Some(
+                "give the largest difference to accept, relative to each channel's peak, e.g. 1e-6"
+                    .to_owned(),
+            ),
+        });
+    }
+    let case = prepare(model_path, scenario_path)?;
+    let method = method_of(request.method, request.rk45_tolerance, request.step, &case.scenario);
+    let (closed, condition) = case.closed_form()?;
+    let clock = std::time::Instant::now();
+    let (stepped, statistics) = case.stepped(method)?;
+    let seconds = clock.elapsed().as_secs_f64();
+    let differences = differences(&closed, &stepped);
+    let worst = differences.iter().max_by(|a, b| a.max_relative.total_cmp(&b.max_relative));
+    let max_relative = worst.map_or(0.0, |d| d.max_relative);
+    let max_abs = differences.iter().fold(0.0f64, |m, d| m.max(d.max_abs));
+    let passed = max_relative <= request.tolerance;
+    let method_text = match method {
+        Method::Rk45 { tolerance } => format!("rk45 (Dormand–Prince 5(4), tolerance {tolerance:e})"),
+        Method::Newmark { step } => format!("newmark (average acceleration, step ≤ {step:e} s)"),
+    };
+    let stdout = match request.format {
+        Format::Json => json_text(&json!({
+            "model": case.model().name,
+            "scenario": case.scenario.name,
+            "method": method_text,
+            "tolerance": request.tolerance,
+            "passed": passed,
+            "max_abs_difference": max_abs,
+            "max_relative_difference": max_relative,
+            "worst_channel": worst.map(|d| d.name.clone()),
+            "modal_condition_number": condition,
+            "samples": case.times.len(),
+            "statistics": {
+                "accepted_steps": statistics.accepted,
+                "rejected_steps": statistics.rejected,
+                "evaluations": statistics.evaluations,
+                "factorisations": statistics.factorisations,
+                "seconds": seconds,
+            },
+            "channels": differences.iter().map(|d| json!({
+                "name": d.name,
+                "unit": d.unit,
+                "peak": d.peak,
+                "max_abs_difference": d.max_abs,
+                "max_relative_difference": d.max_relative,
+                "time": d.time,
+            })).collect::<Vec<_>>(),
+        })),
+        Format::Csv => {
+            let mut out = String::from("channel,unit,peak,max_abs_difference,max_relative_difference,time\n");
+            for d in &differences {
+                let _ = writeln!(
+                    out,
+                    "{},{},{},{},{},{}",
+                    crate::format::csv_field(&d.name),
+                    d.unit,
+                    exact(d.peak),
+                    exact(d.max_abs),
+                    exact(d.max_relative),
+                    exact(d.time)
+                );
+            }
+            out
+        }
+        Format::Text => {
+            let mut out = String::new();
+            let _ = writeln!(
+                out,
+                "verify: `{}` over `{}`, {} samples: closed form against {method_text}",
+                case.model().name,
+                case.scenario.name,
+                case.times.len()
+            );
+            let _ = writeln!(
+                out,
+                "stepper: {} steps accepted, {} rejected, {} evaluations, {} factorisations, {} s\n",
+                statistics.accepted,
+                statistics.rejected,
+                statistics.evaluations,
+                statistics.factorisations,
+                significant(seconds, 3)
+            );
+            let mut table = Table::new(["channel", "unit", "peak", "max |Δ|", "max |Δ|/peak", "at t [s]"]);
+            for d in &differences {
+                table.row(vec![
+                    d.name.clone(),
+                    d.unit.to_owned(),
+                    significant(d.peak, 4),
+                    significant(d.max_abs, 3),
+                    significant(d.max_relative, 3),
+                    significant(d.time, 6),
+                ]);
+            }
+            table.render(&mut out);
+            let _ = writeln!(
+                out,
+                "\nlargest relative difference {} ({}) {} the tolerance {}: {}",
+                significant(max_relative, 3),
+                worst.map_or("—", |d| d.name.as_str()),
+                if passed { "within" } else { "ABOVE" },
+                significant(request.tolerance, 3),
+                if passed { "the two routes agree" } else { "the two routes DISAGREE" }
+            );
+            out
+        }
+    };
+    Ok((Outcome::from(stdout), passed))
+}
+
+/// What `converge` was asked.
+pub(crate) struct ConvergeRequest {
+    pub(crate) method: StepperMethod,
+    pub(crate) levels: usize,
+    pub(crate) start: Option<f64>,
+    pub(crate) plot: Option<PathBuf>,
+    pub(crate) format: Format,
+}
+
+pub(crate) fn converge(
+    model_path: &Path,
+    scenario_path: &Path,
+    request: &ConvergeRequest,
+) -> Result<Outcome, Failure> {
+    if !(2..=12).contains(&request.levels) {
+        return Err(Failure::Argument {
+            message: format!("--levels {} is out of range", request.levels),
+            help: Some("give 2 to 12 refinement levels".to_owned()),
+        });
+    }
+    if let Some(plot) = &request.plot {
+        output::check_destination(plot)?;
+    }
+    let case = prepare(model_path, scenario_path)?;
+    let (closed, _) = case.closed_form()?;
+    // Newmark: the step halves from a fifth of the output step; RK45: the
+    // tolerance falls tenfold from 10⁻⁴.
+    let parameters: Vec<f64> = (0..request.levels)
+        .map(|level| match request.method {
+            StepperMethod::Newmark => {
+                request.start.unwrap_or(case.scenario.step / 5.0) / 2f64.powi(level as i32)
+            }
+            StepperMethod::Rk45 => request.start.unwrap_or(1e-4) / 10f64.powi(level as i32),
+        })
+        .collect();
+    let mut rows = Vec::new();
+    for &parameter in &parameters {
+        let method = match request.method {
+            StepperMethod::Newmark => Method::Newmark { step: parameter },
+            StepperMethod::Rk45 => Method::Rk45 { tolerance: parameter },
+        };
+        let (stepped, statistics) = case.stepped(method)?;
+        let error = differences(&closed, &stepped).iter().fold(0.0f64, |m, d| m.max(d.max_relative));
+        rows.push((parameter, error, statistics));
+    }
+    // Observed order between consecutive levels: log(e₁/e₂)/log(p₁/p₂) for
+    // Newmark (error ∝ Δtᵖ); for RK45 the slope against the tolerance.
+    let orders: Vec<Option<f64>> = (0..rows.len())
+        .map(|i| {
+            (i > 0 && rows[i].1 > 0.0 && rows[i - 1].1 > 0.0)
+                .then(|| (rows[i - 1].1 / rows[i].1).ln() / (rows[i - 1].0 / rows[i].0).ln())
+        })
+        .collect();
+    let (parameter_name, order_name) = match request.method {
+        StepperMethod::Newmark => ("step_s", "observed_order"),
+        StepperMethod::Rk45 => ("tolerance", "error_slope"),
+    };
+    let mut files = Vec::new();
+    if let Some(path) = &request.plot {
+        let panel = plot::LinePanel {
+            title: format!(
+                "{}: error of {} against the closed form",
+                case.model().name,
+                request.method.name()
+            ),
+            x: plot::Axis { label: parameter_name.replace('_', " "), log: true },
+            y: plot::Axis { label: "max |Δ| / peak".to_owned(), log: true },
+            series: vec![plot::Series {
+                name: request.method.name().to_owned(),
+                points: rows.iter().map(|(p, e, _)| (*p, *e)).collect(),
+            }],
+        };
+        let svg = plot::line_panels(&[panel]).map_err(|message| Failure::Argument { message, help: None })?;
+        files.push((path.clone(), svg));
+    }
+    let stdout = match request.format {
+        Format::Csv => {
+            let mut out = format!(
+                "{parameter_name},max_relative_difference,{order_name},accepted_steps,rejected_steps,evaluations\n"
+            );
+            for ((parameter, error, statistics), order) in rows.iter().zip(&orders) {
+                let _ = writeln!(
+                    out,
+                    "{},{},{},{},{},{}",
+                    exact(*parameter),
+                    exact(*error),
+                    order.map_or(String::new(), exact),
+                    statistics.accepted,
+                    statistics.rejected,
+                    statistics.evaluations
+                );
+            }
+            out
+        }
+        Format::Json => json_text(&json!({
+            "model": case.model().name,
+            "scenario": case.scenario.name,
+            "method": request.method.name(),
+            "levels": rows.iter().zip(&orders).map(|((parameter, error, statistics), order)| json!({
+                parameter_name: parameter,
+                "max_relative_difference": error,
+                order_name: order,
+                "accepted_steps": statistics.accepted,
+                "rejected_steps": statistics.rejected,
+                "evaluations": statistics.evaluations,
+            })).collect::<Vec<_>>(),
+        })),
+        Format::Text => {
+            let mut out = format!(
+                "converge: `{}` over `{}`: {} against the closed form (largest difference over all channels, relative to each channel's peak)\n\n",
+                case.model().name,
+                case.scenario.name,
+                request.method.name()
+            );
+            let mut table = Table::new([parameter_name, "max |Δ|/peak", order_name, "steps", "evaluations"]);
+            for ((parameter, error, statistics), order) in rows.iter().zip(&orders) {
+                table.row(vec![
+                    significant(*parameter, 4),
+                    significant(*error, 3),
+                    order.map_or("—".to_owned(), |o| format!("{o:.2}")),
+                    statistics.accepted.to_string(),
+                    statistics.evaluations.to_string(),
+                ]);
+            }
+            table.render(&mut out);
+            out
+        }
+    };
+    Ok(Outcome { stdout, files, ..Outcome::default() })
+}
