@@ -202,8 +202,8 @@ pub(crate) enum Command {
         /// Number of refinement levels.
         #[arg(long, default_value_t = 5)]
         levels: usize,
-        /// The first level's step (Newmark, s; default a fifth of the
-        /// scenario's step) or tolerance (RK45; default 1e-4).
+        /// The first level's step (Newmark, s; default half the scenario's
+        /// step) or tolerance (RK45; default 1e-4).
         #[arg(long)]
         start: Option<f64>,
         /// Also draw the error against the step or tolerance to this SVG file.

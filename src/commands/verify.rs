@@ -26,7 +26,7 @@ const MAX_SAMPLES: usize = 2_000_000;
 /// routes then agree to about 10⁻⁷ of a channel's peak or better (the
 /// undamped wagon's 30 s of free oscillation is the hardest), ten times
 /// inside the default `--tolerance` 10⁻⁶.
-pub(crate) const DEFAULT_RK45_TOLERANCE: f64 = 1e-11;
+pub(crate) const DEFAULT_RK45_TOLERANCE: f64 = 1e-10;
 
 /// The largest difference of one channel.
 pub(crate) struct Difference {
@@ -38,46 +38,18 @@ pub(crate) struct Difference {
     pub(crate) time: f64,
 }
 
-/// A channel this many times smaller than the largest of its measure and
-/// unit is compared against that fraction of the largest instead of its own
-/// peak: a channel that is zero by symmetry (a symmetric wagon's bogie roll
-/// on symmetric wedges) holds only rounding on both routes, whose ratio means
-/// nothing.
-pub(crate) const PEAK_FLOOR: f64 = 1e-3;
-
-/// Per channel: the largest |closed − stepped|, and that relative to the
-/// closed form's peak |value| (floored at [`PEAK_FLOOR`] of the largest peak
-/// of the same measure and unit).
+/// Per channel: [`Response::compare`] with the channel's name and unit.
 pub(crate) fn differences(closed: &Response, stepped: &Response) -> Vec<Difference> {
-    let peaks: Vec<f64> = (0..closed.channels.len())
-        .map(|c| closed.channel(c).iter().fold(0.0f64, |m, v| m.max(v.abs())))
-        .collect();
-    (0..closed.channels.len())
-        .map(|c| {
-            let channel = &closed.channels[c];
-            let family = (0..closed.channels.len())
-                .filter(|&o| {
-                    closed.channels[o].measure == channel.measure && closed.channels[o].unit == channel.unit
-                })
-                .map(|o| peaks[o])
-                .fold(0.0f64, f64::max);
-            let reference = peaks[c].max(PEAK_FLOOR * family);
-            let (a, b) = (closed.channel(c), stepped.channel(c));
-            let (mut max_abs, mut time) = (0.0f64, 0.0);
-            for (s, (x, y)) in a.iter().zip(b).enumerate() {
-                let difference = (x - y).abs();
-                if difference > max_abs || difference.is_nan() {
-                    (max_abs, time) = (difference, closed.times[s]);
-                }
-            }
-            Difference {
-                name: channel.name.clone(),
-                unit: channel.unit,
-                peak: peaks[c],
-                max_abs,
-                max_relative: if reference > 0.0 { max_abs / reference } else { max_abs },
-                time,
-            }
+    closed
+        .compare(stepped)
+        .into_iter()
+        .map(|d| Difference {
+            name: closed.channels[d.channel].name.clone(),
+            unit: closed.channels[d.channel].unit,
+            peak: d.peak,
+            max_abs: d.max_abs,
+            max_relative: d.max_relative,
+            time: d.time,
         })
         .collect()
 }
@@ -301,7 +273,7 @@ pub(crate) fn converge(
     }
     let case = prepare(model_path, scenario_path)?;
     let (closed, _) = case.closed_form()?;
-    // Newmark: the step halves from a fifth of the output step; RK45: the
+    // Newmark: the step halves from half the output step; RK45: the
     // tolerance falls tenfold from 10⁻⁴.
     let parameters: Vec<f64> = (0..request.levels)
         .map(|level| match request.method {

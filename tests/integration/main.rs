@@ -2,6 +2,7 @@
 
 mod bad_input;
 mod commands;
+mod cross_checks;
 mod fixtures;
 mod plots;
 mod properties;

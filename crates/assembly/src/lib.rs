@@ -32,7 +32,9 @@ pub use matrix::Matrix;
 pub use normalise::{Normalised, normalise};
 pub use outputs::{NamedOutput, OutputKind, named_output, output_names};
 pub use quantities::{Numeric, Quantities};
-pub use response::{Channel, ChannelRow, Measure, Response, Subject, channels};
+pub use response::{
+    Channel, ChannelDifference, ChannelRow, Measure, PEAK_FLOOR, Response, Subject, channels,
+};
 pub use scalar::Scalar;
 pub use statics::{LinkLoad, StaticEquilibrium, static_equilibrium};
 pub use symbolic::{

@@ -240,4 +240,66 @@ impl Response {
     pub fn find(&self, name: &str) -> Option<usize> {
         self.channels.iter().position(|channel| channel.name == name)
     }
+
+    /// Each channel's largest difference from `other` (the same channels at
+    /// the same times, from another path), absolute and relative to this
+    /// response's peak of the channel — floored at [`PEAK_FLOOR`] of the
+    /// largest peak of the same measure and unit, because a channel that is
+    /// zero by symmetry (a symmetric wagon's bogie roll on symmetric wedges)
+    /// holds only rounding on both paths, whose ratio means nothing.
+    ///
+    /// # Panics
+    /// If the two responses do not have the same shape.
+    pub fn compare(&self, other: &Response) -> Vec<ChannelDifference> {
+        assert_eq!(self.values.shape(), other.values.shape(), "responses of different shapes");
+        let peaks: Vec<f64> = (0..self.channels.len())
+            .map(|c| self.channel(c).iter().fold(0.0f64, |m, v| m.max(v.abs())))
+            .collect();
+        (0..self.channels.len())
+            .map(|c| {
+                let channel = &self.channels[c];
+                let family = (0..self.channels.len())
+                    .filter(|&o| {
+                        self.channels[o].measure == channel.measure && self.channels[o].unit == channel.unit
+                    })
+                    .map(|o| peaks[o])
+                    .fold(0.0f64, f64::max);
+                let reference = peaks[c].max(PEAK_FLOOR * family);
+                let (mut max_abs, mut time) = (0.0f64, self.times.first().copied().unwrap_or(0.0));
+                for (s, (x, y)) in self.channel(c).iter().zip(other.channel(c)).enumerate() {
+                    let difference = (x - y).abs();
+                    if difference > max_abs || difference.is_nan() {
+                        (max_abs, time) = (difference, self.times[s]);
+                    }
+                }
+                ChannelDifference {
+                    channel: c,
+                    peak: peaks[c],
+                    max_abs,
+                    max_relative: if reference > 0.0 { max_abs / reference } else { max_abs },
+                    time,
+                }
+            })
+            .collect()
+    }
+}
+
+/// A channel this many times smaller than the largest of its measure and
+/// unit is compared against that fraction of the largest (see
+/// [`Response::compare`]).
+pub const PEAK_FLOOR: f64 = 1e-3;
+
+/// How far one channel of two responses differ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChannelDifference {
+    /// The channel's index.
+    pub channel: usize,
+    /// The reference response's peak |value|.
+    pub peak: f64,
+    /// The largest |difference|.
+    pub max_abs: f64,
+    /// That relative to the (floored) peak; NaN anywhere makes it NaN.
+    pub max_relative: f64,
+    /// When the largest difference occurs.
+    pub time: f64,
 }

@@ -196,3 +196,15 @@ pub fn profile_element() -> impl Strategy<Value = ProfileElement> {
             }),
     ]
 }
+
+/// A proptest configuration with `cases` cases unless the `PROPTEST_CASES`
+/// environment variable says otherwise (a struct literal would silently
+/// override the variable): small defaults keep the suite CI-friendly, and a
+/// long run is `PROPTEST_CASES=10000 cargo test`.
+pub fn config(cases: u32) -> ProptestConfig {
+    let mut config = ProptestConfig::default();
+    if std::env::var_os("PROPTEST_CASES").is_none() {
+        config.cases = cases;
+    }
+    config
+}

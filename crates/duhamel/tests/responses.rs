@@ -146,7 +146,7 @@ fn elements() -> impl Strategy<Value = Vec<railmodal_model::ProfileElement>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(random::config(48))]
 
     /// The response to two profiles added is the sum of the responses, to
     /// 10⁻¹¹·κ of the channel's peak (κ: the modal basis's condition number,

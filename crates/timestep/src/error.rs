@@ -11,8 +11,8 @@ pub enum TimestepError {
     /// start from.
     #[error("the stiffness matrix is singular: no static equilibrium on the track heights at t = 0")]
     SingularStiffness,
-    /// Newmark's effective stiffness has no Cholesky factor.
-    #[error("Newmark's effective stiffness K + 2B/Δt + 4M/Δt² is not positive definite (Δt = {step:e} s)")]
+    /// Newmark's effective mass has no Cholesky factor.
+    #[error("Newmark's effective mass M + Δt B/2 + Δt² K/4 is not positive definite (Δt = {step:e} s)")]
     EffectiveStiffness {
         /// The step.
         step: f64,

@@ -58,7 +58,7 @@ pub struct Statistics {
     pub rejected: u64,
     /// Evaluations of the right-hand side (RK45) or linear solves (Newmark).
     pub evaluations: u64,
-    /// Factorisations of Newmark's effective stiffness.
+    /// Factorisations of Newmark's effective mass.
     pub factorisations: u64,
 }
 

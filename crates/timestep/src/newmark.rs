@@ -5,8 +5,14 @@
 //!
 //! Fixed step: each input interval is cut into the fewest equal steps no
 //! longer than the nominal step, so that steps end exactly at breakpoints
-//! (where the impulse rule applies). The effective stiffness
-//! `K + γ/(βΔt) B + 1/(βΔt²) M` is factorised once per distinct step.
+//! (where the impulse rule applies). Each step solves for the new
+//! acceleration, `(M + γΔt B + βΔt² K) a₁ = F₁ − B ṽ − K q̃` with the
+//! predictors `q̃ = q₀ + Δt v₀ + (½ − β)Δt² a₀`, `ṽ = v₀ + (1 − γ)Δt a₀`,
+//! then `q₁ = q̃ + βΔt² a₁`, `v₁ = ṽ + γΔt a₁`. (The textbook displacement
+//! form, `(K + γ/(βΔt) B + M/(βΔt²)) q₁ = …`, carries terms M q/Δt² that
+//! swamp the load in rounding once the step is far below the slowest
+//! period: a stiff model's small steps then freeze the motion.) The matrix
+//! is factorised once per distinct step.
 //! Between steps, q is interpolated by the cubic Hermite polynomial through
 //! (q, v) at both ends, v by the one through (v, a), a linearly: all at
 //! least as accurate as the scheme itself.
@@ -67,9 +73,9 @@ pub(crate) fn integrate(
             Some(found) => found,
             None => {
                 let effective = Mat::from_fn(n, n, |i, j| {
-                    dynamics.stiffness[(i, j)]
-                        + GAMMA / (BETA * h) * dynamics.damping[(i, j)]
-                        + 1.0 / (BETA * h * h) * dynamics.mass[(i, j)]
+                    dynamics.mass[(i, j)]
+                        + GAMMA * h * dynamics.damping[(i, j)]
+                        + BETA * h * h * dynamics.stiffness[(i, j)]
                 });
                 let llt =
                     effective.llt(Side::Lower).map_err(|_| TimestepError::EffectiveStiffness { step: h })?;
@@ -81,10 +87,15 @@ pub(crate) fn integrate(
         let steps = steps as u64;
         let mut rhs = Mat::<f64>::zeros(n, 1);
         let (mut q_new, mut v_new, mut a_new) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut q_predicted, mut v_predicted) = (vec![0.0; n], vec![0.0; n]);
         for step in 0..steps {
             let t0 = interval.start + step as f64 * h;
             let t1 = if step + 1 == steps { interval.end } else { interval.start + (step + 1) as f64 * h };
             let heights = interval.heights_at(t1);
+            for i in 0..n {
+                q_predicted[i] = q[i] + h * v[i] + (0.5 - BETA) * h * h * a[i];
+                v_predicted[i] = v[i] + (1.0 - GAMMA) * h * a[i];
+            }
             for i in 0..n {
                 let mut value = 0.0;
                 for k in 0..dynamics.r {
@@ -92,20 +103,16 @@ pub(crate) fn integrate(
                         + dynamics.input_damping[(i, k)] * interval.rates[k];
                 }
                 for j in 0..n {
-                    value += dynamics.mass[(i, j)]
-                        * (q[j] / (BETA * h * h) + v[j] / (BETA * h) + (0.5 / BETA - 1.0) * a[j])
-                        + dynamics.damping[(i, j)]
-                            * (GAMMA / (BETA * h) * q[j]
-                                + (GAMMA / BETA - 1.0) * v[j]
-                                + h * (0.5 * GAMMA / BETA - 1.0) * a[j]);
+                    value -= dynamics.damping[(i, j)] * v_predicted[j]
+                        + dynamics.stiffness[(i, j)] * q_predicted[j];
                 }
                 rhs[(i, 0)] = value;
             }
             let solution = factors[factor].1.solve(&rhs);
             for i in 0..n {
-                q_new[i] = solution[(i, 0)];
-                a_new[i] = (q_new[i] - q[i]) / (BETA * h * h) - v[i] / (BETA * h) - (0.5 / BETA - 1.0) * a[i];
-                v_new[i] = v[i] + h * ((1.0 - GAMMA) * a[i] + GAMMA * a_new[i]);
+                a_new[i] = solution[(i, 0)];
+                q_new[i] = q_predicted[i] + BETA * h * h * a_new[i];
+                v_new[i] = v_predicted[i] + GAMMA * h * a_new[i];
             }
             statistics.accepted += 1;
             statistics.evaluations += 1;

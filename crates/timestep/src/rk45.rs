@@ -40,6 +40,9 @@ const BETA: f64 = 0.04;
 const ALPHA: f64 = 0.2 - 0.75 * BETA;
 const SAFETY: f64 = 0.9;
 const MAX_STEPS: u64 = 50_000_000;
+/// The absolute tolerance as a fraction of the inputs' scale (see
+/// `integrate`), the same as `railmodal_assembly::PEAK_FLOOR`.
+const ABSOLUTE_FRACTION: f64 = railmodal_assembly::PEAK_FLOOR;
 
 /// `y' = f(t, y)` on one interval, `y = (q, v)`.
 fn derivative(dynamics: &Dynamics, interval: &Interval, t: f64, y: &[f64], out: &mut [f64]) {
@@ -61,10 +64,14 @@ pub(crate) fn integrate(
 ) -> Result<(), TimestepError> {
     let n = dynamics.n;
     let size = 2 * n;
-    // Absolute tolerances: displacements on the scale of the inputs,
-    // velocities that times the largest frequency.
+    // Absolute tolerances: a thousandth of the inputs' scale for
+    // displacements, that times the largest frequency for velocities — so
+    // that a motion a thousand times smaller than the track's (a small
+    // body's pitch) is still held to the tolerance relative to its own size,
+    // as `Response::compare` judges it.
     let omega = dynamics.frequency_bound().max(1e-6);
-    let absolute: Vec<f64> = (0..size).map(|i| tolerance * scale * if i < n { 1.0 } else { omega }).collect();
+    let absolute: Vec<f64> =
+        (0..size).map(|i| tolerance * scale * ABSOLUTE_FRACTION * if i < n { 1.0 } else { omega }).collect();
     let mut y = vec![0.0; size];
     y[..n].copy_from_slice(&dynamics.rest(&intervals[0].heights)?);
     let mut step = (tolerance.powf(0.2) / omega).max(1e-12);
@@ -128,13 +135,14 @@ pub(crate) fn integrate(
             for i in 0..size {
                 next[i] = y[i] + this * (0..6).map(|j| A[6][j] * k[j][i]).sum::<f64>();
             }
-            let mut sum = 0.0;
+            // The largest component's error, not the RMS: every DOF, fast
+            // or slow, is held to the tolerance.
+            let mut error = 0.0f64;
             for i in 0..size {
                 let estimate = this * (0..7).map(|j| E[j] * k[j][i]).sum::<f64>();
                 let bound = absolute[i] + tolerance * y[i].abs().max(next[i].abs());
-                sum += (estimate / bound).powi(2);
+                error = error.max((estimate / bound).abs());
             }
-            let error = (sum / size as f64).sqrt();
             if error <= 1.0 {
                 statistics.accepted += 1;
                 let end_time = if reaches_end { interval.end } else { t + this };

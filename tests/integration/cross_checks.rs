@@ -1,0 +1,295 @@
+//! The closed form against the independent stepper on random asymmetric
+//! models and random piecewise-linear profiles with jumps: agreement,
+//! Newmark's order, energy conservation, and that a corrupted system is
+//! caught. The generators are the catalogue's (`railmodal_catalogue::random`).
+
+use proptest::prelude::*;
+use railmodal_assembly::{Channel, Measure, Response, Subject, System, channels, static_equilibrium};
+use railmodal_catalogue::{self as catalogue, random};
+use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
+use railmodal_model::{Model, ProfileElement, RailProfile, Scenario, Signal};
+use railmodal_timestep::{Method, integrate};
+
+use crate::support::{json, model_fixture, railmodal, scenario_fixture};
+
+/// A model and its RON text (printed when a case fails, to rerun it with
+/// `railmodal verify`).
+fn parse(file: &railmodal_model::ModelFile) -> (String, Model) {
+    let text = railmodal_model::to_ron(file);
+    let model = Model::from_ron("random model", &text)
+        .unwrap_or_else(|e| panic!("generated an invalid model: {e}"))
+        .0;
+    (text, model)
+}
+
+/// A run in which every wheel crosses the whole of the profiles' span
+/// (−2 … 2 m, the generator's), starting 0.2 m before it, at 8 m/s or
+/// faster: fast enough that the run lasts at most 200 rad of the fastest
+/// oscillation (`omega`, rad/s; an overdamped root has no phase to lose). A stepper's phase error grows as its tolerance ×
+/// ω·T, so this keeps "RK45 at 10⁻¹⁰ agrees to 10⁻⁷" a statement about the
+/// two routes, not about how many periods a random stiff model packs in.
+fn scenario_at(model: &Model, left: Vec<ProfileElement>, right: Vec<ProfileElement>, omega: f64) -> Scenario {
+    let xs: Vec<f64> = model.rail_links().iter().map(|&l| model.links[l].at[0].value).collect();
+    let (front, back) = xs.iter().fold((f64::NEG_INFINITY, f64::INFINITY), |(f, b), &x| (f.max(x), b.min(x)));
+    let distance = 4.4 + front - back;
+    let speed = (distance * omega / 200.0).max(8.0);
+    let duration = distance / speed;
+    Scenario {
+        name: "random".to_owned(),
+        speed,
+        start: -2.2 - front,
+        duration,
+        step: duration / 200.0,
+        left: RailProfile::new(left),
+        right: RailProfile::new(right),
+    }
+}
+
+fn every_channel(model: &Model, system: &System) -> Option<Vec<Channel>> {
+    static_equilibrium(model, system).ok().map(|statics| channels(model, &statics))
+}
+
+fn closed_form(
+    system: &System,
+    signals: &[Signal],
+    grid: Grid,
+    chosen: &[Channel],
+) -> Option<(Response, f64)> {
+    let basis = ModalBasis::new(system).ok()?;
+    let response = Trajectory::new(&basis, signals, grid.end()).sample(grid, chosen);
+    Some((response, basis.eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max)))
+}
+
+fn worst(reference: &Response, other: &Response) -> f64 {
+    reference.compare(other).iter().map(|d| d.max_relative).fold(0.0, f64::max)
+}
+
+/// The same with the fastest oscillation of the model's modal basis.
+fn scenario(model: &Model, left: Vec<ProfileElement>, right: Vec<ProfileElement>) -> Scenario {
+    let omega = ModalBasis::new(&System::new(model))
+        .map_or(0.0, |b| b.eigenvalues.iter().map(|l| l.im.abs()).fold(0.0, f64::max));
+    scenario_at(model, left, right, omega)
+}
+
+fn profiles() -> impl Strategy<Value = (Vec<ProfileElement>, Vec<ProfileElement>)> {
+    (
+        proptest::collection::vec(random::profile_element(), 1..3),
+        proptest::collection::vec(random::profile_element(), 0..3),
+    )
+}
+
+proptest! {
+    #![proptest_config(random::config(24))]
+
+    /// RK45 at tolerance 10⁻¹⁰ and the closed form agree on every channel to
+    /// 10⁻⁷ of its peak, damped or not, through ramps, steps and wedges.
+    #[test]
+    fn closed_form_and_rk45_agree(file in random::model_file(random::Damping::Either), (left, right) in profiles()) {
+        let (text, model) = parse(&file);
+        let system = System::new(&model);
+        let Some(chosen) = every_channel(&model, &system) else { return Err(TestCaseError::reject("no statics")) };
+        let run = scenario(&model, left, right);
+        let signals = run.signals(&model);
+        let grid = Grid { step: run.step, count: run.sample_count() };
+        let Some((closed, _)) = closed_form(&system, &signals, grid, &chosen) else { return Err(TestCaseError::reject("refused")) };
+        let stepped = integrate(&system, &signals, &closed.times, &chosen, Method::Rk45 { tolerance: 1e-10 }).expect("integrates");
+        let difference = worst(&closed, &stepped.response);
+        prop_assert!(difference <= 1e-7, "largest relative difference {difference:e} for {run:?}\n{text}");
+    }
+
+    /// Newmark's observed order is 2 ± 0.2 on the DOF displacements (what
+    /// the scheme integrates; the rates add interpolation terms of their
+    /// own) with steps that resolve the fastest root (|λ|Δt ≤ 0.02, 0.01,
+    /// 0.005: over the run's 200 rad the phase error stays below 0.01 rad,
+    /// so the error is asymptotic), and far above rounding.
+    #[test]
+    fn newmark_is_second_order(file in random::model_file(random::Damping::Either), (left, right) in profiles()) {
+        let (text, model) = parse(&file);
+        let system = System::new(&model);
+        let Some(chosen) = every_channel(&model, &system) else { return Err(TestCaseError::reject("no statics")) };
+        let run = scenario(&model, left, right);
+        let signals = run.signals(&model);
+        let grid = Grid { step: run.step, count: run.sample_count() };
+        let Some((closed, fastest)) = closed_form(&system, &signals, grid, &chosen) else { return Err(TestCaseError::reject("refused")) };
+        // A root a hundred thousand times faster than the run (a stiff
+        // decay) would need millions of steps to be resolved: not here.
+        prop_assume!(fastest * run.duration <= 1e4);
+        let n = system.len();
+        let error = |step: f64| {
+            let stepped = integrate(&system, &signals, &closed.times, &chosen, Method::Newmark { step }).expect("integrates");
+            closed.compare(&stepped.response)[..n].iter().map(|d| d.max_relative).fold(0.0, f64::max)
+        };
+        let coarse = (0.02 / fastest).min(run.step);
+        let errors = [error(coarse), error(coarse / 2.0), error(coarse / 4.0)];
+        prop_assume!(errors[2] > 1e-9);
+        let order = (errors[1] / errors[2]).log2();
+        prop_assert!((order - 2.0).abs() <= 0.2, "errors {errors:?}: observed order {order} for {run:?}\n{text}");
+    }
+
+    /// Undamped free vibration after a step conserves
+    /// `E = ½ q'ᵀ M q' + ½ (q − q_s)ᵀ K (q − q_s)`: exactly (to rounding) in
+    /// the closed form at any instant, and in Newmark at its step ends (the
+    /// trapezoidal rule conserves the quadratic invariant of a linear system).
+    #[test]
+    fn undamped_free_vibration_conserves_energy(file in random::model_file(random::Damping::None), height in 0.001..0.05f64) {
+        let (text, model) = parse(&file);
+        let system = System::new(&model);
+        let Some(every) = every_channel(&model, &system) else { return Err(TestCaseError::reject("no statics")) };
+        let chosen: Vec<Channel> = every
+            .into_iter()
+            .filter(|c| matches!(c.subject, Subject::Dof(_)) && matches!(c.measure, Measure::Displacement | Measure::Velocity))
+            .collect();
+        let n = system.len();
+        // One step on the left rail: every left wheel is past it after t₁.
+        // Both rails step up at s = 0: every wheel is past it by `last`.
+        let run = scenario(&model, vec![ProfileElement::Step { at: 0.0, height }], vec![ProfileElement::Step { at: 0.0, height }]);
+        let signals = run.signals(&model);
+        let last = signals.iter().flat_map(|s| s.knots().iter().map(|k| k.at)).fold(0.0, f64::max);
+        prop_assert!(last > 0.0);
+        let settled: Vec<f64> = signals.iter().map(|s| s.value(last)).collect();
+        let rest = {
+            let rhs = faer::Mat::from_fn(n, 1, |i, _| (0..settled.len()).map(|r| system.input_stiffness[(i, r)] * settled[r]).sum());
+            let factor = system.stiffness.llt(faer::Side::Lower).expect("K > 0");
+            faer::linalg::solvers::Solve::solve(&factor, &rhs)
+        };
+        let energy = |q: &[f64], v: &[f64]| {
+            let quadratic = |m: &faer::Mat<f64>, x: &dyn Fn(usize) -> f64| {
+                (0..n).map(|i| (0..n).map(|j| x(i) * m[(i, j)] * x(j)).sum::<f64>()).sum::<f64>()
+            };
+            0.5 * quadratic(&system.mass, &|i| v[i]) + 0.5 * quadratic(&system.stiffness, &|i| q[i] - rest[(i, 0)])
+        };
+        let times: Vec<f64> = (0..=200).map(|k| last + k as f64 * 0.005).collect();
+        let basis = ModalBasis::new(&system).expect("undamped basis");
+        let instants: Vec<_> = times.iter().map(|&t| railmodal_duhamel::Instant::at(t)).collect();
+        let closed = Trajectory::new(&basis, &signals, *times.last().unwrap_or(&last)).evaluate(&instants, &chosen);
+        let state = |response: &Response, row: usize| {
+            let q: Vec<f64> = (0..n).map(|c| response.values[(row, c)]).collect();
+            let v: Vec<f64> = (0..n).map(|c| response.values[(row, n + c)]).collect();
+            energy(&q, &v)
+        };
+        let initial = state(&closed, 0);
+        prop_assume!(initial > 0.0);
+        for row in 0..times.len() {
+            prop_assert!((state(&closed, row) - initial).abs() <= 1e-10 * initial, "closed form at t = {}", times[row]);
+        }
+        // Newmark: every sample is a step end (the last interval, from the
+        // last breakpoint to the end, is cut into steps of 0.005/8).
+        // Newmark's own energy after the last breakpoint (its transient
+        // before it has its own truncation error) must stay put.
+        let stepped = integrate(&system, &signals, &times, &chosen, Method::Newmark { step: 0.005 / 8.0 }).expect("integrates");
+        let initial = state(&stepped.response, 0);
+        for row in 0..times.len() {
+            let value = state(&stepped.response, row);
+            prop_assert!((value - initial).abs() <= 1e-9 * initial, "Newmark at t = {}: {value:e} vs {initial:e}\n{text}\n{run:?}", times[row]);
+        }
+    }
+
+    /// A system with one stiffness entry perturbed by 1 % of its row and
+    /// column's scale, `0.01 √(K_ii K_jj)`, is caught: its stepped response
+    /// differs from the closed form of the true system by more than
+    /// `verify`'s default tolerance (10⁻⁶ of a peak). (1 % of a coupling
+    /// entry that is itself tiny would be no corruption at all.)
+    #[test]
+    fn a_corrupted_stiffness_entry_is_detected(model in random::model(random::Damping::Either), (left, right) in profiles(), pick in 0..1000usize) {
+        let system = System::new(&model);
+        let Some(chosen) = every_channel(&model, &system) else { return Err(TestCaseError::reject("no statics")) };
+        let run = scenario(&model, left, right);
+        let signals = run.signals(&model);
+        let grid = Grid { step: run.step, count: run.sample_count() };
+        let Some((closed, _)) = closed_form(&system, &signals, grid, &chosen) else { return Err(TestCaseError::reject("refused")) };
+        // Corrupt the coupling of two DOFs the track moves (a DOF it leaves at
+        // rest cannot show anything wrong with it).
+        let n = system.len();
+        let peaks: Vec<f64> = (0..n).map(|c| closed.channel(c).iter().fold(0.0f64, |m, v| m.max(v.abs()))).collect();
+        let moved: Vec<usize> = (0..n).filter(|&c| peaks[c] > 1e-9 && peaks[c] >= 0.1 * peaks.iter().fold(0.0f64, |m, &p| m.max(p))).collect();
+        prop_assume!(!moved.is_empty());
+        let (i, j) = (moved[pick % moved.len()], moved[(pick / moved.len()) % moved.len()]);
+        let mut corrupted = system.clone();
+        corrupted.stiffness[(i, j)] += 0.01 * (system.stiffness[(i, i)] * system.stiffness[(j, j)]).sqrt();
+        let stepped = integrate(&corrupted, &signals, &closed.times, &chosen, Method::Rk45 { tolerance: 1e-10 }).expect("integrates");
+        let difference = worst(&closed, &stepped.response);
+        prop_assert!(difference > 1e-6, "K[{i}][{j}] + 1 % went unnoticed: {difference:e}");
+    }
+}
+
+/// `verify` passes every wagon fixture with its defaults and fails (exit
+/// status 1, the same JSON) when asked for more than the stepper can give.
+#[test]
+fn verify_passes_the_fixtures_and_exits_1_above_its_tolerance() {
+    for (model, scenario) in
+        [("wagon-B", "wedges-III"), ("wagon-D-damped", "wedges-IV"), ("spatial", "plate-wedge")]
+    {
+        let run =
+            railmodal(["verify", &model_fixture(model), &scenario_fixture(scenario), "--format", "json"]);
+        let value = json(&run);
+        assert_eq!(value["passed"], true, "{model}: {}", run.stdout);
+        let relative = value["max_relative_difference"].as_f64().expect("contract key");
+        assert!(relative < 1e-7, "{model}: {relative:e}: the default tolerance keeps a margin of ten");
+        assert!(value["max_abs_difference"].as_f64().expect("contract key") > 0.0);
+        assert!(value["statistics"]["accepted_steps"].as_u64().expect("steps") > 100);
+    }
+    let strict = railmodal([
+        "verify",
+        &model_fixture("wagon-B"),
+        &scenario_fixture("wedges-III"),
+        "--tolerance",
+        "1e-15",
+    ]);
+    assert_eq!(strict.status, Some(1), "{}", strict.stderr);
+    assert!(strict.stdout.contains("ABOVE the tolerance"), "{}", strict.stdout);
+    let newmark = railmodal([
+        "verify",
+        &model_fixture("quarter"),
+        &scenario_fixture("plate-wedge"),
+        "--method",
+        "newmark",
+        "--tolerance",
+        "1e-3",
+    ]);
+    assert_eq!(newmark.status, Some(0), "{}", newmark.stdout);
+    assert!(newmark.stdout.contains("newmark (average acceleration"), "{}", newmark.stdout);
+}
+
+/// A wrong sign in one entry of K is caught by the comparison `verify` makes.
+#[test]
+fn a_wrong_sign_in_one_matrix_entry_fails_verification() {
+    let model = catalogue::model("wagon-D-damped");
+    let run = catalogue::scenario("wedges-III", &model);
+    let system = System::new(&model);
+    let chosen = every_channel(&model, &system).expect("statics");
+    let signals = run.signals(&model);
+    let grid = Grid { step: run.step * 10.0, count: run.sample_count() / 10 };
+    let (closed, _) = closed_form(&system, &signals, grid, &chosen).expect("basis");
+    // body.bounce–body.pitch coupling (the load is off-centre).
+    let (i, j) = (0, 2);
+    assert!(system.stiffness[(i, j)] != 0.0);
+    let mut wrong = system.clone();
+    wrong.stiffness[(i, j)] = -wrong.stiffness[(i, j)];
+    let stepped = integrate(&wrong, &signals, &closed.times, &chosen, Method::Rk45 { tolerance: 1e-11 })
+        .expect("integrates");
+    assert!(worst(&closed, &stepped.response) > 1e-3);
+    let honest = integrate(&system, &signals, &closed.times, &chosen, Method::Rk45 { tolerance: 1e-11 })
+        .expect("integrates");
+    assert!(worst(&closed, &honest.response) < 1e-7);
+}
+
+/// `converge` shows Newmark's second order on the damped wagon.
+#[test]
+fn converge_shows_newmarks_order() {
+    let run = railmodal([
+        "converge",
+        &model_fixture("quarter"),
+        &scenario_fixture("plate-wedge"),
+        "--format",
+        "json",
+        "--levels",
+        "3",
+    ]);
+    let value = json(&run);
+    let levels = value["levels"].as_array().expect("levels");
+    assert_eq!(levels.len(), 3);
+    for level in &levels[1..] {
+        let order = level["observed_order"].as_f64().expect("order");
+        assert!((order - 2.0).abs() < 0.1, "{order}");
+    }
+}
