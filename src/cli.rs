@@ -176,13 +176,13 @@ pub(crate) enum Command {
         #[arg(long, value_enum, default_value_t = StepperMethod::Rk45)]
         method: StepperMethod,
         /// The largest accepted difference, relative to each channel's peak.
-        #[arg(long, default_value_t = 1e-6)]
+        #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
         tolerance: f64,
         /// RK45's own error tolerance per step.
-        #[arg(long, default_value_t = crate::commands::verify::DEFAULT_RK45_TOLERANCE)]
+        #[arg(long, default_value_t = crate::commands::verify::DEFAULT_RK45_TOLERANCE, allow_negative_numbers = true)]
         rk45_tolerance: f64,
         /// Newmark's step, s (default a tenth of the scenario's step).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         step: Option<f64>,
         /// Output format.
         #[arg(long, value_enum, default_value_t = Format::Text)]

@@ -293,3 +293,51 @@ fn converge_shows_newmarks_order() {
         assert!((order - 2.0).abs() < 0.1, "{order}");
     }
 }
+
+/// `converge` writes CSV with the observed order and draws its plot; `verify`
+/// writes one CSV row per channel.
+#[test]
+fn converge_csv_and_plot_and_verify_csv() {
+    let directory = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("converge-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&directory);
+    std::fs::create_dir_all(&directory).expect("directory");
+    let plot = directory.join("order.svg");
+    let run = railmodal([
+        "converge",
+        &model_fixture("planar"),
+        &scenario_fixture("plate-wedge"),
+        "--format",
+        "csv",
+        "--levels",
+        "3",
+        "--plot",
+        plot.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    assert_eq!(
+        lines[0],
+        "step_s,max_relative_difference,observed_order,accepted_steps,rejected_steps,evaluations"
+    );
+    assert_eq!(lines.len(), 4);
+    let order: f64 = lines[3].split(',').nth(2).expect("order").parse().expect("number");
+    assert!((order - 2.0).abs() < 0.1, "{order}");
+    let svg = std::fs::read_to_string(&plot).expect("plot written");
+    assert!(svg.contains("error of newmark against the closed form"), "the plot's title");
+    let csv =
+        railmodal(["verify", &model_fixture("quarter"), &scenario_fixture("plate-wedge"), "--format", "csv"]);
+    assert_eq!(csv.status, Some(0), "{}", csv.stderr);
+    let rows: Vec<&str> = csv.stdout.lines().collect();
+    assert_eq!(rows[0], "channel,unit,peak,max_abs_difference,max_relative_difference,time");
+    assert!(rows.iter().any(|row| row.starts_with("plate.bounce,m,")));
+    let bad = railmodal([
+        "verify",
+        &model_fixture("quarter"),
+        &scenario_fixture("plate-wedge"),
+        "--tolerance",
+        "-1",
+    ]);
+    assert_eq!(bad.status, Some(2));
+    assert!(bad.stderr.contains("--tolerance -1 must be a positive number"), "{}", bad.stderr);
+}

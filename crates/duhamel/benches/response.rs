@@ -48,6 +48,19 @@ fn million_samples(c: &mut Criterion) {
                 })
             },
         );
+        // The scenario's own grid (30 s every 1 ms), for the ratio against
+        // the numeric stepper (`cargo bench -p railmodal-timestep`, same grid).
+        let scenario_grid = Grid { step: scenario.step, count: scenario.sample_count() };
+        group.bench_function(
+            format!("{stem}, wedges-I, scenario grid (30 001 samples) x 9 displacements"),
+            |b| {
+                b.iter(|| {
+                    let basis = ModalBasis::new(black_box(&system)).expect("basis");
+                    Trajectory::new(&basis, black_box(&signals), scenario_grid.end())
+                        .sample(scenario_grid, &displacements)
+                })
+            },
+        );
     }
     // For scale: allocating and zeroing the same 10⁶ × 9 matrix, nothing else.
     group.bench_function("baseline: a new zeroed 10^6 x 9 matrix", |b| {
