@@ -11,3 +11,10 @@ bench:
 
 fmt:
     cargo fmt --all
+
+# A long run of the file-mangling property tests (CI runs a bounded number).
+fuzz:
+    PROPTEST_CASES=20000 cargo test --release --test integration mangled
+
+doc:
+    RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps

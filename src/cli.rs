@@ -49,7 +49,7 @@ pub(crate) enum Command {
         #[arg(long)]
         residues: bool,
         /// The coefficients in closed form, as formulas of the parameters
-        /// and the derived body quantities (m_<body>, Jx_<body>, …).
+        /// and the derived body quantities (`m_<body>`, `Jx_<body>`, …).
         #[arg(long)]
         symbolic: bool,
         /// With --symbolic: keep only these names symbolic (comma-separated);
@@ -228,7 +228,7 @@ pub(crate) enum Command {
         /// The model file (RON).
         model: PathBuf,
         /// Every entry as a formula of the parameters and the derived body
-        /// quantities (m_<body>, Jx_<body>, Jy_<body>, Dxy_<body>, X_<body>, …),
+        /// quantities (`m_<body>`, `Jx_<body>`, `Jy_<body>`, `Dxy_<body>`, `X_<body>`, …),
         /// with their definitions.
         #[arg(long)]
         symbolic: bool,

@@ -10,6 +10,8 @@
 //! Architecture invariant: this crate depends on `railmodal-model` only, and
 //! does no I/O.
 
+#![deny(missing_docs)]
+
 mod assemble;
 mod charpoly;
 mod error;

@@ -4,6 +4,8 @@
 //! is in `fixtures/README.md`), so that tests, benchmarks and docs use the
 //! same files and none spells out a path of its own.
 
+#![deny(missing_docs)]
+
 pub mod random;
 
 use std::path::PathBuf;

@@ -41,10 +41,12 @@
 //! times the condition number of the modal basis ([`ModalBasis::condition`],
 //! 1 for the undamped route, whose modes are M-orthonormal). The cancellation
 //! in `(e^{λτ} − 1)/λ` and `(e^{λτ} − 1 − λτ)/λ²` for small λτ is avoided by
-//! series ([`phi`](crate::phi) module docs).
+//! series (`phi.rs`).
 //!
 //! Architecture invariant: depends on `railmodal-modal`, `railmodal-assembly`
 //! and `railmodal-model`, never on `railmodal-timestep`; no I/O.
+
+#![deny(missing_docs)]
 
 mod basis;
 mod error;

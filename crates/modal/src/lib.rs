@@ -20,6 +20,8 @@
 //! Architecture invariant: depends on `railmodal-assembly` and
 //! `railmodal-model` only; no I/O.
 
+#![deny(missing_docs)]
+
 mod analysis;
 mod damped;
 mod error;

@@ -16,6 +16,8 @@
 //! Architecture invariant: this crate knows nothing of matrices, and does no
 //! I/O: it is given the text of a file and its name.
 
+#![deny(missing_docs)]
+
 mod error;
 mod file;
 mod locate;

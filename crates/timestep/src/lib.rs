@@ -14,12 +14,14 @@
 //! Both start at rest in static equilibrium on the heights at t = 0
 //! (`K q = Ke h(0)`), apply the impulse rule at every jump of a rail height
 //! (the velocities jump by `M⁻¹ Be Δh`, design.md §7), and return the same
-//! [`Response`](railmodal_assembly::Response) as the closed form, with
+//! `railmodal_assembly::Response` as the closed form, with
 //! [`Statistics`].
 //!
 //! Architecture invariant: depends on `railmodal-assembly` and
 //! `railmodal-model` only — never on `railmodal-modal` or
 //! `railmodal-duhamel` (a test reads the manifest) — and does no I/O.
+
+#![deny(missing_docs)]
 
 mod dynamics;
 mod error;
