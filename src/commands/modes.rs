@@ -126,6 +126,78 @@ fn pair(system: &System, modes: &Modes, damped: &[DampedMode]) -> Option<Vec<usi
     Some(pairing)
 }
 
+/// How far the computed modes can be trusted, from the spectrum alone: a
+/// backward-stable symmetric solver gets each ω² to about `n·ε·ω²_max`
+/// absolutely, and a shape to about ε divided by its eigenvalue's relative
+/// gap to the nearest other one.
+struct Accuracy {
+    /// Per mode: the relative error estimate of ω (half that of ω²).
+    omega_relative_error: Vec<f64>,
+    /// Per mode: ω²_max / min_j |ω²_k − ω²_j| (∞ for a repeated frequency,
+    /// whose shapes are a canonical basis of the eigenspace instead).
+    shape_condition: Vec<f64>,
+}
+
+impl Accuracy {
+    fn new(modes: &Modes) -> Self {
+        let n = modes.len();
+        let largest = modes.omega_squared.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let floor = 1e3 * n as f64 * f64::EPSILON * largest;
+        let omega_relative_error = modes
+            .omega_squared
+            .iter()
+            .map(|&w2| 0.5 * n as f64 * f64::EPSILON * largest / w2.abs().max(f64::MIN_POSITIVE))
+            .collect();
+        let shape_condition = (0..n)
+            .map(|k| {
+                let gap = (0..n)
+                    .filter(|&j| j != k)
+                    .map(|j| (modes.omega_squared[k] - modes.omega_squared[j]).abs())
+                    .fold(f64::INFINITY, f64::min);
+                if gap <= floor {
+                    f64::INFINITY
+                } else if gap.is_finite() {
+                    largest / gap
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        Accuracy { omega_relative_error, shape_condition }
+    }
+
+    fn text(&self) -> String {
+        let worst = |values: &[f64]| {
+            values
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| v.is_finite())
+                .fold((0, 0.0f64), |best, (k, &v)| if v > best.1 { (k, v) } else { best })
+        };
+        let (k, error) = worst(&self.omega_relative_error);
+        let (j, condition) = worst(&self.shape_condition);
+        let repeated: Vec<String> = (0..self.shape_condition.len())
+            .filter(|&k| self.shape_condition[k].is_infinite())
+            .map(|k| (k + 1).to_string())
+            .collect();
+        let mut out = format!(
+            "\nAccuracy: ω to about {} relative (worst: mode {}); shapes to about ε·κ with κ = ω²_max/gap, largest κ = {} (mode {})",
+            significant(error, 2),
+            k + 1,
+            significant(condition, 3),
+            j + 1
+        );
+        if !repeated.is_empty() {
+            out.push_str(&format!(
+                "; modes {} share a frequency: their shapes are a canonical basis of its eigenspace",
+                repeated.join(", ")
+            ));
+        }
+        out.push('\n');
+        out
+    }
+}
+
 impl Analysis {
     fn zeta(&self, k: usize) -> Option<f64> {
         let pairing = self.pairing.as_ref()?;
@@ -179,6 +251,7 @@ fn text(analysis: &Analysis) -> String {
         table.row(cells);
     }
     table.render(&mut out);
+    out.push_str(&Accuracy::new(&analysis.modes).text());
     let nodal: Vec<String> = (0..analysis.modes.len())
         .flat_map(|k| {
             analysis.summaries[k].nodal_lines.iter().map(move |line| {
@@ -212,8 +285,23 @@ fn text(analysis: &Analysis) -> String {
             ]);
         }
         table.render(&mut out);
+        let _ = writeln!(out, "{}", damped_conditioning(&analysis.system));
     }
     out
+}
+
+/// What the closed form will make of the damped modes: the condition number
+/// of their eigenvector matrix (the response loses about log₁₀ κ digits), or
+/// why it refuses them.
+fn damped_conditioning(system: &System) -> String {
+    match railmodal_duhamel::ModalBasis::new(system) {
+        Ok(basis) => format!(
+            "Eigenvector matrix of the damped modes: condition κ = {} (time responses keep about {:.0} of 16 digits)",
+            significant(basis.condition, 3),
+            16.0 - basis.condition.log10().max(0.0)
+        ),
+        Err(error) => format!("The closed-form response cannot use these modes: {error}"),
+    }
 }
 
 /// Three decimals, without a sign on a rounded zero.
@@ -341,10 +429,15 @@ fn csv(analysis: &Analysis) -> String {
 
 fn json(analysis: &Analysis) -> serde_json::Value {
     let model = &analysis.model;
+    let accuracy = Accuracy::new(&analysis.modes);
     let modes: Vec<_> = (0..analysis.modes.len())
         .map(|k| {
             let summary = &analysis.summaries[k];
+            let condition = accuracy.shape_condition[k];
             json!({
+                "omega_relative_error_estimate": accuracy.omega_relative_error[k],
+                "shape_condition": condition.is_finite().then_some(condition),
+                "repeated_frequency": condition.is_infinite(),
                 "mode": k + 1,
                 "omega_rad_s": analysis.modes.omega[k],
                 "frequency_hz": analysis.modes.frequency_hz(k),
@@ -390,6 +483,9 @@ fn json(analysis: &Analysis) -> serde_json::Value {
             })
             .collect();
         object.insert("damped_modes".to_owned(), json!(damped));
+        if let Ok(basis) = railmodal_duhamel::ModalBasis::new(&analysis.system) {
+            object.insert("damped_eigenvector_condition".to_owned(), json!(basis.condition));
+        }
     }
     serde_json::Value::Object(object)
 }

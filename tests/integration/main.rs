@@ -7,5 +7,6 @@ mod fixtures;
 mod plots;
 mod properties;
 mod respond;
+mod robustness;
 mod support;
 mod symbolic;
