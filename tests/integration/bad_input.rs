@@ -241,6 +241,31 @@ const MODEL_CASES: &[Case] = &[
     // A RON string may span lines, so the parser only stumbles on the next line.
     case("unclosed string", r#"name: "test bench","#, r#"name: "test bench,"#, "Expected comma")
         .at("parameters: {"),
+    case(
+        "a mass of 1e300 kg",
+        "mass: 10.0",
+        "mass: 1e300",
+        "mass of body `frame` is 1e300, outside the magnitudes railmodal computes with",
+    ),
+    case(
+        "a stiffness of 1e-300 N/m",
+        "stiffness: 4000.0, damping: 20.0",
+        "stiffness: 1e-300, damping: 20.0",
+        "is 1e-300, outside the magnitudes railmodal computes with (1e-12 to 1e15 in SI units, or 0)",
+    ),
+    case(
+        "a huge parameter",
+        r#""k": 2000.0"#,
+        r#""k": 3e20"#,
+        "parameter `k` is 3e20, outside the magnitudes",
+    ),
+    case("an infinite coordinate", "at: (0.4, 0.25)", "at: (inf, 0.25)", "not a finite number"),
+    case(
+        "a truncated file",
+        "    sensors: [Point(name: \"corner\", body: \"plate\", at: (0.4, 0.25))],\n)\n",
+        "    sensors: [Point(name: \"corner\", body: \"plate\"",
+        "the file ends before it is complete",
+    ),
 ];
 
 impl Case {
@@ -294,6 +319,8 @@ const SCENARIO_CASES: &[Case] = &[
     ),
     case("unknown profile element", "Step(at", "Bump(at", "Bump"),
     case("unknown scenario field", "step: 0.001,", "step: 0.001, speed_unit: \"km/h\",", "speed_unit"),
+    case("a wedge a light-year long", "length: 0.3", "length: 9.5e15", "is 9.5e15, outside the magnitudes"),
+    case("a step of 1e-20 s", "step: 0.001", "step: 1e-20", "`step` is 1e-20, outside the magnitudes"),
 ];
 
 fn line_of(text: &str, needle: &str) -> usize {

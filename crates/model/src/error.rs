@@ -64,6 +64,12 @@ pub enum Problem {
         /// `ron`'s description of the problem.
         message: String,
     },
+    /// The file ends in the middle of a value.
+    #[error("the file ends before it is complete ({message})")]
+    Truncated {
+        /// `ron`'s description of what it expected.
+        message: String,
+    },
     /// Two things of one kind share a name.
     #[error("duplicate {kind} name `{name}`")]
     DuplicateName {
@@ -119,6 +125,19 @@ pub enum Problem {
     #[error("{what} is {value}, not a finite number")]
     NonFinite {
         /// The quantity, e.g. "mass of body `body`".
+        what: String,
+        /// The value as read.
+        value: f64,
+    },
+    /// A number so large or so small (but not zero) that products of model
+    /// numbers would overflow or vanish in f64.
+    #[error(
+        "{what} is {value:e}, outside the magnitudes railmodal computes with ({min:e} to {max:e} in SI units, or 0)",
+        min = crate::model::SMALLEST_MAGNITUDE,
+        max = crate::model::LARGEST_MAGNITUDE
+    )]
+    OutOfRange {
+        /// The quantity.
         what: String,
         /// The value as read.
         value: f64,
@@ -214,6 +233,9 @@ impl Problem {
     pub fn help(&self) -> Option<String> {
         Some(match self {
             Problem::Syntax { .. } => return None,
+            Problem::Truncated { .. } => {
+                "the text stops inside an unfinished value: was the file cut short? Close every `(` and `[`".to_owned()
+            }
             Problem::DuplicateName { kind, .. } => format!("give every {kind} a name of its own"),
             Problem::InvalidName { .. } => {
                 "use letters, digits, `_` and `-` (parameter names: a letter or `_`, then letters, digits or `_`)".to_owned()
@@ -231,6 +253,9 @@ impl Problem {
             }
             Problem::DuplicateDof { .. } => "list each DOF at most once".to_owned(),
             Problem::NonFinite { .. } => "write a finite number".to_owned(),
+            Problem::OutOfRange { .. } => {
+                "check the unit: railmodal works in SI (kg, m, s, N/m, N·s/m, kg·m²); products of numbers this far from 1 overflow or vanish in floating point".to_owned()
+            }
             Problem::NotPositive { .. } => "write a number greater than zero".to_owned(),
             Problem::Negative { .. } => "write zero or a positive number".to_owned(),
             Problem::InertiaNotPositiveDefinite { .. } => {

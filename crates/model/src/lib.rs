@@ -34,7 +34,10 @@ pub use file::{
     Rail, ScenarioFile, SensorFile, TrackFile, to_ron,
 };
 pub use mass::MassProperties;
-pub use model::{BaseBody, Body, Dof, DofSet, Link, LinkEnd, Load, Model, Parameter, Quantity, Sensor};
+pub use model::{
+    BaseBody, Body, Dof, DofSet, LARGEST_MAGNITUDE, Link, LinkEnd, Load, Model, Parameter, Quantity,
+    SMALLEST_MAGNITUDE, Sensor,
+};
 pub use number::Num;
 pub use scenario::{MAX_SAMPLES, Scenario};
 pub use signal::{Knot, RailProfile, Signal};

@@ -9,6 +9,16 @@ use crate::locate::{Path, Seg, SpanTree};
 use crate::mass::MassProperties;
 use crate::number::Num;
 
+/// The largest magnitude of any number in a model or scenario file (SI
+/// units). A 9-DOF determinant multiplies nine masses or stiffnesses: with
+/// numbers up to 10¹⁵ and down to 10⁻¹², such products stay inside f64
+/// (10³⁰⁸) for models of up to about twenty DOFs, and no realistic vehicle
+/// (10⁵ kg, 10⁹ N/m, millimetres) comes near either end.
+pub const LARGEST_MAGNITUDE: f64 = 1e15;
+
+/// The smallest magnitude of a nonzero number (see [`LARGEST_MAGNITUDE`]).
+pub const SMALLEST_MAGNITUDE: f64 = 1e-12;
+
 /// A number of the model together with where it came from, so that the
 /// symbolic assembly can show it by name and sweeps can vary it.
 #[derive(Clone, Debug, PartialEq)]
@@ -240,11 +250,15 @@ impl ModelFile {
 pub(crate) fn parse<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T, ModelErrors> {
     ron_options().from_str(text).map_err(|error| {
         let location = Location::from_line_column(text, error.span.start.line, error.span.start.col);
-        ModelErrors(vec![ModelError {
-            file: file.to_owned(),
-            location,
-            problem: Problem::Syntax { message: error.code.to_string() },
-        }])
+        // An error where nothing but white space follows is the file ending
+        // in the middle of a value: say so rather than what token ron wanted.
+        let end = Location::from_line_column(text, error.span.end.line, error.span.end.col);
+        let problem = if end.span.start >= text.trim_end().len() {
+            Problem::Truncated { message: error.code.to_string() }
+        } else {
+            Problem::Syntax { message: error.code.to_string() }
+        };
+        ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }])
     })
 }
 
@@ -290,14 +304,18 @@ impl<'a> Checker<'a> {
         if self.errors.is_empty() { Ok((value, self.warnings)) } else { Err(ModelErrors(self.errors)) }
     }
 
-    /// Checks that a number read from the file is finite; returns it or NaN
-    /// (NaN marks "already reported": later checks skip it).
+    /// Checks that a number read from the file is finite and of a magnitude
+    /// railmodal computes with; returns it or NaN (NaN marks "already
+    /// reported": later checks skip it).
     pub(crate) fn finite(&mut self, path: &[Seg], value: f64, what: impl FnOnce() -> String) -> f64 {
-        if value.is_finite() {
-            value
-        } else {
+        if !value.is_finite() {
             self.error(path, Problem::NonFinite { what: what(), value });
             f64::NAN
+        } else if value != 0.0 && !(SMALLEST_MAGNITUDE..=LARGEST_MAGNITUDE).contains(&value.abs()) {
+            self.error(path, Problem::OutOfRange { what: what(), value });
+            f64::NAN
+        } else {
+            value
         }
     }
 

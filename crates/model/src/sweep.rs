@@ -28,6 +28,11 @@ impl Model {
         if !value.is_finite() {
             return Err(Problem::NonFinite { what: format!("parameter `{name}`"), value });
         }
+        if value != 0.0
+            && !(crate::model::SMALLEST_MAGNITUDE..=crate::model::LARGEST_MAGNITUDE).contains(&value.abs())
+        {
+            return Err(Problem::OutOfRange { what: format!("parameter `{name}`"), value });
+        }
         parameter.value = value;
         let set = |q: &mut Quantity| {
             if q.parameter.as_deref() == Some(name) {
