@@ -18,3 +18,7 @@ fuzz:
 
 doc:
     RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
+
+# Regenerate docs/validation.md from this build (CI fails when it is stale).
+validation:
+    RAILMODAL_BLESS=1 cargo test --test integration validation

@@ -10,3 +10,4 @@ mod respond;
 mod robustness;
 mod support;
 mod symbolic;
+mod validation;

@@ -1,0 +1,269 @@
+//! `docs/validation.md`: every published case the tests use and every
+//! cross-check, with the figures of this build — generated here, so it
+//! cannot go stale. `just validation` (`RAILMODAL_BLESS=1 cargo test --test
+//! integration validation`) rewrites it; otherwise the test fails unless
+//! every line of the file still holds for this build: the same rows, the
+//! same published comparisons, and each cross-check figure no larger than
+//! the bound the file states.
+//!
+//! Cross-check figures are printed as bounds (the power of ten above twice
+//! the figure). A
+//! build on another machine may land a figure just below the bound it
+//! shows here (the last bits of floating point differ with the CPU's vector
+//! width); that still holds, so the check passes, while a figure that grows
+//! past its stated bound fails it.
+
+use std::fmt::Write as _;
+
+use railmodal_assembly::{Keep, SymbolicAssembly, System, channels, static_equilibrium};
+use railmodal_catalogue as catalogue;
+use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
+use railmodal_modal::{frequency_polynomial, undamped_modes};
+use railmodal_timestep::{Method, integrate};
+
+/// `< 1e-k`: the smallest power of ten above twice `value` (or "0"): at
+/// least a factor of two of headroom, so that a figure a little different
+/// on another machine still lies under the bound this file states.
+fn bound(value: f64) -> String {
+    if value == 0.0 {
+        return "0".to_owned();
+    }
+    let exponent = (2.0 * value).log10().floor() as i32 + 1;
+    format!("< 1e{exponent}")
+}
+
+fn six(value: f64) -> String {
+    format!("{value:.6}").trim_end_matches('0').trim_end_matches('.').to_owned()
+}
+
+/// One published value: where from, what, the printed value, how many
+/// decimals were printed, ours.
+struct Published {
+    source: &'static str,
+    quantity: &'static str,
+    printed: f64,
+    decimals: i32,
+    ours: f64,
+}
+
+fn published() -> Vec<Published> {
+    let omega = |stem: &str| undamped_modes(&System::new(&catalogue::model(stem))).expect("modes").omega;
+    let bf = omega("published/barton-fieldhouse-quarter-car");
+    let ep = omega("published/edwards-penney-two-axle-car");
+    let bf_system = System::new(&catalogue::model("published/barton-fieldhouse-quarter-car"));
+    let bf_modes = undamped_modes(&bf_system).expect("modes");
+    let polynomial = frequency_polynomial(&bf_system, &bf_modes).expect("polynomial");
+    let quarter = omega("quarter");
+    let barton = "Barton & Fieldhouse, *Automotive Chassis Engineering* (2018) §3.13";
+    let edwards = "Edwards & Penney, *Differential Equations and BVPs* §7.4 pr. 24";
+    vec![
+        Published { source: barton, quantity: "ω₁ [rad/s]", printed: 7.87, decimals: 2, ours: bf[0] },
+        Published { source: barton, quantity: "ω₂ [rad/s]", printed: 68.7, decimals: 1, ours: bf[1] },
+        Published {
+            source: barton,
+            quantity: "ω⁴ − c₁ ω² + c₀: c₁",
+            printed: 4783.0,
+            decimals: 0,
+            ours: polynomial.monic[1],
+        },
+        Published {
+            source: barton,
+            quantity: "c₀ [10⁵]",
+            printed: 2.93,
+            decimals: 2,
+            ours: polynomial.monic[0] / 1e5,
+        },
+        Published { source: edwards, quantity: "ω₁ [rad/s]", printed: 6.13, decimals: 2, ours: ep[0] },
+        Published { source: edwards, quantity: "ω₂ [rad/s]", printed: 10.31, decimals: 2, ours: ep[1] },
+        Published {
+            source: "closed form √(4k/m), the source's quarter model with the fixture's values",
+            quantity: "ω [rad/s]",
+            printed: 20.0,
+            decimals: 12,
+            ours: quarter[0],
+        },
+    ]
+}
+
+/// The largest relative difference between the closed form and RK45 at
+/// 10⁻¹⁰ over every channel, for one fixture and scenario.
+fn closed_against_stepper(stem: &str, scenario: &str) -> f64 {
+    let model = catalogue::model(stem);
+    let run = catalogue::scenario(scenario, &model);
+    let system = System::new(&model);
+    let chosen = channels(&model, &static_equilibrium(&model, &system).expect("statics"));
+    let signals = run.signals(&model);
+    let grid = Grid { step: run.step, count: run.sample_count() };
+    let basis = ModalBasis::new(&system).expect("basis");
+    let closed = Trajectory::new(&basis, &signals, grid.end()).sample(grid, &chosen);
+    let stepped = integrate(&system, &signals, &closed.times, &chosen, Method::Rk45 { tolerance: 1e-10 })
+        .expect("steps");
+    closed.compare(&stepped.response).iter().map(|d| d.max_relative).fold(0.0, f64::max)
+}
+
+/// Per fixture: polynomial roots against the eigenvalues (largest relative
+/// error of ω² over non-repeated roots), the two polynomial routes (largest
+/// coefficient difference), the modes' orthonormality, and the symbolic
+/// stiffness evaluated against the numeric one.
+struct FixtureChecks {
+    roots: f64,
+    routes: f64,
+    orthonormality: f64,
+    symbolic: f64,
+}
+
+fn fixture_checks(stem: &str) -> FixtureChecks {
+    let model = catalogue::model(stem);
+    let system = System::new(&model);
+    let modes = undamped_modes(&system).expect("modes");
+    let polynomial = frequency_polynomial(&system, &modes).expect("polynomial");
+    let roots = polynomial
+        .root_errors
+        .iter()
+        .zip(&polynomial.root_conditions)
+        .filter(|(_, k)| k.is_finite())
+        .map(|(e, _)| *e)
+        .fold(0.0, f64::max);
+    let routes = polynomial.route_differences.iter().copied().fold(0.0, f64::max);
+    let n = system.len();
+    let gram = modes.shapes.transpose() * &system.mass * &modes.shapes;
+    let orthonormality = (0..n)
+        .flat_map(|i| (0..n).map(move |j| (i, j)))
+        .map(|(i, j)| (gram[(i, j)] - f64::from(u8::from(i == j))).abs())
+        .fold(0.0, f64::max);
+    let symbolic_assembly = SymbolicAssembly::new(&model, &Keep::All).expect("symbolic");
+    let scale = (0..n).map(|i| system.stiffness[(i, i)].abs()).fold(0.0, f64::max);
+    let symbolic = (0..n)
+        .flat_map(|i| (0..n).map(move |j| (i, j)))
+        .map(|(i, j)| {
+            (symbolic_assembly.evaluate(&symbolic_assembly.assembled.stiffness[(i, j)])
+                - system.stiffness[(i, j)])
+                .abs()
+                / scale
+        })
+        .fold(0.0, f64::max);
+    FixtureChecks { roots, routes, orthonormality, symbolic }
+}
+
+fn report() -> String {
+    let mut out = String::new();
+    out.push_str(
+        "# Validation\n\n\
+         Generated by `just validation` from the tests in `tests/integration/validation.rs`;\n\
+         CI fails unless every line still holds for the build: the same rows and published\n\
+         comparisons, and each cross-check figure under its stated bound. The bounds are the\n\
+         power of ten above twice the figure, so that the last bits of another machine's\n\
+         arithmetic do not break them. Every row is also asserted by a test elsewhere\n\
+         (`crates/modal/tests/modes.rs`, `crates/assembly/tests/`, `crates/duhamel/tests/`,\n\
+         `tests/integration/cross_checks.rs`).\n\n\
+         ## Published values\n\n\
+         Published values are printed to a few digits, often cut rather than rounded; a value\n\
+         agrees when it is within one unit of the last printed digit.\n\n\
+         | source | quantity | published | railmodal | difference | agrees |\n|---|---|---:|---:|---:|---|\n",
+    );
+    for case in published() {
+        let unit = 10f64.powi(-case.decimals);
+        let difference = case.ours - case.printed;
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {:+.2e} | {} |",
+            case.source,
+            case.quantity,
+            case.printed,
+            six(case.ours),
+            difference,
+            if difference.abs() <= unit.max(1e-12 * case.printed.abs()) { "yes" } else { "**no**" }
+        );
+    }
+    out.push_str(
+        "\nThe source's own matrix entries (Klimenda et al. 2022, §2.1: planar a11, a13, a22, a31,\n\
+         a33, b11, b13, b22, F3; quarter a11–a33, b11–b33, F1) are reproduced exactly as formulas,\n\
+         each misprint explained, in `docs/theory.md` (\"The source's matrices\").\n\n\
+         ## Polynomial, modes and symbolic assembly, per fixture\n\n\
+         | fixture | polynomial roots vs eigenvalues (max rel. error of ω², simple roots) | matrix vs Vieta route (max rel. coefficient difference) | ‖ΦᵀMΦ − I‖ (max entry) | symbolic K evaluated vs numeric K (max, relative to max K_ii) |\n|---|---:|---:|---:|---:|\n",
+    );
+    for stem in catalogue::MODELS {
+        let checks = fixture_checks(stem);
+        let _ = writeln!(
+            out,
+            "| `{stem}` | {} | {} | {} | {} |",
+            bound(checks.roots),
+            bound(checks.routes),
+            bound(checks.orthonormality),
+            bound(checks.symbolic)
+        );
+    }
+    out.push_str(
+        "\n## Closed form against the numeric stepper\n\n\
+         Largest difference over every channel (DOF and sensor motions, link deflections and\n\
+         forces) and every sample, relative to the channel's peak, between the closed form and\n\
+         Dormand–Prince 5(4) at tolerance 10⁻¹⁰ (`railmodal verify`'s default; it passes below\n\
+         10⁻⁶).\n\n\
+         | model | scenario | max relative difference |\n|---|---|---:|\n",
+    );
+    // The asymmetric case III for every load, undamped and damped, and the
+    // plates' wedge: the full 45-pair sweep is `railmodal verify` on each
+    // (see docs/ARCHITECTURE.md); here the report stays quick to regenerate.
+    let pairs = catalogue::MODELS
+        .iter()
+        .filter(|stem| stem.starts_with("wagon"))
+        .map(|stem| (*stem, "wedges-III"))
+        .chain(["quarter", "planar", "spatial"].into_iter().map(|stem| (stem, "plate-wedge")));
+    for (stem, scenario) in pairs {
+        let _ =
+            writeln!(out, "| `{stem}` | `{scenario}` | {} |", bound(closed_against_stepper(stem, scenario)));
+    }
+    out
+}
+
+#[test]
+fn the_validation_report_is_current() {
+    let path = catalogue::fixtures_dir().join("../docs/validation.md");
+    let fresh = report();
+    if std::env::var_os("RAILMODAL_BLESS").is_some() {
+        std::fs::write(&path, &fresh).expect("write docs/validation.md");
+        return;
+    }
+    let current = std::fs::read_to_string(&path).unwrap_or_default();
+    let stale = || {
+        format!(
+            "docs/validation.md no longer holds for this build: run `just validation` \
+             (RAILMODAL_BLESS=1 cargo test --test integration validation) and review the diff.\n\nThis build:\n{fresh}"
+        )
+    };
+    let (old, new): (Vec<&str>, Vec<&str>) = (current.lines().collect(), fresh.lines().collect());
+    assert_eq!(old.len(), new.len(), "{}", stale());
+    for (was, is) in old.iter().zip(&new) {
+        assert!(still_holds(was, is), "`{was}` against `{is}`: {}", stale());
+    }
+    assert!(!fresh.contains("**no**"), "a published value disagrees:\n{fresh}");
+}
+
+/// Whether line `was` of the file is still true given the fresh line `is`:
+/// equal, or the same row with every bound at least as large as the fresh
+/// figure.
+fn still_holds(was: &str, is: &str) -> bool {
+    if was == is {
+        return true;
+    }
+    let (old, new): (Vec<&str>, Vec<&str>) = (was.split('|').collect(), is.split('|').collect());
+    let exponent = |cell: &str| cell.trim().strip_prefix("< 1e").and_then(|e| e.parse::<i32>().ok());
+    old.len() == new.len()
+        && old.iter().zip(&new).all(|(a, b)| {
+            a == b
+                || match (exponent(a), exponent(b)) {
+                    (Some(stated), Some(measured)) => measured <= stated,
+                    (Some(_), None) => b.trim() == "0",
+                    _ => false,
+                }
+        })
+}
+
+#[test]
+fn a_stated_bound_holds_only_for_smaller_figures() {
+    assert!(still_holds("| `wagon` | < 1e-8 |", "| `wagon` | < 1e-9 |"));
+    assert!(still_holds("| `wagon` | < 1e-8 |", "| `wagon` | 0 |"));
+    assert!(!still_holds("| `wagon` | < 1e-8 |", "| `wagon` | < 1e-7 |"));
+    assert!(!still_holds("| `wagon` | 7.87 |", "| `wagon` | 7.88 |"));
+    assert!(!still_holds("| `wagon` | < 1e-8 |", "| `wagon-B` | < 1e-8 |"));
+}
