@@ -3,6 +3,7 @@
 mod bad_input;
 mod commands;
 mod cross_checks;
+mod docs;
 mod fixtures;
 mod plots;
 mod properties;
