@@ -23,6 +23,21 @@ fn close(a: f64, b: f64, scale: f64) -> bool {
     (a - b).abs() <= 1e-12 * scale.max(1.0)
 }
 
+/// The text with the tokens (runs of non-space bytes) around `first` and
+/// `second` exchanged: `mass: 10.0, jx:` can become `jx: 10.0, mass:`.
+fn swap_tokens(bytes: &[u8], first: usize, second: usize) -> Vec<u8> {
+    let token = |at: usize| {
+        let start = bytes[..at].iter().rposition(|b| b.is_ascii_whitespace()).map_or(0, |p| p + 1);
+        let end = bytes[at..].iter().position(|b| b.is_ascii_whitespace()).map_or(bytes.len(), |p| at + p);
+        (start, end.max(start))
+    };
+    let (a, b) = (token(first.min(second)), token(first.max(second)));
+    if a.1 > b.0 || a == b {
+        return bytes.to_vec();
+    }
+    [&bytes[..a.0], &bytes[b.0..b.1], &bytes[a.1..b.0], &bytes[a.0..a.1], &bytes[b.1..]].concat()
+}
+
 proptest! {
     #![proptest_config(config())]
 
@@ -101,15 +116,16 @@ proptest! {
     #[test]
     fn mangled_model_files_give_errors_not_panics(
         stem in proptest::sample::select(catalogue::MODELS),
-        edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<u8>(), 0..3u8), 1..4),
+        edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<prop::sample::Index>(), any::<u8>(), 0..4u8), 1..4),
     ) {
         let mut bytes = catalogue::model_text(stem).into_bytes();
-        for (index, byte, kind) in edits {
+        for (index, other, byte, kind) in edits {
             let at = index.index(bytes.len());
             match kind {
                 0 => bytes[at] = byte,
                 1 => bytes.truncate(at),
-                _ => { bytes.remove(at); }
+                2 => { bytes.remove(at); }
+                _ => bytes = swap_tokens(&bytes, at, other.index(bytes.len())),
             }
             if bytes.is_empty() { break; }
         }
