@@ -142,16 +142,26 @@ proptest! {
     #[test]
     fn mangled_scenario_files_give_errors_not_panics(
         stem in proptest::sample::select(catalogue::SCENARIOS.iter().map(|(stem, _)| *stem).collect::<Vec<_>>()),
-        at in any::<prop::sample::Index>(),
-        byte in any::<u8>(),
+        edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<prop::sample::Index>(), any::<u8>(), 0..4u8), 1..4),
     ) {
         let model = catalogue::model("wagon");
         let mut bytes = std::fs::read(catalogue::scenario_path(stem)).expect("read");
-        let index = at.index(bytes.len());
-        bytes[index] = byte;
+        for (index, other, byte, kind) in edits {
+            let at = index.index(bytes.len());
+            match kind {
+                0 => bytes[at] = byte,
+                1 => bytes.truncate(at),
+                2 => { bytes.remove(at); }
+                _ => bytes = swap_tokens(&bytes, at, other.index(bytes.len())),
+            }
+            if bytes.is_empty() { break; }
+        }
         let text = String::from_utf8_lossy(&bytes).into_owned();
         if let Err(errors) = Scenario::from_ron(stem, &text, &model) {
             prop_assert!(!errors.0.is_empty());
+            for error in &errors.0 {
+                prop_assert!(error.location.line >= 1 && error.location.span.end <= text.len());
+            }
         }
     }
 }

@@ -229,10 +229,10 @@ fn forces_of_wheels(model: &Model, system: &System) -> Vec<Channel> {
 }
 
 /// The source's measured cases A-I, A-IV, B-III, D-I, D-IV give plausible
-/// physics: load B (both units on the right) leaves the left wheels less
-/// loaded, and they unload relatively more and lose contact first; the wedge
-/// drop changes the slope of the undamped response at once (and the
-/// velocity of the damped one).
+/// physics: every wheel is unloaded by the wedges and loses contact exactly
+/// when its force goes below zero; load B (both units on the right) leaves
+/// the left wheels less loaded, and they unload relatively more and lose
+/// contact first. (The drop itself: see the next test.)
 #[test]
 fn the_measured_cases_behave_like_the_wagon() {
     for (stem, scenario_stem) in [
@@ -283,6 +283,50 @@ fn the_measured_cases_behave_like_the_wagon() {
                     .fold(f64::INFINITY, f64::min)
             };
             assert!(first_loss(&left) < first_loss(&right), "B-III: the left wheels lose contact first");
+        }
+    }
+}
+
+/// The wedge's drop is visible as it should be: undamped, the velocity is
+/// continuous and only its slope (the acceleration) jumps; damped, the
+/// velocity itself jumps (the dampers' impulse). Case A-I, the leading
+/// wheelset's drop at t = 1.5 s, on the leading bogie's bounce.
+#[test]
+fn the_wedge_drop_changes_the_slope_undamped_and_the_velocity_damped() {
+    for (stem, damped) in [("wagon-A", false), ("wagon-A-damped", true)] {
+        let model = catalogue::model(stem);
+        let scenario = catalogue::scenario("wedges-I", &model);
+        let system = System::new(&model);
+        let basis = ModalBasis::new(&system).expect("basis");
+        let chosen: Vec<Channel> = all_channels(&model, &system)
+            .into_iter()
+            .filter(|c| c.name.starts_with("bogie-1.bounce"))
+            .collect();
+        assert_eq!(chosen.len(), 3, "displacement, velocity, acceleration");
+        let trajectory = Trajectory::new(&basis, &scenario.signals(&model), 3.0);
+        let limits = trajectory.evaluate(&[Instant::before(1.5), Instant::at(1.5)], &chosen);
+        let jump = |c: usize| limits.values[(1, c)] - limits.values[(0, c)];
+        let scale = |c: usize| limits.values[(0, c)].abs().max(limits.values[(1, c)].abs());
+        assert!(jump(0).abs() <= 1e-14, "{stem}: the displacement is continuous");
+        if damped {
+            // 2 wheels × 5 kN·s/m × 0.03 m into the 2200 kg bogie.
+            let expected = -2.0 * 5000.0 * 0.03
+                / model.bodies[model.body_index("bogie-1").expect("bogie")].mass_properties.mass;
+            assert!(
+                (jump(1) - expected).abs() <= 1e-12 * expected.abs(),
+                "{stem}: velocity jump {}",
+                jump(1)
+            );
+        } else {
+            assert!(jump(1).abs() <= 1e-12 * scale(1).max(1e-3), "{stem}: velocity jumps by {}", jump(1));
+            // M⁻¹ Ke Δh: the two primary springs (0.9 MN/m) lose 0.03 m each.
+            let expected = -2.0 * 0.9e6 * 0.03
+                / model.bodies[model.body_index("bogie-1").expect("bogie")].mass_properties.mass;
+            assert!(
+                (jump(2) - expected).abs() <= 1e-9 * expected.abs(),
+                "{stem}: acceleration jump {} ≠ {expected}",
+                jump(2)
+            );
         }
     }
 }
