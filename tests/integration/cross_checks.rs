@@ -71,6 +71,37 @@ fn scenario(model: &Model, left: Vec<ProfileElement>, right: Vec<ProfileElement>
     scenario_at(model, left, right, omega)
 }
 
+/// A random model over random profiles with its closed-form response on
+/// the run's grid: what the comparisons below start from.
+struct Case {
+    text: String,
+    system: System,
+    chosen: Vec<Channel>,
+    run: Scenario,
+    signals: Vec<Signal>,
+    closed: Response,
+    /// The largest |λ| of the modal basis.
+    fastest: f64,
+}
+
+/// The case, or a rejection when the model has no static equilibrium or
+/// the closed form refuses it (a nearly defective damped system).
+fn case(
+    file: &railmodal_model::ModelFile,
+    left: Vec<ProfileElement>,
+    right: Vec<ProfileElement>,
+) -> Result<Case, TestCaseError> {
+    let (text, model) = parse(file);
+    let system = System::new(&model);
+    let chosen = every_channel(&model, &system).ok_or_else(|| TestCaseError::reject("no statics"))?;
+    let run = scenario(&model, left, right);
+    let signals = run.signals(&model);
+    let grid = Grid { step: run.step, count: run.sample_count() };
+    let (closed, fastest) =
+        closed_form(&system, &signals, grid, &chosen).ok_or_else(|| TestCaseError::reject("refused"))?;
+    Ok(Case { text, system, chosen, run, signals, closed, fastest })
+}
+
 fn profiles() -> impl Strategy<Value = (Vec<ProfileElement>, Vec<ProfileElement>)> {
     (
         proptest::collection::vec(random::profile_element(), 1..3),
@@ -85,13 +116,7 @@ proptest! {
     /// 10⁻⁷ of its peak, damped or not, through ramps, steps and wedges.
     #[test]
     fn closed_form_and_rk45_agree(file in random::model_file(random::Damping::Either), (left, right) in profiles()) {
-        let (text, model) = parse(&file);
-        let system = System::new(&model);
-        let Some(chosen) = every_channel(&model, &system) else { return Err(TestCaseError::reject("no statics")) };
-        let run = scenario(&model, left, right);
-        let signals = run.signals(&model);
-        let grid = Grid { step: run.step, count: run.sample_count() };
-        let Some((closed, _)) = closed_form(&system, &signals, grid, &chosen) else { return Err(TestCaseError::reject("refused")) };
+        let Case { text, system, chosen, run, signals, closed, .. } = case(&file, left, right)?;
         let stepped = integrate(&system, &signals, &closed.times, &chosen, Method::Rk45 { tolerance: 1e-10 }).expect("integrates");
         let difference = worst(&closed, &stepped.response);
         prop_assert!(difference <= 1e-7, "largest relative difference {difference:e} for {run:?}\n{text}");
@@ -104,13 +129,7 @@ proptest! {
     /// so the error is asymptotic), and far above rounding.
     #[test]
     fn newmark_is_second_order(file in random::model_file(random::Damping::Either), (left, right) in profiles()) {
-        let (text, model) = parse(&file);
-        let system = System::new(&model);
-        let Some(chosen) = every_channel(&model, &system) else { return Err(TestCaseError::reject("no statics")) };
-        let run = scenario(&model, left, right);
-        let signals = run.signals(&model);
-        let grid = Grid { step: run.step, count: run.sample_count() };
-        let Some((closed, fastest)) = closed_form(&system, &signals, grid, &chosen) else { return Err(TestCaseError::reject("refused")) };
+        let Case { text, system, chosen, run, signals, closed, fastest } = case(&file, left, right)?;
         // A root a hundred thousand times faster than the run (a stiff
         // decay) would need millions of steps to be resolved: not here.
         prop_assume!(fastest * run.duration <= 1e4);
@@ -190,13 +209,8 @@ proptest! {
     /// `verify`'s default tolerance (10⁻⁶ of a peak). (1 % of a coupling
     /// entry that is itself tiny would be no corruption at all.)
     #[test]
-    fn a_corrupted_stiffness_entry_is_detected(model in random::model(random::Damping::Either), (left, right) in profiles(), pick in 0..1000usize) {
-        let system = System::new(&model);
-        let Some(chosen) = every_channel(&model, &system) else { return Err(TestCaseError::reject("no statics")) };
-        let run = scenario(&model, left, right);
-        let signals = run.signals(&model);
-        let grid = Grid { step: run.step, count: run.sample_count() };
-        let Some((closed, _)) = closed_form(&system, &signals, grid, &chosen) else { return Err(TestCaseError::reject("refused")) };
+    fn a_corrupted_stiffness_entry_is_detected(file in random::model_file(random::Damping::Either), (left, right) in profiles(), pick in 0..1000usize) {
+        let Case { system, chosen, signals, closed, .. } = case(&file, left, right)?;
         // Corrupt the coupling of two DOFs the track moves (a DOF it leaves at
         // rest cannot show anything wrong with it).
         let n = system.len();

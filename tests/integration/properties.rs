@@ -23,6 +23,36 @@ fn close(a: f64, b: f64, scale: f64) -> bool {
     (a - b).abs() <= 1e-12 * scale.max(1.0)
 }
 
+/// One random edit: overwrite a byte, cut the text, delete a byte, or swap
+/// two tokens.
+type Edit = (prop::sample::Index, prop::sample::Index, u8, u8);
+
+fn edits() -> impl Strategy<Value = Vec<Edit>> {
+    proptest::collection::vec(
+        (any::<prop::sample::Index>(), any::<prop::sample::Index>(), any::<u8>(), 0..4u8),
+        1..4,
+    )
+}
+
+/// The text after the edits, as the reader would see it.
+fn mangle(mut bytes: Vec<u8>, edits: Vec<Edit>) -> String {
+    for (index, other, byte, kind) in edits {
+        if bytes.is_empty() {
+            break;
+        }
+        let at = index.index(bytes.len());
+        match kind {
+            0 => bytes[at] = byte,
+            1 => bytes.truncate(at),
+            2 => {
+                bytes.remove(at);
+            }
+            _ => bytes = swap_tokens(&bytes, at, other.index(bytes.len())),
+        }
+    }
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
 /// The text with the tokens (runs of non-space bytes) around `first` and
 /// `second` exchanged: `mass: 10.0, jx:` can become `jx: 10.0, mass:`.
 fn swap_tokens(bytes: &[u8], first: usize, second: usize) -> Vec<u8> {
@@ -116,20 +146,9 @@ proptest! {
     #[test]
     fn mangled_model_files_give_errors_not_panics(
         stem in proptest::sample::select(catalogue::MODELS),
-        edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<prop::sample::Index>(), any::<u8>(), 0..4u8), 1..4),
+        edits in edits(),
     ) {
-        let mut bytes = catalogue::model_text(stem).into_bytes();
-        for (index, other, byte, kind) in edits {
-            let at = index.index(bytes.len());
-            match kind {
-                0 => bytes[at] = byte,
-                1 => bytes.truncate(at),
-                2 => { bytes.remove(at); }
-                _ => bytes = swap_tokens(&bytes, at, other.index(bytes.len())),
-            }
-            if bytes.is_empty() { break; }
-        }
-        let text = String::from_utf8_lossy(&bytes).into_owned();
+        let text = mangle(catalogue::model_text(stem).into_bytes(), edits);
         // Ok or located errors; a panic fails the test.
         if let Err(errors) = Model::from_ron(stem, &text) {
             prop_assert!(!errors.0.is_empty());
@@ -142,21 +161,10 @@ proptest! {
     #[test]
     fn mangled_scenario_files_give_errors_not_panics(
         stem in proptest::sample::select(catalogue::SCENARIOS.iter().map(|(stem, _)| *stem).collect::<Vec<_>>()),
-        edits in proptest::collection::vec((any::<prop::sample::Index>(), any::<prop::sample::Index>(), any::<u8>(), 0..4u8), 1..4),
+        edits in edits(),
     ) {
         let model = catalogue::model("wagon");
-        let mut bytes = std::fs::read(catalogue::scenario_path(stem)).expect("read");
-        for (index, other, byte, kind) in edits {
-            let at = index.index(bytes.len());
-            match kind {
-                0 => bytes[at] = byte,
-                1 => bytes.truncate(at),
-                2 => { bytes.remove(at); }
-                _ => bytes = swap_tokens(&bytes, at, other.index(bytes.len())),
-            }
-            if bytes.is_empty() { break; }
-        }
-        let text = String::from_utf8_lossy(&bytes).into_owned();
+        let text = mangle(std::fs::read(catalogue::scenario_path(stem)).expect("read"), edits);
         if let Err(errors) = Scenario::from_ron(stem, &text, &model) {
             prop_assert!(!errors.0.is_empty());
             for error in &errors.0 {
