@@ -6,13 +6,17 @@
 //!
 //! Extremes are taken over the output grid and both limits of every
 //! breakpoint in the record: the largest unloading of a wheel often sits
-//! exactly at a wedge's drop, between two samples. Contact-loss boundaries
-//! are refined from the grid by bisection on the exact response to the
-//! resolution of f64 time.
+//! exactly at a wedge's drop, between two samples. For the wheels, each
+//! sampled local minimum of the force is then refined on the exact response
+//! (golden section), so a wheel's smallest force is exact and a loss of
+//! contact that begins and ends between two samples is found too.
+//! Contact-loss boundaries are refined by bisection on the exact response to
+//! the resolution of f64 time.
 
 use railmodal_assembly::{Channel, Response};
 
 use crate::evaluate::Grid;
+use crate::map::OutputMap;
 use crate::trajectory::{Instant, Side, Trajectory};
 
 /// The extremes of one channel.
@@ -146,9 +150,10 @@ pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]
         .enumerate()
         .map(|(c, channel)| {
             let values = &series[c];
-            let value_at = |time: f64| {
-                trajectory.evaluate(&[Instant::at(time)], std::slice::from_ref(channel)).values[(0, 0)]
-            };
+            // The channel's map is built once: the refinements below evaluate
+            // it thousands of times.
+            let map = OutputMap::new(trajectory.basis(), std::slice::from_ref(channel));
+            let value_at = |time: f64| map.apply(&trajectory.state(Instant::at(time)))[0];
             let mut losses = Vec::new();
             let mut start: Option<f64> = None;
             for i in 0..values.len() {
@@ -175,19 +180,66 @@ pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]
             if let Some(begin) = start {
                 losses.push(ContactLoss { start: begin, end: grid.end(), open: true });
             }
+            // Between samples: each sampled local minimum is refined on the
+            // exact response, so the smallest force is not the grid's, and a
+            // dip below zero that falls between two samples is found.
+            let (mut minimum_force, mut time_of_minimum) = (extremes[c].minimum, extremes[c].time_of_minimum);
+            for i in 1..values.len().saturating_sub(1) {
+                let (before, here, after) = (instants[i - 1], instants[i], instants[i + 1]);
+                let local = values[i] < values[i - 1] && values[i] <= values[i + 1];
+                if !local || before.time >= here.time || here.time >= after.time {
+                    continue;
+                }
+                let (time, force) = golden_minimum(&value_at, before.time, after.time);
+                if force < minimum_force {
+                    (minimum_force, time_of_minimum) = (force, time);
+                }
+                if force < 0.0 && values[i - 1] >= 0.0 && values[i] >= 0.0 && values[i + 1] >= 0.0 {
+                    let bottom = Instant::at(time);
+                    losses.push(ContactLoss {
+                        start: crossing(&value_at, before, bottom, true),
+                        end: crossing(&value_at, bottom, after, false),
+                        open: false,
+                    });
+                }
+            }
+            losses.sort_by(|a, b| a.start.total_cmp(&b.start));
             let static_force = channel.row.constant;
-            let minimum = extremes[c];
             WheelContact {
                 channel: channel.name.clone(),
                 static_force,
-                minimum_force: minimum.minimum,
-                time_of_minimum: minimum.time_of_minimum,
-                unloading_ratio: (static_force > 0.0)
-                    .then(|| (static_force - minimum.minimum) / static_force),
+                minimum_force,
+                time_of_minimum,
+                unloading_ratio: (static_force > 0.0).then(|| (static_force - minimum_force) / static_force),
                 losses,
             }
         })
         .collect()
+}
+
+/// The minimum of `value_at` on [low, high] by golden-section search (the
+/// bracket holds one sampled local minimum and no breakpoint), to 10⁻¹⁰ s:
+/// near a smooth minimum the value is then exact to far below rounding.
+fn golden_minimum(value_at: &dyn Fn(f64) -> f64, mut low: f64, mut high: f64) -> (f64, f64) {
+    const RATIO: f64 = 0.618_033_988_749_894_8; // (√5 − 1)/2
+    let mut left = high - RATIO * (high - low);
+    let mut right = low + RATIO * (high - low);
+    let (mut f_left, mut f_right) = (value_at(left), value_at(right));
+    for _ in 0..80 {
+        if high - low <= 1e-10 * high.abs().max(1.0) {
+            break;
+        }
+        if f_left <= f_right {
+            (high, right, f_right) = (right, left, f_left);
+            left = high - RATIO * (high - low);
+            f_left = value_at(left);
+        } else {
+            (low, left, f_left) = (left, right, f_right);
+            right = low + RATIO * (high - low);
+            f_right = value_at(right);
+        }
+    }
+    if f_left <= f_right { (left, f_left) } else { (right, f_right) }
 }
 
 /// Where the force changes sign between two inspection points: at the jump

@@ -330,3 +330,45 @@ fn the_wedge_drop_changes_the_slope_undamped_and_the_velocity_damped() {
         }
     }
 }
+
+/// The wheels' contact summary does not depend on the grid: on a 10 ms grid
+/// (seven samples per period of the fastest mode) the smallest force, when
+/// it occurs, and every interval of lost contact are those of the 1 ms grid,
+/// because each sampled minimum is refined on the exact response.
+#[test]
+fn wheel_contact_is_found_between_samples() {
+    let model = catalogue::model("wagon-B");
+    let scenario = catalogue::scenario("wedges-III", &model);
+    let system = System::new(&model);
+    let basis = ModalBasis::new(&system).expect("basis");
+    let forces = forces_of_wheels(&model, &system);
+    let trajectory = Trajectory::new(&basis, &scenario.signals(&model), 10.0);
+    let fine = wheel_contact(&trajectory, Grid { step: 0.001, count: 10_001 }, &forces);
+    let coarse = wheel_contact(&trajectory, Grid { step: 0.01, count: 1_001 }, &forces);
+    for (f, c) in fine.iter().zip(&coarse) {
+        let scale = f.static_force;
+        assert!(
+            (f.minimum_force - c.minimum_force).abs() <= 1e-9 * scale,
+            "{}: {} vs {}",
+            f.channel,
+            f.minimum_force,
+            c.minimum_force
+        );
+        assert!(
+            (f.time_of_minimum - c.time_of_minimum).abs() <= 1e-6,
+            "{}: at {} vs {}",
+            f.channel,
+            f.time_of_minimum,
+            c.time_of_minimum
+        );
+        assert_eq!(f.losses.len(), c.losses.len(), "{}: {:?} vs {:?}", f.channel, f.losses, c.losses);
+        for (a, b) in f.losses.iter().zip(&c.losses) {
+            assert!(
+                (a.start - b.start).abs() <= 1e-9 && (a.end - b.end).abs() <= 1e-9,
+                "{}: {a:?} vs {b:?}",
+                f.channel
+            );
+        }
+    }
+    assert!(fine.iter().any(|w| w.losses.len() > 1), "B-III loses contact repeatedly");
+}
