@@ -88,7 +88,7 @@ fn main() -> ExitCode {
             let request = commands::verify::VerifyRequest {
                 method: *method,
                 tolerance: *tolerance,
-                rk45_tolerance: Some(*rk45_tolerance),
+                rk45_tolerance: *rk45_tolerance,
                 step: *step,
                 format: *format,
             };

@@ -161,8 +161,10 @@ pub(crate) fn run(model_path: &Path, scenario_path: &Path, request: &Request) ->
 
     let text = if request.summary {
         // Extremes over the grid whatever --at asked for: they describe the run.
-        let sampled = if instants.is_some() { trajectory.sample(grid, &chosen) } else { response.clone() };
-        let peaks = extremes(&trajectory, grid, &sampled);
+        let peaks = match &instants {
+            Some(_) => extremes(&trajectory, grid, &trajectory.sample(grid, &chosen)),
+            None => extremes(&trajectory, grid, &response),
+        };
         match request.format {
             RespondFormat::Json => json_text(&summary.json(&chosen, Some(&peaks))),
             _ => summary.text(&chosen, Some(&peaks)),

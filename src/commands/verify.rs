@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use railmodal_assembly::{Channel, Response, System, channels, static_equilibrium};
+use railmodal_assembly::{Channel, ChannelDifference, Response, System, channels, static_equilibrium};
 use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
 use railmodal_model::{Model, Scenario, Signal};
 use railmodal_timestep::{Method, Statistics, integrate};
@@ -27,32 +27,6 @@ const MAX_SAMPLES: usize = 2_000_000;
 /// undamped wagon's 30 s of free oscillation is the hardest), ten times
 /// inside the default `--tolerance` 10⁻⁶.
 pub(crate) const DEFAULT_RK45_TOLERANCE: f64 = 1e-10;
-
-/// The largest difference of one channel.
-pub(crate) struct Difference {
-    pub(crate) name: String,
-    pub(crate) unit: &'static str,
-    pub(crate) peak: f64,
-    pub(crate) max_abs: f64,
-    pub(crate) max_relative: f64,
-    pub(crate) time: f64,
-}
-
-/// Per channel: [`Response::compare`] with the channel's name and unit.
-pub(crate) fn differences(closed: &Response, stepped: &Response) -> Vec<Difference> {
-    closed
-        .compare(stepped)
-        .into_iter()
-        .map(|d| Difference {
-            name: closed.channels[d.channel].name.clone(),
-            unit: closed.channels[d.channel].unit,
-            peak: d.peak,
-            max_abs: d.max_abs,
-            max_relative: d.max_relative,
-            time: d.time,
-        })
-        .collect()
-}
 
 /// A model and scenario ready for both paths.
 struct Case {
@@ -106,14 +80,9 @@ impl Case {
     }
 }
 
-fn method_of(
-    method: StepperMethod,
-    tolerance: Option<f64>,
-    step: Option<f64>,
-    scenario: &Scenario,
-) -> Method {
+fn method_of(method: StepperMethod, tolerance: f64, step: Option<f64>, scenario: &Scenario) -> Method {
     match method {
-        StepperMethod::Rk45 => Method::Rk45 { tolerance: tolerance.unwrap_or(DEFAULT_RK45_TOLERANCE) },
+        StepperMethod::Rk45 => Method::Rk45 { tolerance },
         // A tenth of the output step resolves the wagon's modes (up to
         // about 15 Hz) with hundreds of steps per period.
         StepperMethod::Newmark => Method::Newmark { step: step.unwrap_or(scenario.step / 10.0) },
@@ -124,7 +93,7 @@ fn method_of(
 pub(crate) struct VerifyRequest {
     pub(crate) method: StepperMethod,
     pub(crate) tolerance: f64,
-    pub(crate) rk45_tolerance: Option<f64>,
+    pub(crate) rk45_tolerance: f64,
     pub(crate) step: Option<f64>,
     pub(crate) format: Format,
 }
@@ -150,7 +119,8 @@ pub(crate) fn verify(
     let clock = std::time::Instant::now();
     let (stepped, statistics) = case.stepped(method)?;
     let seconds = clock.elapsed().as_secs_f64();
-    let differences = differences(&closed, &stepped);
+    let differences = closed.compare(&stepped);
+    let channel = |d: &ChannelDifference| &closed.channels[d.channel];
     let worst = differences.iter().max_by(|a, b| a.max_relative.total_cmp(&b.max_relative));
     let max_relative = worst.map_or(0.0, |d| d.max_relative);
     let max_abs = differences.iter().fold(0.0f64, |m, d| m.max(d.max_abs));
@@ -168,7 +138,7 @@ pub(crate) fn verify(
             "passed": passed,
             "max_abs_difference": max_abs,
             "max_relative_difference": max_relative,
-            "worst_channel": worst.map(|d| d.name.clone()),
+            "worst_channel": worst.map(|d| channel(d).name.clone()),
             "modal_condition_number": condition,
             "samples": case.times.len(),
             "statistics": {
@@ -179,8 +149,8 @@ pub(crate) fn verify(
                 "seconds": seconds,
             },
             "channels": differences.iter().map(|d| json!({
-                "name": d.name,
-                "unit": d.unit,
+                "name": channel(d).name,
+                "unit": channel(d).unit,
                 "peak": d.peak,
                 "max_abs_difference": d.max_abs,
                 "max_relative_difference": d.max_relative,
@@ -193,8 +163,8 @@ pub(crate) fn verify(
                 let _ = writeln!(
                     out,
                     "{},{},{},{},{},{}",
-                    crate::format::csv_field(&d.name),
-                    d.unit,
+                    crate::format::csv_field(&channel(d).name),
+                    channel(d).unit,
                     exact(d.peak),
                     exact(d.max_abs),
                     exact(d.max_relative),
@@ -224,8 +194,8 @@ pub(crate) fn verify(
             let mut table = Table::new(["channel", "unit", "peak", "max |Δ|", "max |Δ|/peak", "at t [s]"]);
             for d in &differences {
                 table.row(vec![
-                    d.name.clone(),
-                    d.unit.to_owned(),
+                    channel(d).name.clone(),
+                    channel(d).unit.to_owned(),
                     significant(d.peak, 4),
                     significant(d.max_abs, 3),
                     significant(d.max_relative, 3),
@@ -237,7 +207,7 @@ pub(crate) fn verify(
                 out,
                 "\nlargest relative difference {} ({}) {} the tolerance {}: {}",
                 significant(max_relative, 3),
-                worst.map_or("—", |d| d.name.as_str()),
+                worst.map_or("—", |d| channel(d).name.as_str()),
                 if passed { "within" } else { "ABOVE" },
                 significant(request.tolerance, 3),
                 if passed { "the two routes agree" } else { "the two routes DISAGREE" }
@@ -290,7 +260,7 @@ pub(crate) fn converge(
             StepperMethod::Rk45 => Method::Rk45 { tolerance: parameter },
         };
         let (stepped, statistics) = case.stepped(method)?;
-        let error = differences(&closed, &stepped).iter().fold(0.0f64, |m, d| m.max(d.max_relative));
+        let error = closed.compare(&stepped).iter().fold(0.0f64, |m, d| m.max(d.max_relative));
         rows.push((parameter, error, statistics));
     }
     // Observed order between consecutive levels: log(e₁/e₂)/log(p₁/p₂) for

@@ -18,7 +18,7 @@
 //! jump Δh of the rail height moves z by `U' Δh` (the impulse rule: the
 //! velocity jumps by `M⁻¹ Be Δh`).
 
-use faer::linalg::solvers::DenseSolveCore;
+use faer::linalg::solvers::{DenseSolveCore, Llt};
 use faer::{Mat, Side, c64};
 use railmodal_assembly::System;
 use railmodal_modal::{Modes, undamped_modes};
@@ -79,7 +79,13 @@ impl ModalBasis {
     pub fn new(system: &System) -> Result<Self, DuhamelError> {
         let modes = undamped_modes(system)?;
         check_frequencies(&modes)?;
-        if system.is_damped() { damped(system, &modes) } else { Ok(undamped(system, &modes)) }
+        let factor =
+            system.mass.llt(Side::Lower).map_err(|_| railmodal_modal::ModalError::MassNotPositiveDefinite)?;
+        if system.is_damped() {
+            damped(system, &modes, &factor)
+        } else {
+            Ok(undamped(system, &modes, &factor))
+        }
     }
 
     /// The number of modal coordinates m.
@@ -129,15 +135,11 @@ fn check_frequencies(modes: &Modes) -> Result<(), DuhamelError> {
     }
 }
 
-fn mass_inverse_times(system: &System, matrix: &Mat<f64>) -> Mat<f64> {
-    // M is positive definite: `undamped_modes` has already factorised it.
-    match system.mass.llt(Side::Lower) {
-        Ok(factor) => faer::linalg::solvers::Solve::solve(&factor, matrix),
-        Err(_) => unreachable!("the mass matrix was factorised by the modal analysis"),
-    }
+fn mass_inverse_times(factor: &Llt<f64>, matrix: &Mat<f64>) -> Mat<f64> {
+    faer::linalg::solvers::Solve::solve(factor, matrix)
 }
 
-fn undamped(system: &System, modes: &Modes) -> ModalBasis {
+fn undamped(system: &System, modes: &Modes, factor: &Llt<f64>) -> ModalBasis {
     let n = system.len();
     let r = system.inputs.len();
     let modal_input = modes.shapes.transpose() * &system.input_stiffness; // Φᵀ Ke
@@ -151,17 +153,15 @@ fn undamped(system: &System, modes: &Modes) -> ModalBasis {
         shapes: Mat::from_fn(n, n, |i, k| c64::new(modes.shapes[(i, k)], 0.0)),
         input: scaled(&modal_input),
         input_rate: scaled(&modal_rate),
-        mass_input: mass_inverse_times(system, &system.input_stiffness),
-        mass_input_rate: mass_inverse_times(system, &system.input_damping),
+        mass_input: mass_inverse_times(factor, &system.input_stiffness),
+        mass_input_rate: mass_inverse_times(factor, &system.input_damping),
         condition: 1.0,
     }
 }
 
-fn damped(system: &System, modes: &Modes) -> Result<ModalBasis, DuhamelError> {
+fn damped(system: &System, modes: &Modes, factor: &Llt<f64>) -> Result<ModalBasis, DuhamelError> {
     let n = system.len();
     let r = system.inputs.len();
-    let factor =
-        system.mass.llt(Side::Lower).map_err(|_| railmodal_modal::ModalError::MassNotPositiveDefinite)?;
     let lower = factor.L().to_owned();
     // L⁻¹ X L⁻ᵀ for symmetric X, and L⁻¹ X.
     let left = |matrix: &Mat<f64>| {
@@ -239,8 +239,8 @@ fn damped(system: &System, modes: &Modes) -> Result<ModalBasis, DuhamelError> {
         shapes: Mat::from_fn(n, kept.len(), |i, k| c64::new(shapes_re[(i, k)], shapes_im[(i, k)])),
         input: forcing(&system.input_stiffness),
         input_rate: forcing(&system.input_damping),
-        mass_input: mass_inverse_times(system, &system.input_stiffness),
-        mass_input_rate: mass_inverse_times(system, &system.input_damping),
+        mass_input: mass_inverse_times(factor, &system.input_stiffness),
+        mass_input_rate: mass_inverse_times(factor, &system.input_damping),
         condition,
     })
 }

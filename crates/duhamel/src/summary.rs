@@ -113,6 +113,11 @@ fn inspected(trajectory: &Trajectory<'_>, grid: Grid, response: &Response) -> (V
 /// `trajectory`), including both limits at every breakpoint.
 pub fn extremes(trajectory: &Trajectory<'_>, grid: Grid, response: &Response) -> Vec<Extremes> {
     let (instants, series) = inspected(trajectory, grid, response);
+    extremes_of(&instants, &series)
+}
+
+/// Each series' extremes over its inspection points.
+fn extremes_of(instants: &[Instant], series: &[Vec<f64>]) -> Vec<Extremes> {
     series
         .iter()
         .map(|values| {
@@ -144,7 +149,7 @@ pub fn extremes(trajectory: &Trajectory<'_>, grid: Grid, response: &Response) ->
 pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -> Vec<WheelContact> {
     let response = trajectory.sample(grid, forces);
     let (instants, series) = inspected(trajectory, grid, &response);
-    let extremes = extremes(trajectory, grid, &response);
+    let extremes = extremes_of(&instants, &series);
     forces
         .iter()
         .enumerate()

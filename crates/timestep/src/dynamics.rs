@@ -104,8 +104,12 @@ pub(crate) struct Interval {
 }
 
 impl Interval {
-    pub(crate) fn heights_at(&self, t: f64) -> Vec<f64> {
-        self.heights.iter().zip(&self.rates).map(|(h, rate)| h + rate * (t - self.start)).collect()
+    /// h(t) into `out` (r): the steppers call this several times a step, so
+    /// it writes into their buffer rather than allocating.
+    pub(crate) fn heights_into(&self, t: f64, out: &mut [f64]) {
+        for ((value, h), rate) in out.iter_mut().zip(&self.heights).zip(&self.rates) {
+            *value = h + rate * (t - self.start);
+        }
     }
 }
 

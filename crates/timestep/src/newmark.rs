@@ -88,10 +88,12 @@ pub(crate) fn integrate(
         let mut rhs = Mat::<f64>::zeros(n, 1);
         let (mut q_new, mut v_new, mut a_new) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let (mut q_predicted, mut v_predicted) = (vec![0.0; n], vec![0.0; n]);
+        let (mut heights, mut sample_heights) = (vec![0.0; dynamics.r], vec![0.0; dynamics.r]);
+        let (mut qs, mut vs, mut accelerations) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         for step in 0..steps {
             let t0 = interval.start + step as f64 * h;
             let t1 = if step + 1 == steps { interval.end } else { interval.start + (step + 1) as f64 * h };
-            let heights = interval.heights_at(t1);
+            interval.heights_into(t1, &mut heights);
             for i in 0..n {
                 q_predicted[i] = q[i] + h * v[i] + (0.5 - BETA) * h * h * a[i];
                 v_predicted[i] = v[i] + (1.0 - GAMMA) * h * a[i];
@@ -108,9 +110,9 @@ pub(crate) fn integrate(
                 }
                 rhs[(i, 0)] = value;
             }
-            let solution = factors[factor].1.solve(&rhs);
+            factors[factor].1.solve_in_place(rhs.as_mut());
             for i in 0..n {
-                a_new[i] = solution[(i, 0)];
+                a_new[i] = rhs[(i, 0)];
                 q_new[i] = q_predicted[i] + BETA * h * h * a_new[i];
                 v_new[i] = v_predicted[i] + GAMMA * h * a_new[i];
             }
@@ -123,12 +125,13 @@ pub(crate) fn integrate(
                     break;
                 }
                 let theta = ((time - t0) / (t1 - t0)).clamp(0.0, 1.0);
-                let qs: Vec<f64> =
-                    (0..n).map(|i| hermite(theta, h, q[i], v[i], q_new[i], v_new[i])).collect();
-                let vs: Vec<f64> =
-                    (0..n).map(|i| hermite(theta, h, v[i], a[i], v_new[i], a_new[i])).collect();
-                let acc: Vec<f64> = (0..n).map(|i| a[i] + theta * (a_new[i] - a[i])).collect();
-                recorder.record(&qs, &vs, &acc, &interval.heights_at(time), &interval.rates);
+                for i in 0..n {
+                    qs[i] = hermite(theta, h, q[i], v[i], q_new[i], v_new[i]);
+                    vs[i] = hermite(theta, h, v[i], a[i], v_new[i], a_new[i]);
+                    accelerations[i] = a[i] + theta * (a_new[i] - a[i]);
+                }
+                interval.heights_into(time, &mut sample_heights);
+                recorder.record(&qs, &vs, &accelerations, &sample_heights, &interval.rates);
             }
             std::mem::swap(&mut q, &mut q_new);
             std::mem::swap(&mut v, &mut v_new);

@@ -44,13 +44,51 @@ const MAX_STEPS: u64 = 50_000_000;
 /// `integrate`), the same as `railmodal_assembly::PEAK_FLOOR`.
 const ABSOLUTE_FRACTION: f64 = railmodal_assembly::PEAK_FLOOR;
 
-/// `y' = f(t, y)` on one interval, `y = (q, v)`.
-fn derivative(dynamics: &Dynamics, interval: &Interval, t: f64, y: &[f64], out: &mut [f64]) {
+/// `y' = f(t, y)` on one interval, `y = (q, v)`; `heights` is scratch (r).
+fn derivative(
+    dynamics: &Dynamics,
+    interval: &Interval,
+    t: f64,
+    y: &[f64],
+    heights: &mut [f64],
+    out: &mut [f64],
+) {
     let n = dynamics.n;
     out[..n].copy_from_slice(&y[n..]);
-    let heights = interval.heights_at(t);
+    interval.heights_into(t, heights);
     let (q, v) = y.split_at(n);
-    dynamics.acceleration(q, v, &heights, &interval.rates, &mut out[n..]);
+    dynamics.acceleration(q, v, heights, &interval.rates, &mut out[n..]);
+}
+
+/// Scratch for recording samples: the state, the acceleration, the heights.
+struct Scratch {
+    state: Vec<f64>,
+    acceleration: Vec<f64>,
+    heights: Vec<f64>,
+}
+
+/// Records every requested time up to `until` (and at it when `inclusive`)
+/// from `state`, which fills the state (q, v) at a time.
+fn record_until(
+    dynamics: &Dynamics,
+    interval: &Interval,
+    recorder: &mut Recorder<'_>,
+    scratch: &mut Scratch,
+    until: f64,
+    inclusive: bool,
+    state: &dyn Fn(f64, &mut [f64]),
+) {
+    let n = dynamics.n;
+    while let Some(time) = recorder.next_time() {
+        if time > until || (!inclusive && time == until) {
+            break;
+        }
+        state(time, &mut scratch.state);
+        interval.heights_into(time, &mut scratch.heights);
+        let (q, v) = scratch.state.split_at(n);
+        dynamics.acceleration(q, v, &scratch.heights, &interval.rates, &mut scratch.acceleration);
+        recorder.record(q, v, &scratch.acceleration, &scratch.heights, &interval.rates);
+    }
 }
 
 /// Integrates over every interval and records the response.
@@ -79,33 +117,22 @@ pub(crate) fn integrate(
     let mut stage = vec![0.0; size];
     let mut next = vec![0.0; size];
     let mut dense = vec![vec![0.0; size]; 5];
+    let mut heights = vec![0.0; dynamics.r];
+    let mut scratch =
+        Scratch { state: vec![0.0; size], acceleration: vec![0.0; n], heights: vec![0.0; dynamics.r] };
     let last_interval = intervals.len() - 1;
     for (index, interval) in intervals.iter().enumerate() {
         dynamics.impulse(&interval.jumps, &mut y[n..]);
         let last = index == last_interval;
         let mut t = interval.start;
-        let record_until = |recorder: &mut Recorder<'_>,
-                            until: f64,
-                            inclusive: bool,
-                            state: &dyn Fn(f64, &mut [f64])| {
-            let mut scratch = vec![0.0; size];
-            let mut accel = vec![0.0; n];
-            while let Some(time) = recorder.next_time() {
-                if time > until || (!inclusive && time == until) {
-                    break;
-                }
-                state(time, &mut scratch);
-                let heights = interval.heights_at(time);
-                dynamics.acceleration(&scratch[..n], &scratch[n..], &heights, &interval.rates, &mut accel);
-                recorder.record(&scratch[..n], &scratch[n..], &accel, &heights, &interval.rates);
-            }
-        };
         if interval.end <= interval.start {
-            let state = y.clone();
-            record_until(recorder, interval.start, true, &|_, out| out.copy_from_slice(&state));
+            let state = &y;
+            record_until(dynamics, interval, recorder, &mut scratch, interval.start, true, &|_, out| {
+                out.copy_from_slice(state)
+            });
             continue;
         }
-        derivative(dynamics, interval, t, &y, &mut k[0]);
+        derivative(dynamics, interval, t, &y, &mut heights, &mut k[0]);
         statistics.evaluations += 1;
         let mut previous_error: f64 = 1e-4;
         let mut rejected_last = false;
@@ -128,7 +155,7 @@ pub(crate) fn integrate(
                 for i in 0..size {
                     stage[i] = y[i] + this * (0..s).map(|j| A[s][j] * k[j][i]).sum::<f64>();
                 }
-                derivative(dynamics, interval, t + C[s] * this, &stage, &mut k[s]);
+                derivative(dynamics, interval, t + C[s] * this, &stage, &mut heights, &mut k[s]);
             }
             statistics.evaluations += 6;
             // The 5th-order solution is the last stage's argument (FSAL).
@@ -157,18 +184,26 @@ pub(crate) fn integrate(
                 }
                 let start_time = t;
                 let dense_ref = &dense;
-                record_until(recorder, end_time, reaches_end && last, &|time, out| {
-                    let theta = ((time - start_time) / this).clamp(0.0, 1.0);
-                    let rest = 1.0 - theta;
-                    for i in 0..size {
-                        out[i] = dense_ref[0][i]
-                            + theta
-                                * (dense_ref[1][i]
-                                    + rest
-                                        * (dense_ref[2][i]
-                                            + theta * (dense_ref[3][i] + rest * dense_ref[4][i])));
-                    }
-                });
+                record_until(
+                    dynamics,
+                    interval,
+                    recorder,
+                    &mut scratch,
+                    end_time,
+                    reaches_end && last,
+                    &|time, out| {
+                        let theta = ((time - start_time) / this).clamp(0.0, 1.0);
+                        let rest = 1.0 - theta;
+                        for i in 0..size {
+                            out[i] = dense_ref[0][i]
+                                + theta
+                                    * (dense_ref[1][i]
+                                        + rest
+                                            * (dense_ref[2][i]
+                                                + theta * (dense_ref[3][i] + rest * dense_ref[4][i])));
+                        }
+                    },
+                );
                 y.copy_from_slice(&next);
                 let (first, rest) = k.split_at_mut(6);
                 first[0].copy_from_slice(&rest[0]);
