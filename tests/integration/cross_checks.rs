@@ -355,3 +355,27 @@ fn converge_csv_and_plot_and_verify_csv() {
     assert_eq!(bad.status, Some(2));
     assert!(bad.stderr.contains("--tolerance -1 must be a positive number"), "{}", bad.stderr);
 }
+
+/// Out-of-range stepper arguments are errors with exit status 2, before
+/// any output.
+#[test]
+fn stepper_arguments_are_checked() {
+    let (model, scenario) = (model_fixture("quarter"), scenario_fixture("plate-wedge"));
+    let zero = railmodal(["verify", &model, &scenario, "--rk45-tolerance", "0"]);
+    assert_eq!(zero.status, Some(2), "{}", zero.stderr);
+    assert!(zero.stderr.contains("the RK45 tolerance 0e0 must be in (0, 1)"), "{}", zero.stderr);
+    assert!(zero.stdout.is_empty());
+    let step = railmodal(["verify", &model, &scenario, "--method", "newmark", "--step", "-0.001"]);
+    assert_eq!(step.status, Some(2), "{}", step.stderr);
+    assert!(step.stderr.contains("the Newmark step -1e-3 s must be positive"), "{}", step.stderr);
+    let levels = railmodal(["converge", &model, &scenario, "--levels", "1"]);
+    assert_eq!(levels.status, Some(2), "{}", levels.stderr);
+    assert!(levels.stderr.contains("--levels 1 is out of range"), "{}", levels.stderr);
+    let long = crate::support::write_temp(
+        "long",
+        "Scenario(name: \"long\", speed: 1.0, duration: 30.0, step: 1e-5, track: (left: [], right: []))",
+    );
+    let refused = railmodal(["verify", &model, long.to_str().expect("utf-8")]);
+    assert_eq!(refused.status, Some(2), "{}", refused.stderr);
+    assert!(refused.stderr.contains("verify integrates at most 2000000"), "{}", refused.stderr);
+}
