@@ -133,10 +133,16 @@ pub(crate) enum Command {
         /// The scenario file (RON).
         scenario: PathBuf,
         /// Channels to write (comma-separated): groups `all`, `displacement`,
-        /// `velocity`, `acceleration`, `deflection`, `force`, or channel names
-        /// (`body.bounce`, `3L:acceleration`, `primary-11L:force`, …).
+        /// `velocity`, `acceleration`, `deflection`, `force`, `rise`, or
+        /// channel names (`body.bounce`, `3L:acceleration`,
+        /// `primary-11L:force`, `primary-11L:rise`, …).
         #[arg(long, value_delimiter = ',', default_value = "all")]
         outputs: Vec<String>,
+        /// How the wheels meet the rails: `one-sided` (a wheel lifts when
+        /// its force reaches zero and lands again: the physical vehicle) or
+        /// `linear` (every wheel bonded to its rail: the source's model).
+        #[arg(long, value_enum, default_value_t = Contact::OneSided)]
+        contact: Contact,
         /// Evaluate at these times (s, comma-separated) instead of the
         /// scenario's grid; `T-` is the value just before T.
         #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
@@ -306,6 +312,24 @@ pub(crate) enum SweepFormat {
 }
 
 /// The numeric integration scheme of `verify` and `converge`.
+/// How the wheels meet the rails in a time response.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Contact {
+    /// A rail link carries only compression: wheels lift and land.
+    OneSided,
+    /// Every wheel stays bonded to its rail (the source's linear model).
+    Linear,
+}
+
+impl Contact {
+    pub(crate) fn mode(self) -> railmodal_assembly::ContactMode {
+        match self {
+            Contact::OneSided => railmodal_assembly::ContactMode::OneSided,
+            Contact::Linear => railmodal_assembly::ContactMode::Linear,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub(crate) enum StepperMethod {
     /// Dormand–Prince 5(4), adaptive, with dense output.

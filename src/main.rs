@@ -64,6 +64,7 @@ fn main() -> ExitCode {
             model,
             scenario,
             outputs,
+            contact,
             at,
             summary,
             quiet,
@@ -74,6 +75,7 @@ fn main() -> ExitCode {
         } => {
             let request = commands::respond::Request {
                 outputs: outputs.clone(),
+                contact: contact.mode(),
                 at: at.clone(),
                 summary: *summary,
                 quiet: *quiet,

@@ -3,7 +3,9 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use railmodal_assembly::{Channel, Measure, Response, Subject, System, channels, static_equilibrium};
+use railmodal_assembly::{
+    Channel, ContactMode, Measure, Response, Subject, System, channels, static_equilibrium, wheels,
+};
 use railmodal_duhamel::{
     BasisKind, Extremes, Grid, Instant, ModalBasis, Side, Trajectory, WheelContact, extremes, wheel_contact,
 };
@@ -27,6 +29,7 @@ const PLOT_POINTS: usize = 4000;
 /// What the user asked for.
 pub(crate) struct Request {
     pub(crate) outputs: Vec<String>,
+    pub(crate) contact: ContactMode,
     pub(crate) at: Option<Vec<String>>,
     pub(crate) summary: bool,
     pub(crate) quiet: bool,
@@ -37,7 +40,7 @@ pub(crate) struct Request {
 }
 
 /// The channel groups `--outputs` accepts besides channel names.
-const GROUPS: [&str; 6] = ["all", "displacement", "velocity", "acceleration", "deflection", "force"];
+const GROUPS: [&str; 7] = ["all", "displacement", "velocity", "acceleration", "deflection", "force", "rise"];
 
 fn select(all: &[Channel], names: &[String], option: &str) -> Result<Vec<Channel>, Failure> {
     let mut chosen = vec![false; all.len()];
@@ -100,7 +103,11 @@ pub(crate) fn run(model_path: &Path, scenario_path: &Path, request: &Request) ->
     let scenario = input::scenario(scenario_path, model)?;
     let system = System::new(model);
     let statics = static_equilibrium(model, &system).map_err(|error| loaded.failure(error))?;
-    let all = channels(model, &statics);
+    // The linear model's wheels never leave the rail: no rise channels.
+    let all: Vec<Channel> = channels(model, &statics)
+        .into_iter()
+        .filter(|c| request.contact == ContactMode::OneSided || c.measure != Measure::Rise)
+        .collect();
     let chosen = select(&all, &request.outputs, "--outputs")?;
     if chosen.is_empty() {
         return Err(Failure::Argument {
@@ -124,12 +131,19 @@ pub(crate) fn run(model_path: &Path, scenario_path: &Path, request: &Request) ->
     let basis =
         ModalBasis::new(&system).map_err(|error| Failure::Response { file: loaded.file.clone(), error })?;
     let end = instants.iter().flatten().map(|instant| instant.time).fold(grid.end(), f64::max);
-    let trajectory = Trajectory::new(&basis, &scenario.signals(model), end);
+    let signals = scenario.signals(model);
+    let trajectory = match request.contact {
+        ContactMode::Linear => Trajectory::new(&basis, &signals, end),
+        ContactMode::OneSided => {
+            Trajectory::one_sided(&basis, &system, &wheels(model, &statics), &signals, end)
+                .map_err(|error| Failure::Response { file: loaded.file.clone(), error })?
+        }
+    };
     let response = match &instants {
         Some(instants) => trajectory.evaluate(instants, &chosen),
         None => trajectory.sample(grid, &chosen),
     };
-    let wheels: Vec<Channel> = all
+    let wheel_forces: Vec<Channel> = all
         .iter()
         .filter(|c| {
             c.measure == Measure::Force
@@ -137,8 +151,13 @@ pub(crate) fn run(model_path: &Path, scenario_path: &Path, request: &Request) ->
         })
         .cloned()
         .collect();
-    let contact = wheel_contact(&trajectory, grid, &wheels);
+    // The contact summary costs refinements on the exact response: only
+    // when something shows it.
+    let shown = request.summary || !request.quiet || request.format == RespondFormat::Json;
+    let contact = if shown { wheel_contact(&trajectory, grid, &wheel_forces) } else { Vec::new() };
     let summary = Summary {
+        contact_mode: request.contact,
+        events: trajectory.events().iter().filter(|event| event.time <= grid.end()).count(),
         model: &model.name,
         scenario: &scenario.name,
         grid,
@@ -274,6 +293,9 @@ fn json_response(response: &Response, instants: Option<&[Instant]>, summary: &Su
 /// The run's summary: the modal basis, wheel contact, and (with --summary)
 /// every channel's extremes.
 struct Summary<'a> {
+    contact_mode: ContactMode,
+    /// Lift-offs and touchdowns within the grid.
+    events: usize,
     model: &'a str,
     scenario: &'a str,
     grid: Grid,
@@ -292,14 +314,19 @@ impl Summary<'_> {
 
     fn text(&self, chosen: &[Channel], peaks: Option<&[Extremes]>) -> String {
         let mut out = String::new();
+        let contact = match self.contact_mode {
+            ContactMode::OneSided => format!("one-sided contact ({} lift-offs and touchdowns)", self.events),
+            ContactMode::Linear => "linear contact (every wheel bonded)".to_owned(),
+        };
         let _ = writeln!(
             out,
-            "respond: `{}` over `{}`: {} samples, t = 0 … {} s, {} breakpoints; {} (κ = {})",
+            "respond: `{}` over `{}`: {} samples, t = 0 … {} s, {} breakpoints and events; {}; {} (κ = {})",
             self.model,
             self.scenario,
             self.grid.count,
             significant(self.grid.end(), 6),
             self.breakpoints,
+            contact,
             self.basis_name(),
             significant(self.basis.condition, 3)
         );
@@ -324,22 +351,81 @@ impl Summary<'_> {
             table.render(&mut out);
         }
         if !self.contact.is_empty() {
-            let _ = writeln!(out, "\nWheel–rail forces (static + dynamic, compression positive):");
-            let mut table =
-                Table::new(["wheel", "Q₀ [kN]", "Q_min [kN]", "at t [s]", "ΔQ/Q₀", "contact lost"]);
-            for wheel in self.contact {
-                table.row(vec![
-                    wheel.channel.trim_end_matches(":force").to_owned(),
-                    significant(wheel.static_force / 1e3, 5),
-                    significant(wheel.minimum_force / 1e3, 5),
-                    significant(wheel.time_of_minimum, 6),
-                    wheel.unloading_ratio.map_or("—".to_owned(), |ratio| format!("{ratio:.3}")),
-                    losses_text(wheel),
-                ]);
+            match self.contact_mode {
+                ContactMode::OneSided => self.one_sided_table(&mut out),
+                ContactMode::Linear => self.linear_table(&mut out),
             }
-            table.render(&mut out);
         }
         out
+    }
+
+    fn linear_table(&self, out: &mut String) {
+        let _ = writeln!(
+            out,
+            "\nWheel–rail forces (static + dynamic, compression positive; linear: wheels bonded):"
+        );
+        let mut table =
+            Table::new(["wheel", "Q₀ [kN]", "Q_min [kN]", "at t [s]", "ΔQ/Q₀", "rail in tension"]);
+        for wheel in self.contact {
+            table.row(vec![
+                wheel.channel.trim_end_matches(":force").to_owned(),
+                significant(wheel.static_force / 1e3, 5),
+                significant(wheel.minimum_force / 1e3, 5),
+                significant(wheel.time_of_minimum, 6),
+                wheel.unloading_ratio.map_or("—".to_owned(), |ratio| format!("{ratio:.3}")),
+                losses_text(wheel),
+            ]);
+        }
+        table.render(out);
+        if let Some((wheel, start)) = self.first_tension() {
+            let _ = writeln!(
+                out,
+                "\nwarning: the rail pulls wheel `{wheel}` down from t = {} s: a real wheel lifts there, and the \
+                 linear model describes no real vehicle after that instant; rerun with --contact one-sided",
+                significant(start, 9)
+            );
+        }
+    }
+
+    /// The earliest interval of negative force of the linear model.
+    fn first_tension(&self) -> Option<(&str, f64)> {
+        self.contact
+            .iter()
+            .filter_map(|wheel| {
+                wheel.losses.first().map(|loss| (wheel.channel.trim_end_matches(":force"), loss.start))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
+    fn one_sided_table(&self, out: &mut String) {
+        let _ =
+            writeln!(out, "\nWheel–rail contact (one-sided: static + dynamic force, compression positive):");
+        let mut table = Table::new([
+            "wheel",
+            "Q₀ [kN]",
+            "Q_min [kN]",
+            "at t [s]",
+            "ΔQ/Q₀",
+            "flights",
+            "in air [s]",
+            "max rise [mm]",
+            "at t [s]",
+        ]);
+        for wheel in self.contact {
+            let rise = wheel.largest_rise();
+            table.row(vec![
+                wheel.channel.trim_end_matches(":force").to_owned(),
+                significant(wheel.static_force / 1e3, 5),
+                significant(wheel.minimum_force / 1e3, 5),
+                significant(wheel.time_of_minimum, 6),
+                wheel.unloading_ratio.map_or("—".to_owned(), |ratio| format!("{ratio:.3}")),
+                losses_text(wheel),
+                if wheel.losses.is_empty() { "0".to_owned() } else { significant(wheel.time_lost(), 4) },
+                rise.map_or("—".to_owned(), |(rise, _)| significant(rise * 1e3, 4)),
+                rise.map_or("—".to_owned(), |(_, time)| significant(time, 6)),
+            ]);
+        }
+        table.render(out);
     }
 
     fn json(&self, chosen: &[Channel], peaks: Option<&[Extremes]>) -> Value {
@@ -347,16 +433,28 @@ impl Summary<'_> {
             .contact
             .iter()
             .map(|wheel| {
-                json!({
+                let mut value = json!({
                     "link": wheel.channel.trim_end_matches(":force"),
                     "static_force": wheel.static_force,
                     "minimum_force": wheel.minimum_force,
                     "time_of_minimum": wheel.time_of_minimum,
                     "unloading_ratio": wheel.unloading_ratio,
-                    "contact_lost": wheel.losses.iter().map(|loss| json!({
-                        "start": loss.start, "end": loss.end, "until_end_of_record": loss.open,
-                    })).collect::<Vec<_>>(),
-                })
+                    "contact_lost": wheel.losses.iter().map(|loss| {
+                        let mut value = json!({
+                            "start": loss.start, "end": loss.end, "until_end_of_record": loss.open,
+                        });
+                        if let Some((rise, time)) = loss.max_rise {
+                            value["max_rise"] = json!(rise);
+                            value["time_of_max_rise"] = json!(time);
+                        }
+                        value
+                    }).collect::<Vec<_>>(),
+                });
+                if self.contact_mode == ContactMode::OneSided {
+                    value["time_in_air"] = json!(wheel.time_lost());
+                    value["largest_rise"] = json!(wheel.largest_rise().map_or(0.0, |(rise, _)| rise));
+                }
+                value
             })
             .collect();
         let mut value = json!({
@@ -367,6 +465,8 @@ impl Summary<'_> {
             "breakpoints": self.breakpoints,
             "modal_basis": self.basis_name(),
             "modal_condition_number": self.basis.condition,
+            "contact": self.contact_mode.as_str(),
+            "contact_events": self.events,
             "wheels": contact,
         });
         if let Some(peaks) = peaks {
@@ -405,6 +505,8 @@ fn losses_text(wheel: &WheelContact) -> String {
         })
         .collect();
     let more = wheel.losses.len().saturating_sub(3);
+    // Shown as `start–end s` each: lift-off to touchdown (one-sided) or the
+    // interval of tension (linear).
     if more > 0 { format!("{} (+{more} more)", intervals.join(", ")) } else { intervals.join(", ") }
 }
 

@@ -25,6 +25,7 @@ mod scalar;
 mod statics;
 mod symbolic;
 mod system;
+mod wheels;
 
 pub use assemble::{Assembled, OutputRow, assemble, link_deflection_row, point_row, rail_column, sensor_row};
 pub use charpoly::{OverBudget, PENCIL_LIMIT, characteristic_polynomial, pencil_determinant};
@@ -43,3 +44,4 @@ pub use symbolic::{
     ClosedFormPolynomial, Keep, SymbolInfo, Symbolic, SymbolicAssembly, TERM_BUDGET, derived_symbol,
 };
 pub use system::System;
+pub use wheels::{ContactMode, Wheel, wheels};

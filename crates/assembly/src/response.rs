@@ -29,16 +29,20 @@ pub enum Measure {
     /// The total compressive force of a link (static preload + dynamic),
     /// without the impulse a damper passes at a jump of the track height.
     Force,
+    /// A rail link's wheel's rise above its rail (m): zero in contact, and
+    /// always zero in the linear model, whose wheels never leave the rail.
+    Rise,
 }
 
 impl Measure {
     /// Every measure, in channel order.
-    pub const ALL: [Measure; 5] = [
+    pub const ALL: [Measure; 6] = [
         Measure::Displacement,
         Measure::Velocity,
         Measure::Acceleration,
         Measure::Deflection,
         Measure::Force,
+        Measure::Rise,
     ];
 
     /// The lower-case name used in channel names and on the command line.
@@ -49,6 +53,7 @@ impl Measure {
             Measure::Acceleration => "acceleration",
             Measure::Deflection => "deflection",
             Measure::Force => "force",
+            Measure::Rise => "rise",
         }
     }
 }
@@ -83,7 +88,8 @@ pub struct ChannelRow {
 }
 
 impl ChannelRow {
-    fn zero(n: usize, r: usize) -> Self {
+    /// The row of a channel that is identically zero.
+    pub fn zero(n: usize, r: usize) -> Self {
         ChannelRow {
             displacement: vec![0.0; n],
             velocity: vec![0.0; n],
@@ -125,9 +131,14 @@ pub struct Channel {
 
 /// Every channel of `model`, in the order: DOF displacements, velocities and
 /// accelerations; sensor displacements, velocities and accelerations; link
-/// deflections; link forces. The first n are the contract's CSV columns.
+/// deflections; link forces; rail links' wheel rises. The first n are the
+/// contract's CSV columns.
 ///
-/// `statics` gives each link force its preload.
+/// The rows are the linear model's, in which every wheel stays on its rail
+/// (a rise is then identically zero); the one-sided response changes the
+/// rows of a flying wheel's link itself. A link's deflection is its spring's
+/// (the upper end's displacement minus the lower end's: the wheel's, which
+/// is the rail's in contact). `statics` gives each link force its preload.
 pub fn channels(model: &Model, statics: &StaticEquilibrium) -> Vec<Channel> {
     let n = model.dofs.len();
     let r = model.rail_links().len();
@@ -211,6 +222,15 @@ pub fn channels(model: &Model, statics: &StaticEquilibrium) -> Vec<Channel> {
                 row,
             });
         }
+    }
+    for index in model.rail_links() {
+        list.push(Channel {
+            name: format!("{}:{}", model.links[index].name, Measure::Rise.as_str()),
+            measure: Measure::Rise,
+            subject: Subject::Link(index),
+            unit: "m",
+            row: ChannelRow::zero(n, r),
+        });
     }
     list
 }

@@ -17,8 +17,18 @@
 //! In both, `U' h'` is what a damper passes from the rail's rate, and a
 //! jump Δh of the rail height moves z by `U' Δh` (the impulse rule: the
 //! velocity jumps by `M⁻¹ Be Δh`).
+//!
+//! A basis may also have **rigid coordinates**: the one-sided response's
+//! regimes (some wheels off the rail) can leave motions that no spring
+//! resists (a whole vehicle in the air). Such a motion p (the zero-frequency
+//! modes Φ₀, M-orthonormal) obeys `p'' = Φ₀ᵀ f(t)` exactly, a double
+//! integral of a piecewise-linear force; it is propagated as a polynomial,
+//! not as a first-order mode (`q = Re Σ w v z + Φ₀ p`). Its motion must not
+//! deflect a damper either, which [`ModalBasis::for_equations`] checks.
+//! A constant generalised force (the weight a lifted wheel no longer
+//! carries) enters the forcing as [`ModalBasis::load`].
 
-use faer::linalg::solvers::{DenseSolveCore, Llt};
+use faer::linalg::solvers::{DenseSolveCore, Llt, Solve};
 use faer::{Mat, Side, c64};
 use railmodal_assembly::System;
 use railmodal_modal::{Modes, undamped_modes};
@@ -38,6 +48,11 @@ const ZERO_FACTOR: f64 = 1e3;
 /// real (the same rule as `railmodal-modal`'s damped modes).
 const REAL_TOLERANCE: f64 = 1e-10;
 
+/// A rigid motion "deflects no damper" when its modal damping is below
+/// this fraction of the largest: what is left of a flying wheel's damper
+/// after it has been taken out of B is rounding of that size.
+const RIGID_DAMPING: f64 = 1e-9;
+
 /// Which route the basis came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BasisKind {
@@ -45,6 +60,42 @@ pub enum BasisKind {
     Undamped,
     /// Complex state-space modes of a damped model.
     Damped,
+}
+
+/// Linear equations of motion `M q'' + B q' + K q = Ke h + Be h' + f` with
+/// a constant generalised force f: a whole model's (f = 0, from static
+/// equilibrium) or one contact regime's.
+#[derive(Clone, Debug)]
+pub struct Equations {
+    /// M (n × n).
+    pub mass: Mat<f64>,
+    /// B (n × n); exactly zero when nothing is damped.
+    pub damping: Mat<f64>,
+    /// K (n × n).
+    pub stiffness: Mat<f64>,
+    /// Ke (n × r).
+    pub input_stiffness: Mat<f64>,
+    /// Be (n × r).
+    pub input_damping: Mat<f64>,
+    /// f (n), N or N·m.
+    pub load: Vec<f64>,
+    /// Whether any damper acts (B ≠ 0).
+    pub damped: bool,
+}
+
+impl Equations {
+    /// The equations of a whole system from its static equilibrium.
+    pub fn of(system: &System) -> Self {
+        Equations {
+            mass: system.mass.clone(),
+            damping: system.damping.clone(),
+            stiffness: system.stiffness.clone(),
+            input_stiffness: system.input_stiffness.clone(),
+            input_damping: system.input_damping.clone(),
+            load: vec![0.0; system.len()],
+            damped: system.is_damped(),
+        }
+    }
 }
 
 /// The modal form of a system's equations of motion.
@@ -56,17 +107,35 @@ pub struct ModalBasis {
     pub eigenvalues: Vec<c64>,
     /// w_k: 2 for a complex pair kept once, 1 otherwise.
     pub weights: Vec<f64>,
-    /// v_k, one column per mode (n × m): `q = Re Σ w_k v_k z_k`.
+    /// v_k, one column per mode (n × m): `q = Re Σ w_k v_k z_k + Φ₀ p`.
     pub shapes: Mat<c64>,
     /// U (m × r): the rail heights' part of g.
     pub input: Mat<c64>,
     /// U' (m × r): the rail rates' part of g, and the jump of z per unit
     /// jump of a rail height.
     pub input_rate: Mat<c64>,
+    /// The constant force's part of g (m).
+    pub load: Vec<c64>,
     /// M⁻¹ Ke (n × r): the rail heights' direct part of q''.
     pub mass_input: Mat<f64>,
     /// M⁻¹ Be (n × r): the rail rates' direct part of q''.
     pub mass_input_rate: Mat<f64>,
+    /// M⁻¹ f (n): the constant force's direct part of q''.
+    pub mass_load: Vec<f64>,
+    /// `z = projection · (q; q')` (m × 2n): the modal state of a physical
+    /// one.
+    pub projection: Mat<c64>,
+    /// Φ₀ (n × p): the rigid (zero-frequency) modes, M-orthonormal; p = 0
+    /// for a model on its rails.
+    pub rigid: Mat<f64>,
+    /// Φ₀ᵀ M (p × n): the rigid coordinates of a physical state.
+    pub rigid_projection: Mat<f64>,
+    /// Φ₀ᵀ Ke (p × r).
+    pub rigid_input: Mat<f64>,
+    /// Φ₀ᵀ Be (p × r).
+    pub rigid_input_rate: Mat<f64>,
+    /// Φ₀ᵀ f (p).
+    pub rigid_load: Vec<f64>,
     /// κ₂ of the eigenvector matrix in the scaled state (1 for the
     /// undamped route, whose modes are M-orthonormal): the expansion loses
     /// about log₁₀ κ digits.
@@ -75,17 +144,42 @@ pub struct ModalBasis {
 
 impl ModalBasis {
     /// The basis of `system`: the undamped route when it has no dampers,
-    /// the damped route otherwise.
+    /// the damped route otherwise. A zero-frequency mode is refused: on its
+    /// rails a model with a free motion has no static equilibrium to start
+    /// from.
     pub fn new(system: &System) -> Result<Self, DuhamelError> {
         let modes = undamped_modes(system)?;
-        check_frequencies(&modes)?;
-        let factor =
-            system.mass.llt(Side::Lower).map_err(|_| railmodal_modal::ModalError::MassNotPositiveDefinite)?;
-        if system.is_damped() {
-            damped(system, &modes, &factor)
-        } else {
-            Ok(undamped(system, &modes, &factor))
+        let rigid = rigid_count(&modes);
+        if rigid > 0 {
+            let largest = modes.omega_squared.iter().fold(0.0f64, |m, &v| m.max(v));
+            return Err(DuhamelError::ZeroFrequency {
+                mode: 1,
+                omega_squared: modes.omega_squared[0],
+                largest,
+            });
         }
+        Self::from_modes(&Equations::of(system), &modes)
+    }
+
+    /// The basis of any linear equations of motion, rigid motions allowed
+    /// (they become rigid coordinates). `system` gives the DOFs (only its
+    /// size and mass are read besides `equations`).
+    pub fn for_equations(system: &System, equations: &Equations) -> Result<Self, DuhamelError> {
+        let mut reduced = system.clone();
+        reduced.stiffness = equations.stiffness.clone();
+        reduced.mass = equations.mass.clone();
+        let modes = undamped_modes(&reduced)?;
+        Self::from_modes(equations, &modes)
+    }
+
+    fn from_modes(equations: &Equations, modes: &Modes) -> Result<Self, DuhamelError> {
+        let factor = equations
+            .mass
+            .llt(Side::Lower)
+            .map_err(|_| railmodal_modal::ModalError::MassNotPositiveDefinite)?;
+        let rigid = rigid_count(modes);
+        let parts = Parts::new(equations, modes, rigid, &factor);
+        if equations.damped { damped(&parts) } else { Ok(undamped(&parts)) }
     }
 
     /// The number of modal coordinates m.
@@ -108,6 +202,11 @@ impl ModalBasis {
         self.input.ncols()
     }
 
+    /// The number of rigid coordinates p.
+    pub fn rigid_len(&self) -> usize {
+        self.rigid.ncols()
+    }
+
     /// The modal state of the vehicle at rest in static equilibrium on the
     /// rail heights `h`: `z = −Λ⁻¹ U h` (the fixed point of
     /// `z' = Λ z + U h`, which is `q = K⁻¹ Ke h`, `q' = 0`).
@@ -119,93 +218,249 @@ impl ModalBasis {
     pub(crate) fn project(&self, matrix: &Mat<c64>, k: usize, values: &[f64]) -> c64 {
         values.iter().enumerate().fold(c64::new(0.0, 0.0), |sum, (r, &value)| sum + matrix[(k, r)] * value)
     }
+
+    /// The modal and rigid state `(z, p, p')` of a physical state (q, q').
+    pub(crate) fn coordinates(&self, q: &[f64], velocity: &[f64]) -> (Vec<c64>, Vec<f64>, Vec<f64>) {
+        let n = self.dofs();
+        let modal = (0..self.len())
+            .map(|k| {
+                (0..n).fold(c64::new(0.0, 0.0), |sum, i| {
+                    sum + self.projection[(k, i)] * q[i] + self.projection[(k, n + i)] * velocity[i]
+                })
+            })
+            .collect();
+        let rigid = |values: &[f64]| -> Vec<f64> {
+            (0..self.rigid_len())
+                .map(|j| (0..n).map(|i| self.rigid_projection[(j, i)] * values[i]).sum())
+                .collect()
+        };
+        (modal, rigid(q), rigid(velocity))
+    }
+
+    /// The physical state (q, q') of a modal and rigid state.
+    pub(crate) fn physical(&self, modal: &[c64], rigid: &[f64], rigid_rate: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let n = self.dofs();
+        let mut q = vec![0.0; n];
+        let mut velocity = vec![0.0; n];
+        for i in 0..n {
+            for k in 0..self.len() {
+                let term = self.shapes[(i, k)] * modal[k] * self.weights[k];
+                q[i] += term.re;
+                velocity[i] += (term * self.eigenvalues[k]).re;
+            }
+            for j in 0..self.rigid_len() {
+                q[i] += self.rigid[(i, j)] * rigid[j];
+                velocity[i] += self.rigid[(i, j)] * rigid_rate[j];
+            }
+        }
+        (q, velocity)
+    }
 }
 
-fn check_frequencies(modes: &Modes) -> Result<(), DuhamelError> {
+/// How many of the lowest modes have zero frequency.
+fn rigid_count(modes: &Modes) -> usize {
     let n = modes.len();
     let largest = modes.omega_squared.iter().fold(0.0f64, |m, &v| m.max(v));
     let floor = ZERO_FACTOR * n as f64 * f64::EPSILON * largest;
-    match modes.omega_squared.iter().position(|&value| value <= floor) {
-        Some(mode) => Err(DuhamelError::ZeroFrequency {
-            mode: mode + 1,
-            omega_squared: modes.omega_squared[mode],
-            largest,
-        }),
-        None => Ok(()),
+    modes.omega_squared.iter().filter(|&&value| value <= floor).count()
+}
+
+/// What both routes start from: the undamped modes split into rigid and
+/// elastic ones, and the products every route needs.
+struct Parts<'a> {
+    equations: &'a Equations,
+    modes: &'a Modes,
+    /// The number of rigid modes (the lowest p).
+    rigid: usize,
+    /// Φ_e (n × n_e), the elastic modes.
+    elastic: Mat<f64>,
+    /// M Φ (n × n).
+    mass_shapes: Mat<f64>,
+    mass_input: Mat<f64>,
+    mass_input_rate: Mat<f64>,
+    mass_load: Vec<f64>,
+}
+
+impl<'a> Parts<'a> {
+    fn new(equations: &'a Equations, modes: &'a Modes, rigid: usize, factor: &Llt<f64>) -> Self {
+        let n = modes.len();
+        let load = Mat::from_fn(n, 1, |i, _| equations.load[i]);
+        let mass_load = factor.solve(&load);
+        Parts {
+            equations,
+            modes,
+            rigid,
+            elastic: modes.shapes.subcols(rigid, n - rigid).to_owned(),
+            mass_shapes: &equations.mass * &modes.shapes,
+            mass_input: factor.solve(&equations.input_stiffness),
+            mass_input_rate: factor.solve(&equations.input_damping),
+            mass_load: (0..n).map(|i| mass_load[(i, 0)]).collect(),
+        }
+    }
+
+    fn n(&self) -> usize {
+        self.modes.len()
+    }
+
+    /// Φ_eᵀ X for X (n × r).
+    fn elastic_times(&self, matrix: &Mat<f64>) -> Mat<f64> {
+        self.elastic.transpose() * matrix
+    }
+
+    fn elastic_load(&self) -> Vec<f64> {
+        let n = self.n();
+        (0..n - self.rigid)
+            .map(|k| (0..n).map(|i| self.elastic[(i, k)] * self.equations.load[i]).sum())
+            .collect()
+    }
+
+    /// The rigid part of a basis: Φ₀ and its projections.
+    fn fill_rigid(&self, basis: &mut ModalBasis) {
+        let (n, p) = (self.n(), self.rigid);
+        let shapes = self.modes.shapes.subcols(0, p).to_owned();
+        basis.rigid_projection = Mat::from_fn(p, n, |j, i| self.mass_shapes[(i, j)]);
+        basis.rigid_input = shapes.transpose() * &self.equations.input_stiffness;
+        basis.rigid_input_rate = shapes.transpose() * &self.equations.input_damping;
+        basis.rigid_load =
+            (0..p).map(|j| (0..n).map(|i| shapes[(i, j)] * self.equations.load[i]).sum()).collect();
+        basis.rigid = shapes;
+    }
+
+    /// A basis with the given elastic part and the shared pieces.
+    #[allow(clippy::too_many_arguments)]
+    fn basis(
+        &self,
+        kind: BasisKind,
+        eigenvalues: Vec<c64>,
+        weights: Vec<f64>,
+        shapes: Mat<c64>,
+        input: Mat<c64>,
+        input_rate: Mat<c64>,
+        load: Vec<c64>,
+        projection: Mat<c64>,
+        condition: f64,
+    ) -> ModalBasis {
+        let mut basis = ModalBasis {
+            kind,
+            eigenvalues,
+            weights,
+            shapes,
+            input,
+            input_rate,
+            load,
+            mass_input: self.mass_input.clone(),
+            mass_input_rate: self.mass_input_rate.clone(),
+            mass_load: self.mass_load.clone(),
+            projection,
+            rigid: Mat::zeros(0, 0),
+            rigid_projection: Mat::zeros(0, 0),
+            rigid_input: Mat::zeros(0, 0),
+            rigid_input_rate: Mat::zeros(0, 0),
+            rigid_load: Vec::new(),
+            condition,
+        };
+        self.fill_rigid(&mut basis);
+        basis
     }
 }
 
-fn mass_inverse_times(factor: &Llt<f64>, matrix: &Mat<f64>) -> Mat<f64> {
-    faer::linalg::solvers::Solve::solve(factor, matrix)
-}
-
-fn undamped(system: &System, modes: &Modes, factor: &Llt<f64>) -> ModalBasis {
-    let n = system.len();
-    let r = system.inputs.len();
-    let modal_input = modes.shapes.transpose() * &system.input_stiffness; // Φᵀ Ke
-    let modal_rate = modes.shapes.transpose() * &system.input_damping; // Φᵀ Be (0 here)
+fn undamped(parts: &Parts<'_>) -> ModalBasis {
+    let (n, p) = (parts.n(), parts.rigid);
+    let r = parts.equations.input_stiffness.ncols();
+    let omega = &parts.modes.omega[p..];
+    let elastic = n - p;
+    let modal_input = parts.elastic_times(&parts.equations.input_stiffness); // Φᵀ Ke
+    let modal_rate = parts.elastic_times(&parts.equations.input_damping); // Φᵀ Be (0 here)
     let scaled =
-        |matrix: &Mat<f64>| Mat::from_fn(n, r, |k, j| c64::new(0.0, matrix[(k, j)] / modes.omega[k]));
-    ModalBasis {
-        kind: BasisKind::Undamped,
-        eigenvalues: modes.omega.iter().map(|&omega| c64::new(0.0, -omega)).collect(),
-        weights: vec![1.0; n],
-        shapes: Mat::from_fn(n, n, |i, k| c64::new(modes.shapes[(i, k)], 0.0)),
-        input: scaled(&modal_input),
-        input_rate: scaled(&modal_rate),
-        mass_input: mass_inverse_times(factor, &system.input_stiffness),
-        mass_input_rate: mass_inverse_times(factor, &system.input_damping),
-        condition: 1.0,
-    }
+        |matrix: &Mat<f64>| Mat::from_fn(elastic, r, |k, j| c64::new(0.0, matrix[(k, j)] / omega[k]));
+    let load = parts.elastic_load();
+    // z = η + i η'/ω with η = Φᵀ M q.
+    let projection = Mat::from_fn(elastic, 2 * n, |k, i| {
+        if i < n {
+            c64::new(parts.mass_shapes[(i, p + k)], 0.0)
+        } else {
+            c64::new(0.0, parts.mass_shapes[(i - n, p + k)] / omega[k])
+        }
+    });
+    parts.basis(
+        BasisKind::Undamped,
+        omega.iter().map(|&omega| c64::new(0.0, -omega)).collect(),
+        vec![1.0; elastic],
+        Mat::from_fn(n, elastic, |i, k| c64::new(parts.elastic[(i, k)], 0.0)),
+        scaled(&modal_input),
+        scaled(&modal_rate),
+        load.iter().zip(omega).map(|(&f, &omega)| c64::new(0.0, f / omega)).collect(),
+        projection,
+        1.0,
+    )
 }
 
-fn damped(system: &System, modes: &Modes, factor: &Llt<f64>) -> Result<ModalBasis, DuhamelError> {
-    let n = system.len();
-    let r = system.inputs.len();
-    let lower = factor.L().to_owned();
-    // L⁻¹ X L⁻ᵀ for symmetric X, and L⁻¹ X.
-    let left = |matrix: &Mat<f64>| {
-        let mut result = matrix.clone();
-        lower.solve_lower_triangular_in_place(&mut result);
-        result
-    };
-    let congruent = |matrix: &Mat<f64>| {
-        let once = left(matrix);
-        left(&once.transpose().to_owned())
-    };
-    let stiffness = congruent(&system.stiffness);
-    let damping = congruent(&system.damping);
-    let omega_min = modes.omega[0];
-    let omega_max = modes.omega[n - 1];
-    let reference = (omega_min * omega_max).sqrt();
-
-    let state = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+/// The damped route in the undamped modal coordinates η = Φᵀ M q, where
+/// `η'' + C η' + Ω² η = Φᵀ f` with `C = Φᵀ B Φ`: the rigid rows of C must
+/// vanish (a rigid motion deflects no damper), and the elastic part is the
+/// first-order problem `s = (η_e, η_e'/ω_ref)`, `s' = A s + (0; Φ_eᵀ f/ω_ref)`,
+/// `A W = W Λ`, `z = W⁻¹ s`.
+fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
+    let (n, p) = (parts.n(), parts.rigid);
+    let ne = n - p;
+    let r = parts.equations.input_stiffness.ncols();
+    let modal_damping = parts.modes.shapes.transpose() * &parts.equations.damping * &parts.modes.shapes;
+    let largest = (0..n).map(|i| modal_damping[(i, i)].abs()).fold(0.0, f64::max);
+    for j in 0..p {
+        let worst = (0..n).map(|i| modal_damping[(j, i)].abs()).fold(0.0, f64::max);
+        if worst > RIGID_DAMPING * largest {
+            return Err(DuhamelError::DampedRigidMotion { mode: j + 1, damping: worst, largest });
+        }
+    }
+    if ne == 0 {
+        // Nothing elastic: a free body whose dampers all fly.
+        return Ok(parts.basis(
+            BasisKind::Damped,
+            Vec::new(),
+            Vec::new(),
+            Mat::zeros(n, 0),
+            Mat::zeros(0, r),
+            Mat::zeros(0, r),
+            Vec::new(),
+            Mat::zeros(0, 2 * n),
+            1.0,
+        ));
+    }
+    let omega = &parts.modes.omega[p..];
+    let reference = (omega[0] * omega[ne - 1]).sqrt();
+    let state = Mat::from_fn(2 * ne, 2 * ne, |i, j| match (i < ne, j < ne) {
         (true, true) => 0.0,
         (true, false) => {
-            if j - n == i {
+            if j - ne == i {
                 reference
             } else {
                 0.0
             }
         }
-        (false, true) => -stiffness[(i - n, j)] / reference,
-        (false, false) => -damping[(i - n, j - n)],
+        (false, true) => {
+            if i - ne == j {
+                -omega[j] * omega[j] / reference
+            } else {
+                0.0
+            }
+        }
+        (false, false) => -modal_damping[(p + i - ne, p + j - ne)],
     });
     let eigen = state
         .eigen()
         .map_err(|_| DuhamelError::NoConvergence { what: "damped state matrix's eigen decomposition" })?;
-    let values: Vec<c64> = (0..2 * n).map(|i| eigen.S()[i]).collect();
+    let values: Vec<c64> = (0..2 * ne).map(|i| eigen.S()[i]).collect();
     let (kept, columns, kept_columns) = eigenvectors(&state, &values)?;
-    if columns.len() != 2 * n {
+    if columns.len() != 2 * ne {
         return Err(DuhamelError::NoConvergence {
             what: "damped state matrix's eigen decomposition (unpaired roots)",
         });
     }
-    let full = Mat::from_fn(2 * n, 2 * n, |i, j| columns[j][i]);
+    let full = Mat::from_fn(2 * ne, 2 * ne, |i, j| columns[j][i]);
     let singular = full
         .singular_values()
         .map_err(|_| DuhamelError::NoConvergence { what: "singular values of the eigenvector matrix" })?;
-    let condition = singular[0] / singular[2 * n - 1];
+    let condition = singular[0] / singular[2 * ne - 1];
     if condition.is_nan() || condition > CONDITION_LIMIT {
         return Err(DuhamelError::Defective {
             condition,
@@ -215,34 +470,45 @@ fn damped(system: &System, modes: &Modes, factor: &Llt<f64>) -> Result<ModalBasi
         });
     }
     let inverse = full.partial_piv_lu().inverse();
-
-    // g = W⁻¹ (0; L⁻¹ Ke h / ω_ref + L⁻¹ Be h' / ω_ref).
-    let forcing = |matrix: &Mat<f64>| {
-        let reduced = left(matrix);
-        Mat::from_fn(kept.len(), r, |k, j| {
+    let m = kept.len();
+    // g = W⁻¹ (0; Φ_eᵀ X / ω_ref) for the inputs X.
+    let forcing = |modal: &Mat<f64>| {
+        Mat::from_fn(m, modal.ncols(), |k, j| {
             let row = kept_columns[k];
-            (0..n).fold(c64::new(0.0, 0.0), |sum, i| {
-                sum + inverse[(row, n + i)] * (reduced[(i, j)] / reference)
-            })
+            (0..ne)
+                .fold(c64::new(0.0, 0.0), |sum, i| sum + inverse[(row, ne + i)] * (modal[(i, j)] / reference))
         })
     };
-    // q = L⁻ᵀ y, y = the top half of s.
-    let top = Mat::from_fn(n, kept.len(), |i, k| columns[kept_columns[k]][i]);
-    let mut shapes_re = Mat::from_fn(n, kept.len(), |i, k| top[(i, k)].re);
-    let mut shapes_im = Mat::from_fn(n, kept.len(), |i, k| top[(i, k)].im);
-    lower.transpose().solve_upper_triangular_in_place(&mut shapes_re);
-    lower.transpose().solve_upper_triangular_in_place(&mut shapes_im);
-    Ok(ModalBasis {
-        kind: BasisKind::Damped,
-        eigenvalues: kept.iter().map(|&(lambda, _)| lambda).collect(),
-        weights: kept.iter().map(|&(_, weight)| weight).collect(),
-        shapes: Mat::from_fn(n, kept.len(), |i, k| c64::new(shapes_re[(i, k)], shapes_im[(i, k)])),
-        input: forcing(&system.input_stiffness),
-        input_rate: forcing(&system.input_damping),
-        mass_input: mass_inverse_times(factor, &system.input_stiffness),
-        mass_input_rate: mass_inverse_times(factor, &system.input_damping),
+    let load = parts.elastic_load();
+    let load_matrix = Mat::from_fn(ne, 1, |i, _| load[i]);
+    let modal_load = forcing(&load_matrix);
+    // q = Φ_e η_e, η_e = the top half of s.
+    let shapes = Mat::from_fn(n, m, |i, k| {
+        let column = &columns[kept_columns[k]];
+        (0..ne).fold(c64::new(0.0, 0.0), |sum, e| sum + column[e] * parts.elastic[(i, e)])
+    });
+    // z = W⁻¹ (Φ_eᵀ M q; Φ_eᵀ M q' / ω_ref).
+    let projection = Mat::from_fn(m, 2 * n, |k, i| {
+        let row = kept_columns[k];
+        if i < n {
+            (0..ne).fold(c64::new(0.0, 0.0), |sum, e| sum + inverse[(row, e)] * parts.mass_shapes[(i, p + e)])
+        } else {
+            (0..ne).fold(c64::new(0.0, 0.0), |sum, e| {
+                sum + inverse[(row, ne + e)] * (parts.mass_shapes[(i - n, p + e)] / reference)
+            })
+        }
+    });
+    Ok(parts.basis(
+        BasisKind::Damped,
+        kept.iter().map(|&(lambda, _)| lambda).collect(),
+        kept.iter().map(|&(_, weight)| weight).collect(),
+        shapes,
+        forcing(&parts.elastic_times(&parts.equations.input_stiffness)),
+        forcing(&parts.elastic_times(&parts.equations.input_damping)),
+        (0..m).map(|k| modal_load[(k, 0)]).collect(),
+        projection,
         condition,
-    })
+    ))
 }
 
 /// Eigenvalues closer than this fraction of the largest |λ| are one

@@ -42,6 +42,43 @@ pub enum DuhamelError {
         /// Which eigenvalues come closest, if identified.
         detail: String,
     },
+    /// A motion that no spring resists (the vehicle, or part of it, in the
+    /// air) still deflects a damper: it would creep at a rate set by the
+    /// damper, which the closed form's rigid coordinates do not represent.
+    #[error(
+        "rigid mode {mode} of a contact regime is damped (modal damping {damping:e} against {largest:e}): \
+         a motion no spring resists deflects a damper, which the closed form does not integrate"
+    )]
+    DampedRigidMotion {
+        /// 1-based rigid mode.
+        mode: usize,
+        /// Its largest modal damping entry.
+        damping: f64,
+        /// The largest modal damping.
+        largest: f64,
+    },
+    /// The one-sided contact at t = 0 is not the linear static state: a
+    /// wheel would pull the rail (negative force) in the linear static
+    /// equilibrium on the track heights at t = 0.
+    #[error(
+        "wheel `{wheel}` carries {force:.6e} N at t = 0 (tension): the vehicle's static state on this track \
+         is not the linear one, which the one-sided response starts from"
+    )]
+    TensileStart {
+        /// The rail link.
+        wheel: String,
+        /// Its force in the linear static state, N.
+        force: f64,
+    },
+    /// The event search found more contact switches than it allows, or
+    /// could not decide the contact at an instant: the wheels chatter.
+    #[error("{what} at t = {time} s: the contact chatters (the closed form stops here)")]
+    Chattering {
+        /// What went wrong.
+        what: &'static str,
+        /// Where.
+        time: f64,
+    },
     /// An eigen or singular-value decomposition did not converge.
     #[error("the {what} did not converge")]
     NoConvergence {

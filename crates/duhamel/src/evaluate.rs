@@ -16,9 +16,9 @@ use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, Par, c64};
 use railmodal_assembly::{Channel, Response};
 
-use crate::map::{Feature, OutputMap};
+use crate::map::{Feature, OutputMap, maps};
 use crate::phi::exp_phi;
-use crate::trajectory::{Instant, Trajectory, propagate};
+use crate::trajectory::{Instant, Trajectory, propagate, propagate_rigid};
 
 /// Samples per block of the fast path: large enough that the per-block
 /// anchor (one complex exponential per mode) and the matrix product's
@@ -61,10 +61,11 @@ impl Trajectory<'_> {
     /// # Panics
     /// If an instant lies outside the run.
     pub fn evaluate(&self, instants: &[Instant], channels: &[Channel]) -> Response {
-        let map = OutputMap::new(self.basis, channels);
+        let maps = maps(&self.regimes, &self.wheels, channels);
         let mut values = Mat::<f64>::zeros(instants.len(), channels.len());
         for (row, &instant) in instants.iter().enumerate() {
-            for (c, value) in map.apply(&self.state(instant)).into_iter().enumerate() {
+            let state = self.state(instant);
+            for (c, value) in maps[state.regime].apply(&state).into_iter().enumerate() {
                 values[(row, c)] = value;
             }
         }
@@ -105,21 +106,34 @@ impl Trajectory<'_> {
             (grid.count, channels.len()),
             "one row per sample, one column per channel"
         );
-        let map = OutputMap::new(self.basis, channels);
-        let tables: Vec<ModeTable> =
-            self.basis.eigenvalues.iter().map(|&lambda| ModeTable::new(lambda, grid.step)).collect();
-        let mut block = Mat::<f64>::zeros(BLOCK, map.features.len());
+        // Each regime's map, mode tables and block buffer, built when the
+        // run first enters it.
+        let mut prepared: Vec<Option<Prepared>> = (0..self.regimes.len()).map(|_| None).collect();
+        let powers = PowerTable::new(grid.step);
         for (index, anchor) in self.anchors.iter().enumerate() {
             let first = if index == 0 { 0 } else { grid.first_at_or_after(anchor.time) };
             let last = match self.anchors.get(index + 1) {
                 Some(next) => grid.first_at_or_after(next.time),
                 None => grid.count,
             };
+            if first >= last {
+                continue;
+            }
+            let regime = &self.regimes[anchor.regime];
+            let basis = &regime.basis;
+            let Prepared { map, tables, block } = prepared[anchor.regime].get_or_insert_with(|| {
+                let map = OutputMap::new(regime, &self.wheels, channels);
+                let tables =
+                    basis.eigenvalues.iter().map(|&lambda| ModeTable::new(lambda, grid.step)).collect();
+                let block = Mat::<f64>::zeros(BLOCK, map.features.len());
+                Prepared { map, tables, block }
+            });
             let mut start = first;
             while start < last {
                 let length = BLOCK.min(last - start);
                 let tau = start as f64 * grid.step - anchor.time;
-                let state = propagate(self.basis, anchor, tau);
+                let state = propagate(basis, anchor, tau);
+                let (rigid, rigid_rate) = propagate_rigid(anchor, tau);
                 for (column, feature) in map.features.iter().enumerate() {
                     let target = &mut block
                         .col_mut(column)
@@ -131,6 +145,15 @@ impl Trajectory<'_> {
                             let forcing = anchor.forcing[k] + anchor.forcing_slope[k] * tau;
                             let real = matches!(feature, Feature::Real(_));
                             tables[k].fill(target, real, state[k], forcing, anchor.forcing_slope[k]);
+                        }
+                        Feature::Rigid(j) => {
+                            let forcing = anchor.rigid_forcing[j] + anchor.rigid_forcing_slope[j] * tau;
+                            let slope = anchor.rigid_forcing_slope[j];
+                            powers.position(target, rigid[j], rigid_rate[j], forcing, slope);
+                        }
+                        Feature::RigidRate(j) => {
+                            let forcing = anchor.rigid_forcing[j] + anchor.rigid_forcing_slope[j] * tau;
+                            powers.rate(target, rigid_rate[j], forcing, anchor.rigid_forcing_slope[j]);
                         }
                         Feature::Height(r) => {
                             let (height, rate) = (anchor.heights[r] + anchor.rates[r] * tau, anchor.rates[r]);
@@ -157,6 +180,46 @@ impl Trajectory<'_> {
                 }
                 start += length;
             }
+        }
+    }
+}
+
+/// What the fast path keeps per regime.
+struct Prepared {
+    map: OutputMap,
+    tables: Vec<ModeTable>,
+    block: Mat<f64>,
+}
+
+/// `s, s²/2, s³/6` for s = jΔ, j = 0 … BLOCK − 1: the rigid coordinates'
+/// polynomials on a block.
+struct PowerTable {
+    first: Vec<f64>,
+    second: Vec<f64>,
+    third: Vec<f64>,
+}
+
+impl PowerTable {
+    fn new(step: f64) -> Self {
+        let s = |j: usize| j as f64 * step;
+        PowerTable {
+            first: (0..BLOCK).map(s).collect(),
+            second: (0..BLOCK).map(|j| 0.5 * s(j) * s(j)).collect(),
+            third: (0..BLOCK).map(|j| s(j) * s(j) * s(j) / 6.0).collect(),
+        }
+    }
+
+    /// `p + p' s + f s²/2 + f₁ s³/6` into `target`.
+    fn position(&self, target: &mut [f64], p: f64, rate: f64, force: f64, slope: f64) {
+        for (j, value) in target.iter_mut().enumerate() {
+            *value = p + rate * self.first[j] + force * self.second[j] + slope * self.third[j];
+        }
+    }
+
+    /// `p' + f s + f₁ s²/2` into `target`.
+    fn rate(&self, target: &mut [f64], rate: f64, force: f64, slope: f64) {
+        for (j, value) in target.iter_mut().enumerate() {
+            *value = rate + force * self.first[j] + slope * self.second[j];
         }
     }
 }

@@ -49,6 +49,7 @@
 #![deny(missing_docs)]
 
 mod basis;
+mod contact;
 mod error;
 mod evaluate;
 mod map;
@@ -56,7 +57,8 @@ mod phi;
 mod summary;
 mod trajectory;
 
-pub use basis::{BasisKind, CONDITION_LIMIT, ModalBasis};
+pub use basis::{BasisKind, CONDITION_LIMIT, Equations, ModalBasis};
+pub use contact::{ContactEvent, ContactEventKind, MAX_EVENTS, PROBE, Regime};
 pub use error::DuhamelError;
 pub use evaluate::{BLOCK, Grid};
 pub use summary::{ContactLoss, Extremes, WheelContact, extremes, wheel_contact};

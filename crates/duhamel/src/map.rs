@@ -1,16 +1,24 @@
 //! Channels as linear maps of the modal state: every channel is
-//! `Σ_k (a_k Re z_k + b_k Im z_k) + Σ_r (c_r h_r + d_r h'_r) + constant`.
+//! `Σ_k (a_k Re z_k + b_k Im z_k) + Σ_j (c_j p_j + d_j p'_j)
+//! + Σ_r (e_r h_r + f_r h'_r) + constant`.
 //!
-//! With `q = Re Σ w v z`, `q' = Re Σ w v λ z` and
-//! `q'' = Re Σ w v λ² z + M⁻¹ (Ke h + Be h')`, a channel row
+//! With `q = Re Σ w v z + Φ₀ p`, `q' = Re Σ w v λ z + Φ₀ p'` and
+//! `q'' = Re Σ w v λ² z + M⁻¹ (Ke h + Be h' + f)`, a channel row
 //! (coefficients of q, q', q'', h, h') gives the modal coefficient
 //! `c_k = w_k Σ_j (d_j + v_j λ_k + a_j λ_k²) V_jk` and contributes
 //! `Re(c_k z_k) = Re c_k Re z_k − Im c_k Im z_k`.
+//!
+//! In a contact regime with flying wheels, the channels of a flying wheel's
+//! link are not the linear model's rows: its force is zero, its spring's
+//! deflection is the free deflection plus the relaxing part d (a real
+//! modal coordinate of the regime), and its rise is `a·q − h − δ`
+//! ([`Regime::flying_row`]).
 
 use faer::{Mat, c64};
-use railmodal_assembly::Channel;
+use railmodal_assembly::{Channel, ChannelRow, Measure, Subject, Wheel};
 
 use crate::basis::ModalBasis;
+use crate::contact::Regime;
 use crate::trajectory::State;
 
 /// One feature of the modal state and inputs that some channel uses.
@@ -20,10 +28,34 @@ pub(crate) enum Feature {
     Real(usize),
     /// Im z_k.
     Imaginary(usize),
+    /// p_j.
+    Rigid(usize),
+    /// p'_j.
+    RigidRate(usize),
     /// h_r.
     Height(usize),
     /// h'_r.
     Rate(usize),
+}
+
+/// A channel's row in a regime: the linear row, and the coefficient of each
+/// relaxing wheel's d (by modal coordinate).
+#[derive(Clone, Debug)]
+pub(crate) struct RegimeRow {
+    pub row: ChannelRow,
+    pub relaxation: Vec<(usize, f64)>,
+}
+
+/// The row of `channel` in `regime` (whose wheels are `wheels`).
+pub(crate) fn regime_row(regime: &Regime<'_>, wheels: &[Wheel], channel: &Channel) -> RegimeRow {
+    if let Subject::Link(link) = channel.subject
+        && matches!(channel.measure, Measure::Force | Measure::Deflection | Measure::Rise)
+        && let Some(wheel) = wheels.iter().position(|wheel| wheel.link == link)
+        && regime.flying[wheel]
+    {
+        return regime.flying_row(wheels, wheel, channel.measure, channel.row.input.len());
+    }
+    RegimeRow { row: channel.row.clone(), relaxation: Vec::new() }
 }
 
 /// The features the channels use and their coefficients.
@@ -38,17 +70,28 @@ pub(crate) struct OutputMap {
 }
 
 impl OutputMap {
-    pub(crate) fn new(basis: &ModalBasis, channels: &[Channel]) -> Self {
-        let (n, m, r) = (basis.dofs(), basis.len(), basis.inputs());
+    /// The map of `channels` in `regime`.
+    pub(crate) fn new(regime: &Regime<'_>, wheels: &[Wheel], channels: &[Channel]) -> Self {
+        let rows: Vec<RegimeRow> =
+            channels.iter().map(|channel| regime_row(regime, wheels, channel)).collect();
+        Self::of_rows(&regime.basis, &rows)
+    }
+
+    /// The map of rows in a basis.
+    pub(crate) fn of_rows(basis: &ModalBasis, rows: &[RegimeRow]) -> Self {
+        let (n, m, p, r) = (basis.dofs(), basis.len(), basis.rigid_len(), basis.inputs());
         let all: Vec<Feature> = (0..m)
             .map(Feature::Real)
             .chain((0..m).map(Feature::Imaginary))
+            .chain((0..p).map(Feature::Rigid))
+            .chain((0..p).map(Feature::RigidRate))
             .chain((0..r).map(Feature::Height))
             .chain((0..r).map(Feature::Rate))
             .collect();
-        let mut dense = Mat::<f64>::zeros(all.len(), channels.len());
-        for (c, channel) in channels.iter().enumerate() {
-            let row = &channel.row;
+        let mut dense = Mat::<f64>::zeros(all.len(), rows.len());
+        let mut constants = Vec::with_capacity(rows.len());
+        for (c, regime_row) in rows.iter().enumerate() {
+            let row = &regime_row.row;
             for k in 0..m {
                 let lambda = basis.eigenvalues[k];
                 let coefficient = (0..n).fold(c64::new(0.0, 0.0), |sum, j| {
@@ -60,19 +103,32 @@ impl OutputMap {
                 dense[(k, c)] = coefficient.re;
                 dense[(m + k, c)] = -coefficient.im;
             }
+            for &(k, coefficient) in &regime_row.relaxation {
+                dense[(k, c)] += coefficient;
+            }
+            for j in 0..p {
+                let dot =
+                    |coefficients: &[f64]| (0..n).map(|i| coefficients[i] * basis.rigid[(i, j)]).sum::<f64>();
+                dense[(2 * m + j, c)] = dot(&row.displacement);
+                dense[(2 * m + p + j, c)] = dot(&row.velocity);
+            }
             for input in 0..r {
                 let direct =
                     |matrix: &Mat<f64>| (0..n).map(|j| row.acceleration[j] * matrix[(j, input)]).sum::<f64>();
-                dense[(2 * m + input, c)] = row.input[input] + direct(&basis.mass_input);
-                dense[(2 * m + r + input, c)] = row.input_rate[input] + direct(&basis.mass_input_rate);
+                dense[(2 * m + 2 * p + input, c)] = row.input[input] + direct(&basis.mass_input);
+                dense[(2 * m + 2 * p + r + input, c)] =
+                    row.input_rate[input] + direct(&basis.mass_input_rate);
             }
+            // The constant force's direct part of q''.
+            let load: f64 = (0..n).map(|j| row.acceleration[j] * basis.mass_load[j]).sum();
+            constants.push(row.constant + load);
         }
         let used: Vec<usize> =
-            (0..all.len()).filter(|&f| (0..channels.len()).any(|c| dense[(f, c)] != 0.0)).collect();
+            (0..all.len()).filter(|&f| (0..rows.len()).any(|c| dense[(f, c)] != 0.0)).collect();
         OutputMap {
             features: used.iter().map(|&f| all[f]).collect(),
-            coefficients: Mat::from_fn(used.len(), channels.len(), |f, c| dense[(used[f], c)]),
-            constants: channels.iter().map(|channel| channel.row.constant).collect(),
+            coefficients: Mat::from_fn(used.len(), rows.len(), |f, c| dense[(used[f], c)]),
+            constants,
         }
     }
 
@@ -84,6 +140,8 @@ impl OutputMap {
             .map(|feature| match *feature {
                 Feature::Real(k) => state.modal[k].re,
                 Feature::Imaginary(k) => state.modal[k].im,
+                Feature::Rigid(j) => state.rigid[j],
+                Feature::RigidRate(j) => state.rigid_rate[j],
                 Feature::Height(r) => state.heights[r],
                 Feature::Rate(r) => state.rates[r],
             })
@@ -99,4 +157,10 @@ impl OutputMap {
             })
             .collect()
     }
+}
+
+/// One map per regime of a trajectory, for channels evaluated at arbitrary
+/// instants.
+pub(crate) fn maps(regimes: &[Regime<'_>], wheels: &[Wheel], channels: &[Channel]) -> Vec<OutputMap> {
+    regimes.iter().map(|regime| OutputMap::new(regime, wheels, channels)).collect()
 }

@@ -1,8 +1,10 @@
 //! What a researcher reads first: each channel's extremes, and for every
-//! wheel (rail link) its smallest force, largest unloading and the
-//! intervals in which its force would be negative — loss of wheel–rail
-//! contact, which the linear model does not itself represent (it keeps the
-//! wheel on the rail and reports a tensile force instead).
+//! wheel (rail link) its smallest force, largest unloading and its losses
+//! of contact. With one-sided contact these are the flights between the
+//! exact lift-off and touchdown events, each with its largest rise. In the
+//! linear model (every wheel bonded) they are the intervals in which the
+//! rail would have to pull the wheel down (negative force): the linear
+//! response is not the vehicle's after the first of them.
 //!
 //! Extremes are taken over the output grid and both limits of every
 //! breakpoint in the record: the largest unloading of a wheel often sits
@@ -13,10 +15,11 @@
 //! Contact-loss boundaries are refined by bisection on the exact response to
 //! the resolution of f64 time.
 
-use railmodal_assembly::{Channel, Response};
+use railmodal_assembly::{Channel, ChannelRow, ContactMode, Measure, Response, Subject};
 
+use crate::contact::ContactEventKind;
 use crate::evaluate::Grid;
-use crate::map::OutputMap;
+use crate::map::maps;
 use crate::trajectory::{Instant, Side, Trajectory};
 
 /// The extremes of one channel.
@@ -43,15 +46,20 @@ impl Extremes {
     }
 }
 
-/// One interval with a negative wheel force.
+/// One loss of contact: a flight (one-sided contact) or an interval of
+/// negative force (the linear model).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactLoss {
-    /// Where the force falls below zero, s.
+    /// Where the wheel lifts (or the force falls below zero), s.
     pub start: f64,
-    /// Where it is back at zero, s, or the end of the record.
+    /// Where it lands (or the force is back at zero), s, or the end of the
+    /// record.
     pub end: f64,
-    /// Whether the force is still negative at the end of the record.
+    /// Whether the wheel is still off the rail at the end of the record.
     pub open: bool,
+    /// One-sided contact: the largest rise above the rail in the flight, m,
+    /// and when.
+    pub max_rise: Option<(f64, f64)>,
 }
 
 /// One wheel's (rail link's) contact summary.
@@ -68,8 +76,23 @@ pub struct WheelContact {
     /// The largest unloading ratio ΔQ/Q₀ = (Q₀ − Q_min)/Q₀ (≥ 1: contact is
     /// lost); `None` where Q₀ ≤ 0.
     pub unloading_ratio: Option<f64>,
-    /// The intervals of negative force.
+    /// The flights (one-sided) or intervals of negative force (linear).
     pub losses: Vec<ContactLoss>,
+}
+
+impl WheelContact {
+    /// The total time off the rail (one-sided) or in tension (linear), s.
+    pub fn time_lost(&self) -> f64 {
+        self.losses.iter().map(|loss| loss.end - loss.start).sum()
+    }
+
+    /// The largest rise of any flight, m, and when (one-sided contact).
+    pub fn largest_rise(&self) -> Option<(f64, f64)> {
+        self.losses.iter().filter_map(|loss| loss.max_rise).fold(None, |best, (rise, time)| match best {
+            Some((top, _)) if top >= rise => best,
+            _ => Some((rise, time)),
+        })
+    }
 }
 
 /// The points at which a channel is inspected: the grid, and both limits of
@@ -146,7 +169,121 @@ fn extremes_of(instants: &[Instant], series: &[Vec<f64>]) -> Vec<Extremes> {
 
 /// The contact summary of each wheel, given the total-force channels of the
 /// rail links (`forces`, whose constants are the static forces).
+///
+/// With one-sided contact the losses are the flights between the run's
+/// lift-off and touchdown events; the smallest force is then zero, at the
+/// first lift-off.
 pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -> Vec<WheelContact> {
+    if trajectory.contact() == ContactMode::OneSided {
+        let flown: Vec<bool> =
+            forces.iter().map(|channel| !flights(trajectory, channel, grid).is_empty()).collect();
+        if flown.iter().any(|&flown| flown) {
+            let grounded: Vec<Channel> =
+                forces.iter().zip(&flown).filter(|(_, flown)| !**flown).map(|(c, _)| c.clone()).collect();
+            let mut grounded = bonded_contact(trajectory, grid, &grounded).into_iter();
+            return forces
+                .iter()
+                .zip(&flown)
+                .map(|(channel, &flown)| {
+                    if flown {
+                        one_sided_contact(trajectory, grid, channel)
+                    } else {
+                        grounded.next().unwrap_or_else(|| unreachable!("one summary per grounded wheel"))
+                    }
+                })
+                .collect();
+        }
+    }
+    bonded_contact(trajectory, grid, forces)
+}
+
+/// A wheel's flights within the grid, from the run's events: (lift-off,
+/// touchdown or the grid's end, open).
+fn flights(trajectory: &Trajectory<'_>, channel: &Channel, grid: Grid) -> Vec<(f64, f64, bool)> {
+    let Subject::Link(link) = channel.subject else { return Vec::new() };
+    let Some(wheel) = trajectory.wheels().iter().position(|wheel| wheel.link == link) else {
+        return Vec::new();
+    };
+    let mut list = Vec::new();
+    let mut start: Option<f64> = None;
+    for event in trajectory.events().iter().filter(|event| event.wheel == wheel) {
+        if event.time > grid.end() {
+            break;
+        }
+        match (event.kind, start) {
+            (ContactEventKind::LiftOff, None) => start = Some(event.time),
+            (ContactEventKind::Touchdown, Some(begin)) => {
+                list.push((begin, event.time, false));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(begin) = start {
+        list.push((begin, grid.end(), true));
+    }
+    list
+}
+
+/// The summary of a wheel that flies: its flights, each with its largest
+/// rise.
+fn one_sided_contact(trajectory: &Trajectory<'_>, grid: Grid, channel: &Channel) -> WheelContact {
+    let rise = Channel {
+        name: String::new(),
+        measure: Measure::Rise,
+        subject: channel.subject,
+        unit: "m",
+        row: ChannelRow::zero(channel.row.displacement.len(), channel.row.input.len()),
+    };
+    let rise_maps = maps(trajectory.regimes(), trajectory.wheels(), std::slice::from_ref(&rise));
+    let rise_at = |time: f64| {
+        let state = trajectory.state(Instant::at(time));
+        rise_maps[state.regime].apply(&state)[0]
+    };
+    // A scan finer than a tenth of the fastest period, then golden section.
+    let fastest = trajectory
+        .regimes()
+        .iter()
+        .flat_map(|regime| regime.basis.eigenvalues.iter().map(|lambda| lambda.norm()))
+        .fold(1e-9, f64::max);
+    let losses: Vec<ContactLoss> = flights(trajectory, channel, grid)
+        .into_iter()
+        .map(|(start, end, open)| {
+            let pieces = (((end - start) * fastest / 0.6).ceil() as usize).clamp(8, 100_000);
+            let spacing = (end - start) / pieces as f64;
+            let (mut best_time, mut best) = (start, rise_at(start));
+            for i in 1..=pieces {
+                let time = if i == pieces { end } else { start + i as f64 * spacing };
+                let value = rise_at(time);
+                if value > best {
+                    (best_time, best) = (time, value);
+                }
+            }
+            let low = (best_time - spacing).max(start);
+            let high = (best_time + spacing).min(end);
+            let (time, negative) = golden_minimum(&|time| -rise_at(time), low, high);
+            let max_rise = if -negative > best { (-negative, time) } else { (best, best_time) };
+            ContactLoss { start, end, open, max_rise: Some((max_rise.0.max(0.0), max_rise.1)) }
+        })
+        .collect();
+    let static_force = channel.row.constant;
+    WheelContact {
+        channel: channel.name.clone(),
+        static_force,
+        minimum_force: 0.0,
+        time_of_minimum: losses.first().map_or(0.0, |loss| loss.start),
+        unloading_ratio: (static_force > 0.0).then_some(1.0),
+        losses,
+    }
+}
+
+/// The linear model's contact summary (and that of wheels that never lift
+/// in a one-sided run): the smallest force refined between samples, and the
+/// intervals of negative force.
+fn bonded_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -> Vec<WheelContact> {
+    if forces.is_empty() {
+        return Vec::new();
+    }
     let response = trajectory.sample(grid, forces);
     let (instants, series) = inspected(trajectory, grid, &response);
     let extremes = extremes_of(&instants, &series);
@@ -155,10 +292,13 @@ pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]
         .enumerate()
         .map(|(c, channel)| {
             let values = &series[c];
-            // The channel's map is built once: the refinements below evaluate
-            // it thousands of times.
-            let map = OutputMap::new(trajectory.basis(), std::slice::from_ref(channel));
-            let value_at = |time: f64| map.apply(&trajectory.state(Instant::at(time)))[0];
+            // The channel's maps are built once: the refinements below
+            // evaluate them thousands of times.
+            let channel_maps = maps(trajectory.regimes(), trajectory.wheels(), std::slice::from_ref(channel));
+            let value_at = |time: f64| {
+                let state = trajectory.state(Instant::at(time));
+                channel_maps[state.regime].apply(&state)[0]
+            };
             let mut losses = Vec::new();
             let mut start: Option<f64> = None;
             for i in 0..values.len() {
@@ -176,6 +316,7 @@ pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]
                             start: begin,
                             end: crossing(&value_at, instants[i - 1], instants[i], false),
                             open: false,
+                            max_rise: None,
                         });
                         start = None;
                     }
@@ -183,7 +324,7 @@ pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]
                 }
             }
             if let Some(begin) = start {
-                losses.push(ContactLoss { start: begin, end: grid.end(), open: true });
+                losses.push(ContactLoss { start: begin, end: grid.end(), open: true, max_rise: None });
             }
             // Between samples: each sampled local minimum is refined on the
             // exact response, so the smallest force is not the grid's, and a
@@ -205,6 +346,7 @@ pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]
                         start: crossing(&value_at, before, bottom, true),
                         end: crossing(&value_at, bottom, after, false),
                         open: false,
+                        max_rise: None,
                     });
                 }
             }

@@ -11,9 +11,11 @@
 //! each interval adds a few ulps of the state, never a growing phase.
 
 use faer::c64;
+use railmodal_assembly::{ContactMode, Wheel};
 use railmodal_model::Signal;
 
 use crate::basis::ModalBasis;
+use crate::contact::{ContactEvent, Regime};
 use crate::phi::exp_phi;
 
 /// Which limit of a value that jumps at a breakpoint.
@@ -50,42 +52,143 @@ impl Instant {
 /// The modal state of one interval's start.
 #[derive(Clone, Debug)]
 pub(crate) struct Anchor {
-    /// The breakpoint, s.
+    /// The breakpoint or contact event, s.
     pub time: f64,
+    /// The contact regime on the interval (index into the trajectory's
+    /// regimes).
+    pub regime: usize,
     /// z just after it (m).
     pub state: Vec<c64>,
-    /// g₀ = U h + U' h' just after it (m).
+    /// g₀ = U h + U' h' + load just after it (m).
     pub forcing: Vec<c64>,
     /// g₁ = U h' on the interval (m).
     pub forcing_slope: Vec<c64>,
+    /// The rigid coordinates p just after it.
+    pub rigid: Vec<f64>,
+    /// Their rates p'.
+    pub rigid_rate: Vec<f64>,
+    /// p'' = Φ₀ᵀ (Ke h + Be h' + f) just after it.
+    pub rigid_forcing: Vec<f64>,
+    /// The third derivative Φ₀ᵀ Ke h' on the interval.
+    pub rigid_forcing_slope: Vec<f64>,
     /// h just after it (r).
     pub heights: Vec<f64>,
     /// h' on the interval (r).
     pub rates: Vec<f64>,
 }
 
-/// The modal state at every breakpoint of a run from t = 0 to `end`.
+impl Anchor {
+    /// The anchor of a state at `time` with the inputs `heights`, `rates`.
+    pub(crate) fn new(
+        basis: &ModalBasis,
+        regime: usize,
+        time: f64,
+        state: Vec<c64>,
+        (rigid, rigid_rate): (Vec<f64>, Vec<f64>),
+        heights: Vec<f64>,
+        rates: Vec<f64>,
+    ) -> Self {
+        let (forcing, forcing_slope) = (0..basis.len())
+            .map(|k| {
+                let slope = basis.project(&basis.input, k, &rates);
+                (
+                    basis.project(&basis.input, k, &heights)
+                        + basis.project(&basis.input_rate, k, &rates)
+                        + basis.load[k],
+                    slope,
+                )
+            })
+            .unzip();
+        let real = |matrix: &faer::Mat<f64>, j: usize, values: &[f64]| -> f64 {
+            values.iter().enumerate().map(|(r, v)| matrix[(j, r)] * v).sum()
+        };
+        let (rigid_forcing, rigid_forcing_slope) = (0..basis.rigid_len())
+            .map(|j| {
+                (
+                    real(&basis.rigid_input, j, &heights)
+                        + real(&basis.rigid_input_rate, j, &rates)
+                        + basis.rigid_load[j],
+                    real(&basis.rigid_input, j, &rates),
+                )
+            })
+            .unzip();
+        Anchor {
+            time,
+            regime,
+            state,
+            forcing,
+            forcing_slope,
+            rigid,
+            rigid_rate,
+            rigid_forcing,
+            rigid_forcing_slope,
+            heights,
+            rates,
+        }
+    }
+
+    /// h at τ after the anchor.
+    pub(crate) fn heights_at(&self, tau: f64) -> Vec<f64> {
+        self.heights.iter().zip(&self.rates).map(|(h, rate)| h + rate * tau).collect()
+    }
+}
+
+/// The modal state along a run from t = 0 to `end`: at every breakpoint of
+/// the inputs and, with one-sided contact, at every contact event, in the
+/// contact regime that holds from there.
 #[derive(Clone, Debug)]
 pub struct Trajectory<'a> {
-    pub(crate) basis: &'a ModalBasis,
+    pub(crate) regimes: Vec<Regime<'a>>,
     pub(crate) anchors: Vec<Anchor>,
+    pub(crate) wheels: Vec<Wheel>,
+    pub(crate) events: Vec<ContactEvent>,
+    pub(crate) contact: ContactMode,
     end: f64,
 }
 
 /// The modal state and inputs at one instant.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State {
+    /// The contact regime (index into [`Trajectory::regimes`]).
+    pub regime: usize,
     /// z (m).
     pub modal: Vec<c64>,
+    /// The rigid coordinates p (empty unless some motion is free).
+    pub rigid: Vec<f64>,
+    /// Their rates p'.
+    pub rigid_rate: Vec<f64>,
     /// h (r).
     pub heights: Vec<f64>,
     /// h' (r).
     pub rates: Vec<f64>,
 }
 
+/// The breakpoints of `signals` in (0, end], ascending.
+pub(crate) fn breakpoints(signals: &[Signal], end: f64) -> Vec<f64> {
+    let mut times: Vec<f64> = signals
+        .iter()
+        .flat_map(|signal| signal.knots().iter().map(|knot| knot.at))
+        .filter(|&at| at > 0.0 && at <= end)
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    times
+}
+
+/// The heights of every signal at t (the value after a jump).
+pub(crate) fn heights_at(signals: &[Signal], t: f64) -> Vec<f64> {
+    signals.iter().map(|signal| signal.value(t)).collect()
+}
+
+/// The rates of every signal just after t.
+pub(crate) fn rates_at(signals: &[Signal], t: f64) -> Vec<f64> {
+    signals.iter().map(|signal| signal.slope(t)).collect()
+}
+
 impl<'a> Trajectory<'a> {
     /// The run over `signals` (one per rail link, the columns of Ke and Be)
-    /// from rest in static equilibrium on the heights at t = 0 to `end`.
+    /// from rest in static equilibrium on the heights at t = 0 to `end`,
+    /// every wheel bonded to its rail (the linear model).
     ///
     /// # Panics
     /// If the number of signals is not the number of rail inputs, or `end`
@@ -93,34 +196,19 @@ impl<'a> Trajectory<'a> {
     pub fn new(basis: &'a ModalBasis, signals: &[Signal], end: f64) -> Self {
         assert_eq!(signals.len(), basis.inputs(), "one signal per rail link");
         assert!(end.is_finite() && end >= 0.0, "the run must end at a finite time ≥ 0");
-        let mut times: Vec<f64> = signals
-            .iter()
-            .flat_map(|signal| signal.knots().iter().map(|knot| knot.at))
-            .filter(|&at| at > 0.0 && at <= end)
-            .collect();
-        times.sort_by(f64::total_cmp);
-        times.dedup();
-
-        let heights_at = |t: f64| signals.iter().map(|signal| signal.value(t)).collect::<Vec<f64>>();
-        let rates_at = |t: f64| signals.iter().map(|signal| signal.slope(t)).collect::<Vec<f64>>();
-        let anchor = |time: f64, state: Vec<c64>| {
-            let heights = heights_at(time);
-            let rates = rates_at(time);
-            let (forcing, forcing_slope) = (0..basis.len())
-                .map(|k| {
-                    let slope = basis.project(&basis.input, k, &rates);
-                    (
-                        basis.project(&basis.input, k, &heights)
-                            + basis.project(&basis.input_rate, k, &rates),
-                        slope,
-                    )
-                })
-                .unzip();
-            Anchor { time, state, forcing, forcing_slope, heights, rates }
-        };
-
+        let times = breakpoints(signals, end);
         let mut anchors = Vec::with_capacity(times.len() + 1);
-        anchors.push(anchor(0.0, basis.rest(&heights_at(0.0))));
+        let start = heights_at(signals, 0.0);
+        let rest = basis.rest(&start);
+        anchors.push(Anchor::new(
+            basis,
+            0,
+            0.0,
+            rest,
+            (Vec::new(), Vec::new()),
+            start,
+            rates_at(signals, 0.0),
+        ));
         for &time in &times {
             let previous = anchors.last().unwrap_or_else(|| unreachable!("the first anchor is pushed above"));
             let mut state = propagate(basis, previous, time - previous.time);
@@ -131,18 +219,60 @@ impl<'a> Trajectory<'a> {
                     *z += basis.project(&basis.input_rate, k, &jumps);
                 }
             }
-            anchors.push(anchor(time, state));
+            let (heights, rates) = (heights_at(signals, time), rates_at(signals, time));
+            anchors.push(Anchor::new(basis, 0, time, state, (Vec::new(), Vec::new()), heights, rates));
         }
-        Trajectory { basis, anchors, end }
+        Trajectory {
+            regimes: vec![Regime::bonded(basis, 0)],
+            anchors,
+            wheels: Vec::new(),
+            events: Vec::new(),
+            contact: ContactMode::Linear,
+            end,
+        }
     }
 
-    /// The modal basis.
+    /// Assembles a trajectory from its parts (the one-sided construction).
+    pub(crate) fn from_parts(
+        regimes: Vec<Regime<'a>>,
+        anchors: Vec<Anchor>,
+        wheels: Vec<Wheel>,
+        events: Vec<ContactEvent>,
+        end: f64,
+    ) -> Self {
+        Trajectory { regimes, anchors, wheels, events, contact: ContactMode::OneSided, end }
+    }
+
+    /// The modal basis with every wheel on its rail.
     pub fn basis(&self) -> &ModalBasis {
-        self.basis
+        &self.regimes[0].basis
     }
 
-    /// The breakpoints in (0, end], ascending: where some input jumps or
-    /// changes slope.
+    /// The contact regimes the run passed through (the first has every
+    /// wheel on its rail).
+    pub fn regimes(&self) -> &[Regime<'a>] {
+        &self.regimes
+    }
+
+    /// Which contact model the run used.
+    pub fn contact(&self) -> ContactMode {
+        self.contact
+    }
+
+    /// The wheels (rail links) of a one-sided run, in input order; empty
+    /// for the linear model.
+    pub fn wheels(&self) -> &[Wheel] {
+        &self.wheels
+    }
+
+    /// Every lift-off and touchdown, in time order (none for the linear
+    /// model).
+    pub fn events(&self) -> &[ContactEvent] {
+        &self.events
+    }
+
+    /// The breakpoints and contact events in (0, end], ascending: where
+    /// some input jumps or changes slope, or a wheel lifts or lands.
     pub fn breakpoints(&self) -> impl Iterator<Item = f64> + '_ {
         self.anchors.iter().skip(1).map(|anchor| anchor.time)
     }
@@ -161,6 +291,11 @@ impl<'a> Trajectory<'a> {
         count.saturating_sub(1)
     }
 
+    /// The basis of an anchor's regime.
+    pub(crate) fn basis_of(&self, anchor: &Anchor) -> &ModalBasis {
+        &self.regimes[anchor.regime].basis
+    }
+
     /// The exact modal state and inputs at an instant.
     ///
     /// # Panics
@@ -173,12 +308,20 @@ impl<'a> Trajectory<'a> {
             self.end
         );
         let anchor = &self.anchors[self.interval(instant)];
-        let tau = instant.time - anchor.time;
-        State {
-            modal: propagate(self.basis, anchor, tau),
-            heights: anchor.heights.iter().zip(&anchor.rates).map(|(h, rate)| h + rate * tau).collect(),
-            rates: anchor.rates.clone(),
-        }
+        state_at(self.basis_of(anchor), anchor, instant.time - anchor.time)
+    }
+}
+
+/// The state τ after an anchor.
+pub(crate) fn state_at(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> State {
+    let (rigid, rigid_rate) = propagate_rigid(anchor, tau);
+    State {
+        regime: anchor.regime,
+        modal: propagate(basis, anchor, tau),
+        rigid,
+        rigid_rate,
+        heights: anchor.heights_at(tau),
+        rates: anchor.rates.clone(),
     }
 }
 
@@ -193,4 +336,21 @@ pub(crate) fn propagate(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> Vec<c6
                 + anchor.forcing_slope[k] * (phi2 * (tau * tau))
         })
         .collect()
+}
+
+/// The rigid coordinates and rates at τ after an anchor:
+/// `p = p₀ + p₀' τ + f₀ τ²/2 + f₁ τ³/6`, `p' = p₀' + f₀ τ + f₁ τ²/2`.
+pub(crate) fn propagate_rigid(anchor: &Anchor, tau: f64) -> (Vec<f64>, Vec<f64>) {
+    let (half, sixth) = (0.5 * tau * tau, tau * tau * tau / 6.0);
+    (0..anchor.rigid.len())
+        .map(|j| {
+            let (p, rate, f0, f1) = (
+                anchor.rigid[j],
+                anchor.rigid_rate[j],
+                anchor.rigid_forcing[j],
+                anchor.rigid_forcing_slope[j],
+            );
+            (p + rate * tau + f0 * half + f1 * sixth, rate + f0 * tau + f1 * half)
+        })
+        .unzip()
 }

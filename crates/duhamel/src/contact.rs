@@ -1,0 +1,832 @@
+//! One-sided wheel–rail contact: the exact response of the piecewise-linear
+//! vehicle whose wheels can lift off the rail and land again.
+//!
+//! Between two events the set of wheels on the rail is fixed and the
+//! vehicle is linear — a [`Regime`]: the flying wheels' links carry no
+//! force, so their stiffness, damping and rail inputs leave the equations,
+//! and the static preload they carried becomes a constant force
+//! `f = −Σ N₀ a` (the weight they no longer hold). Each regime gets its own
+//! [`ModalBasis`] (built when the run first enters it), with rigid
+//! coordinates where nothing holds a motion (the vehicle in the air) and,
+//! for every flying damped link, one more real coordinate: the relaxing
+//! part `d = δ − N₀/k` of its spring's deflection, `d' = −(k/b) d`.
+//!
+//! A wheel's event function is exact in closed form: its force
+//! `N = N₀ − k(a·q − h) − b(a·q' − h')` while on the rail (lift-off when it
+//! falls through zero), its rise `a·q − h − N₀/k − d` in flight (touchdown
+//! when that falls through zero). Events are found by marching with steps
+//! that are safe by construction: from the exact value and derivatives of
+//! each function at the current time and a rigorous bound on a higher
+//! derivative over the rest of the interval (each modal term's derivative
+//! is `z''(τ) e^{λ(t−τ)}`, so `|f''| ≤ Σ |c_k| |z_k''| e^{max(Re λ, 0)Δ}`
+//! plus the polynomial terms), the step to the first root of the Taylor
+//! lower bound `f + f' s − C s²/2` (or its cubic analogue) cannot pass a
+//! zero. The march converges to the first root from the left; near it a
+//! probe decides between a crossing (bisection then locates it to the
+//! resolution of f64 time) and a touch. No event is missed, whatever the
+//! output grid; a dip below zero shorter than [`PROBE`] (10⁻¹² s) is the
+//! only thing the search may pass over, and its depth is rounding.
+//!
+//! At a jump of a rail height the rules are those of a massless wheel: a
+//! damped wheel on the rail whose rail drops cannot follow (a damper cannot
+//! pull) and flies; a rail rising under a damped wheel on the rail, or into
+//! a flying damped wheel, passes the compressive impulse `b·Δ` (the
+//! overlap) as in the linear model; an undamped wheel takes no impulse, and
+//! lifts at once if its force after the jump is negative. The state is
+//! otherwise continuous at every switch (positions and velocities), and is
+//! re-expressed in the new regime's basis.
+
+use std::borrow::Cow;
+use std::collections::HashMap;
+
+use faer::{Mat, c64};
+use railmodal_assembly::{ChannelRow, Measure, System, Wheel};
+use railmodal_model::Signal;
+
+use crate::basis::{Equations, ModalBasis};
+use crate::error::DuhamelError;
+use crate::map::{Feature, OutputMap, RegimeRow};
+use crate::trajectory::{
+    Anchor, Trajectory, breakpoints, heights_at, propagate, propagate_rigid, rates_at, state_at,
+};
+
+/// The shortest dip of an event function below zero the search resolves,
+/// s (at times below 10⁴ s; beyond, 8 ulps of the time).
+pub const PROBE: f64 = 1e-12;
+
+/// The most contact events one run may have before it is declared
+/// chattering.
+pub const MAX_EVENTS: usize = 1_000_000;
+
+/// The most march steps between two events.
+const MAX_STEPS: usize = 10_000_000;
+
+/// A set of wheels on the rail and the linear equations that hold while it
+/// lasts.
+#[derive(Clone, Debug)]
+pub struct Regime<'a> {
+    /// Per wheel (input order): whether it is off the rail.
+    pub flying: Vec<bool>,
+    /// The regime's modal basis (its last coordinates are the flying damped
+    /// wheels' relaxing deflections).
+    pub basis: Cow<'a, ModalBasis>,
+    /// Per wheel: the modal coordinate holding its relaxing deflection d
+    /// (flying damped wheels only).
+    pub relaxation: Vec<Option<usize>>,
+}
+
+impl<'a> Regime<'a> {
+    /// Every wheel on the rail.
+    pub(crate) fn bonded(basis: &'a ModalBasis, wheels: usize) -> Self {
+        Regime { flying: vec![false; wheels], basis: Cow::Borrowed(basis), relaxation: vec![None; wheels] }
+    }
+
+    /// The number of wheels in the air.
+    pub fn flying_count(&self) -> usize {
+        self.flying.iter().filter(|&&flying| flying).count()
+    }
+
+    /// The row of a flying wheel's force, deflection or rise.
+    pub(crate) fn flying_row(
+        &self,
+        wheels: &[Wheel],
+        wheel: usize,
+        measure: Measure,
+        inputs: usize,
+    ) -> RegimeRow {
+        let spec = &wheels[wheel];
+        let mut row = ChannelRow::zero(spec.row.len(), inputs);
+        let free = spec.free_deflection();
+        let relax = |coefficient: f64| self.relaxation[wheel].map(|k| (k, coefficient)).into_iter().collect();
+        match measure {
+            Measure::Deflection => {
+                row.constant = free;
+                RegimeRow { row, relaxation: relax(1.0) }
+            }
+            Measure::Rise => {
+                row.displacement.clone_from(&spec.row);
+                row.input[spec.input] = -1.0;
+                row.constant = -free;
+                RegimeRow { row, relaxation: relax(-1.0) }
+            }
+            _ => RegimeRow { row, relaxation: Vec::new() },
+        }
+    }
+}
+
+/// What happened to a wheel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContactEventKind {
+    /// The wheel's force fell to zero (or a rail dropped away under it):
+    /// it leaves the rail.
+    LiftOff,
+    /// Its rise fell to zero (or the rail rose into it): it is back on the
+    /// rail.
+    Touchdown,
+}
+
+/// One switch of one wheel's contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactEvent {
+    /// When, s.
+    pub time: f64,
+    /// The wheel, by index into [`Trajectory::wheels`].
+    pub wheel: usize,
+    /// Lift-off or touchdown.
+    pub kind: ContactEventKind,
+    /// Whether it happened at a jump of a rail height.
+    pub at_jump: bool,
+}
+
+/// One wheel's event function in a regime, positive while the regime
+/// holds for the wheel: `f = Σ Re(c_k z_k) + Σ α_j p_j + Σ β_j p'_j +
+/// Σ γ_r h_r + Σ ρ_r h'_r + constant`.
+#[derive(Clone, Debug)]
+struct EventRow {
+    modal: Vec<c64>,
+    rigid: Vec<f64>,
+    rigid_rate: Vec<f64>,
+    heights: Vec<f64>,
+    rates: Vec<f64>,
+    constant: f64,
+}
+
+impl EventRow {
+    fn new(map: &OutputMap, column: usize, basis: &ModalBasis) -> Self {
+        let (m, p, r) = (basis.len(), basis.rigid_len(), basis.inputs());
+        let mut row = EventRow {
+            modal: vec![c64::new(0.0, 0.0); m],
+            rigid: vec![0.0; p],
+            rigid_rate: vec![0.0; p],
+            heights: vec![0.0; r],
+            rates: vec![0.0; r],
+            constant: map.constants[column],
+        };
+        for (f, feature) in map.features.iter().enumerate() {
+            let value = map.coefficients[(f, column)];
+            match *feature {
+                Feature::Real(k) => row.modal[k].re += value,
+                Feature::Imaginary(k) => row.modal[k].im -= value,
+                Feature::Rigid(j) => row.rigid[j] = value,
+                Feature::RigidRate(j) => row.rigid_rate[j] = value,
+                Feature::Height(i) => row.heights[i] = value,
+                Feature::Rate(i) => row.rates[i] = value,
+            }
+        }
+        row
+    }
+}
+
+/// The event functions of every wheel in one regime.
+fn event_rows(regime: &Regime<'_>, wheels: &[Wheel]) -> Vec<EventRow> {
+    let r = regime.basis.inputs();
+    let rows: Vec<RegimeRow> = (0..wheels.len())
+        .map(|w| {
+            if regime.flying[w] {
+                regime.flying_row(wheels, w, Measure::Rise, r)
+            } else {
+                let spec = &wheels[w];
+                let mut row = ChannelRow::zero(spec.row.len(), r);
+                row.displacement = spec.row.iter().map(|a| -spec.stiffness * a).collect();
+                row.velocity = spec.row.iter().map(|a| -spec.damping * a).collect();
+                row.input[spec.input] = spec.stiffness;
+                row.input_rate[spec.input] = spec.damping;
+                row.constant = spec.static_force;
+                RegimeRow { row, relaxation: Vec::new() }
+            }
+        })
+        .collect();
+    let map = OutputMap::of_rows(&regime.basis, &rows);
+    (0..wheels.len()).map(|w| EventRow::new(&map, w, &regime.basis)).collect()
+}
+
+/// An event function's value, derivatives, bounds and rounding level at
+/// one time.
+#[derive(Clone, Copy, Debug)]
+struct Local {
+    value: f64,
+    first: f64,
+    second: f64,
+    /// A bound on |f''| over the rest of the interval.
+    second_bound: f64,
+    /// A bound on |f'''| over the rest of the interval.
+    third_bound: f64,
+    /// The rounding level of value, first and second.
+    noise: [f64; 3],
+}
+
+/// The state and its derivatives at one time of an anchor's interval.
+struct Derivatives {
+    z: Vec<c64>,
+    z1: Vec<c64>,
+    z2: Vec<c64>,
+    p: Vec<f64>,
+    p1: Vec<f64>,
+    p2: Vec<f64>,
+    heights: Vec<f64>,
+}
+
+fn derivatives(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> Derivatives {
+    let z = propagate(basis, anchor, tau);
+    let z1: Vec<c64> = (0..basis.len())
+        .map(|k| basis.eigenvalues[k] * z[k] + anchor.forcing[k] + anchor.forcing_slope[k] * tau)
+        .collect();
+    let z2 = (0..basis.len()).map(|k| basis.eigenvalues[k] * z1[k] + anchor.forcing_slope[k]).collect();
+    let (p, p1) = propagate_rigid(anchor, tau);
+    let p2 = (0..p.len()).map(|j| anchor.rigid_forcing[j] + anchor.rigid_forcing_slope[j] * tau).collect();
+    Derivatives { z, z1, z2, p, p1, p2, heights: anchor.heights_at(tau) }
+}
+
+/// Rounding of a sum of terms of these magnitudes.
+const NOISE: f64 = 64.0 * f64::EPSILON;
+
+impl EventRow {
+    fn value(&self, state: &Derivatives, anchor: &Anchor) -> f64 {
+        let mut sum = self.constant;
+        for (c, z) in self.modal.iter().zip(&state.z) {
+            sum += c.re * z.re - c.im * z.im;
+        }
+        for j in 0..self.rigid.len() {
+            sum += self.rigid[j] * state.p[j] + self.rigid_rate[j] * state.p1[j];
+        }
+        for i in 0..self.heights.len() {
+            sum += self.heights[i] * state.heights[i] + self.rates[i] * anchor.rates[i];
+        }
+        sum
+    }
+
+    fn local(
+        &self,
+        basis: &ModalBasis,
+        state: &Derivatives,
+        anchor: &Anchor,
+        tau: f64,
+        remaining: f64,
+    ) -> Local {
+        let (mut value, mut first, mut second) = (self.constant, 0.0, 0.0);
+        let mut size = [self.constant.abs(), 0.0, 0.0];
+        let (mut second_bound, mut third_bound) = (0.0, 0.0);
+        for k in 0..self.modal.len() {
+            let c = self.modal[k];
+            let term = |z: c64| c.re * z.re - c.im * z.im;
+            let (a, b, d) = (term(state.z[k]), term(state.z1[k]), term(state.z2[k]));
+            value += a;
+            first += b;
+            second += d;
+            let magnitude = c.norm();
+            size[0] += magnitude * state.z[k].norm();
+            size[1] += magnitude * state.z1[k].norm();
+            size[2] += magnitude * state.z2[k].norm();
+            let lambda = basis.eigenvalues[k];
+            let growth = (lambda.re.max(0.0) * remaining).exp();
+            let curvature = magnitude * state.z2[k].norm() * growth;
+            second_bound += curvature;
+            third_bound += curvature * lambda.norm();
+        }
+        let (mut rigid_now, mut rigid_end, mut rigid_third) = (0.0, 0.0, 0.0);
+        for j in 0..self.rigid.len() {
+            let (alpha, beta) = (self.rigid[j], self.rigid_rate[j]);
+            let slope = anchor.rigid_forcing_slope[j];
+            value += alpha * state.p[j] + beta * state.p1[j];
+            first += alpha * state.p1[j] + beta * state.p2[j];
+            second += alpha * state.p2[j] + beta * slope;
+            size[0] += (alpha * state.p[j]).abs() + (beta * state.p1[j]).abs();
+            size[1] += (alpha * state.p1[j]).abs() + (beta * state.p2[j]).abs();
+            size[2] += (alpha * state.p2[j]).abs() + (beta * slope).abs();
+            rigid_now += alpha * state.p2[j] + beta * slope;
+            rigid_end += alpha * (anchor.rigid_forcing[j] + slope * (tau + remaining)) + beta * slope;
+            rigid_third += alpha * slope;
+        }
+        second_bound += rigid_now.abs().max(rigid_end.abs());
+        third_bound += rigid_third.abs();
+        for i in 0..self.heights.len() {
+            let (gamma, rho) = (self.heights[i], self.rates[i]);
+            value += gamma * state.heights[i] + rho * anchor.rates[i];
+            first += gamma * anchor.rates[i];
+            size[0] += (gamma * state.heights[i]).abs() + (rho * anchor.rates[i]).abs();
+            size[1] += (gamma * anchor.rates[i]).abs();
+        }
+        Local {
+            value,
+            first,
+            second,
+            second_bound,
+            third_bound,
+            noise: [NOISE * size[0], NOISE * size[1], NOISE * size[2]],
+        }
+    }
+}
+
+impl Local {
+    /// Whether the function is leaving its positive side right now: below
+    /// zero beyond rounding, or at zero (within rounding) and falling.
+    fn leaving(&self) -> bool {
+        if self.value < -self.noise[0] {
+            return true;
+        }
+        if self.value > self.noise[0] {
+            return false;
+        }
+        if self.first < -self.noise[1] {
+            return true;
+        }
+        if self.first > self.noise[1] {
+            return false;
+        }
+        self.second < -self.noise[2]
+    }
+
+    /// A step over which the function certainly stays positive.
+    fn safe_step(&self) -> f64 {
+        let value = self.value.max(0.0);
+        quadratic_step(value, self.first, self.second_bound).max(cubic_step(
+            value,
+            self.first,
+            self.second,
+            self.third_bound,
+        ))
+    }
+}
+
+/// The first positive root of `f + f₁ s − c s²/2` (f ≥ 0, c ≥ 0): where
+/// the lower bound from a bound c on |f''| first reaches zero.
+fn quadratic_step(f: f64, f1: f64, c: f64) -> f64 {
+    if c <= 0.0 {
+        return if f1 >= 0.0 { f64::INFINITY } else { f / -f1 };
+    }
+    let root = (f1 * f1 + 2.0 * c * f).sqrt();
+    // Both forms are the same root; each avoids cancellation on its side.
+    if f1 < 0.0 { 2.0 * f / (root - f1) } else { (f1 + root) / c }
+}
+
+/// The first positive root of `P(s) = f + f₁ s + f₂ s²/2 − c s³/6`
+/// (f ≥ 0, c ≥ 0): where the lower bound from a bound c on |f'''| first
+/// reaches zero. P is cut at its critical points into monotone pieces; the
+/// first piece that ends below zero holds the root, found by bisection (the
+/// value returned is on the safe side).
+fn cubic_step(f: f64, f1: f64, f2: f64, c: f64) -> f64 {
+    if c <= 0.0 || !c.is_finite() {
+        return 0.0;
+    }
+    let p = |s: f64| f + s * (f1 + s * (0.5 * f2 - s * c / 6.0));
+    // P'(s) = f₁ + f₂ s − c s²/2.
+    let discriminant = f2 * f2 + 2.0 * c * f1;
+    let mut ends: Vec<f64> = if discriminant >= 0.0 {
+        let root = discriminant.sqrt();
+        [(f2 - root) / c, (f2 + root) / c].into_iter().filter(|&s| s > 0.0).collect()
+    } else {
+        Vec::new()
+    };
+    ends.sort_by(f64::total_cmp);
+    let mut low = 0.0;
+    for end in ends.into_iter().map(Some).chain(std::iter::once(None)) {
+        let high = match end {
+            Some(end) if p(end) > 0.0 => {
+                low = end;
+                continue;
+            }
+            Some(end) => end,
+            None => {
+                // P → −∞: double until it is negative.
+                let mut high = (2.0 * low).max(1e-300);
+                while p(high) > 0.0 && high.is_finite() {
+                    high *= 2.0;
+                }
+                high
+            }
+        };
+        let (mut a, mut b) = (low, high);
+        for _ in 0..200 {
+            let middle = 0.5 * (a + b);
+            if middle <= a || middle >= b {
+                break;
+            }
+            if p(middle) > 0.0 {
+                a = middle;
+            } else {
+                b = middle;
+            }
+        }
+        return a;
+    }
+    low
+}
+
+/// The probe length at time t.
+fn probe(t: f64) -> f64 {
+    PROBE.max(8.0 * f64::EPSILON * t.abs())
+}
+
+/// The first event of an interval: from the anchor to `until`, the first
+/// time one of the event functions leaves its positive side, and which.
+/// `fresh` wheels switched at the anchor's time and are not tested there.
+fn march(
+    basis: &ModalBasis,
+    rows: &[EventRow],
+    anchor: &Anchor,
+    until: f64,
+    fresh: &[usize],
+) -> Result<Option<(f64, usize)>, DuhamelError> {
+    let mut t = anchor.time;
+    let mut first = true;
+    for _ in 0..MAX_STEPS {
+        let tau = t - anchor.time;
+        let remaining = (until - t).max(0.0);
+        let state = derivatives(basis, anchor, tau);
+        let locals: Vec<Local> =
+            rows.iter().map(|row| row.local(basis, &state, anchor, tau, remaining)).collect();
+        if first {
+            first = false;
+            if let Some(w) = (0..rows.len()).find(|w| !fresh.contains(w) && locals[*w].leaving()) {
+                return Ok(Some((t, w)));
+            }
+        }
+        if t >= until {
+            return Ok(None);
+        }
+        let steps: Vec<f64> = locals.iter().map(Local::safe_step).collect();
+        let step = steps.iter().copied().fold(f64::INFINITY, f64::min);
+        let probe = probe(t);
+        if step >= probe {
+            t = if step >= until - t { until } else { t + step };
+            if t >= until {
+                return Ok(None);
+            }
+            continue;
+        }
+        // Near a zero of some function: probe each one that is close.
+        let ahead = (t + probe).min(until);
+        let state_ahead = derivatives(basis, anchor, ahead - anchor.time);
+        let mut found: Option<(f64, usize)> = None;
+        for (w, row) in rows.iter().enumerate() {
+            if steps[w] >= probe || row.value(&state_ahead, anchor) >= 0.0 {
+                continue;
+            }
+            let root =
+                bisect(|time| row.value(&derivatives(basis, anchor, time - anchor.time), anchor), t, ahead);
+            if found.is_none_or(|(time, _)| root < time) {
+                found = Some((root, w));
+            }
+        }
+        if found.is_some() {
+            return Ok(found);
+        }
+        // A touch, not a crossing: step past it (the others allow it).
+        let others = steps.iter().copied().filter(|&s| s >= probe).fold(f64::INFINITY, f64::min);
+        t = ahead.min(t + others);
+        if t >= until {
+            return Ok(None);
+        }
+    }
+    Err(DuhamelError::Chattering { what: "the event search did not advance", time: t })
+}
+
+/// The first time in (low, high] at which `value` is negative, given
+/// `value(low) ≥ 0 > value(high)`, to the resolution of f64.
+fn bisect(value: impl Fn(f64) -> f64, mut low: f64, mut high: f64) -> f64 {
+    for _ in 0..200 {
+        let middle = 0.5 * (low + high);
+        if middle <= low || middle >= high {
+            break;
+        }
+        if value(middle) < 0.0 {
+            high = middle;
+        } else {
+            low = middle;
+        }
+    }
+    high
+}
+
+/// The regimes met so far, by flying set, with their event rows.
+struct Regimes<'a, 's> {
+    system: &'s System,
+    wheels: &'s [Wheel],
+    /// B without the rail links' dampers is zero: only wheels damp.
+    only_wheels_damp: bool,
+    list: Vec<Regime<'a>>,
+    rows: Vec<Vec<EventRow>>,
+    index: HashMap<Vec<bool>, usize>,
+}
+
+impl<'a, 's> Regimes<'a, 's> {
+    fn new(basis: &'a ModalBasis, system: &'s System, wheels: &'s [Wheel]) -> Self {
+        let n = system.len();
+        let largest = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| system.damping[(i, j)].abs())
+            .fold(0.0, f64::max);
+        let mut bodies = system.damping.clone();
+        for wheel in wheels {
+            subtract_outer(&mut bodies, wheel.damping, &wheel.row);
+        }
+        let rest = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| bodies[(i, j)].abs())
+            .fold(0.0, f64::max);
+        let bonded = Regime::bonded(basis, wheels.len());
+        let rows = event_rows(&bonded, wheels);
+        let mut index = HashMap::new();
+        index.insert(bonded.flying.clone(), 0);
+        Regimes {
+            system,
+            wheels,
+            only_wheels_damp: rest <= 1e-12 * largest,
+            list: vec![bonded],
+            rows: vec![rows],
+            index,
+        }
+    }
+
+    fn get(&mut self, flying: &[bool]) -> Result<usize, DuhamelError> {
+        if let Some(&found) = self.index.get(flying) {
+            return Ok(found);
+        }
+        let system = self.system;
+        let mut equations = Equations::of(system);
+        for wheel in self.wheels.iter().filter(|wheel| flying[wheel.input]) {
+            subtract_outer(&mut equations.stiffness, wheel.stiffness, &wheel.row);
+            subtract_outer(&mut equations.damping, wheel.damping, &wheel.row);
+            for i in 0..system.len() {
+                equations.input_stiffness[(i, wheel.input)] = 0.0;
+                equations.input_damping[(i, wheel.input)] = 0.0;
+                equations.load[i] -= wheel.static_force * wheel.row[i];
+            }
+        }
+        let contact_damps = self.wheels.iter().enumerate().any(|(w, wheel)| !flying[w] && wheel.is_damped());
+        equations.damped = system.is_damped() && (contact_damps || !self.only_wheels_damp);
+        if !equations.damped {
+            equations.damping = Mat::zeros(system.len(), system.len());
+        }
+        let vehicle = ModalBasis::for_equations(system, &equations)?;
+        let (basis, relaxation) = with_relaxations(vehicle, self.wheels, flying);
+        let regime = Regime { flying: flying.to_vec(), basis: Cow::Owned(basis), relaxation };
+        self.rows.push(event_rows(&regime, self.wheels));
+        self.list.push(regime);
+        self.index.insert(flying.to_vec(), self.list.len() - 1);
+        Ok(self.list.len() - 1)
+    }
+}
+
+/// X −= s a aᵀ.
+fn subtract_outer(matrix: &mut Mat<f64>, scale: f64, row: &[f64]) {
+    if scale == 0.0 {
+        return;
+    }
+    for i in 0..row.len() {
+        for j in 0..row.len() {
+            matrix[(i, j)] -= scale * row[i] * row[j];
+        }
+    }
+}
+
+/// The vehicle's basis with one real coordinate more per flying damped
+/// wheel: its relaxing deflection, `d' = −(k/b) d`, which no input drives
+/// and no DOF sees.
+fn with_relaxations(
+    basis: ModalBasis,
+    wheels: &[Wheel],
+    flying: &[bool],
+) -> (ModalBasis, Vec<Option<usize>>) {
+    let relaxing: Vec<usize> = (0..wheels.len()).filter(|&w| flying[w] && wheels[w].is_damped()).collect();
+    let mut relaxation = vec![None; wheels.len()];
+    if relaxing.is_empty() {
+        return (basis, relaxation);
+    }
+    let (m, n) = (basis.len(), basis.dofs());
+    let extra = relaxing.len();
+    let zero = c64::new(0.0, 0.0);
+    let grow = |matrix: &Mat<c64>| {
+        Mat::from_fn(m + extra, matrix.ncols(), |k, j| if k < m { matrix[(k, j)] } else { zero })
+    };
+    let mut eigenvalues = basis.eigenvalues.clone();
+    for (offset, &w) in relaxing.iter().enumerate() {
+        eigenvalues.push(c64::new(-wheels[w].stiffness / wheels[w].damping, 0.0));
+        relaxation[w] = Some(m + offset);
+    }
+    let mut weights = basis.weights.clone();
+    weights.extend(std::iter::repeat_n(1.0, extra));
+    let mut load = basis.load.clone();
+    load.extend(std::iter::repeat_n(zero, extra));
+    let grown = ModalBasis {
+        eigenvalues,
+        weights,
+        shapes: Mat::from_fn(n, m + extra, |i, k| if k < m { basis.shapes[(i, k)] } else { zero }),
+        input: grow(&basis.input),
+        input_rate: grow(&basis.input_rate),
+        load,
+        projection: grow(&basis.projection),
+        ..basis
+    };
+    (grown, relaxation)
+}
+
+impl<'a> Trajectory<'a> {
+    /// The run over `signals` with one-sided wheel–rail contact: every
+    /// wheel (`wheels`, in input order, from
+    /// [`railmodal_assembly::wheels`]) lifts when its force reaches zero
+    /// and lands when its rise does. `basis` is the system's own (every
+    /// wheel on the rail); a run on which no wheel lifts is then the linear
+    /// one, value for value.
+    ///
+    /// # Errors
+    /// A regime's basis that cannot be built (a damped free motion, a
+    /// defective damped regime), a wheel in tension at t = 0, or chattering
+    /// contact.
+    ///
+    /// # Panics
+    /// If the numbers of signals, wheels and rail inputs differ, or `end`
+    /// is negative or not finite.
+    pub fn one_sided(
+        basis: &'a ModalBasis,
+        system: &System,
+        wheels: &[Wheel],
+        signals: &[Signal],
+        end: f64,
+    ) -> Result<Self, DuhamelError> {
+        assert_eq!(signals.len(), basis.inputs(), "one signal per rail link");
+        assert_eq!(wheels.len(), basis.inputs(), "one wheel per rail link");
+        assert!(end.is_finite() && end >= 0.0, "the run must end at a finite time ≥ 0");
+        let times = breakpoints(signals, end);
+        let mut regimes = Regimes::new(basis, system, wheels);
+        let start = heights_at(signals, 0.0);
+        let rest = basis.rest(&start);
+        let (q, _) = basis.physical(&rest, &[], &[]);
+        for wheel in wheels {
+            let force =
+                wheel.static_force - wheel.stiffness * wheel.contact_deflection(&q, start[wheel.input]);
+            if force < -NOISE * (wheel.static_force.abs() + wheel.stiffness * start[wheel.input].abs()) {
+                return Err(DuhamelError::TensileStart { wheel: wheel.name.clone(), force });
+            }
+        }
+        let mut anchors =
+            vec![Anchor::new(basis, 0, 0.0, rest, (Vec::new(), Vec::new()), start, rates_at(signals, 0.0))];
+        let mut events: Vec<ContactEvent> = Vec::new();
+        let mut fresh: Vec<usize> = Vec::new();
+        let mut next = 0;
+        // The last breakpoint at which a rail jumped: a wheel that switches
+        // there switches because of the jump.
+        let mut last_jump = f64::NAN;
+        loop {
+            let anchor = anchors.last().unwrap_or_else(|| unreachable!("the first anchor is pushed above"));
+            let until = times.get(next).copied().unwrap_or(end);
+            let regime = anchor.regime;
+            let found = march(&regimes.list[regime].basis, &regimes.rows[regime], anchor, until, &fresh)?;
+            let (time, flying, mut physical, switched, at_jump, heights, rates) = match found {
+                Some((time, wheel)) => {
+                    let physical = Physical::at(&regimes.list[regime], anchor, time);
+                    let mut flying = regimes.list[regime].flying.clone();
+                    flying[wheel] = !flying[wheel];
+                    let heights = anchor.heights_at(time - anchor.time);
+                    (time, flying, physical, vec![wheel], time == last_jump, heights, anchor.rates.clone())
+                }
+                None if next < times.len() => {
+                    next += 1;
+                    let time = until;
+                    let mut physical = Physical::at(&regimes.list[regime], anchor, time);
+                    let before = anchor.heights_at(time - anchor.time);
+                    let mut flying = regimes.list[regime].flying.clone();
+                    let mut switched = Vec::new();
+                    for (w, wheel) in wheels.iter().enumerate() {
+                        let jump = signals[w].value(time) - signals[w].value_before(time);
+                        if jump == 0.0 {
+                            continue;
+                        }
+                        last_jump = time;
+                        if !flying[w] {
+                            if wheel.is_damped() && jump < 0.0 {
+                                // The damper cannot pull: the wheel stays where it was.
+                                physical.relaxing[w] = wheel.contact_deflection(&physical.q, before[w])
+                                    - wheel.free_deflection();
+                                flying[w] = true;
+                                switched.push(w);
+                            } else if wheel.is_damped() {
+                                physical.impulse(basis, w, jump);
+                            }
+                        } else {
+                            let rise = physical.rise(wheel, w, before[w]) - jump;
+                            if rise < 0.0 {
+                                if wheel.is_damped() {
+                                    physical.impulse(basis, w, -rise);
+                                }
+                                flying[w] = false;
+                                switched.push(w);
+                            }
+                        }
+                    }
+                    (
+                        time,
+                        flying,
+                        physical,
+                        switched,
+                        true,
+                        heights_at(signals, time),
+                        rates_at(signals, time),
+                    )
+                }
+                None => break,
+            };
+            for &w in &switched {
+                let kind = if flying[w] { ContactEventKind::LiftOff } else { ContactEventKind::Touchdown };
+                if kind == ContactEventKind::LiftOff && found.is_some() && wheels[w].is_damped() {
+                    physical.relaxing[w] =
+                        wheels[w].contact_deflection(&physical.q, heights[w]) - wheels[w].free_deflection();
+                }
+                events.push(ContactEvent { time, wheel: w, kind, at_jump });
+            }
+            if events.len() > MAX_EVENTS {
+                return Err(DuhamelError::Chattering { what: "more than a million contact events", time });
+            }
+            let index = regimes.get(&flying)?;
+            let target = &regimes.list[index];
+            let (modal, rigid) = if index == regime {
+                // The same regime across a breakpoint: carried as the linear
+                // trajectory carries it (the impulse U' Δh in modal
+                // coordinates), so that a run on which nothing lifts is the
+                // linear run, value for value.
+                carry(&target.basis, anchor, time, signals)
+            } else {
+                let (mut modal, rigid, rigid_rate) =
+                    target.basis.coordinates(&physical.q, &physical.velocity);
+                for (w, slot) in target.relaxation.iter().enumerate() {
+                    if let Some(k) = *slot {
+                        modal[k] = c64::new(physical.relaxing[w], 0.0);
+                    }
+                }
+                (modal, (rigid, rigid_rate))
+            };
+            let anchor = Anchor::new(&target.basis, index, time, modal, rigid, heights, rates);
+            let previous_time = anchors.last().map_or(f64::NAN, |last| last.time);
+            let from_march = found.is_some();
+            if previous_time == time && from_march {
+                // A second switch at the same instant replaces the anchor.
+                fresh.extend(switched);
+                if fresh.len() > 4 * wheels.len() + 4 {
+                    return Err(DuhamelError::Chattering { what: "the contact cannot be decided", time });
+                }
+                anchors.pop();
+            } else {
+                fresh = switched;
+            }
+            anchors.push(anchor);
+        }
+        let list = regimes.list;
+        Ok(Trajectory::from_parts(list, anchors, wheels.to_vec(), events, end))
+    }
+}
+
+/// The state at a breakpoint carried within one regime: propagated to
+/// it, plus the damper impulse `U' Δh` of the jumps there (the rigid rates
+/// take `Φ₀ᵀ Be Δh`).
+fn carry(
+    basis: &ModalBasis,
+    anchor: &Anchor,
+    time: f64,
+    signals: &[Signal],
+) -> (Vec<c64>, (Vec<f64>, Vec<f64>)) {
+    let tau = time - anchor.time;
+    let mut modal = propagate(basis, anchor, tau);
+    let (rigid, mut rigid_rate) = propagate_rigid(anchor, tau);
+    let jumps: Vec<f64> =
+        signals.iter().map(|signal| signal.value(time) - signal.value_before(time)).collect();
+    if jumps.iter().any(|&jump| jump != 0.0) {
+        for (k, z) in modal.iter_mut().enumerate() {
+            *z += basis.project(&basis.input_rate, k, &jumps);
+        }
+        for (j, rate) in rigid_rate.iter_mut().enumerate() {
+            *rate +=
+                jumps.iter().enumerate().map(|(r, jump)| basis.rigid_input_rate[(j, r)] * jump).sum::<f64>();
+        }
+    }
+    (modal, (rigid, rigid_rate))
+}
+
+/// The physical state at one instant: q, q', and each flying damped
+/// wheel's relaxing deflection d.
+struct Physical {
+    q: Vec<f64>,
+    velocity: Vec<f64>,
+    relaxing: Vec<f64>,
+}
+
+impl Physical {
+    fn at(regime: &Regime<'_>, anchor: &Anchor, time: f64) -> Self {
+        let state = state_at(&regime.basis, anchor, time - anchor.time);
+        let (q, velocity) = regime.basis.physical(&state.modal, &state.rigid, &state.rigid_rate);
+        let relaxing = regime.relaxation.iter().map(|slot| slot.map_or(0.0, |k| state.modal[k].re)).collect();
+        Physical { q, velocity, relaxing }
+    }
+
+    /// A flying wheel's rise above a rail at `height`.
+    fn rise(&self, wheel: &Wheel, w: usize, height: f64) -> f64 {
+        wheel.contact_deflection(&self.q, height) - wheel.free_deflection() - self.relaxing[w]
+    }
+
+    /// The damper impulse of wheel w compressed by `amount` at once: q' jumps
+    /// by `M⁻¹ b a · amount` (the column of M⁻¹ Be).
+    fn impulse(&mut self, basis: &ModalBasis, w: usize, amount: f64) {
+        for i in 0..self.velocity.len() {
+            self.velocity[i] += basis.mass_input_rate[(i, w)] * amount;
+        }
+    }
+}

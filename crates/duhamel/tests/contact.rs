@@ -1,0 +1,223 @@
+//! One-sided wheel–rail contact against solutions written out here: the
+//! bouncing plate (undamped: free fall and half-oscillations, periodic for
+//! ever; damped: the wheels float down by the first-order relaxation of
+//! their spring–damper pairs), and the linear response where nothing lifts.
+
+use railmodal_assembly::{Channel, ContactMode, System, Wheel, channels, static_equilibrium, wheels};
+use railmodal_catalogue as catalogue;
+use railmodal_duhamel::{ContactEventKind, Grid, Instant, ModalBasis, Trajectory};
+use railmodal_model::{Model, Scenario};
+
+const MASS: f64 = 1000.0;
+const STIFFNESS: f64 = 1e5;
+const GRAVITY: f64 = 9.81;
+/// The rails' drop, more than the static compression s = m g / (4k) = 24.5 mm.
+const DROP: f64 = 0.05;
+
+/// A plate on four rail links under its centre (bounce only), so that every
+/// wheel meets the step at once.
+fn plate(damping: f64) -> Model {
+    let link = |name: &str, y: f64, rail: &str| {
+        format!(
+            "Link(name: \"{name}\", at: (0.0, {y}), upper: \"plate\", lower: Rail({rail}), stiffness: {STIFFNESS}, damping: {damping})"
+        )
+    };
+    let text = format!(
+        "Model(name: \"plate\", bodies: [Body(name: \"plate\", dofs: [Bounce], mass: {MASS}, centre_of_mass: (0.0, 0.0, 0.0))],
+         links: [{}, {}, {}, {}])",
+        link("w1", 0.2, "Left"),
+        link("w2", 0.3, "Left"),
+        link("w3", -0.2, "Right"),
+        link("w4", -0.3, "Right")
+    );
+    Model::from_ron("plate.ron", &text).expect("valid model").0
+}
+
+fn drop_scenario(model: &Model, duration: f64) -> Scenario {
+    let text = format!(
+        "Scenario(name: \"drop\", speed: 1.0, duration: {duration}, step: 0.001,
+         track: (left: [Step(at: 1.0, height: -{DROP})], right: [Step(at: 1.0, height: -{DROP})]))"
+    );
+    Scenario::from_ron("drop.ron", &text, model).expect("valid scenario").0
+}
+
+struct Case {
+    model: Model,
+    system: System,
+    wheels: Vec<Wheel>,
+    channels: Vec<Channel>,
+    basis: ModalBasis,
+}
+
+fn case(model: Model) -> Case {
+    let system = System::new(&model);
+    let statics = static_equilibrium(&model, &system).expect("statics");
+    let channels = channels(&model, &statics);
+    let wheels = wheels(&model, &statics);
+    let basis = ModalBasis::new(&system).expect("basis");
+    Case { model, system, wheels, channels, basis }
+}
+
+fn channel<'c>(case: &'c Case, name: &str) -> &'c Channel {
+    case.channels.iter().find(|c| c.name == name).unwrap_or_else(|| panic!("no channel {name}"))
+}
+
+/// The undamped plate bounces for ever: it falls freely from the drop
+/// (q = −g τ²/2, every wheel off the rail: the whole vehicle in the air)
+/// until its wheels reach the rail after t₁ = √(2(Δ − s)/g), then moves
+/// harmonically about the new equilibrium q = −Δ with ω = √(4k/m), from
+/// x = s above it at the speed −V = −g t₁, until x = s again with +V:
+/// a contact of τ_c = (2π − 2φ)/ω with tan φ = V/(ω s); then a flight of
+/// 2 t₁, and so on. Every event instant is checked to 10⁻¹⁰ s over 20
+/// bounces, and the energy (kinetic + springs + gravity) is conserved.
+#[test]
+fn the_undamped_plate_bounces_for_ever() {
+    let case = case(plate(0.0));
+    let scenario = drop_scenario(&case.model, 8.0);
+    let trajectory =
+        Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &scenario.signals(&case.model), 8.0)
+            .expect("one-sided run");
+    let s = MASS * GRAVITY / (4.0 * STIFFNESS);
+    let omega = (4.0 * STIFFNESS / MASS).sqrt();
+    let t1 = (2.0 * (DROP - s) / GRAVITY).sqrt();
+    let speed = GRAVITY * t1;
+    let phi = (speed / (omega * s)).atan();
+    let contact = (2.0 * std::f64::consts::PI - 2.0 * phi) / omega;
+    let mut expected = vec![(1.0, ContactEventKind::LiftOff)];
+    let mut time = 1.0;
+    while expected.len() < 40 {
+        time += if expected.len() == 1 { t1 } else { 2.0 * t1 };
+        expected.push((time, ContactEventKind::Touchdown));
+        time += contact;
+        expected.push((time, ContactEventKind::LiftOff));
+    }
+    // The four wheels switch together: one event each.
+    let events = trajectory.events();
+    for (index, &(time, kind)) in expected.iter().enumerate().take_while(|(_, (t, _))| *t < 8.0) {
+        for wheel in 0..4 {
+            let event = events[4 * index + wheel];
+            assert_eq!(event.kind, kind, "event {index}");
+            assert!(
+                (event.time - time).abs() <= 1e-10,
+                "event {index} of wheel {wheel}: {} vs {time} (off by {:e} s)",
+                event.time,
+                event.time - time
+            );
+        }
+    }
+    assert!(events.len() >= 4 * 30, "only {} events", events.len());
+    assert!(events[0].at_jump && !events[4].at_jump);
+
+    // Energy: ½ m v² + Σ N²/(2k) + m g q, the springs' energy from their
+    // total force N = k c (c the compression from the free length),
+    // conserved through every lift-off and touchdown.
+    let picked = [
+        channel(&case, "plate.bounce").clone(),
+        channel(&case, "plate.bounce:velocity").clone(),
+        channel(&case, "w1:force").clone(),
+        channel(&case, "w1:rise").clone(),
+    ];
+    let grid = Grid { step: 0.001, count: 8001 };
+    let response = trajectory.sample(grid, &picked);
+    let energy = |s: usize| {
+        let (q, v, force) = (response.channel(0)[s], response.channel(1)[s], response.channel(2)[s]);
+        0.5 * MASS * v * v + 4.0 * force * force / (2.0 * STIFFNESS) + MASS * GRAVITY * q
+    };
+    // The drop itself takes the springs' energy away (the rail falls from
+    // under the massless wheels): conserved from then on.
+    let start = energy(1001);
+    for s in 0..grid.count {
+        assert!(
+            s <= 1000 || (energy(s) - start).abs() <= 1e-9 * MASS * GRAVITY * DROP,
+            "energy at t = {}",
+            s as f64 * 0.001
+        );
+        assert!(response.channel(2)[s] >= 0.0, "a wheel force is never negative");
+        assert!(response.channel(3)[s] >= -1e-15, "a rise is never negative");
+    }
+    // In flight the rise is the fall's distance from the rail: at the top of
+    // the first flight after the touchdown (half-way through 2 t₁) the plate
+    // is as high as it was at the drop: q = 0, and the wheels hang s below,
+    // Δ − s above the dropped rail.
+    let apex = expected[2].0 + t1;
+    let values = trajectory.evaluate(&[Instant::at(apex)], &picked);
+    assert!(values.values[(0, 0)].abs() <= 1e-9, "apex height {}", values.values[(0, 0)]);
+    assert!((values.values[(0, 3)] - (DROP - s)).abs() <= 1e-9, "apex rise {}", values.values[(0, 3)]);
+}
+
+/// With dampers the wheels cannot follow the dropping rail: each spring–
+/// damper pair relaxes from its static compression towards its free length
+/// (b δ' = N₀ − k δ, δ from 0 towards s = N₀/k) while the plate falls
+/// freely, so the rise is `Δ − g τ²/2 − s (1 − e^{−kτ/b})` and the wheels
+/// land at its root (solved here by bisection). In flight the force is
+/// zero; afterwards positive.
+#[test]
+fn damped_wheels_float_down_and_land_where_the_relaxation_says() {
+    let damping = 2000.0;
+    let case = case(plate(damping));
+    let scenario = drop_scenario(&case.model, 3.0);
+    let trajectory =
+        Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &scenario.signals(&case.model), 3.0)
+            .expect("one-sided run");
+    let s = MASS * GRAVITY / (4.0 * STIFFNESS);
+    let rate = STIFFNESS / damping;
+    let rise = |tau: f64| DROP - 0.5 * GRAVITY * tau * tau - s * (1.0 - (-rate * tau).exp());
+    let (mut low, mut high) = (0.0, 1.0);
+    for _ in 0..200 {
+        let middle = 0.5 * (low + high);
+        if rise(middle) > 0.0 { low = middle } else { high = middle }
+    }
+    let events = trajectory.events();
+    assert_eq!(events[0].kind, ContactEventKind::LiftOff);
+    assert!(events[0].at_jump && events[0].time == 1.0);
+    let landing = events.iter().find(|e| e.kind == ContactEventKind::Touchdown).expect("a touchdown");
+    assert!((landing.time - (1.0 + low)).abs() <= 1e-10, "touchdown {} vs {}", landing.time, 1.0 + low);
+
+    let picked = [
+        channel(&case, "w3:rise").clone(),
+        channel(&case, "w3:force").clone(),
+        channel(&case, "w3:deflection").clone(),
+    ];
+    let tau = 0.6 * low;
+    let values = trajectory.evaluate(&[Instant::at(1.0 + tau)], &picked);
+    assert!(
+        (values.values[(0, 0)] - rise(tau)).abs() <= 1e-12,
+        "rise {} vs {}",
+        values.values[(0, 0)],
+        rise(tau)
+    );
+    assert_eq!(values.values[(0, 1)], 0.0, "no force in flight");
+    // The spring's deflection from static equilibrium: s (1 − e^{−kτ/b}).
+    let deflection = s * (1.0 - (-rate * tau).exp());
+    assert!((values.values[(0, 2)] - deflection).abs() <= 1e-12);
+    let response = trajectory.sample(Grid { step: 0.0005, count: 6001 }, &picked);
+    for (index, (&r, &f)) in response.channel(0).iter().zip(response.channel(1)).enumerate() {
+        assert!(r >= -1e-15 && f >= 0.0, "t = {}: rise {r}, force {f}", index as f64 * 0.0005);
+    }
+}
+
+/// Where no wheel lifts, the one-sided run is the linear run, value for
+/// value: the same basis, the same anchors, the same fast path. (The track
+/// has no drops: under a damped wheel any drop lifts it, since a damper
+/// cannot pull the wheel down after the rail.)
+#[test]
+fn a_run_on_which_nothing_lifts_is_the_linear_run() {
+    for stem in ["wagon-B", "wagon-D-damped"] {
+        let case = case(catalogue::model(stem));
+        let text = "Scenario(name: \"bumps\", speed: 1.0, start: -6.35, duration: 20.0, step: 0.01,
+            track: (left: [Profile([(0.0, 0.0), (0.5, 0.004), (1.0, 0.0)])], right: [Profile([(0.9, 0.0), (1.4, 0.004), (1.9, 0.0)])]))";
+        let scenario = Scenario::from_ron("bumps.ron", text, &case.model).expect("valid scenario").0;
+        let signals = scenario.signals(&case.model);
+        let grid = Grid { step: 0.01, count: 2001 };
+        let linear = Trajectory::new(&case.basis, &signals, grid.end());
+        let one_sided = Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &signals, grid.end())
+            .expect("run");
+        assert!(one_sided.events().is_empty(), "{stem}: {:?}", one_sided.events().first());
+        assert_eq!(one_sided.contact(), ContactMode::OneSided);
+        let a = linear.sample(grid, &case.channels);
+        let b = one_sided.sample(grid, &case.channels);
+        for c in 0..case.channels.len() {
+            assert_eq!(a.channel(c), b.channel(c), "{stem} {}", case.channels[c].name);
+        }
+    }
+}
