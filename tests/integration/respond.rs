@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use railmodal_assembly::{Measure, Subject, System, channels, static_equilibrium};
+use railmodal_assembly::{Measure, Subject, System, channels, static_equilibrium, wheels};
 use railmodal_catalogue as catalogue;
 use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
 
@@ -28,7 +28,7 @@ fn fresh_directory(name: &str) -> PathBuf {
 /// grid, numbers that read back to the library's values bit for bit.
 #[test]
 fn csv_has_the_contract_columns_and_the_library_values() {
-    let run = respond("wagon-B", "wedges-III", &["--quiet"]);
+    let run = respond("wagon-B", "wedges-III", &["--quiet", "--contact", "linear"]);
     assert_eq!(run.status, Some(0), "{}", run.stderr);
     assert!(run.stderr.is_empty(), "--quiet: {}", run.stderr);
     let mut lines = run.stdout.lines();
@@ -39,6 +39,7 @@ fn csv_has_the_contract_columns_and_the_library_values() {
     assert_eq!(&header[1..=dofs.len()], dofs.iter().map(String::as_str).collect::<Vec<_>>().as_slice());
     assert!(header.contains(&"3L:acceleration") && header.contains(&"primary-11L:force"));
     assert!(header.contains(&"secondary-1L:deflection") && header.contains(&"body.roll:velocity"));
+    assert!(!header.iter().any(|name| name.ends_with(":rise")), "linear wheels never rise");
     let rows: Vec<Vec<f64>> =
         lines.map(|line| line.split(',').map(|v| v.parse().expect("a number")).collect()).collect();
     let scenario = catalogue::scenario("wedges-III", &model);
@@ -46,7 +47,10 @@ fn csv_has_the_contract_columns_and_the_library_values() {
     assert_eq!(rows[9][0], 0.009, "grid times read as decimal multiples of the step");
 
     let system = System::new(&model);
-    let all = channels(&model, &static_equilibrium(&model, &system).expect("statics"));
+    let all: Vec<_> = channels(&model, &static_equilibrium(&model, &system).expect("statics"))
+        .into_iter()
+        .filter(|c| c.measure != Measure::Rise)
+        .collect();
     let basis = ModalBasis::new(&system).expect("basis");
     let grid = Grid { step: scenario.step, count: scenario.sample_count() };
     let expected = Trajectory::new(&basis, &scenario.signals(&model), grid.end()).sample(grid, &all);
@@ -56,6 +60,58 @@ fn csv_has_the_contract_columns_and_the_library_values() {
             assert_eq!(rows[s][c + 1], expected.channel(c)[s], "{} at sample {s}", all[c].name);
         }
     }
+}
+
+/// One-sided contact, the default: the CSV also has every rail link's
+/// `:rise`, its values are the library's one-sided run bit for bit, no
+/// wheel force is negative and no rise either, and where a wheel flies its
+/// force is zero and its rise positive.
+#[test]
+fn one_sided_csv_has_rises_and_never_a_tensile_force() {
+    let run = respond("wagon-B", "wedges-III", &["--quiet", "--outputs", "force,rise"]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let mut lines = run.stdout.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    assert!(header.contains(&"primary-11L:rise") && header.contains(&"primary-11L:force"), "{header:?}");
+    assert!(!header.contains(&"secondary-1L:rise"), "body–body links do not lift");
+    let rows: Vec<Vec<f64>> =
+        lines.map(|line| line.split(',').map(|v| v.parse().expect("a number")).collect()).collect();
+    let model = catalogue::model("wagon-B");
+    let scenario = catalogue::scenario("wedges-III", &model);
+    let system = System::new(&model);
+    let statics = static_equilibrium(&model, &system).expect("statics");
+    let chosen: Vec<_> = channels(&model, &statics)
+        .into_iter()
+        .filter(|c| matches!(c.measure, Measure::Force | Measure::Rise))
+        .collect();
+    let basis = ModalBasis::new(&system).expect("basis");
+    let grid = Grid { step: scenario.step, count: scenario.sample_count() };
+    let trajectory = Trajectory::one_sided(
+        &basis,
+        &system,
+        &wheels(&model, &statics),
+        &scenario.signals(&model),
+        grid.end(),
+    )
+    .expect("one-sided run");
+    let expected = trajectory.sample(grid, &chosen);
+    let rise = header.iter().position(|&name| name == "primary-11L:rise").expect("rise column");
+    let force = header.iter().position(|&name| name == "primary-11L:force").expect("force column");
+    let mut flying = 0;
+    for (s, row) in rows.iter().enumerate() {
+        for c in 0..chosen.len() {
+            assert_eq!(row[c + 1], expected.channel(c)[s], "{} at sample {s}", chosen[c].name);
+            if chosen[c].measure == Measure::Force && chosen[c].name.starts_with("primary") {
+                assert!(row[c + 1] >= 0.0, "{} at sample {s}: {}", chosen[c].name, row[c + 1]);
+            }
+        }
+        assert!(row[rise] >= -1e-15, "rise {} at sample {s}", row[rise]);
+        if row[rise] > 1e-6 {
+            flying += 1;
+            assert_eq!(row[force], 0.0, "a flying wheel carries nothing (sample {s})");
+        }
+    }
+    assert!(flying > 1000, "the leading left wheel flies for seconds in all: {flying} samples");
 }
 
 #[test]
@@ -84,7 +140,15 @@ fn instants_and_the_limits_of_a_jump() {
     let run = respond(
         "wagon-D-damped",
         "wedges-I",
-        &["--quiet", "--at", "1.5-,1.5,2.25", "--outputs", "bogie-1.bounce,bogie-1.bounce:velocity"],
+        &[
+            "--quiet",
+            "--contact",
+            "linear",
+            "--at",
+            "1.5-,1.5,2.25",
+            "--outputs",
+            "bogie-1.bounce,bogie-1.bounce:velocity",
+        ],
     );
     assert_eq!(run.status, Some(0), "{}", run.stderr);
     let lines: Vec<&str> = run.stdout.lines().collect();
@@ -104,11 +168,39 @@ fn instants_and_the_limits_of_a_jump() {
     let jump = number(2, 3) - number(1, 3);
     assert!((jump - expected).abs() <= 1e-12 * expected.abs(), "velocity jump {jump} ≠ {expected}");
     // Grid-independent: the value at 2.25 s alone is the grid's.
-    let grid = respond("wagon-D-damped", "wedges-I", &["--quiet", "--outputs", "bogie-1.bounce"]);
+    let grid = respond(
+        "wagon-D-damped",
+        "wedges-I",
+        &["--quiet", "--contact", "linear", "--outputs", "bogie-1.bounce"],
+    );
     let sample = grid.stdout.lines().nth(2251).expect("row of t = 2.25");
     assert!(sample.starts_with("2.25,"), "{sample}");
     let on_grid: f64 = sample.split(',').nth(1).expect("value").parse().expect("number");
     assert!((on_grid - number(3, 2)).abs() <= 1e-12 * on_grid.abs(), "{on_grid} vs {}", number(3, 2));
+    // One-sided: a damper cannot pull the wheel down after the rail, so the
+    // leading wheels fly from the drop with the drop as their rise, and the
+    // bogie's velocity does not jump.
+    let one_sided = respond(
+        "wagon-D-damped",
+        "wedges-I",
+        &[
+            "--quiet",
+            "--at",
+            "1.5-,1.5",
+            "--outputs",
+            "bogie-1.bounce:velocity,primary-11L:force,primary-11L:rise",
+        ],
+    );
+    assert_eq!(one_sided.status, Some(0), "{}", one_sided.stderr);
+    let rows: Vec<Vec<f64>> = one_sided
+        .stdout
+        .lines()
+        .skip(1)
+        .map(|line| line.split(',').skip(2).map(|v| v.parse().expect("number")).collect())
+        .collect();
+    assert!((rows[1][0] - rows[0][0]).abs() <= 1e-15, "no impulse: {} → {}", rows[0][0], rows[1][0]);
+    assert!(rows[0][1] > 0.0 && rows[1][1] == 0.0, "force {} → {}", rows[0][1], rows[1][1]);
+    assert!(rows[0][2] == 0.0 && (rows[1][2] - 0.03).abs() <= 1e-12, "rise {} → {}", rows[0][2], rows[1][2]);
     let bad = respond("wagon-D", "wedges-I", &["--at", "-1"]);
     assert_eq!(bad.status, Some(2));
     assert!(bad.stderr.contains("--at `-1` is not a time ≥ 0"), "{}", bad.stderr);
@@ -144,21 +236,51 @@ fn the_summary_reports_extremes_and_loss_of_contact() {
     assert!(run.stdout.contains("Extremes over the grid"), "{}", run.stdout);
     let wheel = run.stdout.lines().find(|line| line.starts_with("primary-11L ")).expect("wheel row");
     assert!(wheel.contains("1.50000–"), "contact lost from the drop at 1.5 s: {wheel}");
+    assert!(
+        wheel.contains(" 0 ") && wheel.contains("1.000"),
+        "Q_min 0, ΔQ/Q₀ 1 where a wheel flies: {wheel}"
+    );
     let right = run.stdout.lines().find(|line| line.starts_with("primary-11R ")).expect("wheel row");
-    assert!(right.trim_end().ends_with("no"), "{right}");
+    assert!(right.contains(" no "), "{right}");
     let json_summary =
         respond("wagon-B", "wedges-III", &["--summary", "--format", "json", "--outputs", "body.bounce"]);
     let value = json(&json_summary);
     assert_eq!(value["extremes"][0]["name"], "body.bounce");
+    assert_eq!(value["contact"], "one-sided");
     let first = &value["wheels"][0];
     assert_eq!(first["link"], "primary-11L");
+    assert_eq!(first["minimum_force"], 0.0);
     assert_eq!(first["contact_lost"][0]["start"], 1.5);
+    let rise = first["contact_lost"][0]["max_rise"].as_f64().expect("max_rise");
+    assert!(rise > 0.0 && rise <= 0.03 + 1e-9, "a wheel rises at most as far as the rail dropped: {rise}");
+    assert!(first["time_in_air"].as_f64().expect("time in air") > 1.0);
     // Without --summary the short summary goes to standard error.
     let plain = respond("wagon-B", "wedges-III", &["--outputs", "body.bounce"]);
     assert!(
-        plain.stderr.contains("Wheel–rail forces") && plain.stderr.contains("primary-11L"),
+        plain.stderr.contains("Wheel–rail contact (one-sided") && plain.stderr.contains("primary-11L"),
         "{}",
         plain.stderr
+    );
+    // The linear model keeps the wheel on the rail and says what that means.
+    let linear = respond(
+        "wagon-B",
+        "wedges-III",
+        &["--summary", "--contact", "linear", "--format", "json", "--outputs", "body.bounce"],
+    );
+    let value = json(&linear);
+    assert_eq!(value["contact"], "linear");
+    assert!(
+        value["wheels"][0]["minimum_force"].as_f64().expect("Q_min") < -1e4,
+        "tension in the linear model"
+    );
+    assert!(value["wheels"][0]["contact_lost"][0].get("max_rise").is_none());
+    let text = respond("wagon-B", "wedges-III", &["--contact", "linear", "--outputs", "body.bounce"]);
+    assert!(
+        text.stderr.contains(
+            "linear model describes no real vehicle after that instant; rerun with --contact one-sided"
+        ),
+        "{}",
+        text.stderr
     );
 }
 
