@@ -7,7 +7,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use railmodal_assembly::{Measure, Subject, System, channels, static_equilibrium};
+use railmodal_assembly::{Measure, Subject, System, channels, static_equilibrium, wheels};
 use railmodal_catalogue as catalogue;
 use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
 
@@ -69,5 +69,52 @@ fn million_samples(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, million_samples);
+/// One-sided contact against the linear model on the same grid (issue: at
+/// most 3× the linear cost): the undamped wagon with load B over wedges III,
+/// whose left wheels fly over a hundred times each, 10⁶ samples of the nine
+/// displacements. The one-sided figure includes the event search over the
+/// whole run and every regime's basis.
+fn one_sided_against_linear(c: &mut Criterion) {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let mut group = c.benchmark_group("contact");
+    group.sample_size(10);
+    for stem in ["wagon-B", "wagon-B-damped"] {
+        let model = catalogue::model(stem);
+        let scenario = catalogue::scenario("wedges-III", &model);
+        let system = System::new(&model);
+        let statics = static_equilibrium(&model, &system).expect("statics");
+        let displacements: Vec<_> = channels(&model, &statics)
+            .into_iter()
+            .filter(|c| c.measure == Measure::Displacement && matches!(c.subject, Subject::Dof(_)))
+            .collect();
+        let wheels = wheels(&model, &statics);
+        let signals = scenario.signals(&model);
+        let grid = Grid { step: scenario.duration / 999_999.0, count: 1_000_000 };
+        let mut output = faer::Mat::<f64>::zeros(grid.count, displacements.len());
+        group.bench_function(format!("{stem}, wedges-III, 10^6 samples, linear"), |b| {
+            b.iter(|| {
+                let basis = ModalBasis::new(black_box(&system)).expect("basis");
+                let trajectory = Trajectory::new(&basis, black_box(&signals), grid.end());
+                trajectory.sample_into(grid, &displacements, output.as_mut());
+            })
+        });
+        let basis = ModalBasis::new(&system).expect("basis");
+        let events = Trajectory::one_sided(&basis, &system, &wheels, &signals, grid.end())
+            .expect("run")
+            .events()
+            .len();
+        group.bench_function(format!("{stem}, wedges-III, 10^6 samples, one-sided ({events} events)"), |b| {
+            b.iter(|| {
+                let basis = ModalBasis::new(black_box(&system)).expect("basis");
+                let trajectory =
+                    Trajectory::one_sided(&basis, &system, &wheels, black_box(&signals), grid.end())
+                        .expect("run");
+                trajectory.sample_into(grid, &displacements, output.as_mut());
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, million_samples, one_sided_against_linear);
 criterion_main!(benches);

@@ -387,18 +387,22 @@ fn cubic_step(f: f64, f1: f64, f2: f64, c: f64) -> f64 {
             }
             Some(end) => end,
             None => {
-                // P → −∞: double until it is negative.
-                let mut high = (2.0 * low).max(1e-300);
+                // P → −∞: from the scale where the cubic term overtakes
+                // the others, double until P is negative.
+                let scale = (6.0 * f / c).cbrt().max((6.0 * f1.abs() / c).sqrt()).max(3.0 * f2.abs() / c);
+                let mut high = (2.0 * low).max(scale).max(f64::MIN_POSITIVE);
                 while p(high) > 0.0 && high.is_finite() {
                     high *= 2.0;
                 }
                 high
             }
         };
+        // A safe step need not be the root to the last digit: a part in 10⁴
+        // below it keeps the march's convergence to a zero fast.
         let (mut a, mut b) = (low, high);
         for _ in 0..200 {
             let middle = 0.5 * (a + b);
-            if middle <= a || middle >= b {
+            if middle <= a || middle >= b || b - a <= 1e-4 * b {
                 break;
             }
             if p(middle) > 0.0 {

@@ -110,12 +110,23 @@ impl Trajectory<'_> {
         // run first enters it.
         let mut prepared: Vec<Option<Prepared>> = (0..self.regimes.len()).map(|_| None).collect();
         let powers = PowerTable::new(grid.step);
-        for (index, anchor) in self.anchors.iter().enumerate() {
-            let first = if index == 0 { 0 } else { grid.first_at_or_after(anchor.time) };
-            let last = match self.anchors.get(index + 1) {
-                Some(next) => grid.first_at_or_after(next.time),
-                None => grid.count,
-            };
+        let ranges: Vec<(usize, usize)> = (0..self.anchors.len())
+            .map(|index| {
+                let first = if index == 0 { 0 } else { grid.first_at_or_after(self.anchors[index].time) };
+                let last = match self.anchors.get(index + 1) {
+                    Some(next) => grid.first_at_or_after(next.time),
+                    None => grid.count,
+                };
+                (first, last)
+            })
+            .collect();
+        // A regime's tables need only be as long as its longest block: the
+        // short regimes of brief flights tabulate a few samples, not BLOCK.
+        let mut longest = vec![0usize; self.regimes.len()];
+        for (anchor, &(first, last)) in self.anchors.iter().zip(&ranges) {
+            longest[anchor.regime] = longest[anchor.regime].max(last.saturating_sub(first).min(BLOCK));
+        }
+        for (anchor, &(first, last)) in self.anchors.iter().zip(&ranges) {
             if first >= last {
                 continue;
             }
@@ -123,8 +134,12 @@ impl Trajectory<'_> {
             let basis = &regime.basis;
             let Prepared { map, tables, block } = prepared[anchor.regime].get_or_insert_with(|| {
                 let map = OutputMap::new(regime, &self.wheels, channels);
-                let tables =
-                    basis.eigenvalues.iter().map(|&lambda| ModeTable::new(lambda, grid.step)).collect();
+                let length = longest[anchor.regime];
+                let tables = basis
+                    .eigenvalues
+                    .iter()
+                    .map(|&lambda| ModeTable::new(lambda, grid.step, length))
+                    .collect();
                 let block = Mat::<f64>::zeros(BLOCK, map.features.len());
                 Prepared { map, tables, block }
             });
@@ -233,13 +248,14 @@ struct ModeTable {
 }
 
 impl ModeTable {
-    fn new(lambda: c64, step: f64) -> Self {
+    /// The table for blocks of at most `length` (≤ BLOCK) samples.
+    fn new(lambda: c64, step: f64, length: usize) -> Self {
         let mut table = ModeTable {
-            exp: [vec![0.0; BLOCK], vec![0.0; BLOCK]],
-            first: [vec![0.0; BLOCK], vec![0.0; BLOCK]],
-            second: [vec![0.0; BLOCK], vec![0.0; BLOCK]],
+            exp: [vec![0.0; length], vec![0.0; length]],
+            first: [vec![0.0; length], vec![0.0; length]],
+            second: [vec![0.0; length], vec![0.0; length]],
         };
-        for j in 0..BLOCK {
+        for j in 0..length {
             let s = j as f64 * step;
             let x = lambda * s;
             let (exp, phi1, phi2) = exp_phi(x);

@@ -39,6 +39,29 @@ pub enum TimestepError {
         /// Where it was reached.
         time: f64,
     },
+    /// A wheel would start with a tensile force: on the heights at t = 0 the
+    /// linear static state `K q = Ke h(0)` pulls it onto the rail, and the
+    /// one-sided static state (with that wheel off the rail) is not
+    /// computed.
+    #[error(
+        "wheel {wheel} (rail link {index}) would carry {force:e} N at t = 0: the one-sided model cannot start from the linear static state with a wheel pulled onto the rail"
+    )]
+    TensileStaticForce {
+        /// The link's name.
+        wheel: String,
+        /// The wheel, by index into the wheels given.
+        index: usize,
+        /// Its static force, N (negative: tension).
+        force: f64,
+    },
+    /// More lift-offs and touchdowns than allowed: a wheel chatters.
+    #[error("more than {limit} lift-offs and touchdowns (at t = {time} s): a wheel chatters on its rail")]
+    TooManyEvents {
+        /// The limit.
+        limit: usize,
+        /// Where it was reached.
+        time: f64,
+    },
     /// A method parameter is out of range.
     #[error("{what}")]
     InvalidParameter {

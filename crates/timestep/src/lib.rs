@@ -17,19 +17,31 @@
 //! `railmodal_assembly::Response` as the closed form, with
 //! [`Statistics`].
 //!
+//! [`integrate_contact`] lets the wheels (the rail links) leave their
+//! rails: a rail can only push, so a wheel whose force would turn tensile
+//! lifts off, flies with no force while its spring relaxes, and lands when
+//! its rise above the rail returns to zero. Both steppers locate these
+//! events between steps (RK45 on its dense output, Newmark on its Hermite
+//! interpolant), end the step there and restart, and apply one-sided rules
+//! at the rails' jumps (a damper cannot pull a wheel down a step). The
+//! flying links are handled from the wheels' rows — the linear equations
+//! minus the flying links' linear force — not from matrices of each
+//! contact regime, so that the check stays independent of the closed form.
+//!
 //! Architecture invariant: depends on `railmodal-assembly` and
 //! `railmodal-model` only — never on `railmodal-modal` or
 //! `railmodal-duhamel` (a test reads the manifest) — and does no I/O.
 
 #![deny(missing_docs)]
 
+mod contact;
 mod dynamics;
 mod error;
 mod newmark;
 mod record;
 mod rk45;
 
-use railmodal_assembly::{Channel, Response, System};
+use railmodal_assembly::{Channel, ContactMode, Response, System, Wheel};
 use railmodal_model::Signal;
 
 pub use error::TimestepError;
@@ -64,6 +76,32 @@ pub struct Statistics {
     pub factorisations: u64,
 }
 
+/// What a wheel did at a [`ContactEvent`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum EventKind {
+    /// It left its rail: its force reached zero going negative (or, at a
+    /// drop of the rail, its damper could not pull it down).
+    Lift,
+    /// It landed on its rail again: its rise reached zero going negative
+    /// (or the rail rose past it at a jump).
+    Touchdown,
+}
+
+/// A lift-off or touchdown of one wheel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactEvent {
+    /// When, s.
+    pub time: f64,
+    /// The wheel, by index into the wheels given to [`integrate_contact`].
+    pub wheel: usize,
+    /// Lift-off or touchdown.
+    pub kind: EventKind,
+    /// Whether it happened at an input breakpoint by the jump rules (a
+    /// jump of a rail height, or the start), rather than located between
+    /// steps.
+    pub at_jump: bool,
+}
+
 /// A numeric response and its cost.
 #[derive(Clone, Debug)]
 pub struct Stepped {
@@ -71,11 +109,14 @@ pub struct Stepped {
     pub response: Response,
     /// Steps and evaluations.
     pub statistics: Statistics,
+    /// Every lift-off and touchdown, in time order (wheels switching at the
+    /// same instant in wheel order): empty in the linear model.
+    pub events: Vec<ContactEvent>,
 }
 
 /// Integrates `system` under `signals` (one per rail link) and records
 /// `channels` at `times` (ascending, ≥ 0; the value after a jump at a
-/// breakpoint).
+/// breakpoint): the linear model, every wheel bonded to its rail.
 ///
 /// # Panics
 /// If the times are not ascending and non-negative, or the number of
@@ -86,6 +127,36 @@ pub fn integrate(
     times: &[f64],
     channels: &[Channel],
     method: Method,
+) -> Result<Stepped, TimestepError> {
+    integrate_contact(system, &[], signals, times, channels, method, ContactMode::Linear)
+}
+
+/// Integrates `system` under `signals` as [`integrate`] does, with the
+/// `wheels` (`railmodal_assembly::wheels`: rail links, by input) in
+/// contact as `contact` says: [`ContactMode::Linear`] is [`integrate`]
+/// (the wheels are ignored); [`ContactMode::OneSided`] lets them lift off
+/// their rails and land again (see the crate documentation), lists the
+/// events in [`Stepped::events`], and records a flying wheel's link with
+/// force 0, deflection the spring's own (body end minus wheel) and rise
+/// `a·q − h − δ` (every other channel, and the link in contact, by its
+/// row; accelerations are the one-sided ones).
+///
+/// The start is the linear static state on the heights at t = 0; a wheel
+/// whose static force there is negative is refused
+/// ([`TimestepError::TensileStaticForce`]). More than 10⁶ events are
+/// [`TimestepError::TooManyEvents`].
+///
+/// # Panics
+/// As [`integrate`], and if a wheel's row is not one entry per DOF or its
+/// input is not a rail input.
+pub fn integrate_contact(
+    system: &System,
+    wheels: &[Wheel],
+    signals: &[Signal],
+    times: &[f64],
+    channels: &[Channel],
+    method: Method,
+    contact: ContactMode,
 ) -> Result<Stepped, TimestepError> {
     assert_eq!(signals.len(), system.inputs.len(), "one signal per rail link");
     assert!(times.windows(2).all(|pair| pair[0] <= pair[1]), "times must be ascending");
@@ -104,10 +175,15 @@ pub fn integrate(
         _ => {}
     }
     let dynamics = dynamics::Dynamics::new(system)?;
+    let wheels = match contact {
+        ContactMode::Linear => contact::Wheels::default(),
+        ContactMode::OneSided => contact::Wheels::new(system, wheels)?,
+    };
     let end = times.last().copied().unwrap_or(0.0);
     let intervals = dynamics::intervals(signals, end);
-    let mut recorder = record::Recorder::new(times, channels);
+    let mut recorder = record::Recorder::new(times, channels, &wheels);
     let mut statistics = Statistics::default();
+    let mut events = Vec::new();
     match method {
         Method::Rk45 { tolerance } => {
             // The displacements' scale: the largest rail height (1 mm if the
@@ -118,11 +194,26 @@ pub fn integrate(
                     signal.knots().iter().flat_map(|knot| [knot.before.abs(), knot.after.abs()])
                 })
                 .fold(1e-3, f64::max);
-            rk45::integrate(&dynamics, &intervals, &mut recorder, tolerance, scale, &mut statistics)?;
+            let settings = rk45::Settings { tolerance, scale };
+            rk45::integrate(
+                &dynamics,
+                &wheels,
+                &intervals,
+                &mut recorder,
+                settings,
+                &mut statistics,
+                &mut events,
+            )?;
         }
-        Method::Newmark { step } => {
-            newmark::integrate(&dynamics, &intervals, &mut recorder, step, &mut statistics)?
-        }
+        Method::Newmark { step } => newmark::integrate(
+            &dynamics,
+            &wheels,
+            &intervals,
+            &mut recorder,
+            step,
+            &mut statistics,
+            &mut events,
+        )?,
     }
-    Ok(Stepped { response: recorder.finish(), statistics })
+    Ok(Stepped { response: recorder.finish(), statistics, events })
 }

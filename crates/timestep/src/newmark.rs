@@ -16,18 +16,37 @@
 //! Between steps, q is interpolated by the cubic Hermite polynomial through
 //! (q, v) at both ends, v by the one through (v, a), a linearly: all at
 //! least as accurate as the scheme itself.
+//!
+//! One-sided contact: the flying links' linear force, which depends on the
+//! new state, is subtracted from the right-hand side, so the step's
+//! equation becomes `(S − Σ_flying cᵢ aᵢ aᵢᵀ) a₁ = R` with S the effective
+//! mass above and `cᵢ = βΔt² kᵢ + γΔt bᵢ`. It is solved from S's factor by
+//! the Woodbury identity (S⁻¹ aᵢ kept with each factor, then a small system
+//! in the flying wheels), from the wheels' rows, never from a matrix of the
+//! contact regime. A flying damped spring's deflection follows its exact
+//! exponential, `δ(t + τ) = N₀/k + (δ − N₀/k) e^{−kτ/b}`. After each step
+//! the wheels' event functions are checked on the Hermite interpolant at
+//! the step's end and at interior points; the first root is located on the
+//! interpolant by bisection, the step is taken again to end there (with its
+//! own factor), the wheel switches, the acceleration is evaluated anew from
+//! the equations of motion, and the stepping goes on to the next grid
+//! point. A wheel that has just switched counts as ≥ 0 at that instant.
 
-use faer::linalg::solvers::Solve;
+use faer::linalg::solvers::{Llt, Solve};
 use faer::{Mat, Side};
 
-use crate::Statistics;
+use crate::contact::{self, Wheels};
 use crate::dynamics::{Dynamics, Interval};
 use crate::error::TimestepError;
 use crate::record::Recorder;
+use crate::{ContactEvent, Statistics};
 
 const BETA: f64 = 0.25;
 const GAMMA: f64 = 0.5;
 const MAX_STEPS: u64 = 100_000_000;
+/// The event functions are checked at the step's end and at the interior
+/// points j/CHECKS of every step.
+const CHECKS: usize = 8;
 
 /// Cubic Hermite interpolation at θ ∈ [0, 1] of a function with values
 /// (f0, f1) and derivatives (d0, d1) over a step of length h.
@@ -40,27 +59,319 @@ fn hermite(theta: f64, h: f64, f0: f64, d0: f64, f1: f64, d1: f64) -> f64 {
         + (t3 - t2) * h * d1
 }
 
+/// The effective mass's factor for one step length, with S⁻¹ aᵢ for every
+/// wheel and the wheels' products `aⱼ·S⁻¹aᵢ`.
+struct Factor {
+    llt: Llt<f64>,
+    /// S⁻¹ aᵢ, one column per wheel.
+    pushed: Mat<f64>,
+    /// `aⱼ·S⁻¹aᵢ` at (j, i).
+    gram: Mat<f64>,
+}
+
+fn factorise(
+    dynamics: &Dynamics,
+    wheels: &Wheels,
+    h: f64,
+    statistics: &mut Statistics,
+) -> Result<Factor, TimestepError> {
+    let n = dynamics.n;
+    let effective = Mat::from_fn(n, n, |i, j| {
+        dynamics.mass[(i, j)]
+            + GAMMA * h * dynamics.damping[(i, j)]
+            + BETA * h * h * dynamics.stiffness[(i, j)]
+    });
+    let llt = effective.llt(Side::Lower).map_err(|_| TimestepError::EffectiveStiffness { step: h })?;
+    statistics.factorisations += 1;
+    let w = wheels.len();
+    let rows = Mat::from_fn(n, w, |i, j| wheels.list[j].row[i]);
+    let pushed = llt.solve(&rows);
+    let gram = Mat::from_fn(w, w, |j, i| (0..n).map(|d| wheels.list[j].row[d] * pushed[(d, i)]).sum::<f64>());
+    Ok(Factor { llt, pushed, gram })
+}
+
+/// The scheme's state at a step's end: q, v, a and the flying springs'
+/// deflections.
+#[derive(Clone, Debug)]
+struct State {
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    deflection: Vec<f64>,
+}
+
+impl State {
+    fn zeros(n: usize, w: usize) -> Self {
+        State { q: vec![0.0; n], v: vec![0.0; n], a: vec![0.0; n], deflection: vec![0.0; w] }
+    }
+}
+
+/// What every step of one interval shares.
+struct Stepper<'a> {
+    dynamics: &'a Dynamics,
+    wheels: &'a Wheels,
+    interval: &'a Interval,
+}
+
+/// Buffers of one step.
+struct Buffers {
+    rhs: Mat<f64>,
+    q_predicted: Vec<f64>,
+    v_predicted: Vec<f64>,
+    heights: Vec<f64>,
+}
+
+impl Stepper<'_> {
+    /// The one-sided acceleration from the equations of motion.
+    fn acceleration(&self, flying: &[bool], q: &[f64], v: &[f64], heights: &[f64], out: &mut [f64]) {
+        self.dynamics.acceleration(q, v, heights, &self.interval.rates, out);
+        self.wheels.correct(flying, q, v, heights, &self.interval.rates, out);
+    }
+
+    /// One step of length `h` from `from` to `to`, ending at `t1`.
+    #[allow(clippy::too_many_arguments)]
+    fn advance(
+        &self,
+        flying: &[bool],
+        from: &State,
+        t1: f64,
+        h: f64,
+        factor: &Factor,
+        to: &mut State,
+        buffers: &mut Buffers,
+    ) {
+        let (dynamics, interval) = (self.dynamics, self.interval);
+        let n = dynamics.n;
+        let Buffers { rhs, q_predicted, v_predicted, heights } = buffers;
+        interval.heights_into(t1, heights);
+        for i in 0..n {
+            q_predicted[i] = from.q[i] + h * from.v[i] + (0.5 - BETA) * h * h * from.a[i];
+            v_predicted[i] = from.v[i] + (1.0 - GAMMA) * h * from.a[i];
+        }
+        for i in 0..n {
+            let mut value = 0.0;
+            for k in 0..dynamics.r {
+                value += dynamics.input_stiffness[(i, k)] * heights[k]
+                    + dynamics.input_damping[(i, k)] * interval.rates[k];
+            }
+            for j in 0..n {
+                value -=
+                    dynamics.damping[(i, j)] * v_predicted[j] + dynamics.stiffness[(i, j)] * q_predicted[j];
+            }
+            rhs[(i, 0)] = value;
+        }
+        let flights: Vec<usize> = (0..flying.len()).filter(|&i| flying[i]).collect();
+        for &w in &flights {
+            let wheel = &self.wheels.list[w];
+            let force = wheel.force(q_predicted, v_predicted, heights, &interval.rates);
+            for i in 0..n {
+                rhs[(i, 0)] -= wheel.row[i] * force;
+            }
+        }
+        factor.llt.solve_in_place(rhs.as_mut());
+        if !flights.is_empty() {
+            // (S − A C Aᵀ) a₁ = R: with y = Aᵀ a₁, (I − Aᵀ S⁻¹ A C) y = Aᵀ S⁻¹ R
+            // and a₁ = S⁻¹ R + S⁻¹ A C y.
+            let weight: Vec<f64> = flights
+                .iter()
+                .map(|&w| {
+                    let wheel = &self.wheels.list[w];
+                    BETA * h * h * wheel.stiffness + GAMMA * h * wheel.damping
+                })
+                .collect();
+            let m = flights.len();
+            let system = Mat::from_fn(m, m, |p, s| {
+                f64::from(u8::from(p == s)) - factor.gram[(flights[p], flights[s])] * weight[s]
+            });
+            let projected = Mat::from_fn(m, 1, |p, _| {
+                (0..n).map(|i| self.wheels.list[flights[p]].row[i] * rhs[(i, 0)]).sum::<f64>()
+            });
+            let y = system.partial_piv_lu().solve(&projected);
+            for (s, &w) in flights.iter().enumerate() {
+                let amount = weight[s] * y[(s, 0)];
+                for i in 0..n {
+                    rhs[(i, 0)] += factor.pushed[(i, w)] * amount;
+                }
+            }
+        }
+        for i in 0..n {
+            to.a[i] = rhs[(i, 0)];
+            to.q[i] = q_predicted[i] + BETA * h * h * to.a[i];
+            to.v[i] = v_predicted[i] + GAMMA * h * to.a[i];
+        }
+        for (w, wheel) in self.wheels.list.iter().enumerate() {
+            to.deflection[w] =
+                if flying[w] { wheel.relaxed(from.deflection[w], h) } else { from.deflection[w] };
+        }
+    }
+
+    /// The Hermite interpolant of the step of length `h` from `from` to
+    /// `to` at θ into `out`.
+    fn interpolate(&self, flying: &[bool], theta: f64, h: f64, from: &State, to: &State, out: &mut State) {
+        for i in 0..from.q.len() {
+            out.q[i] = hermite(theta, h, from.q[i], from.v[i], to.q[i], to.v[i]);
+            out.v[i] = hermite(theta, h, from.v[i], from.a[i], to.v[i], to.a[i]);
+            out.a[i] = from.a[i] + theta * (to.a[i] - from.a[i]);
+        }
+        for (w, wheel) in self.wheels.list.iter().enumerate() {
+            out.deflection[w] =
+                if flying[w] { wheel.relaxed(from.deflection[w], theta * h) } else { from.deflection[w] };
+        }
+    }
+
+    /// Wheel `w`'s event function on `state` with the heights at its time.
+    fn event(&self, flying: &[bool], w: usize, state: &State, heights: &[f64]) -> f64 {
+        self.wheels.list[w].event(
+            flying[w],
+            &state.q,
+            &state.v,
+            heights,
+            &self.interval.rates,
+            state.deflection[w],
+        )
+    }
+
+    /// Records the samples in [t0, t1) (and at t1 when `inclusive`) on the
+    /// step of length `h` from `from` to `to`.
+    #[allow(clippy::too_many_arguments)]
+    fn record(
+        &self,
+        flying: &[bool],
+        recorder: &mut Recorder<'_>,
+        (t0, t1, h): (f64, f64, f64),
+        inclusive: bool,
+        from: &State,
+        to: &State,
+        sample: &mut State,
+        heights: &mut [f64],
+    ) {
+        while let Some(time) = recorder.next_time() {
+            if time > t1 || (time == t1 && !inclusive) {
+                break;
+            }
+            let theta = ((time - t0) / (t1 - t0)).clamp(0.0, 1.0);
+            self.interpolate(flying, theta, h, from, to, sample);
+            self.interval.heights_into(time, heights);
+            recorder.record(
+                &sample.q,
+                &sample.v,
+                &sample.a,
+                heights,
+                &self.interval.rates,
+                flying,
+                &sample.deflection,
+            );
+        }
+    }
+
+    /// The first event on the step from `from` at t0 (taken as ≥ 0 for every
+    /// wheel there) to `to` at t1, of length h: its time and the wheels
+    /// that switch then.
+    #[allow(clippy::too_many_arguments)]
+    fn locate(
+        &self,
+        flying: &[bool],
+        (t0, t1, h): (f64, f64, f64),
+        from: &State,
+        to: &State,
+        probe: &mut State,
+        heights: &mut [f64],
+    ) -> Option<(f64, Vec<usize>)> {
+        let w = self.wheels.len();
+        let mut brackets: Vec<(usize, f64, f64)> = Vec::new();
+        let mut low = t0;
+        for j in 1..=CHECKS {
+            let (time, state) = if j == CHECKS {
+                (t1, to)
+            } else {
+                let theta = j as f64 / CHECKS as f64;
+                self.interpolate(flying, theta, h, from, to, probe);
+                (t0 + theta * (t1 - t0), &*probe)
+            };
+            self.interval.heights_into(time, heights);
+            for i in 0..w {
+                if self.event(flying, i, state, heights) < 0.0 {
+                    brackets.push((i, low, time));
+                }
+            }
+            if !brackets.is_empty() {
+                break;
+            }
+            low = time;
+        }
+        if brackets.is_empty() {
+            return None;
+        }
+        let roots: Vec<(usize, f64)> = brackets
+            .into_iter()
+            .map(|(i, low, high)| {
+                let root = contact::bisect(low, high, &mut |time| {
+                    self.interpolate(flying, ((time - t0) / (t1 - t0)).clamp(0.0, 1.0), h, from, to, probe);
+                    self.interval.heights_into(time, heights);
+                    self.event(flying, i, probe, heights)
+                });
+                (i, root)
+            })
+            .collect();
+        let first = roots.iter().map(|&(_, root)| root).fold(f64::INFINITY, f64::min);
+        let window = contact::window(first);
+        Some((first, roots.into_iter().filter(|&(_, root)| root <= first + window).map(|(i, _)| i).collect()))
+    }
+}
+
 pub(crate) fn integrate(
     dynamics: &Dynamics,
+    wheels: &Wheels,
     intervals: &[Interval],
     recorder: &mut Recorder<'_>,
     nominal: f64,
     statistics: &mut Statistics,
+    events: &mut Vec<ContactEvent>,
 ) -> Result<(), TimestepError> {
     let n = dynamics.n;
-    let mut q = dynamics.rest(&intervals[0].heights)?;
-    let mut v = vec![0.0; n];
-    let mut a = vec![0.0; n];
-    let mut factors: Vec<(f64, faer::linalg::solvers::Llt<f64>)> = Vec::new();
+    let w = wheels.len();
+    let mut state = State::zeros(n, w);
+    state.q = dynamics.rest(&intervals[0].heights)?;
+    wheels.check_start(&state.q, &intervals[0].heights)?;
+    let mut next = State::zeros(n, w);
+    let mut probe = State::zeros(n, w);
+    let mut flying = vec![false; w];
+    let mut fresh = vec![false; w];
+    let mut factors: Vec<(f64, Factor)> = Vec::new();
+    let mut buffers = Buffers {
+        rhs: Mat::zeros(n, 1),
+        q_predicted: vec![0.0; n],
+        v_predicted: vec![0.0; n],
+        heights: vec![0.0; dynamics.r],
+    };
+    let mut heights = vec![0.0; dynamics.r];
     let last_interval = intervals.len() - 1;
     for (index, interval) in intervals.iter().enumerate() {
-        dynamics.impulse(&interval.jumps, &mut v);
-        dynamics.acceleration(&q, &v, &interval.heights, &interval.rates, &mut a);
+        let stepper = Stepper { dynamics, wheels, interval };
+        wheels.at_breakpoint(
+            dynamics,
+            interval,
+            &state.q,
+            &mut state.v,
+            &mut flying,
+            &mut state.deflection,
+            &mut fresh,
+            events,
+        )?;
+        stepper.acceleration(&flying, &state.q, &state.v, &interval.heights, &mut state.a);
         let length = interval.end - interval.start;
         let last = index == last_interval;
         if length <= 0.0 {
             while recorder.next_time().is_some_and(|time| time <= interval.start) {
-                recorder.record(&q, &v, &a, &interval.heights, &interval.rates);
+                recorder.record(
+                    &state.q,
+                    &state.v,
+                    &state.a,
+                    &interval.heights,
+                    &interval.rates,
+                    &flying,
+                    &state.deflection,
+                );
             }
             continue;
         }
@@ -69,73 +380,130 @@ pub(crate) fn integrate(
             return Err(TimestepError::TooManySteps { limit: MAX_STEPS, time: interval.start });
         }
         let h = length / steps;
-        let factor = match factors.iter().position(|(step, _)| *step == h) {
+        let grid = match factors.iter().position(|(step, _)| *step == h) {
             Some(found) => found,
             None => {
-                let effective = Mat::from_fn(n, n, |i, j| {
-                    dynamics.mass[(i, j)]
-                        + GAMMA * h * dynamics.damping[(i, j)]
-                        + BETA * h * h * dynamics.stiffness[(i, j)]
-                });
-                let llt =
-                    effective.llt(Side::Lower).map_err(|_| TimestepError::EffectiveStiffness { step: h })?;
-                statistics.factorisations += 1;
-                factors.push((h, llt));
+                factors.push((h, factorise(dynamics, wheels, h, statistics)?));
                 factors.len() - 1
             }
         };
         let steps = steps as u64;
-        let mut rhs = Mat::<f64>::zeros(n, 1);
-        let (mut q_new, mut v_new, mut a_new) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        let (mut q_predicted, mut v_predicted) = (vec![0.0; n], vec![0.0; n]);
-        let (mut heights, mut sample_heights) = (vec![0.0; dynamics.r], vec![0.0; dynamics.r]);
-        let (mut qs, mut vs, mut accelerations) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        for step in 0..steps {
-            let t0 = interval.start + step as f64 * h;
-            let t1 = if step + 1 == steps { interval.end } else { interval.start + (step + 1) as f64 * h };
-            interval.heights_into(t1, &mut heights);
-            for i in 0..n {
-                q_predicted[i] = q[i] + h * v[i] + (0.5 - BETA) * h * h * a[i];
-                v_predicted[i] = v[i] + (1.0 - GAMMA) * h * a[i];
-            }
-            for i in 0..n {
-                let mut value = 0.0;
-                for k in 0..dynamics.r {
-                    value += dynamics.input_stiffness[(i, k)] * heights[k]
-                        + dynamics.input_damping[(i, k)] * interval.rates[k];
+        // Grid point j, the next is j + 1; t is j's time or, after an
+        // event, between j and j + 1.
+        let mut j = 0u64;
+        let mut t = interval.start;
+        let mut on_grid = true;
+        while j < steps {
+            if w > 0 {
+                interval.heights_into(t, &mut heights);
+                let switched = wheels.switch_negative(
+                    t,
+                    &state.q,
+                    &state.v,
+                    &heights,
+                    &interval.rates,
+                    &mut flying,
+                    &mut state.deflection,
+                    &mut fresh,
+                    events,
+                )?;
+                if switched {
+                    stepper.acceleration(&flying, &state.q, &state.v, &heights, &mut state.a);
                 }
-                for j in 0..n {
-                    value -= dynamics.damping[(i, j)] * v_predicted[j]
-                        + dynamics.stiffness[(i, j)] * q_predicted[j];
-                }
-                rhs[(i, 0)] = value;
             }
-            factors[factor].1.solve_in_place(rhs.as_mut());
-            for i in 0..n {
-                a_new[i] = rhs[(i, 0)];
-                q_new[i] = q_predicted[i] + BETA * h * h * a_new[i];
-                v_new[i] = v_predicted[i] + GAMMA * h * a_new[i];
-            }
+            let t1 = if j + 1 == steps { interval.end } else { interval.start + (j + 1) as f64 * h };
+            let one_off;
+            let (this, factor) = if on_grid {
+                (h, &factors[grid].1)
+            } else {
+                let this = t1 - t;
+                one_off = factorise(dynamics, wheels, this, statistics)?;
+                (this, &one_off)
+            };
+            stepper.advance(&flying, &state, t1, this, factor, &mut next, &mut buffers);
             statistics.accepted += 1;
             statistics.evaluations += 1;
-            // Samples in [t0, t1) (and t1 itself at the very end).
-            let inclusive = last && step + 1 == steps;
-            while let Some(time) = recorder.next_time() {
-                if time > t1 || (time == t1 && !inclusive) {
-                    break;
+            let event = if w > 0 {
+                stepper.locate(&flying, (t, t1, this), &state, &next, &mut probe, &mut heights)
+            } else {
+                None
+            };
+            match event {
+                None => {
+                    // Samples in [t, t1) (and t1 itself at the very end).
+                    let inclusive = last && j + 1 == steps;
+                    stepper.record(
+                        &flying,
+                        recorder,
+                        (t, t1, this),
+                        inclusive,
+                        &state,
+                        &next,
+                        &mut probe,
+                        &mut heights,
+                    );
+                    std::mem::swap(&mut state, &mut next);
+                    t = t1;
+                    j += 1;
+                    on_grid = true;
+                    fresh.fill(false);
                 }
-                let theta = ((time - t0) / (t1 - t0)).clamp(0.0, 1.0);
-                for i in 0..n {
-                    qs[i] = hermite(theta, h, q[i], v[i], q_new[i], v_new[i]);
-                    vs[i] = hermite(theta, h, v[i], a[i], v_new[i], a_new[i]);
-                    accelerations[i] = a[i] + theta * (a_new[i] - a[i]);
+                Some((time, group)) => {
+                    let length = time - t;
+                    if time < t1 {
+                        let factor = factorise(dynamics, wheels, length, statistics)?;
+                        stepper.advance(&flying, &state, time, length, &factor, &mut next, &mut buffers);
+                        statistics.evaluations += 1;
+                    }
+                    stepper.record(
+                        &flying,
+                        recorder,
+                        (t, time, length),
+                        false,
+                        &state,
+                        &next,
+                        &mut probe,
+                        &mut heights,
+                    );
+                    std::mem::swap(&mut state, &mut next);
+                    interval.heights_into(time, &mut heights);
+                    fresh.fill(false);
+                    for i in group {
+                        wheels.switch(
+                            i,
+                            time,
+                            &state.q,
+                            &heights,
+                            &mut flying,
+                            &mut state.deflection,
+                            events,
+                            false,
+                        )?;
+                        fresh[i] = true;
+                    }
+                    stepper.acceleration(&flying, &state.q, &state.v, &heights, &mut state.a);
+                    t = time;
+                    on_grid = time == t1;
+                    if on_grid {
+                        j += 1;
+                    }
                 }
-                interval.heights_into(time, &mut sample_heights);
-                recorder.record(&qs, &vs, &accelerations, &sample_heights, &interval.rates);
             }
-            std::mem::swap(&mut q, &mut q_new);
-            std::mem::swap(&mut v, &mut v_new);
-            std::mem::swap(&mut a, &mut a_new);
+        }
+        if last {
+            // Samples at the very end after an event located there.
+            while recorder.next_time().is_some_and(|time| time <= interval.end) {
+                interval.heights_into(interval.end, &mut heights);
+                recorder.record(
+                    &state.q,
+                    &state.v,
+                    &state.a,
+                    &heights,
+                    &interval.rates,
+                    &flying,
+                    &state.deflection,
+                );
+            }
         }
     }
     Ok(())
