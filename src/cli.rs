@@ -181,6 +181,11 @@ pub(crate) enum Command {
         /// The stepper.
         #[arg(long, value_enum, default_value_t = StepperMethod::Rk45)]
         method: StepperMethod,
+        /// How the wheels meet the rails, on both routes: `one-sided`
+        /// (wheels lift and land; the event instants are compared too) or
+        /// `linear` (every wheel bonded).
+        #[arg(long, value_enum, default_value_t = Contact::OneSided)]
+        contact: Contact,
         /// The largest accepted difference, relative to each channel's peak.
         #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
         tolerance: f64,
@@ -205,6 +210,9 @@ pub(crate) enum Command {
         /// The stepper.
         #[arg(long, value_enum, default_value_t = StepperMethod::Newmark)]
         method: StepperMethod,
+        /// How the wheels meet the rails, on both routes.
+        #[arg(long, value_enum, default_value_t = Contact::OneSided)]
+        contact: Contact,
         /// Number of refinement levels.
         #[arg(long, default_value_t = 5)]
         levels: usize,

@@ -86,9 +86,10 @@ fn main() -> ExitCode {
             };
             commands::respond::run(model, scenario, &request)
         }
-        Command::Verify { model, scenario, method, tolerance, rk45_tolerance, step, format } => {
+        Command::Verify { model, scenario, method, contact, tolerance, rk45_tolerance, step, format } => {
             let request = commands::verify::VerifyRequest {
                 method: *method,
+                contact: contact.mode(),
                 tolerance: *tolerance,
                 rk45_tolerance: *rk45_tolerance,
                 step: *step,
@@ -99,9 +100,10 @@ fn main() -> ExitCode {
                 outcome
             })
         }
-        Command::Converge { model, scenario, method, levels, start, plot, format } => {
+        Command::Converge { model, scenario, method, contact, levels, start, plot, format } => {
             let request = commands::verify::ConvergeRequest {
                 method: *method,
+                contact: contact.mode(),
                 levels: *levels,
                 start: *start,
                 plot: plot.clone(),

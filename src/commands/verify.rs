@@ -5,10 +5,13 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use railmodal_assembly::{Channel, ChannelDifference, Response, System, channels, static_equilibrium};
-use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
+use railmodal_assembly::{
+    Channel, ChannelDifference, ContactMode, Measure, Response, System, Wheel, channels, static_equilibrium,
+    wheels,
+};
+use railmodal_duhamel::{ContactEventKind, Grid, ModalBasis, Trajectory};
 use railmodal_model::{Model, Scenario, Signal};
-use railmodal_timestep::{Method, Statistics, integrate};
+use railmodal_timestep::{EventKind, Method, Statistics, integrate_contact};
 use serde_json::json;
 
 use crate::cli::{Format, StepperMethod};
@@ -33,12 +36,14 @@ struct Case {
     loaded: LoadedModel,
     scenario: Scenario,
     system: System,
+    contact: ContactMode,
+    wheels: Vec<Wheel>,
     channels: Vec<Channel>,
     signals: Vec<Signal>,
     times: Vec<f64>,
 }
 
-fn prepare(model_path: &Path, scenario_path: &Path) -> Result<Case, Failure> {
+fn prepare(model_path: &Path, scenario_path: &Path, contact: ContactMode) -> Result<Case, Failure> {
     let loaded = input::model(model_path)?;
     let scenario = input::scenario(scenario_path, &loaded.model)?;
     if scenario.sample_count() > MAX_SAMPLES {
@@ -54,10 +59,15 @@ fn prepare(model_path: &Path, scenario_path: &Path) -> Result<Case, Failure> {
     }
     let system = System::new(&loaded.model);
     let statics = static_equilibrium(&loaded.model, &system).map_err(|error| loaded.failure(error))?;
-    let channels = channels(&loaded.model, &statics);
+    // The linear model's wheels never rise: no rise channels to compare.
+    let channels = channels(&loaded.model, &statics)
+        .into_iter()
+        .filter(|c| contact == ContactMode::OneSided || c.measure != Measure::Rise)
+        .collect();
+    let wheels = wheels(&loaded.model, &statics);
     let signals = scenario.signals(&loaded.model);
     let times = scenario.times().collect();
-    Ok(Case { loaded, scenario, system, channels, signals, times })
+    Ok(Case { loaded, scenario, system, contact, wheels, channels, signals, times })
 }
 
 impl Case {
@@ -65,18 +75,103 @@ impl Case {
         &self.loaded.model
     }
 
-    fn closed_form(&self) -> Result<(Response, f64), Failure> {
-        let basis = ModalBasis::new(&self.system)
-            .map_err(|error| Failure::Response { file: self.loaded.file.clone(), error })?;
+    /// The closed form's response, its basis's condition number and its
+    /// contact events (time, wheel, lift-off?) within the grid.
+    fn closed_form(&self) -> Result<(Response, f64, Vec<Switch>), Failure> {
+        let failure = |error| Failure::Response { file: self.loaded.file.clone(), error };
+        let basis = ModalBasis::new(&self.system).map_err(failure)?;
         let grid = Grid { step: self.scenario.step, count: self.scenario.sample_count() };
-        let trajectory = Trajectory::new(&basis, &self.signals, grid.end());
-        Ok((trajectory.sample(grid, &self.channels), basis.condition))
+        let trajectory = match self.contact {
+            ContactMode::Linear => Trajectory::new(&basis, &self.signals, grid.end()),
+            ContactMode::OneSided => {
+                Trajectory::one_sided(&basis, &self.system, &self.wheels, &self.signals, grid.end())
+                    .map_err(failure)?
+            }
+        };
+        let switches = trajectory
+            .events()
+            .iter()
+            .filter(|event| event.time <= grid.end())
+            .map(|event| Switch {
+                time: event.time,
+                wheel: event.wheel,
+                lift: event.kind == ContactEventKind::LiftOff,
+            })
+            .collect();
+        Ok((trajectory.sample(grid, &self.channels), basis.condition, switches))
     }
 
-    fn stepped(&self, method: Method) -> Result<(Response, Statistics), Failure> {
-        let stepped = integrate(&self.system, &self.signals, &self.times, &self.channels, method)
-            .map_err(|error| Failure::Stepper { file: self.loaded.file.clone(), error })?;
-        Ok((stepped.response, stepped.statistics))
+    fn stepped(&self, method: Method) -> Result<(Response, Statistics, Vec<Switch>), Failure> {
+        let stepped = integrate_contact(
+            &self.system,
+            &self.wheels,
+            &self.signals,
+            &self.times,
+            &self.channels,
+            method,
+            self.contact,
+        )
+        .map_err(|error| Failure::Stepper { file: self.loaded.file.clone(), error })?;
+        let switches = stepped
+            .events
+            .iter()
+            .map(|event| Switch { time: event.time, wheel: event.wheel, lift: event.kind == EventKind::Lift })
+            .collect();
+        Ok((stepped.response, stepped.statistics, switches))
+    }
+}
+
+/// One contact switch as either route reports it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Switch {
+    time: f64,
+    wheel: usize,
+    lift: bool,
+}
+
+/// How the two routes' contact events compare: both lists the same wheels
+/// and kinds in the same order, and then the largest difference of their
+/// instants; otherwise the first event where they part.
+struct Events {
+    closed_form: usize,
+    stepper: usize,
+    matched: bool,
+    max_time_difference: f64,
+    first_difference: Option<f64>,
+}
+
+impl Events {
+    fn compare(closed: &[Switch], stepped: &[Switch]) -> Self {
+        // Events at one instant may come in either order: sort by wheel
+        // within ties of 10⁻⁹ s.
+        let order = |list: &[Switch]| {
+            let mut sorted = list.to_vec();
+            sorted.sort_by(|a, b| {
+                if (a.time - b.time).abs() <= 1e-9 {
+                    a.wheel.cmp(&b.wheel)
+                } else {
+                    a.time.total_cmp(&b.time)
+                }
+            });
+            sorted
+        };
+        let (a, b) = (order(closed), order(stepped));
+        let parted = a.iter().zip(&b).position(|(x, y)| x.wheel != y.wheel || x.lift != y.lift);
+        let common = parted.unwrap_or(a.len().min(b.len()));
+        let max_time_difference =
+            a[..common].iter().zip(&b[..common]).map(|(x, y)| (x.time - y.time).abs()).fold(0.0, f64::max);
+        let first_difference = match parted {
+            Some(index) => Some(a[index].time.min(b[index].time)),
+            None if a.len() != b.len() => a.get(common).or(b.get(common)).map(|event| event.time),
+            None => None,
+        };
+        Events {
+            closed_form: a.len(),
+            stepper: b.len(),
+            matched: first_difference.is_none(),
+            max_time_difference,
+            first_difference,
+        }
     }
 }
 
@@ -92,6 +187,7 @@ fn method_of(method: StepperMethod, tolerance: f64, step: Option<f64>, scenario:
 /// What `verify` was asked.
 pub(crate) struct VerifyRequest {
     pub(crate) method: StepperMethod,
+    pub(crate) contact: ContactMode,
     pub(crate) tolerance: f64,
     pub(crate) rk45_tolerance: f64,
     pub(crate) step: Option<f64>,
@@ -113,18 +209,21 @@ pub(crate) fn verify(
             ),
         });
     }
-    let case = prepare(model_path, scenario_path)?;
+    let case = prepare(model_path, scenario_path, request.contact)?;
     let method = method_of(request.method, request.rk45_tolerance, request.step, &case.scenario);
-    let (closed, condition) = case.closed_form()?;
+    let (closed, condition, closed_events) = case.closed_form()?;
     let clock = std::time::Instant::now();
-    let (stepped, statistics) = case.stepped(method)?;
+    let (stepped, statistics, stepped_events) = case.stepped(method)?;
     let seconds = clock.elapsed().as_secs_f64();
+    let events = Events::compare(&closed_events, &stepped_events);
     let differences = closed.compare(&stepped);
     let channel = |d: &ChannelDifference| &closed.channels[d.channel];
     let worst = differences.iter().max_by(|a, b| a.max_relative.total_cmp(&b.max_relative));
     let max_relative = worst.map_or(0.0, |d| d.max_relative);
     let max_abs = differences.iter().fold(0.0f64, |m, d| m.max(d.max_abs));
-    let passed = max_relative <= request.tolerance;
+    // A different sequence of lift-offs and touchdowns is a disagreement
+    // whatever the channels say.
+    let passed = max_relative <= request.tolerance && events.matched;
     let method_text = match method {
         Method::Rk45 { tolerance } => format!("rk45 (Dormand–Prince 5(4), tolerance {tolerance:e})"),
         Method::Newmark { step } => format!("newmark (average acceleration, step ≤ {step:e} s)"),
@@ -134,6 +233,14 @@ pub(crate) fn verify(
             "model": case.model().name,
             "scenario": case.scenario.name,
             "method": method_text,
+            "contact": case.contact.as_str(),
+            "events": {
+                "closed_form": events.closed_form,
+                "stepper": events.stepper,
+                "matched": events.matched,
+                "max_time_difference": events.max_time_difference,
+                "first_difference": events.first_difference,
+            },
             "tolerance": request.tolerance,
             "passed": passed,
             "max_abs_difference": max_abs,
@@ -177,11 +284,29 @@ pub(crate) fn verify(
             let mut out = String::new();
             let _ = writeln!(
                 out,
-                "verify: `{}` over `{}`, {} samples: closed form against {method_text}",
+                "verify: `{}` over `{}`, {} samples, {} contact: closed form against {method_text}",
                 case.model().name,
                 case.scenario.name,
-                case.times.len()
+                case.times.len(),
+                case.contact.as_str()
             );
+            if case.contact == ContactMode::OneSided {
+                let _ = match events.first_difference {
+                    None => writeln!(
+                        out,
+                        "contact events: {} on both routes, instants within {} s",
+                        events.closed_form,
+                        significant(events.max_time_difference, 3)
+                    ),
+                    Some(time) => writeln!(
+                        out,
+                        "contact events DIFFER: {} in the closed form, {} in the stepper; they part at t = {} s",
+                        events.closed_form,
+                        events.stepper,
+                        significant(time, 9)
+                    ),
+                };
+            }
             let _ = writeln!(
                 out,
                 "stepper: {} steps accepted, {} rejected, {} evaluations, {} factorisations, {} s\n",
@@ -221,6 +346,7 @@ pub(crate) fn verify(
 /// What `converge` was asked.
 pub(crate) struct ConvergeRequest {
     pub(crate) method: StepperMethod,
+    pub(crate) contact: ContactMode,
     pub(crate) levels: usize,
     pub(crate) start: Option<f64>,
     pub(crate) plot: Option<PathBuf>,
@@ -241,8 +367,8 @@ pub(crate) fn converge(
     if let Some(plot) = &request.plot {
         output::check_destination(plot)?;
     }
-    let case = prepare(model_path, scenario_path)?;
-    let (closed, _) = case.closed_form()?;
+    let case = prepare(model_path, scenario_path, request.contact)?;
+    let (closed, _, _) = case.closed_form()?;
     // Newmark: the step halves from half the output step; RK45: the
     // tolerance falls tenfold from 10⁻⁴.
     let parameters: Vec<f64> = (0..request.levels)
@@ -259,7 +385,7 @@ pub(crate) fn converge(
             StepperMethod::Newmark => Method::Newmark { step: parameter },
             StepperMethod::Rk45 => Method::Rk45 { tolerance: parameter },
         };
-        let (stepped, statistics) = case.stepped(method)?;
+        let (stepped, statistics, _) = case.stepped(method)?;
         let error = closed.compare(&stepped).iter().fold(0.0f64, |m, d| m.max(d.max_relative));
         rows.push((parameter, error, statistics));
     }

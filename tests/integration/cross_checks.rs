@@ -379,3 +379,45 @@ fn stepper_arguments_are_checked() {
     assert_eq!(refused.status, Some(2), "{}", refused.stderr);
     assert!(refused.stderr.contains("verify integrates at most 2000000"), "{}", refused.stderr);
 }
+
+/// `verify` in both contact modes: one-sided (the default) compares the
+/// two routes' lift-offs and touchdowns as well as the channels, and says
+/// which mode it used.
+#[test]
+fn verify_compares_contact_events_in_one_sided_mode() {
+    let run = railmodal([
+        "verify",
+        &model_fixture("wagon-B-damped"),
+        &scenario_fixture("wedges-III"),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let value = json(&run);
+    assert_eq!(value["contact"], "one-sided");
+    let events = &value["events"];
+    assert!(events["closed_form"].as_u64().expect("count") > 0, "{events}");
+    assert_eq!(events["closed_form"], events["stepper"]);
+    assert_eq!(events["matched"], true);
+    assert!(events["max_time_difference"].as_f64().expect("difference") <= 1e-8, "{events}");
+    let linear = railmodal([
+        "verify",
+        &model_fixture("wagon-B-damped"),
+        &scenario_fixture("wedges-III"),
+        "--contact",
+        "linear",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(linear.status, Some(0), "{}", linear.stderr);
+    let value = json(&linear);
+    assert_eq!(value["contact"], "linear");
+    assert_eq!(value["events"]["closed_form"], 0);
+    assert!(
+        value["channels"]
+            .as_array()
+            .expect("channels")
+            .iter()
+            .all(|c| !c["name"].as_str().unwrap_or("").ends_with(":rise"))
+    );
+}

@@ -18,6 +18,10 @@ fn verify(model: &str, scenario: &str, extra: &[&str]) -> serde_json::Value {
         scenario.display().to_string(),
         "--format".to_owned(),
         "json".to_owned(),
+        // The numerics of the basis, not the contact: the linear model (a
+        // 36 kHz tyre mode lifting the wheel is a different difficulty).
+        "--contact".to_owned(),
+        "linear".to_owned(),
     ];
     args.extend(extra.iter().map(|s| (*s).to_owned()));
     json(&railmodal(args))

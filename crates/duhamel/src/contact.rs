@@ -432,55 +432,43 @@ fn march(
     fresh: &[usize],
 ) -> Result<Option<(f64, usize)>, DuhamelError> {
     let mut t = anchor.time;
-    let mut first = true;
+    // The last time every function was seen on its positive side.
+    let mut safe = t;
     for _ in 0..MAX_STEPS {
         let tau = t - anchor.time;
         let remaining = (until - t).max(0.0);
         let state = derivatives(basis, anchor, tau);
         let locals: Vec<Local> =
             rows.iter().map(|row| row.local(basis, &state, anchor, tau, remaining)).collect();
-        if first {
-            first = false;
-            if let Some(w) = (0..rows.len()).find(|w| !fresh.contains(w) && locals[*w].leaving()) {
-                return Ok(Some((t, w)));
-            }
-        }
-        if t >= until {
-            return Ok(None);
-        }
-        let steps: Vec<f64> = locals.iter().map(Local::safe_step).collect();
-        let step = steps.iter().copied().fold(f64::INFINITY, f64::min);
-        let probe = probe(t);
-        if step >= probe {
-            t = if step >= until - t { until } else { t + step };
-            if t >= until {
-                return Ok(None);
-            }
-            continue;
-        }
-        // Near a zero of some function: probe each one that is close.
-        let ahead = (t + probe).min(until);
-        let state_ahead = derivatives(basis, anchor, ahead - anchor.time);
+        // A function below zero beyond its rounding (or at zero and
+        // falling): at the anchor the event is now, later it crossed since
+        // the last safe time. Within rounding of zero is not a crossing:
+        // a wheel that has just switched starts there.
         let mut found: Option<(f64, usize)> = None;
-        for (w, row) in rows.iter().enumerate() {
-            if steps[w] >= probe || row.value(&state_ahead, anchor) >= 0.0 {
+        for (w, local) in locals.iter().enumerate() {
+            if !local.leaving() || (t == anchor.time && fresh.contains(&w)) {
                 continue;
             }
-            let root =
-                bisect(|time| row.value(&derivatives(basis, anchor, time - anchor.time), anchor), t, ahead);
-            if found.is_none_or(|(time, _)| root < time) {
-                found = Some((root, w));
+            let time = if t == anchor.time {
+                t
+            } else {
+                bisect(|time| rows[w].value(&derivatives(basis, anchor, time - anchor.time), anchor), safe, t)
+            };
+            if found.is_none_or(|(earliest, _)| time < earliest) {
+                found = Some((time, w));
             }
         }
         if found.is_some() {
             return Ok(found);
         }
-        // A touch, not a crossing: step past it (the others allow it).
-        let others = steps.iter().copied().filter(|&s| s >= probe).fold(f64::INFINITY, f64::min);
-        t = ahead.min(t + others);
         if t >= until {
             return Ok(None);
         }
+        safe = t;
+        // The safe step, or past a touch of zero by the probe length (a dip
+        // shorter than that is not resolved).
+        let step = locals.iter().map(Local::safe_step).fold(f64::INFINITY, f64::min).max(probe(t));
+        t = if step >= until - t { until } else { t + step };
     }
     Err(DuhamelError::Chattering { what: "the event search did not advance", time: t })
 }
@@ -735,6 +723,17 @@ impl<'a> Trajectory<'a> {
                 if kind == ContactEventKind::LiftOff && found.is_some() && wheels[w].is_damped() {
                     physical.relaxing[w] =
                         wheels[w].contact_deflection(&physical.q, heights[w]) - wheels[w].free_deflection();
+                }
+                // A flight shorter than the search's resolution is a touch of
+                // zero, not a flight: the pair is not reported (the regime
+                // switched for that instant, which no value can show).
+                if kind == ContactEventKind::Touchdown
+                    && let Some(last) = events.iter().rposition(|event| event.wheel == w)
+                    && events[last].kind == ContactEventKind::LiftOff
+                    && time - events[last].time <= PROBE
+                {
+                    events.remove(last);
+                    continue;
                 }
                 events.push(ContactEvent { time, wheel: w, kind, at_jump });
             }
