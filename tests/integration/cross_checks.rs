@@ -421,3 +421,170 @@ fn verify_compares_contact_events_in_one_sided_mode() {
             .all(|c| !c["name"].as_str().unwrap_or("").ends_with(":rise"))
     );
 }
+
+/// Random profiles whose heights are scaled to the model's largest static
+/// spring compression (three times it at the generator's largest height),
+/// so that drops lift wheels and rises throw them.
+fn lifting(elements: Vec<ProfileElement>, scale: f64) -> Vec<ProfileElement> {
+    let scale = |h: f64| h * scale;
+    elements
+        .into_iter()
+        .map(|element| match element {
+            ProfileElement::Wedge { start, length, height } => {
+                ProfileElement::Wedge { start, length, height: scale(height) }
+            }
+            ProfileElement::Ramp { start, length, height } => {
+                ProfileElement::Ramp { start, length, height: scale(height) }
+            }
+            ProfileElement::Step { at, height } => ProfileElement::Step { at, height: scale(height) },
+            ProfileElement::Profile(points) => {
+                ProfileElement::Profile(points.into_iter().map(|(s, h)| (s, scale(h))).collect())
+            }
+        })
+        .collect()
+}
+
+/// Contact events as (time, wheel, lift-off?) in time order, ties within
+/// 10⁻⁹ s by wheel (the routes may list simultaneous switches in either
+/// order).
+fn ordered(mut events: Vec<(f64, usize, bool)>) -> Vec<(f64, usize, bool)> {
+    events.sort_by(|a, b| if (a.0 - b.0).abs() <= 1e-9 { a.1.cmp(&b.1) } else { a.0.total_cmp(&b.0) });
+    events
+}
+
+proptest! {
+    #![proptest_config(random::config(24))]
+
+    /// One-sided contact on random asymmetric models over random tracks
+    /// (ramps, steps, wedges, profiles with jumps) that make wheels lift:
+    /// the closed form and RK45 with event location (they share nothing but
+    /// the assembled matrices, the signals and the wheels' rows) list the
+    /// same lift-offs and touchdowns, at instants within 10⁻⁸ s, agree on
+    /// every channel to 10⁻⁷ of its peak, and no wheel force is negative.
+    /// RK45 runs at 10⁻¹²: a run with a hundred impacts carries the
+    /// stepper's local error from flight to flight (on the worst case found
+    /// its event instants were 1.2·10⁻⁸ s off at 10⁻¹⁰, 1.2·10⁻⁹ s at
+    /// 10⁻¹¹ and 1.2·10⁻¹⁰ s at 10⁻¹², converging to the closed form's).
+    #[test]
+    fn one_sided_closed_form_and_rk45_agree(file in random::model_file(random::Damping::Either), (left, right) in profiles()) {
+        let (text, model) = parse(&file);
+        let system = System::new(&model);
+        let Ok(statics) = static_equilibrium(&model, &system) else { return Err(TestCaseError::reject("no statics")) };
+        let chosen = channels(&model, &statics);
+        let wheels = railmodal_assembly::wheels(&model, &statics);
+        // A wheel that carries no static load rests on its rail with zero
+        // force: whether it is on or off is then decided by rounding, on
+        // both routes alike.
+        let heaviest = wheels.iter().map(|w| w.static_force).fold(0.0, f64::max);
+        prop_assume!(wheels.iter().all(|w| w.static_force > 1e-3 * heaviest));
+        let compression = wheels.iter().map(|w| w.free_deflection()).fold(0.0, f64::max);
+        let factor = 3.0 * compression / 0.05;
+        let run = scenario(&model, lifting(left, factor), lifting(right, factor));
+        let signals = run.signals(&model);
+        let grid = Grid { step: run.step, count: run.sample_count() };
+        let Ok(basis) = ModalBasis::new(&system) else { return Err(TestCaseError::reject("refused")) };
+        let Ok(trajectory) = Trajectory::one_sided(&basis, &system, &wheels, &signals, grid.end()) else {
+            return Err(TestCaseError::reject("tension at the start, or a refused regime"));
+        };
+        prop_assume!(!trajectory.events().is_empty());
+        let closed = trajectory.sample(grid, &chosen);
+        let stepped = railmodal_timestep::integrate_contact(
+            &system,
+            &wheels,
+            &signals,
+            &closed.times,
+            &chosen,
+            Method::Rk45 { tolerance: 1e-12 },
+            railmodal_assembly::ContactMode::OneSided,
+        )
+        .expect("integrates");
+        let ours = ordered(
+            trajectory
+                .events()
+                .iter()
+                .filter(|e| e.time <= grid.end())
+                .map(|e| (e.time, e.wheel, e.kind == railmodal_duhamel::ContactEventKind::LiftOff))
+                .collect(),
+        );
+        let theirs = ordered(
+            stepped.events.iter().map(|e| (e.time, e.wheel, e.kind == railmodal_timestep::EventKind::Lift)).collect(),
+        );
+        prop_assert_eq!(ours.len(), theirs.len(), "event counts for {:?}\n{}", run, text);
+        for (a, b) in ours.iter().zip(&theirs) {
+            prop_assert!(
+                a.1 == b.1 && a.2 == b.2 && (a.0 - b.0).abs() <= 1e-8,
+                "events {:?} vs {:?} for {:?}\n{}", a, b, run, text
+            );
+        }
+        let difference = worst(&closed, &stepped.response);
+        prop_assert!(difference <= 1e-7, "largest relative difference {difference:e} for {run:?}\n{text}");
+        for (c, channel) in chosen.iter().enumerate() {
+            if channel.measure == Measure::Force && wheels.iter().any(|w| channel.subject == Subject::Link(w.link)) {
+                prop_assert!(closed.channel(c).iter().all(|&f| f >= 0.0), "{} negative", channel.name);
+            }
+        }
+    }
+}
+
+/// Regression: a rail stepping up into flying damped wheels compresses
+/// their dampers at once, and the impulse can throw the plate up faster
+/// than the rail, so that the wheels leave the rail again at the same
+/// instant. The closed form once kept them on the rail with a tensile
+/// force (−33 kN on a random model) because a wheel switched by a jump was
+/// not tested again at that instant.
+#[test]
+fn a_damper_impulse_throws_a_landing_wheel_off_again() {
+    let link = |name: &str, y: f64, rail: &str| {
+        format!(
+            "Link(name: \"{name}\", at: (0.0, {y}), upper: \"plate\", lower: Rail({rail}), stiffness: 1e5, damping: 2.2e4)"
+        )
+    };
+    let text = format!(
+        "Model(name: \"plate\", bodies: [Body(name: \"plate\", dofs: [Bounce], mass: 1000.0, centre_of_mass: (0.0, 0.0, 0.0))],
+         links: [{}, {}, {}, {}])",
+        link("w1", 0.2, "Left"),
+        link("w2", 0.3, "Left"),
+        link("w3", -0.2, "Right"),
+        link("w4", -0.3, "Right")
+    );
+    let model = Model::from_ron("plate.ron", &text).expect("model").0;
+    let track = "[Step(at: 1.0, height: -0.05), Step(at: 1.02, height: 0.15)]";
+    let scenario = Scenario::from_ron(
+        "throw.ron",
+        &format!("Scenario(name: \"throw\", speed: 1.0, duration: 1.5, step: 0.0005, track: (left: {track}, right: {track}))"),
+        &model,
+    )
+    .expect("scenario")
+    .0;
+    let system = System::new(&model);
+    let statics = static_equilibrium(&model, &system).expect("statics");
+    let chosen = channels(&model, &statics);
+    let wheels = railmodal_assembly::wheels(&model, &statics);
+    let signals = scenario.signals(&model);
+    let grid = Grid { step: scenario.step, count: scenario.sample_count() };
+    let basis = ModalBasis::new(&system).expect("basis");
+    let trajectory = Trajectory::one_sided(&basis, &system, &wheels, &signals, grid.end()).expect("run");
+    let at_step: Vec<_> = trajectory.events().iter().filter(|e| e.time == 1.02).collect();
+    assert_eq!(at_step.len(), 8, "each wheel lands and lifts at the step: {at_step:?}");
+    let closed = trajectory.sample(grid, &chosen);
+    for (c, channel) in chosen.iter().enumerate() {
+        if channel.name.ends_with(":force") {
+            assert!(closed.channel(c).iter().all(|&f| f >= 0.0), "{} negative", channel.name);
+        }
+    }
+    let stepped = railmodal_timestep::integrate_contact(
+        &system,
+        &wheels,
+        &signals,
+        &closed.times,
+        &chosen,
+        Method::Rk45 { tolerance: 1e-10 },
+        railmodal_assembly::ContactMode::OneSided,
+    )
+    .expect("integrates");
+    assert_eq!(trajectory.events().len(), stepped.events.len());
+    for (a, b) in trajectory.events().iter().zip(&stepped.events) {
+        assert!((a.time - b.time).abs() <= 1e-8, "{a:?} vs {b:?}");
+    }
+    assert!(worst(&closed, &stepped.response) <= 1e-7);
+}

@@ -36,7 +36,7 @@ pub use normalise::{Normalised, normalise};
 pub use outputs::{NamedOutput, OutputKind, named_output, output_names};
 pub use quantities::{Numeric, Quantities};
 pub use response::{
-    Channel, ChannelDifference, ChannelRow, Measure, PEAK_FLOOR, Response, Subject, channels,
+    Channel, ChannelDifference, ChannelRow, MEASURE_FLOOR, Measure, PEAK_FLOOR, Response, Subject, channels,
 };
 pub use scalar::Scalar;
 pub use statics::{LinkLoad, StaticEquilibrium, static_equilibrium};

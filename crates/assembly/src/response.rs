@@ -266,7 +266,9 @@ impl Response {
     /// response's peak of the channel — floored at [`PEAK_FLOOR`] of the
     /// largest peak of the same measure and unit, because a channel that is
     /// zero by symmetry (a symmetric wagon's bogie roll on symmetric wedges)
-    /// holds only rounding on both paths, whose ratio means nothing.
+    /// holds only rounding on both paths, whose ratio means nothing; and at
+    /// [`MEASURE_FLOOR`] of the largest peak of the same measure in any
+    /// unit, for the same reason when every channel of a unit is rounding.
     ///
     /// # Panics
     /// If the two responses do not have the same shape.
@@ -284,7 +286,11 @@ impl Response {
                     })
                     .map(|o| peaks[o])
                     .fold(0.0f64, f64::max);
-                let reference = peaks[c].max(PEAK_FLOOR * family);
+                let measure = (0..self.channels.len())
+                    .filter(|&o| self.channels[o].measure == channel.measure)
+                    .map(|o| peaks[o])
+                    .fold(0.0f64, f64::max);
+                let reference = peaks[c].max(PEAK_FLOOR * family).max(MEASURE_FLOOR * measure);
                 let (mut max_abs, mut time) = (0.0f64, self.times.first().copied().unwrap_or(0.0));
                 for (s, (x, y)) in self.channel(c).iter().zip(other.channel(c)).enumerate() {
                     let difference = (x - y).abs();
@@ -308,6 +314,14 @@ impl Response {
 /// unit is compared against that fraction of the largest (see
 /// [`Response::compare`]).
 pub const PEAK_FLOOR: f64 = 1e-3;
+
+/// A channel this many times smaller than the largest of its measure in
+/// any unit (a roll rate beside the bounce rates) is compared against that
+/// fraction of the largest: a DOF that no input reaches (zero by the
+/// model's structure) holds only rounding of the whole response, about
+/// 10⁻¹³ of it in the closed form's modal expansion and exactly zero in the
+/// stepper, whose ratio means nothing either.
+pub const MEASURE_FLOOR: f64 = 1e-5;
 
 /// How far one channel of two responses differ.
 #[derive(Clone, Copy, Debug, PartialEq)]

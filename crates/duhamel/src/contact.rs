@@ -58,6 +58,10 @@ pub const PROBE: f64 = 1e-12;
 /// chattering.
 pub const MAX_EVENTS: usize = 1_000_000;
 
+/// Zeros of two event functions closer than this (relative to the time,
+/// at least 1 s) are one instant: 64 ulps.
+const TOGETHER: f64 = 64.0 * f64::EPSILON;
+
 /// The most march steps between two events.
 const MAX_STEPS: usize = 10_000_000;
 
@@ -273,10 +277,14 @@ impl EventRow {
             value += a;
             first += b;
             second += d;
+            // The rounding of the two products actually summed (an
+            // undamped mode's Im z = η'/ω is large for a soft mode but
+            // enters no real channel).
+            let terms = |z: c64| (c.re * z.re).abs() + (c.im * z.im).abs();
+            size[0] += terms(state.z[k]);
+            size[1] += terms(state.z1[k]);
+            size[2] += terms(state.z2[k]);
             let magnitude = c.norm();
-            size[0] += magnitude * state.z[k].norm();
-            size[1] += magnitude * state.z1[k].norm();
-            size[2] += magnitude * state.z2[k].norm();
             let lambda = basis.eigenvalues[k];
             let growth = (lambda.re.max(0.0) * remaining).exp();
             let curvature = magnitude * state.z2[k].norm() * growth;
@@ -424,13 +432,15 @@ fn probe(t: f64) -> f64 {
 /// The first event of an interval: from the anchor to `until`, the first
 /// time one of the event functions leaves its positive side, and which.
 /// `fresh` wheels switched at the anchor's time and are not tested there.
+/// Every wheel whose zero falls at the same instant (within rounding)
+/// switches with the first.
 fn march(
     basis: &ModalBasis,
     rows: &[EventRow],
     anchor: &Anchor,
     until: f64,
     fresh: &[usize],
-) -> Result<Option<(f64, usize)>, DuhamelError> {
+) -> Result<Option<(f64, Vec<usize>)>, DuhamelError> {
     let mut t = anchor.time;
     // The last time every function was seen on its positive side.
     let mut safe = t;
@@ -444,7 +454,7 @@ fn march(
         // falling): at the anchor the event is now, later it crossed since
         // the last safe time. Within rounding of zero is not a crossing:
         // a wheel that has just switched starts there.
-        let mut found: Option<(f64, usize)> = None;
+        let mut roots: Vec<(f64, usize)> = Vec::new();
         for (w, local) in locals.iter().enumerate() {
             if !local.leaving() || (t == anchor.time && fresh.contains(&w)) {
                 continue;
@@ -454,12 +464,15 @@ fn march(
             } else {
                 bisect(|time| rows[w].value(&derivatives(basis, anchor, time - anchor.time), anchor), safe, t)
             };
-            if found.is_none_or(|(earliest, _)| time < earliest) {
-                found = Some((time, w));
-            }
+            roots.push((time, w));
         }
-        if found.is_some() {
-            return Ok(found);
+        if let Some(first) = roots.iter().map(|&(time, _)| time).reduce(f64::min) {
+            // Wheels whose zeros lie within rounding of the first switch
+            // with it (a symmetric pair lifting together), rather than
+            // through a regime that lasts no time.
+            let together = first + TOGETHER * first.abs().max(1.0);
+            let wheels = roots.iter().filter(|&&(time, _)| time <= together).map(|&(_, w)| w).collect();
+            return Ok(Some((first, wheels)));
         }
         if t >= until {
             return Ok(None);
@@ -665,12 +678,22 @@ impl<'a> Trajectory<'a> {
             let regime = anchor.regime;
             let found = march(&regimes.list[regime].basis, &regimes.rows[regime], anchor, until, &fresh)?;
             let (time, flying, mut physical, switched, at_jump, heights, rates) = match found {
-                Some((time, wheel)) => {
+                Some((time, ref switching)) => {
                     let physical = Physical::at(&regimes.list[regime], anchor, time);
                     let mut flying = regimes.list[regime].flying.clone();
-                    flying[wheel] = !flying[wheel];
+                    for &wheel in switching {
+                        flying[wheel] = !flying[wheel];
+                    }
                     let heights = anchor.heights_at(time - anchor.time);
-                    (time, flying, physical, vec![wheel], time == last_jump, heights, anchor.rates.clone())
+                    (
+                        time,
+                        flying,
+                        physical,
+                        switching.clone(),
+                        time == last_jump,
+                        heights,
+                        anchor.rates.clone(),
+                    )
                 }
                 None if next < times.len() => {
                     next += 1;
@@ -724,17 +747,6 @@ impl<'a> Trajectory<'a> {
                     physical.relaxing[w] =
                         wheels[w].contact_deflection(&physical.q, heights[w]) - wheels[w].free_deflection();
                 }
-                // A flight shorter than the search's resolution is a touch of
-                // zero, not a flight: the pair is not reported (the regime
-                // switched for that instant, which no value can show).
-                if kind == ContactEventKind::Touchdown
-                    && let Some(last) = events.iter().rposition(|event| event.wheel == w)
-                    && events[last].kind == ContactEventKind::LiftOff
-                    && time - events[last].time <= PROBE
-                {
-                    events.remove(last);
-                    continue;
-                }
                 events.push(ContactEvent { time, wheel: w, kind, at_jump });
             }
             if events.len() > MAX_EVENTS {
@@ -768,8 +780,12 @@ impl<'a> Trajectory<'a> {
                     return Err(DuhamelError::Chattering { what: "the contact cannot be decided", time });
                 }
                 anchors.pop();
-            } else {
+            } else if from_march {
                 fresh = switched;
+            } else {
+                // Wheels switched by a jump's rules are tested at once: a
+                // damper's impulse can throw a landing wheel off again.
+                fresh = Vec::new();
             }
             anchors.push(anchor);
         }
