@@ -58,17 +58,16 @@ pub(crate) fn run(path: &Path, plot: Option<&Path>, format: TableFormat) -> Resu
     Ok(outcome)
 }
 
-/// One bar panel per mode: each DOF's mass-weighted component `φᵢ √Mᵢᵢ`,
-/// scaled so the largest magnitude is 1. Unlike raw components these
-/// compare translations with rotations (their squares are the DOFs' shares
-/// of kinetic energy when M is diagonal), and the sign shows which DOFs
-/// move in phase.
+/// One bar panel per mode: each DOF's mass-weighted component `(M^½ φ)ᵢ`
+/// (`ModeSummary::mass_weighted`), scaled so the largest magnitude is 1.
+/// Unlike raw components these compare translations with rotations (their
+/// squares are the DOFs' shares of kinetic energy, for any inertia), and
+/// the sign shows which DOFs move in phase.
 fn shape_plot(analysis: &Analysis) -> Result<String, String> {
     let n = analysis.modes.len();
     let panels: Vec<plot::BarPanel> = (0..n)
         .map(|k| {
-            let weighted: Vec<f64> =
-                (0..n).map(|i| analysis.modes.shapes[(i, k)] * analysis.system.mass[(i, i)].sqrt()).collect();
+            let weighted = &analysis.summaries[k].mass_weighted;
             let largest = weighted.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             plot::BarPanel {
                 title: format!(
@@ -81,13 +80,13 @@ fn shape_plot(analysis: &Analysis) -> Result<String, String> {
                     .system
                     .dofs
                     .iter()
-                    .zip(&weighted)
+                    .zip(weighted)
                     .map(|(dof, value)| (dof.clone(), if largest > 0.0 { value / largest } else { 0.0 }))
                     .collect(),
             }
         })
         .collect();
-    let title = format!("{}: undamped mode shapes, φᵢ√Mᵢᵢ scaled to the largest = 1", analysis.model.name);
+    let title = format!("{}: undamped mode shapes, (M^½ φ)ᵢ scaled to the largest = 1", analysis.model.name);
     plot::bar_panels(&title, &panels, 3)
 }
 

@@ -64,10 +64,12 @@ struct Case {
     message: &'static str,
     /// Text on the line the error must point at; "" means the edit's line.
     line_of: &'static str,
+    /// A fragment the help line must contain; "" checks none.
+    help: &'static str,
 }
 
 const fn case(name: &'static str, find: &'static str, replace: &'static str, message: &'static str) -> Case {
-    Case { name, find, replace, message, line_of: "" }
+    Case { name, find, replace, message, line_of: "", help: "" }
 }
 
 const MODEL_CASES: &[Case] = &[
@@ -230,8 +232,45 @@ const MODEL_CASES: &[Case] = &[
         "unknown field",
         "centre_of_mass: (0.0, 0.0, 0.1),",
         "centre_of_mass: (0.0, 0.0, 0.1), colour: \"red\",",
-        "colour",
+        "unknown field `colour` in `Body`",
+    )
+    .help("`Body` takes the fields `name`, `dofs`, `mass`, `centre_of_mass`, `inertia` and `loads`"),
+    case(
+        "misspelt model field",
+        r#"name: "test bench","#,
+        r#"nmae: "test bench","#,
+        "unknown field `nmae`, did you mean `name`?",
+    )
+    .help("`Model` takes the fields `name`, `gravity`, `parameters`, `bodies`, `links` and `sensors`"),
+    case(
+        "misspelt body field",
+        "centre_of_mass: (0.0, 0.0, 0.1),",
+        "centre_of_mas: (0.0, 0.0, 0.1),",
+        "unknown field `centre_of_mas`, did you mean `centre_of_mass`?",
     ),
+    case("misspelt inertia field", "dxy: 0.1", "dyx: 0.1", "unknown field `dyx`, did you mean `dxy`?")
+        .help("`Inertia` takes the fields `jx`, `jy` and `dxy`"),
+    case(
+        "misspelt load field",
+        "position: (0.2, 0.1, 0.15)",
+        "positon: (0.2, 0.1, 0.15)",
+        "unknown field `positon`, did you mean `position`?",
+    )
+    .help("`Load` takes the fields `name`, `mass`, `position` and `size`"),
+    case(
+        "misspelt link field",
+        "stiffness: 4000.0, damping: 20.0",
+        "stiffness: 4000.0, dampng: 20.0",
+        "unknown field `dampng`, did you mean `damping`?",
+    )
+    .help("`Link` takes the fields `name`, `at`, `upper`, `lower`, `stiffness` and `damping`"),
+    case(
+        "unknown sensor field",
+        "at: (0.4, 0.25))",
+        "at: (0.4, 0.25), z: 2.0)",
+        "unknown field `z` in `Point`",
+    )
+    .help("`Point` takes the fields `name`, `body` and `at`"),
     // ron points at the end of the struct that lacks the field.
     case("missing field", "            mass: \"m\",\n", "", "missing field named `mass` in `Body`")
         .at("),\n        Body(name: \"frame\""),
@@ -271,6 +310,10 @@ const MODEL_CASES: &[Case] = &[
 impl Case {
     const fn at(self, line_of: &'static str) -> Case {
         Case { line_of, ..self }
+    }
+
+    const fn help(self, help: &'static str) -> Case {
+        Case { help, ..self }
     }
 }
 
@@ -318,7 +361,43 @@ const SCENARIO_CASES: &[Case] = &[
         "profile points 1–3 all have s = 1.5 m",
     ),
     case("unknown profile element", "Step(at", "Bump(at", "Bump"),
-    case("unknown scenario field", "step: 0.001,", "step: 0.001, speed_unit: \"km/h\",", "speed_unit"),
+    case(
+        "unknown scenario field",
+        "step: 0.001,",
+        "step: 0.001, speed_unit: \"km/h\",",
+        "unknown field `speed_unit` in `Scenario`",
+    )
+    .help("`Scenario` takes the fields `name`, `speed`, `start`, `duration`, `step` and `track`"),
+    case(
+        "misspelt scenario field",
+        "duration: 4.0",
+        "duraton: 4.0",
+        "unknown field `duraton`, did you mean `duration`?",
+    ),
+    case("misspelt track field", "right: [", "rigth: [", "unknown field `rigth`, did you mean `right`?")
+        .help("`Track` takes the fields `left` and `right`"),
+    case(
+        "misspelt wedge field",
+        "height: 0.01),",
+        "heigth: 0.01),",
+        "unknown field `heigth`, did you mean `height`?",
+    )
+    .help("`Wedge` takes the fields `start`, `length` and `height`"),
+    case(
+        "extra wedge field",
+        "Wedge(start: 0.0, length: 0.2, height: 0.01)",
+        "Wedge(start: 0.0, length: 0.2, height: 0.01, heigth: 0.05)",
+        "unknown field `heigth`, did you mean `height`?",
+    ),
+    case("misspelt ramp field", "Ramp(start:", "Ramp(strat:", "unknown field `strat`, did you mean `start`?")
+        .help("`Ramp` takes the fields `start`, `length` and `height`"),
+    case(
+        "unknown step field",
+        "Step(at: 2.0, height: -0.002)",
+        "Step(at: 2.0, height: -0.002, lenght: 3.0)",
+        "unknown field `lenght`",
+    )
+    .help("`Step` takes the fields `at` and `height`"),
     case("a wedge a light-year long", "length: 0.3", "length: 9.5e15", "is 9.5e15, outside the magnitudes"),
     case("a step of 1e-20 s", "step: 0.001", "step: 1e-20", "`step` is 1e-20, outside the magnitudes"),
 ];
@@ -344,7 +423,21 @@ fn run_cases(base: &str, cases: &[Case], run: impl Fn(&str) -> (String, crate::s
         let marker = if case.line_of.is_empty() { case.replace } else { case.line_of };
         let line = line_of(&edited, marker);
         let (path, result) = run(&edited);
-        let location = format!("{path}:{line}:");
+        // An unknown field is located at its name: line and column.
+        let unknown_field = case
+            .message
+            .strip_prefix("unknown field `")
+            .and_then(|rest| rest.split_once('`'))
+            .map(|(field, _)| field);
+        let location = if let Some(field) = unknown_field {
+            let offset = base.find(case.find).unwrap_or(0)
+                + case.replace.find(&format!("{field}:")).expect("the field is in the replacement");
+            let line_start = edited[..offset].rfind('\n').map_or(0, |newline| newline + 1);
+            let column = 1 + edited[line_start..offset].chars().count();
+            format!("{path}:{line}:{column}\n")
+        } else {
+            format!("{path}:{line}:")
+        };
         if result.status != Some(2) {
             failures
                 .push(format!("{}: exit status {:?}, stderr:\n{}", case.name, result.status, result.stderr));
@@ -352,6 +445,12 @@ fn run_cases(base: &str, cases: &[Case], run: impl Fn(&str) -> (String, crate::s
             failures.push(format!("{}: message lacks {:?}:\n{}", case.name, case.message, result.stderr));
         } else if !result.stderr.contains(&location) {
             failures.push(format!("{}: no location {location}:\n{}", case.name, result.stderr));
+        } else if unknown_field
+            .is_some_and(|field| !result.stderr.contains(&format!(" {}\n", "^".repeat(field.len()))))
+        {
+            failures.push(format!("{}: the field's name is not underlined:\n{}", case.name, result.stderr));
+        } else if !case.help.is_empty() && !result.stderr.contains(&format!("= help: {}", case.help)) {
+            failures.push(format!("{}: help lacks {:?}:\n{}", case.name, case.help, result.stderr));
         } else if result.stderr.contains("panicked") || result.stderr.contains("RUST_BACKTRACE") {
             failures.push(format!("{}: panicked:\n{}", case.name, result.stderr));
         } else if !result.stdout.is_empty() {

@@ -103,7 +103,8 @@ fn modes_are_mass_orthonormal_and_diagonalise_the_stiffness() {
         for summary in &summaries {
             assert!((summary.dof_shares.iter().sum::<f64>() - 1.0).abs() < 1e-12, "{stem}");
             assert!((summary.body_shares.iter().sum::<f64>() - 1.0).abs() < 1e-12, "{stem}");
-            assert!(summary.body_shares.iter().all(|&s| s > -1e-12 && s < 1.0 + 1e-12), "{stem}");
+            assert!(summary.dof_shares.iter().all(|&s| (0.0..=1.0).contains(&s)), "{stem}");
+            assert!(summary.body_shares.iter().all(|&s| (0.0..=1.0 + 1e-15).contains(&s)), "{stem}");
             effective += summary.effective_vertical_mass;
         }
         assert!((effective - model.total_mass()).abs() < 1e-9 * model.total_mass(), "{stem}: {effective}");
@@ -415,4 +416,199 @@ fn a_model_beyond_the_small_kernel_has_orthonormal_modes_too() {
         "expected some roots beyond double precision: {:?}",
         polynomial.root_conditions
     );
+}
+
+/// The shares as they were defined before: `φ_i (M φ)_i / φᵀ M φ`, which
+/// splits the roll–pitch cross term of the kinetic energy equally.
+fn split_cross_terms(system: &System, phi: &[f64]) -> Vec<f64> {
+    let n = phi.len();
+    let m_phi: Vec<f64> = (0..n).map(|i| (0..n).map(|j| system.mass[(i, j)] * phi[j]).sum()).collect();
+    let norm: f64 = phi.iter().zip(&m_phi).map(|(a, b)| a * b).sum();
+    (0..n).map(|i| phi[i] * m_phi[i] / norm).collect()
+}
+
+/// Whether DOF `i` has no inertial coupling (its row of M is diagonal).
+fn uncoupled(system: &System, i: usize) -> bool {
+    (0..system.len()).all(|j| j == i || system.mass[(i, j)] == 0.0)
+}
+
+#[test]
+fn energy_shares_are_the_kinetic_energy_split_without_negative_parts() {
+    for &stem in catalogue::MODELS {
+        let (model, system, modes) = solve(stem);
+        let n = system.len();
+        for (k, summary) in summarise(&model, &system, &modes).iter().enumerate() {
+            let phi = modes.shape(k);
+            let old = split_cross_terms(&system, &phi);
+            let norm: f64 = old.iter().sum::<f64>();
+            assert!((norm - 1.0).abs() < 1e-12);
+            for i in 0..n {
+                let share = summary.dof_shares[i];
+                assert!((0.0..=1.0).contains(&share), "{stem} mode {k} DOF {i}: {share}");
+                // The mass-weighted shape is the signed root of the shares.
+                let weighted = summary.mass_weighted[i];
+                assert!((weighted * weighted - share).abs() < 1e-15, "{stem} mode {k} DOF {i}");
+                // Without inertial coupling a DOF's share is the one it always had.
+                if uncoupled(&system, i) {
+                    assert!((share - old[i]).abs() < 1e-14, "{stem} mode {k} DOF {i}: {share} vs {}", old[i]);
+                }
+            }
+            // A body's share is its own kinetic energy, exactly.
+            for (body, &share) in summary.body_shares.iter().enumerate() {
+                let dofs: Vec<usize> = (0..n).filter(|&i| model.dofs[i].body == body).collect();
+                let energy: f64 = dofs
+                    .iter()
+                    .flat_map(|&i| dofs.iter().map(move |&j| (i, j)))
+                    .map(|(i, j)| phi[i] * system.mass[(i, j)] * phi[j])
+                    .sum();
+                assert!(
+                    (share - energy).abs() < 1e-13,
+                    "{stem} mode {k} {}: {share} vs {energy}",
+                    model.bodies[body].name
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_product_of_inertia_no_longer_gives_a_negative_share() {
+    // wagon-D's loads give the body a Dxy: splitting the cross term
+    // −2 Dxy φx φy equally between roll and pitch gave one of them a
+    // negative share.
+    let (model, system, modes) = solve("wagon-D");
+    let old = (0..modes.len())
+        .flat_map(|k| split_cross_terms(&system, &modes.shape(k)))
+        .fold(f64::INFINITY, f64::min);
+    assert!(old < 0.0, "the old split is negative somewhere: {old}");
+    for summary in summarise(&model, &system, &modes) {
+        assert!(summary.dof_shares.iter().all(|&share| share >= 0.0), "{:?}", summary.dof_shares);
+    }
+}
+
+#[test]
+fn roll_and_pitch_share_by_the_closed_form_root_of_their_inertia_block() {
+    // Independently of the library's eigendecomposition: a body's roll–pitch
+    // block A = [[Jx, −Dxy], [−Dxy, Jy]] has the root (A + sI)/t with
+    // s = √det A, t = √(tr A + 2s); bounce is uncoupled.
+    for &stem in catalogue::MODELS {
+        let (model, system, modes) = solve(stem);
+        let n = system.len();
+        let names = model.dof_names();
+        for (k, summary) in summarise(&model, &system, &modes).iter().enumerate() {
+            let phi = modes.shape(k);
+            let energy: f64 = (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| phi[i] * system.mass[(i, j)] * phi[j])
+                .sum();
+            let mut expected: Vec<f64> =
+                (0..n).map(|i| system.mass[(i, i)] * phi[i] * phi[i] / energy).collect();
+            for body in &model.bodies {
+                let (Some(r), Some(p)) = (
+                    names.iter().position(|name| name == &format!("{}.roll", body.name)),
+                    names.iter().position(|name| name == &format!("{}.pitch", body.name)),
+                ) else {
+                    continue;
+                };
+                let (a, b, c) = (system.mass[(r, r)], system.mass[(r, p)], system.mass[(p, p)]);
+                let s = (a * c - b * b).sqrt();
+                let t = (a + c + 2.0 * s).sqrt();
+                let roll = ((a + s) * phi[r] + b * phi[p]) / t;
+                let pitch = (b * phi[r] + (c + s) * phi[p]) / t;
+                expected[r] = roll * roll / energy;
+                expected[p] = pitch * pitch / energy;
+            }
+            for i in 0..n {
+                assert!(
+                    (summary.dof_shares[i] - expected[i]).abs() < 1e-13,
+                    "{stem} mode {k} {}: {} vs {}",
+                    names[i],
+                    summary.dof_shares[i],
+                    expected[i]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn without_products_of_inertia_the_shares_are_the_diagonal_ones() {
+    // Load A sits on the centre line: every body's M block is diagonal.
+    for stem in ["wagon", "wagon-A", "planar", "quarter"] {
+        let (model, system, modes) = solve(stem);
+        let n = system.len();
+        assert!((0..n).all(|i| uncoupled(&system, i)), "{stem}: M is diagonal");
+        for (k, summary) in summarise(&model, &system, &modes).iter().enumerate() {
+            let phi = modes.shape(k);
+            let energy: f64 = (0..n).map(|i| system.mass[(i, i)] * phi[i] * phi[i]).sum();
+            for i in 0..n {
+                let expected = system.mass[(i, i)] * phi[i] * phi[i] / energy;
+                assert!((summary.dof_shares[i] - expected).abs() < 1e-14, "{stem} mode {k} DOF {i}");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_wagon_descriptions_tell_the_bogies_bouncing_together_from_against_each_other() {
+    for stem in ["wagon", "wagon-A", "wagon-B", "wagon-D", "wagon-damped"] {
+        let (model, system, modes) = solve(stem);
+        let summaries = summarise(&model, &system, &modes);
+        let names = model.dof_names();
+        let dof = |name: &str| names.iter().position(|n| n == name).expect("dof");
+        let (first, second) = (dof("bogie-1.bounce"), dof("bogie-2.bounce"));
+        let mut seen = Vec::new();
+        for (k, summary) in summaries.iter().enumerate() {
+            let dominant: Vec<usize> = summary.dominant.iter().map(|&(i, _)| i).collect();
+            if !(dominant.contains(&first) && dominant.contains(&second)) {
+                continue;
+            }
+            let together = modes.shapes[(first, k)] * modes.shapes[(second, k)] > 0.0;
+            let phase = if together { "in phase" } else { "antiphase" };
+            assert!(
+                summary.description.ends_with(&format!("bogie-1 + bogie-2 bounce ({phase})")),
+                "{stem} mode {k}: {}",
+                summary.description
+            );
+            seen.push(together);
+        }
+        seen.sort_unstable();
+        assert_eq!(seen, [false, true], "{stem}: one mode of each");
+        // And the rolls: the bogies roll together in one mode, against each
+        // other in another.
+        let rolls: Vec<&str> = summaries
+            .iter()
+            .filter(|s| s.description.starts_with("bogie-1 + bogie-2 roll"))
+            .map(|s| s.description.as_str())
+            .collect();
+        assert_eq!(rolls.len(), 2, "{stem}: {rolls:?}");
+        assert!(rolls.contains(&"bogie-1 + bogie-2 roll (in phase)"), "{stem}: {rolls:?}");
+        assert!(rolls.contains(&"bogie-1 + bogie-2 roll (antiphase)"), "{stem}: {rolls:?}");
+    }
+}
+
+#[test]
+fn no_two_modes_of_a_vehicle_fixture_share_a_description() {
+    // Coupled modes of one body (wagon-B's body bounce and roll, the spatial
+    // plate's roll and pitch) differ in phase where their DOFs are the same.
+    for stem in ["spatial", "wagon", "wagon-A", "wagon-B", "wagon-C", "wagon-D"] {
+        let (model, system, modes) = solve(stem);
+        let descriptions: Vec<String> =
+            summarise(&model, &system, &modes).into_iter().map(|summary| summary.description).collect();
+        for (k, description) in descriptions.iter().enumerate() {
+            assert_eq!(
+                descriptions.iter().filter(|other| *other == description).count(),
+                1,
+                "{stem}: mode {k} `{description}` is not alone: {descriptions:?}"
+            );
+        }
+    }
+    let (model, system, modes) = solve("wagon-B");
+    let summaries = summarise(&model, &system, &modes);
+    let coupled: Vec<&str> = summaries
+        .iter()
+        .map(|s| s.description.as_str())
+        .filter(|d| d.starts_with("body bounce + roll"))
+        .collect();
+    assert_eq!(coupled, ["body bounce + roll (antiphase)", "body bounce + roll (in phase)"]);
 }

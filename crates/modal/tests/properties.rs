@@ -63,6 +63,54 @@ proptest! {
     }
 
     #[test]
+    fn energy_shares_of_random_models_are_a_split_of_the_kinetic_energy(model in random::model(Damping::None)) {
+        let system = System::new(&model);
+        let n = system.len();
+        let modes = undamped_modes(&system).expect("modes");
+        let energy = |phi: &[f64], i: usize, j: usize| phi[i] * system.mass[(i, j)] * phi[j];
+        for (k, summary) in summarise(&model, &system, &modes).iter().enumerate() {
+            let phi = modes.shape(k);
+            let total: f64 = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| energy(&phi, i, j)).sum();
+            prop_assert!(summary.dof_shares.iter().all(|&share| (0.0..=1.0).contains(&share)), "mode {}: {:?}", k, summary.dof_shares);
+            prop_assert!((summary.dof_shares.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            prop_assert!((summary.body_shares.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            for i in 0..n {
+                // A DOF without inertial coupling keeps its diagonal share.
+                if (0..n).all(|j| j == i || system.mass[(i, j)] == 0.0) {
+                    let diagonal = energy(&phi, i, i) / total;
+                    prop_assert!((summary.dof_shares[i] - diagonal).abs() < 1e-12, "mode {} DOF {}", k, i);
+                }
+            }
+            for (body, &share) in summary.body_shares.iter().enumerate() {
+                let dofs: Vec<usize> = (0..n).filter(|&i| model.dofs[i].body == body).collect();
+                let own: f64 = dofs.iter().flat_map(|&i| dofs.iter().map(move |&j| (i, j))).map(|(i, j)| energy(&phi, i, j)).sum();
+                prop_assert!((share - own / total).abs() < 1e-12, "mode {} body {}: {} vs {}", k, body, share, own / total);
+            }
+        }
+
+        // With the inertial coupling removed (M diagonal), the shares are the
+        // old `M_ii φ_i² / φᵀ M φ` exactly.
+        let mut diagonal = system.clone();
+        for i in 0..n {
+            for j in 0..n {
+                if i != j {
+                    diagonal.mass[(i, j)] = 0.0;
+                }
+            }
+        }
+        let modes = undamped_modes(&diagonal).expect("modes");
+        for (k, summary) in summarise(&model, &diagonal, &modes).iter().enumerate() {
+            let phi = modes.shape(k);
+            let m_phi: Vec<f64> = (0..n).map(|i| diagonal.mass[(i, i)] * phi[i]).collect();
+            let norm: f64 = phi.iter().zip(&m_phi).map(|(a, b)| a * b).sum();
+            for i in 0..n {
+                let old = phi[i] * m_phi[i] / norm;
+                prop_assert!((summary.dof_shares[i] - old).abs() < 1e-14, "mode {} DOF {}: {} vs {}", k, i, summary.dof_shares[i], old);
+            }
+        }
+    }
+
+    #[test]
     fn proportional_damping_keeps_the_frequencies(model in random::model(Damping::None), alpha in 0.0..0.5f64, beta in 0.0..1e-4f64) {
         let mut system = System::new(&model);
         let modes = undamped_modes(&system).expect("modes");

@@ -57,12 +57,25 @@ impl fmt::Display for Location {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Problem {
-    /// The text is not valid RON for this file type (also: unknown or
-    /// missing fields and variants, wrong types), as reported by `ron`.
+    /// The text is not valid RON for this file type (also: missing fields,
+    /// unknown variants, wrong types), as reported by `ron`.
     #[error("{message}")]
     Syntax {
         /// `ron`'s description of the problem.
         message: String,
+    },
+    /// A struct or struct variant has a field its type does not have (every
+    /// file type rejects unknown fields, so a misspelt optional field is
+    /// not silently left at its default).
+    #[error("unknown field `{field}`{}", unknown_field_tail(.field, .container.as_deref(), .expected))]
+    UnknownField {
+        /// The field as written.
+        field: String,
+        /// The struct or variant it was written in (`Wedge`, `Body`, …), as
+        /// `ron` names it.
+        container: Option<String>,
+        /// The fields the type does have, in declaration order.
+        expected: &'static [&'static str],
     },
     /// The file ends in the middle of a value.
     #[error("the file ends before it is complete ({message})")]
@@ -233,6 +246,18 @@ impl Problem {
     pub fn help(&self) -> Option<String> {
         Some(match self {
             Problem::Syntax { .. } => return None,
+            Problem::UnknownField { container, expected, .. } => {
+                let fields = expected.iter().map(|field| format!("`{field}`")).collect::<Vec<_>>();
+                let fields = match fields.split_last() {
+                    None => "no fields".to_owned(),
+                    Some((last, [])) => format!("only the field {last}"),
+                    Some((last, rest)) => format!("the fields {} and {last}", rest.join(", ")),
+                };
+                match container {
+                    Some(container) => format!("`{container}` takes {fields}"),
+                    None => format!("this value takes {fields}"),
+                }
+            }
             Problem::Truncated { .. } => {
                 "the text stops inside an unfinished value: was the file cut short? Close every `(` and `[`".to_owned()
             }
@@ -280,34 +305,62 @@ impl Problem {
     }
 }
 
-fn suggestion(name: &str, known: &[String], plural: &str) -> String {
-    let closest = known
+/// The known name closest to `name`, if one is close enough to be what was
+/// meant: at most a third of its characters (at least one) edited.
+fn closest<'a, S: AsRef<str>>(name: &str, known: &'a [S]) -> Option<&'a str> {
+    known
         .iter()
-        .map(|candidate| (edit_distance(name, candidate), candidate))
+        .map(|candidate| (edit_distance(name, candidate.as_ref()), candidate.as_ref()))
         .filter(|(distance, candidate)| *distance <= (candidate.chars().count() / 3).max(1))
-        .min_by_key(|(distance, _)| *distance);
-    match closest {
-        Some((_, candidate)) => format!("did you mean `{candidate}`?"),
+        .min_by_key(|(distance, _)| *distance)
+        .map(|(_, candidate)| candidate)
+}
+
+/// "did you mean `x`?", or the list of the known names.
+fn suggestion<S: AsRef<str>>(name: &str, known: &[S], plural: &str) -> String {
+    match closest(name, known) {
+        Some(candidate) => format!("did you mean `{candidate}`?"),
         None => format!(
             "the {plural} are: {}",
-            known.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
+            known.iter().map(|k| format!("`{}`", k.as_ref())).collect::<Vec<_>>().join(", ")
         ),
     }
 }
 
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let substitution = diagonal + usize::from(ca != cb);
-            diagonal = row[j + 1];
-            row[j + 1] = substitution.min(row[j] + 1).min(row[j + 1] + 1);
-        }
+/// The end of an unknown field's message: the suggestion where one is close,
+/// else where the field was written.
+fn unknown_field_tail(field: &str, container: Option<&str>, expected: &[&str]) -> String {
+    match (closest(field, expected), container) {
+        (Some(candidate), _) => format!(", did you mean `{candidate}`?"),
+        (None, Some(container)) => format!(" in `{container}`"),
+        (None, None) => String::new(),
     }
-    row[b.len()]
+}
+
+/// The optimal-string-alignment distance: insertions, deletions,
+/// substitutions and transpositions of neighbours each count one (so
+/// `heigth` is one edit from `height`).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    // Three rows of the table: i − 2, i − 1 and i.
+    let mut before: Vec<usize> = vec![0; b.len() + 1];
+    let mut previous: Vec<usize> = (0..=b.len()).collect();
+    let mut row: Vec<usize> = vec![0; b.len() + 1];
+    for i in 1..=a.len() {
+        row[0] = i;
+        for j in 1..=b.len() {
+            let substitution = previous[j - 1] + usize::from(a[i - 1] != b[j - 1]);
+            let mut best = substitution.min(previous[j] + 1).min(row[j - 1] + 1);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(before[j - 2] + 1);
+            }
+            row[j] = best;
+        }
+        std::mem::swap(&mut before, &mut previous);
+        std::mem::swap(&mut previous, &mut row);
+    }
+    previous[b.len()]
 }
 
 /// One problem in a file, with where it is.
@@ -375,6 +428,49 @@ mod tests {
     fn suggestions_pick_the_closest_name() {
         let known = vec!["bogie-1".to_owned(), "bogie-2".to_owned(), "body".to_owned()];
         assert_eq!(suggestion("bogey-1", &known, "bodies"), "did you mean `bogie-1`?");
-        assert!(suggestion("wheel", &known, "bodies").starts_with("the bodies are"));
+        assert_eq!(suggestion("wheel", &known, "bodies"), "the bodies are: `bogie-1`, `bogie-2`, `body`");
+    }
+
+    #[test]
+    fn edit_distances_count_a_swap_of_neighbours_as_one_edit() {
+        assert_eq!(edit_distance("heigth", "height"), 1);
+        assert_eq!(edit_distance("strat", "start"), 1);
+        assert_eq!(edit_distance("lenght", "length"), 1);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("abc", ""), 3);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("same", "same"), 0);
+        // A swap is one edit only between neighbours.
+        assert_eq!(edit_distance("abc", "cba"), 2);
+    }
+
+    const WEDGE: &[&str] = &["start", "length", "height"];
+
+    #[test]
+    fn an_unknown_field_suggests_the_closest_and_lists_the_fields() {
+        let problem = Problem::UnknownField {
+            field: "heigth".to_owned(),
+            container: Some("Wedge".to_owned()),
+            expected: WEDGE,
+        };
+        assert_eq!(problem.to_string(), "unknown field `heigth`, did you mean `height`?");
+        assert_eq!(
+            problem.help().as_deref(),
+            Some("`Wedge` takes the fields `start`, `length` and `height`")
+        );
+    }
+
+    #[test]
+    fn an_unknown_field_far_from_every_field_names_its_container() {
+        let problem = Problem::UnknownField {
+            field: "z".to_owned(),
+            container: Some("Point".to_owned()),
+            expected: &["name", "body", "at"],
+        };
+        assert_eq!(problem.to_string(), "unknown field `z` in `Point`");
+        assert_eq!(problem.help().as_deref(), Some("`Point` takes the fields `name`, `body` and `at`"));
+        let problem = Problem::UnknownField { field: "x".to_owned(), container: None, expected: &["only"] };
+        assert_eq!(problem.to_string(), "unknown field `x`");
+        assert_eq!(problem.help().as_deref(), Some("this value takes only the field `only`"));
     }
 }

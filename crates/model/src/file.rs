@@ -1,6 +1,10 @@
 //! The model and scenario files exactly as written (design.md §4–§5): serde
 //! types that mirror the RON text, before names are resolved and values
 //! checked. [`crate::Model`] and [`crate::Scenario`] are the validated forms.
+//!
+//! Every type with fields (the struct variants of [`SensorFile`] and
+//! [`ProfileElement`] too) denies unknown fields: a misspelt optional field
+//! is an error ([`crate::Problem::UnknownField`]), not a default.
 
 use std::fmt;
 
@@ -220,6 +224,7 @@ impl fmt::Display for Rail {
 
 /// A named output of the model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum SensorFile {
     /// `Point(name: …, body: …, at: (x, y))`: the vertical motion of a plan
     /// point of a body (an accelerometer, say).
@@ -267,6 +272,7 @@ pub struct TrackFile {
 
 /// One element of a rail's height profile h(s), s the track coordinate.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum ProfileElement {
     /// Rises linearly from 0 at `start` to `height` at `start + length`, then
     /// drops to 0 at once.

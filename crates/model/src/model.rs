@@ -249,7 +249,16 @@ impl ModelFile {
 /// Parses RON into a file type, turning `ron`'s error into a located one.
 pub(crate) fn parse<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T, ModelErrors> {
     ron_options().from_str(text).map_err(|error| {
-        let location = Location::from_line_column(text, error.span.start.line, error.span.start.col);
+        let mut location = Location::from_line_column(text, error.span.start.line, error.span.start.col);
+        if let ron::Error::NoSuchStructField { expected, found, outer } = &error.code {
+            // ron points at the start of the field's name: underline all of it.
+            let start = location.span.start;
+            if text[start..].starts_with(found.as_str()) {
+                location = Location::from_span(text, start..start + found.len());
+            }
+            let problem = Problem::UnknownField { field: found.clone(), container: outer.clone(), expected };
+            return ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }]);
+        }
         // An error where nothing but white space follows is the file ending
         // in the middle of a value: say so rather than what token ron wanted.
         let end = Location::from_line_column(text, error.span.end.line, error.span.end.col);

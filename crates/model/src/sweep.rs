@@ -96,8 +96,9 @@ fn check_body(body: &mut Body) -> Result<(), Problem> {
             let what = format!("mass of load `{}` on body `{name}`", load.name);
             return Err(Problem::NotPositive { what, value: load.mass.value, unit: " kg" });
         }
-        if let Some(extent) = load.size.iter().find(|q| q.value < 0.0) {
-            let what = format!("size of load `{}` on body `{name}`", load.name);
+        if let Some((axis, extent)) = ["x", "y", "z"].into_iter().zip(&load.size).find(|(_, q)| q.value < 0.0)
+        {
+            let what = format!("size along {axis} of load `{}` on body `{name}`", load.name);
             return Err(Problem::Negative { what, value: extent.value, unit: " m" });
         }
     }
@@ -143,7 +144,7 @@ fn check_body(body: &mut Body) -> Result<(), Problem> {
 
 #[cfg(test)]
 mod tests {
-    use crate::Model;
+    use crate::{Model, Problem};
 
     const TEXT: &str = r#"Model(
         name: "t",
@@ -167,12 +168,123 @@ mod tests {
         assert_eq!(swept, expected);
     }
 
+    /// Every quantity a sweep can reach through a parameter.
+    const NAMED: &str = r#"Model(
+        name: "named",
+        parameters: { "m": 10.0, "jx": 1.0, "dxy": 0.2, "k": 100.0, "b": 5.0, "a": 0.4 },
+        bodies: [Body(name: "b", dofs: [Bounce, Roll, Pitch], mass: 5.0, centre_of_mass: (0.0, 0.0, 0.0),
+            inertia: (jx: "jx", jy: 1.0, dxy: "dxy"), loads: [Load(name: "l", mass: "m", position: (0.5, 0.2, 0.0), size: ("a", 0.1, 0.1))])],
+        links: [
+            Link(name: "a", at: (1.0, 1.0), upper: "b", lower: Rail(Left), stiffness: "k", damping: "b"),
+            Link(name: "c", at: (-1.0, 1.0), upper: "b", lower: Rail(Left), stiffness: 100.0),
+            Link(name: "d", at: (0.0, -1.0), upper: "b", lower: Rail(Right), stiffness: 100.0),
+        ],
+    )"#;
+
+    fn refused(text: &str, name: &str, value: f64) -> Problem {
+        let (mut model, _) = Model::from_ron("t", text).expect("valid");
+        model.set_parameter(name, value).expect_err("an invalid value")
+    }
+
     #[test]
-    fn an_invalid_value_is_refused() {
-        let (mut model, _) = Model::from_ron("t", TEXT).expect("valid");
-        assert!(model.clone().set_parameter("m", -1.0).is_err());
-        assert!(model.clone().set_parameter("k", -1.0).is_err());
-        assert!(model.clone().set_parameter("k", f64::NAN).is_err());
-        assert!(model.set_parameter("k", 0.0).is_err());
+    fn an_invalid_value_is_refused_with_what_is_wrong() {
+        assert_eq!(
+            refused(TEXT, "m", -1.0),
+            Problem::NotPositive {
+                what: "mass of load `l` on body `b`".to_owned(),
+                value: -1.0,
+                unit: " kg"
+            }
+        );
+        assert_eq!(
+            refused(TEXT, "k", -1.0),
+            Problem::Negative { what: "stiffness of link `a`".to_owned(), value: -1.0, unit: " N/m" }
+        );
+        assert_eq!(refused(TEXT, "k", 0.0), Problem::EmptyLink { link: "a".to_owned() });
+        assert_eq!(
+            refused(TEXT, "k", 3e20),
+            Problem::OutOfRange { what: "parameter `k`".to_owned(), value: 3e20 }
+        );
+        assert_eq!(
+            refused(TEXT, "x", 1e-300),
+            Problem::OutOfRange { what: "parameter `x`".to_owned(), value: 1e-300 }
+        );
+        for value in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            match refused(TEXT, "k", value) {
+                Problem::NonFinite { what, value: found } => {
+                    assert_eq!(what, "parameter `k`");
+                    assert!(found.is_nan() && value.is_nan() || found == value, "{found} for {value}");
+                }
+                other => panic!("{value}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn every_rule_a_sweep_checks_names_its_quantity() {
+        assert_eq!(
+            refused(NAMED, "jx", -0.5),
+            Problem::Negative { what: "jx of body `b`".to_owned(), value: -0.5, unit: " kg·m²" }
+        );
+        assert_eq!(
+            refused(NAMED, "b", -2.0),
+            Problem::Negative { what: "damping of link `a`".to_owned(), value: -2.0, unit: " N·s/m" }
+        );
+        assert_eq!(
+            refused(NAMED, "a", -0.1),
+            Problem::Negative {
+                what: "size along x of load `l` on body `b`".to_owned(),
+                value: -0.1,
+                unit: " m"
+            }
+        );
+        match refused(NAMED, "dxy", 50.0) {
+            Problem::InertiaNotPositiveDefinite { body, jx, jy, dxy, product, dxy_squared } => {
+                assert_eq!(body, "b");
+                assert!(product <= dxy_squared, "{product} > {dxy_squared}");
+                assert_eq!((product, dxy_squared), (jx * jy, dxy * dxy));
+                // About the combined centre of mass, the load at (0.5, 0.2)
+                // adds the reduced mass (5·10/15 kg) times Δx·Δy to the 50.
+                assert!((dxy - (50.0 + 5.0 * 10.0 / 15.0 * 0.5 * 0.2)).abs() < 1e-12, "{dxy}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_sweep_refuses_a_value_as_validation_refuses_the_file_written_with_it() {
+        // The same rule, the same words: what `set_parameter` returns is the
+        // (first) problem `Model::from_ron` reports for a file with that
+        // value; validation goes on to report what follows from it too.
+        let cases: &[(&str, &str, f64)] = &[
+            (TEXT, "m", -1.0),
+            (TEXT, "k", -1.0),
+            (TEXT, "k", 0.0),
+            (TEXT, "k", 3e20),
+            (NAMED, "jx", -0.5),
+            (NAMED, "b", -2.0),
+            (NAMED, "a", -0.1),
+            (NAMED, "dxy", 50.0),
+            (NAMED, "m", 0.0),
+        ];
+        for &(text, name, value) in cases {
+            let (model, _) = Model::from_ron("t", text).expect("valid");
+            let old = model.parameter(name).expect("a parameter");
+            let written =
+                text.replacen(&format!("\"{name}\": {old:?}"), &format!("\"{name}\": {value:?}"), 1);
+            assert_ne!(written, text, "{name}");
+            let errors = Model::from_ron("t", &written).expect_err("an invalid file");
+            assert_eq!(refused(text, name, value), errors.0[0].problem, "{name} = {value}: {errors}");
+        }
+    }
+
+    #[test]
+    fn a_valid_value_is_taken() {
+        let (mut model, _) = Model::from_ron("t", NAMED).expect("valid");
+        model.set_parameter("dxy", -0.3).expect("valid value");
+        assert_eq!(model.parameter("dxy"), Some(-0.3));
+        assert_eq!(model.bodies[0].base.dxy.value, -0.3);
+        let combined = model.bodies[0].mass_properties.dxy;
+        assert!((combined - (-0.3 + 5.0 * 10.0 / 15.0 * 0.5 * 0.2)).abs() < 1e-12, "{combined}");
     }
 }
