@@ -337,6 +337,15 @@ pub(crate) fn verify(
                 significant(request.tolerance, 3),
                 if passed { "the two routes agree" } else { "the two routes DISAGREE" }
             );
+            if !passed && case.contact == ContactMode::OneSided && events.closed_form > 100 {
+                let _ = writeln!(
+                    out,
+                    "note: with {} contact events the stepper carries its local error from impact to impact; \
+                     rerun with a tighter --rk45-tolerance (e.g. 1e-12): the stepper's error falls with it, \
+                     a fault of the closed form would not",
+                    events.closed_form
+                );
+            }
             out
         }
     };

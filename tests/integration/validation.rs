@@ -15,11 +15,11 @@
 
 use std::fmt::Write as _;
 
-use railmodal_assembly::{Keep, SymbolicAssembly, System, channels, static_equilibrium};
+use railmodal_assembly::{ContactMode, Keep, SymbolicAssembly, System, channels, static_equilibrium, wheels};
 use railmodal_catalogue as catalogue;
 use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
 use railmodal_modal::{frequency_polynomial, undamped_modes};
-use railmodal_timestep::{Method, integrate};
+use railmodal_timestep::{Method, integrate_contact};
 
 /// `< 1e-k`: the smallest power of ten above twice `value` (or "0"): at
 /// least a factor of two of headroom, so that a figure a little different
@@ -85,20 +85,42 @@ fn published() -> Vec<Published> {
     ]
 }
 
-/// The largest relative difference between the closed form and RK45 at
-/// 10⁻¹⁰ over every channel, for one fixture and scenario.
-fn closed_against_stepper(stem: &str, scenario: &str) -> f64 {
+/// The closed form against RK45 at 10⁻¹⁰ for one fixture and scenario in
+/// one contact mode: the largest relative difference over every channel,
+/// the number of contact events (the two routes must list the same ones)
+/// and the largest difference of their instants.
+fn closed_against_stepper(stem: &str, scenario: &str, contact: ContactMode) -> (f64, usize, f64) {
     let model = catalogue::model(stem);
     let run = catalogue::scenario(scenario, &model);
     let system = System::new(&model);
-    let chosen = channels(&model, &static_equilibrium(&model, &system).expect("statics"));
+    let statics = static_equilibrium(&model, &system).expect("statics");
+    let chosen = channels(&model, &statics);
+    let wheels = wheels(&model, &statics);
     let signals = run.signals(&model);
     let grid = Grid { step: run.step, count: run.sample_count() };
     let basis = ModalBasis::new(&system).expect("basis");
-    let closed = Trajectory::new(&basis, &signals, grid.end()).sample(grid, &chosen);
-    let stepped = integrate(&system, &signals, &closed.times, &chosen, Method::Rk45 { tolerance: 1e-10 })
-        .expect("steps");
-    closed.compare(&stepped.response).iter().map(|d| d.max_relative).fold(0.0, f64::max)
+    let trajectory = match contact {
+        ContactMode::Linear => Trajectory::new(&basis, &signals, grid.end()),
+        ContactMode::OneSided => {
+            Trajectory::one_sided(&basis, &system, &wheels, &signals, grid.end()).expect("one-sided run")
+        }
+    };
+    let closed = trajectory.sample(grid, &chosen);
+    let stepped = integrate_contact(
+        &system,
+        &wheels,
+        &signals,
+        &closed.times,
+        &chosen,
+        Method::Rk45 { tolerance: 1e-10 },
+        contact,
+    )
+    .expect("steps");
+    let ours: Vec<_> = trajectory.events().iter().filter(|e| e.time <= grid.end()).collect();
+    assert_eq!(ours.len(), stepped.events.len(), "{stem} over {scenario}: the routes' contact events");
+    let instants = ours.iter().zip(&stepped.events).map(|(a, b)| (a.time - b.time).abs()).fold(0.0, f64::max);
+    let difference = closed.compare(&stepped.response).iter().map(|d| d.max_relative).fold(0.0, f64::max);
+    (difference, ours.len(), instants)
 }
 
 /// Per fixture: polynomial roots against the eigenvalues (largest relative
@@ -195,11 +217,17 @@ fn report() -> String {
     }
     out.push_str(
         "\n## Closed form against the numeric stepper\n\n\
-         Largest difference over every channel (DOF and sensor motions, link deflections and\n\
-         forces) and every sample, relative to the channel's peak, between the closed form and\n\
-         Dormand–Prince 5(4) at tolerance 10⁻¹⁰ (`railmodal verify`'s default; it passes below\n\
-         10⁻⁶).\n\n\
-         | model | scenario | max relative difference |\n|---|---|---:|\n",
+         Largest difference over every channel (DOF and sensor motions, link deflections,\n\
+         forces and wheel rises) and every sample, relative to the channel's peak, between the\n\
+         closed form and Dormand–Prince 5(4) at tolerance 10⁻¹⁰ (`railmodal verify`'s default;\n\
+         it passes below 10⁻⁶), with every wheel bonded (linear) and with one-sided contact,\n\
+         where the two routes locate each lift-off and touchdown independently: their count\n\
+         (the same on both routes, wheel by wheel and in order) and the largest difference of\n\
+         their instants. The undamped wagons rattle for the whole 30 s, hundreds of impacts, and\n\
+         the stepper carries its local error from flight to flight: on `wagon` its differences\n\
+         fall tenfold with each tenfold tighter tolerance (event instants 1.1·10⁻⁶, 1.1·10⁻⁷,\n\
+         1.2·10⁻⁸ s at 10⁻¹⁰, 10⁻¹¹, 10⁻¹²), converging to the closed form.\n\n\
+         | model | scenario | linear | one-sided | contact events | event instants [s] |\n|---|---|---:|---:|---:|---:|\n",
     );
     // The asymmetric case III for every load, undamped and damped, and the
     // plates' wedge: the full 45-pair sweep is `railmodal verify` on each
@@ -210,8 +238,15 @@ fn report() -> String {
         .map(|stem| (*stem, "wedges-III"))
         .chain(["quarter", "planar", "spatial"].into_iter().map(|stem| (stem, "plate-wedge")));
     for (stem, scenario) in pairs {
-        let _ =
-            writeln!(out, "| `{stem}` | `{scenario}` | {} |", bound(closed_against_stepper(stem, scenario)));
+        let (linear, _, _) = closed_against_stepper(stem, scenario, ContactMode::Linear);
+        let (one_sided, events, instants) = closed_against_stepper(stem, scenario, ContactMode::OneSided);
+        let _ = writeln!(
+            out,
+            "| `{stem}` | `{scenario}` | {} | {} | {events} | {} |",
+            bound(linear),
+            bound(one_sided),
+            bound(instants)
+        );
     }
     out
 }

@@ -221,3 +221,63 @@ fn a_run_on_which_nothing_lifts_is_the_linear_run() {
         }
     }
 }
+
+/// A whole vehicle in the air: the damped wagon launched off the end of a
+/// 0.15 m ramp at 15 m/s. While every wheel flies, the bodies still pull on
+/// each other through the secondary suspension, but nothing else acts: the
+/// vehicle's centre of mass falls freely, `Σ m a = −Σ m g` (to 10⁻⁹ of the
+/// weight), in a regime with five rigid coordinates. The wagon lands again
+/// afterwards.
+#[test]
+fn a_whole_vehicle_in_the_air_falls_freely_and_lands() {
+    let case = case(catalogue::model("wagon-damped"));
+    let text = "Scenario(name: \"launch\", speed: 15.0, start: -6.0, duration: 3.0, step: 0.0005,
+        track: (left: [Wedge(start: 0.0, length: 1.0, height: 0.15)], right: [Wedge(start: 0.0, length: 1.0, height: 0.15)]))";
+    let scenario = Scenario::from_ron("launch.ron", text, &case.model).expect("scenario").0;
+    let trajectory =
+        Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &scenario.signals(&case.model), 3.0)
+            .expect("one-sided run");
+    let airborne = trajectory
+        .regimes()
+        .iter()
+        .position(|regime| regime.flying.iter().all(|&flying| flying))
+        .expect("a regime with every wheel in the air");
+    // Bounce, roll and pitch of the whole, and each bogie's pitch about the
+    // line through its two secondary springs, which only the primary
+    // suspension holds.
+    assert_eq!(trajectory.regimes()[airborne].basis.rigid_len(), 5);
+    // The instants at which the run enters and leaves that regime.
+    let events = trajectory.events();
+    let mut flying = vec![false; case.wheels.len()];
+    let mut window = None;
+    for (index, event) in events.iter().enumerate() {
+        flying[event.wheel] = event.kind == ContactEventKind::LiftOff;
+        if flying.iter().all(|&f| f) && window.is_none() {
+            window = Some((event.time, events[index + 1].time));
+        }
+    }
+    let (start, end) = window.expect("every wheel in the air at some time");
+    assert!(end > start, "a flight of the whole vehicle, {start} … {end}");
+    let bounces: Vec<Channel> =
+        case.channels.iter().filter(|c| c.name.ends_with(".bounce:acceleration")).cloned().collect();
+    let masses: Vec<f64> = case.model.bodies.iter().map(|body| body.mass_properties.mass).collect();
+    assert_eq!(bounces.len(), masses.len());
+    let weight: f64 = masses.iter().sum::<f64>() * case.model.gravity;
+    let instants: Vec<Instant> =
+        (1..10).map(|k| Instant::at(start + (end - start) * k as f64 / 10.0)).collect();
+    let response = trajectory.evaluate(&instants, &bounces);
+    for row in 0..instants.len() {
+        let momentum_rate: f64 = (0..masses.len()).map(|b| masses[b] * response.values[(row, b)]).sum();
+        assert!(
+            (momentum_rate + weight).abs() <= 1e-9 * weight,
+            "t = {}: Σ m a = {momentum_rate} against −{weight}",
+            instants[row].time
+        );
+        // The bodies do not each fall freely: the suspension works between them.
+        assert!((response.values[(row, 0)] + case.model.gravity).abs() > 1e-3);
+    }
+    assert!(
+        events.iter().any(|e| e.time > end && e.kind == ContactEventKind::Touchdown),
+        "the wagon lands again"
+    );
+}
