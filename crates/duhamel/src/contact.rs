@@ -245,16 +245,20 @@ fn derivatives(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> Derivatives {
 const NOISE: f64 = 64.0 * f64::EPSILON;
 
 impl EventRow {
-    fn value(&self, state: &Derivatives, anchor: &Anchor) -> f64 {
+    /// The value alone at τ after the anchor (no derivatives).
+    fn value_only(&self, basis: &ModalBasis, anchor: &Anchor, tau: f64) -> f64 {
+        let z = propagate(basis, anchor, tau);
+        let (p, p1) = propagate_rigid(anchor, tau);
+        let heights = anchor.heights_at(tau);
         let mut sum = self.constant;
-        for (c, z) in self.modal.iter().zip(&state.z) {
+        for (c, z) in self.modal.iter().zip(&z) {
             sum += c.re * z.re - c.im * z.im;
         }
         for j in 0..self.rigid.len() {
-            sum += self.rigid[j] * state.p[j] + self.rigid_rate[j] * state.p1[j];
+            sum += self.rigid[j] * p[j] + self.rigid_rate[j] * p1[j];
         }
         for i in 0..self.heights.len() {
-            sum += self.heights[i] * state.heights[i] + self.rates[i] * anchor.rates[i];
+            sum += self.heights[i] * heights[i] + self.rates[i] * anchor.rates[i];
         }
         sum
     }
@@ -462,7 +466,7 @@ fn march(
             let time = if t == anchor.time {
                 t
             } else {
-                bisect(|time| rows[w].value(&derivatives(basis, anchor, time - anchor.time), anchor), safe, t)
+                locate(|time| rows[w].value_only(basis, anchor, time - anchor.time), safe, t)
             };
             roots.push((time, w));
         }
@@ -487,17 +491,53 @@ fn march(
 }
 
 /// The first time in (low, high] at which `value` is negative, given
-/// `value(low) ≥ 0 > value(high)`, to the resolution of f64.
-fn bisect(value: impl Fn(f64) -> f64, mut low: f64, mut high: f64) -> f64 {
+/// `value(low) ≥ 0` and a crossing by `high`, to the resolution of f64: the
+/// Illinois variant of regula falsi (superlinear on a simple zero) with a
+/// bisection whenever it fails to halve the bracket, so that it never
+/// takes more steps than bisection would.
+fn locate(value: impl Fn(f64) -> f64, mut low: f64, mut high: f64) -> f64 {
+    let (mut f_low, mut f_high) = (value(low).max(0.0), value(high));
+    if f_high >= 0.0 {
+        // Leaving at `high` within rounding: no earlier zero to find.
+        return high;
+    }
+    let mut side = 0i8;
     for _ in 0..200 {
-        let middle = 0.5 * (low + high);
+        let width = high - low;
+        let secant = low + width * f_low / (f_low - f_high);
+        let mut middle = if secant > low && secant < high { secant } else { 0.5 * (low + high) };
         if middle <= low || middle >= high {
-            break;
+            middle = 0.5 * (low + high);
+            if middle <= low || middle >= high {
+                break;
+            }
         }
-        if value(middle) < 0.0 {
-            high = middle;
+        let f = value(middle);
+        if f < 0.0 {
+            (high, f_high) = (middle, f);
+            if side == -1 {
+                f_low *= 0.5;
+            }
+            side = -1;
         } else {
-            low = middle;
+            (low, f_low) = (middle, f);
+            if side == 1 {
+                f_high *= 0.5;
+            }
+            side = 1;
+        }
+        // A bracket that did not halve gets a bisection step next.
+        if high - low > 0.5 * width {
+            let middle = 0.5 * (low + high);
+            if middle <= low || middle >= high {
+                break;
+            }
+            let f = value(middle);
+            if f < 0.0 {
+                (high, f_high) = (middle, f);
+            } else {
+                (low, f_low) = (middle, f);
+            }
         }
     }
     high

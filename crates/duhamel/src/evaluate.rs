@@ -110,6 +110,7 @@ impl Trajectory<'_> {
         // run first enters it.
         let mut prepared: Vec<Option<Prepared>> = (0..self.regimes.len()).map(|_| None).collect();
         let powers = PowerTable::new(grid.step);
+        let mut block = Mat::<f64>::zeros(BLOCK, 0);
         let ranges: Vec<(usize, usize)> = (0..self.anchors.len())
             .map(|index| {
                 let first = if index == 0 { 0 } else { grid.first_at_or_after(self.anchors[index].time) };
@@ -132,7 +133,7 @@ impl Trajectory<'_> {
             }
             let regime = &self.regimes[anchor.regime];
             let basis = &regime.basis;
-            let Prepared { map, tables, block } = prepared[anchor.regime].get_or_insert_with(|| {
+            let Prepared { map, tables } = prepared[anchor.regime].get_or_insert_with(|| {
                 let map = OutputMap::new(regime, &self.wheels, channels);
                 let length = longest[anchor.regime];
                 let tables = basis
@@ -140,9 +141,12 @@ impl Trajectory<'_> {
                     .iter()
                     .map(|&lambda| ModeTable::new(lambda, grid.step, length))
                     .collect();
-                let block = Mat::<f64>::zeros(BLOCK, map.features.len());
-                Prepared { map, tables, block }
+                Prepared { map, tables }
             });
+            // One block buffer for every regime, as wide as the widest.
+            if block.ncols() < map.features.len() {
+                block = Mat::<f64>::zeros(BLOCK, map.features.len());
+            }
             let mut start = first;
             while start < last {
                 let length = BLOCK.min(last - start);
@@ -183,7 +187,7 @@ impl Trajectory<'_> {
                 matmul(
                     rows.as_mut(),
                     Accum::Replace,
-                    block.as_ref().subrows(0, length),
+                    block.as_ref().subrows(0, length).subcols(0, map.features.len()),
                     map.coefficients.as_ref(),
                     1.0,
                     Par::Seq,
@@ -203,7 +207,6 @@ impl Trajectory<'_> {
 struct Prepared {
     map: OutputMap,
     tables: Vec<ModeTable>,
-    block: Mat<f64>,
 }
 
 /// `s, s²/2, s³/6` for s = jΔ, j = 0 … BLOCK − 1: the rigid coordinates'

@@ -20,21 +20,46 @@ const SERIES_RADIUS: f64 = 1.0;
 /// Series terms: 1/20! ≈ 4·10⁻¹⁹ < ε/100.
 const TERMS: usize = 20;
 
+/// 1/(k+3) for the Horner steps of φ₂'s series.
+const RECIPROCALS: [f64; TERMS] = {
+    let mut table = [0.0; TERMS];
+    let mut k = 0;
+    while k < TERMS {
+        table[k] = 1.0 / (k + 3) as f64;
+        k += 1;
+    }
+    table
+};
+
 /// `(eˣ, φ₁(x), φ₂(x))`.
 pub(crate) fn exp_phi(x: c64) -> (c64, c64, c64) {
-    if x.norm() < SERIES_RADIUS {
-        // φ₁ = Σ xᵏ/(k+1)!, φ₂ = Σ xᵏ/(k+2)!, summed from the smallest term.
-        let mut phi1 = c64::new(0.0, 0.0);
+    let norm_sqr = x.re * x.re + x.im * x.im;
+    if norm_sqr < SERIES_RADIUS * SERIES_RADIUS {
+        // φ₂ = Σ xᵏ/(k+2)! summed from the smallest term (Horner), then
+        // φ₁ = 1 + x φ₂ and eˣ = 1 + x φ₁: one series, no exponential, each
+        // a few ulps (|x φ| < 2 here). Only as many terms as |x| needs: the
+        // first one left out, |x|ᴷ/(K+2)!, stays below 10⁻¹⁸.
+        let terms = match norm_sqr {
+            r if r < 1e-6 => 6,
+            r if r < 1e-4 => 8,
+            r if r < 1e-2 => 11,
+            r if r < 0.25 => 15,
+            _ => TERMS,
+        };
         let mut phi2 = c64::new(0.0, 0.0);
-        for k in (0..TERMS).rev() {
-            phi1 = phi1 * x / ((k + 2) as f64) + 1.0;
-            phi2 = phi2 * x / ((k + 3) as f64) + 1.0;
+        for k in (0..terms).rev() {
+            phi2 = phi2 * x * RECIPROCALS[k] + 1.0;
         }
-        (x.exp(), phi1, phi2 * 0.5)
+        let phi2 = phi2 * 0.5;
+        let phi1 = x * phi2 + 1.0;
+        (x * phi1 + 1.0, phi1, phi2)
     } else {
+        // 1/x once (x ≠ 0 here), two products instead of two complex
+        // divisions: the same rounding to a few ulps, a third of the cost.
         let exp = x.exp();
-        let phi1 = (exp - 1.0) / x;
-        (exp, phi1, (phi1 - 1.0) / x)
+        let inverse = c64::new(x.re / norm_sqr, -x.im / norm_sqr);
+        let phi1 = (exp - 1.0) * inverse;
+        (exp, phi1, (phi1 - 1.0) * inverse)
     }
 }
 
