@@ -125,8 +125,8 @@ pub(crate) enum Command {
     /// velocities and accelerations of every DOF and sensor, deflections and
     /// total forces of every link, exact at every jump; CSV columns `t`,
     /// then the channels (DOF displacements first, named as the DOFs). A
-    /// summary with each wheel's smallest force and any loss of contact goes
-    /// to standard error.
+    /// summary with each wheel's smallest force and its flights (lift-off
+    /// to touchdown, largest rise) goes to standard error.
     Respond {
         /// The model file (RON).
         model: PathBuf,
