@@ -451,6 +451,7 @@ pub(crate) fn converge(
             "model": case.model().name,
             "scenario": case.scenario.name,
             "method": request.method.name(),
+            "contact": case.contact.as_str(),
             "levels": rows.iter().zip(&orders).map(|((parameter, error, statistics), order)| json!({
                 parameter_name: parameter,
                 "max_relative_difference": error,
@@ -462,9 +463,10 @@ pub(crate) fn converge(
         })),
         Format::Text => {
             let mut out = format!(
-                "converge: `{}` over `{}`: {} against the closed form (largest difference over all channels, relative to each channel's peak)\n\n",
+                "converge: `{}` over `{}`, {} contact: {} against the closed form (largest difference over all channels, relative to each channel's peak)\n\n",
                 case.model().name,
                 case.scenario.name,
+                case.contact.as_str(),
                 request.method.name()
             );
             let mut table = Table::new([parameter_name, "max |Δ|/peak", order_name, "steps", "evaluations"]);

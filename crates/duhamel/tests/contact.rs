@@ -281,3 +281,55 @@ fn a_whole_vehicle_in_the_air_falls_freely_and_lands() {
         "the wagon lands again"
     );
 }
+
+proptest::proptest! {
+    #![proptest_config(catalogue::random::config(24))]
+
+    /// On random asymmetric models over gentle ramps (no jump, heights a
+    /// hundredth of the smallest static spring compression), no wheel
+    /// lifts, and the one-sided run is the linear run value for value.
+    #[test]
+    fn where_no_wheel_lifts_one_sided_is_linear(
+        file in catalogue::random::model_file(catalogue::random::Damping::Either),
+        ramps in proptest::collection::vec((-2.0..2.0f64, 0.1..1.0f64, -1.0..1.0f64, proptest::bool::ANY), 1..4),
+    ) {
+        let text = railmodal_model::to_ron(&file);
+        let Ok((model, _)) = Model::from_ron("random.ron", &text) else {
+            return Err(proptest::test_runner::TestCaseError::reject("invalid"));
+        };
+        let system = System::new(&model);
+        let Ok(statics) = static_equilibrium(&model, &system) else {
+            return Err(proptest::test_runner::TestCaseError::reject("no statics"));
+        };
+        let Ok(basis) = ModalBasis::new(&system) else {
+            return Err(proptest::test_runner::TestCaseError::reject("refused"));
+        };
+        let chosen = channels(&model, &statics);
+        let wheels = wheels(&model, &statics);
+        // A wheel in tension on level track already (an off-centre load
+        // tipping a body) has no one-sided static state to start from.
+        proptest::prop_assume!(wheels.iter().all(|w| w.static_force > 0.0));
+        let smallest = wheels.iter().map(|w| w.free_deflection()).fold(f64::INFINITY, f64::min);
+        let scale = 0.01 * smallest;
+        let element = |&(start, length, height, _): &(f64, f64, f64, bool)| {
+            format!("Ramp(start: {start}, length: {length}, height: {})", height * scale)
+        };
+        let (left, right): (Vec<_>, Vec<_>) = ramps.iter().partition(|r| r.3);
+        let list = |side: Vec<&(f64, f64, f64, bool)>| side.into_iter().map(element).collect::<Vec<_>>().join(", ");
+        let scenario_text = format!(
+            "Scenario(name: \"ramps\", speed: 5.0, start: -3.0, duration: 2.0, step: 0.002, track: (left: [{}], right: [{}]))",
+            list(left),
+            list(right)
+        );
+        let scenario = Scenario::from_ron("ramps.ron", &scenario_text, &model).expect("valid scenario").0;
+        let signals = scenario.signals(&model);
+        let grid = Grid { step: scenario.step, count: scenario.sample_count() };
+        let one_sided = Trajectory::one_sided(&basis, &system, &wheels, &signals, grid.end()).expect("run");
+        proptest::prop_assert!(one_sided.events().is_empty(), "{:?}\n{}", one_sided.events().first(), text);
+        let linear = Trajectory::new(&basis, &signals, grid.end()).sample(grid, &chosen);
+        let ours = one_sided.sample(grid, &chosen);
+        for c in 0..chosen.len() {
+            proptest::prop_assert_eq!(linear.channel(c), ours.channel(c), "{}", chosen[c].name);
+        }
+    }
+}

@@ -204,7 +204,10 @@ fn ramp(start: f64, length: f64, height: f64, s: f64, side: Side) -> f64 {
     };
     if !past(start) {
         0.0
-    } else if past(end) {
+    } else if past(end) || s == end {
+        // At its end the ramp is `height` from both sides exactly: the
+        // interpolation could miss it by an ulp, a jump of rounding size
+        // that a damped wheel would take for a drop.
         height
     } else {
         height * (s - start) / length
@@ -235,6 +238,9 @@ fn profile_value(points: &[(f64, f64)], s: f64, side: Side) -> f64 {
     let (s0, h0) = points[index];
     match points.get(index + 1) {
         None => h0,
+        // At the next point (the left limit there) exactly its height, for
+        // the same reason.
+        Some(&(s1, h1)) if s1 > s0 && s == s1 => h1,
         Some(&(s1, h1)) if s1 > s0 => h0 + (h1 - h0) * (s - s0) / (s1 - s0),
         // s1 == s0 cannot follow the last point at or before s unless s1 is
         // exactly at s on the left-limit side: the value there is h0.
@@ -352,5 +358,38 @@ mod tests {
         let fast = profile.signal(2.0, -6.35, 5.35);
         assert!((fast.knots()[1].at - 0.75).abs() < 1e-12);
         assert_eq!(fast.knots()[0].slope_after, 0.12);
+    }
+
+    /// Regression: a ramp's or a profile segment's value at its end was
+    /// interpolated, `h (s − s₀)/(s₁ − s₀)`, which can miss h by an ulp, so
+    /// a continuous profile showed jumps of rounding size; the one-sided
+    /// response took them for drops under damped wheels.
+    #[test]
+    fn continuous_profiles_have_no_rounding_jumps() {
+        let profile = RailProfile::new(vec![
+            ProfileElement::Ramp {
+                start: -1.237_215_148_178_442_4,
+                length: 0.902_131_696_236_144,
+                height: 3.1e-4,
+            },
+            ProfileElement::Wedge { start: 0.1, length: 0.3, height: 0.07 },
+            ProfileElement::Profile(vec![
+                (-1.7407904219673944, 0.0),
+                (0.797721920955886, -0.015),
+                (1.3, 0.02),
+            ]),
+        ]);
+        for knot in profile.knots() {
+            let wedge_drop = knot.at == 0.1 + 0.3;
+            if !wedge_drop {
+                assert_eq!(
+                    knot.before,
+                    knot.after,
+                    "a jump of {:e} at s = {}",
+                    knot.after - knot.before,
+                    knot.at
+                );
+            }
+        }
     }
 }
