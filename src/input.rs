@@ -82,6 +82,18 @@ impl Failure {
                     railmodal_duhamel::DuhamelError::Defective { .. } => {
                         "\n  = help: move the damping away from critical, or integrate numerically"
                     }
+                    railmodal_duhamel::DuhamelError::TensileStart { .. } => {
+                        "\n  = help: start the run (the scenario's `start`) where the track under the vehicle lets \
+                         every wheel carry load, or compute the linear model with --contact linear"
+                    }
+                    railmodal_duhamel::DuhamelError::DampedRigidMotion { .. } => {
+                        "\n  = help: give the rail link's damper a spring, or compute the linear model with \
+                         --contact linear"
+                    }
+                    railmodal_duhamel::DuhamelError::Chattering { .. } => {
+                        "\n  = help: the wheels switch faster than the response can follow; compute the linear \
+                         model with --contact linear, or check the track for a wheel resting at zero force"
+                    }
                     _ => "",
                 };
                 format!("error: {file}: {error}{help}\n")

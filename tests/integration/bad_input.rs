@@ -555,6 +555,42 @@ fn a_mechanism_is_reported_with_its_free_motion() {
     assert!(run.stderr.contains("help: attach a spring"), "{}", run.stderr);
 }
 
+/// A track that puts a wheel in tension before anything moves (one rail
+/// 0.2 m above the other under a plate that only bounces): the one-sided
+/// response has no static state to start from, and says so with what to do;
+/// the linear model still runs.
+#[test]
+fn a_wheel_in_tension_at_the_start_is_refused_with_help() {
+    let model = write_temp(
+        "tension-model",
+        "Model(name: \"plate\", bodies: [Body(name: \"plate\", dofs: [Bounce], mass: 1000.0, centre_of_mass: (0.0, 0.0, 0.0))],
+          links: [
+            Link(name: \"w1\", at: (0.0, 0.2), upper: \"plate\", lower: Rail(Left), stiffness: 1e5),
+            Link(name: \"w2\", at: (0.0, -0.2), upper: \"plate\", lower: Rail(Right), stiffness: 1e5),
+          ])",
+    );
+    let scenario = write_temp(
+        "tension-scenario",
+        "Scenario(name: \"twist\", speed: 1.0, duration: 1.0, step: 0.01, track: (left: [Step(at: -5.0, height: 0.2)]))",
+    );
+    for command in ["respond", "verify", "converge"] {
+        let run = railmodal([command.as_ref(), model.as_os_str(), scenario.as_os_str()]);
+        assert_eq!(run.status, Some(2), "{command}: {}", run.stderr);
+        assert!(run.stderr.contains("wheel `w2` carries -5.095000e3 N at t = 0 (tension)"), "{}", run.stderr);
+        assert!(run.stderr.contains("help: start the run"), "{}", run.stderr);
+        assert!(run.stdout.is_empty());
+    }
+    let linear = railmodal([
+        "respond".as_ref(),
+        model.as_os_str(),
+        scenario.as_os_str(),
+        "--contact".as_ref(),
+        "linear".as_ref(),
+        "--quiet".as_ref(),
+    ]);
+    assert_eq!(linear.status, Some(0), "{}", linear.stderr);
+}
+
 #[test]
 fn a_missing_file_is_a_clear_error() {
     let run = railmodal(["static", "no/such/model.ron"]);
