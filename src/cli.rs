@@ -63,15 +63,34 @@ pub(crate) enum Command {
         #[arg(long, value_enum, default_value_t = MatrixFormat::Text)]
         format: MatrixFormat,
     },
-    /// Frequency response H(iω) from one rail input to one output:
-    /// magnitude and phase over a frequency grid.
+    /// Frequency response H(iω) from one rail link's height (--input) or
+    /// from a harmonic track profile at a speed (--track, --speed) to one
+    /// output: magnitude and phase over a frequency grid.
+    #[command(group(clap::ArgGroup::new("source").required(true).args(["input", "track"])))]
     Frf {
         /// The model file (RON).
         model: PathBuf,
-        /// The rail link whose height is the input.
-        #[arg(long)]
-        input: String,
-        /// The output: a DOF (`body.bounce`), a sensor, or a link (its deflection).
+        /// The rail link whose height is the input (or give --track).
+        #[arg(long, value_name = "LINK")]
+        input: Option<String>,
+        /// The input is a harmonic track profile of wavelength V/f under every
+        /// rail link, each wheel meeting it at its own plan x; phase relative to
+        /// the track under the vehicle origin (x = 0). Needs --speed.
+        #[arg(long, value_enum, requires = "speed")]
+        track: Option<Track>,
+        /// The vehicle's speed over the --track profile, m/s (> 0).
+        #[arg(
+            long,
+            value_name = "V",
+            requires = "track",
+            conflicts_with = "input",
+            allow_negative_numbers = true
+        )]
+        speed: Option<f64>,
+        /// The output, named as `respond` names its channels: a DOF
+        /// (`body.bounce`) or sensor, either with `:velocity` or
+        /// `:acceleration`; a link with `:deflection` or `:force` (dynamic
+        /// part; a link alone is its deflection).
         #[arg(long)]
         output: String,
         /// Lowest frequency, Hz.
@@ -317,6 +336,30 @@ pub(crate) enum SweepFormat {
     Csv,
     /// JSON on standard output.
     Json,
+}
+
+/// The harmonic track input of `frf`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Track {
+    /// Both rails the same profile.
+    InPhase,
+    /// The left rail the profile, the right rail its negative.
+    Antiphase,
+    /// The left rail only.
+    Left,
+    /// The right rail only.
+    Right,
+}
+
+impl Track {
+    pub(crate) fn input(self) -> railmodal_modal::Track {
+        match self {
+            Track::InPhase => railmodal_modal::Track::InPhase,
+            Track::Antiphase => railmodal_modal::Track::Antiphase,
+            Track::Left => railmodal_modal::Track::Left,
+            Track::Right => railmodal_modal::Track::Right,
+        }
+    }
 }
 
 /// The numeric integration scheme of `verify` and `converge`.

@@ -56,9 +56,21 @@ fn main() -> ExitCode {
             numeric_format(*format).and_then(|format| commands::polynomial::run(model, *residues, format))
         }
         .map(Outcome::from),
-        Command::Frf { model, input, output, from, to, points, log, plot, format } => {
+        Command::Frf { model, input, track, speed, output, from, to, points, log, plot, format } => {
             let grid = commands::frf::Grid { from: *from, to: *to, points: *points, log: *log };
-            commands::frf::run(model, input, output, &grid, plot.as_deref(), *format)
+            // clap requires exactly one of --input and --track, and --speed
+            // with --track.
+            match (input, track, speed) {
+                (Some(input), None, None) => Ok(commands::frf::Source::Link(input)),
+                (None, Some(track), Some(speed)) => {
+                    Ok(commands::frf::Source::Track { track: *track, speed: *speed })
+                }
+                _ => Err(input::Failure::Argument {
+                    message: "frf needs either --input LINK or --track MODE --speed V".to_owned(),
+                    help: Some("see `railmodal frf --help`".to_owned()),
+                }),
+            }
+            .and_then(|source| commands::frf::run(model, source, output, &grid, plot.as_deref(), *format))
         }
         Command::Respond {
             model,

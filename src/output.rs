@@ -49,18 +49,59 @@ fn directory_of(path: &Path) -> &Path {
 }
 
 /// Writes `contents` to `path` through a temporary file and a rename.
+///
+/// What `path` names is kept for what it is: a symbolic link stays a link
+/// and its target is replaced; an existing file keeps its permissions; a
+/// destination that is not a regular file (a device such as `/dev/null`, a
+/// FIFO) is written into directly, since renaming over it would replace the
+/// device node with a plain file — the contents are complete in memory by
+/// then, so only an I/O error can leave such a destination part-written.
 pub(crate) fn write_atomically(path: &Path, contents: &str) -> Result<(), Failure> {
     let failure = |error: std::io::Error| Failure::Write { path: path.to_owned(), reason: io_reason(&error) };
-    let name = path.file_name().map(|name| name.to_string_lossy().into_owned()).unwrap_or_default();
-    let temporary = directory_of(path).join(format!(".{name}.{}.partial", std::process::id()));
+    let target = resolved(path);
+    if let Ok(metadata) = std::fs::metadata(&target)
+        && !metadata.is_file()
+    {
+        return std::fs::OpenOptions::new()
+            .write(true)
+            .open(&target)
+            .and_then(|mut file| file.write_all(contents.as_bytes()))
+            .map_err(failure);
+    }
+    let name = target.file_name().map(|name| name.to_string_lossy().into_owned()).unwrap_or_default();
+    let temporary = directory_of(&target).join(format!(".{name}.{}.partial", std::process::id()));
+    let permissions = std::fs::metadata(&target).ok().map(|metadata| metadata.permissions());
     let result = std::fs::File::create(&temporary)
         .and_then(|mut file| file.write_all(contents.as_bytes()).and_then(|()| file.sync_all()))
-        .and_then(|()| std::fs::rename(&temporary, path));
+        .and_then(|()| match permissions {
+            Some(permissions) => std::fs::set_permissions(&temporary, permissions),
+            None => Ok(()),
+        })
+        .and_then(|()| std::fs::rename(&temporary, &target));
     if let Err(error) = result {
         let _ = std::fs::remove_file(&temporary);
         return Err(failure(error));
     }
     Ok(())
+}
+
+/// The file a path finally names: symbolic links followed (a dangling
+/// link's target, relative to the link's directory), so that a write
+/// replaces the target and keeps the link.
+fn resolved(path: &Path) -> PathBuf {
+    let mut current = path.to_owned();
+    // A cycle of links ends the walk; the rename then fails with its reason.
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&current) {
+            Ok(metadata) if metadata.file_type().is_symlink() => match std::fs::read_link(&current) {
+                Ok(target) if target.is_absolute() => current = target,
+                Ok(target) => current = directory_of(&current).join(target),
+                Err(_) => break,
+            },
+            _ => break,
+        }
+    }
+    current
 }
 
 #[cfg(test)]
@@ -88,5 +129,52 @@ mod tests {
         assert!(reason.contains("does not exist"), "{reason}");
         assert!(check_destination(&std::env::temp_dir()).is_err());
         assert!(check_destination(Path::new("plot.svg")).is_ok());
+    }
+
+    /// Regression: `--output` through a symbolic link replaced the link with
+    /// a file (its target untouched), and a mode-600 file came back 644.
+    #[cfg(unix)]
+    #[test]
+    fn a_link_stays_a_link_and_a_file_keeps_its_permissions() {
+        use std::os::unix::fs::PermissionsExt;
+        let directory = std::env::temp_dir().join(format!("railmodal-link-{}", std::process::id()));
+        std::fs::create_dir_all(&directory).expect("directory");
+        let target = directory.join("target.csv");
+        std::fs::write(&target, "old").expect("seed");
+        std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o600)).expect("chmod");
+        let link = directory.join("link.csv");
+        std::os::unix::fs::symlink("target.csv", &link).expect("symlink");
+        write_atomically(&link, "new").expect("write");
+        assert!(std::fs::symlink_metadata(&link).expect("link").file_type().is_symlink());
+        assert_eq!(std::fs::read_to_string(&target).expect("read"), "new");
+        let mode = std::fs::metadata(&target).expect("target").permissions().mode() & 0o777;
+        assert_eq!(mode, 0o600);
+        std::fs::remove_dir_all(&directory).expect("clean up");
+    }
+
+    /// Regression: as root, `--output /dev/null` renamed a plain file over
+    /// the device node. A FIFO stands in for the device here: it must still
+    /// be a FIFO afterwards, and its reader must get the contents.
+    #[cfg(unix)]
+    #[test]
+    fn a_destination_that_is_not_a_file_is_written_into() {
+        use std::os::unix::fs::FileTypeExt;
+        let directory = std::env::temp_dir().join(format!("railmodal-fifo-{}", std::process::id()));
+        std::fs::create_dir_all(&directory).expect("directory");
+        let fifo = directory.join("pipe");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if !made.is_ok_and(|status| status.success()) {
+            // No mkfifo on this machine: nothing to check the rule against.
+            std::fs::remove_dir_all(&directory).expect("clean up");
+            return;
+        }
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read_to_string(fifo).expect("read the FIFO"))
+        };
+        write_atomically(&fifo, "through the pipe").expect("write");
+        assert_eq!(reader.join().expect("reader"), "through the pipe");
+        assert!(std::fs::symlink_metadata(&fifo).expect("fifo").file_type().is_fifo());
+        std::fs::remove_dir_all(&directory).expect("clean up");
     }
 }

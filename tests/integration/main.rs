@@ -5,6 +5,7 @@ mod commands;
 mod cross_checks;
 mod docs;
 mod fixtures;
+mod frf;
 mod plots;
 mod properties;
 mod respond;

@@ -37,6 +37,7 @@ pub use outputs::{NamedOutput, OutputKind, named_output, output_names};
 pub use quantities::{Numeric, Quantities};
 pub use response::{
     Channel, ChannelDifference, ChannelRow, MEASURE_FLOOR, Measure, PEAK_FLOOR, Response, Subject, channels,
+    dynamic_channels,
 };
 pub use scalar::Scalar;
 pub use statics::{LinkLoad, StaticEquilibrium, static_equilibrium};

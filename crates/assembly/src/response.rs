@@ -140,6 +140,18 @@ pub struct Channel {
 /// (the upper end's displacement minus the lower end's: the wheel's, which
 /// is the rail's in contact). `statics` gives each link force its preload.
 pub fn channels(model: &Model, statics: &StaticEquilibrium) -> Vec<Channel> {
+    channel_list(model, &|link| statics.links[link].force)
+}
+
+/// The channels of [`channels`] without a static part: each link force is
+/// its dynamic part `−(k δ + b δ')` (constant 0), as a frequency response
+/// measures it. Needs no static equilibrium.
+pub fn dynamic_channels(model: &Model) -> Vec<Channel> {
+    channel_list(model, &|_| 0.0)
+}
+
+/// Every channel, each link force with the constant `preload(link)`.
+fn channel_list(model: &Model, preload: &dyn Fn(usize) -> f64) -> Vec<Channel> {
     let n = model.dofs.len();
     let r = model.rail_links().len();
     let quantities = Numeric::new(model);
@@ -211,7 +223,7 @@ pub fn channels(model: &Model, statics: &StaticEquilibrium) -> Vec<Channel> {
                     row.velocity = deflection.dofs.iter().map(|a| -b * a).collect();
                     row.input = deflection.inputs.iter().map(|a| -k * a).collect();
                     row.input_rate = deflection.inputs.iter().map(|a| -b * a).collect();
-                    row.constant = statics.links[index].force;
+                    row.constant = preload(index);
                 }
             }
             list.push(Channel {

@@ -31,7 +31,7 @@
 use faer::linalg::solvers::{DenseSolveCore, Llt, Solve};
 use faer::{Mat, Side, c64};
 use railmodal_assembly::System;
-use railmodal_modal::{Modes, undamped_modes};
+use railmodal_modal::{ModalError, Modes, StateEigen, state_eigen, undamped_modes};
 
 use crate::error::DuhamelError;
 
@@ -43,10 +43,6 @@ pub const CONDITION_LIMIT: f64 = 1e8;
 /// ω² below this many `n·ε·ω²_max` is a zero frequency: a backward-stable
 /// eigen solver returns an exact rigid-body mode at about `n·ε·ω²_max`.
 const ZERO_FACTOR: f64 = 1e3;
-
-/// Imaginary parts below this fraction of |λ| are rounding: the root is
-/// real (the same rule as `railmodal-modal`'s damped modes).
-const REAL_TOLERANCE: f64 = 1e-10;
 
 /// A rigid motion "deflects no damper" when its modal damping is below
 /// this fraction of the largest: what is left of a flying wheel's damper
@@ -446,16 +442,19 @@ fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
         }
         (false, false) => -modal_damping[(p + i - ne, p + j - ne)],
     });
-    let eigen = state
-        .eigen()
-        .map_err(|_| DuhamelError::NoConvergence { what: "damped state matrix's eigen decomposition" })?;
-    let values: Vec<c64> = (0..2 * ne).map(|i| eigen.S()[i]).collect();
-    let (kept, columns, kept_columns) = eigenvectors(&state, &values)?;
-    if columns.len() != 2 * ne {
-        return Err(DuhamelError::NoConvergence {
-            what: "damped state matrix's eigen decomposition (unpaired roots)",
-        });
-    }
+    let StateEigen { kept, columns, kept_columns } = state_eigen(&state).map_err(|error| match error {
+        ModalError::DefectiveEigenvalue { eigenvalue, multiplicity, residual } => DuhamelError::Defective {
+            condition: f64::INFINITY,
+            limit: CONDITION_LIMIT,
+            digits: 16.0,
+            detail: format!(
+                "; λ = {:.6e}{:+.6e}i, {multiplicity} times a root, has fewer independent eigenvectors \
+                 (residual {residual:.1e} of ‖A‖)",
+                eigenvalue.re, eigenvalue.im
+            ),
+        },
+        other => DuhamelError::Modal(other),
+    })?;
     let full = Mat::from_fn(2 * ne, 2 * ne, |i, j| columns[j][i]);
     let singular = full
         .singular_values()
@@ -509,120 +508,6 @@ fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
         projection,
         condition,
     ))
-}
-
-/// Eigenvalues closer than this fraction of the largest |λ| are one
-/// (repeated) eigenvalue: faer separates an exactly double root by about
-/// 10⁻¹³ relative.
-const CLUSTER: f64 = 1e-8;
-
-/// A computed eigenpair is accepted when `‖A w − λ w‖ ≤ RESIDUAL·‖A‖_F` for
-/// unit w (a backward-stable solve gives about n·ε).
-const RESIDUAL: f64 = 1e-10;
-
-/// The kept modes (λ with Im λ ≥ 0, and weight), the full eigenvector
-/// matrix's columns, and where each kept mode's column is.
-type Eigenvectors = (Vec<(c64, f64)>, Vec<Vec<c64>>, Vec<usize>);
-
-/// The eigenvectors of the state matrix for faer's eigenvalues: a pair's
-/// partner as the exact conjugate, a real root's vector real, unit length.
-///
-/// faer's eigenvalues are used, but not its eigenvectors: for a repeated
-/// complex pair (the two identical bogies of a symmetric wagon pitching) its
-/// back-substitution can return a vector that is not an eigenvector at all
-/// (residual 0.3 ‖A‖ on the damped wagon). Instead each cluster of equal
-/// eigenvalues gets the null space of `A − λ I` from an SVD (its p smallest
-/// singular vectors), which is the eigenspace whatever its multiplicity.
-/// Every pair is then checked by its residual, and a cluster whose null
-/// space is too small (a defective eigenvalue) is refused.
-fn eigenvectors(state: &Mat<f64>, values: &[c64]) -> Result<Eigenvectors, DuhamelError> {
-    let size = state.nrows();
-    let scale = values.iter().map(|v| v.norm()).fold(1.0, f64::max);
-    let norm = state.norm_l2();
-    // The roots with Im ≥ 0 (a real root has its imaginary rounding dropped).
-    let upper: Vec<(c64, bool)> = values
-        .iter()
-        .filter_map(|&lambda| {
-            if lambda.im.abs() <= REAL_TOLERANCE * lambda.norm() {
-                Some((c64::new(lambda.re, 0.0), true))
-            } else {
-                (lambda.im > 0.0).then_some((lambda, false))
-            }
-        })
-        .collect();
-    let mut assigned = vec![false; upper.len()];
-    let mut kept: Vec<(c64, f64)> = Vec::new();
-    let mut columns: Vec<Vec<c64>> = Vec::new();
-    let mut kept_columns: Vec<usize> = Vec::new();
-    for first in 0..upper.len() {
-        if assigned[first] {
-            continue;
-        }
-        let (lambda, real) = upper[first];
-        let members: Vec<usize> = (first..upper.len())
-            .filter(|&other| {
-                !assigned[other]
-                    && upper[other].1 == real
-                    && (upper[other].0 - lambda).norm() <= CLUSTER * scale
-            })
-            .collect();
-        members.iter().for_each(|&member| assigned[member] = true);
-        let mean = members.iter().fold(c64::new(0.0, 0.0), |sum, &m| sum + upper[m].0) / members.len() as f64;
-        let shifted = Mat::from_fn(size, size, |i, j| {
-            c64::new(state[(i, j)], 0.0) - if i == j { mean } else { c64::new(0.0, 0.0) }
-        });
-        let svd =
-            shifted.svd().map_err(|_| DuhamelError::NoConvergence { what: "null space of A − λI" })?;
-        let right = svd.V();
-        for slot in 0..members.len() {
-            // Singular values come in nonincreasing order: the null space is last.
-            let index = size - 1 - slot;
-            let mut column: Vec<c64> = (0..size).map(|i| right[(i, index)]).collect();
-            if real {
-                let peak = column
-                    .iter()
-                    .copied()
-                    .fold(c64::new(0.0, 0.0), |best, z| if z.norm() > best.norm() { z } else { best });
-                let phase = peak.conj() / peak.norm();
-                column.iter_mut().for_each(|z| *z = c64::new((*z * phase).re, 0.0));
-            }
-            let length = column.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-            column.iter_mut().for_each(|z| *z /= length);
-            let residual = (0..size)
-                .map(|i| {
-                    let image = (0..size).fold(c64::new(0.0, 0.0), |sum, j| sum + column[j] * state[(i, j)]);
-                    (image - column[i] * mean).norm_sqr()
-                })
-                .sum::<f64>()
-                .sqrt();
-            if residual > RESIDUAL * norm {
-                return Err(DuhamelError::Defective {
-                    condition: f64::INFINITY,
-                    limit: CONDITION_LIMIT,
-                    digits: 16.0,
-                    detail: format!(
-                        "; λ = {:.6e}{:+.6e}i, {} times a root, has fewer independent eigenvectors \
-                         (residual {:.1e} of ‖A‖)",
-                        mean.re,
-                        mean.im,
-                        members.len(),
-                        residual / norm
-                    ),
-                });
-            }
-            kept_columns.push(columns.len());
-            if real {
-                kept.push((mean, 1.0));
-                columns.push(column);
-            } else {
-                kept.push((mean, 2.0));
-                let conjugate = column.iter().map(|z| z.conj()).collect();
-                columns.push(column);
-                columns.push(conjugate);
-            }
-        }
-    }
-    Ok((kept, columns, kept_columns))
 }
 
 /// The two kept eigenvalues closest to each other, for the error message.

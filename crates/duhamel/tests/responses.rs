@@ -170,13 +170,25 @@ proptest! {
         let grid = Grid { step: both.step, count: both.sample_count() };
         let respond = |scenario: &Scenario| Trajectory::new(&basis, &scenario.signals(&model), grid.end()).sample(grid, &chosen);
         let (sum, a, b) = (respond(&both), respond(&one), respond(&other));
+        let peak_of = |c: usize| largest(sum.channel(c)).max(largest(a.channel(c))).max(largest(b.channel(c)));
         for c in 0..chosen.len() {
-            let peak = largest(sum.channel(c)).max(largest(a.channel(c))).max(largest(b.channel(c)));
+            // A channel far smaller than the others of its measure (or zero
+            // by the model's structure) holds rounding of the whole
+            // response: judged with `Response::compare`'s floors.
+            let family = |same_unit: bool| {
+                (0..chosen.len())
+                    .filter(|&o| chosen[o].measure == chosen[c].measure && (!same_unit || chosen[o].unit == chosen[c].unit))
+                    .map(peak_of)
+                    .fold(0.0f64, f64::max)
+            };
+            let peak = peak_of(c)
+                .max(railmodal_assembly::PEAK_FLOOR * family(true))
+                .max(railmodal_assembly::MEASURE_FLOOR * family(false));
             for s in 0..grid.count {
                 let difference = sum.channel(c)[s] - a.channel(c)[s] - b.channel(c)[s];
                 prop_assert!(
                     difference.abs() <= 1e-11 * basis.condition.max(1.0) * peak,
-                    "{} at t = {}: difference {difference:e}, peak {peak:e}", chosen[c].name, sum.times[s]
+                    "{} at t = {}: difference {difference:e}, peak {peak:e} (own {:e}, κ {})", chosen[c].name, sum.times[s], peak_of(c), basis.condition
                 );
             }
         }

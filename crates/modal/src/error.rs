@@ -23,6 +23,21 @@ pub enum ModalError {
         /// Which problem.
         what: &'static str,
     },
+    /// A repeated eigenvalue of a state matrix has fewer independent
+    /// eigenvectors than its multiplicity (a defective matrix: critical
+    /// damping, or coalescing modes).
+    #[error(
+        "λ = {eigenvalue}, {multiplicity} times a root, has fewer independent eigenvectors \
+         (residual {residual:.1e} of ‖A‖): the damped modes are defective"
+    )]
+    DefectiveEigenvalue {
+        /// The eigenvalue.
+        eigenvalue: faer::c64,
+        /// How many times it is a root.
+        multiplicity: usize,
+        /// The eigenvector residual relative to ‖A‖.
+        residual: f64,
+    },
     /// The polynomial root-finder did not converge.
     #[error("the polynomial root-finder did not converge in {iterations} iterations (largest step {step:e})")]
     RootsDidNotConverge {

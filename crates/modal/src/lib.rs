@@ -11,7 +11,9 @@
 //! - [`frequency_polynomial`]: the source's frequency polynomial by two
 //!   independent routes (a tridiagonal recurrence on the matrices; Vieta on the
 //!   eigenvalues), and its roots by Aberth–Ehrlich against the eigenvalues;
-//! - [`frequency_response`]: H(iω) from a rail input to any output;
+//! - [`frequency_response`]: H(iω) from a rail input to any output, and
+//!   [`track_frequency_response`] from a harmonic track profile at a speed
+//!   under every wheel ([`Track`]: in phase, antiphase, one rail);
 //! - [`sweep`]: natural frequencies against a named parameter, modes
 //!   tracked by shape, in slices that concatenate exactly;
 //! - [`residues`]: the source's convolution coefficients by Cramer's rule
@@ -33,9 +35,12 @@ mod sweep;
 mod undamped;
 
 pub use analysis::{ModeSummary, NodalLine, summarise};
-pub use damped::{DampedMode, damped_modes};
+pub use damped::{DampedMode, REAL_TOLERANCE, StateEigen, damped_modes, state_eigen};
 pub use error::ModalError;
-pub use frf::frequency_response;
+pub use frf::{
+    Track, frequency_response, track_frequency_response, track_weights, unit_weight,
+    weighted_frequency_response,
+};
 pub use polynomial::{FrequencyPolynomial, aberth_roots, elementary_symmetric, frequency_polynomial};
 pub use residues::{ModeResidue, residues};
 pub use sweep::{BLOCK, SweepError, SweepRow, sweep, sweep_values};

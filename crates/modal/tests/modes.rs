@@ -612,3 +612,41 @@ fn no_two_modes_of_a_vehicle_fixture_share_a_description() {
         .collect();
     assert_eq!(coupled, ["body bounce + roll (antiphase)", "body bounce + roll (in phase)"]);
 }
+
+/// Regression: `modes` once took faer's eigenvectors of the damped state
+/// matrix, which for the symmetric damped wagon's repeated bogie-pitch pair
+/// were not eigenvectors at all (the closed form had replaced them; now
+/// both use `state_eigen`). Every damped mode of every damped fixture
+/// solves `(λ² M + λ B + K) v = 0` to 10⁻¹⁰ of
+/// `(|λ|² ‖M‖ + |λ| ‖B‖ + ‖K‖)‖v‖`.
+#[test]
+fn every_damped_mode_solves_the_quadratic_eigenproblem() {
+    use faer::c64;
+    for stem in catalogue::MODELS.iter().filter(|stem| stem.contains("damped") || **stem == "quarter") {
+        let system = System::new(&catalogue::model(stem));
+        let n = system.len();
+        let norm =
+            |m: &Mat<f64>| (0..n).map(|i| (0..n).map(|j| m[(i, j)].abs()).sum::<f64>()).fold(0.0, f64::max);
+        for mode in damped_modes(&system).expect("damped modes") {
+            let lambda = mode.eigenvalue;
+            let size = mode.shape.iter().map(|z| z.norm()).fold(0.0, f64::max);
+            let scale = (lambda.norm_sqr() * norm(&system.mass)
+                + lambda.norm() * norm(&system.damping)
+                + norm(&system.stiffness))
+                * size;
+            for i in 0..n {
+                let residual = (0..n).fold(c64::new(0.0, 0.0), |sum, j| {
+                    sum + (lambda * lambda * system.mass[(i, j)]
+                        + lambda * system.damping[(i, j)]
+                        + system.stiffness[(i, j)])
+                        * mode.shape[j]
+                });
+                assert!(
+                    residual.norm() <= 1e-10 * scale,
+                    "{stem} λ = {lambda}: row {i} residual {:e}",
+                    residual.norm() / scale
+                );
+            }
+        }
+    }
+}
