@@ -211,7 +211,7 @@ pub(crate) enum Command {
         /// RK45's own error tolerance per step.
         #[arg(long, default_value_t = crate::commands::verify::DEFAULT_RK45_TOLERANCE, allow_negative_numbers = true)]
         rk45_tolerance: f64,
-        /// Newmark's step, s (default a tenth of the scenario's step).
+        /// Newmark's step, s (default a fortieth of the scenario's step).
         #[arg(long, allow_negative_numbers = true)]
         step: Option<f64>,
         /// Output format.
@@ -235,7 +235,7 @@ pub(crate) enum Command {
         /// Number of refinement levels.
         #[arg(long, default_value_t = 5)]
         levels: usize,
-        /// The first level's step (Newmark, s; default half the scenario's
+        /// The first level's step (Newmark, s; default a fifth of the scenario's
         /// step) or tolerance (RK45; default 1e-4).
         #[arg(long)]
         start: Option<f64>,
@@ -278,14 +278,14 @@ pub(crate) enum Command {
     },
 }
 
-/// Output formats of `static` and `matrices`.
+/// Output formats of `static`, `verify` and `converge`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub(crate) enum Format {
     /// Aligned, readable tables with units.
     Text,
     /// JSON on standard output, SI units.
     Json,
-    /// CSV in long form: one value per row, SI units.
+    /// CSV with a header row, SI units (`static`: one value per row).
     Csv,
 }
 
@@ -296,7 +296,7 @@ pub(crate) enum MatrixFormat {
     Text,
     /// JSON on standard output.
     Json,
-    /// CSV in long form.
+    /// CSV: one matrix entry or coefficient per row.
     Csv,
     /// LaTeX (`pmatrix` and `align*`, with --symbolic).
     Latex,

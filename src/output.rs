@@ -41,6 +41,19 @@ pub(crate) fn check_destination(path: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
+/// [`check_destination`] for a plot: the figure is SVG, so the name must say
+/// so (an SVG written into `p.png` opens as a broken image).
+pub(crate) fn check_plot_destination(path: &Path) -> Result<(), Failure> {
+    check_destination(path)?;
+    match path.extension().and_then(|extension| extension.to_str()) {
+        Some(extension) if extension.eq_ignore_ascii_case("svg") => Ok(()),
+        _ => Err(Failure::Write {
+            path: path.to_owned(),
+            reason: "plots are SVG: name the file with the extension `.svg`".to_owned(),
+        }),
+    }
+}
+
 fn directory_of(path: &Path) -> &Path {
     match path.parent() {
         Some(parent) if !parent.as_os_str().is_empty() => parent,

@@ -138,7 +138,7 @@ pub(crate) fn run(
     }
     let frequencies = grid.frequencies()?;
     if let Some(plot) = plot {
-        output::check_destination(plot)?;
+        output::check_plot_destination(plot)?;
     }
     let loaded = input::model(path)?;
     let model = &loaded.model;

@@ -30,7 +30,7 @@ struct Analysis {
 
 pub(crate) fn run(path: &Path, plot: Option<&Path>, format: TableFormat) -> Result<Outcome, Failure> {
     if let Some(plot) = plot {
-        output::check_destination(plot)?;
+        output::check_plot_destination(plot)?;
     }
     let loaded = input::model(path)?;
     let system = System::new(&loaded.model);

@@ -42,14 +42,20 @@ pub(crate) struct Request {
 /// The channel groups `--outputs` accepts besides channel names.
 const GROUPS: [&str; 7] = ["all", "displacement", "velocity", "acceleration", "deflection", "force", "rise"];
 
+/// The channels named, in the order asked (a group's in catalogue order
+/// where the group is named), each once.
 fn select(all: &[Channel], names: &[String], option: &str) -> Result<Vec<Channel>, Failure> {
     let mut chosen = vec![false; all.len()];
+    let mut order: Vec<usize> = Vec::new();
     for name in names {
         let name = name.trim();
         let group = Measure::ALL.iter().find(|measure| measure.as_str() == name);
         let mut found = false;
         for (index, channel) in all.iter().enumerate() {
             if name == "all" || group == Some(&channel.measure) || channel.name == name {
+                if !chosen[index] {
+                    order.push(index);
+                }
                 chosen[index] = true;
                 found = true;
             }
@@ -71,7 +77,7 @@ fn select(all: &[Channel], names: &[String], option: &str) -> Result<Vec<Channel
             });
         }
     }
-    Ok(all.iter().zip(&chosen).filter(|(_, chosen)| **chosen).map(|(c, _)| c.clone()).collect())
+    Ok(order.into_iter().map(|index| all[index].clone()).collect())
 }
 
 /// `T` (the value at T, after a jump) or `T-` (just before T).
@@ -95,7 +101,10 @@ pub(crate) fn run(model_path: &Path, scenario_path: &Path, request: &Request) ->
         Some(times) => Some(times.iter().map(|text| parse_instant(text)).collect::<Result<Vec<_>, _>>()?),
         None => None,
     };
-    for path in [&request.plot, &request.output].into_iter().flatten() {
+    if let Some(path) = &request.plot {
+        output::check_plot_destination(path)?;
+    }
+    if let Some(path) = &request.output {
         output::check_destination(path)?;
     }
     let loaded = input::model(model_path)?;
@@ -330,6 +339,14 @@ impl Summary<'_> {
             self.basis_name(),
             significant(self.basis.condition, 3)
         );
+        if self.breakpoints == 0 {
+            let _ = writeln!(
+                out,
+                "note: no track feature reaches a wheel between t = 0 and {} s: the vehicle stays at rest \
+                 (check the scenario's `start`, `speed` and `duration` against the profiles' positions)",
+                significant(self.grid.end(), 6)
+            );
+        }
         if let Some(peaks) = peaks {
             let _ = writeln!(
                 out,

@@ -48,8 +48,19 @@ pub(crate) fn run(
             help: Some(format!("give 1 to {MAX_STEPS} values")),
         });
     }
+    if range.steps == 1 && range.from != range.to {
+        return Err(Failure::Argument {
+            message: format!(
+                "--steps 1 gives one value, but --from {} and --to {} differ",
+                range.from, range.to
+            ),
+            help: Some(
+                "give 2 or more steps to sweep from --from to --to, or --to equal to --from".to_owned(),
+            ),
+        });
+    }
     if let Some(plot) = plot {
-        output::check_destination(plot)?;
+        output::check_plot_destination(plot)?;
     }
     let loaded = input::model(path)?;
     if loaded.model.parameter(parameter).is_none() {

@@ -178,9 +178,10 @@ impl Events {
 fn method_of(method: StepperMethod, tolerance: f64, step: Option<f64>, scenario: &Scenario) -> Method {
     match method {
         StepperMethod::Rk45 => Method::Rk45 { tolerance },
-        // A tenth of the output step resolves the wagon's modes (up to
-        // about 15 Hz) with hundreds of steps per period.
-        StepperMethod::Newmark => Method::Newmark { step: step.unwrap_or(scenario.step / 10.0) },
+        // A fortieth of the output step: Newmark's phase error, (ωΔt)²/12
+        // per radian, then stays under the default tolerance 10⁻⁶ on every
+        // fixture (a tenth left the plates at 2–4·10⁻⁶).
+        StepperMethod::Newmark => Method::Newmark { step: step.unwrap_or(scenario.step / 40.0) },
     }
 }
 
@@ -374,7 +375,7 @@ pub(crate) fn converge(
         });
     }
     if let Some(plot) = &request.plot {
-        output::check_destination(plot)?;
+        output::check_plot_destination(plot)?;
     }
     let case = prepare(model_path, scenario_path, request.contact)?;
     let (closed, _, _) = case.closed_form()?;

@@ -360,3 +360,69 @@ fn sweep_arguments_are_checked() {
         assert!(run.stderr.contains(message), "{extra:?}: {}", run.stderr);
     }
 }
+
+/// Small consistency rules (issue "One home for every rule"): a plot is
+/// SVG and its name must say so; `sweep --steps 1` with a range is refused
+/// rather than ignoring `--to`; a scenario whose features reach no wheel
+/// says so instead of running silently.
+#[test]
+fn plots_are_svg_one_step_is_no_range_and_an_empty_run_says_so() {
+    let png = std::env::temp_dir().join(format!("railmodal-plot-{}.png", std::process::id()));
+    let run = crate::support::railmodal([
+        "modes",
+        &crate::support::model_fixture("quarter"),
+        "--plot",
+        png.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("plots are SVG"), "{}", run.stderr);
+    assert!(!png.exists(), "nothing written");
+    let sweep = crate::support::railmodal([
+        "sweep",
+        &crate::support::model_fixture("quarter"),
+        "--parameter",
+        "k",
+        "--from",
+        "1000",
+        "--to",
+        "3000",
+        "--steps",
+        "1",
+    ]);
+    assert_eq!(sweep.status, Some(2), "{}", sweep.stderr);
+    assert!(sweep.stderr.contains("--steps 1 gives one value"), "{}", sweep.stderr);
+    let far = crate::support::write_temp(
+        "far-wedge",
+        "Scenario(name: \"far\", speed: 1.0, duration: 1.0, step: 0.01, track: (left: [Wedge(start: 100.0, length: 0.5, height: 0.01)]))",
+    );
+    let quiet = crate::support::railmodal([
+        "respond",
+        &crate::support::model_fixture("quarter"),
+        far.to_str().expect("utf-8"),
+        "--outputs",
+        "plate.bounce",
+    ]);
+    assert_eq!(quiet.status, Some(0), "{}", quiet.stderr);
+    assert!(quiet.stderr.contains("no track feature reaches a wheel"), "{}", quiet.stderr);
+}
+
+/// Regression: Newmark's default step (a tenth of the output step) failed
+/// `verify`'s default tolerance on the plates (2–4·10⁻⁶); a fortieth passes,
+/// with one-sided contact and without.
+#[test]
+fn verify_with_newmark_defaults_passes_on_the_plates() {
+    for stem in ["quarter", "planar", "spatial"] {
+        for contact in ["one-sided", "linear"] {
+            let run = crate::support::railmodal([
+                "verify",
+                &crate::support::model_fixture(stem),
+                &crate::support::scenario_fixture("plate-wedge"),
+                "--method",
+                "newmark",
+                "--contact",
+                contact,
+            ]);
+            assert_eq!(run.status, Some(0), "{stem}, {contact}: {}", run.stdout);
+        }
+    }
+}

@@ -115,12 +115,15 @@ fn one_sided_csv_has_rises_and_never_a_tensile_force() {
 }
 
 #[test]
-fn outputs_select_groups_and_channels_in_catalogue_order() {
-    let run = respond("wagon-D", "wedges-I", &["--quiet", "--outputs", "primary-11L:force,displacement"]);
+fn outputs_select_groups_and_channels_in_the_order_asked() {
+    // In the order asked; a group in catalogue order where it is named.
+    let run = respond("wagon-D", "wedges-I", &["--quiet", "--outputs", "primary-11L:force,displacement,3L"]);
     assert_eq!(run.status, Some(0), "{}", run.stderr);
     let header = run.stdout.lines().next().expect("header");
-    assert!(header.starts_with("t,body.bounce,body.roll,"), "{header}");
-    assert!(header.ends_with(",3L,3R,primary-11L:force"), "{header}");
+    assert!(header.starts_with("t,primary-11L:force,body.bounce,body.roll,"), "{header}");
+    assert!(header.ends_with(",3L,3R"), "{header}: 3L once, where the group put it");
+    let asked = respond("wagon-D", "wedges-I", &["--quiet", "--outputs", "3L,body.bounce"]);
+    assert_eq!(asked.stdout.lines().next(), Some("t,3L,body.bounce"));
     let unknown = respond("wagon-D", "wedges-I", &["--outputs", "body.bouncy"]);
     assert_eq!(unknown.status, Some(2));
     assert!(
