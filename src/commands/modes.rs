@@ -4,7 +4,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use railmodal_assembly::System;
-use railmodal_modal::{DampedMode, ModeSummary, Modes, damped_modes, summarise, undamped_modes};
+use railmodal_modal::{
+    DampedMode, ModeAccuracy, ModeSummary, Modes, damped_modes, greedy_match, summarise, undamped_modes,
+};
 use railmodal_model::Model;
 use serde_json::json;
 
@@ -109,92 +111,39 @@ fn pair(system: &System, modes: &Modes, damped: &[DampedMode]) -> Option<Vec<usi
         let phi_norm: f64 = phi.iter().map(|v| v * v).sum();
         (dot_re * dot_re + dot_im * dot_im) / (phi_norm * psi_norm)
     };
-    let mut candidates: Vec<(f64, usize, usize)> = (0..n)
-        .flat_map(|k| damped.iter().enumerate().map(move |(j, d)| (k, j, d)))
-        .map(|(k, j, d)| (mac(k, d), k, j))
-        .collect();
-    candidates.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-    let mut pairing = vec![usize::MAX; n];
-    let mut taken = vec![false; n];
-    for (_, k, j) in candidates {
-        if pairing[k] == usize::MAX && !taken[j] {
-            pairing[k] = j;
-            taken[j] = true;
-        }
-    }
-    Some(pairing)
+    Some(greedy_match(n, damped.len(), |k, j| mac(k, &damped[j])))
 }
 
-/// How far the computed modes can be trusted, from the spectrum alone: a
-/// backward-stable symmetric solver gets each ω² to about `n·ε·ω²_max`
-/// absolutely, and a shape to about ε divided by its eigenvalue's relative
-/// gap to the nearest other one.
-struct Accuracy {
-    /// Per mode: the relative error estimate of ω (half that of ω²).
-    omega_relative_error: Vec<f64>,
-    /// Per mode: ω²_max / min_j |ω²_k − ω²_j| (∞ for a repeated frequency,
-    /// whose shapes are a canonical basis of the eigenspace instead).
-    shape_condition: Vec<f64>,
-}
-
-impl Accuracy {
-    fn new(modes: &Modes) -> Self {
-        let n = modes.len();
-        let largest = modes.omega_squared.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let floor = 1e3 * n as f64 * f64::EPSILON * largest;
-        let omega_relative_error = modes
-            .omega_squared
+/// The accuracy estimate (`ModeAccuracy`) as the text under the tables.
+fn accuracy_text(accuracy: &ModeAccuracy) -> String {
+    let worst = |values: &[f64]| {
+        values
             .iter()
-            .map(|&w2| 0.5 * n as f64 * f64::EPSILON * largest / w2.abs().max(f64::MIN_POSITIVE))
-            .collect();
-        let shape_condition = (0..n)
-            .map(|k| {
-                let gap = (0..n)
-                    .filter(|&j| j != k)
-                    .map(|j| (modes.omega_squared[k] - modes.omega_squared[j]).abs())
-                    .fold(f64::INFINITY, f64::min);
-                if gap <= floor {
-                    f64::INFINITY
-                } else if gap.is_finite() {
-                    largest / gap
-                } else {
-                    1.0
-                }
-            })
-            .collect();
-        Accuracy { omega_relative_error, shape_condition }
+            .enumerate()
+            .filter(|(_, v)| v.is_finite())
+            .fold((0, 0.0f64), |best, (k, &v)| if v > best.1 { (k, v) } else { best })
+    };
+    let (k, error) = worst(&accuracy.omega_relative_error);
+    let (j, condition) = worst(&accuracy.shape_condition);
+    let repeated: Vec<String> = (0..accuracy.shape_condition.len())
+        .filter(|&k| accuracy.shape_condition[k].is_infinite())
+        .map(|k| (k + 1).to_string())
+        .collect();
+    let mut out = format!(
+        "\nAccuracy: ω to about {} relative (worst: mode {}); shapes to about ε·κ with κ = ω²_max/gap, largest κ = {} (mode {})",
+        significant(error, 2),
+        k + 1,
+        significant(condition, 3),
+        j + 1
+    );
+    if !repeated.is_empty() {
+        out.push_str(&format!(
+            "; modes {} share a frequency: their shapes are a canonical basis of its eigenspace",
+            repeated.join(", ")
+        ));
     }
-
-    fn text(&self) -> String {
-        let worst = |values: &[f64]| {
-            values
-                .iter()
-                .enumerate()
-                .filter(|(_, v)| v.is_finite())
-                .fold((0, 0.0f64), |best, (k, &v)| if v > best.1 { (k, v) } else { best })
-        };
-        let (k, error) = worst(&self.omega_relative_error);
-        let (j, condition) = worst(&self.shape_condition);
-        let repeated: Vec<String> = (0..self.shape_condition.len())
-            .filter(|&k| self.shape_condition[k].is_infinite())
-            .map(|k| (k + 1).to_string())
-            .collect();
-        let mut out = format!(
-            "\nAccuracy: ω to about {} relative (worst: mode {}); shapes to about ε·κ with κ = ω²_max/gap, largest κ = {} (mode {})",
-            significant(error, 2),
-            k + 1,
-            significant(condition, 3),
-            j + 1
-        );
-        if !repeated.is_empty() {
-            out.push_str(&format!(
-                "; modes {} share a frequency: their shapes are a canonical basis of its eigenspace",
-                repeated.join(", ")
-            ));
-        }
-        out.push('\n');
-        out
-    }
+    out.push('\n');
+    out
 }
 
 impl Analysis {
@@ -250,7 +199,7 @@ fn text(analysis: &Analysis) -> String {
         table.row(cells);
     }
     table.render(&mut out);
-    out.push_str(&Accuracy::new(&analysis.modes).text());
+    out.push_str(&accuracy_text(&analysis.modes.accuracy()));
     let nodal: Vec<String> = (0..analysis.modes.len())
         .flat_map(|k| {
             analysis.summaries[k].nodal_lines.iter().map(move |line| {
@@ -428,7 +377,7 @@ fn csv(analysis: &Analysis) -> String {
 
 fn json(analysis: &Analysis) -> serde_json::Value {
     let model = &analysis.model;
-    let accuracy = Accuracy::new(&analysis.modes);
+    let accuracy = analysis.modes.accuracy();
     let modes: Vec<_> = (0..analysis.modes.len())
         .map(|k| {
             let summary = &analysis.summaries[k];

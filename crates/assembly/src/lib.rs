@@ -17,6 +17,7 @@ mod charpoly;
 mod error;
 mod expression;
 mod matrix;
+mod noise;
 mod normalise;
 mod outputs;
 mod quantities;
@@ -32,6 +33,7 @@ pub use charpoly::{OverBudget, PENCIL_LIMIT, characteristic_polynomial, pencil_d
 pub use error::AssemblyError;
 pub use expression::{Expression, Monomial, ParseError};
 pub use matrix::Matrix;
+pub use noise::{EIGEN_NOISE_FACTOR, eigen_noise_floor};
 pub use normalise::{Normalised, normalise};
 pub use outputs::{NamedOutput, OutputKind, named_output, output_names};
 pub use quantities::{Numeric, Quantities};

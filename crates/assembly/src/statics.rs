@@ -32,13 +32,6 @@ pub struct StaticEquilibrium {
     pub condition: f64,
 }
 
-/// The Jacobi-scaled stiffness matrix is declared singular when its smallest
-/// eigenvalue is below this many times `n·ε·λ_max`: the eigenvalues of an
-/// exactly singular matrix come out of a backward-stable solver at about
-/// `n·ε·λ_max`, while a stiffness ratio of 10⁸ between a tyre and a
-/// suspension still leaves the smallest scaled eigenvalue near 10⁻⁸.
-const SINGULAR_FACTOR: f64 = 1e3;
-
 /// Solves `K q = g` and reports every link's deflection and force.
 ///
 /// Fails with [`AssemblyError::UnheldDof`] when a DOF has no stiffness and
@@ -62,7 +55,9 @@ pub fn static_equilibrium(model: &Model, system: &System) -> Result<StaticEquili
     let values: Vec<f64> = (0..n).map(|i| eigen.S()[i]).collect();
     let smallest = values[0];
     let largest = values[n - 1];
-    if smallest <= SINGULAR_FACTOR * n as f64 * f64::EPSILON * largest {
+    // The Jacobi-scaled stiffness is singular when its smallest eigenvalue
+    // is rounding of the largest.
+    if smallest <= crate::noise::eigen_noise_floor(n, largest) {
         let vectors = eigen.U();
         // The free motion in physical units, largest components first.
         let mut components: Vec<(usize, f64)> = (0..n).map(|i| (i, vectors[(i, 0)] * scale[i])).collect();

@@ -40,10 +40,6 @@ use crate::error::DuhamelError;
 /// still well inside what `verify` checks (10⁻⁷ of a channel's peak).
 pub const CONDITION_LIMIT: f64 = 1e8;
 
-/// ω² below this many `n·ε·ω²_max` is a zero frequency: a backward-stable
-/// eigen solver returns an exact rigid-body mode at about `n·ε·ω²_max`.
-const ZERO_FACTOR: f64 = 1e3;
-
 /// A rigid motion "deflects no damper" when its modal damping is below
 /// this fraction of the largest: what is left of a flying wheel's damper
 /// after it has been taken out of B is rounding of that size.
@@ -257,7 +253,8 @@ impl ModalBasis {
 fn rigid_count(modes: &Modes) -> usize {
     let n = modes.len();
     let largest = modes.omega_squared.iter().fold(0.0f64, |m, &v| m.max(v));
-    let floor = ZERO_FACTOR * n as f64 * f64::EPSILON * largest;
+    // ω² at rounding level of the largest is a zero frequency.
+    let floor = railmodal_assembly::eigen_noise_floor(n, largest);
     modes.omega_squared.iter().filter(|&&value| value <= floor).count()
 }
 

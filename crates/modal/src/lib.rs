@@ -29,6 +29,7 @@ mod damped;
 mod error;
 mod frf;
 mod jacobi;
+mod matching;
 mod polynomial;
 mod residues;
 mod sweep;
@@ -41,7 +42,8 @@ pub use frf::{
     Track, frequency_response, track_frequency_response, track_weights, unit_weight,
     weighted_frequency_response,
 };
+pub use matching::greedy_match;
 pub use polynomial::{FrequencyPolynomial, aberth_roots, elementary_symmetric, frequency_polynomial};
 pub use residues::{ModeResidue, residues};
 pub use sweep::{BLOCK, SweepError, SweepRow, sweep, sweep_values};
-pub use undamped::{Modes, undamped_modes};
+pub use undamped::{ModeAccuracy, Modes, undamped_modes};

@@ -145,22 +145,9 @@ fn track(reference: &Labelled, modes: &Modes, mass: &Mat<f64>) -> Vec<usize> {
     let n = modes.len();
     let shapes = &modes.shapes;
     let m_phi = mass * shapes; // columns M φ_k
-    let mut candidates = Vec::with_capacity(n * n);
-    for curve in 0..n {
+    crate::matching::greedy_match(n, n, |curve, k| {
         let psi = reference.labels[curve];
-        for k in 0..n {
-            let dot: f64 = (0..n).map(|i| reference.modes.shapes[(i, psi)] * m_phi[(i, k)]).sum();
-            candidates.push((dot * dot, curve, k));
-        }
-    }
-    candidates.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-    let mut labels = vec![usize::MAX; n];
-    let mut taken = vec![false; n];
-    for (_, curve, k) in candidates {
-        if labels[curve] == usize::MAX && !taken[k] {
-            labels[curve] = k;
-            taken[k] = true;
-        }
-    }
-    labels
+        let dot: f64 = (0..n).map(|i| reference.modes.shapes[(i, psi)] * m_phi[(i, k)]).sum();
+        dot * dot
+    })
 }

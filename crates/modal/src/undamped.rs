@@ -11,12 +11,6 @@ use crate::jacobi;
 /// larger ones through faer's blocked self-adjoint solver.
 const SMALL: usize = jacobi::CAPACITY;
 
-/// Eigenvalues closer than this many `n·ε·λ_max` are one repeated
-/// eigenvalue: a backward-stable solver separates a double eigenvalue by
-/// about `n·ε·λ_max`, and a physical near-coincidence closer than this is
-/// beyond what the shapes could resolve anyway.
-const CLUSTER_FACTOR: f64 = 1e3;
-
 /// The undamped modes of a system, ascending in frequency.
 #[derive(Clone, Debug)]
 pub struct Modes {
@@ -51,6 +45,45 @@ impl Modes {
     pub fn shape(&self, k: usize) -> Vec<f64> {
         (0..self.shapes.nrows()).map(|i| self.shapes[(i, k)]).collect()
     }
+    /// How far the computed modes can be trusted, from the spectrum alone.
+    pub fn accuracy(&self) -> ModeAccuracy {
+        let n = self.len();
+        let largest = self.omega_squared.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let floor = railmodal_assembly::eigen_noise_floor(n, largest);
+        let omega_relative_error = self
+            .omega_squared
+            .iter()
+            .map(|&w2| 0.5 * n as f64 * f64::EPSILON * largest / w2.abs().max(f64::MIN_POSITIVE))
+            .collect();
+        let shape_condition = (0..n)
+            .map(|k| {
+                let gap = (0..n)
+                    .filter(|&j| j != k)
+                    .map(|j| (self.omega_squared[k] - self.omega_squared[j]).abs())
+                    .fold(f64::INFINITY, f64::min);
+                if gap <= floor {
+                    f64::INFINITY
+                } else if gap.is_finite() {
+                    largest / gap
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        ModeAccuracy { omega_relative_error, shape_condition }
+    }
+}
+
+/// How far computed modes can be trusted: a backward-stable symmetric
+/// solver gets each ω² to about `n·ε·ω²_max` absolutely, and a shape to
+/// about ε divided by its eigenvalue's relative gap to the nearest other.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModeAccuracy {
+    /// Per mode: the relative error estimate of ω (half that of ω²).
+    pub omega_relative_error: Vec<f64>,
+    /// Per mode: ω²_max / min_j |ω²_k − ω²_j| (∞ for a repeated frequency,
+    /// whose shapes are a canonical basis of the eigenspace instead).
+    pub shape_condition: Vec<f64>,
 }
 
 /// The lower Cholesky factor of the mass matrix.
@@ -94,7 +127,8 @@ pub fn undamped_modes(system: &System) -> Result<Modes, ModalError> {
         large_pencil(system)?
     };
     let largest = omega_squared.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let tolerance = CLUSTER_FACTOR * n as f64 * f64::EPSILON * largest;
+    // Eigenvalues closer than rounding are one repeated eigenvalue.
+    let tolerance = railmodal_assembly::eigen_noise_floor(n, largest);
     if let Some(mode) = omega_squared.iter().position(|&value| value < -tolerance) {
         return Err(ModalError::IndefiniteStiffness { mode: mode + 1, value: omega_squared[mode] });
     }
@@ -218,7 +252,8 @@ mod tests {
             for k in 0..n {
                 // Both are backward stable: eigenvalues agree to ~n ε λ_max.
                 assert!(
-                    (small_values[k] - large_values[k]).abs() < 1e3 * n as f64 * f64::EPSILON * largest,
+                    (small_values[k] - large_values[k]).abs()
+                        < railmodal_assembly::eigen_noise_floor(n, largest),
                     "{stem}"
                 );
             }

@@ -650,3 +650,29 @@ fn every_damped_mode_solves_the_quadratic_eigenproblem() {
         }
     }
 }
+
+/// `Modes::accuracy`: the symmetric wagon's two bogie-pitch modes share a
+/// frequency (their shape condition is infinite: a canonical basis, not a
+/// computed one); every other shape's condition is ω²_max over its gap, and
+/// ω's error estimate is `n ε ω²_max / (2 ω²)`.
+#[test]
+fn the_accuracy_estimate_names_repeated_frequencies_and_scales_with_the_gap() {
+    let (_, system, modes) = solve("wagon");
+    let accuracy = modes.accuracy();
+    let n = system.len();
+    let repeated: Vec<usize> = (0..n).filter(|&k| accuracy.shape_condition[k].is_infinite()).collect();
+    assert_eq!(repeated.len(), 2, "{:?}", accuracy.shape_condition);
+    assert!((modes.omega[repeated[0]] - modes.omega[repeated[1]]).abs() <= 1e-9 * modes.omega[repeated[1]]);
+    let largest = modes.omega_squared[n - 1];
+    for k in 0..n {
+        let expected = 0.5 * n as f64 * f64::EPSILON * largest / modes.omega_squared[k];
+        assert!((accuracy.omega_relative_error[k] - expected).abs() <= 1e-12 * expected);
+        if accuracy.shape_condition[k].is_finite() {
+            let gap = (0..n)
+                .filter(|&j| j != k)
+                .map(|j| (modes.omega_squared[k] - modes.omega_squared[j]).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!((accuracy.shape_condition[k] - largest / gap).abs() <= 1e-12 * largest / gap);
+        }
+    }
+}

@@ -14,6 +14,12 @@
 //! is a sign change from ≥ 0 to < 0. At a jump of a rail height the rules of
 //! [`Wheels::at_breakpoint`] apply.
 //!
+//! Between breakpoints both steppers find events by one search,
+//! [`Wheels::first_event`]: each step's event functions are checked at
+//! [`CHECKS`] points and the first sign change is bisected, on states the
+//! stepper supplies through [`StepStates`] (RK45's dense output, Newmark's
+//! Hermite interpolant).
+//!
 //! Everything is written from the wheels' rows a, not from matrices of each
 //! contact regime (the closed form builds those; this crate is its
 //! independent check).
@@ -28,6 +34,11 @@ use crate::{ContactEvent, EventKind};
 
 /// The most lift-offs and touchdowns an integration may have.
 pub(crate) const MAX_EVENTS: usize = 1_000_000;
+/// The event functions are checked at the step's end and at the interior
+/// points j/CHECKS of every step (at any useful tolerance an RK45 step is a
+/// small fraction of the fastest period, so a dip below zero and back
+/// within 1/8 of a step is not a concern).
+const CHECKS: usize = 8;
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(a, b)| a * b).sum()
@@ -310,6 +321,76 @@ impl Wheels {
         Ok(())
     }
 
+    /// The first event on a step (every wheel's event function taken as
+    /// ≥ 0 at its start): its time and the wheels that switch then, those
+    /// whose roots lie within [`window`] of the first. The event functions
+    /// are checked at the points j/[`CHECKS`] of the span, the last on the
+    /// step's end state itself; every wheel negative at the first point
+    /// where any is gets its root bisected between that point and the one
+    /// before.
+    pub(crate) fn first_event(
+        &self,
+        flying: &[bool],
+        interval: &Interval,
+        span: Span,
+        states: &mut impl StepStates,
+        heights: &mut [f64],
+    ) -> Option<(f64, Vec<usize>)> {
+        let Span { start, end, length } = span;
+        let mut brackets: Vec<(usize, f64, f64)> = Vec::new();
+        let mut low = start;
+        for j in 1..=CHECKS {
+            let (theta, time) = if j == CHECKS {
+                (None, end)
+            } else {
+                let theta = j as f64 / CHECKS as f64;
+                (Some(theta), start + theta * length)
+            };
+            states.load(theta);
+            interval.heights_into(time, heights);
+            for index in 0..self.list.len() {
+                if self.current_event(index, flying, &*states, heights, &interval.rates) < 0.0 {
+                    brackets.push((index, low, time));
+                }
+            }
+            if !brackets.is_empty() {
+                break;
+            }
+            low = time;
+        }
+        if brackets.is_empty() {
+            return None;
+        }
+        let roots: Vec<(usize, f64)> = brackets
+            .into_iter()
+            .map(|(index, low, high)| {
+                let root = bisect(low, high, &mut |time| {
+                    states.load(Some(((time - start) / length).clamp(0.0, 1.0)));
+                    interval.heights_into(time, heights);
+                    self.current_event(index, flying, &*states, heights, &interval.rates)
+                });
+                (index, root)
+            })
+            .collect();
+        let first = roots.iter().map(|&(_, root)| root).fold(f64::INFINITY, f64::min);
+        let window = window(first);
+        Some((first, roots.into_iter().filter(|&(_, root)| root <= first + window).map(|(i, _)| i).collect()))
+    }
+
+    /// Wheel `index`'s event function on the current state of `states`, with
+    /// the heights at its time.
+    fn current_event(
+        &self,
+        index: usize,
+        flying: &[bool],
+        states: &impl StepStates,
+        heights: &[f64],
+        rates: &[f64],
+    ) -> f64 {
+        let (q, v, deflection) = states.current();
+        self.list[index].event(flying[index], q, v, heights, rates, deflection[index])
+    }
+
     /// Switches at `time` every wheel not `fresh` whose event function is
     /// already negative (rounding left it just past a root that another
     /// wheel's event reached first): returns whether any did.
@@ -338,6 +419,25 @@ impl Wheels {
     }
 }
 
+/// A step's time span for [`Wheels::first_event`]: from `start` to `end`,
+/// with θ = (t − start)/`length` (`length` may differ from `end − start` by
+/// rounding: each stepper passes the one its interpolant is written in).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Span {
+    pub start: f64,
+    pub end: f64,
+    pub length: f64,
+}
+
+/// A step's states as [`Wheels::first_event`] reads them.
+pub(crate) trait StepStates {
+    /// Makes the state at θ ∈ [0, 1] of the step current, on the stepper's
+    /// interpolant; with `None`, the step's end state itself.
+    fn load(&mut self, theta: Option<f64>);
+    /// The current state: q, v and the springs' deflections δ.
+    fn current(&self) -> (&[f64], &[f64], &[f64]);
+}
+
 fn push_event(events: &mut Vec<ContactEvent>, event: ContactEvent) -> Result<(), TimestepError> {
     if events.len() >= MAX_EVENTS {
         return Err(TimestepError::TooManyEvents { limit: MAX_EVENTS, time: event.time });
@@ -348,20 +448,20 @@ fn push_event(events: &mut Vec<ContactEvent>, event: ContactEvent) -> Result<(),
 
 /// The time resolution of event location at `time`: 10⁻¹⁴ s, or a few
 /// units in the last place where f64 time is coarser.
-pub(crate) fn resolution(time: f64) -> f64 {
+fn resolution(time: f64) -> f64 {
     (4.0 * f64::EPSILON * time.abs()).max(1e-14)
 }
 
 /// Roots closer than this to the first are the same event (wheels with the
 /// same event function, up to rounding, switch together).
-pub(crate) fn window(time: f64) -> f64 {
+fn window(time: f64) -> f64 {
     64.0 * resolution(time)
 }
 
 /// The first sign change from ≥ 0 to < 0 of `value` on `(low, high]`,
 /// where `value(high) < 0` and the function is taken as ≥ 0 at `low`, by
 /// bisection to [`resolution`]: the returned time has a negative value.
-pub(crate) fn bisect(mut low: f64, mut high: f64, value: &mut dyn FnMut(f64) -> f64) -> f64 {
+fn bisect(mut low: f64, mut high: f64, value: &mut dyn FnMut(f64) -> f64) -> f64 {
     while high - low > resolution(high) {
         let middle = 0.5 * (low + high);
         if middle <= low || middle >= high {

@@ -27,15 +27,15 @@
 //! exponential, `δ(t + τ) = N₀/k + (δ − N₀/k) e^{−kτ/b}`. After each step
 //! the wheels' event functions are checked on the Hermite interpolant at
 //! the step's end and at interior points; the first root is located on the
-//! interpolant by bisection, the step is taken again to end there (with its
-//! own factor), the wheel switches, the acceleration is evaluated anew from
-//! the equations of motion, and the stepping goes on to the next grid
-//! point. A wheel that has just switched counts as ≥ 0 at that instant.
+//! interpolant by bisection (the search in `contact`, shared with RK45),
+//! the step is taken again to end there (with its own factor), the wheel
+//! switches, the acceleration is evaluated anew from the equations of
+//! motion, and the stepping goes on to the next grid point. A wheel that has just switched counts as ≥ 0 at that instant.
 
 use faer::linalg::solvers::{Llt, Solve};
 use faer::{Mat, Side};
 
-use crate::contact::{self, Wheels};
+use crate::contact::{Span, StepStates, Wheels};
 use crate::dynamics::{Dynamics, Interval};
 use crate::error::TimestepError;
 use crate::record::Recorder;
@@ -44,9 +44,6 @@ use crate::{ContactEvent, Statistics};
 const BETA: f64 = 0.25;
 const GAMMA: f64 = 0.5;
 const MAX_STEPS: u64 = 100_000_000;
-/// The event functions are checked at the step's end and at the interior
-/// points j/CHECKS of every step.
-const CHECKS: usize = 8;
 
 /// Cubic Hermite interpolation at θ ∈ [0, 1] of a function with values
 /// (f0, f1) and derivatives (d0, d1) over a step of length h.
@@ -219,18 +216,6 @@ impl Stepper<'_> {
         }
     }
 
-    /// Wheel `w`'s event function on `state` with the heights at its time.
-    fn event(&self, flying: &[bool], w: usize, state: &State, heights: &[f64]) -> f64 {
-        self.wheels.list[w].event(
-            flying[w],
-            &state.q,
-            &state.v,
-            heights,
-            &self.interval.rates,
-            state.deflection[w],
-        )
-    }
-
     /// Records the samples in [t0, t1) (and at t1 when `inclusive`) on the
     /// step of length `h` from `from` to `to`.
     #[allow(clippy::too_many_arguments)]
@@ -263,59 +248,31 @@ impl Stepper<'_> {
             );
         }
     }
+}
 
-    /// The first event on the step from `from` at t0 (taken as ≥ 0 for every
-    /// wheel there) to `to` at t1, of length h: its time and the wheels
-    /// that switch then.
-    #[allow(clippy::too_many_arguments)]
-    fn locate(
-        &self,
-        flying: &[bool],
-        (t0, t1, h): (f64, f64, f64),
-        from: &State,
-        to: &State,
-        probe: &mut State,
-        heights: &mut [f64],
-    ) -> Option<(f64, Vec<usize>)> {
-        let w = self.wheels.len();
-        let mut brackets: Vec<(usize, f64, f64)> = Vec::new();
-        let mut low = t0;
-        for j in 1..=CHECKS {
-            let (time, state) = if j == CHECKS {
-                (t1, to)
-            } else {
-                let theta = j as f64 / CHECKS as f64;
-                self.interpolate(flying, theta, h, from, to, probe);
-                (t0 + theta * (t1 - t0), &*probe)
-            };
-            self.interval.heights_into(time, heights);
-            for i in 0..w {
-                if self.event(flying, i, state, heights) < 0.0 {
-                    brackets.push((i, low, time));
-                }
-            }
-            if !brackets.is_empty() {
-                break;
-            }
-            low = time;
+/// A step's states for the event search: its Hermite interpolant inside,
+/// loaded into `probe`, and `to` itself at its end.
+struct Interpolant<'a> {
+    stepper: &'a Stepper<'a>,
+    flying: &'a [bool],
+    h: f64,
+    from: &'a State,
+    to: &'a State,
+    probe: &'a mut State,
+    at_end: bool,
+}
+
+impl StepStates for Interpolant<'_> {
+    fn load(&mut self, theta: Option<f64>) {
+        self.at_end = theta.is_none();
+        if let Some(theta) = theta {
+            self.stepper.interpolate(self.flying, theta, self.h, self.from, self.to, self.probe);
         }
-        if brackets.is_empty() {
-            return None;
-        }
-        let roots: Vec<(usize, f64)> = brackets
-            .into_iter()
-            .map(|(i, low, high)| {
-                let root = contact::bisect(low, high, &mut |time| {
-                    self.interpolate(flying, ((time - t0) / (t1 - t0)).clamp(0.0, 1.0), h, from, to, probe);
-                    self.interval.heights_into(time, heights);
-                    self.event(flying, i, probe, heights)
-                });
-                (i, root)
-            })
-            .collect();
-        let first = roots.iter().map(|&(_, root)| root).fold(f64::INFINITY, f64::min);
-        let window = contact::window(first);
-        Some((first, roots.into_iter().filter(|&(_, root)| root <= first + window).map(|(i, _)| i).collect()))
+    }
+
+    fn current(&self) -> (&[f64], &[f64], &[f64]) {
+        let state = if self.at_end { self.to } else { &*self.probe };
+        (&state.q, &state.v, &state.deflection)
     }
 }
 
@@ -424,7 +381,17 @@ pub(crate) fn integrate(
             statistics.accepted += 1;
             statistics.evaluations += 1;
             let event = if w > 0 {
-                stepper.locate(&flying, (t, t1, this), &state, &next, &mut probe, &mut heights)
+                let mut states = Interpolant {
+                    stepper: &stepper,
+                    flying: &flying,
+                    h: this,
+                    from: &state,
+                    to: &next,
+                    probe: &mut probe,
+                    at_end: false,
+                };
+                let span = Span { start: t, end: t1, length: t1 - t };
+                wheels.first_event(&flying, interval, span, &mut states, &mut heights)
             } else {
                 None
             };

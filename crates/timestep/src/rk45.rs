@@ -10,15 +10,16 @@
 //!
 //! One-sided contact: the state carries each wheel's spring deflection δ
 //! (used in flight) after (q, v). After each accepted step every wheel's
-//! event function (its force in contact, its rise in flight) is checked on
-//! the dense output at the step's end and at interior points; the first
-//! sign change from ≥ 0 to < 0 is located by bisection to 10⁻¹⁴ s, the step
-//! is taken again to end there, the wheel switches and the method
-//! restarts, as at a breakpoint. A wheel that has just switched starts with
+//! event function (its force in contact, its rise in flight) is checked at
+//! the step's end and at interior points of the dense output; the first
+//! sign change from ≥ 0 to < 0 is located on it by bisection to 10⁻¹⁴ s
+//! (the search in `contact`, shared with Newmark), the step is taken again
+//! to end there, the wheel switches and the method restarts, as at a
+//! breakpoint. A wheel that has just switched starts with
 //! its new event function at zero: it counts as ≥ 0 there, so rounding
 //! cannot switch it back at the same instant.
 
-use crate::contact::{self, Wheels};
+use crate::contact::{Span, StepStates, Wheels};
 use crate::dynamics::{Dynamics, Interval};
 use crate::error::TimestepError;
 use crate::record::Recorder;
@@ -54,11 +55,6 @@ const MAX_STEPS: u64 = 50_000_000;
 /// The absolute tolerance as a fraction of the inputs' scale (see
 /// `integrate`), the same as `railmodal_assembly::PEAK_FLOOR`.
 const ABSOLUTE_FRACTION: f64 = railmodal_assembly::PEAK_FLOOR;
-/// The event functions are checked at the step's end and at the interior
-/// points j/CHECKS of every accepted step (a step is a small fraction of
-/// the fastest period at any useful tolerance, so a dip below zero and back
-/// within 1/8 of a step is not a concern).
-const CHECKS: usize = 8;
 
 /// The error control's settings.
 #[derive(Clone, Copy, Debug)]
@@ -96,20 +92,6 @@ impl Problem<'_> {
     fn acceleration(&self, flying: &[bool], q: &[f64], v: &[f64], heights: &[f64], out: &mut [f64]) {
         self.dynamics.acceleration(q, v, heights, &self.interval.rates, out);
         self.wheels.correct(flying, q, v, heights, &self.interval.rates, out);
-    }
-
-    /// Wheel `i`'s event function on the state `y` with the heights at its
-    /// time.
-    fn event(&self, flying: &[bool], i: usize, y: &[f64], heights: &[f64]) -> f64 {
-        let n = self.dynamics.n;
-        self.wheels.list[i].event(
-            flying[i],
-            &y[..n],
-            &y[n..2 * n],
-            heights,
-            &self.interval.rates,
-            y[2 * n + i],
-        )
     }
 }
 
@@ -202,61 +184,28 @@ fn record_until(
     }
 }
 
-/// The first event in the accepted step from t (state taken as ≥ 0 for
-/// every wheel there) to `end_time`, `length` long, ending at `next` with
-/// dense output `dense`: its time and the wheels that switch then.
-#[allow(clippy::too_many_arguments)]
-fn locate(
-    problem: &Problem<'_>,
-    flying: &[bool],
-    t: f64,
-    length: f64,
-    end_time: f64,
-    next: &[f64],
-    dense: &[Vec<f64>],
-    state: &mut [f64],
-    heights: &mut [f64],
-) -> Option<(f64, Vec<usize>)> {
-    let w = problem.wheels.len();
-    let mut brackets: Vec<(usize, f64, f64)> = Vec::new();
-    let mut low = t;
-    for j in 1..=CHECKS {
-        let time = if j == CHECKS {
-            state.copy_from_slice(next);
-            end_time
-        } else {
-            let theta = j as f64 / CHECKS as f64;
-            dense_at(dense, theta, state);
-            t + theta * length
-        };
-        problem.interval.heights_into(time, heights);
-        for i in 0..w {
-            if problem.event(flying, i, state, heights) < 0.0 {
-                brackets.push((i, low, time));
-            }
+/// An accepted step's states for the event search: its dense output
+/// inside, `next` at its end, loaded into `state` (q, v, δ).
+struct DenseStep<'a> {
+    n: usize,
+    dense: &'a [Vec<f64>],
+    next: &'a [f64],
+    state: &'a mut [f64],
+}
+
+impl StepStates for DenseStep<'_> {
+    fn load(&mut self, theta: Option<f64>) {
+        match theta {
+            Some(theta) => dense_at(self.dense, theta, self.state),
+            None => self.state.copy_from_slice(self.next),
         }
-        if !brackets.is_empty() {
-            break;
-        }
-        low = time;
     }
-    if brackets.is_empty() {
-        return None;
+
+    fn current(&self) -> (&[f64], &[f64], &[f64]) {
+        let (q, rest) = self.state.split_at(self.n);
+        let (v, deflection) = rest.split_at(self.n);
+        (q, v, deflection)
     }
-    let roots: Vec<(usize, f64)> = brackets
-        .into_iter()
-        .map(|(i, low, high)| {
-            let root = contact::bisect(low, high, &mut |time| {
-                dense_at(dense, ((time - t) / length).clamp(0.0, 1.0), state);
-                problem.interval.heights_into(time, heights);
-                problem.event(flying, i, state, heights)
-            });
-            (i, root)
-        })
-        .collect();
-    let first = roots.iter().map(|&(_, root)| root).fold(f64::INFINITY, f64::min);
-    let window = contact::window(first);
-    Some((first, roots.into_iter().filter(|&(_, root)| root <= first + window).map(|(i, _)| i).collect()))
 }
 
 /// Integrates over every interval and records the response.
@@ -374,17 +323,9 @@ pub(crate) fn integrate(
                 let end_time = if reaches_end { interval.end } else { t + this };
                 work.fill_dense(this, &y);
                 let event = if w > 0 {
-                    locate(
-                        &problem,
-                        &flying,
-                        t,
-                        this,
-                        end_time,
-                        &work.next,
-                        &work.dense,
-                        &mut probe,
-                        &mut heights,
-                    )
+                    let mut states = DenseStep { n, dense: &work.dense, next: &work.next, state: &mut probe };
+                    let span = Span { start: t, end: end_time, length: this };
+                    wheels.first_event(&flying, interval, span, &mut states, &mut heights)
                 } else {
                     None
                 };
