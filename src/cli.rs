@@ -373,10 +373,10 @@ pub(crate) enum Contact {
 }
 
 impl Contact {
-    pub(crate) fn mode(self) -> railmodal_assembly::ContactMode {
+    pub(crate) fn mode(self) -> railmodal_response::ContactMode {
         match self {
-            Contact::OneSided => railmodal_assembly::ContactMode::OneSided,
-            Contact::Linear => railmodal_assembly::ContactMode::Linear,
+            Contact::OneSided => railmodal_response::ContactMode::OneSided,
+            Contact::Linear => railmodal_response::ContactMode::Linear,
         }
     }
 }

@@ -5,9 +5,10 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use railmodal_assembly::{Channel, Measure, Subject, System, dynamic_channels};
+use railmodal_assembly::System;
 use railmodal_modal::{track_frequency_response, unit_weight, weighted_frequency_response};
 use railmodal_model::Model;
+use railmodal_response::{Channel, Measure, Subject, dynamic_channels};
 use serde_json::json;
 
 use crate::cli::{Format, Track};

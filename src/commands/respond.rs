@@ -3,12 +3,11 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use railmodal_assembly::{
-    Channel, ContactMode, Measure, Response, Subject, System, channels, static_equilibrium, wheels,
-};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_duhamel::{
     BasisKind, Extremes, Grid, Instant, ModalBasis, Side, Trajectory, WheelContact, extremes, wheel_contact,
 };
+use railmodal_response::{Channel, ContactMode, Measure, Response, Subject, channels, wheels};
 use serde_json::{Value, json};
 
 use crate::cli::RespondFormat;

@@ -5,12 +5,12 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use railmodal_assembly::{
-    Channel, ChannelDifference, ContactMode, Measure, Response, System, Wheel, channels, static_equilibrium,
-    wheels,
-};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_duhamel::{ContactEventKind, Grid, ModalBasis, Trajectory};
 use railmodal_model::{Model, Scenario, Signal};
+use railmodal_response::{
+    Channel, ChannelDifference, ContactMode, Measure, Response, Wheel, channels, wheels,
+};
 use railmodal_timestep::{EventKind, Method, Statistics, integrate_contact};
 use serde_json::json;
 

@@ -4,10 +4,11 @@
 //! caught. The generators are the catalogue's (`railmodal_catalogue::random`).
 
 use proptest::prelude::*;
-use railmodal_assembly::{Channel, Measure, Response, Subject, System, channels, static_equilibrium};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_catalogue::{self as catalogue, random};
 use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
 use railmodal_model::{Model, ProfileElement, RailProfile, Scenario, Signal};
+use railmodal_response::{Channel, Measure, Response, Subject, channels};
 use railmodal_timestep::{Method, integrate};
 
 use crate::support::{json, model_fixture, railmodal, scenario_fixture};
@@ -471,7 +472,7 @@ proptest! {
         let system = System::new(&model);
         let Ok(statics) = static_equilibrium(&model, &system) else { return Err(TestCaseError::reject("no statics")) };
         let chosen = channels(&model, &statics);
-        let wheels = railmodal_assembly::wheels(&model, &statics);
+        let wheels = railmodal_response::wheels(&model, &statics);
         // A wheel that carries no static load rests on its rail with zero
         // force: whether it is on or off is then decided by rounding, on
         // both routes alike.
@@ -495,7 +496,7 @@ proptest! {
             &closed.times,
             &chosen,
             Method::Rk45 { tolerance: 1e-12 },
-            railmodal_assembly::ContactMode::OneSided,
+            railmodal_response::ContactMode::OneSided,
         )
         .expect("integrates");
         let ours = ordered(
@@ -559,7 +560,7 @@ fn a_damper_impulse_throws_a_landing_wheel_off_again() {
     let system = System::new(&model);
     let statics = static_equilibrium(&model, &system).expect("statics");
     let chosen = channels(&model, &statics);
-    let wheels = railmodal_assembly::wheels(&model, &statics);
+    let wheels = railmodal_response::wheels(&model, &statics);
     let signals = scenario.signals(&model);
     let grid = Grid { step: scenario.step, count: scenario.sample_count() };
     let basis = ModalBasis::new(&system).expect("basis");
@@ -579,7 +580,7 @@ fn a_damper_impulse_throws_a_landing_wheel_off_again() {
         &closed.times,
         &chosen,
         Method::Rk45 { tolerance: 1e-10 },
-        railmodal_assembly::ContactMode::OneSided,
+        railmodal_response::ContactMode::OneSided,
     )
     .expect("integrates");
     assert_eq!(trajectory.events().len(), stepped.events.len());

@@ -3,11 +3,12 @@
 //! responses through the command line, and its arguments and JSON keys.
 
 use faer::c64;
-use railmodal_assembly::{Channel, System, channels, dynamic_channels, static_equilibrium};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_catalogue as catalogue;
 use railmodal_duhamel::{Instant, ModalBasis, Trajectory};
 use railmodal_modal::{Track, track_frequency_response};
 use railmodal_model::{ProfileElement, Rail, RailProfile, Scenario};
+use railmodal_response::{Channel, channels, dynamic_channels};
 
 use crate::support::{json, model_fixture, railmodal};
 

@@ -3,9 +3,10 @@
 
 use std::path::PathBuf;
 
-use railmodal_assembly::{Measure, Subject, System, channels, static_equilibrium, wheels};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_catalogue as catalogue;
 use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
+use railmodal_response::{Measure, Subject, channels, wheels};
 
 use crate::support::{json, model_fixture, railmodal, scenario_fixture, write_temp};
 

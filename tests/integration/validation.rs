@@ -15,10 +15,11 @@
 
 use std::fmt::Write as _;
 
-use railmodal_assembly::{ContactMode, Keep, SymbolicAssembly, System, channels, static_equilibrium, wheels};
+use railmodal_assembly::{Keep, SymbolicAssembly, System, static_equilibrium};
 use railmodal_catalogue as catalogue;
 use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
 use railmodal_modal::{frequency_polynomial, undamped_modes};
+use railmodal_response::{ContactMode, channels, wheels};
 use railmodal_timestep::{Method, integrate_contact};
 
 /// `< 1e-k`: the smallest power of ten above twice `value` (or "0"): at

@@ -21,12 +21,10 @@ mod noise;
 mod normalise;
 mod outputs;
 mod quantities;
-mod response;
 mod scalar;
 mod statics;
 mod symbolic;
 mod system;
-mod wheels;
 
 pub use assemble::{Assembled, OutputRow, assemble, link_deflection_row, point_row, rail_column, sensor_row};
 pub use charpoly::{OverBudget, PENCIL_LIMIT, characteristic_polynomial, pencil_determinant};
@@ -37,14 +35,9 @@ pub use noise::{EIGEN_NOISE_FACTOR, eigen_noise_floor};
 pub use normalise::{Normalised, normalise};
 pub use outputs::{NamedOutput, OutputKind, named_output, output_names};
 pub use quantities::{Numeric, Quantities};
-pub use response::{
-    Channel, ChannelDifference, ChannelRow, MEASURE_FLOOR, Measure, PEAK_FLOOR, Response, Subject, channels,
-    dynamic_channels,
-};
 pub use scalar::Scalar;
 pub use statics::{LinkLoad, StaticEquilibrium, static_equilibrium};
 pub use symbolic::{
     ClosedFormPolynomial, Keep, SymbolInfo, Symbolic, SymbolicAssembly, TERM_BUDGET, derived_symbol,
 };
 pub use system::System;
-pub use wheels::{ContactMode, Wheel, wheels};

@@ -7,9 +7,10 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use railmodal_assembly::{Measure, Subject, System, channels, static_equilibrium, wheels};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_catalogue as catalogue;
 use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
+use railmodal_response::{Measure, Subject, channels, wheels};
 
 fn million_samples(c: &mut Criterion) {
     faer::set_global_parallelism(faer::Par::Seq);

@@ -40,8 +40,9 @@ use std::borrow::Cow;
 use std::collections::HashMap;
 
 use faer::{Mat, c64};
-use railmodal_assembly::{ChannelRow, Measure, System, Wheel};
+use railmodal_assembly::System;
 use railmodal_model::Signal;
+use railmodal_response::{ChannelRow, Measure, Wheel};
 
 use crate::basis::{Equations, ModalBasis};
 use crate::error::DuhamelError;
@@ -669,7 +670,7 @@ fn with_relaxations(
 impl<'a> Trajectory<'a> {
     /// The run over `signals` with one-sided wheel–rail contact: every
     /// wheel (`wheels`, in input order, from
-    /// [`railmodal_assembly::wheels`]) lifts when its force reaches zero
+    /// [`railmodal_response::wheels`]) lifts when its force reaches zero
     /// and lands when its rise does. `basis` is the system's own (every
     /// wheel on the rail); a run on which no wheel lifts is then the linear
     /// one, value for value.

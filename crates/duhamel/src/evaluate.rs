@@ -14,7 +14,7 @@
 
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, Par, c64};
-use railmodal_assembly::{Channel, Response};
+use railmodal_response::{Channel, Response};
 
 use crate::map::{Feature, OutputMap, maps};
 use crate::phi::exp_phi;

@@ -17,7 +17,7 @@
 //!    damper impulse at every jump.
 //! 3. [`Trajectory::evaluate`] gives any channel (displacement, velocity,
 //!    acceleration of a DOF or sensor; deflection and total force of a
-//!    link: [`railmodal_assembly::channels`]) at any instants, either limit
+//!    link: [`railmodal_response::channels`]) at any instants, either limit
 //!    at a jump; [`Trajectory::sample`] does the same on a uniform grid by a
 //!    fast path with the same accuracy.
 //! 4. [`extremes`] and [`wheel_contact`] summarise: peaks, and each wheel's

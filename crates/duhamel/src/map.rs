@@ -15,7 +15,7 @@
 //! ([`Regime::flying_row`]).
 
 use faer::{Mat, c64};
-use railmodal_assembly::{Channel, ChannelRow, Measure, Subject, Wheel};
+use railmodal_response::{Channel, ChannelRow, Measure, Subject, Wheel};
 
 use crate::basis::ModalBasis;
 use crate::contact::Regime;

@@ -15,7 +15,7 @@
 //! Contact-loss boundaries are refined by bisection on the exact response to
 //! the resolution of f64 time.
 
-use railmodal_assembly::{Channel, ChannelRow, ContactMode, Measure, Response, Subject};
+use railmodal_response::{Channel, ChannelRow, ContactMode, Measure, Response, Subject};
 
 use crate::contact::ContactEventKind;
 use crate::evaluate::Grid;

@@ -11,8 +11,8 @@
 //! each interval adds a few ulps of the state, never a growing phase.
 
 use faer::c64;
-use railmodal_assembly::{ContactMode, Wheel};
 use railmodal_model::Signal;
+use railmodal_response::{ContactMode, Wheel};
 
 use crate::basis::ModalBasis;
 use crate::contact::{ContactEvent, Regime};

@@ -3,10 +3,11 @@
 //! ever; damped: the wheels float down by the first-order relaxation of
 //! their spring–damper pairs), and the linear response where nothing lifts.
 
-use railmodal_assembly::{Channel, ContactMode, System, Wheel, channels, static_equilibrium, wheels};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_catalogue as catalogue;
 use railmodal_duhamel::{ContactEventKind, Grid, Instant, ModalBasis, Trajectory};
 use railmodal_model::{Model, Scenario};
+use railmodal_response::{Channel, ContactMode, Wheel, channels, wheels};
 
 const MASS: f64 = 1000.0;
 const STIFFNESS: f64 = 1e5;

@@ -16,9 +16,10 @@
 //! acceleration is the equation of motion itself,
 //! `x'' = (k (h − x) + b (h' − x')) / m`, away from the jumps.
 
-use railmodal_assembly::{Channel, Measure, System, channels, static_equilibrium};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_duhamel::{Grid, Instant, ModalBasis, Trajectory};
 use railmodal_model::{Knot, Model, Signal};
+use railmodal_response::{Channel, Measure, channels};
 
 const MASS: f64 = 20.0;
 const STIFFNESS: f64 = 8000.0;

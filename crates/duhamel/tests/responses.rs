@@ -3,10 +3,11 @@
 //! time shift, and the physics of the source's measured cases.
 
 use proptest::prelude::*;
-use railmodal_assembly::{Channel, Measure, Subject, System, channels, static_equilibrium};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_catalogue::{self as catalogue, random};
 use railmodal_duhamel::{Grid, Instant, ModalBasis, Trajectory, wheel_contact};
 use railmodal_model::{Model, RailProfile, Scenario};
+use railmodal_response::{Channel, Measure, Subject, channels};
 
 fn all_channels(model: &Model, system: &System) -> Vec<Channel> {
     channels(model, &static_equilibrium(model, system).expect("statics"))
@@ -182,8 +183,8 @@ proptest! {
                     .fold(0.0f64, f64::max)
             };
             let peak = peak_of(c)
-                .max(railmodal_assembly::PEAK_FLOOR * family(true))
-                .max(railmodal_assembly::MEASURE_FLOOR * family(false));
+                .max(railmodal_response::PEAK_FLOOR * family(true))
+                .max(railmodal_response::MEASURE_FLOOR * family(false));
             for s in 0..grid.count {
                 let difference = sum.channel(c)[s] - a.channel(c)[s] - b.channel(c)[s];
                 prop_assert!(

@@ -17,8 +17,9 @@
 //! ([`Track`], [`track_weights`], [`track_frequency_response`]).
 
 use faer::{Mat, c64};
-use railmodal_assembly::{ChannelRow, OutputRow, System};
+use railmodal_assembly::{OutputRow, System};
 use railmodal_model::{Model, Rail};
+use railmodal_response::ChannelRow;
 
 /// The complex frequency response at each of `omegas` (rad/s) from input
 /// column `input` (an index into [`System::inputs`]) to the output

@@ -2,10 +2,11 @@
 //! made of, and the response channels against their definitions.
 
 use faer::c64;
-use railmodal_assembly::{Measure, System, dynamic_channels};
+use railmodal_assembly::System;
 use railmodal_catalogue as catalogue;
 use railmodal_modal::{Track, track_frequency_response, unit_weight, weighted_frequency_response};
 use railmodal_model::Rail;
+use railmodal_response::{Measure, dynamic_channels};
 
 /// The wagon fixtures, undamped and damped.
 fn wagons() -> impl Iterator<Item = &'static str> {

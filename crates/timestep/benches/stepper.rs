@@ -6,8 +6,9 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use railmodal_assembly::{Measure, Subject, System, channels, static_equilibrium};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_catalogue as catalogue;
+use railmodal_response::{Measure, Subject, channels};
 use railmodal_timestep::{Method, integrate};
 
 fn wagon(c: &mut Criterion) {

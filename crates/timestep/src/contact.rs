@@ -26,7 +26,8 @@
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
-use railmodal_assembly::{System, Wheel};
+use railmodal_assembly::System;
+use railmodal_response::Wheel;
 
 use crate::dynamics::{Dynamics, Interval};
 use crate::error::TimestepError;

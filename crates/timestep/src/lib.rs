@@ -14,7 +14,7 @@
 //! Both start at rest in static equilibrium on the heights at t = 0
 //! (`K q = Ke h(0)`), apply the impulse rule at every jump of a rail height
 //! (the velocities jump by `M⁻¹ Be Δh`, design.md §7), and return the same
-//! `railmodal_assembly::Response` as the closed form, with
+//! `railmodal_response::Response` as the closed form, with
 //! [`Statistics`].
 //!
 //! [`integrate_contact`] lets the wheels (the rail links) leave their
@@ -41,8 +41,9 @@ mod newmark;
 mod record;
 mod rk45;
 
-use railmodal_assembly::{Channel, ContactMode, Response, System, Wheel};
+use railmodal_assembly::System;
 use railmodal_model::Signal;
+use railmodal_response::{Channel, ContactMode, Response, Wheel};
 
 pub use error::TimestepError;
 
@@ -132,7 +133,7 @@ pub fn integrate(
 }
 
 /// Integrates `system` under `signals` as [`integrate`] does, with the
-/// `wheels` (`railmodal_assembly::wheels`: rail links, by input) in
+/// `wheels` (`railmodal_response::wheels`: rail links, by input) in
 /// contact as `contact` says: [`ContactMode::Linear`] is [`integrate`]
 /// (the wheels are ignored); [`ContactMode::OneSided`] lets them lift off
 /// their rails and land again (see the crate documentation), lists the

@@ -4,7 +4,7 @@
 //! own (force 0, the spring's deflection δ, rise `a·q − h − δ`).
 
 use faer::Mat;
-use railmodal_assembly::{Channel, Measure, Response, Subject};
+use railmodal_response::{Channel, Measure, Response, Subject};
 
 use crate::contact::Wheels;
 

@@ -53,8 +53,8 @@ const ALPHA: f64 = 0.2 - 0.75 * BETA;
 const SAFETY: f64 = 0.9;
 const MAX_STEPS: u64 = 50_000_000;
 /// The absolute tolerance as a fraction of the inputs' scale (see
-/// `integrate`), the same as `railmodal_assembly::PEAK_FLOOR`.
-const ABSOLUTE_FRACTION: f64 = railmodal_assembly::PEAK_FLOOR;
+/// `integrate`), the same as `railmodal_response::PEAK_FLOOR`.
+const ABSOLUTE_FRACTION: f64 = railmodal_response::PEAK_FLOOR;
 
 /// The error control's settings.
 #[derive(Clone, Copy, Debug)]

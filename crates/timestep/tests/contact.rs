@@ -5,10 +5,9 @@
 //! give the linear response; the linear mode is `integrate` itself, and a
 //! wheel in tension at the start is refused.
 
-use railmodal_assembly::{
-    Channel, ContactMode, Measure, Subject, System, Wheel, channels, static_equilibrium, wheels,
-};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_model::{Model, Scenario, Signal};
+use railmodal_response::{Channel, ContactMode, Measure, Subject, Wheel, channels, wheels};
 use railmodal_timestep::{
     ContactEvent, EventKind, Method, Stepped, TimestepError, integrate, integrate_contact,
 };

@@ -2,8 +2,9 @@
 //! form written out here, the orders of convergence, the impulse rule, and
 //! the crate's independence from the modal route.
 
-use railmodal_assembly::{Channel, Measure, System, channels, static_equilibrium};
+use railmodal_assembly::{System, static_equilibrium};
 use railmodal_model::{Knot, Model, Signal};
+use railmodal_response::{Channel, Measure, channels};
 use railmodal_timestep::{Method, integrate};
 
 const MASS: f64 = 20.0;

@@ -11,9 +11,7 @@
 use faer::Mat;
 use railmodal_model::{DofKind, Model};
 
-use crate::assemble::{link_deflection_row, sensor_row};
-use crate::quantities::Numeric;
-use crate::statics::StaticEquilibrium;
+use railmodal_assembly::{Numeric, StaticEquilibrium, link_deflection_row, sensor_row};
 
 /// What a channel measures.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -12,9 +12,7 @@
 
 use railmodal_model::Model;
 
-use crate::assemble::link_deflection_row;
-use crate::quantities::Numeric;
-use crate::statics::StaticEquilibrium;
+use railmodal_assembly::{Numeric, StaticEquilibrium, link_deflection_row};
 
 /// How the rail links act in a time response.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -114,7 +112,7 @@ pub fn wheels(model: &Model, statics: &StaticEquilibrium) -> Vec<Wheel> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{System, static_equilibrium};
+    use railmodal_assembly::{System, static_equilibrium};
 
     /// Each wheel's row and input are the link's: `k a` is its column of
     /// Ke, `b a` its column of Be, and the static forces carry the weight.
