@@ -136,6 +136,10 @@ pub(crate) enum Command {
         /// Also draw every mode's frequency against the parameter to this SVG file (written whole or not at all).
         #[arg(long, value_name = "FILE.svg")]
         plot: Option<PathBuf>,
+        /// Write the table to this file instead of standard output: whole or
+        /// not at all.
+        #[arg(long, value_name = "FILE")]
+        output: Option<PathBuf>,
         /// Output format.
         #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
         format: SweepFormat,

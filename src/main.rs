@@ -124,9 +124,10 @@ fn main() -> ExitCode {
             commands::verify::converge(model, scenario, &request)
         }
         Command::Static { model, format } => commands::statics::run(model, *format).map(Outcome::from),
-        Command::Sweep { model, parameter, from, to, steps, shard, plot, format } => {
+        Command::Sweep { model, parameter, from, to, steps, shard, plot, output, format } => {
             let range = commands::sweep::Range { from: *from, to: *to, steps: *steps };
-            commands::sweep::run(model, parameter, &range, *shard, plot.as_deref(), *format)
+            let files = commands::sweep::Files { plot: plot.as_deref(), output: output.as_deref() };
+            commands::sweep::run(model, parameter, &range, *shard, files, *format)
         }
         Command::Matrices { model, symbolic, normalised, symbols, format } => if *symbolic {
             let request = commands::symbolic::Request {

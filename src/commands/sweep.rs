@@ -28,14 +28,23 @@ const MAX_STEPS: usize = 100_000_000;
 /// A progress bar appears when a sweep has run this long.
 const PROGRESS_AFTER: Duration = Duration::from_secs(1);
 
+/// The files a sweep may write besides standard output.
+pub(crate) struct Files<'a> {
+    /// `--plot FILE.svg`.
+    pub(crate) plot: Option<&'a Path>,
+    /// `--output FILE`: the table, instead of standard output.
+    pub(crate) output: Option<&'a Path>,
+}
+
 pub(crate) fn run(
     path: &Path,
     parameter: &str,
     range: &Range,
     shard: Option<Shard>,
-    plot: Option<&Path>,
+    files: Files<'_>,
     format: SweepFormat,
 ) -> Result<Outcome, Failure> {
+    let Files { plot, output: table } = files;
     if !(range.from.is_finite() && range.to.is_finite()) {
         return Err(Failure::Argument {
             message: "--from and --to must be finite numbers".to_owned(),
@@ -61,6 +70,9 @@ pub(crate) fn run(
     }
     if let Some(plot) = plot {
         output::check_plot_destination(plot)?;
+    }
+    if let Some(path) = table {
+        output::check_destination(path)?;
     }
     let loaded = input::model(path)?;
     if loaded.model.parameter(parameter).is_none() {
@@ -124,7 +136,13 @@ pub(crate) fn run(
             "frequencies_hz": (0..modes).map(|c| rows.iter().map(|row| row.frequencies_hz[c]).collect::<Vec<_>>()).collect::<Vec<_>>(),
         })),
     };
-    Ok(Outcome { stdout, files, ..Outcome::default() })
+    match table {
+        Some(path) => {
+            files.push((path.to_owned(), stdout));
+            Ok(Outcome { stdout: String::new(), files, ..Outcome::default() })
+        }
+        None => Ok(Outcome { stdout, files, ..Outcome::default() }),
+    }
 }
 
 fn csv(parameter: &str, modes: usize, header: bool, rows: &[SweepRow]) -> String {

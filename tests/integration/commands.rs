@@ -426,3 +426,37 @@ fn verify_with_newmark_defaults_passes_on_the_plates() {
         }
     }
 }
+
+/// `sweep --output FILE` writes the table it would print, whole, and
+/// prints nothing; a missing directory is refused before any work.
+#[test]
+fn sweep_writes_its_table_to_a_file() {
+    let args = |extra: &[&str]| {
+        let mut list = vec![
+            "sweep".to_owned(),
+            crate::support::model_fixture("quarter"),
+            "--parameter".to_owned(),
+            "k".to_owned(),
+            "--from".to_owned(),
+            "1000".to_owned(),
+            "--to".to_owned(),
+            "3000".to_owned(),
+            "--steps".to_owned(),
+            "5".to_owned(),
+        ];
+        list.extend(extra.iter().map(|s| (*s).to_owned()));
+        list
+    };
+    let printed = crate::support::railmodal(args(&[]));
+    assert_eq!(printed.status, Some(0), "{}", printed.stderr);
+    let path = std::env::temp_dir().join(format!("railmodal-sweep-{}.csv", std::process::id()));
+    let written = crate::support::railmodal(args(&["--output", path.to_str().expect("utf-8")]));
+    assert_eq!(written.status, Some(0), "{}", written.stderr);
+    assert!(written.stdout.is_empty());
+    assert_eq!(std::fs::read_to_string(&path).expect("written"), printed.stdout);
+    let _ = std::fs::remove_file(&path);
+    let missing = std::env::temp_dir().join("railmodal-no-such-directory-815").join("s.csv");
+    let refused = crate::support::railmodal(args(&["--output", missing.to_str().expect("utf-8")]));
+    assert_eq!(refused.status, Some(2));
+    assert!(refused.stderr.contains("does not exist"), "{}", refused.stderr);
+}
