@@ -54,23 +54,25 @@ impl Failure {
                 out
             }
             Failure::Numerical { file, text, error } => {
-                let (body, help) = match error {
-                    AssemblyError::UnheldDof { body, .. } | AssemblyError::SingularStiffness { body, .. } => {
-                        (
-                            Some(*body),
-                            Some(
-                                "attach a spring that this motion deflects, or remove the DOF from the body's `dofs`",
-                            ),
-                        )
-                    }
-                    _ => (None, None),
+                let help = match error {
+                    AssemblyError::UnheldDof { .. } | AssemblyError::SingularStiffness { .. } => Some(
+                        "attach a spring that this motion deflects, or remove the DOF from the body's `dofs`",
+                    ),
+                    AssemblyError::IllConditionedStiffness { .. } => Some(
+                        "no one body is at fault: look for stiffnesses many orders of magnitude apart, or a \
+                         spring placed almost where another already acts",
+                    ),
+                    _ => None,
                 };
-                match body {
+                match error.body() {
                     Some(body) => {
                         let location = railmodal_model::locate_body(text, body);
                         diagnostic::located("error", &error.to_string(), file, &location, text, help)
                     }
-                    None => format!("error: {file}: {error}\n"),
+                    None => match help {
+                        Some(help) => format!("error: {file}: {error}\n  = help: {help}\n"),
+                        None => format!("error: {file}: {error}\n"),
+                    },
                 }
             }
             Failure::Modal { file, error } => format!("error: {file}: {error}\n"),
@@ -177,5 +179,42 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
             Ok(scenario)
         }
         Err(errors) => Err(Failure::Invalid { text, errors }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TWO_BODIES: &str = "Model(name: \"m\", bodies: [\n    Body(name: \"first\", dofs: [Bounce], mass: 1.0, centre_of_mass: (0.0, 0.0, 0.0)),\n    Body(name: \"second\", dofs: [Bounce], mass: 1.0, centre_of_mass: (0.0, 0.0, 0.0)),\n])\n";
+
+    fn numerical(error: AssemblyError) -> String {
+        Failure::Numerical { file: "m.ron".to_owned(), text: TWO_BODIES.to_owned(), error }.render()
+    }
+
+    #[test]
+    fn a_free_motion_is_underlined_at_the_body_that_moves_most() {
+        let out = numerical(AssemblyError::SingularStiffness {
+            motion: "+1.000·second.bounce".to_owned(),
+            body: 1,
+            smallest: 0.0,
+            largest: 1.0,
+        });
+        assert!(out.contains("--> m.ron:3:"), "{out}");
+        assert!(!out.contains("m.ron:2:"), "{out}");
+        assert!(out.contains("help: attach a spring"), "{out}");
+    }
+
+    #[test]
+    fn a_failed_factorisation_points_at_no_body_and_says_why() {
+        let error = AssemblyError::IllConditionedStiffness { smallest: 1e-11, largest: 2.0 };
+        assert_eq!(error.body(), None);
+        let out = numerical(error);
+        assert!(
+            out.starts_with("error: m.ron: the stiffness matrix is too ill-conditioned to solve"),
+            "{out}"
+        );
+        assert!(!out.contains("-->") && !out.contains('^'), "no body is underlined:\n{out}");
+        assert!(out.contains("help: no one body is at fault"), "{out}");
     }
 }

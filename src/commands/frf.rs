@@ -166,25 +166,23 @@ pub(crate) fn run(
     let phase = |z: &faer::c64| z.im.atan2(z.re).to_degrees();
     let mut files = Vec::new();
     if let Some(path) = plot {
-        let series = |name: &str, value: &dyn Fn(&faer::c64) -> f64| {
-            vec![plot::Series {
-                name: name.to_owned(),
-                points: frequencies.iter().zip(&response).map(|(f, z)| (*f, value(z))).collect(),
-            }]
+        // The curves are named after the output; the phase is unwrapped.
+        let series = |values: Vec<f64>| {
+            vec![plot::Series::line(output, frequencies.iter().copied().zip(values).collect())]
         };
-        let frequency = || plot::Axis { label: "f [Hz]".to_owned(), log: grid.log };
+        let frequency = || plot::Axis::new("frequency f", "Hz", grid.log);
         let panels = [
             plot::LinePanel {
                 title: format!("|H| of `{output}` to {} ({})", source.describe(), model.name),
                 x: frequency(),
-                y: plot::Axis { label: format!("|H| [{unit}]"), log: true },
-                series: series("|H|", &|z| z.norm()),
+                y: plot::Axis::log("|H|", unit),
+                series: series(response.iter().map(|z| z.norm()).collect()),
             },
             plot::LinePanel {
-                title: "phase".to_owned(),
+                title: "phase (unwrapped)".to_owned(),
                 x: frequency(),
-                y: plot::Axis { label: "phase [°]".to_owned(), log: false },
-                series: series("phase", &phase),
+                y: plot::Axis::linear("phase", "°"),
+                series: series(plot::unwrapped_degrees(response.iter().map(phase))),
             },
         ];
         let svg = plot::line_panels(&panels).map_err(|message| Failure::Argument { message, help: None })?;

@@ -11,10 +11,13 @@ pub(crate) mod sweep;
 pub(crate) mod symbolic;
 pub(crate) mod verify;
 
-/// The unit of a DOF's displacement and the factor to show it in
-/// readable units (mm, mrad).
-pub(crate) fn readable_unit(dof_name: &str) -> (&'static str, f64) {
-    if dof_name.ends_with(".bounce") { ("mm", 1e3) } else { ("mrad", 1e3) }
+use railmodal_model::DofKind;
+
+/// The unit to show a displacement in the DOF kind `kind` in, and the
+/// factor from its SI unit ([`DofKind::unit`]): thousandths of it (mm,
+/// mrad).
+pub(crate) fn readable_unit(kind: DofKind) -> (String, f64) {
+    (format!("m{}", kind.unit()), 1e3)
 }
 
 /// What a link's lower end is attached to, for tables and JSON.

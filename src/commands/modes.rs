@@ -89,7 +89,7 @@ fn shape_plot(analysis: &Analysis) -> Result<String, String> {
         })
         .collect();
     let title = format!("{}: undamped mode shapes, (M^½ φ)ᵢ scaled to the largest = 1", analysis.model.name);
-    plot::bar_panels(&title, &panels, 3)
+    plot::bar_panels(&title, "(M^½ φ)ᵢ / largest", &panels, 3)
 }
 
 /// Pairs undamped with damped modes by the modal assurance criterion

@@ -7,6 +7,7 @@ use railmodal_assembly::{System, static_equilibrium};
 use railmodal_duhamel::{
     BasisKind, Extremes, Grid, Instant, ModalBasis, Side, Trajectory, WheelContact, extremes, wheel_contact,
 };
+use railmodal_model::Model;
 use railmodal_response::{Channel, ContactMode, Measure, Response, Subject, channels, wheels};
 use serde_json::{Value, json};
 
@@ -166,7 +167,7 @@ pub(crate) fn run(model_path: &Path, scenario_path: &Path, request: &Request) ->
     let summary = Summary {
         contact_mode: request.contact,
         events: trajectory.events().iter().filter(|event| event.time <= grid.end()).count(),
-        model: &model.name,
+        model,
         scenario: &scenario.name,
         grid,
         basis: &basis,
@@ -286,7 +287,7 @@ fn json_response(response: &Response, instants: Option<&[Instant]>, summary: &Su
         })
         .collect();
     let mut value = json!({
-        "model": summary.model,
+        "model": summary.model.name,
         "scenario": summary.scenario,
         "t": response.times,
         "channels": channels,
@@ -304,7 +305,7 @@ struct Summary<'a> {
     contact_mode: ContactMode,
     /// Lift-offs and touchdowns within the grid.
     events: usize,
-    model: &'a str,
+    model: &'a Model,
     scenario: &'a str,
     grid: Grid,
     basis: &'a ModalBasis,
@@ -313,6 +314,11 @@ struct Summary<'a> {
 }
 
 impl Summary<'_> {
+    /// A wheel's rail link name.
+    fn wheel_name(&self, wheel: &WheelContact) -> &str {
+        &self.model.links[wheel.link].name
+    }
+
     fn basis_name(&self) -> &'static str {
         match self.basis.kind {
             BasisKind::Undamped => "undamped real modes",
@@ -329,7 +335,7 @@ impl Summary<'_> {
         let _ = writeln!(
             out,
             "respond: `{}` over `{}`: {} samples, t = 0 … {} s, {} breakpoints and events; {}; {} (κ = {})",
-            self.model,
+            self.model.name,
             self.scenario,
             self.grid.count,
             significant(self.grid.end(), 6),
@@ -384,7 +390,7 @@ impl Summary<'_> {
             Table::new(["wheel", "Q₀ [kN]", "Q_min [kN]", "at t [s]", "ΔQ/Q₀", "rail in tension"]);
         for wheel in self.contact {
             table.row(vec![
-                wheel.channel.trim_end_matches(":force").to_owned(),
+                self.wheel_name(wheel).to_owned(),
                 significant(wheel.static_force / 1e3, 5),
                 significant(wheel.minimum_force / 1e3, 5),
                 significant(wheel.time_of_minimum, 6),
@@ -407,9 +413,7 @@ impl Summary<'_> {
     fn first_tension(&self) -> Option<(&str, f64)> {
         self.contact
             .iter()
-            .filter_map(|wheel| {
-                wheel.losses.first().map(|loss| (wheel.channel.trim_end_matches(":force"), loss.start))
-            })
+            .filter_map(|wheel| wheel.losses.first().map(|loss| (self.wheel_name(wheel), loss.start)))
             .min_by(|a, b| a.1.total_cmp(&b.1))
     }
 
@@ -430,7 +434,7 @@ impl Summary<'_> {
         for wheel in self.contact {
             let rise = wheel.largest_rise();
             table.row(vec![
-                wheel.channel.trim_end_matches(":force").to_owned(),
+                self.wheel_name(wheel).to_owned(),
                 significant(wheel.static_force / 1e3, 5),
                 significant(wheel.minimum_force / 1e3, 5),
                 significant(wheel.time_of_minimum, 6),
@@ -450,7 +454,7 @@ impl Summary<'_> {
             .iter()
             .map(|wheel| {
                 let mut value = json!({
-                    "link": wheel.channel.trim_end_matches(":force"),
+                    "link": self.wheel_name(wheel),
                     "static_force": wheel.static_force,
                     "minimum_force": wheel.minimum_force,
                     "time_of_minimum": wheel.time_of_minimum,
@@ -474,7 +478,7 @@ impl Summary<'_> {
             })
             .collect();
         let mut value = json!({
-            "model": self.model,
+            "model": self.model.name,
             "scenario": self.scenario,
             "samples": self.grid.count,
             "step": self.grid.step,
@@ -554,13 +558,15 @@ fn plot_response(response: &Response, model: &str, scenario: &str) -> Result<Str
             } else {
                 measure.as_str().to_owned()
             },
-            x: plot::Axis { label: "t [s]".to_owned(), log: false },
-            y: plot::Axis { label: format!("{} [{unit}]", measure.as_str()), log: false },
+            x: plot::Axis::linear("time t", "s"),
+            y: plot::Axis::linear(measure.as_str(), unit),
             series: (0..response.channels.len())
                 .filter(|&c| response.channels[c].measure == measure && response.channels[c].unit == unit)
-                .map(|c| plot::Series {
-                    name: response.channels[c].name.clone(),
-                    points: thinned(&response.times, response.channel(c)),
+                .map(|c| {
+                    plot::Series::line(
+                        &response.channels[c].name,
+                        thinned(&response.times, response.channel(c)),
+                    )
                 })
                 .collect(),
         })

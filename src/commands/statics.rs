@@ -42,9 +42,9 @@ fn text(model: &Model, system: &System, equilibrium: &StaticEquilibrium) -> Stri
         model.name, model.gravity
     );
     let mut dofs = Table::new(["DOF", "displacement", "unit"]).align(2, crate::format::Align::Left);
-    for (name, &value) in system.dofs.iter().zip(&equilibrium.displacement) {
-        let (unit, factor) = readable_unit(name);
-        dofs.row(vec![name.clone(), significant(value * factor, 5), unit.to_owned()]);
+    for ((name, dof), &value) in system.dofs.iter().zip(&model.dofs).zip(&equilibrium.displacement) {
+        let (unit, factor) = readable_unit(dof.kind);
+        dofs.row(vec![name.clone(), significant(value * factor, 5), unit]);
     }
     dofs.render(&mut out);
     out.push('\n');
@@ -108,9 +108,8 @@ fn json(model: &Model, system: &System, equilibrium: &StaticEquilibrium) -> serd
 
 fn csv(model: &Model, system: &System, equilibrium: &StaticEquilibrium) -> String {
     let mut out = String::from("quantity,name,value,unit\n");
-    for (name, &value) in system.dofs.iter().zip(&equilibrium.displacement) {
-        let unit = if name.ends_with(".bounce") { "m" } else { "rad" };
-        let _ = writeln!(out, "displacement,{},{},{unit}", csv_field(name), exact(value));
+    for ((name, dof), &value) in system.dofs.iter().zip(&model.dofs).zip(&equilibrium.displacement) {
+        let _ = writeln!(out, "displacement,{},{},{}", csv_field(name), exact(value), dof.kind.unit());
     }
     for load in &equilibrium.links {
         let _ = writeln!(out, "deflection,{},{},m", csv_field(&load.name), exact(load.deflection));

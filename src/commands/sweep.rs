@@ -114,12 +114,12 @@ pub(crate) fn run(
     if let Some(path) = plot {
         let panel = plot::LinePanel {
             title: format!("{}: natural frequencies against {parameter}", loaded.model.name),
-            x: plot::Axis { label: parameter.to_owned(), log: false },
-            y: plot::Axis { label: "f [Hz]".to_owned(), log: false },
+            x: plot::parameter_axis(&loaded.model, parameter),
+            y: plot::Axis::linear("natural frequency f", "Hz"),
             series: (0..modes)
-                .map(|c| plot::Series {
-                    name: format!("mode {}", c + 1),
-                    points: rows.iter().map(|row| (row.value, row.frequencies_hz[c])).collect(),
+                .map(|c| {
+                    let points = rows.iter().map(|row| (row.value, row.frequencies_hz[c])).collect();
+                    plot::Series::line(format!("mode {}", c + 1), points)
                 })
                 .collect(),
         };

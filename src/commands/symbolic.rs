@@ -58,28 +58,39 @@ fn failure(model: &Model, file: &str, error: AssemblyError) -> Failure {
     Failure::Argument { message: format!("{file}: {error}"), help }
 }
 
-/// Every matrix with its JSON key and title; `rows` and `columns` name
-/// the DOFs and inputs.
-fn matrices<'a>(
-    assembly: &'a SymbolicAssembly,
-    normalised: bool,
-) -> Vec<(&'static str, &'static str, &'a Matrix<Expression>, bool)> {
+/// One matrix of the output.
+struct Shown<'a> {
+    /// Its JSON key and CSV `matrix` field.
+    key: &'static str,
+    /// Its heading in text and its LaTeX comment.
+    title: &'static str,
+    /// Its symbol in LaTeX.
+    latex: &'static str,
+    matrix: &'a Matrix<Expression>,
+    /// Whether its columns are the rail inputs (else the DOFs).
+    by_input: bool,
+}
+
+/// Every matrix with its JSON key, title and LaTeX symbol; the rows are the
+/// DOFs, the columns the DOFs or the inputs.
+fn matrices<'a>(assembly: &'a SymbolicAssembly, normalised: bool) -> Vec<Shown<'a>> {
+    let shown = |key, title, latex, matrix, by_input| Shown { key, title, latex, matrix, by_input };
     let a = &assembly.assembled;
     let mut list = vec![
-        ("M", "M, mass matrix", &a.mass, false),
-        ("B", "B, damping matrix", &a.damping, false),
-        ("K", "K, stiffness matrix", &a.stiffness, false),
-        ("Ke", "Ke, generalised force per unit rail height", &a.input_stiffness, true),
-        ("Be", "Be, generalised force per unit rail height rate", &a.input_damping, true),
+        shown("M", "M, mass matrix", "M", &a.mass, false),
+        shown("B", "B, damping matrix", "B", &a.damping, false),
+        shown("K", "K, stiffness matrix", "K", &a.stiffness, false),
+        shown("Ke", "Ke, generalised force per unit rail height", "K_e", &a.input_stiffness, true),
+        shown("Be", "Be, generalised force per unit rail height rate", "B_e", &a.input_damping, true),
     ];
     if normalised {
         let n = &assembly.normalised;
         list.extend([
-            ("E_plus_S", "E + S = D·M (D = diag(1/M_ii))", &n.mass, false),
-            ("DB", "D·B", &n.damping, false),
-            ("DK", "D·K", &n.stiffness, false),
-            ("DKe", "D·Ke", &n.input_stiffness, true),
-            ("DBe", "D·Be", &n.input_damping, true),
+            shown("E_plus_S", "E + S = D·M (D = diag(1/M_ii))", "E + S", &n.mass, false),
+            shown("DB", "D·B", "D B", &n.damping, false),
+            shown("DK", "D·K", "D K", &n.stiffness, false),
+            shown("DKe", "D·Ke", "D K_e", &n.input_stiffness, true),
+            shown("DBe", "D·Be", "D B_e", &n.input_damping, true),
         ]);
     }
     list
@@ -88,7 +99,7 @@ fn matrices<'a>(
 /// Every formula the output shows, for its definitions and values.
 fn shown<'a>(assembly: &'a SymbolicAssembly, normalised: bool) -> Vec<&'a Expression> {
     let mut all: Vec<&Expression> = Vec::new();
-    for (_, _, matrix, _) in matrices(assembly, normalised) {
+    for Shown { matrix, .. } in matrices(assembly, normalised) {
         for i in 0..matrix.rows() {
             all.extend(matrix.row(i));
         }
@@ -142,7 +153,7 @@ pub(crate) fn run_matrices(path: &Path, request: &Request, format: MatrixFormat)
                 dofs.join(", "),
                 if inputs.is_empty() { "none".to_owned() } else { inputs.join(", ") }
             );
-            for (_, title, matrix, by_input) in &list {
+            for Shown { title, matrix, by_input, .. } in &list {
                 let columns = if *by_input { &inputs } else { &dofs };
                 let _ = writeln!(out, "\n{title}");
                 let mut any = false;
@@ -174,7 +185,7 @@ pub(crate) fn run_matrices(path: &Path, request: &Request, format: MatrixFormat)
             object.insert("model".to_owned(), json!(model.name));
             object.insert("dofs".to_owned(), json!(dofs));
             object.insert("inputs".to_owned(), json!(inputs));
-            for (key, _, matrix, _) in &list {
+            for Shown { key, matrix, .. } in &list {
                 object.insert((*key).to_owned(), matrix_json(matrix));
             }
             object.insert("gravity".to_owned(), json!(plain_all(&assembly.assembled.gravity)));
@@ -201,7 +212,7 @@ pub(crate) fn run_matrices(path: &Path, request: &Request, format: MatrixFormat)
         }
         MatrixFormat::Csv => {
             let mut out = String::from("matrix,row,column,value\n");
-            for (key, _, matrix, by_input) in &list {
+            for Shown { key, matrix, by_input, .. } in &list {
                 let columns = if *by_input { &inputs } else { &dofs };
                 for i in 0..matrix.rows() {
                     for j in 0..matrix.cols() {
@@ -232,18 +243,8 @@ pub(crate) fn run_matrices(path: &Path, request: &Request, format: MatrixFormat)
                 dofs.join(", "),
                 inputs.join(", ")
             );
-            for (key, title, matrix, _) in &list {
-                let symbol = match *key {
-                    "E_plus_S" => "E + S",
-                    "DB" => "D B",
-                    "DK" => "D K",
-                    "DKe" => "D K_e",
-                    "DBe" => "D B_e",
-                    "Ke" => "K_e",
-                    "Be" => "B_e",
-                    other => other,
-                };
-                let _ = writeln!(out, "% {title}\n\\begin{{equation}}\n{symbol} = \\begin{{pmatrix}}");
+            for Shown { title, latex, matrix, .. } in &list {
+                let _ = writeln!(out, "% {title}\n\\begin{{equation}}\n{latex} = \\begin{{pmatrix}}");
                 for i in 0..matrix.rows() {
                     let cells: Vec<String> =
                         matrix.row(i).iter().map(|entry| entry.to_latex(&name)).collect();

@@ -419,12 +419,25 @@ pub(crate) fn converge(
                 case.model().name,
                 request.method.name()
             ),
-            x: plot::Axis { label: parameter_name.replace('_', " "), log: true },
-            y: plot::Axis { label: "max |Δ| / peak".to_owned(), log: true },
-            series: vec![plot::Series {
-                name: request.method.name().to_owned(),
-                points: rows.iter().map(|(p, e, _)| (*p, *e)).collect(),
-            }],
+            x: match request.method {
+                StepperMethod::Newmark => plot::Axis::log("step Δt", "s"),
+                StepperMethod::Rk45 => plot::Axis::log("relative tolerance", ""),
+            },
+            y: plot::Axis::log("max |Δ| / peak", ""),
+            series: {
+                // Error ∝ Δt² for Newmark's average acceleration; ∝ the
+                // tolerance for an ideally tuned RK45.
+                let points: Vec<(f64, f64)> = rows.iter().map(|(p, e, _)| (*p, *e)).collect();
+                let (slope, name) = match request.method {
+                    StepperMethod::Newmark => (2.0, "slope 2 (error ∝ Δt²)"),
+                    StepperMethod::Rk45 => (1.0, "slope 1 (error ∝ tolerance)"),
+                };
+                let reference = plot::power_law_below(&points, slope, 3.0);
+                vec![
+                    plot::Series::markers(request.method.name(), points),
+                    plot::Series::reference(name, reference),
+                ]
+            },
         };
         let svg = plot::line_panels(&[panel]).map_err(|message| Failure::Argument { message, help: None })?;
         files.push((path.clone(), svg));

@@ -555,6 +555,38 @@ fn a_mechanism_is_reported_with_its_free_motion() {
     assert!(run.stderr.contains("help: attach a spring"), "{}", run.stderr);
 }
 
+/// A free motion of a body other than the first is reported at that body:
+/// a third body that bounces and pitches on a single spring off its centre.
+#[test]
+fn a_mechanism_is_located_at_the_body_that_moves() {
+    let text = MODEL
+        .replacen(
+            "    ],\n    links",
+            "        Body(name: \"rocker\", dofs: [Bounce, Pitch], mass: 2.0, centre_of_mass: (0.0, 0.0, 0.0), inertia: (jx: 0.1, jy: 0.1)),\n    ],\n    links",
+            1,
+        )
+        .replacen(
+            "    ],\n    sensors",
+            "        Link(name: \"rocker-spring\", at: (0.1, 0.0), upper: \"rocker\", lower: Rail(Left), stiffness: 1000.0),\n    ],\n    sensors",
+            1,
+        );
+    let (model, _) = railmodal_model::Model::from_ron("rocker", &text).expect("valid");
+    let system = railmodal_assembly::System::new(&model);
+    let error = railmodal_assembly::static_equilibrium(&model, &system).expect_err("a mechanism");
+    assert!(
+        matches!(error, railmodal_assembly::AssemblyError::SingularStiffness { body: 2, .. }),
+        "{error:?}"
+    );
+    assert_eq!(error.body(), Some(2));
+    let path = write_temp("rocker", &text);
+    let run = railmodal(["static".as_ref(), path.as_os_str()]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("rocker.bounce") && run.stderr.contains("rocker.pitch"), "{}", run.stderr);
+    // Underlined at `rocker`'s name (line 15), not at the first body's (line 7).
+    assert!(run.stderr.contains(&format!("{}:15:", path.display())), "{}", run.stderr);
+    assert!(!run.stderr.contains(&format!("{}:7:", path.display())), "{}", run.stderr);
+}
+
 /// A track that puts a wheel in tension before anything moves (one rail
 /// 0.2 m above the other under a plate that only bounces): the one-sided
 /// response has no static state to start from, and says so with what to do;

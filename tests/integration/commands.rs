@@ -40,6 +40,35 @@ fn static_text_shows_units_and_the_weight_balance() {
     }
 }
 
+/// Each DOF's unit is its kind's (`DofKind::unit`): m for bounce, rad for
+/// roll and pitch in CSV, thousandths of them in the text table.
+#[test]
+fn static_units_are_those_of_each_dofs_kind() {
+    for &stem in catalogue::MODELS {
+        let model = catalogue::model(stem);
+        let csv = railmodal(["static", &model_fixture(stem), "--format", "csv"]);
+        assert_eq!(csv.status, Some(0), "{}", csv.stderr);
+        let text = railmodal(["static", &model_fixture(stem)]);
+        assert_eq!(text.status, Some(0), "{}", text.stderr);
+        for &dof in &model.dofs {
+            let name = model.dof_name(dof);
+            let row = csv
+                .stdout
+                .lines()
+                .find(|line| line.starts_with(&format!("displacement,{name},")))
+                .unwrap_or_else(|| panic!("{stem}: no row for {name}"));
+            assert_eq!(row.rsplit(',').next(), Some(dof.kind.unit()), "{stem}: {row}");
+            let line = text
+                .stdout
+                .lines()
+                .find(|line| line.split_whitespace().next() == Some(name.as_str()))
+                .unwrap_or_else(|| panic!("{stem}: no line for {name}"));
+            let readable = format!("m{}", dof.kind.unit());
+            assert_eq!(line.split_whitespace().last(), Some(readable.as_str()), "{stem}: {line}");
+        }
+    }
+}
+
 #[test]
 fn static_csv_reads_back_to_the_same_numbers() {
     let run = railmodal(["static", &model_fixture("spatial"), "--format", "csv"]);

@@ -2,8 +2,9 @@
 
 /// What can go wrong once a valid model is assembled.
 ///
-/// Each variant names the body it is about, so that a caller holding the
-/// file's text can point at it (`railmodal_model::locate_body`).
+/// A variant about one part of the model names its body, so that a caller
+/// holding the file's text can point at it (`railmodal_model::locate_body`);
+/// one about the matrix as a whole names none ([`AssemblyError::body`]).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum AssemblyError {
@@ -26,6 +27,20 @@ pub enum AssemblyError {
         motion: String,
         /// The body with the largest share of the free motion.
         body: usize,
+        /// The smallest eigenvalue of the Jacobi-scaled stiffness matrix.
+        smallest: f64,
+        /// The largest eigenvalue of the Jacobi-scaled stiffness matrix.
+        largest: f64,
+    },
+    /// No motion is free (every scaled eigenvalue of the stiffness matrix
+    /// is above rounding), yet its Cholesky factorisation failed: the
+    /// matrix as a whole is too ill-conditioned to solve, and no body is
+    /// to blame.
+    #[error(
+        "the stiffness matrix is too ill-conditioned to solve: its Cholesky factorisation failed \
+         (scaled eigenvalues from {smallest:.2e} to {largest:.2e})"
+    )]
+    IllConditionedStiffness {
         /// The smallest eigenvalue of the Jacobi-scaled stiffness matrix.
         smallest: f64,
         /// The largest eigenvalue of the Jacobi-scaled stiffness matrix.
@@ -79,4 +94,23 @@ pub enum AssemblyError {
         /// The rows (DOFs) in all.
         rows: usize,
     },
+}
+
+impl AssemblyError {
+    /// The body the error is about, by index into the model's bodies: the
+    /// body of an unheld DOF, the body with the largest share of a free
+    /// motion; `None` where no one body is at fault.
+    pub fn body(&self) -> Option<usize> {
+        match self {
+            AssemblyError::UnheldDof { body, .. } | AssemblyError::SingularStiffness { body, .. } => {
+                Some(*body)
+            }
+            AssemblyError::IllConditionedStiffness { .. }
+            | AssemblyError::NoConvergence { .. }
+            | AssemblyError::SymbolClash { .. }
+            | AssemblyError::UnknownSymbol { .. }
+            | AssemblyError::TooManyDofs { .. }
+            | AssemblyError::OverBudget { .. } => None,
+        }
+    }
 }

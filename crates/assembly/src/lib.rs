@@ -38,6 +38,6 @@ pub use quantities::{Numeric, Quantities};
 pub use scalar::Scalar;
 pub use statics::{LinkLoad, StaticEquilibrium, static_equilibrium};
 pub use symbolic::{
-    ClosedFormPolynomial, Keep, SymbolInfo, Symbolic, SymbolicAssembly, TERM_BUDGET, derived_symbol,
+    ClosedFormPolynomial, Derived, Keep, SymbolInfo, Symbolic, SymbolicAssembly, TERM_BUDGET, derived_symbol,
 };
 pub use system::System;

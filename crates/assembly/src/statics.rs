@@ -34,9 +34,11 @@ pub struct StaticEquilibrium {
 
 /// Solves `K q = g` and reports every link's deflection and force.
 ///
-/// Fails with [`AssemblyError::UnheldDof`] when a DOF has no stiffness and
+/// Fails with [`AssemblyError::UnheldDof`] when a DOF has no stiffness,
 /// with [`AssemblyError::SingularStiffness`] when some combination of DOFs
-/// moves without deflecting a spring.
+/// moves without deflecting a spring (naming the body with the largest share
+/// of that motion), and with [`AssemblyError::IllConditionedStiffness`] (no
+/// body) if the factorisation fails all the same.
 pub fn static_equilibrium(model: &Model, system: &System) -> Result<StaticEquilibrium, AssemblyError> {
     let n = system.len();
     let k = &system.stiffness;
@@ -76,12 +78,8 @@ pub fn static_equilibrium(model: &Model, system: &System) -> Result<StaticEquili
 
     // q = S (S K S)⁻¹ S g.
     let rhs = Mat::from_fn(n, 1, |i, _| scale[i] * system.gravity[i]);
-    let factor = scaled.llt(Side::Lower).map_err(|_| AssemblyError::SingularStiffness {
-        motion: "(not identified: the Cholesky factorisation failed)".to_owned(),
-        body: 0,
-        smallest,
-        largest,
-    })?;
+    let factor =
+        scaled.llt(Side::Lower).map_err(|_| AssemblyError::IllConditionedStiffness { smallest, largest })?;
     let solution = faer::linalg::solvers::Solve::solve(&factor, &rhs);
     let displacement: Vec<f64> = (0..n).map(|i| scale[i] * solution[(i, 0)]).collect();
 

@@ -12,7 +12,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use railmodal_model::{Model, Quantity};
+use railmodal_model::{MassProperties, Model, Quantity};
 
 use crate::assemble::{Assembled, assemble, link_deflection_row, sensor_row};
 use crate::charpoly::{PENCIL_LIMIT, pencil_determinant};
@@ -21,12 +21,86 @@ use crate::expression::Expression;
 use crate::normalise::{Normalised, normalise};
 use crate::quantities::Quantities;
 
-/// The derived quantities of a body, in the order they are defined (each
-/// definition may use those before it).
-const DERIVED: [&str; 7] = ["m", "X", "Y", "Z", "Jx", "Jy", "Dxy"];
+/// A derived quantity of a body: one of its combined mass properties (base
+/// body and loads) as the source uses them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Derived {
+    /// The mass m, kg.
+    Mass,
+    /// The centre of mass's x, m.
+    X,
+    /// The centre of mass's y, m.
+    Y,
+    /// The centre of mass's z, m.
+    Z,
+    /// The roll inertia Jx about the centre of mass, kg·m².
+    Jx,
+    /// The pitch inertia Jy about the centre of mass, kg·m².
+    Jy,
+    /// The product of inertia Dxy about the centre of mass, kg·m².
+    Dxy,
+}
+
+impl Derived {
+    /// Every derived quantity, in the order they are defined (each
+    /// definition may use those before it).
+    pub const ALL: [Derived; 7] =
+        [Derived::Mass, Derived::X, Derived::Y, Derived::Z, Derived::Jx, Derived::Jy, Derived::Dxy];
+
+    /// The name that begins its symbol: `m`, `X`, `Y`, `Z`, `Jx`, `Jy`, `Dxy`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Derived::Mass => "m",
+            Derived::X => "X",
+            Derived::Y => "Y",
+            Derived::Z => "Z",
+            Derived::Jx => "Jx",
+            Derived::Jy => "Jy",
+            Derived::Dxy => "Dxy",
+        }
+    }
+
+    /// The centre's coordinate along `axis` (0: x, 1: y, 2: z).
+    ///
+    /// # Panics
+    /// If `axis` is not 0, 1 or 2.
+    pub fn centre(axis: usize) -> Derived {
+        [Derived::X, Derived::Y, Derived::Z][axis]
+    }
+
+    /// Its value in combined mass properties.
+    pub fn value(self, properties: &MassProperties) -> f64 {
+        match self {
+            Derived::Mass => properties.mass,
+            Derived::X => properties.centre_of_mass[0],
+            Derived::Y => properties.centre_of_mass[1],
+            Derived::Z => properties.centre_of_mass[2],
+            Derived::Jx => properties.jx,
+            Derived::Jy => properties.jy,
+            Derived::Dxy => properties.dxy,
+        }
+    }
+
+    /// LaTeX for the quantity of a body whose name is already LaTeX:
+    /// `m_{body}`, `J_{x,body}`, `D_{xy,body}`, ….
+    fn latex(self, body: &str) -> String {
+        match self {
+            Derived::Jx => format!("J_{{x,{body}}}"),
+            Derived::Jy => format!("J_{{y,{body}}}"),
+            Derived::Dxy => format!("D_{{xy,{body}}}"),
+            Derived::Mass | Derived::X | Derived::Y | Derived::Z => format!("{}_{{{body}}}", self.as_str()),
+        }
+    }
+}
+
+impl std::fmt::Display for Derived {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
 
 /// The derived symbol of `quantity` for body `name`.
-pub fn derived_symbol(quantity: &str, body: &str) -> String {
+pub fn derived_symbol(quantity: Derived, body: &str) -> String {
     let body: String =
         body.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
     format!("{quantity}_{body}")
@@ -51,8 +125,9 @@ pub struct SymbolInfo {
     pub value: f64,
     /// For a derived body quantity: its definition; None for a parameter.
     pub definition: Option<Expression>,
-    /// The body a derived symbol belongs to and the quantity (`m`, `Jx`, …).
-    pub derived_from: Option<(usize, &'static str)>,
+    /// The body a derived symbol belongs to and the quantity; None for a
+    /// parameter.
+    pub derived_from: Option<(usize, Derived)>,
 }
 
 /// The quantities of a model as formulas, and what each symbol is.
@@ -62,7 +137,7 @@ pub struct Symbolic<'a> {
     /// Every symbol in use (kept or not).
     symbols: BTreeMap<String, SymbolInfo>,
     /// The kept derived symbols of each body, by quantity (None: a number).
-    body_symbols: Vec<BTreeMap<&'static str, Option<String>>>,
+    body_symbols: Vec<BTreeMap<Derived, Option<String>>>,
     kept_parameters: BTreeSet<String>,
 }
 
@@ -76,7 +151,7 @@ impl<'a> Symbolic<'a> {
         let mut owners: BTreeMap<String, String> =
             model.parameters.iter().map(|p| (p.name.clone(), format!("parameter `{}`", p.name))).collect();
         for body in &model.bodies {
-            for quantity in DERIVED {
+            for quantity in Derived::ALL {
                 let symbol = derived_symbol(quantity, &body.name);
                 let owner = format!("{quantity} of body `{}`", body.name);
                 if let Some(first) = owners.insert(symbol.clone(), owner.clone()) {
@@ -112,8 +187,8 @@ impl<'a> Symbolic<'a> {
             );
         }
         for (index, body) in model.bodies.iter().enumerate() {
-            let mut kept: BTreeMap<&'static str, Option<String>> = BTreeMap::new();
-            for quantity in DERIVED {
+            let mut kept: BTreeMap<Derived, Option<String>> = BTreeMap::new();
+            for quantity in Derived::ALL {
                 let definition = symbolic.definition(index, quantity, &kept);
                 let symbol = derived_symbol(quantity, &body.name);
                 let listed = match keep {
@@ -123,7 +198,7 @@ impl<'a> Symbolic<'a> {
                 // Kept if asked for, or if it depends on something kept:
                 // `--symbols m_bogie` keeps the bogies' masses symbolic.
                 let depends = !definition.symbols().is_empty();
-                let value = derived_value(model, index, quantity);
+                let value = quantity.value(&body.mass_properties);
                 kept.insert(quantity, (listed || depends).then(|| symbol.clone()));
                 symbolic.symbols.insert(
                     symbol,
@@ -145,10 +220,10 @@ impl<'a> Symbolic<'a> {
     }
 
     /// A derived quantity of body `body` as it enters formulas.
-    fn derived(&self, body: usize, quantity: &str) -> Expression {
-        match self.body_symbols[body].get(quantity) {
+    fn derived(&self, body: usize, quantity: Derived) -> Expression {
+        match self.body_symbols[body].get(&quantity) {
             Some(Some(symbol)) => Expression::symbol(symbol),
-            _ => Expression::decimal(derived_value(self.model, body, quantity)),
+            _ => Expression::decimal(quantity.value(&self.model.bodies[body].mass_properties)),
         }
     }
 
@@ -157,13 +232,13 @@ impl<'a> Symbolic<'a> {
     fn definition(
         &self,
         body: usize,
-        quantity: &str,
-        earlier: &BTreeMap<&'static str, Option<String>>,
+        quantity: Derived,
+        earlier: &BTreeMap<Derived, Option<String>>,
     ) -> Expression {
         let spec = &self.model.bodies[body];
-        let earlier_symbol = |name: &str| match earlier.get(name) {
+        let earlier_symbol = |quantity: Derived| match earlier.get(&quantity) {
             Some(Some(symbol)) => Expression::symbol(symbol),
-            _ => Expression::decimal(derived_value(self.model, body, name)),
+            _ => Expression::decimal(quantity.value(&spec.mass_properties)),
         };
         let base = &spec.base;
         let single = spec.loads.is_empty();
@@ -192,29 +267,30 @@ impl<'a> Symbolic<'a> {
             if single {
                 parts[0].centre[axis].clone()
             } else {
-                sum(&|part| part.mass.clone() * part.centre[axis].clone()) / earlier_symbol("m")
+                sum(&|part| part.mass.clone() * part.centre[axis].clone()) / earlier_symbol(Derived::Mass)
             }
         };
         let offset =
-            |part: &Part, axis: usize| part.centre[axis].clone() - earlier_symbol(["X", "Y", "Z"][axis]);
+            |part: &Part, axis: usize| part.centre[axis].clone() - earlier_symbol(Derived::centre(axis));
         match quantity {
-            "m" => sum(&|part| part.mass.clone()),
-            "X" => centre(0),
-            "Y" => centre(1),
-            "Z" => centre(2),
-            "Jx" if single => parts[0].jx.clone(),
-            "Jy" if single => parts[0].jy.clone(),
-            "Dxy" if single => parts[0].dxy.clone(),
-            "Jx" => sum(&|part| {
+            Derived::Mass => sum(&|part| part.mass.clone()),
+            Derived::X => centre(0),
+            Derived::Y => centre(1),
+            Derived::Z => centre(2),
+            Derived::Jx if single => parts[0].jx.clone(),
+            Derived::Jy if single => parts[0].jy.clone(),
+            Derived::Dxy if single => parts[0].dxy.clone(),
+            Derived::Jx => sum(&|part| {
                 let (dy, dz) = (offset(part, 1), offset(part, 2));
                 part.jx.clone() + part.mass.clone() * (dy.clone() * dy + dz.clone() * dz)
             }),
-            "Jy" => sum(&|part| {
+            Derived::Jy => sum(&|part| {
                 let (dx, dz) = (offset(part, 0), offset(part, 2));
                 part.jy.clone() + part.mass.clone() * (dx.clone() * dx + dz.clone() * dz)
             }),
-            "Dxy" => sum(&|part| part.dxy.clone() + part.mass.clone() * offset(part, 0) * offset(part, 1)),
-            other => unreachable!("no derived quantity `{other}`"),
+            Derived::Dxy => {
+                sum(&|part| part.dxy.clone() + part.mass.clone() * offset(part, 0) * offset(part, 1))
+            }
         }
     }
 
@@ -258,12 +334,7 @@ impl<'a> Symbolic<'a> {
         let escape = |text: &str| text.replace('_', "\\_").replace('-', "\\text{-}");
         if let Some(SymbolInfo { derived_from: Some((body, quantity)), .. }) = self.symbols.get(symbol) {
             let body = format!("\\mathrm{{{}}}", escape(&self.model.bodies[*body].name));
-            return match *quantity {
-                "Jx" => format!("J_{{x,{body}}}"),
-                "Jy" => format!("J_{{y,{body}}}"),
-                "Dxy" => format!("D_{{xy,{body}}}"),
-                other => format!("{other}_{{{body}}}"),
-            };
+            return quantity.latex(&body);
         }
         let base = |text: &str| {
             if text.chars().count() == 1 { text.to_owned() } else { format!("\\mathit{{{}}}", escape(text)) }
@@ -287,42 +358,27 @@ struct Part {
     dxy: Expression,
 }
 
-/// The numeric value of a derived quantity.
-fn derived_value(model: &Model, body: usize, quantity: &str) -> f64 {
-    let properties = &model.bodies[body].mass_properties;
-    match quantity {
-        "m" => properties.mass,
-        "X" => properties.centre_of_mass[0],
-        "Y" => properties.centre_of_mass[1],
-        "Z" => properties.centre_of_mass[2],
-        "Jx" => properties.jx,
-        "Jy" => properties.jy,
-        "Dxy" => properties.dxy,
-        other => unreachable!("no derived quantity `{other}`"),
-    }
-}
-
 impl Quantities for Symbolic<'_> {
     type Scalar = Expression;
 
     fn body_mass(&self, body: usize) -> Expression {
-        self.derived(body, "m")
+        self.derived(body, Derived::Mass)
     }
 
     fn body_jx(&self, body: usize) -> Expression {
-        self.derived(body, "Jx")
+        self.derived(body, Derived::Jx)
     }
 
     fn body_jy(&self, body: usize) -> Expression {
-        self.derived(body, "Jy")
+        self.derived(body, Derived::Jy)
     }
 
     fn body_dxy(&self, body: usize) -> Expression {
-        self.derived(body, "Dxy")
+        self.derived(body, Derived::Dxy)
     }
 
     fn body_centre(&self, body: usize, axis: usize) -> Expression {
-        self.derived(body, ["X", "Y"][axis])
+        self.derived(body, Derived::centre(axis))
     }
 
     fn link_position(&self, link: usize, axis: usize) -> Expression {

@@ -3,8 +3,8 @@
 
 use proptest::prelude::*;
 use railmodal_assembly::{
-    Assembled, Expression, Keep, Matrix, Numeric, SymbolicAssembly, assemble, link_deflection_row, normalise,
-    sensor_row,
+    Assembled, Derived, Expression, Keep, Matrix, Numeric, SymbolicAssembly, assemble, derived_symbol,
+    link_deflection_row, normalise, sensor_row,
 };
 use railmodal_catalogue as catalogue;
 use railmodal_catalogue::random::{self, Damping};
@@ -106,6 +106,51 @@ fn every_fixture_evaluates_to_its_numeric_matrices() {
     for &stem in catalogue::MODELS {
         check_model(stem, &catalogue::model(stem));
     }
+}
+
+/// Every symbol says what it is: a parameter (no definition), or one
+/// derived quantity of one body, named after both and worth that quantity
+/// of the body's combined mass properties; each body has all seven.
+#[test]
+fn each_symbol_names_its_body_and_quantity() {
+    for &stem in catalogue::MODELS {
+        let model = catalogue::model(stem);
+        let symbolic = SymbolicAssembly::new(&model, &Keep::All).expect("assembles");
+        let symbols = symbolic.quantities.symbols();
+        let mut derived = vec![Vec::new(); model.bodies.len()];
+        for (symbol, info) in symbols {
+            match info.derived_from {
+                None => {
+                    assert!(info.definition.is_none(), "{stem}: {symbol}");
+                    let parameter = model.parameters.iter().find(|p| &p.name == symbol);
+                    assert_eq!(parameter.map(|p| p.value), Some(info.value), "{stem}: {symbol}");
+                }
+                Some((body, quantity)) => {
+                    assert!(info.definition.is_some(), "{stem}: {symbol}");
+                    assert_eq!(*symbol, derived_symbol(quantity, &model.bodies[body].name), "{stem}");
+                    assert_eq!(
+                        info.value,
+                        quantity.value(&model.bodies[body].mass_properties),
+                        "{stem}: {symbol}"
+                    );
+                    derived[body].push(quantity);
+                }
+            }
+        }
+        for (body, mut quantities) in derived.into_iter().enumerate() {
+            quantities.sort();
+            assert_eq!(quantities, Derived::ALL, "{stem}: body {body}");
+        }
+        let body = &model.bodies[0];
+        let latex = |quantity| symbolic.quantities.latex_name(&derived_symbol(quantity, &body.name));
+        let name = format!("\\mathrm{{{}}}", body.name.replace('_', "\\_").replace('-', "\\text{-}"));
+        assert_eq!(latex(Derived::Mass), format!("m_{{{name}}}"), "{stem}");
+        assert_eq!(latex(Derived::Jx), format!("J_{{x,{name}}}"), "{stem}");
+        assert_eq!(latex(Derived::Dxy), format!("D_{{xy,{name}}}"), "{stem}");
+        assert_eq!(latex(Derived::Z), format!("Z_{{{name}}}"), "{stem}");
+    }
+    assert_eq!(Derived::ALL.map(Derived::as_str), ["m", "X", "Y", "Z", "Jx", "Jy", "Dxy"]);
+    assert_eq!([0, 1, 2].map(Derived::centre), [Derived::X, Derived::Y, Derived::Z]);
 }
 
 #[test]

@@ -67,6 +67,9 @@ pub struct ContactLoss {
 pub struct WheelContact {
     /// The force channel's name.
     pub channel: String,
+    /// The rail link, by index into the model's links: its name is
+    /// `model.links[link].name`.
+    pub link: usize,
     /// The static wheel force Q₀, N.
     pub static_force: f64,
     /// The smallest total force, N, and when.
@@ -173,6 +176,9 @@ fn extremes_of(instants: &[Instant], series: &[Vec<f64>]) -> Vec<Extremes> {
 /// With one-sided contact the losses are the flights between the run's
 /// lift-off and touchdown events; the smallest force is then zero, at the
 /// first lift-off.
+///
+/// # Panics
+/// If a channel of `forces` is not a link's force.
 pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -> Vec<WheelContact> {
     if trajectory.contact() == ContactMode::OneSided {
         let flown: Vec<bool> =
@@ -195,6 +201,14 @@ pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]
         }
     }
     bonded_contact(trajectory, grid, forces)
+}
+
+/// The link whose force `channel` is.
+fn force_link(channel: &Channel) -> usize {
+    match (channel.measure, channel.subject) {
+        (Measure::Force, Subject::Link(link)) => link,
+        _ => panic!("wheel_contact: `{}` is not a link's force", channel.name),
+    }
 }
 
 /// A wheel's flights within the grid, from the run's events: (lift-off,
@@ -269,6 +283,7 @@ fn one_sided_contact(trajectory: &Trajectory<'_>, grid: Grid, channel: &Channel)
     let static_force = channel.row.constant;
     WheelContact {
         channel: channel.name.clone(),
+        link: force_link(channel),
         static_force,
         minimum_force: 0.0,
         time_of_minimum: losses.first().map_or(0.0, |loss| loss.start),
@@ -354,6 +369,7 @@ fn bonded_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -
             let static_force = channel.row.constant;
             WheelContact {
                 channel: channel.name.clone(),
+                link: force_link(channel),
                 static_force,
                 minimum_force,
                 time_of_minimum,

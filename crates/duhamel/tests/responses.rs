@@ -6,7 +6,7 @@ use proptest::prelude::*;
 use railmodal_assembly::{System, static_equilibrium};
 use railmodal_catalogue::{self as catalogue, random};
 use railmodal_duhamel::{Grid, Instant, ModalBasis, Trajectory, wheel_contact};
-use railmodal_model::{Model, RailProfile, Scenario};
+use railmodal_model::{Model, Rail, RailProfile, Scenario};
 use railmodal_response::{Channel, Measure, Subject, channels};
 
 fn all_channels(model: &Model, system: &System) -> Vec<Channel> {
@@ -261,9 +261,13 @@ fn the_measured_cases_behave_like_the_wagon() {
         let basis = ModalBasis::new(&system).expect("basis");
         let grid = Grid { step: scenario.step, count: scenario.sample_count() };
         let trajectory = Trajectory::new(&basis, &scenario.signals(&model), grid.end());
-        let contact = wheel_contact(&trajectory, grid, &forces_of_wheels(&model, &system));
+        let forces = forces_of_wheels(&model, &system);
+        let contact = wheel_contact(&trajectory, grid, &forces);
         assert_eq!(contact.len(), 8, "{stem}");
-        for wheel in &contact {
+        for (wheel, force) in contact.iter().zip(&forces) {
+            // Each summary names its rail link by index, in the order given.
+            assert_eq!(Subject::Link(wheel.link), force.subject, "{stem}: {}", wheel.channel);
+            assert_eq!(wheel.channel, format!("{}:force", model.links[wheel.link].name));
             assert!(
                 wheel.static_force > 0.0 && wheel.minimum_force < wheel.static_force,
                 "{stem}: {wheel:?}"
@@ -279,9 +283,11 @@ fn the_measured_cases_behave_like_the_wagon() {
         }
         if stem == "wagon-B" {
             // Left wheels carry less and unload relatively more.
-            let side =
-                |suffix: &str| contact.iter().filter(|w| w.channel.contains(suffix)).collect::<Vec<_>>();
-            let (left, right) = (side("L:force"), side("R:force"));
+            let side = |rail: Rail| {
+                contact.iter().filter(|w| model.links[w.link].rail() == Some(rail)).collect::<Vec<_>>()
+            };
+            let (left, right) = (side(Rail::Left), side(Rail::Right));
+            assert_eq!((left.len(), right.len()), (4, 4), "four wheels on each rail");
             let left_ratio = left.iter().map(|w| w.unloading_ratio.unwrap_or(0.0)).fold(0.0, f64::max);
             let right_ratio = right.iter().map(|w| w.unloading_ratio.unwrap_or(0.0)).fold(0.0, f64::max);
             assert!(

@@ -4,6 +4,65 @@
 use std::fmt;
 use std::ops::Range;
 
+/// What a name in a model file names. Each kind is a namespace of its own
+/// (a load's within its body) with its own rule of spelling.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum NameKind {
+    /// A named number, `parameters: {…}`: a symbol of formulas.
+    Parameter,
+    /// A body.
+    Body,
+    /// A load on a body.
+    Load,
+    /// A link (spring and damper).
+    Link,
+    /// A sensor point.
+    Sensor,
+}
+
+impl NameKind {
+    /// The lower-case word used in messages (`parameter`, `body`, …).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NameKind::Parameter => "parameter",
+            NameKind::Body => "body",
+            NameKind::Load => "load",
+            NameKind::Link => "link",
+            NameKind::Sensor => "sensor",
+        }
+    }
+
+    /// Why `name` is not a valid name of this kind, or `None` if it is.
+    ///
+    /// A parameter is a symbol of formulas: a letter or `_`, then letters,
+    /// digits or `_`. Every other name goes into DOF names, channel names
+    /// and CSV headers (`body.bounce`, `link:force`): letters, digits, `_`
+    /// and `-`.
+    pub fn invalid_reason(self, name: &str) -> Option<&'static str> {
+        if name.is_empty() {
+            return Some("is empty");
+        }
+        match self {
+            NameKind::Parameter => {
+                let mut chars = name.chars();
+                let first_ok = chars.next().is_some_and(|c| c.is_alphabetic() || c == '_');
+                (!first_ok || !chars.all(|c| c.is_alphanumeric() || c == '_'))
+                    .then_some("must start with a letter or `_` and go on with letters, digits or `_`")
+            }
+            NameKind::Body | NameKind::Load | NameKind::Link | NameKind::Sensor => {
+                (!name.chars().all(|c| c.is_alphanumeric() || c == '_' || c == '-'))
+                    .then_some("may hold only letters, digits, `_` and `-`")
+            }
+        }
+    }
+}
+
+impl fmt::Display for NameKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// A position in a file: 1-based line and column (in characters), and the
 /// byte range of the offending text.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -86,8 +145,8 @@ pub enum Problem {
     /// Two things of one kind share a name.
     #[error("duplicate {kind} name `{name}`")]
     DuplicateName {
-        /// `body`, `link`, `sensor`, `parameter` or `load`.
-        kind: &'static str,
+        /// What is being named.
+        kind: NameKind,
         /// The repeated name.
         name: String,
     },
@@ -96,7 +155,7 @@ pub enum Problem {
     #[error("{kind} name `{name}` {reason}")]
     InvalidName {
         /// What is being named.
-        kind: &'static str,
+        kind: NameKind,
         /// The name as written.
         name: String,
         /// Why it is not accepted.
@@ -262,9 +321,10 @@ impl Problem {
                 "the text stops inside an unfinished value: was the file cut short? Close every `(` and `[`".to_owned()
             }
             Problem::DuplicateName { kind, .. } => format!("give every {kind} a name of its own"),
-            Problem::InvalidName { .. } => {
-                "use letters, digits, `_` and `-` (parameter names: a letter or `_`, then letters, digits or `_`)".to_owned()
+            Problem::InvalidName { kind: NameKind::Parameter, .. } => {
+                "use a letter or `_`, then letters, digits or `_` (a parameter is a symbol of formulas)".to_owned()
             }
+            Problem::InvalidName { .. } => "use letters, digits, `_` and `-`".to_owned(),
             Problem::UnknownBody { name, known, .. } => suggestion(name, known, "bodies"),
             Problem::UnknownParameter { name, known } => {
                 if known.is_empty() {
@@ -442,6 +502,33 @@ mod tests {
         assert_eq!(edit_distance("same", "same"), 0);
         // A swap is one edit only between neighbours.
         assert_eq!(edit_distance("abc", "cba"), 2);
+    }
+
+    #[test]
+    fn each_name_kind_has_its_own_rule() {
+        let kinds = [NameKind::Parameter, NameKind::Body, NameKind::Load, NameKind::Link, NameKind::Sensor];
+        for kind in kinds {
+            assert_eq!(kind.invalid_reason(""), Some("is empty"), "{kind}");
+            assert_eq!(kind.invalid_reason("k_2"), None, "{kind}");
+            assert!(kind.invalid_reason("a.b").is_some(), "{kind}: `.` separates a DOF name");
+            assert!(kind.invalid_reason("a:b").is_some(), "{kind}: `:` separates a channel name");
+        }
+        // A parameter is a symbol: no `-`, no leading digit.
+        assert!(NameKind::Parameter.invalid_reason("k-1").is_some());
+        assert!(NameKind::Parameter.invalid_reason("2b").is_some());
+        for kind in [NameKind::Body, NameKind::Load, NameKind::Link, NameKind::Sensor] {
+            assert_eq!(kind.invalid_reason("primary-11L"), None, "{kind}");
+            assert_eq!(kind.invalid_reason("3L"), None, "{kind}");
+        }
+        let invalid = |kind| Problem::InvalidName { kind, name: "2b".to_owned(), reason: "r" };
+        assert_eq!(invalid(NameKind::Parameter).to_string(), "parameter name `2b` r");
+        assert_eq!(invalid(NameKind::Sensor).to_string(), "sensor name `2b` r");
+        // The help states the rule of the kind at fault.
+        assert!(invalid(NameKind::Parameter).help().is_some_and(|help| !help.contains('-')));
+        assert_eq!(invalid(NameKind::Link).help().as_deref(), Some("use letters, digits, `_` and `-`"));
+        let duplicate = Problem::DuplicateName { kind: NameKind::Load, name: "z1".to_owned() };
+        assert_eq!(duplicate.to_string(), "duplicate load name `z1`");
+        assert_eq!(duplicate.help().as_deref(), Some("give every load a name of its own"));
     }
 
     const WEDGE: &[&str] = &["start", "length", "height"];

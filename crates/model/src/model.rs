@@ -3,7 +3,7 @@
 
 use std::collections::HashSet;
 
-use crate::error::{Location, ModelError, ModelErrors, Problem, Warning};
+use crate::error::{Location, ModelError, ModelErrors, NameKind, Problem, Warning};
 use crate::file::{BodyFile, DofKind, LinkFile, LowerFile, ModelFile, Rail, SensorFile, ron_options};
 use crate::locate::{Path, Seg, SpanTree};
 use crate::mass::MassProperties;
@@ -370,19 +370,8 @@ impl<'a> Checker<'a> {
         }
     }
 
-    fn name(&mut self, path: &[Seg], kind: &'static str, name: &str, seen: &mut HashSet<String>) {
-        let reason = if name.is_empty() {
-            Some("is empty")
-        } else if kind == "parameter" {
-            let mut chars = name.chars();
-            let first_ok = chars.next().is_some_and(|c| c.is_alphabetic() || c == '_');
-            (!first_ok || !chars.all(|c| c.is_alphanumeric() || c == '_'))
-                .then_some("must start with a letter or `_` and go on with letters, digits or `_`")
-        } else {
-            (!name.chars().all(|c| c.is_alphanumeric() || c == '_' || c == '-'))
-                .then_some("may hold only letters, digits, `_` and `-`")
-        };
-        if let Some(reason) = reason {
+    fn name(&mut self, path: &[Seg], kind: NameKind, name: &str, seen: &mut HashSet<String>) {
+        if let Some(reason) = kind.invalid_reason(name) {
             self.error(path, Problem::InvalidName { kind, name: name.to_owned(), reason });
         }
         if !seen.insert(name.to_owned()) {
@@ -402,7 +391,7 @@ impl<'a> Checker<'a> {
         let mut seen = HashSet::new();
         for (index, (name, value)) in raw.parameters.0.iter().enumerate() {
             let key_path = [Seg::Field("parameters"), Seg::Key(index)];
-            self.name(&key_path, "parameter", name, &mut seen);
+            self.name(&key_path, NameKind::Parameter, name, &mut seen);
             let value_path = [Seg::Field("parameters"), Seg::Value(index)];
             let value = self.finite(&value_path, *value, || format!("parameter `{name}`"));
             if !self.parameters.iter().any(|p| &p.name == name) {
@@ -414,7 +403,7 @@ impl<'a> Checker<'a> {
         for (index, body) in raw.bodies.iter().enumerate() {
             self.name(
                 &[Seg::Field("bodies"), Seg::Index(index), Seg::Field("name")],
-                "body",
+                NameKind::Body,
                 &body.name,
                 &mut seen,
             );
@@ -534,7 +523,7 @@ impl<'a> Checker<'a> {
                 path
             };
             let load_name = &load.name;
-            self.name(&at("name"), "load", load_name, &mut seen);
+            self.name(&at("name"), NameKind::Load, load_name, &mut seen);
             let describe = |what: &str| format!("{what} of load `{load_name}` on body `{name}`");
             let mass = self.quantity(&at("mass"), &load.mass, || describe("mass"));
             self.positive(&at("mass"), mass.value, || describe("mass"), " kg");
@@ -626,7 +615,7 @@ impl<'a> Checker<'a> {
     fn link(&mut self, index: usize, raw: &LinkFile, bodies: &[String], seen: &mut HashSet<String>) -> Link {
         let here = |field: &'static str| vec![Seg::Field("links"), Seg::Index(index), Seg::Field(field)];
         let name = &raw.name;
-        self.name(&here("name"), "link", name, seen);
+        self.name(&here("name"), NameKind::Link, name, seen);
         let at = self.point2(&here("at"), &raw.at, &|axis| format!("position {axis} of link `{name}`"));
         let upper = self.body_ref(&here("upper"), &raw.upper, format!("upper body of link `{name}`"), bodies);
         let lower = match &raw.lower {
@@ -673,7 +662,7 @@ impl<'a> Checker<'a> {
     ) -> Sensor {
         let SensorFile::Point { name, body, at } = raw;
         let here = |field: &'static str| vec![Seg::Field("sensors"), Seg::Index(index), Seg::Field(field)];
-        self.name(&here("name"), "sensor", name, seen);
+        self.name(&here("name"), NameKind::Sensor, name, seen);
         let body = self.body_ref(&here("body"), body, format!("body of sensor `{name}`"), bodies);
         let at = self.point2(&here("at"), at, &|axis| format!("position {axis} of sensor `{name}`"));
         Sensor { name: name.clone(), body: body.unwrap_or(0), at }

@@ -62,10 +62,95 @@ pub enum TimestepError {
         /// Where it was reached.
         time: f64,
     },
-    /// A method parameter is out of range.
-    #[error("{what}")]
+    /// A method parameter is outside its valid range
+    /// ([`MethodParameter::valid_range`]).
+    #[error("the {parameter} {value:e}{unit} must be {range}", unit = parameter.unit(), range = parameter.range_text())]
     InvalidParameter {
-        /// What is wrong.
-        what: String,
+        /// Which parameter.
+        parameter: MethodParameter,
+        /// The value given.
+        value: f64,
     },
+}
+
+/// A parameter of an integration [`Method`](crate::Method).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MethodParameter {
+    /// RK45's relative tolerance per step.
+    Rk45Tolerance,
+    /// Newmark's nominal step, s.
+    NewmarkStep,
+}
+
+impl MethodParameter {
+    /// The open interval `(low, high)` the parameter must lie in: (0, 1)
+    /// for the tolerance, (0, ∞) for the step (so never infinite or NaN).
+    pub fn valid_range(self) -> (f64, f64) {
+        match self {
+            MethodParameter::Rk45Tolerance => (0.0, 1.0),
+            MethodParameter::NewmarkStep => (0.0, f64::INFINITY),
+        }
+    }
+
+    /// Whether `value` lies in [`MethodParameter::valid_range`].
+    pub fn admits(self, value: f64) -> bool {
+        let (low, high) = self.valid_range();
+        value > low && value < high
+    }
+
+    /// The unit after the value in messages (` s`, or nothing).
+    fn unit(self) -> &'static str {
+        match self {
+            MethodParameter::Rk45Tolerance => "",
+            MethodParameter::NewmarkStep => " s",
+        }
+    }
+
+    /// The valid range in words.
+    fn range_text(self) -> &'static str {
+        match self {
+            MethodParameter::Rk45Tolerance => "in (0, 1)",
+            MethodParameter::NewmarkStep => "positive and finite",
+        }
+    }
+}
+
+impl std::fmt::Display for MethodParameter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            MethodParameter::Rk45Tolerance => "RK45 tolerance",
+            MethodParameter::NewmarkStep => "Newmark step",
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_parameter_admits_exactly_its_open_range() {
+        let tolerance = MethodParameter::Rk45Tolerance;
+        for value in [1e-300, 1e-10, 0.5, 1.0 - f64::EPSILON] {
+            assert!(tolerance.admits(value), "{value:e}");
+        }
+        for value in [0.0, -0.0, -1e-10, 1.0, 2.0, f64::INFINITY, f64::NAN] {
+            assert!(!tolerance.admits(value), "{value:e}");
+        }
+        let step = MethodParameter::NewmarkStep;
+        for value in [f64::MIN_POSITIVE, 1e-3, 1e300] {
+            assert!(step.admits(value), "{value:e}");
+        }
+        for value in [0.0, -1e-3, f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            assert!(!step.admits(value), "{value:e}");
+        }
+    }
+
+    #[test]
+    fn the_message_names_the_parameter_its_value_and_its_range() {
+        let error = TimestepError::InvalidParameter { parameter: MethodParameter::Rk45Tolerance, value: 0.0 };
+        assert_eq!(error.to_string(), "the RK45 tolerance 0e0 must be in (0, 1)");
+        let error = TimestepError::InvalidParameter { parameter: MethodParameter::NewmarkStep, value: -1e-3 };
+        assert_eq!(error.to_string(), "the Newmark step -1e-3 s must be positive and finite");
+    }
 }

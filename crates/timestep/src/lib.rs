@@ -45,7 +45,7 @@ use railmodal_assembly::System;
 use railmodal_model::Signal;
 use railmodal_response::{Channel, ContactMode, Response, Wheel};
 
-pub use error::TimestepError;
+pub use error::{MethodParameter, TimestepError};
 
 /// The integration scheme.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,6 +62,17 @@ pub enum Method {
         /// The nominal step, s.
         step: f64,
     },
+}
+
+impl Method {
+    /// The method's one parameter and its value: the RK45 tolerance or the
+    /// Newmark step.
+    pub fn parameter(self) -> (MethodParameter, f64) {
+        match self {
+            Method::Rk45 { tolerance } => (MethodParameter::Rk45Tolerance, tolerance),
+            Method::Newmark { step } => (MethodParameter::NewmarkStep, step),
+        }
+    }
 }
 
 /// What the integration cost.
@@ -162,18 +173,9 @@ pub fn integrate_contact(
     assert_eq!(signals.len(), system.inputs.len(), "one signal per rail link");
     assert!(times.windows(2).all(|pair| pair[0] <= pair[1]), "times must be ascending");
     assert!(times.first().is_none_or(|&t| t >= 0.0), "times must be ≥ 0");
-    match method {
-        Method::Rk45 { tolerance } if !(tolerance > 0.0 && tolerance < 1.0) => {
-            return Err(TimestepError::InvalidParameter {
-                what: format!("the RK45 tolerance {tolerance:e} must be in (0, 1)"),
-            });
-        }
-        Method::Newmark { step } if !(step > 0.0 && step.is_finite()) => {
-            return Err(TimestepError::InvalidParameter {
-                what: format!("the Newmark step {step:e} s must be positive"),
-            });
-        }
-        _ => {}
+    let (parameter, value) = method.parameter();
+    if !parameter.admits(value) {
+        return Err(TimestepError::InvalidParameter { parameter, value });
     }
     let dynamics = dynamics::Dynamics::new(system)?;
     let wheels = match contact {

@@ -5,7 +5,7 @@
 use railmodal_assembly::{System, static_equilibrium};
 use railmodal_model::{Knot, Model, Signal};
 use railmodal_response::{Channel, Measure, channels};
-use railmodal_timestep::{Method, integrate};
+use railmodal_timestep::{Method, MethodParameter, TimestepError, integrate};
 
 const MASS: f64 = 20.0;
 const STIFFNESS: f64 = 8000.0;
@@ -126,13 +126,33 @@ fn undamped_newmark_conserves_energy() {
     }
 }
 
+/// A parameter outside its range is an error that names the parameter and
+/// carries the value given; one just inside is accepted.
 #[test]
 fn bad_parameters_are_errors_not_panics() {
     let (_, system, chosen) = oscillator(10.0);
-    for method in
-        [Method::Rk45 { tolerance: 0.0 }, Method::Rk45 { tolerance: 2.0 }, Method::Newmark { step: -1.0 }]
-    {
-        assert!(integrate(&system, &[step_signal()], &[0.0, 1.0], &chosen, method).is_err(), "{method:?}");
+    let run = |method| integrate(&system, &[step_signal()], &[0.0, 0.2], &chosen, method);
+    let bad = [
+        (Method::Rk45 { tolerance: 0.0 }, MethodParameter::Rk45Tolerance),
+        (Method::Rk45 { tolerance: 1.0 }, MethodParameter::Rk45Tolerance),
+        (Method::Rk45 { tolerance: f64::NAN }, MethodParameter::Rk45Tolerance),
+        (Method::Newmark { step: -1.0 }, MethodParameter::NewmarkStep),
+        (Method::Newmark { step: 0.0 }, MethodParameter::NewmarkStep),
+        (Method::Newmark { step: f64::INFINITY }, MethodParameter::NewmarkStep),
+    ];
+    for (method, expected) in bad {
+        match run(method) {
+            Err(TimestepError::InvalidParameter { parameter, value }) => {
+                assert_eq!(parameter, expected, "{method:?}");
+                assert_eq!(value.to_bits(), method.parameter().1.to_bits(), "{method:?}");
+                let (low, high) = parameter.valid_range();
+                assert!(!(value > low && value < high), "{method:?}");
+            }
+            other => panic!("{method:?}: {other:?}"),
+        }
+    }
+    for method in [Method::Rk45 { tolerance: 0.5 }, Method::Newmark { step: 1e-3 }] {
+        assert!(run(method).is_ok(), "{method:?}");
     }
 }
 
