@@ -159,7 +159,7 @@ pub(crate) fn model(path: &Path) -> Result<LoadedModel, Failure> {
     match Model::from_ron(&file, &text) {
         Ok((model, warnings)) => {
             for warning in &warnings {
-                eprint!("{}", diagnostic::warning(warning, &text));
+                crate::output::to_stderr(&diagnostic::warning(warning, &text));
             }
             Ok(LoadedModel { file, text, model })
         }
@@ -174,7 +174,7 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
     match Scenario::from_ron(&path.display().to_string(), &text, model) {
         Ok((scenario, warnings)) => {
             for warning in &warnings {
-                eprint!("{}", diagnostic::warning(warning, &text));
+                crate::output::to_stderr(&diagnostic::warning(warning, &text));
             }
             Ok(scenario)
         }

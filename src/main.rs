@@ -35,9 +35,9 @@ fn numeric_format(format: cli::MatrixFormat) -> Result<cli::Format, input::Failu
 
 fn main() -> ExitCode {
     std::panic::set_hook(Box::new(|info| {
-        eprintln!(
-            "internal error: railmodal has a bug, please report it with the input that caused it: {info}"
-        );
+        output::to_stderr(&format!(
+            "internal error: railmodal has a bug, please report it with the input that caused it: {info}\n"
+        ));
     }));
     // The matrices here are tiny: threads cost more than they give.
     faer::set_global_parallelism(faer::Par::Seq);
@@ -152,19 +152,20 @@ fn main() -> ExitCode {
     match result {
         Ok(outcome) => {
             let status = if outcome.check_failed { ExitCode::from(CHECK_FAILED) } else { ExitCode::SUCCESS };
+            output::to_stderr(&outcome.stderr);
             let mut stdout = std::io::stdout().lock();
             match stdout.write_all(outcome.stdout.as_bytes()).and_then(|()| stdout.flush()) {
                 // A closed pipe (`railmodal … | head`) is the reader's choice, not an error.
                 Ok(()) => status,
                 Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => status,
                 Err(error) => {
-                    eprintln!("error: cannot write the output: {error}");
+                    output::to_stderr(&format!("error: cannot write the output: {error}\n"));
                     ExitCode::from(BAD_INPUT)
                 }
             }
         }
         Err(failure) => {
-            eprint!("{}", failure.render());
+            output::to_stderr(&failure.render());
             ExitCode::from(BAD_INPUT)
         }
     }

@@ -16,6 +16,9 @@ use crate::input::{Failure, io_reason};
 #[derive(Default)]
 pub(crate) struct Outcome {
     pub(crate) stdout: String,
+    /// What goes to standard error on success (a summary), after the files
+    /// and before standard output.
+    pub(crate) stderr: String,
     pub(crate) files: Vec<(PathBuf, String)>,
     /// A check ran and failed (`verify` over its tolerance): exit status 1.
     pub(crate) check_failed: bool,
@@ -25,6 +28,14 @@ impl From<String> for Outcome {
     fn from(stdout: String) -> Self {
         Outcome { stdout, ..Outcome::default() }
     }
+}
+
+/// Writes to standard error, whatever it is: a closed or full standard
+/// error (`2>/dev/full`) loses the text but must not abort the run, as
+/// `eprint!` would (it panics, and the panic hook's own `eprint!` aborts).
+pub(crate) fn to_stderr(text: &str) {
+    let mut stderr = std::io::stderr().lock();
+    let _ = stderr.write_all(text.as_bytes()).and_then(|()| stderr.flush());
 }
 
 /// Fails early, before any computation, if `path` cannot be the name of a

@@ -29,7 +29,7 @@ pub(crate) fn lower_name(model: &railmodal_model::Model, lower: railmodal_model:
 }
 
 /// Pretty JSON with a final newline.
-pub(crate) fn json_text(value: &serde_json::Value) -> String {
+pub(crate) fn json_text(value: &impl serde::Serialize) -> String {
     let mut text = serde_json::to_string_pretty(value).unwrap_or_else(|error| panic!("JSON output: {error}"));
     text.push('\n');
     text

@@ -205,15 +205,13 @@ pub(crate) fn run(model_path: &Path, scenario_path: &Path, request: &Request) ->
             RespondFormat::Text => table(&response, limits.map(Vec::as_slice)),
         }
     };
-    if !request.summary && !request.quiet {
-        eprint!("{}", summary.text(&chosen, None));
-    }
+    let stderr = if !request.summary && !request.quiet { summary.text(&chosen, None) } else { String::new() };
     match &request.output {
         Some(path) => {
             files.push((path.clone(), text));
-            Ok(Outcome { stdout: String::new(), files, ..Outcome::default() })
+            Ok(Outcome { stdout: String::new(), stderr, files, ..Outcome::default() })
         }
-        None => Ok(Outcome { stdout: text, files, ..Outcome::default() }),
+        None => Ok(Outcome { stdout: text, stderr, files, ..Outcome::default() }),
     }
 }
 

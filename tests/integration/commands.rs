@@ -489,3 +489,33 @@ fn sweep_writes_its_table_to_a_file() {
     assert_eq!(refused.status, Some(2));
     assert!(refused.stderr.contains("does not exist"), "{}", refused.stderr);
 }
+
+/// Regression: a standard error that cannot be written (`2>/dev/full`)
+/// made `eprint!` panic and the panic hook abort (SIGABRT, status 134). The
+/// summary is lost, the run is not: the CSV still arrives and the status is
+/// the run's own, also for a failing run (2).
+#[cfg(unix)]
+#[test]
+fn an_unwritable_standard_error_does_not_abort_the_run() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // no /dev/full here: nothing to check the rule against
+    };
+    let run = |args: &[String]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_railmodal"))
+            .args(args)
+            .stderr(full.try_clone().expect("clone /dev/full"))
+            .output()
+            .expect("runs")
+    };
+    let ok = run(&[
+        "respond".to_owned(),
+        crate::support::model_fixture("quarter"),
+        crate::support::scenario_fixture("plate-wedge"),
+        "--outputs".to_owned(),
+        "plate.bounce".to_owned(),
+    ]);
+    assert_eq!(ok.status.code(), Some(0), "{:?}", ok.status);
+    assert!(String::from_utf8_lossy(&ok.stdout).starts_with("t,plate.bounce\n"));
+    let bad = run(&["static".to_owned(), "no/such/model.ron".to_owned()]);
+    assert_eq!(bad.status.code(), Some(2), "{:?}", bad.status);
+}
