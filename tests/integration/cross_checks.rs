@@ -454,7 +454,9 @@ fn ordered(mut events: Vec<(f64, usize, bool)>) -> Vec<(f64, usize, bool)> {
 }
 
 proptest! {
-    #![proptest_config(random::config(24))]
+    // Two random models in three are rejected (a wheel without static load,
+    // tension at the start, nothing lifting): allow for it in long runs.
+    #![proptest_config(ProptestConfig { max_global_rejects: 1 << 16, ..random::config(24) })]
 
     /// One-sided contact on random asymmetric models over random tracks
     /// (ramps, steps, wedges, profiles with jumps) that make wheels lift:
