@@ -487,6 +487,12 @@ impl Summary<'_> {
             "contact_events": self.events,
             "wheels": contact,
         });
+        // The linear model's validity, plainly: the first instant at which
+        // the rail would pull a wheel down, after which it is no vehicle's.
+        if self.contact_mode == ContactMode::Linear {
+            value["linear_model_valid_until"] = json!(self.first_tension().map(|(_, start)| start));
+            value["first_tension_wheel"] = json!(self.first_tension().map(|(wheel, _)| wheel));
+        }
         if let Some(peaks) = peaks {
             value["extremes"] = json!(
                 chosen

@@ -273,6 +273,8 @@ fn the_summary_reports_extremes_and_loss_of_contact() {
     );
     let value = json(&linear);
     assert_eq!(value["contact"], "linear");
+    assert_eq!(value["linear_model_valid_until"], 1.5, "the first drop puts primary-11L in tension");
+    assert_eq!(value["first_tension_wheel"], "primary-11L");
     assert!(
         value["wheels"][0]["minimum_force"].as_f64().expect("Q_min") < -1e4,
         "tension in the linear model"
