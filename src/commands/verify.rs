@@ -12,6 +12,7 @@ use railmodal_response::{
     Channel, ChannelDifference, ContactMode, Measure, Response, Wheel, channels, wheels,
 };
 use railmodal_timestep::{EventKind, Method, Statistics, integrate_contact};
+use serde::Serialize;
 use serde_json::json;
 
 use crate::cli::{Format, StepperMethod};
@@ -229,128 +230,190 @@ pub(crate) fn verify(
         Method::Rk45 { tolerance } => format!("rk45 (Dormand–Prince 5(4), tolerance {tolerance:e})"),
         Method::Newmark { step } => format!("newmark (average acceleration, step ≤ {step:e} s)"),
     };
+    let report = VerifyReport {
+        channels: differences
+            .iter()
+            .map(|d| ChannelReport {
+                max_abs_difference: d.max_abs,
+                max_relative_difference: d.max_relative,
+                name: &channel(d).name,
+                peak: d.peak,
+                time: d.time,
+                unit: channel(d).unit,
+            })
+            .collect(),
+        contact: case.contact.as_str(),
+        events: EventsReport {
+            closed_form: events.closed_form,
+            first_difference: events.first_difference,
+            matched: events.matched,
+            max_time_difference: events.max_time_difference,
+            stepper: events.stepper,
+        },
+        max_abs_difference: max_abs,
+        max_relative_difference: max_relative,
+        method: method_text,
+        modal_condition_number: condition,
+        model: &case.model().name,
+        passed,
+        samples: case.times.len(),
+        scenario: &case.scenario.name,
+        statistics: StatisticsReport {
+            accepted_steps: statistics.accepted,
+            evaluations: statistics.evaluations,
+            factorisations: statistics.factorisations,
+            rejected_steps: statistics.rejected,
+            seconds,
+        },
+        tolerance: request.tolerance,
+        worst_channel: worst.map(|d| channel(d).name.as_str()),
+        one_sided: case.contact == ContactMode::OneSided,
+    };
     let stdout = match request.format {
-        Format::Json => json_text(&json!({
-            "model": case.model().name,
-            "scenario": case.scenario.name,
-            "method": method_text,
-            "contact": case.contact.as_str(),
-            "events": {
-                "closed_form": events.closed_form,
-                "stepper": events.stepper,
-                "matched": events.matched,
-                "max_time_difference": events.max_time_difference,
-                "first_difference": events.first_difference,
-            },
-            "tolerance": request.tolerance,
-            "passed": passed,
-            "max_abs_difference": max_abs,
-            "max_relative_difference": max_relative,
-            "worst_channel": worst.map(|d| channel(d).name.clone()),
-            "modal_condition_number": condition,
-            "samples": case.times.len(),
-            "statistics": {
-                "accepted_steps": statistics.accepted,
-                "rejected_steps": statistics.rejected,
-                "evaluations": statistics.evaluations,
-                "factorisations": statistics.factorisations,
-                "seconds": seconds,
-            },
-            "channels": differences.iter().map(|d| json!({
-                "name": channel(d).name,
-                "unit": channel(d).unit,
-                "peak": d.peak,
-                "max_abs_difference": d.max_abs,
-                "max_relative_difference": d.max_relative,
-                "time": d.time,
-            })).collect::<Vec<_>>(),
-        })),
-        Format::Csv => {
-            let mut out = String::from("channel,unit,peak,max_abs_difference,max_relative_difference,time\n");
-            for d in &differences {
-                let _ = writeln!(
-                    out,
-                    "{},{},{},{},{},{}",
-                    crate::format::csv_field(&channel(d).name),
-                    channel(d).unit,
-                    exact(d.peak),
-                    exact(d.max_abs),
-                    exact(d.max_relative),
-                    exact(d.time)
-                );
-            }
-            out
-        }
-        Format::Text => {
-            let mut out = String::new();
-            let _ = writeln!(
-                out,
-                "verify: `{}` over `{}`, {} samples, {} contact: closed form against {method_text}",
-                case.model().name,
-                case.scenario.name,
-                case.times.len(),
-                case.contact.as_str()
-            );
-            if case.contact == ContactMode::OneSided {
-                let _ = match events.first_difference {
-                    None => writeln!(
-                        out,
-                        "contact events: {} on both routes, instants within {} s",
-                        events.closed_form,
-                        significant(events.max_time_difference, 3)
-                    ),
-                    Some(time) => writeln!(
-                        out,
-                        "contact events DIFFER: {} in the closed form, {} in the stepper; they part at t = {} s",
-                        events.closed_form,
-                        events.stepper,
-                        significant(time, 9)
-                    ),
-                };
-            }
-            let _ = writeln!(
-                out,
-                "stepper: {} steps accepted, {} rejected, {} evaluations, {} factorisations, {} s\n",
-                statistics.accepted,
-                statistics.rejected,
-                statistics.evaluations,
-                statistics.factorisations,
-                significant(seconds, 3)
-            );
-            let mut table = Table::new(["channel", "unit", "peak", "max |Δ|", "max |Δ|/peak", "at t [s]"]);
-            for d in &differences {
-                table.row(vec![
-                    channel(d).name.clone(),
-                    channel(d).unit.to_owned(),
-                    significant(d.peak, 4),
-                    significant(d.max_abs, 3),
-                    significant(d.max_relative, 3),
-                    significant(d.time, 6),
-                ]);
-            }
-            table.render(&mut out);
-            let _ = writeln!(
-                out,
-                "\nlargest relative difference {} ({}) {} the tolerance {}: {}",
-                significant(max_relative, 3),
-                worst.map_or("—", |d| channel(d).name.as_str()),
-                if passed { "within" } else { "ABOVE" },
-                significant(request.tolerance, 3),
-                if passed { "the two routes agree" } else { "the two routes DISAGREE" }
-            );
-            if !passed && case.contact == ContactMode::OneSided && events.closed_form > 100 {
-                let _ = writeln!(
-                    out,
-                    "note: with {} contact events the stepper carries its local error from impact to impact; \
-                     rerun with a tighter --rk45-tolerance (e.g. 1e-12): the stepper's error falls with it, \
-                     a fault of the closed form would not",
-                    events.closed_form
-                );
-            }
-            out
-        }
+        Format::Json => json_text(&report),
+        Format::Csv => report.csv(),
+        Format::Text => report.text(),
     };
     Ok((Outcome::from(stdout), passed))
+}
+
+/// What `verify` reports, once: JSON is its serialisation, text and CSV
+/// are renderings of it. Fields in alphabetical order: the order of the
+/// JSON before it was typed, kept byte for byte.
+#[derive(Serialize)]
+struct VerifyReport<'a> {
+    channels: Vec<ChannelReport<'a>>,
+    contact: &'static str,
+    events: EventsReport,
+    max_abs_difference: f64,
+    max_relative_difference: f64,
+    method: String,
+    modal_condition_number: f64,
+    model: &'a str,
+    passed: bool,
+    samples: usize,
+    scenario: &'a str,
+    statistics: StatisticsReport,
+    tolerance: f64,
+    worst_channel: Option<&'a str>,
+    /// Whether contact events were compared (one-sided contact).
+    #[serde(skip)]
+    one_sided: bool,
+}
+
+#[derive(Serialize)]
+struct ChannelReport<'a> {
+    max_abs_difference: f64,
+    max_relative_difference: f64,
+    name: &'a str,
+    peak: f64,
+    time: f64,
+    unit: &'static str,
+}
+
+#[derive(Serialize)]
+struct EventsReport {
+    closed_form: usize,
+    first_difference: Option<f64>,
+    matched: bool,
+    max_time_difference: f64,
+    stepper: usize,
+}
+
+#[derive(Serialize)]
+struct StatisticsReport {
+    accepted_steps: u64,
+    evaluations: u64,
+    factorisations: u64,
+    rejected_steps: u64,
+    seconds: f64,
+}
+
+impl VerifyReport<'_> {
+    fn csv(&self) -> String {
+        let mut out = String::from("channel,unit,peak,max_abs_difference,max_relative_difference,time\n");
+        for c in &self.channels {
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{},{}",
+                crate::format::csv_field(c.name),
+                c.unit,
+                exact(c.peak),
+                exact(c.max_abs_difference),
+                exact(c.max_relative_difference),
+                exact(c.time)
+            );
+        }
+        out
+    }
+
+    fn text(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "verify: `{}` over `{}`, {} samples, {} contact: closed form against {}",
+            self.model, self.scenario, self.samples, self.contact, self.method
+        );
+        let events = &self.events;
+        if self.one_sided {
+            let _ = match events.first_difference {
+                None => writeln!(
+                    out,
+                    "contact events: {} on both routes, instants within {} s",
+                    events.closed_form,
+                    significant(events.max_time_difference, 3)
+                ),
+                Some(time) => writeln!(
+                    out,
+                    "contact events DIFFER: {} in the closed form, {} in the stepper; they part at t = {} s",
+                    events.closed_form,
+                    events.stepper,
+                    significant(time, 9)
+                ),
+            };
+        }
+        let statistics = &self.statistics;
+        let _ = writeln!(
+            out,
+            "stepper: {} steps accepted, {} rejected, {} evaluations, {} factorisations, {} s\n",
+            statistics.accepted_steps,
+            statistics.rejected_steps,
+            statistics.evaluations,
+            statistics.factorisations,
+            significant(statistics.seconds, 3)
+        );
+        let mut table = Table::new(["channel", "unit", "peak", "max |Δ|", "max |Δ|/peak", "at t [s]"]);
+        for c in &self.channels {
+            table.row(vec![
+                c.name.to_owned(),
+                c.unit.to_owned(),
+                significant(c.peak, 4),
+                significant(c.max_abs_difference, 3),
+                significant(c.max_relative_difference, 3),
+                significant(c.time, 6),
+            ]);
+        }
+        table.render(&mut out);
+        let _ = writeln!(
+            out,
+            "\nlargest relative difference {} ({}) {} the tolerance {}: {}",
+            significant(self.max_relative_difference, 3),
+            self.worst_channel.unwrap_or("—"),
+            if self.passed { "within" } else { "ABOVE" },
+            significant(self.tolerance, 3),
+            if self.passed { "the two routes agree" } else { "the two routes DISAGREE" }
+        );
+        if !self.passed && self.one_sided && events.closed_form > 100 {
+            let _ = writeln!(
+                out,
+                "note: with {} contact events the stepper carries its local error from impact to impact; \
+                 rerun with a tighter --rk45-tolerance (e.g. 1e-12): the stepper's error falls with it, \
+                 a fault of the closed form would not",
+                events.closed_form
+            );
+        }
+        out
+    }
 }
 
 /// What `converge` was asked.
