@@ -1,4 +1,5 @@
-//! The command line (design.md §6).
+//! The command line (the commands and their contract keys are listed in the
+//! README's command table).
 
 use std::path::PathBuf;
 

@@ -47,7 +47,7 @@ fn worst(residues: &[ModeResidue]) -> Option<f64> {
 fn residues_text(out: &mut String, residues: &[ModeResidue]) {
     let _ = writeln!(
         out,
-        "\nConvolution coefficients L_k (design.md §1 step 4): Cramer's rule, adj(Nλ_k + K_n) / (det N · p'(λ_k)) at\n\
+        "\nConvolution coefficients L_k (docs/theory.md): Cramer's rule, adj(Nλ_k + K_n) / (det N · p'(λ_k)) at\n\
          the polynomial's roots, against the modal route's φ_k φ_kᵀ D⁻¹:\n"
     );
     let mut table = Table::new(["mode", "max |L_k|", "largest difference (relative)"]);

@@ -371,33 +371,52 @@ impl Summary<'_> {
             table.render(&mut out);
         }
         if !self.contact.is_empty() {
-            match self.contact_mode {
-                ContactMode::OneSided => self.one_sided_table(&mut out),
-                ContactMode::Linear => self.linear_table(&mut out),
-            }
+            self.wheel_table(&mut out);
         }
         out
     }
 
-    fn linear_table(&self, out: &mut String) {
+    /// The wheel table: the same first columns in both modes, then the
+    /// flights (one-sided) or the intervals of tension (linear).
+    fn wheel_table(&self, out: &mut String) {
+        let one_sided = self.contact_mode == ContactMode::OneSided;
         let _ = writeln!(
             out,
-            "\nWheel–rail forces (static + dynamic, compression positive; linear: wheels bonded):"
+            "{}",
+            if one_sided {
+                "\nWheel–rail contact (one-sided: static + dynamic force, compression positive):"
+            } else {
+                "\nWheel–rail forces (static + dynamic, compression positive; linear: wheels bonded):"
+            }
         );
-        let mut table =
-            Table::new(["wheel", "Q₀ [kN]", "Q_min [kN]", "at t [s]", "ΔQ/Q₀", "rail in tension"]);
+        let mut headers = vec!["wheel", "Q₀ [kN]", "Q_min [kN]", "at t [s]", "ΔQ/Q₀"];
+        if one_sided {
+            headers.extend(["flights", "in air [s]", "max rise [mm]", "at t [s]"]);
+        } else {
+            headers.push("rail in tension");
+        }
+        let mut table = Table::new(headers);
         for wheel in self.contact {
-            table.row(vec![
+            let mut cells = vec![
                 self.wheel_name(wheel).to_owned(),
                 significant(wheel.static_force / 1e3, 5),
                 significant(wheel.minimum_force / 1e3, 5),
                 significant(wheel.time_of_minimum, 6),
                 wheel.unloading_ratio.map_or("—".to_owned(), |ratio| format!("{ratio:.3}")),
                 losses_text(wheel),
-            ]);
+            ];
+            if one_sided {
+                let rise = wheel.largest_rise();
+                cells.extend([
+                    if wheel.losses.is_empty() { "0".to_owned() } else { significant(wheel.time_lost(), 4) },
+                    rise.map_or("—".to_owned(), |(rise, _)| significant(rise * 1e3, 4)),
+                    rise.map_or("—".to_owned(), |(_, time)| significant(time, 6)),
+                ]);
+            }
+            table.row(cells);
         }
         table.render(out);
-        if let Some((wheel, start)) = self.first_tension() {
+        if let (false, Some((wheel, start))) = (one_sided, self.first_tension()) {
             let _ = writeln!(
                 out,
                 "\nwarning: the rail pulls wheel `{wheel}` down from t = {} s: a real wheel lifts there, and the \
@@ -413,37 +432,6 @@ impl Summary<'_> {
             .iter()
             .filter_map(|wheel| wheel.losses.first().map(|loss| (self.wheel_name(wheel), loss.start)))
             .min_by(|a, b| a.1.total_cmp(&b.1))
-    }
-
-    fn one_sided_table(&self, out: &mut String) {
-        let _ =
-            writeln!(out, "\nWheel–rail contact (one-sided: static + dynamic force, compression positive):");
-        let mut table = Table::new([
-            "wheel",
-            "Q₀ [kN]",
-            "Q_min [kN]",
-            "at t [s]",
-            "ΔQ/Q₀",
-            "flights",
-            "in air [s]",
-            "max rise [mm]",
-            "at t [s]",
-        ]);
-        for wheel in self.contact {
-            let rise = wheel.largest_rise();
-            table.row(vec![
-                self.wheel_name(wheel).to_owned(),
-                significant(wheel.static_force / 1e3, 5),
-                significant(wheel.minimum_force / 1e3, 5),
-                significant(wheel.time_of_minimum, 6),
-                wheel.unloading_ratio.map_or("—".to_owned(), |ratio| format!("{ratio:.3}")),
-                losses_text(wheel),
-                if wheel.losses.is_empty() { "0".to_owned() } else { significant(wheel.time_lost(), 4) },
-                rise.map_or("—".to_owned(), |(rise, _)| significant(rise * 1e3, 4)),
-                rise.map_or("—".to_owned(), |(_, time)| significant(time, 6)),
-            ]);
-        }
-        table.render(out);
     }
 
     fn json(&self, chosen: &[Channel], peaks: Option<&[Extremes]>) -> Value {

@@ -302,7 +302,7 @@ pub(crate) fn run_polynomial(
         MatrixFormat::Json => json_text(&json!({
             "model": model.name,
             // Not `coefficients`: that key of `polynomial` is the monic
-            // det(Mλ + K)/det M (design.md §6), which is not a polynomial
+            // det(Mλ + K)/det M (the contract's normalisation, README), which is not a polynomial
             // in the symbols.
             "determinant_coefficients": plain_all(&polynomial.coefficients),
             "normalised_coefficients": plain_all(&polynomial.normalised),

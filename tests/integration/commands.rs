@@ -1,4 +1,4 @@
-//! The commands' outputs on fixtures: the contract keys of design.md §6, and
+//! The commands' outputs on fixtures: the contract keys of the README's command table, and
 //! the printed numbers against the library's.
 
 use railmodal_assembly::{System, static_equilibrium};

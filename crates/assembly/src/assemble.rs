@@ -1,7 +1,7 @@
 //! The equations of motion `M q'' + B q' + K q = Ke h(t) + Be h'(t) + g`,
 //! assembled once for any [`Scalar`].
 //!
-//! Lagrange's equations with the kinetic energy of design.md §3 give M; each
+//! Lagrange's equations with the kinetic energy of docs/format.md ("Conventions") give M; each
 //! link contributes `½ k δ²` to the potential energy and `½ b δ'²` to the
 //! dissipation function, where `δ = G q − h` is its deflection and G the row
 //! that maps the DOFs to the relative vertical motion of its two ends. So
@@ -46,7 +46,7 @@ fn dof_index(model: &Model, body: usize, kind: DofKind) -> Option<usize> {
 }
 
 /// The row that maps q to the vertical displacement of plan point (x, y) of
-/// body `body`: `u = w + (y − Y) φx − (x − X) φy` (design.md §3).
+/// body `body`: `u = w + (y − Y) φx − (x − X) φy` (docs/format.md, "Conventions").
 pub fn point_row<Q: Quantities>(
     model: &Model,
     quantities: &Q,

@@ -7,7 +7,7 @@
 //! `Jx_<body>`, `Jy_<body>`, `Dxy_<body>`, `X_<body>`, `Y_<body>`,
 //! `Z_<body>` (each non-identifier character of the body name replaced by
 //! `_`). Each derived symbol has a definition in parameters, numbers and
-//! other derived symbols (the parallel-axis theorem of design.md §4).
+//! other derived symbols (the parallel-axis theorem, docs/format.md "Loads").
 //! Numbers written in the file stay numbers.
 
 use std::collections::{BTreeMap, BTreeSet};

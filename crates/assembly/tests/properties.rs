@@ -25,7 +25,7 @@ fn dof(model: &Model, q: &[f64], body: usize, kind: DofKind) -> f64 {
 }
 
 /// Vertical displacement of plan point (x, y) of `body`, written out from
-/// design.md §3 without the assembly's rows.
+/// docs/format.md ("Conventions") without the assembly's rows.
 fn displacement(model: &Model, q: &[f64], body: usize, x: f64, y: f64) -> f64 {
     let [cx, cy, _] = model.bodies[body].mass_properties.centre_of_mass;
     dof(model, q, body, DofKind::Bounce) + (y - cy) * dof(model, q, body, DofKind::Roll)
@@ -82,7 +82,7 @@ proptest! {
         prop_assert!(system.assembled.damping.is_symmetric());
         prop_assert!(system.mass.llt(Side::Lower).is_ok(), "M not positive definite");
 
-        // Kinetic energy, design.md §3.
+        // Kinetic energy, docs/format.md ("Conventions").
         let mut kinetic = 0.0;
         let mut kinetic_size = 0.0;
         for (index, body) in model.bodies.iter().enumerate() {

@@ -86,11 +86,6 @@ impl<'a> Regime<'a> {
         Regime { flying: vec![false; wheels], basis: Cow::Borrowed(basis), relaxation: vec![None; wheels] }
     }
 
-    /// The number of wheels in the air.
-    pub fn flying_count(&self) -> usize {
-        self.flying.iter().filter(|&&flying| flying).count()
-    }
-
     /// The row of a flying wheel's force, deflection or rise.
     pub(crate) fn flying_row(
         &self,

@@ -181,20 +181,24 @@ fn extremes_of(instants: &[Instant], series: &[Vec<f64>]) -> Vec<Extremes> {
 /// If a channel of `forces` is not a link's force.
 pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -> Vec<WheelContact> {
     if trajectory.contact() == ContactMode::OneSided {
-        let flown: Vec<bool> =
-            forces.iter().map(|channel| !flights(trajectory, channel, grid).is_empty()).collect();
-        if flown.iter().any(|&flown| flown) {
-            let grounded: Vec<Channel> =
-                forces.iter().zip(&flown).filter(|(_, flown)| !**flown).map(|(c, _)| c.clone()).collect();
+        let flown: Vec<Vec<(f64, f64, bool)>> =
+            forces.iter().map(|channel| flights(trajectory, channel, grid)).collect();
+        if flown.iter().any(|list| !list.is_empty()) {
+            let grounded: Vec<Channel> = forces
+                .iter()
+                .zip(&flown)
+                .filter(|(_, list)| list.is_empty())
+                .map(|(c, _)| c.clone())
+                .collect();
             let mut grounded = bonded_contact(trajectory, grid, &grounded).into_iter();
             return forces
                 .iter()
-                .zip(&flown)
-                .map(|(channel, &flown)| {
-                    if flown {
-                        one_sided_contact(trajectory, grid, channel)
-                    } else {
+                .zip(flown)
+                .map(|(channel, list)| {
+                    if list.is_empty() {
                         grounded.next().unwrap_or_else(|| unreachable!("one summary per grounded wheel"))
+                    } else {
+                        one_sided_contact(trajectory, channel, list)
                     }
                 })
                 .collect();
@@ -241,7 +245,11 @@ fn flights(trajectory: &Trajectory<'_>, channel: &Channel, grid: Grid) -> Vec<(f
 
 /// The summary of a wheel that flies: its flights, each with its largest
 /// rise.
-fn one_sided_contact(trajectory: &Trajectory<'_>, grid: Grid, channel: &Channel) -> WheelContact {
+fn one_sided_contact(
+    trajectory: &Trajectory<'_>,
+    channel: &Channel,
+    flights: Vec<(f64, f64, bool)>,
+) -> WheelContact {
     let rise = Channel {
         name: String::new(),
         measure: Measure::Rise,
@@ -260,7 +268,7 @@ fn one_sided_contact(trajectory: &Trajectory<'_>, grid: Grid, channel: &Channel)
         .iter()
         .flat_map(|regime| regime.basis.eigenvalues.iter().map(|lambda| lambda.norm()))
         .fold(1e-9, f64::max);
-    let losses: Vec<ContactLoss> = flights(trajectory, channel, grid)
+    let losses: Vec<ContactLoss> = flights
         .into_iter()
         .map(|(start, end, open)| {
             let pieces = (((end - start) * fastest / 0.6).ceil() as usize).clamp(8, 100_000);

@@ -1,5 +1,5 @@
 //! The frequency polynomial of the source, `det(M λ + K)` with λ = p²
-//! (design.md §1, step 3), by two independent routes, and its roots.
+//! (docs/theory.md, "The frequency polynomial"), by two independent routes, and its roots.
 
 use faer::Mat;
 use faer::c64;

@@ -1,5 +1,5 @@
-//! The source's Laplace route to the convolution coefficients (design.md
-//! §1, step 4): `q_j(t) = Σ_i Σ_k L_ji,k / ω_k ∫ F_i(τ) sin ω_k (t − τ) dτ`
+//! The source's Laplace route to the convolution coefficients (the
+//! source's step 4, docs/theory.md): `q_j(t) = Σ_i Σ_k L_ji,k / ω_k ∫ F_i(τ) sin ω_k (t − τ) dτ`
 //! with F = D Q the normalised force. By Cramer's rule the transfer matrix
 //! is `adj(N λ + K_n) / det(N λ + K_n)`, N = E + S, K_n = D K, λ = p²; its
 //! partial fractions over the simple poles λ_k = −ω_k² give

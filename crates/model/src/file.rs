@@ -1,4 +1,4 @@
-//! The model and scenario files exactly as written (design.md §4–§5): serde
+//! The model and scenario files exactly as written (docs/format.md): serde
 //! types that mirror the RON text, before names are resolved and values
 //! checked. [`crate::Model`] and [`crate::Scenario`] are the validated forms.
 //!

@@ -1,6 +1,6 @@
 //! # railmodal-model
 //!
-//! The model and scenario files of railmodal (design.md §4–§5): vehicles as
+//! The model and scenario files of railmodal (docs/format.md): vehicles as
 //! rigid plates on vertical springs and dampers, and runs over rail
 //! profiles.
 //!

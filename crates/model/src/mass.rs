@@ -1,4 +1,4 @@
-//! Mass properties of a base body with loads (design.md §4).
+//! Mass properties of a base body with loads (docs/format.md, "Loads").
 
 /// Mass, centre of mass and inertia of a rigid body about its own centre of
 /// mass, in the vehicle frame.

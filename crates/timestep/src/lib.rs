@@ -13,7 +13,7 @@
 //!
 //! Both start at rest in static equilibrium on the heights at t = 0
 //! (`K q = Ke h(0)`), apply the impulse rule at every jump of a rail height
-//! (the velocities jump by `M⁻¹ Be Δh`, design.md §7), and return the same
+//! (the velocities jump by `M⁻¹ Be Δh`, docs/theory.md), and return the same
 //! `railmodal_response::Response` as the closed form, with
 //! [`Statistics`].
 //!

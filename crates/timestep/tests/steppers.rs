@@ -156,7 +156,7 @@ fn bad_parameters_are_errors_not_panics() {
     }
 }
 
-/// design.md §2: the stepper shares nothing with the modal route. Its
+/// docs/ARCHITECTURE.md (`crates/timestep`): the stepper shares nothing with the modal route. Its
 /// manifest may not name the modal or closed-form crates, and the
 /// closed-form crate may not name the stepper.
 #[test]
