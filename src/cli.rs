@@ -214,7 +214,7 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
         tolerance: f64,
         /// RK45's own error tolerance per step.
-        #[arg(long, default_value_t = crate::commands::verify::DEFAULT_RK45_TOLERANCE, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = railmodal_report::DEFAULT_RK45_TOLERANCE, allow_negative_numbers = true)]
         rk45_tolerance: f64,
         /// Newmark's step, s (default a fortieth of the scenario's step).
         #[arg(long, allow_negative_numbers = true)]
@@ -392,15 +392,6 @@ pub(crate) enum StepperMethod {
     Rk45,
     /// Newmark average acceleration, fixed step.
     Newmark,
-}
-
-impl StepperMethod {
-    pub(crate) fn name(self) -> &'static str {
-        match self {
-            StepperMethod::Rk45 => "rk45",
-            StepperMethod::Newmark => "newmark",
-        }
-    }
 }
 
 /// Output formats of `respond`.

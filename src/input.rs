@@ -1,12 +1,10 @@
 //! Reading model and scenario files, and the errors the CLI reports.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use railmodal_assembly::AssemblyError;
 use railmodal_model::{Model, ModelErrors, Scenario};
-
-use crate::diagnostic;
+use railmodal_report::{ReportError, diagnostic};
 
 /// Why a command failed. Every variant is the user's input at fault and
 /// exits with status 2.
@@ -38,21 +36,7 @@ impl Failure {
             Failure::Read { path, error } => {
                 format!("error: cannot read `{}`: {}\n", path.display(), io_reason(error))
             }
-            Failure::Invalid { text, errors } => {
-                let mut out = String::new();
-                for error in &errors.0 {
-                    out.push_str(&diagnostic::model_error(error, text));
-                    out.push('\n');
-                }
-                let file = errors.0.first().map_or("", |error| error.file.as_str());
-                let count = errors.0.len();
-                let _ = writeln!(
-                    out,
-                    "error: `{file}` is not valid: {count} problem{}",
-                    if count == 1 { "" } else { "s" }
-                );
-                out
-            }
+            Failure::Invalid { text, errors } => diagnostic::model_errors(errors, text),
             Failure::Numerical { file, text, error } => {
                 let help = match error {
                     AssemblyError::UnheldDof { .. } | AssemblyError::SingularStiffness { .. } => Some(
@@ -115,6 +99,15 @@ impl Failure {
     }
 }
 
+/// A fault of the request found before any file is read (only
+/// [`ReportError::Request`] can be).
+pub(crate) fn request_failure(error: ReportError) -> Failure {
+    match error {
+        ReportError::Request { message, help } => Failure::Argument { message, help },
+        error => Failure::Argument { message: error.to_string(), help: None },
+    }
+}
+
 /// The OS error without the "(os error 2)" suffix.
 pub(crate) fn io_reason(error: &std::io::Error) -> String {
     let text = error.to_string();
@@ -135,6 +128,20 @@ impl LoadedModel {
     /// A modal failure of this model.
     pub(crate) fn modal_failure(&self, error: railmodal_modal::ModalError) -> Failure {
         Failure::Modal { file: self.file.clone(), error }
+    }
+
+    /// A report's failure on this model, as the diagnostic it calls for.
+    pub(crate) fn report_failure(&self, error: ReportError) -> Failure {
+        match error {
+            ReportError::Assembly(error) => self.failure(error),
+            ReportError::Modal(error) => self.modal_failure(error),
+            ReportError::Response(error) => Failure::Response { file: self.file.clone(), error },
+            ReportError::Stepper(error) => Failure::Stepper { file: self.file.clone(), error },
+            ReportError::Request { message, help } => Failure::Argument { message, help },
+            // `ReportError` is non-exhaustive: a new variant is reported
+            // plainly until it has a diagnostic of its own.
+            error => Failure::Argument { message: error.to_string(), help: None },
+        }
     }
 
     /// A numerical failure of this model, located at the body it is about.

@@ -4,7 +4,6 @@
 
 mod cli;
 mod commands;
-mod diagnostic;
 mod format;
 mod input;
 mod output;
@@ -49,21 +48,24 @@ fn main() -> ExitCode {
         }
         Command::Modes { model, plot, format } => commands::modes::run(model, plot.as_deref(), *format),
         Command::Polynomial { model, residues, symbolic, symbols, budget, format } => if *symbolic {
-            let request =
-                commands::symbolic::Request { symbols: symbols.clone(), normalised: false, budget: *budget };
+            let request = railmodal_report::SymbolicRequest {
+                symbols: symbols.clone(),
+                normalised: false,
+                budget: *budget,
+            };
             commands::symbolic::run_polynomial(model, &request, *format)
         } else {
             numeric_format(*format).and_then(|format| commands::polynomial::run(model, *residues, format))
         }
         .map(Outcome::from),
         Command::Frf { model, input, track, speed, output, from, to, points, log, plot, format } => {
-            let grid = commands::frf::Grid { from: *from, to: *to, points: *points, log: *log };
+            let grid = railmodal_report::FrequencyGrid { from: *from, to: *to, points: *points, log: *log };
             // clap requires exactly one of --input and --track, and --speed
             // with --track.
             match (input, track, speed) {
-                (Some(input), None, None) => Ok(commands::frf::Source::Link(input)),
+                (Some(input), None, None) => Ok(railmodal_report::FrfSource::Link(input.clone())),
                 (None, Some(track), Some(speed)) => {
-                    Ok(commands::frf::Source::Track { track: *track, speed: *speed })
+                    Ok(railmodal_report::FrfSource::Track { track: track.input(), speed: *speed })
                 }
                 _ => Err(input::Failure::Argument {
                     message: "frf needs either --input LINK or --track MODE --speed V".to_owned(),
@@ -130,7 +132,7 @@ fn main() -> ExitCode {
             commands::sweep::run(model, parameter, &range, *shard, files, *format)
         }
         Command::Matrices { model, symbolic, normalised, symbols, format } => if *symbolic {
-            let request = commands::symbolic::Request {
+            let request = railmodal_report::SymbolicRequest {
                 symbols: symbols.clone(),
                 normalised: *normalised,
                 budget: railmodal_assembly::TERM_BUDGET,

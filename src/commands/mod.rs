@@ -20,14 +20,6 @@ pub(crate) fn readable_unit(kind: DofKind) -> (String, f64) {
     (format!("m{}", kind.unit()), 1e3)
 }
 
-/// What a link's lower end is attached to, for tables and JSON.
-pub(crate) fn lower_name(model: &railmodal_model::Model, lower: railmodal_model::LinkEnd) -> String {
-    match lower {
-        railmodal_model::LinkEnd::Body(body) => model.bodies[body].name.clone(),
-        railmodal_model::LinkEnd::Rail(rail) => format!("{rail} rail"),
-    }
-}
-
 /// Pretty JSON with a final newline.
 pub(crate) fn json_text(value: &impl serde::Serialize) -> String {
     let mut text = serde_json::to_string_pretty(value).unwrap_or_else(|error| panic!("JSON output: {error}"));

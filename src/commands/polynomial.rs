@@ -4,11 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use railmodal_assembly::System;
-use railmodal_modal::{
-    FrequencyPolynomial, ModeResidue, Modes, frequency_polynomial, residues, undamped_modes,
-};
-use serde_json::json;
+use railmodal_report::{PolynomialReport, ResiduesReport};
 
 use crate::cli::Format;
 use crate::commands::json_text;
@@ -17,89 +13,55 @@ use crate::input::{self, Failure};
 
 pub(crate) fn run(path: &Path, with_residues: bool, format: Format) -> Result<String, Failure> {
     let loaded = input::model(path)?;
-    let system = System::new(&loaded.model);
-    let modes = undamped_modes(&system).map_err(|error| loaded.modal_failure(error))?;
-    let polynomial = frequency_polynomial(&system, &modes).map_err(|error| loaded.modal_failure(error))?;
-    let residues = with_residues.then(|| residues(&system, &modes, &polynomial));
+    let report =
+        PolynomialReport::new(&loaded.model, with_residues).map_err(|error| loaded.report_failure(error))?;
     Ok(match format {
         Format::Text => {
-            let mut out = text(&loaded.model.name, &modes, &polynomial);
-            if let Some(residues) = &residues {
+            let mut out = text(&report);
+            if let Some(residues) = &report.residues {
                 residues_text(&mut out, residues);
             }
             out
         }
-        Format::Json => {
-            let mut value = json(&loaded.model.name, &modes, &polynomial);
-            if let (Some(residues), Some(object)) = (&residues, value.as_object_mut()) {
-                object.insert("residues".to_owned(), residues_json(residues));
-            }
-            json_text(&value)
-        }
-        Format::Csv => csv(&modes, &polynomial, residues.as_deref()),
+        Format::Json => json_text(&report),
+        Format::Csv => csv(&report),
     })
 }
 
-fn worst(residues: &[ModeResidue]) -> Option<f64> {
-    residues.iter().filter_map(|r| r.difference).reduce(f64::max)
-}
-
-fn residues_text(out: &mut String, residues: &[ModeResidue]) {
+fn residues_text(out: &mut String, residues: &ResiduesReport) {
     let _ = writeln!(
         out,
         "\nConvolution coefficients L_k (docs/theory.md): Cramer's rule, adj(Nλ_k + K_n) / (det N · p'(λ_k)) at\n\
          the polynomial's roots, against the modal route's φ_k φ_kᵀ D⁻¹:\n"
     );
     let mut table = Table::new(["mode", "max |L_k|", "largest difference (relative)"]);
-    for residue in residues {
-        let scale = (0..residue.modal.nrows())
-            .flat_map(|j| (0..residue.modal.ncols()).map(move |i| (j, i)))
-            .map(|(j, i)| residue.modal[(j, i)].abs())
-            .fold(0.0, f64::max);
+    for residue in &residues.modes {
+        let scale = residue.modal.iter().flatten().map(|value| value.abs()).fold(0.0, f64::max);
         table.row(vec![
             residue.mode.to_string(),
             significant(scale, 5),
             residue
-                .difference
+                .relative_difference
                 .map_or_else(|| "repeated root: not by Cramer's rule".to_owned(), |d| format!("{d:.1e}")),
         ]);
     }
     table.render(out);
-    if let Some(worst) = worst(residues) {
+    if let Some(worst) = residues.worst_relative_difference {
         let _ = writeln!(out, "\nLargest difference between the routes: {worst:.1e}.");
     }
 }
 
-fn matrix_json(matrix: &faer::Mat<f64>) -> serde_json::Value {
-    json!(
-        (0..matrix.nrows())
-            .map(|j| (0..matrix.ncols()).map(|i| matrix[(j, i)]).collect::<Vec<_>>())
-            .collect::<Vec<_>>()
-    )
-}
-
-fn residues_json(residues: &[ModeResidue]) -> serde_json::Value {
-    json!({
-        "worst_relative_difference": worst(residues),
-        "modes": residues.iter().map(|r| json!({
-            "mode": r.mode,
-            "relative_difference": r.difference,
-            "laplace": r.laplace.as_ref().map(matrix_json),
-            "modal": matrix_json(&r.modal),
-        })).collect::<Vec<_>>(),
-    })
-}
-
-fn text(name: &str, modes: &Modes, polynomial: &FrequencyPolynomial) -> String {
+fn text(report: &PolynomialReport) -> String {
     let mut out = String::new();
-    let n = modes.len();
+    let n = report.eigen_omega_rad_s.len();
+    let name = &report.model;
     let _ = writeln!(
         out,
         "Frequency polynomial of `{name}`: det(M λ + K) with λ = p² (a root λ = −ω² is a natural frequency)\n\
          monic: det(M λ + K) / det M = Π (λ + ωᵢ²); source's normalisation: det((E+S) λ + D K) = monic · det(E+S),\n\
          det(E+S) = {} (the source's C_A), det M = {}\n",
-        significant(polynomial.normalised_mass_determinant, 10),
-        significant(polynomial.mass_determinant, 6),
+        significant(report.normalised_mass_determinant, 10),
+        significant(report.mass_determinant, 6),
     );
     let mut table = Table::new([
         "power of λ",
@@ -111,10 +73,10 @@ fn text(name: &str, modes: &Modes, polynomial: &FrequencyPolynomial) -> String {
     for k in (0..=n).rev() {
         table.row(vec![
             k.to_string(),
-            format!("{:.12e}", polynomial.monic[k]),
-            format!("{:.12e}", polynomial.monic_from_eigenvalues[k]),
-            format!("{:.1e}", polynomial.route_differences[k]),
-            format!("{:.12e}", polynomial.normalised[k]),
+            format!("{:.12e}", report.coefficients[k]),
+            format!("{:.12e}", report.coefficients_from_eigenvalues[k]),
+            format!("{:.1e}", report.route_relative_differences[k]),
+            format!("{:.12e}", report.normalised_coefficients[k]),
         ]);
     }
     table.render(&mut out);
@@ -123,7 +85,7 @@ fn text(name: &str, modes: &Modes, polynomial: &FrequencyPolynomial) -> String {
         "\n\"matrices\": L⁻¹KL⁻ᵀ (M = LLᵀ) made tridiagonal by Householder reflections, then the recurrence of its\n\
          leading minors, no eigen solve; \"eigenvalues\": Vieta from ωᵢ².\n\
          Roots of the matrix-route polynomial by Aberth–Ehrlich ({} iterations) against the eigen solver:\n",
-        polynomial.iterations
+        report.iterations
     );
     let mut roots = Table::new([
         "mode",
@@ -134,14 +96,14 @@ fn text(name: &str, modes: &Modes, polynomial: &FrequencyPolynomial) -> String {
         "Im λ / |λ|",
     ]);
     for k in 0..n {
-        let root = polynomial.roots[k];
+        let [re, im] = report.roots[k];
         roots.row(vec![
             (k + 1).to_string(),
-            format!("{:.12}", polynomial.roots_omega[k]),
-            format!("{:.12}", modes.omega[k]),
-            format!("{:.1e}", polynomial.root_errors[k]),
-            condition_text(polynomial.root_conditions[k]),
-            format!("{:.1e}", root.im.abs() / root.norm().max(f64::MIN_POSITIVE)),
+            format!("{:.12}", report.roots_omega_rad_s[k]),
+            format!("{:.12}", report.eigen_omega_rad_s[k]),
+            format!("{:.1e}", report.root_relative_errors[k]),
+            condition_text(report.root_condition_numbers[k]),
+            format!("{:.1e}", im.abs() / re.hypot(im).max(f64::MIN_POSITIVE)),
         ]);
     }
     roots.render(&mut out);
@@ -153,10 +115,10 @@ fn text(name: &str, modes: &Modes, polynomial: &FrequencyPolynomial) -> String {
     let _ = writeln!(
         out,
         "\nWorst relative root error {:.1e}; worst coefficient difference between the routes {:.1e}.",
-        polynomial.worst_root_error(),
-        polynomial.worst_route_difference()
+        report.worst_root_relative_error,
+        report.worst_route_difference()
     );
-    if polynomial.worst_root_error() > 1e-8 {
+    if report.worst_root_relative_error > 1e-8 {
         let _ = writeln!(
             out,
             "Repeated or nearly repeated frequencies make their roots ill-conditioned: a double root moves by √δ for a\n\
@@ -166,49 +128,33 @@ fn text(name: &str, modes: &Modes, polynomial: &FrequencyPolynomial) -> String {
     out
 }
 
-fn condition_text(kappa: f64) -> String {
-    if kappa.is_finite() { format!("{kappa:.1e}") } else { "∞".to_owned() }
-}
-
-fn json(name: &str, modes: &Modes, polynomial: &FrequencyPolynomial) -> serde_json::Value {
-    json!({
-        "model": name,
-        "coefficients": polynomial.monic,
-        "coefficients_from_eigenvalues": polynomial.monic_from_eigenvalues,
-        "route_relative_differences": polynomial.route_differences,
-        "normalised_coefficients": polynomial.normalised,
-        "normalised_mass_determinant": polynomial.normalised_mass_determinant,
-        "mass_determinant": polynomial.mass_determinant,
-        "roots": polynomial.roots.iter().map(|r| [r.re, r.im]).collect::<Vec<_>>(),
-        "roots_omega_rad_s": polynomial.roots_omega,
-        "eigen_omega_rad_s": modes.omega,
-        "root_relative_errors": polynomial.root_errors,
-        // A repeated root's κ is infinite: null in JSON.
-        "root_condition_numbers": polynomial.root_conditions.iter().map(|&kappa| kappa.is_finite().then_some(kappa)).collect::<Vec<_>>(),
-        "worst_root_relative_error": polynomial.worst_root_error(),
-        "iterations": polynomial.iterations,
-    })
+/// κ, or ∞ for a repeated root.
+fn condition_text(kappa: Option<f64>) -> String {
+    kappa.map_or_else(|| "∞".to_owned(), |kappa| format!("{kappa:.1e}"))
 }
 
 /// Long form, one value per row: `quantity,index,value`, the index being
 /// the power of λ for coefficients and the 1-based mode for roots.
-fn csv(modes: &Modes, polynomial: &FrequencyPolynomial, residues: Option<&[ModeResidue]>) -> String {
+fn csv(report: &PolynomialReport) -> String {
     let mut out = String::from("quantity,index,value\n");
     let mut rows = |quantity: &str, first: usize, values: &[f64]| {
         for (index, value) in values.iter().enumerate() {
             let _ = writeln!(out, "{quantity},{},{}", index + first, exact(*value));
         }
     };
-    rows("monic", 0, &polynomial.monic);
-    rows("monic_from_eigenvalues", 0, &polynomial.monic_from_eigenvalues);
-    rows("normalised", 0, &polynomial.normalised);
-    rows("root_omega_rad_s", 1, &polynomial.roots_omega);
-    rows("eigen_omega_rad_s", 1, &modes.omega);
-    rows("root_relative_error", 1, &polynomial.root_errors);
-    rows("root_condition_number", 1, &polynomial.root_conditions);
-    if let Some(residues) = residues {
-        for residue in residues {
-            let value = residue.difference.map_or_else(String::new, exact);
+    rows("monic", 0, &report.coefficients);
+    rows("monic_from_eigenvalues", 0, &report.coefficients_from_eigenvalues);
+    rows("normalised", 0, &report.normalised_coefficients);
+    rows("root_omega_rad_s", 1, &report.roots_omega_rad_s);
+    rows("eigen_omega_rad_s", 1, &report.eigen_omega_rad_s);
+    rows("root_relative_error", 1, &report.root_relative_errors);
+    // A repeated root's κ is infinite.
+    let conditions: Vec<f64> =
+        report.root_condition_numbers.iter().map(|kappa| kappa.unwrap_or(f64::INFINITY)).collect();
+    rows("root_condition_number", 1, &conditions);
+    if let Some(residues) = &report.residues {
+        for residue in &residues.modes {
+            let value = residue.relative_difference.map_or_else(String::new, exact);
             let _ = writeln!(out, "residue_relative_difference,{},{value}", residue.mode);
         }
     }

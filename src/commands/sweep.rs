@@ -5,8 +5,7 @@ use std::io::IsTerminal as _;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use railmodal_modal::{SweepRow, sweep, sweep_values};
-use serde_json::json;
+use railmodal_report::{SweepReport, SweepRequest};
 
 use crate::cli::{Shard, SweepFormat};
 use crate::commands::json_text;
@@ -21,9 +20,6 @@ pub(crate) struct Range {
     pub(crate) to: f64,
     pub(crate) steps: usize,
 }
-
-/// The most steps one sweep may have (each row is a few hundred bytes).
-const MAX_STEPS: usize = 100_000_000;
 
 /// A progress bar appears when a sweep has run this long.
 const PROGRESS_AFTER: Duration = Duration::from_secs(1);
@@ -45,29 +41,16 @@ pub(crate) fn run(
     format: SweepFormat,
 ) -> Result<Outcome, Failure> {
     let Files { plot, output: table } = files;
-    if !(range.from.is_finite() && range.to.is_finite()) {
-        return Err(Failure::Argument {
-            message: "--from and --to must be finite numbers".to_owned(),
-            help: None,
-        });
-    }
-    if range.steps == 0 || range.steps > MAX_STEPS {
-        return Err(Failure::Argument {
-            message: format!("--steps {} is out of range", range.steps),
-            help: Some(format!("give 1 to {MAX_STEPS} values")),
-        });
-    }
-    if range.steps == 1 && range.from != range.to {
-        return Err(Failure::Argument {
-            message: format!(
-                "--steps 1 gives one value, but --from {} and --to {} differ",
-                range.from, range.to
-            ),
-            help: Some(
-                "give 2 or more steps to sweep from --from to --to, or --to equal to --from".to_owned(),
-            ),
-        });
-    }
+    let shard = shard.unwrap_or(Shard { index: 1, count: 1 });
+    let request = SweepRequest {
+        parameter,
+        from: range.from,
+        to: range.to,
+        steps: range.steps,
+        shard: (shard.index, shard.count),
+    };
+    // The request's own faults first, before any file is read.
+    request.check().map_err(input::request_failure)?;
     if let Some(plot) = plot {
         output::check_plot_destination(plot)?;
     }
@@ -75,26 +58,12 @@ pub(crate) fn run(
         output::check_destination(path)?;
     }
     let loaded = input::model(path)?;
-    if loaded.model.parameter(parameter).is_none() {
-        let known: Vec<&str> = loaded.model.parameters.iter().map(|p| p.name.as_str()).collect();
-        return Err(Failure::Argument {
-            message: format!("--parameter `{parameter}` is not a parameter of `{}`", loaded.file),
-            help: Some(if known.is_empty() {
-                "the model defines no parameters: name the number to sweep in `parameters: { … }`".to_owned()
-            } else {
-                format!("the parameters are: {}", known.join(", "))
-            }),
-        });
-    }
-    let values = sweep_values(range.from, range.to, range.steps);
-    let shard = shard.unwrap_or(Shard { index: 1, count: 1 });
-    let slice = (shard.index - 1) * values.len() / shard.count..shard.index * values.len() / shard.count;
-
     let started = Instant::now();
     let mut bar: Option<indicatif::ProgressBar> = None;
-    let total = slice.len() as u64;
+    let total =
+        (shard.index * range.steps / shard.count - (shard.index - 1) * range.steps / shard.count) as u64;
     let interactive = std::io::stderr().is_terminal();
-    let rows = sweep(&loaded.model, parameter, &values, slice, |done| {
+    let report = SweepReport::new(&loaded.model, &loaded.file, &request, |done| {
         if !interactive {
             return;
         }
@@ -105,20 +74,22 @@ pub(crate) fn run(
             bar.set_position(done as u64);
         }
     })
-    .map_err(|error| Failure::Argument { message: format!("{}: {error}", loaded.file), help: None })?;
+    .map_err(|error| loaded.report_failure(error))?;
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
-    let modes = rows.first().map_or(0, |row| row.frequencies_hz.len());
     let mut files = Vec::new();
     if let Some(path) = plot {
         let panel = plot::LinePanel {
             title: format!("{}: natural frequencies against {parameter}", loaded.model.name),
             x: plot::parameter_axis(&loaded.model, parameter),
             y: plot::Axis::linear("natural frequency f", "Hz"),
-            series: (0..modes)
-                .map(|c| {
-                    let points = rows.iter().map(|row| (row.value, row.frequencies_hz[c])).collect();
+            series: report
+                .frequencies_hz
+                .iter()
+                .enumerate()
+                .map(|(c, curve)| {
+                    let points = report.values.iter().copied().zip(curve.iter().copied()).collect();
                     plot::Series::line(format!("mode {}", c + 1), points)
                 })
                 .collect(),
@@ -127,14 +98,8 @@ pub(crate) fn run(
         files.push((path.to_owned(), svg));
     }
     let stdout = match format {
-        SweepFormat::Csv => csv(parameter, modes, shard.index == 1, &rows),
-        SweepFormat::Json => json_text(&json!({
-            "model": loaded.model.name,
-            "parameter": parameter,
-            "shard": [shard.index, shard.count],
-            "values": rows.iter().map(|row| row.value).collect::<Vec<_>>(),
-            "frequencies_hz": (0..modes).map(|c| rows.iter().map(|row| row.frequencies_hz[c]).collect::<Vec<_>>()).collect::<Vec<_>>(),
-        })),
+        SweepFormat::Csv => csv(&report),
+        SweepFormat::Json => json_text(&report),
     };
     match table {
         Some(path) => {
@@ -145,19 +110,21 @@ pub(crate) fn run(
     }
 }
 
-fn csv(parameter: &str, modes: usize, header: bool, rows: &[SweepRow]) -> String {
+/// The contract's CSV: `NAME,mode1_hz,…`, the header on the first shard
+/// only, so that shards concatenate to the whole table.
+fn csv(report: &SweepReport) -> String {
     let mut out = String::new();
-    if header {
-        out.push_str(&csv_field(parameter));
-        for mode in 1..=modes {
+    if report.shard[0] == 1 {
+        out.push_str(&csv_field(&report.parameter));
+        for mode in 1..=report.frequencies_hz.len() {
             let _ = write!(out, ",mode{mode}_hz");
         }
         out.push('\n');
     }
-    for row in rows {
-        out.push_str(&exact(row.value));
-        for f in &row.frequencies_hz {
-            let _ = write!(out, ",{}", exact(*f));
+    for (row, value) in report.values.iter().enumerate() {
+        out.push_str(&exact(*value));
+        for curve in &report.frequencies_hz {
+            let _ = write!(out, ",{}", exact(curve[row]));
         }
         out.push('\n');
     }

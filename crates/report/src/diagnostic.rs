@@ -1,4 +1,4 @@
-//! Turning errors into located diagnostics on standard error.
+//! Located diagnostics: the text a front end shows for a bad file.
 //!
 //! The format follows rustc's: the message, the file:line:column, the line
 //! of the file with the offending text underlined, and a help line saying
@@ -7,10 +7,10 @@
 
 use std::fmt::Write as _;
 
-use railmodal_model::{Location, ModelError, Warning};
+use railmodal_model::{Location, ModelError, ModelErrors, Warning};
 
 /// One located message about `text` (the file's contents).
-pub(crate) fn located(
+pub fn located(
     severity: &str,
     message: &str,
     file: &str,
@@ -48,14 +48,30 @@ pub(crate) fn located(
 }
 
 /// A model-crate error as a diagnostic.
-pub(crate) fn model_error(error: &ModelError, text: &str) -> String {
+pub fn model_error(error: &ModelError, text: &str) -> String {
     let help = error.problem.help();
     located("error", &error.problem.to_string(), &error.file, &error.location, text, help.as_deref())
 }
 
 /// A model-crate warning as a diagnostic.
-pub(crate) fn warning(warning: &Warning, text: &str) -> String {
+pub fn warning(warning: &Warning, text: &str) -> String {
     located("warning", &warning.message, &warning.file, &warning.location, text, None)
+}
+
+/// Every problem of a file that is not valid, each located, then one line
+/// counting them: what the command line prints and a Python `ModelError`
+/// says.
+pub fn model_errors(errors: &ModelErrors, text: &str) -> String {
+    let mut out = String::new();
+    for error in &errors.0 {
+        out.push_str(&model_error(error, text));
+        out.push('\n');
+    }
+    let file = errors.0.first().map_or("", |error| error.file.as_str());
+    let count = errors.0.len();
+    let _ =
+        writeln!(out, "error: `{file}` is not valid: {count} problem{}", if count == 1 { "" } else { "s" });
+    out
 }
 
 #[cfg(test)]

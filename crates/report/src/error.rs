@@ -1,0 +1,43 @@
+//! Why a report could not be built.
+
+use railmodal_assembly::AssemblyError;
+use railmodal_duhamel::DuhamelError;
+use railmodal_modal::ModalError;
+use railmodal_timestep::TimestepError;
+
+/// Why a report could not be built: a numerical refusal of the model (from
+/// the crate that found it), or a request that names something the model
+/// does not have or asks for something out of range.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ReportError {
+    /// The equations cannot be assembled or solved (a free motion, an
+    /// ill-conditioned stiffness); [`AssemblyError::body`] says which body.
+    #[error(transparent)]
+    Assembly(#[from] AssemblyError),
+    /// A modal solve failed.
+    #[error(transparent)]
+    Modal(#[from] ModalError),
+    /// The closed-form response cannot be computed.
+    #[error(transparent)]
+    Response(#[from] DuhamelError),
+    /// The numeric stepper failed.
+    #[error("the numeric stepper failed: {0}")]
+    Stepper(#[from] TimestepError),
+    /// The request itself is at fault: it names a channel, link or
+    /// parameter the model does not have, or a value out of range.
+    #[error("{message}")]
+    Request {
+        /// What is wrong, naming the offending value.
+        message: String,
+        /// What would be right, when there is something to say.
+        help: Option<String>,
+    },
+}
+
+impl ReportError {
+    /// A [`ReportError::Request`].
+    pub fn request(message: impl Into<String>, help: Option<String>) -> Self {
+        ReportError::Request { message: message.into(), help }
+    }
+}

@@ -1,0 +1,61 @@
+//! # railmodal-report
+//!
+//! What each railmodal analysis reports, as typed data built once from a
+//! model: the command line renders these reports as text, Markdown, LaTeX
+//! and CSV and serialises them as its JSON (so the JSON keys are a typed
+//! contract), and the Python package hands the same values to Python.
+//!
+//! - [`CheckReport`]: a valid model and scenario summarised (`check`);
+//! - [`StaticReport`]: static equilibrium (`static`);
+//! - [`FrfReport`]: the frequency response to a rail or a track (`frf`);
+//! - [`SweepReport`]: natural frequencies against a parameter (`sweep`);
+//! - [`MatricesReport`]: the equations of motion as numbers (`matrices`);
+//! - [`ModesReport`]: the natural-frequency table (`modes`);
+//! - [`PolynomialReport`]: the frequency polynomial (`polynomial`);
+//! - [`RespondReport`]: the closed-form time response and its
+//!   [`RunSummary`] (`respond`);
+//! - [`SymbolicMatricesReport`], [`SymbolicPolynomialReport`]: the same as
+//!   formulas of the parameters (`--symbolic`);
+//! - [`VerifyReport`], [`ConvergeReport`]: the closed form against the
+//!   numeric stepper (`verify`, `converge`);
+//! - [`diagnostic`]: located error messages in rustc's style, the text
+//!   every front end shows for a bad file.
+//!
+//! Architecture invariant: no front end's concerns here — no argument
+//! parsing, no files written, no process exit codes. A numerical refusal
+//! is a [`ReportError`], never a panic.
+
+#![deny(missing_docs)]
+
+mod check;
+pub mod diagnostic;
+mod error;
+mod frf;
+mod matrices;
+mod modes;
+mod polynomial;
+mod respond;
+mod statics;
+mod sweep;
+mod symbolic;
+mod verify;
+
+pub use check::{CheckBody, CheckInput, CheckLink, CheckQuantity, CheckReport, CheckScenario, CheckSensor};
+pub use error::ReportError;
+pub use frf::{FrequencyGrid, FrfReport, FrfSource, MAX_FREQUENCIES};
+pub use matrices::{MatricesReport, MatrixColumns, NamedMatrix};
+pub use modes::{DampedModeEntry, DominantDof, ModeEntry, ModesReport, NodalLineEntry};
+pub use polynomial::{PolynomialReport, ResidueEntry, ResiduesReport};
+pub use respond::{
+    ChannelExtremes, Flight, GROUPS, MAX_VALUES, RespondReport, RespondRequest, RunSummary, WheelSummary,
+    default_plot_channels, example_channels, limit_name, run_channels, select,
+};
+pub use statics::{StaticLink, StaticReport, StaticUnits, lower_name};
+pub use sweep::{MAX_STEPS, SweepReport, SweepRequest};
+pub use symbolic::{
+    SymbolicMatricesReport, SymbolicMatrix, SymbolicPolynomialReport, SymbolicRequest, plain_all,
+};
+pub use verify::{
+    ChannelCheck, ConvergeLevel, ConvergeReport, ConvergeRequest, DEFAULT_RK45_TOLERANCE, EventsReport,
+    MAX_SAMPLES, StatisticsReport, Stepper, VerifyReport, VerifyRequest,
+};

@@ -1,0 +1,482 @@
+//! What `respond` reports: the closed-form time response on the scenario's
+//! grid or at chosen instants, and the run's summary.
+
+use railmodal_assembly::{System, static_equilibrium};
+use railmodal_duhamel::{
+    BasisKind, Extremes, Grid, Instant, ModalBasis, Side, Trajectory, WheelContact, extremes, wheel_contact,
+};
+use railmodal_model::{Model, Scenario};
+use railmodal_response::{Channel, ContactMode, Measure, Response, Subject, channels, wheels};
+use serde::ser::{SerializeMap, SerializeStruct};
+use serde::{Serialize, Serializer};
+
+use crate::ReportError;
+
+/// The most values (samples × channels) one run holds in memory: 5·10⁷
+/// doubles are 400 MB (and their CSV text about 1 GB).
+pub const MAX_VALUES: usize = 50_000_000;
+
+/// The channel groups `outputs` accepts besides channel names.
+pub const GROUPS: [&str; 7] =
+    ["all", "displacement", "velocity", "acceleration", "deflection", "force", "rise"];
+
+/// What to compute.
+#[derive(Clone, Debug)]
+pub struct RespondRequest {
+    /// Channel names and groups ([`GROUPS`]), in the order wanted.
+    pub outputs: Vec<String>,
+    /// Whether wheels can lift.
+    pub contact: ContactMode,
+    /// Evaluate at these instants instead of the scenario's grid.
+    pub at: Option<Vec<Instant>>,
+    /// Add every chosen channel's extremes over the grid to the summary.
+    pub extremes: bool,
+    /// Compute the wheel-contact table (it costs refinements of the exact
+    /// response; skip it when nothing shows it).
+    pub wheel_contact: bool,
+    /// Also sample these channels on the grid (for a plot): `Some(None)`
+    /// for the default choice ([`default_plot_channels`]).
+    pub plot: Option<Option<Vec<String>>>,
+}
+
+/// A computed response and its summary. Serialised, this is `respond
+/// --format json`: `channels` (name, measure, unit, values), `limit` (with
+/// instants), `model`, `scenario`, `summary`, `t`.
+#[derive(Clone, Debug)]
+pub struct RespondReport {
+    /// The chosen channels at the grid's times or the instants asked for.
+    pub response: Response,
+    /// With instants: which limit each row is.
+    pub limits: Option<Vec<Side>>,
+    /// Whether the rows are the scenario's grid (not instants).
+    pub on_grid: bool,
+    /// The run's summary.
+    pub summary: RunSummary,
+    /// The channels sampled for a plot, when asked for.
+    pub plotted: Option<Response>,
+}
+
+/// A run's summary: the modal basis, wheel contact, and on request every
+/// channel's extremes. Serialised, this is `respond --summary --format
+/// json` (fields in alphabetical order, the order the keys always had).
+#[derive(Clone, Debug, Serialize)]
+pub struct RunSummary {
+    /// Breakpoints of the inputs and contact events within the grid.
+    pub breakpoints: usize,
+    /// `one-sided` or `linear`.
+    pub contact: &'static str,
+    /// Lift-offs and touchdowns within the grid.
+    pub contact_events: usize,
+    /// Each chosen channel's extremes over the grid, when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extremes: Option<Vec<ChannelExtremes>>,
+    /// Linear contact: the wheel the rail first pulls down (`null` if
+    /// none); absent for one-sided contact.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_tension_wheel: Option<Option<String>>,
+    /// Linear contact: the instant the rail first pulls a wheel down, after
+    /// which the model describes no real vehicle (`null` if never); absent
+    /// for one-sided contact.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub linear_model_valid_until: Option<Option<f64>>,
+    /// `undamped real modes` or `damped complex modes`.
+    pub modal_basis: &'static str,
+    /// κ₂ of the modal basis.
+    pub modal_condition_number: f64,
+    /// The model's name.
+    pub model: String,
+    /// Samples of the grid.
+    pub samples: usize,
+    /// The scenario's name.
+    pub scenario: String,
+    /// The grid's step, s.
+    pub step: f64,
+    /// Each rail link's contact summary (empty when not computed).
+    pub wheels: Vec<WheelSummary>,
+}
+
+/// A channel's extremes over the grid and both limits of every breakpoint.
+#[derive(Clone, Debug, Serialize)]
+pub struct ChannelExtremes {
+    /// The largest value.
+    pub maximum: f64,
+    /// Whether it is a left limit at a jump.
+    pub maximum_just_before: bool,
+    /// The smallest value.
+    pub minimum: f64,
+    /// Whether it is a left limit at a jump.
+    pub minimum_just_before: bool,
+    /// The channel's name.
+    pub name: String,
+    /// When the maximum occurs, s.
+    pub time_of_maximum: f64,
+    /// When the minimum occurs, s.
+    pub time_of_minimum: f64,
+    /// The channel's unit.
+    pub unit: &'static str,
+}
+
+/// One wheel's contact over the run.
+#[derive(Clone, Debug, Serialize)]
+pub struct WheelSummary {
+    /// Flights (one-sided) or intervals of tension (linear).
+    pub contact_lost: Vec<Flight>,
+    /// One-sided contact: the largest rise of any flight, m (0 if none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub largest_rise: Option<f64>,
+    /// The rail link's name.
+    pub link: String,
+    /// The smallest total force, N.
+    pub minimum_force: f64,
+    /// The static force Q₀, N.
+    pub static_force: f64,
+    /// One-sided contact: the total time in the air, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_in_air: Option<f64>,
+    /// When the smallest force occurs, s.
+    pub time_of_minimum: f64,
+    /// The largest ΔQ/Q₀ (`null` without static load).
+    pub unloading_ratio: Option<f64>,
+    /// When the largest rise occurs, s.
+    #[serde(skip)]
+    pub time_of_largest_rise: Option<f64>,
+}
+
+/// An interval in which a wheel is off the rail (or, linear, pulled).
+#[derive(Clone, Debug, Serialize)]
+pub struct Flight {
+    /// When it ends, s (the end of the record if it does not).
+    pub end: f64,
+    /// One-sided: the largest rise in the flight, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_rise: Option<f64>,
+    /// When it starts, s.
+    pub start: f64,
+    /// One-sided: when the largest rise occurs, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_of_max_rise: Option<f64>,
+    /// Whether the record ends before the interval does.
+    pub until_end_of_record: bool,
+}
+
+impl RunSummary {
+    /// The grid's last time, s.
+    pub fn end(&self) -> f64 {
+        Grid { step: self.step, count: self.samples }.end()
+    }
+}
+
+/// The channels named, in the order asked (a group's in catalogue order
+/// where the group is named), each once; `Err` with the first name that is
+/// neither a channel nor a group.
+pub fn select(all: &[Channel], names: &[String]) -> Result<Vec<Channel>, String> {
+    let mut chosen = vec![false; all.len()];
+    let mut order: Vec<usize> = Vec::new();
+    for name in names {
+        let name = name.trim();
+        let group = Measure::ALL.iter().find(|measure| measure.as_str() == name);
+        let mut found = false;
+        for (index, channel) in all.iter().enumerate() {
+            if name == "all" || group == Some(&channel.measure) || channel.name == name {
+                if !chosen[index] {
+                    order.push(index);
+                }
+                chosen[index] = true;
+                found = true;
+            }
+        }
+        if !found && !GROUPS.contains(&name) {
+            return Err(name.to_owned());
+        }
+    }
+    Ok(order.into_iter().map(|index| all[index].clone()).collect())
+}
+
+/// Example channel names of a model, for messages.
+pub fn example_channels(all: &[Channel]) -> Vec<String> {
+    all.iter()
+        .filter(|c| matches!(c.subject, Subject::Dof(0) | Subject::Sensor(0) | Subject::Link(0)))
+        .map(|c| c.name.clone())
+        .take(6)
+        .collect()
+}
+
+/// Every channel a run in `contact` mode has: the linear model's wheels
+/// never leave the rail, so it has no rise channels.
+pub fn run_channels(model: &Model, contact: ContactMode) -> Result<Vec<Channel>, ReportError> {
+    let system = System::new(model);
+    let statics = static_equilibrium(model, &system)?;
+    Ok(channels(model, &statics)
+        .into_iter()
+        .filter(|c| contact == ContactMode::OneSided || c.measure != Measure::Rise)
+        .collect())
+}
+
+/// Without named plot channels: the chosen DOF displacements, or else the
+/// first four chosen channels.
+pub fn default_plot_channels(chosen: &[Channel]) -> Vec<Channel> {
+    let displacements: Vec<Channel> = chosen
+        .iter()
+        .filter(|c| c.measure == Measure::Displacement && matches!(c.subject, Subject::Dof(_)))
+        .cloned()
+        .collect();
+    if displacements.is_empty() { chosen.iter().take(4).cloned().collect() } else { displacements }
+}
+
+fn unknown_channel(all: &[Channel], name: String, list: &str) -> ReportError {
+    ReportError::request(
+        format!("{list} `{name}` is neither a channel group nor a channel"),
+        Some(format!(
+            "groups: {}; channels are named like {}",
+            GROUPS.join(", "),
+            example_channels(all).join(", ")
+        )),
+    )
+}
+
+impl RespondReport {
+    /// The response of `model` to `scenario`.
+    pub fn new(model: &Model, scenario: &Scenario, request: &RespondRequest) -> Result<Self, ReportError> {
+        Self::with_names(model, scenario, request, ["--outputs", "--plot-channels"])
+    }
+
+    /// [`RespondReport::new`], naming the request's two channel lists as
+    /// the front end calls them in messages (`--outputs`, `outputs=`).
+    pub fn with_names(
+        model: &Model,
+        scenario: &Scenario,
+        request: &RespondRequest,
+        [outputs_name, plot_name]: [&str; 2],
+    ) -> Result<Self, ReportError> {
+        let system = System::new(model);
+        let statics = static_equilibrium(model, &system)?;
+        let all = run_channels(model, request.contact)?;
+        let chosen =
+            select(&all, &request.outputs).map_err(|name| unknown_channel(&all, name, outputs_name))?;
+        if chosen.is_empty() {
+            return Err(ReportError::request(
+                format!("{outputs_name} selects no channel"),
+                Some("this model has no sensors or links of the kind asked for".to_owned()),
+            ));
+        }
+        let plotted_channels = match &request.plot {
+            None => None,
+            Some(None) => Some(default_plot_channels(&chosen)),
+            Some(Some(names)) => {
+                Some(select(&all, names).map_err(|name| unknown_channel(&all, name, plot_name))?)
+            }
+        };
+        let grid = Grid { step: scenario.step, count: scenario.sample_count() };
+        let rows = request.at.as_ref().map_or(grid.count, Vec::len);
+        if rows.saturating_mul(chosen.len()) > MAX_VALUES {
+            return Err(ReportError::request(
+                format!(
+                    "{rows} samples × {} channels = {} values is more than one run holds ({MAX_VALUES})",
+                    chosen.len(),
+                    rows.saturating_mul(chosen.len())
+                ),
+                Some(format!(
+                    "choose fewer channels with {outputs_name}, or a larger `step` in the scenario"
+                )),
+            ));
+        }
+
+        let basis = ModalBasis::new(&system)?;
+        let end = request.at.iter().flatten().map(|instant| instant.time).fold(grid.end(), f64::max);
+        let signals = scenario.signals(model);
+        let trajectory = match request.contact {
+            ContactMode::Linear => Trajectory::new(&basis, &signals, end),
+            ContactMode::OneSided => {
+                Trajectory::one_sided(&basis, &system, &wheels(model, &statics), &signals, end)?
+            }
+        };
+        let response = match &request.at {
+            Some(instants) => trajectory.evaluate(instants, &chosen),
+            None => trajectory.sample(grid, &chosen),
+        };
+        let wheel_forces: Vec<Channel> = all
+            .iter()
+            .filter(|c| {
+                c.measure == Measure::Force
+                    && matches!(c.subject, Subject::Link(link) if model.links[link].rail().is_some())
+            })
+            .cloned()
+            .collect();
+        let contact =
+            if request.wheel_contact { wheel_contact(&trajectory, grid, &wheel_forces) } else { Vec::new() };
+        // Extremes over the grid whatever instants were asked for: they
+        // describe the run.
+        let peaks = request.extremes.then(|| match &request.at {
+            Some(_) => extremes(&trajectory, grid, &trajectory.sample(grid, &chosen)),
+            None => extremes(&trajectory, grid, &response),
+        });
+        let summary = RunSummary::new(RunFacts {
+            model,
+            scenario: &scenario.name,
+            contact_mode: request.contact,
+            grid,
+            basis: &basis,
+            events: trajectory.events().iter().filter(|event| event.time <= grid.end()).count(),
+            breakpoints: trajectory.breakpoints().filter(|&t| t <= grid.end()).count(),
+            contact: &contact,
+            peaks: peaks.as_deref().map(|peaks| (chosen.as_slice(), peaks)),
+        });
+        let plotted = plotted_channels.map(|channels| trajectory.sample(grid, &channels));
+        Ok(RespondReport {
+            response,
+            limits: request.at.as_ref().map(|instants| instants.iter().map(|i| i.side).collect()),
+            on_grid: request.at.is_none(),
+            summary,
+            plotted,
+        })
+    }
+}
+
+/// What a summary is made from.
+struct RunFacts<'a> {
+    model: &'a Model,
+    scenario: &'a str,
+    contact_mode: ContactMode,
+    grid: Grid,
+    basis: &'a ModalBasis,
+    events: usize,
+    breakpoints: usize,
+    contact: &'a [WheelContact],
+    peaks: Option<(&'a [Channel], &'a [Extremes])>,
+}
+
+impl RunSummary {
+    fn new(facts: RunFacts<'_>) -> Self {
+        let one_sided = facts.contact_mode == ContactMode::OneSided;
+        let wheels: Vec<WheelSummary> = facts
+            .contact
+            .iter()
+            .map(|wheel| {
+                let rise = wheel.largest_rise();
+                WheelSummary {
+                    contact_lost: wheel
+                        .losses
+                        .iter()
+                        .map(|loss| Flight {
+                            end: loss.end,
+                            max_rise: loss.max_rise.map(|(rise, _)| rise),
+                            start: loss.start,
+                            time_of_max_rise: loss.max_rise.map(|(_, time)| time),
+                            until_end_of_record: loss.open,
+                        })
+                        .collect(),
+                    largest_rise: one_sided.then(|| rise.map_or(0.0, |(rise, _)| rise)),
+                    link: facts.model.links[wheel.link].name.clone(),
+                    minimum_force: wheel.minimum_force,
+                    static_force: wheel.static_force,
+                    time_in_air: one_sided.then(|| wheel.time_lost()),
+                    time_of_minimum: wheel.time_of_minimum,
+                    unloading_ratio: wheel.unloading_ratio,
+                    time_of_largest_rise: rise.map(|(_, time)| time),
+                }
+            })
+            .collect();
+        // The linear model's validity, plainly: the first instant at which
+        // the rail would pull a wheel down, after which it is no vehicle's.
+        let first_tension = wheels
+            .iter()
+            .filter_map(|wheel| wheel.contact_lost.first().map(|loss| (wheel.link.clone(), loss.start)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        let (first_tension_wheel, linear_model_valid_until) = if one_sided {
+            (None, None)
+        } else {
+            (
+                Some(first_tension.as_ref().map(|(wheel, _)| wheel.clone())),
+                Some(first_tension.map(|(_, t)| t)),
+            )
+        };
+        RunSummary {
+            breakpoints: facts.breakpoints,
+            contact: facts.contact_mode.as_str(),
+            contact_events: facts.events,
+            extremes: facts.peaks.map(|(chosen, peaks)| {
+                chosen
+                    .iter()
+                    .zip(peaks)
+                    .map(|(channel, peak)| ChannelExtremes {
+                        maximum: peak.maximum,
+                        maximum_just_before: peak.maximum_before_jump,
+                        minimum: peak.minimum,
+                        minimum_just_before: peak.minimum_before_jump,
+                        name: channel.name.clone(),
+                        time_of_maximum: peak.time_of_maximum,
+                        time_of_minimum: peak.time_of_minimum,
+                        unit: channel.unit,
+                    })
+                    .collect()
+            }),
+            first_tension_wheel,
+            linear_model_valid_until,
+            modal_basis: match facts.basis.kind {
+                BasisKind::Undamped => "undamped real modes",
+                BasisKind::Damped => "damped complex modes",
+            },
+            modal_condition_number: facts.basis.condition,
+            model: facts.model.name.clone(),
+            samples: facts.grid.count,
+            scenario: facts.scenario.to_owned(),
+            step: facts.grid.step,
+            wheels,
+        }
+    }
+}
+
+/// `before` (the left limit) or `at`.
+pub fn limit_name(side: Side) -> &'static str {
+    match side {
+        Side::Before => "before",
+        Side::After => "at",
+    }
+}
+
+/// One channel's samples in the JSON.
+struct ChannelSeries<'a> {
+    channel: &'a Channel,
+    values: &'a [f64],
+}
+
+impl Serialize for ChannelSeries<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_struct("Channel", 4)?;
+        map.serialize_field("measure", self.channel.measure.as_str())?;
+        map.serialize_field("name", &self.channel.name)?;
+        map.serialize_field("unit", self.channel.unit)?;
+        map.serialize_field("values", self.values)?;
+        map.end()
+    }
+}
+
+/// The channels as a sequence, without copying their values.
+struct Series<'a>(&'a Response);
+
+impl Serialize for Series<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(
+            self.0
+                .channels
+                .iter()
+                .enumerate()
+                .map(|(c, channel)| ChannelSeries { channel, values: self.0.channel(c) }),
+        )
+    }
+}
+
+impl Serialize for RespondReport {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(None)?;
+        map.serialize_entry("channels", &Series(&self.response))?;
+        if let Some(limits) = &self.limits {
+            map.serialize_entry("limit", &limits.iter().map(|&side| limit_name(side)).collect::<Vec<_>>())?;
+        }
+        map.serialize_entry("model", &self.summary.model)?;
+        map.serialize_entry("scenario", &self.summary.scenario)?;
+        map.serialize_entry("summary", &self.summary)?;
+        map.serialize_entry("t", &self.response.times)?;
+        map.end()
+    }
+}

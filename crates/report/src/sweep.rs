@@ -1,0 +1,108 @@
+//! What `sweep` reports: natural frequencies against one parameter, modes
+//! tracked by shape across steps.
+
+use railmodal_modal::{sweep, sweep_values};
+use railmodal_model::Model;
+use serde::Serialize;
+
+use crate::ReportError;
+
+/// The most steps one sweep may have (each row is a few hundred bytes).
+pub const MAX_STEPS: usize = 100_000_000;
+
+/// The swept values and the slice of them to compute.
+#[derive(Clone, Copy, Debug)]
+pub struct SweepRequest<'a> {
+    /// The parameter to vary (a name in the model's `parameters`).
+    pub parameter: &'a str,
+    /// First value.
+    pub from: f64,
+    /// Last value.
+    pub to: f64,
+    /// Number of values, both ends included.
+    pub steps: usize,
+    /// Compute only slice `index` of `count` equal slices (1-based).
+    pub shard: (usize, usize),
+}
+
+/// Natural frequencies against a parameter. Serialised, this is `sweep
+/// --format json` (fields in alphabetical order, as the keys always were).
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepReport {
+    /// Per tracked mode (curve c starts as the c-th lowest mode at the
+    /// first step): its frequency at each value, Hz.
+    pub frequencies_hz: Vec<Vec<f64>>,
+    /// The model's name.
+    pub model: String,
+    /// The swept parameter.
+    pub parameter: String,
+    /// The slice computed, `[index, count]`.
+    pub shard: [usize; 2],
+    /// The parameter's values in this slice.
+    pub values: Vec<f64>,
+}
+
+impl SweepReport {
+    /// The sweep of `model`; `label` names the model in messages (its
+    /// file); `progress` is called with the number of steps done.
+    pub fn new(
+        model: &Model,
+        label: &str,
+        request: &SweepRequest<'_>,
+        progress: impl FnMut(usize),
+    ) -> Result<Self, ReportError> {
+        request.check()?;
+        let SweepRequest { parameter, steps, shard: (index, count), .. } = *request;
+        assert!(index >= 1 && index <= count, "shard {index}/{count}");
+        if model.parameter(parameter).is_none() {
+            let known: Vec<&str> = model.parameters.iter().map(|p| p.name.as_str()).collect();
+            return Err(ReportError::request(
+                format!("--parameter `{parameter}` is not a parameter of `{label}`"),
+                Some(if known.is_empty() {
+                    "the model defines no parameters: name the number to sweep in `parameters: { … }`"
+                        .to_owned()
+                } else {
+                    format!("the parameters are: {}", known.join(", "))
+                }),
+            ));
+        }
+        let values = sweep_values(request.from, request.to, steps);
+        let slice = (index - 1) * values.len() / count..index * values.len() / count;
+        let rows = sweep(model, parameter, &values, slice, progress)
+            .map_err(|error| ReportError::request(format!("{label}: {error}"), None))?;
+        let modes = rows.first().map_or(0, |row| row.frequencies_hz.len());
+        Ok(SweepReport {
+            frequencies_hz: (0..modes)
+                .map(|c| rows.iter().map(|row| row.frequencies_hz[c]).collect())
+                .collect(),
+            model: model.name.clone(),
+            parameter: parameter.to_owned(),
+            shard: [index, count],
+            values: rows.iter().map(|row| row.value).collect(),
+        })
+    }
+}
+
+impl SweepRequest<'_> {
+    /// Whether the range is one: finite ends, 1 to [`MAX_STEPS`] steps, one
+    /// step only from a value to itself.
+    pub fn check(&self) -> Result<(), ReportError> {
+        let SweepRequest { from, to, steps, .. } = *self;
+        if !(from.is_finite() && to.is_finite()) {
+            return Err(ReportError::request("--from and --to must be finite numbers", None));
+        }
+        if steps == 0 || steps > MAX_STEPS {
+            return Err(ReportError::request(
+                format!("--steps {steps} is out of range"),
+                Some(format!("give 1 to {MAX_STEPS} values")),
+            ));
+        }
+        if steps == 1 && from != to {
+            return Err(ReportError::request(
+                format!("--steps 1 gives one value, but --from {from} and --to {to} differ"),
+                Some("give 2 or more steps to sweep from --from to --to, or --to equal to --from".to_owned()),
+            ));
+        }
+        Ok(())
+    }
+}
