@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 
 /// Closed-form modal analysis of the vertical oscillation of asymmetric
 /// rail and road vehicles modelled as rigid plates on springs and dampers.
@@ -18,269 +18,309 @@ pub(crate) struct Cli {
 pub(crate) enum Command {
     /// Validate a model (and a scenario) and summarise it: DOFs, bodies with
     /// their combined mass properties, links, inputs, sensors.
-    Check {
-        /// The model file (RON).
-        model: PathBuf,
-        /// A scenario file (RON) to validate against the model.
-        scenario: Option<PathBuf>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = CheckFormat::Text)]
-        format: CheckFormat,
-    },
+    Check(CheckArgs),
     /// The natural-frequency table: undamped modes with their energy shares
     /// and a description, and the damped modes when the model has dampers.
-    Modes {
-        /// The model file (RON).
-        model: PathBuf,
-        /// Also draw the mode shapes (mass-weighted components per DOF) to this SVG file (written whole or not at all).
-        #[arg(long, value_name = "FILE.svg")]
-        plot: Option<PathBuf>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = TableFormat::Text)]
-        format: TableFormat,
-    },
+    Modes(ModesArgs),
     /// The frequency polynomial det(Mλ + K), λ = p², in both normalisations
     /// and by two routes, and its roots against the eigenvalues.
-    Polynomial {
-        /// The model file (RON).
-        model: PathBuf,
-        /// Also compute the source's convolution coefficients L_ji,k by
-        /// Cramer's rule (Laplace route) and compare them with the modal
-        /// route's φ_k φ_kᵀ D⁻¹.
-        #[arg(long)]
-        residues: bool,
-        /// The coefficients in closed form, as formulas of the parameters
-        /// and the derived body quantities (`m_<body>`, `Jx_<body>`, …).
-        #[arg(long)]
-        symbolic: bool,
-        /// With --symbolic: keep only these names symbolic (comma-separated);
-        /// every other quantity becomes its number.
-        #[arg(long, value_delimiter = ',', requires = "symbolic")]
-        symbols: Option<Vec<String>>,
-        /// With --symbolic: the most terms the expansion may hold at once.
-        #[arg(long, default_value_t = railmodal_assembly::TERM_BUDGET, requires = "symbolic")]
-        budget: usize,
-        /// Output format (latex with --symbolic only).
-        #[arg(long, value_enum, default_value_t = MatrixFormat::Text)]
-        format: MatrixFormat,
-    },
+    Polynomial(PolynomialArgs),
     /// Frequency response H(iω) from one rail link's height (--input) or
     /// from a harmonic track profile at a speed (--track, --speed) to one
     /// output: magnitude and phase over a frequency grid.
-    #[command(group(clap::ArgGroup::new("source").required(true).args(["input", "track"])))]
-    Frf {
-        /// The model file (RON).
-        model: PathBuf,
-        /// The rail link whose height is the input (or give --track).
-        #[arg(long, value_name = "LINK")]
-        input: Option<String>,
-        /// The input is a harmonic track profile of wavelength V/f under every
-        /// rail link, each wheel meeting it at its own plan x; phase relative to
-        /// the track under the vehicle origin (x = 0). Needs --speed.
-        #[arg(long, value_enum, requires = "speed")]
-        track: Option<Track>,
-        /// The vehicle's speed over the --track profile, m/s (> 0).
-        #[arg(
-            long,
-            value_name = "V",
-            requires = "track",
-            conflicts_with = "input",
-            allow_negative_numbers = true
-        )]
-        speed: Option<f64>,
-        /// The output, named as `respond` names its channels: a DOF
-        /// (`body.bounce`) or sensor, either with `:velocity` or
-        /// `:acceleration`; a link with `:deflection` or `:force` (dynamic
-        /// part; a link alone is its deflection).
-        #[arg(long)]
-        output: String,
-        /// Lowest frequency, Hz.
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-        from: f64,
-        /// Highest frequency, Hz.
-        #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
-        to: f64,
-        /// Number of frequencies, both ends included.
-        #[arg(long, default_value_t = 301)]
-        points: usize,
-        /// Space the frequencies logarithmically (then --from must be > 0).
-        #[arg(long)]
-        log: bool,
-        /// Also draw magnitude and phase against frequency to this SVG file (written whole or not at all).
-        #[arg(long, value_name = "FILE.svg")]
-        plot: Option<PathBuf>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = Format::Text)]
-        format: Format,
-    },
+    Frf(FrfArgs),
     /// Natural frequencies against one named parameter, modes tracked by
     /// shape across steps. CSV columns: NAME, mode1_hz … modeN_hz.
-    Sweep {
-        /// The model file (RON).
-        model: PathBuf,
-        /// The parameter to vary (a name in the model's `parameters`).
-        #[arg(long)]
-        parameter: String,
-        /// First value.
-        #[arg(long, allow_negative_numbers = true)]
-        from: f64,
-        /// Last value.
-        #[arg(long, allow_negative_numbers = true)]
-        to: f64,
-        /// Number of values, both ends included.
-        #[arg(long)]
-        steps: usize,
-        /// Compute only slice K of N equal slices (1-based, `K/N`); the
-        /// slices' CSV outputs, concatenated in order, are the whole table.
-        #[arg(long, value_parser = parse_shard)]
-        shard: Option<Shard>,
-        /// Also draw every mode's frequency against the parameter to this SVG file (written whole or not at all).
-        #[arg(long, value_name = "FILE.svg")]
-        plot: Option<PathBuf>,
-        /// Write the table to this file instead of standard output: whole or
-        /// not at all.
-        #[arg(long, value_name = "FILE")]
-        output: Option<PathBuf>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
-        format: SweepFormat,
-    },
+    Sweep(SweepArgs),
     /// The closed-form time response to the scenario's track: displacements,
     /// velocities and accelerations of every DOF and sensor, deflections and
     /// total forces of every link, exact at every jump; CSV columns `t`,
     /// then the channels (DOF displacements first, named as the DOFs). A
     /// summary with each wheel's smallest force and its flights (lift-off
     /// to touchdown, largest rise) goes to standard error.
-    Respond {
-        /// The model file (RON).
-        model: PathBuf,
-        /// The scenario file (RON).
-        scenario: PathBuf,
-        /// Channels to write (comma-separated): groups `all`, `displacement`,
-        /// `velocity`, `acceleration`, `deflection`, `force`, `rise`, or
-        /// channel names (`body.bounce`, `3L:acceleration`,
-        /// `primary-11L:force`, `primary-11L:rise`, …).
-        #[arg(long, value_delimiter = ',', default_value = "all")]
-        outputs: Vec<String>,
-        /// How the wheels meet the rails: `one-sided` (a wheel lifts when
-        /// its force reaches zero and lands again: the physical vehicle) or
-        /// `linear` (every wheel bonded to its rail: the source's model).
-        #[arg(long, value_enum, default_value_t = Contact::OneSided)]
-        contact: Contact,
-        /// Evaluate at these times (s, comma-separated) instead of the
-        /// scenario's grid; `T-` is the value just before T.
-        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
-        at: Option<Vec<String>>,
-        /// Print the summary (every chosen channel's extremes, the wheels'
-        /// forces and contact) instead of the samples.
-        #[arg(long)]
-        summary: bool,
-        /// No summary on standard error.
-        #[arg(long)]
-        quiet: bool,
-        /// Also draw channels against time to this SVG file (written whole or not at all).
-        #[arg(long, value_name = "FILE.svg")]
-        plot: Option<PathBuf>,
-        /// With --plot: the channels to draw (groups or names; default the
-        /// DOF displacements among --outputs).
-        #[arg(long, value_delimiter = ',', requires = "plot")]
-        plot_channels: Option<Vec<String>>,
-        /// Write the samples (or the summary) to this file instead of
-        /// standard output: whole or not at all.
-        #[arg(long, value_name = "FILE")]
-        output: Option<PathBuf>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = RespondFormat::Csv)]
-        format: RespondFormat,
-    },
+    Respond(RespondArgs),
     /// The closed form against an independent numeric stepper (no modes),
     /// channel by channel on the scenario's grid: the largest absolute and
     /// relative (to the channel's peak) difference and when it occurs; exit
     /// status 1 when a difference is above --tolerance.
-    Verify {
-        /// The model file (RON).
-        model: PathBuf,
-        /// The scenario file (RON).
-        scenario: PathBuf,
-        /// The stepper.
-        #[arg(long, value_enum, default_value_t = StepperMethod::Rk45)]
-        method: StepperMethod,
-        /// How the wheels meet the rails, on both routes: `one-sided`
-        /// (wheels lift and land; the event instants are compared too) or
-        /// `linear` (every wheel bonded).
-        #[arg(long, value_enum, default_value_t = Contact::OneSided)]
-        contact: Contact,
-        /// The largest accepted difference, relative to each channel's peak.
-        #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
-        tolerance: f64,
-        /// RK45's own error tolerance per step.
-        #[arg(long, default_value_t = railmodal_report::DEFAULT_RK45_TOLERANCE, allow_negative_numbers = true)]
-        rk45_tolerance: f64,
-        /// Newmark's step, s (default a fortieth of the scenario's step).
-        #[arg(long, allow_negative_numbers = true)]
-        step: Option<f64>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = Format::Text)]
-        format: Format,
-    },
+    Verify(VerifyArgs),
     /// The stepper's error against the closed form as its step (Newmark,
     /// halved at each level) or tolerance (RK45, divided by ten) is refined,
     /// with the observed order of convergence.
-    Converge {
-        /// The model file (RON).
-        model: PathBuf,
-        /// The scenario file (RON).
-        scenario: PathBuf,
-        /// The stepper.
-        #[arg(long, value_enum, default_value_t = StepperMethod::Newmark)]
-        method: StepperMethod,
-        /// How the wheels meet the rails, on both routes.
-        #[arg(long, value_enum, default_value_t = Contact::OneSided)]
-        contact: Contact,
-        /// Number of refinement levels.
-        #[arg(long, default_value_t = 5)]
-        levels: usize,
-        /// The first level's step (Newmark, s; default a fifth of the scenario's
-        /// step) or tolerance (RK45; default 1e-4).
-        #[arg(long)]
-        start: Option<f64>,
-        /// Also draw the error against the step or tolerance to this SVG file.
-        #[arg(long, value_name = "FILE.svg")]
-        plot: Option<PathBuf>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = Format::Text)]
-        format: Format,
-    },
+    Converge(ConvergeArgs),
     /// Static equilibrium under gravity on level track: DOF displacements,
     /// each link's deflection and compressive force.
-    Static {
-        /// The model file (RON).
-        model: PathBuf,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = Format::Text)]
-        format: Format,
-    },
+    Static(StaticArgs),
     /// The assembled matrices M, B, K, Ke, Be, the gravity vector and the
     /// source's normalised form (E+S, D·B, D·K, D·Ke, D·Be).
-    Matrices {
-        /// The model file (RON).
-        model: PathBuf,
-        /// Every entry as a formula of the parameters and the derived body
-        /// quantities (`m_<body>`, `Jx_<body>`, `Jy_<body>`, `Dxy_<body>`, `X_<body>`, …),
-        /// with their definitions.
-        #[arg(long)]
-        symbolic: bool,
-        /// With --symbolic: also the source's normalised form E+S, D·B, D·K, D·Ke, D·Be.
-        #[arg(long, requires = "symbolic")]
-        normalised: bool,
-        /// With --symbolic: keep only these names symbolic (comma-separated);
-        /// every other quantity becomes its number.
-        #[arg(long, value_delimiter = ',', requires = "symbolic")]
-        symbols: Option<Vec<String>>,
-        /// Output format (latex with --symbolic only).
-        #[arg(long, value_enum, default_value_t = MatrixFormat::Text)]
-        format: MatrixFormat,
-    },
+    Matrices(MatricesArgs),
+}
+
+/// The arguments of `railmodal check`.
+#[derive(Debug, Args)]
+pub(crate) struct CheckArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// A scenario file (RON) to validate against the model.
+    pub(crate) scenario: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = CheckFormat::Text)]
+    pub(crate) format: CheckFormat,
+}
+
+/// The arguments of `railmodal modes`.
+#[derive(Debug, Args)]
+pub(crate) struct ModesArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// Also draw the mode shapes (mass-weighted components per DOF) to this SVG file (written whole or not at all).
+    #[arg(long, value_name = "FILE.svg")]
+    pub(crate) plot: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+    pub(crate) format: TableFormat,
+}
+
+/// The arguments of `railmodal polynomial`.
+#[derive(Debug, Args)]
+pub(crate) struct PolynomialArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// Also compute the source's convolution coefficients L_ji,k by
+    /// Cramer's rule (Laplace route) and compare them with the modal
+    /// route's φ_k φ_kᵀ D⁻¹.
+    #[arg(long)]
+    pub(crate) residues: bool,
+    /// The coefficients in closed form, as formulas of the parameters
+    /// and the derived body quantities (`m_<body>`, `Jx_<body>`, …).
+    #[arg(long)]
+    pub(crate) symbolic: bool,
+    /// With --symbolic: keep only these names symbolic (comma-separated);
+    /// every other quantity becomes its number.
+    #[arg(long, value_delimiter = ',', requires = "symbolic")]
+    pub(crate) symbols: Option<Vec<String>>,
+    /// With --symbolic: the most terms the expansion may hold at once.
+    #[arg(long, default_value_t = railmodal_assembly::TERM_BUDGET, requires = "symbolic")]
+    pub(crate) budget: usize,
+    /// Output format (latex with --symbolic only).
+    #[arg(long, value_enum, default_value_t = MatrixFormat::Text)]
+    pub(crate) format: MatrixFormat,
+}
+
+/// The arguments of `railmodal frf`.
+#[derive(Debug, Args)]
+#[command(group(clap::ArgGroup::new("source").required(true).args(["input", "track"])))]
+pub(crate) struct FrfArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// The rail link whose height is the input (or give --track).
+    #[arg(long, value_name = "LINK")]
+    pub(crate) input: Option<String>,
+    /// The input is a harmonic track profile of wavelength V/f under every
+    /// rail link, each wheel meeting it at its own plan x; phase relative to
+    /// the track under the vehicle origin (x = 0). Needs --speed.
+    #[arg(long, value_enum, requires = "speed")]
+    pub(crate) track: Option<Track>,
+    /// The vehicle's speed over the --track profile, m/s (> 0).
+    #[arg(
+        long,
+        value_name = "V",
+        requires = "track",
+        conflicts_with = "input",
+        allow_negative_numbers = true
+    )]
+    pub(crate) speed: Option<f64>,
+    /// The output, named as `respond` names its channels: a DOF
+    /// (`body.bounce`) or sensor, either with `:velocity` or
+    /// `:acceleration`; a link with `:deflection` or `:force` (dynamic
+    /// part; a link alone is its deflection).
+    #[arg(long)]
+    pub(crate) output: String,
+    /// Lowest frequency, Hz.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub(crate) from: f64,
+    /// Highest frequency, Hz.
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
+    pub(crate) to: f64,
+    /// Number of frequencies, both ends included.
+    #[arg(long, default_value_t = 301)]
+    pub(crate) points: usize,
+    /// Space the frequencies logarithmically (then --from must be > 0).
+    #[arg(long)]
+    pub(crate) log: bool,
+    /// Also draw magnitude and phase against frequency to this SVG file (written whole or not at all).
+    #[arg(long, value_name = "FILE.svg")]
+    pub(crate) plot: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub(crate) format: Format,
+}
+
+/// The arguments of `railmodal sweep`.
+#[derive(Debug, Args)]
+pub(crate) struct SweepArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// The parameter to vary (a name in the model's `parameters`).
+    #[arg(long)]
+    pub(crate) parameter: String,
+    /// First value.
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) from: f64,
+    /// Last value.
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) to: f64,
+    /// Number of values, both ends included.
+    #[arg(long)]
+    pub(crate) steps: usize,
+    /// Compute only slice K of N equal slices (1-based, `K/N`); the
+    /// slices' CSV outputs, concatenated in order, are the whole table.
+    #[arg(long, value_parser = parse_shard)]
+    pub(crate) shard: Option<Shard>,
+    /// Also draw every mode's frequency against the parameter to this SVG file (written whole or not at all).
+    #[arg(long, value_name = "FILE.svg")]
+    pub(crate) plot: Option<PathBuf>,
+    /// Write the table to this file instead of standard output: whole or
+    /// not at all.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) output: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
+    pub(crate) format: SweepFormat,
+}
+
+/// The arguments of `railmodal respond`.
+#[derive(Debug, Args)]
+pub(crate) struct RespondArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// The scenario file (RON).
+    pub(crate) scenario: PathBuf,
+    /// Channels to write (comma-separated): groups `all`, `displacement`,
+    /// `velocity`, `acceleration`, `deflection`, `force`, `rise`, or
+    /// channel names (`body.bounce`, `3L:acceleration`,
+    /// `primary-11L:force`, `primary-11L:rise`, …).
+    #[arg(long, value_delimiter = ',', default_value = "all")]
+    pub(crate) outputs: Vec<String>,
+    /// How the wheels meet the rails: `one-sided` (a wheel lifts when
+    /// its force reaches zero and lands again: the physical vehicle) or
+    /// `linear` (every wheel bonded to its rail: the source's model).
+    #[arg(long, value_enum, default_value_t = Contact::OneSided)]
+    pub(crate) contact: Contact,
+    /// Evaluate at these times (s, comma-separated) instead of the
+    /// scenario's grid; `T-` is the value just before T.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub(crate) at: Option<Vec<String>>,
+    /// Print the summary (every chosen channel's extremes, the wheels'
+    /// forces and contact) instead of the samples.
+    #[arg(long)]
+    pub(crate) summary: bool,
+    /// No summary on standard error.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+    /// Also draw channels against time to this SVG file (written whole or not at all).
+    #[arg(long, value_name = "FILE.svg")]
+    pub(crate) plot: Option<PathBuf>,
+    /// With --plot: the channels to draw (groups or names; default the
+    /// DOF displacements among --outputs).
+    #[arg(long, value_delimiter = ',', requires = "plot")]
+    pub(crate) plot_channels: Option<Vec<String>>,
+    /// Write the samples (or the summary) to this file instead of
+    /// standard output: whole or not at all.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) output: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = RespondFormat::Csv)]
+    pub(crate) format: RespondFormat,
+}
+
+/// The arguments of `railmodal verify`.
+#[derive(Debug, Args)]
+pub(crate) struct VerifyArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// The scenario file (RON).
+    pub(crate) scenario: PathBuf,
+    /// The stepper.
+    #[arg(long, value_enum, default_value_t = StepperMethod::Rk45)]
+    pub(crate) method: StepperMethod,
+    /// How the wheels meet the rails, on both routes: `one-sided`
+    /// (wheels lift and land; the event instants are compared too) or
+    /// `linear` (every wheel bonded).
+    #[arg(long, value_enum, default_value_t = Contact::OneSided)]
+    pub(crate) contact: Contact,
+    /// The largest accepted difference, relative to each channel's peak.
+    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
+    pub(crate) tolerance: f64,
+    /// RK45's own error tolerance per step.
+    #[arg(long, default_value_t = railmodal_report::DEFAULT_RK45_TOLERANCE, allow_negative_numbers = true)]
+    pub(crate) rk45_tolerance: f64,
+    /// Newmark's step, s (default a fortieth of the scenario's step).
+    #[arg(long, allow_negative_numbers = true)]
+    pub(crate) step: Option<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub(crate) format: Format,
+}
+
+/// The arguments of `railmodal converge`.
+#[derive(Debug, Args)]
+pub(crate) struct ConvergeArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// The scenario file (RON).
+    pub(crate) scenario: PathBuf,
+    /// The stepper.
+    #[arg(long, value_enum, default_value_t = StepperMethod::Newmark)]
+    pub(crate) method: StepperMethod,
+    /// How the wheels meet the rails, on both routes.
+    #[arg(long, value_enum, default_value_t = Contact::OneSided)]
+    pub(crate) contact: Contact,
+    /// Number of refinement levels.
+    #[arg(long, default_value_t = 5)]
+    pub(crate) levels: usize,
+    /// The first level's step (Newmark, s; default a fifth of the scenario's
+    /// step) or tolerance (RK45; default 1e-4).
+    #[arg(long)]
+    pub(crate) start: Option<f64>,
+    /// Also draw the error against the step or tolerance to this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    pub(crate) plot: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub(crate) format: Format,
+}
+
+/// The arguments of `railmodal static`.
+#[derive(Debug, Args)]
+pub(crate) struct StaticArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub(crate) format: Format,
+}
+
+/// The arguments of `railmodal matrices`.
+#[derive(Debug, Args)]
+pub(crate) struct MatricesArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// Every entry as a formula of the parameters and the derived body
+    /// quantities (`m_<body>`, `Jx_<body>`, `Jy_<body>`, `Dxy_<body>`, `X_<body>`, …),
+    /// with their definitions.
+    #[arg(long)]
+    pub(crate) symbolic: bool,
+    /// With --symbolic: also the source's normalised form E+S, D·B, D·K, D·Ke, D·Be.
+    #[arg(long, requires = "symbolic")]
+    pub(crate) normalised: bool,
+    /// With --symbolic: keep only these names symbolic (comma-separated);
+    /// every other quantity becomes its number.
+    #[arg(long, value_delimiter = ',', requires = "symbolic")]
+    pub(crate) symbols: Option<Vec<String>>,
+    /// Output format (latex with --symbolic only).
+    #[arg(long, value_enum, default_value_t = MatrixFormat::Text)]
+    pub(crate) format: MatrixFormat,
 }
 
 /// Output formats of `static`, `verify` and `converge`.

@@ -1,25 +1,20 @@
 //! `railmodal check MODEL [SCENARIO]`: validate and summarise.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use railmodal_report::{CheckQuantity, CheckReport};
 
-use crate::cli::CheckFormat;
+use crate::cli::{CheckArgs, CheckFormat};
 use crate::commands::json_text;
 use crate::format::{Align, Table, significant};
 use crate::input::{self, Failure};
 
-pub(crate) fn run(
-    model_path: &Path,
-    scenario_path: Option<&Path>,
-    format: CheckFormat,
-) -> Result<String, Failure> {
-    let loaded = input::model(model_path)?;
-    let scenario = scenario_path.map(|path| input::scenario(path, &loaded.model)).transpose()?;
+pub(crate) fn run(args: &CheckArgs) -> Result<String, Failure> {
+    let loaded = input::model(&args.model)?;
+    let scenario = args.scenario.as_deref().map(|path| input::scenario(path, &loaded.model)).transpose()?;
     let report =
         CheckReport::new(&loaded.model, scenario.as_ref()).map_err(|error| loaded.report_failure(error))?;
-    Ok(match format {
+    Ok(match args.format {
         CheckFormat::Text => text(&loaded.file, &report),
         CheckFormat::Json => json_text(&report),
     })

@@ -3,32 +3,38 @@
 //! response to one rail link's height or to a harmonic track profile.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use railmodal_report::{FrequencyGrid, FrfReport, FrfSource};
 
-use crate::cli::Format;
+use crate::cli::{Format, FrfArgs};
 use crate::commands::json_text;
 use crate::format::{Table, exact, significant};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
 
-pub(crate) fn run(
-    path: &Path,
-    source: FrfSource,
-    output: &str,
-    grid: &FrequencyGrid,
-    plot: Option<&Path>,
-    format: Format,
-) -> Result<Outcome, Failure> {
+pub(crate) fn run(args: &FrfArgs) -> Result<Outcome, Failure> {
+    let grid = FrequencyGrid { from: args.from, to: args.to, points: args.points, log: args.log };
+    let (output, plot, format) = (args.output.as_str(), args.plot.as_deref(), args.format);
+    // clap requires exactly one of --input and --track, and --speed with
+    // --track.
+    let source = match (&args.input, args.track, args.speed) {
+        (Some(input), None, None) => FrfSource::Link(input.clone()),
+        (None, Some(track), Some(speed)) => FrfSource::Track { track: track.input(), speed },
+        _ => {
+            return Err(Failure::Argument {
+                message: "frf needs either --input LINK or --track MODE --speed V".to_owned(),
+                help: Some("see `railmodal frf --help`".to_owned()),
+            });
+        }
+    };
     // The request's own faults first, before any file is read.
     source.check().map_err(input::request_failure)?;
     let frequencies = grid.frequencies().map_err(input::request_failure)?;
     if let Some(plot) = plot {
         output::check_plot_destination(plot)?;
     }
-    let loaded = input::model(path)?;
+    let loaded = input::model(&args.model)?;
     let report = FrfReport::at(&loaded.model, &loaded.file, source, output, frequencies)
         .map_err(|error| loaded.report_failure(error))?;
     let unit = report.unit.as_str();

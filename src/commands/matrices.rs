@@ -1,17 +1,25 @@
 //! `railmodal matrices MODEL`: the assembled equations of motion.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
-use railmodal_report::MatricesReport;
+use railmodal_report::{MatricesReport, SymbolicRequest};
 
-use crate::cli::Format;
-use crate::commands::json_text;
+use crate::cli::{Format, MatricesArgs};
+use crate::commands::{json_text, numeric_format};
 use crate::format::{Table, csv_field, exact, significant};
 use crate::input::{self, Failure};
 
-pub(crate) fn run(path: &Path, format: Format) -> Result<String, Failure> {
-    let loaded = input::model(path)?;
+pub(crate) fn run(args: &MatricesArgs) -> Result<String, Failure> {
+    if args.symbolic {
+        let request = SymbolicRequest {
+            symbols: args.symbols.clone(),
+            normalised: args.normalised,
+            budget: railmodal_assembly::TERM_BUDGET,
+        };
+        return crate::commands::symbolic::run_matrices(&args.model, &request, args.format);
+    }
+    let format = numeric_format(args.format)?;
+    let loaded = input::model(&args.model)?;
     let report = MatricesReport::new(&loaded.model);
     Ok(match format {
         Format::Text => text(&report),

@@ -20,6 +20,17 @@ pub(crate) fn readable_unit(kind: DofKind) -> (String, f64) {
     (format!("m{}", kind.unit()), 1e3)
 }
 
+/// The numeric counterpart of a `matrices`/`polynomial` format: LaTeX is
+/// for formulas only.
+pub(crate) fn numeric_format(
+    format: crate::cli::MatrixFormat,
+) -> Result<crate::cli::Format, crate::input::Failure> {
+    format.numeric().ok_or_else(|| crate::input::Failure::Argument {
+        message: "--format latex writes formulas: it needs --symbolic".to_owned(),
+        help: Some("add --symbolic, or choose --format text, json or csv".to_owned()),
+    })
+}
+
 /// Pretty JSON with a final newline.
 pub(crate) fn json_text(value: &impl serde::Serialize) -> String {
     let mut text = serde_json::to_string_pretty(value).unwrap_or_else(|error| panic!("JSON output: {error}"));

@@ -1,24 +1,23 @@
 //! `railmodal modes MODEL`: the natural-frequency table.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use railmodal_report::{ModeEntry, ModesReport};
 
-use crate::cli::TableFormat;
+use crate::cli::{ModesArgs, TableFormat};
 use crate::commands::json_text;
 use crate::format::{Table, csv_field, exact, significant};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
 
-pub(crate) fn run(path: &Path, plot: Option<&Path>, format: TableFormat) -> Result<Outcome, Failure> {
-    if let Some(plot) = plot {
+pub(crate) fn run(args: &ModesArgs) -> Result<Outcome, Failure> {
+    if let Some(plot) = &args.plot {
         output::check_plot_destination(plot)?;
     }
-    let loaded = input::model(path)?;
+    let loaded = input::model(&args.model)?;
     let report = ModesReport::new(&loaded.model).map_err(|error| loaded.report_failure(error))?;
-    let stdout = match format {
+    let stdout = match args.format {
         TableFormat::Text => text(&report),
         TableFormat::Markdown => markdown(&report),
         TableFormat::Csv => csv(&report),
@@ -26,9 +25,9 @@ pub(crate) fn run(path: &Path, plot: Option<&Path>, format: TableFormat) -> Resu
         TableFormat::Latex => latex(&report),
     };
     let mut outcome = Outcome::from(stdout);
-    if let Some(path) = plot {
+    if let Some(path) = &args.plot {
         let svg = shape_plot(&report).map_err(|message| Failure::Argument { message, help: None })?;
-        outcome.files.push((path.to_owned(), svg));
+        outcome.files.push((path.clone(), svg));
     }
     Ok(outcome)
 }

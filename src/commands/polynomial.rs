@@ -2,19 +2,24 @@
 //! and how well its roots reproduce the eigenvalues.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
-use railmodal_report::{PolynomialReport, ResiduesReport};
+use railmodal_report::{PolynomialReport, ResiduesReport, SymbolicRequest};
 
-use crate::cli::Format;
-use crate::commands::json_text;
+use crate::cli::{Format, PolynomialArgs};
+use crate::commands::{json_text, numeric_format};
 use crate::format::{Table, exact, significant};
 use crate::input::{self, Failure};
 
-pub(crate) fn run(path: &Path, with_residues: bool, format: Format) -> Result<String, Failure> {
-    let loaded = input::model(path)?;
+pub(crate) fn run(args: &PolynomialArgs) -> Result<String, Failure> {
+    if args.symbolic {
+        let request =
+            SymbolicRequest { symbols: args.symbols.clone(), normalised: false, budget: args.budget };
+        return crate::commands::symbolic::run_polynomial(&args.model, &request, args.format);
+    }
+    let format = numeric_format(args.format)?;
+    let loaded = input::model(&args.model)?;
     let report =
-        PolynomialReport::new(&loaded.model, with_residues).map_err(|error| loaded.report_failure(error))?;
+        PolynomialReport::new(&loaded.model, args.residues).map_err(|error| loaded.report_failure(error))?;
     Ok(match format {
         Format::Text => {
             let mut out = text(&report);

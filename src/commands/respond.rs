@@ -1,13 +1,12 @@
 //! `railmodal respond MODEL SCENARIO`: the closed-form time response.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
 use railmodal_duhamel::{Instant, Side};
 use railmodal_report::{Flight, RespondReport, RespondRequest, RunSummary, WheelSummary, limit_name};
 use railmodal_response::{ContactMode, Measure, Response};
 
-use crate::cli::RespondFormat;
+use crate::cli::{RespondArgs, RespondFormat};
 use crate::commands::json_text;
 use crate::format::{Table, csv_field, exact, grid_time, significant};
 use crate::input::{self, Failure};
@@ -17,19 +16,6 @@ use crate::plot;
 /// Points per curve beyond which a plot shows each pixel column's minimum
 /// and maximum instead of every sample (peaks stay visible).
 const PLOT_POINTS: usize = 4000;
-
-/// What the user asked for.
-pub(crate) struct Request {
-    pub(crate) outputs: Vec<String>,
-    pub(crate) contact: ContactMode,
-    pub(crate) at: Option<Vec<String>>,
-    pub(crate) summary: bool,
-    pub(crate) quiet: bool,
-    pub(crate) plot: Option<PathBuf>,
-    pub(crate) plot_channels: Option<Vec<String>>,
-    pub(crate) output: Option<PathBuf>,
-    pub(crate) format: RespondFormat,
-}
 
 /// `T` (the value at T, after a jump) or `T-` (just before T).
 fn parse_instant(text: &str) -> Result<Instant, Failure> {
@@ -47,7 +33,7 @@ fn parse_instant(text: &str) -> Result<Instant, Failure> {
     }
 }
 
-pub(crate) fn run(model_path: &Path, scenario_path: &Path, request: &Request) -> Result<Outcome, Failure> {
+pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
     let instants = match &request.at {
         Some(times) => Some(times.iter().map(|text| parse_instant(text)).collect::<Result<Vec<_>, _>>()?),
         None => None,
@@ -58,11 +44,11 @@ pub(crate) fn run(model_path: &Path, scenario_path: &Path, request: &Request) ->
     if let Some(path) = &request.output {
         output::check_destination(path)?;
     }
-    let loaded = input::model(model_path)?;
-    let scenario = input::scenario(scenario_path, &loaded.model)?;
+    let loaded = input::model(&request.model)?;
+    let scenario = input::scenario(&request.scenario, &loaded.model)?;
     let computation = RespondRequest {
         outputs: request.outputs.clone(),
-        contact: request.contact,
+        contact: request.contact.mode(),
         at: instants,
         extremes: request.summary,
         // The contact summary costs refinements on the exact response:

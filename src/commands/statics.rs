@@ -1,19 +1,18 @@
 //! `railmodal static MODEL`: static equilibrium under gravity.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use railmodal_report::StaticReport;
 
-use crate::cli::Format;
+use crate::cli::{Format, StaticArgs};
 use crate::commands::{json_text, readable_unit};
 use crate::format::{Table, csv_field, exact, significant};
 use crate::input::{self, Failure};
 
-pub(crate) fn run(path: &Path, format: Format) -> Result<String, Failure> {
-    let loaded = input::model(path)?;
+pub(crate) fn run(args: &StaticArgs) -> Result<String, Failure> {
+    let loaded = input::model(&args.model)?;
     let report = StaticReport::new(&loaded.model).map_err(|error| loaded.report_failure(error))?;
-    Ok(match format {
+    Ok(match args.format {
         Format::Text => report.text(),
         Format::Json => json_text(&report),
         Format::Csv => report.csv(),

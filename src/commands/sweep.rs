@@ -2,51 +2,29 @@
 
 use std::fmt::Write as _;
 use std::io::IsTerminal as _;
-use std::path::Path;
 use std::time::{Duration, Instant};
 
 use railmodal_report::{SweepReport, SweepRequest};
 
-use crate::cli::{Shard, SweepFormat};
+use crate::cli::{Shard, SweepArgs, SweepFormat};
 use crate::commands::json_text;
 use crate::format::{csv_field, exact};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
 
-/// The swept values.
-pub(crate) struct Range {
-    pub(crate) from: f64,
-    pub(crate) to: f64,
-    pub(crate) steps: usize,
-}
-
 /// A progress bar appears when a sweep has run this long.
 const PROGRESS_AFTER: Duration = Duration::from_secs(1);
 
-/// The files a sweep may write besides standard output.
-pub(crate) struct Files<'a> {
-    /// `--plot FILE.svg`.
-    pub(crate) plot: Option<&'a Path>,
-    /// `--output FILE`: the table, instead of standard output.
-    pub(crate) output: Option<&'a Path>,
-}
-
-pub(crate) fn run(
-    path: &Path,
-    parameter: &str,
-    range: &Range,
-    shard: Option<Shard>,
-    files: Files<'_>,
-    format: SweepFormat,
-) -> Result<Outcome, Failure> {
-    let Files { plot, output: table } = files;
-    let shard = shard.unwrap_or(Shard { index: 1, count: 1 });
+pub(crate) fn run(args: &SweepArgs) -> Result<Outcome, Failure> {
+    let (path, parameter, format) = (&args.model, args.parameter.as_str(), args.format);
+    let (plot, table) = (args.plot.as_deref(), args.output.as_deref());
+    let shard = args.shard.unwrap_or(Shard { index: 1, count: 1 });
     let request = SweepRequest {
         parameter,
-        from: range.from,
-        to: range.to,
-        steps: range.steps,
+        from: args.from,
+        to: args.to,
+        steps: args.steps,
         shard: (shard.index, shard.count),
     };
     // The request's own faults first, before any file is read.
@@ -61,7 +39,7 @@ pub(crate) fn run(
     let started = Instant::now();
     let mut bar: Option<indicatif::ProgressBar> = None;
     let total =
-        (shard.index * range.steps / shard.count - (shard.index - 1) * range.steps / shard.count) as u64;
+        (shard.index * args.steps / shard.count - (shard.index - 1) * args.steps / shard.count) as u64;
     let interactive = std::io::stderr().is_terminal();
     let report = SweepReport::new(&loaded.model, &loaded.file, &request, |done| {
         if !interactive {

@@ -3,12 +3,10 @@
 //! against the closed form as its step or tolerance is refined.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
 use railmodal_report::{ConvergeReport, Stepper, VerifyReport};
-use railmodal_response::ContactMode;
 
-use crate::cli::{Format, StepperMethod};
+use crate::cli::{ConvergeArgs, Format, StepperMethod, VerifyArgs};
 use crate::commands::json_text;
 use crate::format::{Table, exact, significant};
 use crate::input::{self, Failure};
@@ -24,27 +22,13 @@ impl From<StepperMethod> for Stepper {
     }
 }
 
-/// What `verify` was asked.
-pub(crate) struct VerifyRequest {
-    pub(crate) method: StepperMethod,
-    pub(crate) contact: ContactMode,
-    pub(crate) tolerance: f64,
-    pub(crate) rk45_tolerance: f64,
-    pub(crate) step: Option<f64>,
-    pub(crate) format: Format,
-}
-
 /// The outcome and whether every channel is within the tolerance.
-pub(crate) fn verify(
-    model_path: &Path,
-    scenario_path: &Path,
-    request: &VerifyRequest,
-) -> Result<(Outcome, bool), Failure> {
-    let loaded = input::model(model_path)?;
-    let scenario = input::scenario(scenario_path, &loaded.model)?;
+pub(crate) fn verify(request: &VerifyArgs) -> Result<(Outcome, bool), Failure> {
+    let loaded = input::model(&request.model)?;
+    let scenario = input::scenario(&request.scenario, &loaded.model)?;
     let computation = railmodal_report::VerifyRequest {
         method: request.method.into(),
-        contact: request.contact,
+        contact: request.contact.mode(),
         tolerance: request.tolerance,
         rk45_tolerance: request.rk45_tolerance,
         step: request.step,
@@ -152,29 +136,15 @@ impl Render for VerifyReport {
     }
 }
 
-/// What `converge` was asked.
-pub(crate) struct ConvergeRequest {
-    pub(crate) method: StepperMethod,
-    pub(crate) contact: ContactMode,
-    pub(crate) levels: usize,
-    pub(crate) start: Option<f64>,
-    pub(crate) plot: Option<PathBuf>,
-    pub(crate) format: Format,
-}
-
-pub(crate) fn converge(
-    model_path: &Path,
-    scenario_path: &Path,
-    request: &ConvergeRequest,
-) -> Result<Outcome, Failure> {
+pub(crate) fn converge(request: &ConvergeArgs) -> Result<Outcome, Failure> {
     if let Some(plot) = &request.plot {
         output::check_plot_destination(plot)?;
     }
-    let loaded = input::model(model_path)?;
-    let scenario = input::scenario(scenario_path, &loaded.model)?;
+    let loaded = input::model(&request.model)?;
+    let scenario = input::scenario(&request.scenario, &loaded.model)?;
     let computation = railmodal_report::ConvergeRequest {
         method: request.method.into(),
-        contact: request.contact,
+        contact: request.contact.mode(),
         levels: request.levels,
         start: request.start,
     };
