@@ -2,7 +2,6 @@
 
 use std::path::{Path, PathBuf};
 
-use railmodal_assembly::AssemblyError;
 use railmodal_model::{Model, ModelErrors, Scenario};
 use railmodal_report::{ReportError, diagnostic};
 
@@ -14,17 +13,13 @@ pub(crate) enum Failure {
     Read { path: PathBuf, error: std::io::Error },
     /// A file is not a valid model or scenario.
     Invalid { text: String, errors: ModelErrors },
-    /// A valid model whose equations cannot be solved.
-    Numerical { file: String, text: String, error: AssemblyError },
+    /// A valid model whose equations railmodal refuses to solve, or whose
+    /// response cannot be computed (the file's name and text locate the
+    /// body at fault).
+    Report { file: String, text: String, error: ReportError },
     /// A command-line argument names something the model does not have,
     /// or is out of range.
     Argument { message: String, help: Option<String> },
-    /// A modal solve failed.
-    Modal { file: String, error: railmodal_modal::ModalError },
-    /// The closed-form response cannot be computed.
-    Response { file: String, error: railmodal_duhamel::DuhamelError },
-    /// The numeric stepper failed.
-    Stepper { file: String, error: railmodal_timestep::TimestepError },
     /// An output file could not be written.
     Write { path: PathBuf, reason: String },
 }
@@ -37,56 +32,7 @@ impl Failure {
                 format!("error: cannot read `{}`: {}\n", path.display(), io_reason(error))
             }
             Failure::Invalid { text, errors } => diagnostic::model_errors(errors, text),
-            Failure::Numerical { file, text, error } => {
-                let help = match error {
-                    AssemblyError::UnheldDof { .. } | AssemblyError::SingularStiffness { .. } => Some(
-                        "attach a spring that this motion deflects, or remove the DOF from the body's `dofs`",
-                    ),
-                    AssemblyError::IllConditionedStiffness { .. } => Some(
-                        "no one body is at fault: look for stiffnesses many orders of magnitude apart, or a \
-                         spring placed almost where another already acts",
-                    ),
-                    _ => None,
-                };
-                match error.body() {
-                    Some(body) => {
-                        let location = railmodal_model::locate_body(text, body);
-                        diagnostic::located("error", &error.to_string(), file, &location, text, help)
-                    }
-                    None => match help {
-                        Some(help) => format!("error: {file}: {error}\n  = help: {help}\n"),
-                        None => format!("error: {file}: {error}\n"),
-                    },
-                }
-            }
-            Failure::Modal { file, error } => format!("error: {file}: {error}\n"),
-            Failure::Response { file, error } => {
-                let help = match error {
-                    railmodal_duhamel::DuhamelError::ZeroFrequency { .. } => {
-                        "\n  = help: hold every motion with a spring (see `railmodal static`)"
-                    }
-                    railmodal_duhamel::DuhamelError::Defective { .. } => {
-                        "\n  = help: move the damping away from critical, or integrate numerically"
-                    }
-                    railmodal_duhamel::DuhamelError::TensileStart { .. } => {
-                        "\n  = help: start the run (the scenario's `start`) where the track under the vehicle lets \
-                         every wheel carry load, or compute the linear model with --contact linear"
-                    }
-                    railmodal_duhamel::DuhamelError::DampedRigidMotion { .. } => {
-                        "\n  = help: give the rail link's damper a spring, or compute the linear model with \
-                         --contact linear"
-                    }
-                    railmodal_duhamel::DuhamelError::Chattering { .. } => {
-                        "\n  = help: the wheels switch faster than the response can follow; compute the linear \
-                         model with --contact linear, or check the track for a wheel resting at zero force"
-                    }
-                    _ => "",
-                };
-                format!("error: {file}: {error}{help}\n")
-            }
-            Failure::Stepper { file, error } => {
-                format!("error: {file}: the numeric stepper failed: {error}\n")
-            }
+            Failure::Report { file, text, error } => diagnostic::report_error(file, text, error),
             Failure::Write { path, reason } => format!(
                 "error: cannot write `{}`: {reason}\n  = help: name a file in an existing, writable directory\n",
                 path.display()
@@ -125,28 +71,12 @@ pub(crate) struct LoadedModel {
 }
 
 impl LoadedModel {
-    /// A modal failure of this model.
-    pub(crate) fn modal_failure(&self, error: railmodal_modal::ModalError) -> Failure {
-        Failure::Modal { file: self.file.clone(), error }
-    }
-
     /// A report's failure on this model, as the diagnostic it calls for.
     pub(crate) fn report_failure(&self, error: ReportError) -> Failure {
         match error {
-            ReportError::Assembly(error) => self.failure(error),
-            ReportError::Modal(error) => self.modal_failure(error),
-            ReportError::Response(error) => Failure::Response { file: self.file.clone(), error },
-            ReportError::Stepper(error) => Failure::Stepper { file: self.file.clone(), error },
             ReportError::Request { message, help } => Failure::Argument { message, help },
-            // `ReportError` is non-exhaustive: a new variant is reported
-            // plainly until it has a diagnostic of its own.
-            error => Failure::Argument { message: error.to_string(), help: None },
+            error => Failure::Report { file: self.file.clone(), text: self.text.clone(), error },
         }
-    }
-
-    /// A numerical failure of this model, located at the body it is about.
-    pub(crate) fn failure(&self, error: AssemblyError) -> Failure {
-        Failure::Numerical { file: self.file.clone(), text: self.text.clone(), error }
     }
 }
 
@@ -192,11 +122,13 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use railmodal_assembly::AssemblyError;
 
     const TWO_BODIES: &str = "Model(name: \"m\", bodies: [\n    Body(name: \"first\", dofs: [Bounce], mass: 1.0, centre_of_mass: (0.0, 0.0, 0.0)),\n    Body(name: \"second\", dofs: [Bounce], mass: 1.0, centre_of_mass: (0.0, 0.0, 0.0)),\n])\n";
 
     fn numerical(error: AssemblyError) -> String {
-        Failure::Numerical { file: "m.ron".to_owned(), text: TWO_BODIES.to_owned(), error }.render()
+        Failure::Report { file: "m.ron".to_owned(), text: TWO_BODIES.to_owned(), error: error.into() }
+            .render()
     }
 
     #[test]

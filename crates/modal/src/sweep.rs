@@ -11,7 +11,7 @@
 //! sweep would give. A crossing is followed as long as the shapes change
 //! little over one block.
 
-use std::ops::Range;
+use std::ops::{ControlFlow, Range};
 
 use faer::Mat;
 use railmodal_assembly::{Numeric, System, assemble};
@@ -26,6 +26,14 @@ pub const BLOCK: usize = 32;
 /// Why a sweep step failed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SweepError {
+    /// The caller's progress callback asked to stop (an interrupt).
+    #[error("the sweep was stopped after {done} of {total} steps")]
+    Stopped {
+        /// Steps done.
+        done: usize,
+        /// Steps asked for.
+        total: usize,
+    },
     /// The parameter value makes the model invalid.
     #[error("at {parameter} = {value}: {problem}")]
     Invalid {
@@ -87,6 +95,22 @@ pub fn sweep(
     range: Range<usize>,
     mut progress: impl FnMut(usize),
 ) -> Result<Vec<SweepRow>, SweepError> {
+    sweep_until(model, parameter, values, range, |done| {
+        progress(done);
+        ControlFlow::Continue(())
+    })
+}
+
+/// [`sweep`], stopping with [`SweepError::Stopped`] as soon as `progress`
+/// returns [`ControlFlow::Break`] (it is called after every step).
+pub fn sweep_until(
+    model: &Model,
+    parameter: &str,
+    values: &[f64],
+    range: Range<usize>,
+    mut progress: impl FnMut(usize) -> ControlFlow<()>,
+) -> Result<Vec<SweepRow>, SweepError> {
+    let total = range.len();
     let mut model = model.clone();
     let mut solve = |value: f64| -> Result<(Modes, Mat<f64>), SweepError> {
         model.set_parameter(parameter, value).map_err(|problem| SweepError::Invalid {
@@ -134,7 +158,9 @@ pub fn sweep(
         {
             reference = labelled;
         }
-        progress(done + 1);
+        if progress(done + 1).is_break() {
+            return Err(SweepError::Stopped { done: done + 1, total });
+        }
     }
     Ok(rows)
 }

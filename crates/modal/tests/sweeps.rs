@@ -69,3 +69,19 @@ fn a_step_that_breaks_the_model_is_reported_with_its_value() {
         "{error}"
     );
 }
+
+/// A progress callback that breaks stops the sweep at once, with how far
+/// it got: what an interrupt from Python relies on.
+#[test]
+fn a_sweep_stops_when_its_progress_callback_breaks() {
+    let model = railmodal_catalogue::model("wagon");
+    let values = railmodal_modal::sweep_values(1e5, 1e6, 100);
+    let mut calls = 0;
+    let error = railmodal_modal::sweep_until(&model, "k_s", &values, 0..values.len(), |done| {
+        calls += 1;
+        if done == 7 { std::ops::ControlFlow::Break(()) } else { std::ops::ControlFlow::Continue(()) }
+    })
+    .expect_err("stopped");
+    assert_eq!(error, railmodal_modal::SweepError::Stopped { done: 7, total: 100 });
+    assert_eq!(calls, 7, "no step after the break");
+}

@@ -7,7 +7,11 @@
 
 use std::fmt::Write as _;
 
+use railmodal_assembly::AssemblyError;
+use railmodal_duhamel::DuhamelError;
 use railmodal_model::{Location, ModelError, ModelErrors, Warning};
+
+use crate::ReportError;
 
 /// One located message about `text` (the file's contents).
 pub fn located(
@@ -72,6 +76,66 @@ pub fn model_errors(errors: &ModelErrors, text: &str) -> String {
     let _ =
         writeln!(out, "error: `{file}` is not valid: {count} problem{}", if count == 1 { "" } else { "s" });
     out
+}
+
+/// A report's refusal of a model read from `file` (its contents `text`), as
+/// the command line prints it: an assembly failure about one body is
+/// located at that body; each kind of refusal says what would help.
+pub fn report_error(file: &str, text: &str, error: &ReportError) -> String {
+    match error {
+        ReportError::Assembly(error) => {
+            let help = match error {
+                AssemblyError::UnheldDof { .. } | AssemblyError::SingularStiffness { .. } => Some(
+                    "attach a spring that this motion deflects, or remove the DOF from the body's `dofs`",
+                ),
+                AssemblyError::IllConditionedStiffness { .. } => Some(
+                    "no one body is at fault: look for stiffnesses many orders of magnitude apart, or a \
+                     spring placed almost where another already acts",
+                ),
+                _ => None,
+            };
+            match error.body() {
+                Some(body) => {
+                    let location = railmodal_model::locate_body(text, body);
+                    located("error", &error.to_string(), file, &location, text, help)
+                }
+                None => match help {
+                    Some(help) => format!("error: {file}: {error}\n  = help: {help}\n"),
+                    None => format!("error: {file}: {error}\n"),
+                },
+            }
+        }
+        ReportError::Modal(error) => format!("error: {file}: {error}\n"),
+        ReportError::Response(error) => {
+            let help = match error {
+                DuhamelError::ZeroFrequency { .. } => {
+                    "\n  = help: hold every motion with a spring (see `railmodal static`)"
+                }
+                DuhamelError::Defective { .. } => {
+                    "\n  = help: move the damping away from critical, or integrate numerically"
+                }
+                DuhamelError::TensileStart { .. } => {
+                    "\n  = help: start the run (the scenario's `start`) where the track under the vehicle lets \
+                     every wheel carry load, or compute the linear model with --contact linear"
+                }
+                DuhamelError::DampedRigidMotion { .. } => {
+                    "\n  = help: give the rail link's damper a spring, or compute the linear model with \
+                     --contact linear"
+                }
+                DuhamelError::Chattering { .. } => {
+                    "\n  = help: the wheels switch faster than the response can follow; compute the linear \
+                     model with --contact linear, or check the track for a wheel resting at zero force"
+                }
+                _ => "",
+            };
+            format!("error: {file}: {error}{help}\n")
+        }
+        ReportError::Stepper(error) => format!("error: {file}: the numeric stepper failed: {error}\n"),
+        ReportError::Request { message, help } => match help {
+            Some(help) => format!("error: {message}\n  = help: {help}\n"),
+            None => format!("error: {message}\n"),
+        },
+    }
 }
 
 #[cfg(test)]

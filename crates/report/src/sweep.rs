@@ -1,7 +1,9 @@
 //! What `sweep` reports: natural frequencies against one parameter, modes
 //! tracked by shape across steps.
 
-use railmodal_modal::{sweep, sweep_values};
+use std::ops::{ControlFlow, Range};
+
+use railmodal_modal::{sweep_until, sweep_values};
 use railmodal_model::Model;
 use serde::Serialize;
 
@@ -49,11 +51,50 @@ impl SweepReport {
         model: &Model,
         label: &str,
         request: &SweepRequest<'_>,
-        progress: impl FnMut(usize),
+        mut progress: impl FnMut(usize),
     ) -> Result<Self, ReportError> {
         request.check()?;
         let SweepRequest { parameter, steps, shard: (index, count), .. } = *request;
         assert!(index >= 1 && index <= count, "shard {index}/{count}");
+        let values = sweep_values(request.from, request.to, steps);
+        let slice = (index - 1) * values.len() / count..index * values.len() / count;
+        Self::build(model, label, parameter, &values, slice, [index, count], |done| {
+            progress(done);
+            ControlFlow::Continue(())
+        })
+    }
+
+    /// The sweep of `model` over any finite `values` (in any order); stops
+    /// with [`ReportError::Request`] when `progress` (called with the steps
+    /// done) breaks.
+    pub fn over(
+        model: &Model,
+        label: &str,
+        parameter: &str,
+        values: &[f64],
+        progress: impl FnMut(usize) -> ControlFlow<()>,
+    ) -> Result<Self, ReportError> {
+        if values.is_empty() {
+            return Err(ReportError::request("a sweep needs at least one value", None));
+        }
+        if let Some(value) = values.iter().find(|value| !value.is_finite()) {
+            return Err(ReportError::request(
+                format!("the swept value {value} is not a finite number"),
+                None,
+            ));
+        }
+        Self::build(model, label, parameter, values, 0..values.len(), [1, 1], progress)
+    }
+
+    fn build(
+        model: &Model,
+        label: &str,
+        parameter: &str,
+        values: &[f64],
+        slice: Range<usize>,
+        shard: [usize; 2],
+        progress: impl FnMut(usize) -> ControlFlow<()>,
+    ) -> Result<Self, ReportError> {
         if model.parameter(parameter).is_none() {
             let known: Vec<&str> = model.parameters.iter().map(|p| p.name.as_str()).collect();
             return Err(ReportError::request(
@@ -66,9 +107,7 @@ impl SweepReport {
                 }),
             ));
         }
-        let values = sweep_values(request.from, request.to, steps);
-        let slice = (index - 1) * values.len() / count..index * values.len() / count;
-        let rows = sweep(model, parameter, &values, slice, progress)
+        let rows = sweep_until(model, parameter, values, slice, progress)
             .map_err(|error| ReportError::request(format!("{label}: {error}"), None))?;
         let modes = rows.first().map_or(0, |row| row.frequencies_hz.len());
         Ok(SweepReport {
@@ -77,7 +116,7 @@ impl SweepReport {
                 .collect(),
             model: model.name.clone(),
             parameter: parameter.to_owned(),
-            shard: [index, count],
+            shard,
             values: rows.iter().map(|row| row.value).collect(),
         })
     }
