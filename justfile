@@ -1,7 +1,7 @@
 # Thin shortcuts; every recipe is one cargo command (or .ci/run).
 
 test:
-    cargo test --workspace
+    ./test
 
 ci:
     bash .ci/run

@@ -1,0 +1,85 @@
+//! `railmodal.Scenario`: a validated scenario file.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use pyo3::prelude::*;
+
+use railmodal_model::Scenario;
+
+use crate::errors;
+use crate::model::PyModel;
+
+/// A validated scenario: a run at constant speed over two rail profiles.
+///
+/// Made by :meth:`Scenario.load` or :meth:`Scenario.from_ron` for a model
+/// (a scenario is checked against the model's rails), never directly.
+/// Immutable. Units are SI (m, s, m/s).
+#[pyclass(frozen, module = "railmodal", name = "Scenario")]
+#[derive(Clone, Debug)]
+pub struct PyScenario {
+    /// The validated scenario.
+    pub(crate) scenario: Scenario,
+    /// The file's name in messages.
+    pub(crate) file: Arc<str>,
+}
+
+impl PyScenario {
+    /// Validates `text` for `model`, named `file` in messages; warnings go
+    /// to Python's `warnings` as `ModelWarning`s.
+    fn parse(py: Python<'_>, text: String, file: String, model: &PyModel) -> PyResult<Self> {
+        match Scenario::from_ron(&file, &text, &model.model) {
+            Ok((scenario, warnings)) => {
+                errors::warn(py, &text, &warnings)?;
+                Ok(PyScenario { scenario, file: file.into() })
+            }
+            Err(problems) => Err(errors::model_errors(py, &text, &problems)),
+        }
+    }
+}
+
+#[pymethods]
+impl PyScenario {
+    /// Reads and validates the scenario file at ``path`` (str or
+    /// path-like) for ``model``.
+    ///
+    /// Messages name the file by ``path`` as given. Raises
+    /// :class:`ModelError` if the file is not a valid scenario, ``OSError``
+    /// if it cannot be read, ``UnicodeDecodeError`` if it is not UTF-8;
+    /// warnings (such as a profile under a rail no link stands on) are
+    /// issued as :class:`ModelWarning`.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf, model: PyRef<'_, PyModel>) -> PyResult<Self> {
+        let (text, file) = crate::read::read(py, &path)?;
+        Self::parse(py, text, file, &model)
+    }
+
+    /// Validates the scenario file text ``text`` for ``model``; ``name`` is
+    /// the file name used in messages.
+    ///
+    /// Raises :class:`ModelError` if the text is not a valid scenario;
+    /// warnings are issued as :class:`ModelWarning`.
+    #[staticmethod]
+    #[pyo3(signature = (text, model, name = "<string>"))]
+    fn from_ron(py: Python<'_>, text: String, model: PyRef<'_, PyModel>, name: &str) -> PyResult<Self> {
+        Self::parse(py, text, name.to_owned(), &model)
+    }
+
+    /// The scenario's free-text name (its ``name:`` field).
+    #[getter]
+    fn name(&self) -> &str {
+        &self.scenario.name
+    }
+
+    /// The name of the file the scenario was read from, as used in
+    /// messages (the path given to :meth:`load`, or the ``name`` given to
+    /// :meth:`from_ron`).
+    #[getter]
+    fn file(&self) -> &str {
+        &self.file
+    }
+
+    fn __repr__(&self) -> String {
+        format!("<railmodal.Scenario {:?} from {:?}>", self.scenario.name, &*self.file)
+    }
+}

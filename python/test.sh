@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Builds the Python package railmodal into python/.venv and runs its tests.
+#
+#   python/test.sh [PYTEST-ARGS...]
+#
+# Needs the Rust toolchain and python3 (>= 3.9) with its venv module, and
+# network access to PyPI the first time (maturin, pytest, numpy, hypothesis,
+# scipy). Without a usable python3 it says why in one line and exits 0: the
+# Rust tests never need Python.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(dirname "$here")"
+venv="$here/.venv"
+
+skip() {
+    echo "python/test.sh: Python tests skipped: $1"
+    exit 0
+}
+
+if [[ ! -x "$venv/bin/python" ]]; then
+    command -v python3 >/dev/null 2>&1 || skip "python3 is not installed"
+    python3 -c 'import sys; sys.exit(sys.version_info < (3, 9))' \
+        || skip "python3 is $(python3 -c 'import platform; print(platform.python_version())'), railmodal needs 3.9 or newer"
+    python3 -c 'import venv, ensurepip' >/dev/null 2>&1 \
+        || skip "python3 has no venv/ensurepip module (on Debian and Ubuntu: apt install python3-venv)"
+    python3 -m venv "$venv" || { rm -rf "$venv"; skip "python3 -m venv failed"; }
+fi
+
+python="$venv/bin/python"
+# As if activated: maturin's build backend runs the `maturin` executable
+# found on PATH.
+export VIRTUAL_ENV="$venv"
+export PATH="$venv/bin:$PATH"
+pip=("$python" -m pip --quiet --disable-pip-version-check)
+
+# Already-satisfied requirements are not fetched again.
+"${pip[@]}" install 'maturin>=1.9.4,<2.0' pytest numpy hypothesis scipy pandas matplotlib mypy
+
+# Build the wheel (maturin, release profile, target directory python/target,
+# incremental) and install it over any earlier build. No build isolation:
+# the venv's maturin builds it, so nothing is fetched per run.
+"${pip[@]}" install --no-build-isolation --no-deps --force-reinstall "$here"
+
+# From the repository root, so that `import railmodal` finds the installed
+# package rather than python/railmodal (which lacks the compiled module).
+cd "$root"
+"$python" -m pytest -q -p no:cacheprovider "$here/tests" "$@"
+# The type stubs against the compiled module: every name, signature and
+# default as the runtime has it.
+"$python" -m mypy.stubtest railmodal

@@ -1,0 +1,112 @@
+"""How the calls behave as Python calls: refusals raise the right class
+with the command line's text, long calls release the interpreter and stop
+on Ctrl-C, and results do not copy their arrays more than once."""
+
+import _thread
+import pathlib
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import railmodal
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+MODELS = ROOT / "fixtures" / "models"
+SCENARIOS = ROOT / "fixtures" / "scenarios"
+
+
+@pytest.fixture(scope="module")
+def wagon():
+    return railmodal.Model.load(MODELS / "wagon-damped.ron")
+
+
+@pytest.fixture(scope="module")
+def wedges(wagon):
+    return railmodal.Scenario.load(SCENARIOS / "wedges-III.ron", wagon)
+
+
+def test_an_unknown_channel_is_a_request_error_with_the_command_lines_help(wagon, wedges):
+    with pytest.raises(railmodal.RequestError) as raised:
+        wagon.respond(wedges, outputs=["body.bounce", "body.bouncee"])
+    error = raised.value
+    assert isinstance(error, ValueError)
+    assert str(error).startswith("outputs `body.bouncee` is neither a channel group nor a channel\n  = help: groups: all,")
+    assert error.help.startswith("groups: all, displacement")
+
+
+def test_a_motion_no_spring_holds_is_a_numerical_error_located_at_its_body():
+    # The quarter plate rolling too, on its two left springs only (both at
+    # y = 0.2 m): bounce with the opposite roll deflects neither.
+    text = (MODELS / "quarter.ron").read_text().replace("dofs: [Bounce]", "dofs: [Bounce, Roll, Pitch]")
+    text = "\n".join(line for line in text.splitlines() if "k3" not in line and "k4" not in line)
+    model = railmodal.Model.from_ron(text, name="free-roll.ron")
+    with pytest.raises(railmodal.NumericalError) as raised:
+        model.static()
+    message = str(raised.value)
+    assert isinstance(raised.value, ArithmeticError)
+    assert "--> free-roll.ron:" in message, message
+    assert "help: attach a spring that this motion deflects" in message, message
+
+
+def test_bad_arguments_are_refused_before_any_work(wagon, wedges):
+    with pytest.raises(ValueError, match='contact="sideways"'):
+        wagon.respond(wedges, contact="sideways")
+    with pytest.raises(railmodal.RequestError, match="not a time"):
+        wagon.respond(wedges, at=[-1.0])
+    with pytest.raises(railmodal.RequestError, match="--speed -3 is not a speed"):
+        wagon.frf("body.bounce", [1.0], track="left", speed=-3.0)
+    with pytest.raises(TypeError, match="either input=LINK, or track=KIND and speed=V"):
+        wagon.frf("body.bounce", [1.0])
+    with pytest.raises(railmodal.RequestError, match="not a finite number"):
+        wagon.sweep("k_s", [1e5, float("nan")])
+    with pytest.raises(railmodal.RequestError, match="`k_x` is not a parameter"):
+        wagon.sweep("k_x", [1e5])
+
+
+def test_a_response_shares_one_array_among_its_channels(wagon, wedges):
+    response = wagon.respond(wedges, outputs="displacement")
+    assert response.values.flags.f_contiguous
+    for name in response:
+        column = response[name]
+        assert np.shares_memory(column, response.values), name
+        assert column.flags.c_contiguous, name
+
+
+def test_a_long_call_lets_other_threads_run(wagon, wedges):
+    ticks = []
+    running = threading.Event()
+    done = threading.Event()
+
+    def count():
+        running.set()
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    thread = threading.Thread(target=count)
+    thread.start()
+    running.wait()
+    start = time.perf_counter()
+    wagon.verify(wedges, method="newmark")
+    end = time.perf_counter()
+    done.set()
+    thread.join()
+    during = [tick for tick in ticks if start < tick < end]
+    # A thread blocked on the interpreter would tick at most a few times
+    # (each switch interval is 5 ms); released, it ticks every millisecond.
+    assert end - start > 0.05, "the call is too short to tell"
+    assert len(during) > 0.3 * (end - start) / 0.001, (len(during), end - start)
+
+
+def test_ctrl_c_stops_a_long_sweep_at_once(wagon):
+    values = np.linspace(2e5, 3e6, 2_000_000)  # about a minute of work
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        wagon.sweep("k_s", values)
+    elapsed = time.perf_counter() - start
+    timer.join()
+    assert elapsed < 2.0, f"the interrupt took {elapsed:.2f} s to arrive"

@@ -1,0 +1,175 @@
+"""Every analysis from Python against the command line's JSON for the same
+call, on the fixtures: the same keys and the same numbers to the last
+digit (both are the one report of ``railmodal-report``; this catches a
+conversion that loses, reorders or rounds anything on the way to Python).
+
+The command line is ``$RAILMODAL_BIN``, or the workspace's debug build
+(built here with ``cargo build`` if it is missing).
+"""
+
+import json
+import math
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import railmodal
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+MODELS = ROOT / "fixtures" / "models"
+SCENARIOS = ROOT / "fixtures" / "scenarios"
+MODEL_STEMS = sorted(path.stem for path in MODELS.glob("*.ron"))
+
+
+@pytest.fixture(scope="session")
+def cli():
+    binary = os.environ.get("RAILMODAL_BIN")
+    if binary is None:
+        binary = str(ROOT / "target" / "debug" / "railmodal")
+        if not pathlib.Path(binary).exists():
+            subprocess.run(["cargo", "build", "--quiet", "--bin", "railmodal"], cwd=ROOT, check=True)
+    assert pathlib.Path(binary).exists(), f"no railmodal binary at {binary}"
+
+    def run(*arguments):
+        done = subprocess.run([binary, *map(str, arguments)], cwd=ROOT, capture_output=True, text=True)
+        assert done.returncode in (0, 1), done.stderr
+        return json.loads(done.stdout)
+
+    return run
+
+
+def same(ours, theirs, path="report"):
+    """Equal to the last digit: arrays element by element against the JSON
+    lists, ``nan`` where the JSON has ``null`` (a repeated root's κ)."""
+    if isinstance(ours, np.ndarray):
+        theirs = np.array(theirs, dtype=float)  # null → nan
+        assert ours.shape == theirs.shape, f"{path}: shape {ours.shape} ≠ {theirs.shape}"
+        assert np.array_equal(ours, theirs, equal_nan=True), f"{path} differs"
+    elif isinstance(ours, dict):
+        assert sorted(ours) == sorted(theirs), f"{path}: keys {sorted(ours)} ≠ {sorted(theirs)}"
+        for key in ours:
+            same(ours[key], theirs[key], f"{path}.{key}")
+    elif isinstance(ours, list):
+        assert len(ours) == len(theirs), f"{path}: length"
+        for index, (a, b) in enumerate(zip(ours, theirs)):
+            same(a, b, f"{path}[{index}]")
+    elif isinstance(ours, float) and math.isnan(ours):
+        assert theirs is None or math.isnan(theirs), f"{path}: nan ≠ {theirs}"
+    else:
+        assert ours == theirs and type(ours) is type(theirs), f"{path}: {ours!r} ≠ {theirs!r}"
+
+
+@pytest.mark.parametrize("stem", MODEL_STEMS)
+def test_the_model_analyses_are_the_command_lines(cli, stem):
+    path = MODELS / f"{stem}.ron"
+    model = railmodal.Model.load(path)
+    same(model.check(), cli("check", path, "--format", "json"))
+    same(model.static(), cli("static", path, "--format", "json"))
+    same(model.matrices(), cli("matrices", path, "--format", "json"))
+    same(model.polynomial(residues=True), cli("polynomial", path, "--residues", "--format", "json"))
+    modes = model.modes()
+    theirs = cli("modes", path, "--format", "json")
+    same(modes.report, theirs)
+    same(modes.frequencies_hz, [mode["frequency_hz"] for mode in theirs["modes"]])
+    same(modes.shapes, np.array([mode["shape"] for mode in theirs["modes"]]).T)
+    same(modes.dof_shares, np.array([mode["dof_shares"] for mode in theirs["modes"]]).T)
+    assert modes.descriptions == [mode["description"] for mode in theirs["modes"]]
+
+
+@pytest.mark.parametrize("stem", ["quarter", "planar", "spatial"])
+def test_the_formulas_are_the_command_lines(cli, stem):
+    path = MODELS / f"{stem}.ron"
+    model = railmodal.Model.load(path)
+    same(
+        model.matrices(symbolic=True, normalised=True),
+        cli("matrices", path, "--symbolic", "--normalised", "--format", "json"),
+    )
+    same(model.polynomial(symbolic=True), cli("polynomial", path, "--symbolic", "--format", "json"))
+
+
+@pytest.mark.parametrize(
+    ("stem", "scenario", "contact"),
+    [
+        ("wagon-damped", "wedges-III", "one-sided"),
+        ("wagon", "wedges-I", "linear"),
+        ("wagon-B", "wedges-IV", "one-sided"),
+        ("spatial", "plate-wedge", "one-sided"),
+    ],
+)
+def test_a_response_is_the_command_lines(cli, stem, scenario, contact):
+    model = railmodal.Model.load(MODELS / f"{stem}.ron")
+    run = railmodal.Scenario.load(SCENARIOS / f"{scenario}.ron", model)
+    outputs = "displacement,force,rise" if contact == "one-sided" else "displacement,force"
+    response = model.respond(run, outputs=outputs.split(","), contact=contact)
+    theirs = cli(
+        "respond", MODELS / f"{stem}.ron", SCENARIOS / f"{scenario}.ron",
+        "--outputs", outputs, "--contact", contact, "--format", "json", "--quiet",
+    )
+    same(response.t, theirs["t"])
+    assert response.names == [channel["name"] for channel in theirs["channels"]]
+    for channel in theirs["channels"]:
+        same(response[channel["name"]], channel["values"], channel["name"])
+        assert response.units[channel["name"]] == channel["unit"]
+        assert response.measures[channel["name"]] == channel["measure"]
+    same(response.summary, theirs["summary"])
+    summary = cli(
+        "respond", MODELS / f"{stem}.ron", SCENARIOS / f"{scenario}.ron",
+        "--outputs", outputs, "--contact", contact, "--format", "json", "--summary",
+    )
+    same(model.respond(run, outputs=outputs, contact=contact, extremes=True).summary, summary)
+
+
+def test_responses_at_instants_are_the_command_lines(cli):
+    model = railmodal.Model.load(MODELS / "wagon.ron")
+    run = railmodal.Scenario.load(SCENARIOS / "wedges-I.ron", model)
+    response = model.respond(run, outputs="body.bounce,body.pitch:acceleration", at=[0.5, "0.6-", 1.25])
+    theirs = cli(
+        "respond", MODELS / "wagon.ron", SCENARIOS / "wedges-I.ron",
+        "--outputs", "body.bounce,body.pitch:acceleration", "--at", "0.5,0.6-,1.25", "--format", "json",
+    )
+    same(response.t, theirs["t"])
+    assert response.limits == theirs["limit"] == ["at", "before", "at"]
+    for channel in theirs["channels"]:
+        same(response[channel["name"]], channel["values"], channel["name"])
+
+
+@pytest.mark.parametrize(
+    "source",
+    [["--input", "primary-21R"], ["--track", "antiphase", "--speed", "22.5"], ["--track", "left", "--speed", "5"]],
+)
+def test_a_frequency_response_is_the_command_lines(cli, source):
+    path = MODELS / "wagon-damped.ron"
+    theirs = cli("frf", path, *source, "--output", "bogie-2.pitch:acceleration", "--from", "0.5", "--to", "25",
+                 "--points", "40", "--log", "--format", "json")
+    model = railmodal.Model.load(path)
+    keywords = {"input": source[1]} if source[0] == "--input" else {"track": source[1], "speed": float(source[3])}
+    ours = model.frf("bogie-2.pitch:acceleration", theirs["frequency_hz"], **keywords)
+    same(ours.report, theirs)
+    same(ours.h.real, theirs["real"])
+    same(ours.magnitude, theirs["magnitude"])
+
+
+def test_a_sweep_is_the_command_lines(cli):
+    path = MODELS / "wagon-C.ron"
+    theirs = cli("sweep", path, "--parameter", "k_s", "--from", "2e5", "--to", "3e6", "--steps", "70", "--format", "json")
+    sweep = railmodal.Model.load(path).sweep("k_s", np.array(theirs["values"]))
+    same(sweep.values, theirs["values"])
+    same(sweep.frequencies_hz, np.array(theirs["frequencies_hz"]).T)
+
+
+@pytest.mark.parametrize(("method", "contact"), [("rk45", "one-sided"), ("newmark", "linear")])
+def test_a_verification_is_the_command_lines(cli, method, contact):
+    ours = railmodal.Model.load(MODELS / "planar.ron").verify(
+        railmodal.Scenario.load(SCENARIOS / "plate-wedge.ron", railmodal.Model.load(MODELS / "planar.ron")),
+        method=method,
+        contact=contact,
+    )
+    theirs = cli("verify", MODELS / "planar.ron", SCENARIOS / "plate-wedge.ron", "--method", method,
+                 "--contact", contact, "--format", "json")
+    # The stepper's wall time is the one figure that is not a result.
+    del ours["statistics"]["seconds"], theirs["statistics"]["seconds"]
+    same(ours, theirs)
+    assert ours["passed"] is True
