@@ -48,6 +48,16 @@ pub(crate) enum Command {
     /// halved at each level) or tolerance (RK45, divided by ten) is refined,
     /// with the observed order of convergence.
     Converge(ConvergeArgs),
+    /// The model's response against a measured record (a CSV: `t`, then
+    /// columns named as `respond`'s channels, SI units), evaluated exactly
+    /// at the measured instants: per channel the rms and peak error, the
+    /// rms error relative to the measurement's, and the correlation.
+    Compare(CompareArgs),
+    /// Least squares of the model's response on a measured record over the
+    /// named parameters (Levenberg–Marquardt from the model file's values),
+    /// with standard errors; each channel weighted by 1/rms of its
+    /// measurement.
+    Fit(FitArgs),
     /// Static equilibrium under gravity on level track: DOF displacements,
     /// each link's deflection and compressive force.
     Static(StaticArgs),
@@ -215,6 +225,11 @@ pub(crate) struct RespondArgs {
     /// forces and contact) instead of the samples.
     #[arg(long)]
     pub(crate) summary: bool,
+    /// Displacements and link deflections from the unloaded geometry (the
+    /// static equilibrium under gravity added) instead of from static
+    /// equilibrium.
+    #[arg(long)]
+    pub(crate) absolute: bool,
     /// No summary on standard error.
     #[arg(long)]
     pub(crate) quiet: bool,
@@ -286,6 +301,59 @@ pub(crate) struct ConvergeArgs {
     /// Also draw the error against the step or tolerance to this SVG file.
     #[arg(long, value_name = "FILE.svg")]
     pub(crate) plot: Option<PathBuf>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub(crate) format: Format,
+}
+
+/// The arguments of `railmodal compare`.
+#[derive(Debug, Args)]
+pub(crate) struct CompareArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// The scenario file (RON) of the measured run.
+    pub(crate) scenario: PathBuf,
+    /// The measured record (CSV: header `t,<channel>,…`, one row per instant).
+    pub(crate) measured: PathBuf,
+    /// How the wheels meet the rails.
+    #[arg(long, value_enum, default_value_t = Contact::OneSided)]
+    pub(crate) contact: Contact,
+    /// Compare displacements and deflections from the unloaded geometry
+    /// (for traces that include the static seating).
+    #[arg(long)]
+    pub(crate) absolute: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub(crate) format: Format,
+}
+
+/// The arguments of `railmodal fit`.
+#[derive(Debug, Args)]
+pub(crate) struct FitArgs {
+    /// The model file (RON).
+    pub(crate) model: PathBuf,
+    /// The scenario file (RON) of the measured run.
+    pub(crate) scenario: PathBuf,
+    /// The measured record (CSV: header `t,<channel>,…`, one row per instant).
+    pub(crate) measured: PathBuf,
+    /// A parameter to fit (a name in the model's `parameters`); repeat for
+    /// several.
+    #[arg(long = "parameter", value_name = "NAME", required = true)]
+    pub(crate) parameters: Vec<String>,
+    /// How the wheels meet the rails.
+    #[arg(long, value_enum, default_value_t = Contact::OneSided)]
+    pub(crate) contact: Contact,
+    /// Fit displacements and deflections from the unloaded geometry.
+    #[arg(long)]
+    pub(crate) absolute: bool,
+    /// The most Levenberg–Marquardt iterations.
+    #[arg(long, default_value_t = 50)]
+    pub(crate) max_iterations: usize,
+    /// Also write the model with the fitted values to this RON file (the
+    /// model file's text with only those values changed; written whole or
+    /// not at all).
+    #[arg(long, value_name = "FITTED.ron")]
+    pub(crate) output: Option<PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub(crate) format: Format,
@@ -381,6 +449,9 @@ pub(crate) enum SweepFormat {
     Csv,
     /// JSON on standard output.
     Json,
+    /// A NumPy `.npz` archive (needs --output): one float64 array per CSV
+    /// column (the parameter, `mode1_hz`, …) and `metadata.json`.
+    Npz,
 }
 
 /// The harmonic track input of `frf`.
@@ -407,7 +478,6 @@ impl Track {
     }
 }
 
-/// The numeric integration scheme of `verify` and `converge`.
 /// How the wheels meet the rails in a time response.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub(crate) enum Contact {
@@ -426,6 +496,7 @@ impl Contact {
     }
 }
 
+/// The numeric integration scheme of `verify` and `converge`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub(crate) enum StepperMethod {
     /// Dormand–Prince 5(4), adaptive, with dense output.
@@ -443,6 +514,9 @@ pub(crate) enum RespondFormat {
     Json,
     /// An aligned, readable table.
     Text,
+    /// A NumPy `.npz` archive (needs --output): one float64 array per CSV
+    /// column, `t` included, and `metadata.json` with units and names.
+    Npz,
 }
 
 /// Slice `index` (1-based) of `count`.

@@ -104,6 +104,22 @@ pub(crate) fn model(path: &Path) -> Result<LoadedModel, Failure> {
     }
 }
 
+/// Reads a measured record (CSV) and checks that its channels are
+/// `model`'s in `contact` mode; every problem located in the file.
+pub(crate) fn measured(
+    path: &Path,
+    loaded: &LoadedModel,
+    contact: railmodal_response::ContactMode,
+) -> Result<railmodal_report::MeasuredRecord, Failure> {
+    let text = read(path)?;
+    let record = railmodal_report::MeasuredRecord::from_csv(&path.display().to_string(), &text)
+        .map_err(|errors| Failure::Invalid { text: text.clone(), errors })?;
+    let known = railmodal_report::run_channels(&loaded.model, contact)
+        .map_err(|error| loaded.report_failure(error))?;
+    record.check_channels(&text, &known).map_err(|errors| Failure::Invalid { text, errors })?;
+    Ok(record)
+}
+
 /// Reads and validates a scenario file for `model`; warnings go to
 /// standard error.
 pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> {

@@ -6,6 +6,7 @@ mod cli;
 mod commands;
 mod format;
 mod input;
+mod npz;
 mod output;
 mod plot;
 
@@ -44,6 +45,8 @@ fn main() -> ExitCode {
             outcome
         }),
         Command::Converge(args) => commands::verify::converge(args),
+        Command::Compare(args) => commands::compare::compare(args).map(Outcome::from),
+        Command::Fit(args) => commands::compare::fit(args),
         Command::Static(args) => commands::statics::run(args).map(Outcome::from),
         Command::Sweep(args) => commands::sweep::run(args),
         Command::Matrices(args) => commands::matrices::run(args).map(Outcome::from),

@@ -19,7 +19,7 @@ pub(crate) struct Outcome {
     /// What goes to standard error on success (a summary), after the files
     /// and before standard output.
     pub(crate) stderr: String,
-    pub(crate) files: Vec<(PathBuf, String)>,
+    pub(crate) files: Vec<(PathBuf, Vec<u8>)>,
     /// A check ran and failed (`verify` over its tolerance): exit status 1.
     pub(crate) check_failed: bool,
 }
@@ -80,7 +80,7 @@ fn directory_of(path: &Path) -> &Path {
 /// FIFO) is written into directly, since renaming over it would replace the
 /// device node with a plain file — the contents are complete in memory by
 /// then, so only an I/O error can leave such a destination part-written.
-pub(crate) fn write_atomically(path: &Path, contents: &str) -> Result<(), Failure> {
+pub(crate) fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), Failure> {
     let failure = |error: std::io::Error| Failure::Write { path: path.to_owned(), reason: io_reason(&error) };
     let target = resolved(path);
     if let Ok(metadata) = std::fs::metadata(&target)
@@ -89,14 +89,14 @@ pub(crate) fn write_atomically(path: &Path, contents: &str) -> Result<(), Failur
         return std::fs::OpenOptions::new()
             .write(true)
             .open(&target)
-            .and_then(|mut file| file.write_all(contents.as_bytes()))
+            .and_then(|mut file| file.write_all(contents))
             .map_err(failure);
     }
     let name = target.file_name().map(|name| name.to_string_lossy().into_owned()).unwrap_or_default();
     let temporary = directory_of(&target).join(format!(".{name}.{}.partial", std::process::id()));
     let permissions = std::fs::metadata(&target).ok().map(|metadata| metadata.permissions());
     let result = std::fs::File::create(&temporary)
-        .and_then(|mut file| file.write_all(contents.as_bytes()).and_then(|()| file.sync_all()))
+        .and_then(|mut file| file.write_all(contents).and_then(|()| file.sync_all()))
         .and_then(|()| match permissions {
             Some(permissions) => std::fs::set_permissions(&temporary, permissions),
             None => Ok(()),
@@ -138,7 +138,7 @@ mod tests {
         std::fs::create_dir_all(&directory).expect("directory");
         let path = directory.join("plot.svg");
         std::fs::write(&path, "old").expect("seed");
-        write_atomically(&path, "new contents").expect("write");
+        write_atomically(&path, b"new contents").expect("write");
         assert_eq!(std::fs::read_to_string(&path).expect("read"), "new contents");
         let leftovers: Vec<_> =
             std::fs::read_dir(&directory).expect("list").map(|e| e.expect("entry").file_name()).collect();
@@ -168,7 +168,7 @@ mod tests {
         std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o600)).expect("chmod");
         let link = directory.join("link.csv");
         std::os::unix::fs::symlink("target.csv", &link).expect("symlink");
-        write_atomically(&link, "new").expect("write");
+        write_atomically(&link, b"new").expect("write");
         assert!(std::fs::symlink_metadata(&link).expect("link").file_type().is_symlink());
         assert_eq!(std::fs::read_to_string(&target).expect("read"), "new");
         let mode = std::fs::metadata(&target).expect("target").permissions().mode() & 0o777;
@@ -196,7 +196,7 @@ mod tests {
             let fifo = fifo.clone();
             std::thread::spawn(move || std::fs::read_to_string(fifo).expect("read the FIFO"))
         };
-        write_atomically(&fifo, "through the pipe").expect("write");
+        write_atomically(&fifo, b"through the pipe").expect("write");
         assert_eq!(reader.join().expect("reader"), "through the pipe");
         assert!(std::fs::symlink_metadata(&fifo).expect("fifo").file_type().is_fifo());
         std::fs::remove_dir_all(&directory).expect("clean up");

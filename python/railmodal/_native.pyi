@@ -126,6 +126,7 @@ class Model:
         contact: str = "one-sided",
         at: Optional[Sequence[Union[float, str]]] = None,
         extremes: bool = False,
+        absolute: bool = False,
         wheels: bool = True,
     ) -> Response:
         """The closed-form time response to ``scenario``: channel groups or

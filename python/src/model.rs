@@ -321,14 +321,16 @@ impl PyModel {
     ///
     /// ``outputs``: channel groups (``"all"``, ``"displacement"``,
     /// ``"velocity"``, ``"acceleration"``, ``"deflection"``, ``"force"``,
-    /// ``"rise"``) or channel names, a string or a list. ``contact``:
+    /// ``"rise"``, ``"height"``) or channel names, a string or a list. ``contact``:
     /// ``"one-sided"`` (wheels lift and land: the physical vehicle) or
     /// ``"linear"`` (every wheel bonded). ``at``: times (s) to evaluate at
     /// instead of the scenario's grid, each a number or a string ``"T-"``
     /// for the value just before T. ``extremes``: add each channel's
-    /// extremes to the summary. ``wheels``: compute the wheel-contact
-    /// summary (it costs refinements of the exact response).
-    #[pyo3(signature = (scenario, outputs = None, contact = "one-sided", at = None, extremes = false, wheels = true))]
+    /// extremes to the summary. ``absolute``: displacements and link
+    /// deflections from the unloaded geometry (the static equilibrium
+    /// added). ``wheels``: compute the wheel-contact summary (it costs
+    /// refinements of the exact response).
+    #[pyo3(signature = (scenario, outputs = None, contact = "one-sided", at = None, extremes = false, absolute = false, wheels = true))]
     #[allow(clippy::too_many_arguments)]
     fn respond<'py>(
         &self,
@@ -338,6 +340,7 @@ impl PyModel {
         contact: &str,
         at: Option<Vec<Bound<'py, PyAny>>>,
         extremes: bool,
+        absolute: bool,
         wheels: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let outputs = match outputs {
@@ -353,6 +356,7 @@ impl PyModel {
             contact: compute::contact_mode(contact)?,
             at,
             extremes,
+            absolute,
             wheel_contact: wheels,
             plot: None,
         };

@@ -110,3 +110,35 @@ def test_ctrl_c_stops_a_long_sweep_at_once(wagon):
     elapsed = time.perf_counter() - start
     timer.join()
     assert elapsed < 2.0, f"the interrupt took {elapsed:.2f} s to arrive"
+
+
+def test_the_tables_become_dataframes_with_the_arrays_values(wagon, wedges):
+    pandas = pytest.importorskip("pandas")
+    modes = wagon.modes()
+    table = modes.to_pandas()
+    assert list(table.index) == list(range(1, 10)) and table.index.name == "mode"
+    assert np.array_equal(table["frequency_hz"], modes.frequencies_hz)
+    assert np.array_equal(table["share_body.bounce"], modes.dof_shares[0])
+    response = wagon.respond(wedges, outputs="body.bounce,body.roll", wheels=False)
+    frame = response.to_pandas()
+    assert np.array_equal(frame.index, response.t) and list(frame.columns) == ["body.bounce", "body.roll"]
+    assert np.array_equal(frame["body.roll"], response["body.roll"])
+    sweep = wagon.sweep("k_s", [3e5, 6e5, 9e5])
+    assert np.array_equal(sweep.to_pandas()["mode1_hz"], sweep.frequencies_hz[:, 0])
+    frf = wagon.frf("body.bounce", [1.0, 2.0], input="primary-11L")
+    assert np.array_equal(frf.to_pandas()["imaginary"], frf.h.imag)
+    assert isinstance(frame, pandas.DataFrame)
+
+
+def test_damped_modes_come_as_complex_eigenvalues_with_negative_real_parts(wagon):
+    modes = wagon.modes()
+    eigenvalues = modes.damped_eigenvalues
+    assert len(modes.damped) == len(eigenvalues) == 9
+    assert np.all(eigenvalues.real < 0) and np.all(eigenvalues.imag > 0)
+    # ζ = −Re λ / |λ| for each, and the paired ζ of the undamped table.
+    zeta = -eigenvalues.real / np.abs(eigenvalues)
+    assert np.allclose(zeta, [mode["damping_ratio"] for mode in modes.damped], rtol=1e-14)
+    assert np.allclose(np.sort(modes.damping_ratios), np.sort(zeta), rtol=1e-14)
+    undamped = railmodal.Model.load(MODELS / "wagon.ron").modes()
+    assert undamped.damped is None and undamped.damped_eigenvalues is None
+    assert np.all(np.isnan(undamped.damping_ratios))

@@ -33,10 +33,10 @@ def cli():
             subprocess.run(["cargo", "build", "--quiet", "--bin", "railmodal"], cwd=ROOT, check=True)
     assert pathlib.Path(binary).exists(), f"no railmodal binary at {binary}"
 
-    def run(*arguments):
+    def run(*arguments, expect_json=True):
         done = subprocess.run([binary, *map(str, arguments)], cwd=ROOT, capture_output=True, text=True)
         assert done.returncode in (0, 1), done.stderr
-        return json.loads(done.stdout)
+        return json.loads(done.stdout) if expect_json else done.stdout
 
     return run
 
@@ -173,3 +173,21 @@ def test_a_verification_is_the_command_lines(cli, method, contact):
     del ours["statistics"]["seconds"], theirs["statistics"]["seconds"]
     same(ours, theirs)
     assert ours["passed"] is True
+
+
+def test_the_format_pages_npz_example_reads_the_command_lines_archive(cli, tmp_path, monkeypatch):
+    """docs/format.md's lines that load an .npz into pandas, on a file the
+    command line wrote."""
+    pytest.importorskip("pandas")
+    cli("respond", MODELS / "wagon.ron", SCENARIOS / "wedges-I.ron", "--format", "npz",
+        "--output", tmp_path / "run.npz", "--quiet", expect_json=False)
+    page = (ROOT / "docs" / "format.md").read_text()
+    (example,) = [block for block in page.split("```python\n")[1:]]
+    example = example.split("```")[0]
+    monkeypatch.chdir(tmp_path)
+    namespace = {}
+    exec(compile("\n".join(line[2:] for line in example.splitlines()), "docs/format.md", "exec"), namespace)
+    assert namespace["frame"].shape == (30001, len(namespace["units"]))
+    assert namespace["units"]["primary-11L:height"] == "m"
+    assert np.array_equal(namespace["frame"]["body.bounce"].to_numpy(), railmodal.Model.load(MODELS / "wagon.ron").respond(
+        railmodal.Scenario.load(SCENARIOS / "wedges-I.ron", railmodal.Model.load(MODELS / "wagon.ron")), outputs="body.bounce", wheels=False)["body.bounce"])

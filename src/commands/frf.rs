@@ -60,7 +60,7 @@ pub(crate) fn run(args: &FrfArgs) -> Result<Outcome, Failure> {
             },
         ];
         let svg = plot::line_panels(&panels).map_err(|message| Failure::Argument { message, help: None })?;
-        files.push((path.to_owned(), svg));
+        files.push((path.to_owned(), svg.into_bytes()));
     }
     let stdout = match format {
         Format::Text => text(&report),

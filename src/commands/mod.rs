@@ -1,6 +1,7 @@
 //! One module per subcommand; each returns the text for standard output.
 
 pub(crate) mod check;
+pub(crate) mod compare;
 pub(crate) mod frf;
 pub(crate) mod matrices;
 pub(crate) mod modes;

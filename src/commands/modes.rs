@@ -27,7 +27,7 @@ pub(crate) fn run(args: &ModesArgs) -> Result<Outcome, Failure> {
     let mut outcome = Outcome::from(stdout);
     if let Some(path) = &args.plot {
         let svg = shape_plot(&report).map_err(|message| Failure::Argument { message, help: None })?;
-        outcome.files.push((path.clone(), svg));
+        outcome.files.push((path.clone(), svg.into_bytes()));
     }
     Ok(outcome)
 }

@@ -44,6 +44,20 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
     if let Some(path) = &request.output {
         output::check_destination(path)?;
     }
+    if request.format == RespondFormat::Npz && (request.output.is_none() || request.summary) {
+        return Err(Failure::Argument {
+            message: if request.summary {
+                "--format npz writes the samples, not the summary".to_owned()
+            } else {
+                "--format npz writes a binary archive: it needs --output FILE.npz".to_owned()
+            },
+            help: Some(if request.summary {
+                "drop --summary, or choose --format json or text for the summary".to_owned()
+            } else {
+                "add --output FILE.npz, or choose --format csv, json or text for standard output".to_owned()
+            }),
+        });
+    }
     let loaded = input::model(&request.model)?;
     let scenario = input::scenario(&request.scenario, &loaded.model)?;
     let computation = RespondRequest {
@@ -51,6 +65,7 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
         contact: request.contact.mode(),
         at: instants,
         extremes: request.summary,
+        absolute: request.absolute,
         // The contact summary costs refinements on the exact response:
         // only when something shows it.
         wheel_contact: request.summary || !request.quiet || request.format == RespondFormat::Json,
@@ -63,20 +78,24 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
     if let (Some(path), Some(plotted)) = (&request.plot, &report.plotted) {
         let svg = plot_response(plotted, &loaded.model.name, &scenario.name)
             .map_err(|message| Failure::Argument { message, help: None })?;
-        files.push((path.clone(), svg));
+        files.push((path.clone(), svg.into_bytes()));
     }
 
-    let text = if request.summary {
+    let text: Vec<u8> = if request.summary {
         match request.format {
             RespondFormat::Json => json_text(&report.summary),
             _ => summary_text(&report.summary),
         }
+        .into_bytes()
     } else {
         let limits = report.limits.as_deref().filter(|list| list.contains(&Side::Before));
         match request.format {
-            RespondFormat::Csv => csv(&report.response, limits, report.on_grid),
-            RespondFormat::Json => json_text(&report),
-            RespondFormat::Text => table(&report.response, limits),
+            RespondFormat::Csv => csv(&report.response, limits, report.on_grid).into_bytes(),
+            RespondFormat::Json => json_text(&report).into_bytes(),
+            RespondFormat::Text => table(&report.response, limits).into_bytes(),
+            RespondFormat::Npz => {
+                archive(&report).map_err(|message| Failure::Argument { message, help: None })?
+            }
         }
     };
     let stderr =
@@ -86,8 +105,56 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
             files.push((path.clone(), text));
             Ok(Outcome { stdout: String::new(), stderr, files, ..Outcome::default() })
         }
-        None => Ok(Outcome { stdout: text, stderr, files, ..Outcome::default() }),
+        // Standard output is text: NPZ was refused without --output.
+        None => Ok(Outcome {
+            stdout: String::from_utf8_lossy(&text).into_owned(),
+            stderr,
+            files,
+            ..Outcome::default()
+        }),
     }
+}
+
+/// The response as an `.npz`: `t` and one array per channel, named as the
+/// CSV columns; `metadata.json` has the model, the scenario, each
+/// channel's unit and measure, the limits of `--at` instants (`at` or
+/// `before` per row) and the run's summary.
+fn archive(report: &RespondReport) -> Result<Vec<u8>, String> {
+    let response = &report.response;
+    #[derive(serde::Serialize)]
+    struct Metadata<'a> {
+        channels: Vec<ChannelMetadata<'a>>,
+        limit: Option<Vec<&'static str>>,
+        model: &'a str,
+        scenario: &'a str,
+        summary: &'a railmodal_report::RunSummary,
+    }
+    #[derive(serde::Serialize)]
+    struct ChannelMetadata<'a> {
+        measure: &'static str,
+        name: &'a str,
+        unit: &'static str,
+    }
+    let metadata = Metadata {
+        channels: response
+            .channels
+            .iter()
+            .map(|channel| ChannelMetadata {
+                measure: channel.measure.as_str(),
+                name: &channel.name,
+                unit: channel.unit,
+            })
+            .collect(),
+        limit: report.limits.as_ref().map(|limits| limits.iter().map(|&side| limit_name(side)).collect()),
+        model: &report.summary.model,
+        scenario: &report.summary.scenario,
+        summary: &report.summary,
+    };
+    let metadata = serde_json::to_string(&metadata).map_err(|error| format!("internal error: {error}"))?;
+    let columns = std::iter::once(("t", response.times.as_slice())).chain(
+        response.channels.iter().enumerate().map(|(c, channel)| (channel.name.as_str(), response.channel(c))),
+    );
+    crate::npz::npz(columns, &metadata)
 }
 
 /// The contract's CSV: `t`, then one column per channel (with `--at` and a

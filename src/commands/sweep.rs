@@ -29,6 +29,14 @@ pub(crate) fn run(args: &SweepArgs) -> Result<Outcome, Failure> {
     };
     // The request's own faults first, before any file is read.
     request.check().map_err(input::request_failure)?;
+    if format == SweepFormat::Npz && table.is_none() {
+        return Err(Failure::Argument {
+            message: "--format npz writes a binary archive: it needs --output FILE.npz".to_owned(),
+            help: Some(
+                "add --output FILE.npz, or choose --format csv or json for standard output".to_owned(),
+            ),
+        });
+    }
     if let Some(plot) = plot {
         output::check_plot_destination(plot)?;
     }
@@ -73,18 +81,24 @@ pub(crate) fn run(args: &SweepArgs) -> Result<Outcome, Failure> {
                 .collect(),
         };
         let svg = plot::line_panels(&[panel]).map_err(|message| Failure::Argument { message, help: None })?;
-        files.push((path.to_owned(), svg));
+        files.push((path.to_owned(), svg.into_bytes()));
     }
-    let stdout = match format {
-        SweepFormat::Csv => csv(&report),
-        SweepFormat::Json => json_text(&report),
+    let contents: Vec<u8> = match format {
+        SweepFormat::Csv => csv(&report).into_bytes(),
+        SweepFormat::Json => json_text(&report).into_bytes(),
+        SweepFormat::Npz => archive(&report).map_err(|message| Failure::Argument { message, help: None })?,
     };
     match table {
         Some(path) => {
-            files.push((path.to_owned(), stdout));
+            files.push((path.to_owned(), contents));
             Ok(Outcome { stdout: String::new(), files, ..Outcome::default() })
         }
-        None => Ok(Outcome { stdout, files, ..Outcome::default() }),
+        // Standard output is text: NPZ was refused without --output.
+        None => Ok(Outcome {
+            stdout: String::from_utf8_lossy(&contents).into_owned(),
+            files,
+            ..Outcome::default()
+        }),
     }
 }
 
@@ -107,4 +121,24 @@ fn csv(report: &SweepReport) -> String {
         out.push('\n');
     }
     out
+}
+
+/// The sweep as an `.npz`: the CSV's columns (the parameter's values, then
+/// `mode1_hz` …) as float64 arrays, and `metadata.json` with the model,
+/// the parameter and the shard.
+fn archive(report: &SweepReport) -> Result<Vec<u8>, String> {
+    #[derive(serde::Serialize)]
+    struct Metadata<'a> {
+        model: &'a str,
+        parameter: &'a str,
+        shard: [usize; 2],
+        unit: &'static str,
+    }
+    let metadata =
+        Metadata { model: &report.model, parameter: &report.parameter, shard: report.shard, unit: "Hz" };
+    let metadata = serde_json::to_string(&metadata).map_err(|error| format!("internal error: {error}"))?;
+    let names: Vec<String> = (1..=report.frequencies_hz.len()).map(|mode| format!("mode{mode}_hz")).collect();
+    let columns = std::iter::once((report.parameter.as_str(), report.values.as_slice()))
+        .chain(names.iter().map(String::as_str).zip(report.frequencies_hz.iter().map(Vec::as_slice)));
+    crate::npz::npz(columns, &metadata)
 }

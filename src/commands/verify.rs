@@ -153,7 +153,7 @@ pub(crate) fn converge(request: &ConvergeArgs) -> Result<Outcome, Failure> {
     let (parameter_name, order_name) = report.column_names();
     let mut files = Vec::new();
     if let Some(path) = &request.plot {
-        files.push((path.clone(), convergence_plot(&report)?));
+        files.push((path.clone(), convergence_plot(&report)?.into_bytes()));
     }
     let stdout = match request.format {
         Format::Csv => {

@@ -6,6 +6,7 @@ mod cross_checks;
 mod docs;
 mod fixtures;
 mod frf;
+mod measured;
 mod plots;
 mod properties;
 mod respond;

@@ -363,3 +363,197 @@ fn every_channel_of_the_wagon_is_offered() {
             .all(|c| matches!(c.subject, Subject::Dof(_)) && c.measure == Measure::Displacement)
     );
 }
+
+/// Reads an `.npz` written by `respond`/`sweep`: every `.npy` member as
+/// its name and float64 values (header checked), and `metadata.json`.
+fn read_npz(path: &std::path::Path) -> (Vec<(String, Vec<f64>)>, serde_json::Value) {
+    use std::io::Read as _;
+    let mut archive = zip::ZipArchive::new(std::fs::File::open(path).expect("npz")).expect("a zip archive");
+    let mut arrays = Vec::new();
+    let mut metadata = serde_json::Value::Null;
+    for index in 0..archive.len() {
+        let mut member = archive.by_index(index).expect("member");
+        let name = member.name().expect("a UTF-8 member name").to_string();
+        let mut bytes = Vec::new();
+        member.read_to_end(&mut bytes).expect("read");
+        if name == "metadata.json" {
+            metadata = serde_json::from_slice(&bytes).expect("metadata JSON");
+            continue;
+        }
+        assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00", "{name}");
+        let length = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+        let header = std::str::from_utf8(&bytes[10..10 + length]).expect("header");
+        assert!(header.starts_with("{'descr': '<f8', 'fortran_order': False, 'shape': ("), "{header}");
+        let values: Vec<f64> = bytes[10 + length..]
+            .chunks_exact(8)
+            .map(|chunk| f64::from_le_bytes(chunk.try_into().expect("8 bytes")))
+            .collect();
+        assert!(header.contains(&format!("({},)", values.len())), "{header}");
+        arrays.push((name.strip_suffix(".npy").expect(".npy member").to_owned(), values));
+    }
+    (arrays, metadata)
+}
+
+/// The contract: one float64 array per CSV column, named as the column,
+/// `t` included, holding the CSV's values bit for bit (the CSV's shortest
+/// round-trip text reads back to the same doubles).
+#[test]
+fn npz_holds_the_csv_columns_bit_for_bit() {
+    let directory = fresh_directory("npz");
+    let path = directory.join("wagon.npz");
+    let npz = respond(
+        "wagon-B",
+        "wedges-III",
+        &["--format", "npz", "--output", path.to_str().expect("utf-8"), "--quiet"],
+    );
+    assert_eq!(npz.status, Some(0), "{}", npz.stderr);
+    assert!(npz.stdout.is_empty());
+    let csv = respond("wagon-B", "wedges-III", &["--quiet"]);
+    let mut lines = csv.stdout.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let rows: Vec<Vec<f64>> =
+        lines.map(|line| line.split(',').map(|cell| cell.parse().expect("number")).collect()).collect();
+    let (arrays, metadata) = read_npz(&path);
+    assert_eq!(arrays.iter().map(|(name, _)| name.as_str()).collect::<Vec<_>>(), header);
+    for (column, (name, values)) in arrays.iter().enumerate() {
+        assert_eq!(values.len(), rows.len(), "{name}");
+        for (row, value) in values.iter().enumerate() {
+            // `t` is printed as the decimal multiple of the step, to 15 digits.
+            if column == 0 {
+                assert!((value - rows[row][0]).abs() <= 1e-14 * value.abs().max(1.0), "t at row {row}");
+            } else {
+                assert_eq!(value.to_bits(), rows[row][column].to_bits(), "{name} at row {row}");
+            }
+        }
+    }
+    assert_eq!(metadata["model"], "flat wagon, load B");
+    assert_eq!(metadata["channels"][0]["unit"], "m");
+    assert_eq!(metadata["summary"]["contact"], "one-sided");
+}
+
+#[test]
+fn npz_needs_an_output_file_and_samples() {
+    for extra in [&["--format", "npz"][..], &["--format", "npz", "--summary", "--output", "x.npz"][..]] {
+        let run = respond("wagon", "wedges-I", extra);
+        assert_eq!(run.status, Some(2), "{}", run.stderr);
+        assert!(run.stderr.starts_with("error: --format npz writes"), "{}", run.stderr);
+    }
+}
+
+/// A rail link's `:height` is the track under it: the plate's front left
+/// spring (x = 0.35 m) is halfway up the 10 mm wedge (s from 0 to 0.2 m)
+/// at s = −0.5 + 0.5·t + 0.35 = 0.1 m, t = 0.5 s; the right rail is flat.
+#[test]
+fn a_height_channel_is_the_rail_under_its_link() {
+    let run = respond("quarter", "plate-wedge", &["--outputs", "height", "--at", "0.5,0.25,0.7-", "--quiet"]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    assert_eq!(lines[0], "t,limit,k1:height,k2:height,k3:height,k4:height");
+    let values =
+        |line: &str| -> Vec<f64> { line.split(',').skip(2).map(|v| v.parse().expect("number")).collect() };
+    let at_half = values(lines[1]);
+    assert!((at_half[0] - 0.005).abs() < 1e-15, "{at_half:?}");
+    assert_eq!(
+        &at_half[1..],
+        [0.0, 0.0, 0.0],
+        "the rear left spring has not reached the wedge; the right rail is flat"
+    );
+    assert_eq!(values(lines[2])[0], 0.0, "before the wedge");
+    assert!((values(lines[3])[0] - 0.01).abs() < 1e-15, "just before the drop, the top");
+}
+
+/// `--absolute` adds the static equilibrium to displacements and link
+/// deflections, and nothing to the other measures: the difference from
+/// the plain run is the `static` command's displacement and deflection.
+#[test]
+fn absolute_outputs_add_the_static_equilibrium() {
+    let outputs = "body.bounce,body.roll,bogie-1.pitch,secondary-1L:deflection,primary-22R:deflection,primary-22R:force,body.bounce:velocity";
+    let plain = respond("wagon-A", "wedges-II", &["--outputs", outputs, "--at", "0,1.3,2.7", "--quiet"]);
+    let absolute = respond(
+        "wagon-A",
+        "wedges-II",
+        &["--outputs", outputs, "--at", "0,1.3,2.7", "--quiet", "--absolute"],
+    );
+    assert_eq!(absolute.status, Some(0), "{}", absolute.stderr);
+    let rows = |run: &crate::support::Run| -> Vec<Vec<f64>> {
+        run.stdout
+            .lines()
+            .skip(1)
+            .map(|line| line.split(',').map(|v| v.parse().expect("number")).collect())
+            .collect()
+    };
+    let statics = json(&railmodal([
+        "static".to_owned(),
+        model_fixture("wagon-A"),
+        "--format".to_owned(),
+        "json".to_owned(),
+    ]));
+    let dof = |name: &str| {
+        let index = statics["dofs"].as_array().expect("dofs").iter().position(|d| d == name).expect("dof");
+        statics["displacement"][index].as_f64().expect("number")
+    };
+    let link = |name: &str| {
+        statics["links"].as_array().expect("links").iter().find(|l| l["name"] == name).expect("link")["deflection"]
+            .as_f64()
+            .expect("number")
+    };
+    let expected = [
+        dof("body.bounce"),
+        dof("body.roll"),
+        dof("bogie-1.pitch"),
+        link("secondary-1L"),
+        link("primary-22R"),
+        0.0,
+        0.0,
+    ];
+    for (plain, absolute) in rows(&plain).iter().zip(rows(&absolute)) {
+        for (column, offset) in expected.iter().enumerate() {
+            let difference = absolute[column + 1] - plain[column + 1];
+            assert!(
+                (difference - offset).abs() <= 1e-12 * offset.abs().max(1e-3),
+                "column {column}: {difference} ≠ {offset}"
+            );
+        }
+    }
+}
+
+/// A sweep's `.npz` has the CSV's columns: the parameter's values and
+/// `mode1_hz` …, bit for bit.
+#[test]
+fn a_sweep_npz_holds_the_csv_columns() {
+    let directory = fresh_directory("sweep-npz");
+    let path = directory.join("sweep.npz");
+    let arguments = |extra: &[&str]| {
+        let mut list: Vec<String> = [
+            "sweep",
+            &model_fixture("wagon"),
+            "--parameter",
+            "k_s",
+            "--from",
+            "1e5",
+            "--to",
+            "2e6",
+            "--steps",
+            "9",
+        ]
+        .iter()
+        .map(|s| (*s).to_owned())
+        .collect();
+        list.extend(extra.iter().map(|s| (*s).to_owned()));
+        list
+    };
+    let npz = railmodal(arguments(&["--format", "npz", "--output", path.to_str().expect("utf-8")]));
+    assert_eq!(npz.status, Some(0), "{}", npz.stderr);
+    let csv = railmodal(arguments(&[]));
+    let mut lines = csv.stdout.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let rows: Vec<Vec<f64>> =
+        lines.map(|line| line.split(',').map(|cell| cell.parse().expect("number")).collect()).collect();
+    let (arrays, metadata) = read_npz(&path);
+    assert_eq!(arrays.iter().map(|(name, _)| name.as_str()).collect::<Vec<_>>(), header);
+    for (column, (_, values)) in arrays.iter().enumerate() {
+        let expected: Vec<u64> = rows.iter().map(|row| row[column].to_bits()).collect();
+        assert_eq!(values.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), expected);
+    }
+    assert_eq!(metadata["parameter"], "k_s");
+}

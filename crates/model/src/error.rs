@@ -288,6 +288,15 @@ pub enum Problem {
         /// The previous point's s.
         previous: f64,
     },
+    /// A measured record (a CSV of times and channels) that cannot be used
+    /// as it is.
+    #[error("{message}")]
+    Measured {
+        /// What is wrong, naming the offending cell.
+        message: String,
+        /// What would be right.
+        help: String,
+    },
     /// More than two profile points share one s: a jump has one value on each side.
     #[error("profile points {first}–{last} all have s = {s} m; a jump takes exactly two points")]
     AmbiguousJump {
@@ -358,6 +367,7 @@ impl Problem {
             Problem::DecreasingProfile { .. } => {
                 "list profile points in increasing s; repeat an s to make a jump".to_owned()
             }
+            Problem::Measured { help, .. } => help.clone(),
             Problem::AmbiguousJump { .. } => {
                 "keep only the value just before and the value just after the jump".to_owned()
             }

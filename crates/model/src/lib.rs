@@ -50,9 +50,54 @@ pub fn locate_body(text: &str, body: usize) -> Location {
     Location::from_span(text, locate::SpanTree::new(text).span(&path))
 }
 
+/// The model file's `text` with the named parameters' values replaced by
+/// `values` (name, value), everything else — comments, layout, the other
+/// numbers — as written; values print as the shortest text that reads back
+/// to the same double. `None` if a name is not a key of the file's
+/// `parameters` map.
+pub fn with_parameter_values(text: &str, values: &[(&str, f64)]) -> Option<String> {
+    let tree = locate::SpanTree::new(text);
+    let parameters = tree.span(&[locate::Seg::Field("parameters")]);
+    let mut edits: Vec<(std::ops::Range<usize>, String)> = Vec::new();
+    for &(name, value) in values {
+        let entry = (0..).map_while(|index| {
+            let key = tree.span(&[locate::Seg::Field("parameters"), locate::Seg::Key(index)]);
+            // Past the last entry the path stops at the map itself.
+            (key != parameters).then_some((index, key))
+        });
+        let (index, _) = entry.into_iter().find(|(_, key)| text[key.clone()].trim_matches('"') == name)?;
+        let span = tree.span(&[locate::Seg::Field("parameters"), locate::Seg::Value(index)]);
+        // `{:?}` keeps a decimal point (`1200000.0`), as RON writes a float.
+        edits.push((span, format!("{value:?}")));
+    }
+    edits.sort_by_key(|(span, _)| std::cmp::Reverse(span.start));
+    let mut out = text.to_owned();
+    for (span, replacement) in edits {
+        out.replace_range(span, &replacement);
+    }
+    Some(out)
+}
+
 impl ScenarioFile {
     /// Parses a scenario file without validating it.
     pub fn from_ron(file: &str, text: &str) -> Result<ScenarioFile, ModelErrors> {
         model::parse(file, text)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parameter_values_are_replaced_in_place_and_read_back() {
+        let text = "// a comment\nModel(\n    name: \"m\",\n    parameters: { \"m\": 20.0, \"k\": 2e3 /* N/m */ },\n    bodies: [Body(name: \"p\", dofs: [Bounce], mass: \"m\", centre_of_mass: (0.0, 0.0, 0.0))],\n    links: [Link(name: \"s\", at: (0.0, 0.0), upper: \"p\", lower: Rail(Left), stiffness: \"k\")],\n)\n";
+        let changed =
+            with_parameter_values(text, &[("k", 2512.345678901234), ("m", 21.0)]).expect("known names");
+        assert!(changed.starts_with("// a comment\n"), "{changed}");
+        assert!(changed.contains("\"m\": 21.0, \"k\": 2512.345678901234 /* N/m */"), "{changed}");
+        let (model, _) = Model::from_ron("m.ron", &changed).expect("still a valid model");
+        assert_eq!(model.parameter("k"), Some(2512.345678901234));
+        assert_eq!(with_parameter_values(text, &[("b", 1.0)]), None, "not a parameter of the file");
     }
 }

@@ -18,6 +18,8 @@
 //!   formulas of the parameters (`--symbolic`);
 //! - [`VerifyReport`], [`ConvergeReport`]: the closed form against the
 //!   numeric stepper (`verify`, `converge`);
+//! - [`CompareReport`], [`FitReport`]: the model against a
+//!   [`MeasuredRecord`] (`compare`, `fit`);
 //! - [`diagnostic`]: located error messages in rustc's style, the text
 //!   every front end shows for a bad file.
 //!
@@ -28,10 +30,13 @@
 #![deny(missing_docs)]
 
 mod check;
+mod compare;
 pub mod diagnostic;
 mod error;
+mod fit;
 mod frf;
 mod matrices;
+mod measured;
 mod modes;
 mod polynomial;
 mod respond;
@@ -41,9 +46,12 @@ mod symbolic;
 mod verify;
 
 pub use check::{CheckBody, CheckInput, CheckLink, CheckQuantity, CheckReport, CheckScenario, CheckSensor};
+pub use compare::{ChannelComparison, CompareReport, CompareRequest};
 pub use error::ReportError;
+pub use fit::{FitReport, FitRequest, FittedParameter};
 pub use frf::{FrequencyGrid, FrfReport, FrfSource, MAX_FREQUENCIES};
 pub use matrices::{MatricesReport, MatrixColumns, NamedMatrix};
+pub use measured::MeasuredRecord;
 pub use modes::{DampedModeEntry, DominantDof, ModeEntry, ModesReport, NodalLineEntry};
 pub use polynomial::{PolynomialReport, ResidueEntry, ResiduesReport};
 pub use respond::{

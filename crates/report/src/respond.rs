@@ -17,8 +17,8 @@ use crate::ReportError;
 pub const MAX_VALUES: usize = 50_000_000;
 
 /// The channel groups `outputs` accepts besides channel names.
-pub const GROUPS: [&str; 7] =
-    ["all", "displacement", "velocity", "acceleration", "deflection", "force", "rise"];
+pub const GROUPS: [&str; 8] =
+    ["all", "displacement", "velocity", "acceleration", "deflection", "force", "rise", "height"];
 
 /// What to compute.
 #[derive(Clone, Debug)]
@@ -31,6 +31,10 @@ pub struct RespondRequest {
     pub at: Option<Vec<Instant>>,
     /// Add every chosen channel's extremes over the grid to the summary.
     pub extremes: bool,
+    /// Displacements and link deflections from the unloaded geometry: each
+    /// such channel gets its static value (its row applied to the static
+    /// equilibrium) added, in flight too.
+    pub absolute: bool,
     /// Compute the wheel-contact table (it costs refinements of the exact
     /// response; skip it when nothing shows it).
     pub wheel_contact: bool,
@@ -290,7 +294,7 @@ impl RespondReport {
                 Trajectory::one_sided(&basis, &system, &wheels(model, &statics), &signals, end)?
             }
         };
-        let response = match &request.at {
+        let mut response = match &request.at {
             Some(instants) => trajectory.evaluate(instants, &chosen),
             None => trajectory.sample(grid, &chosen),
         };
@@ -310,7 +314,7 @@ impl RespondReport {
             Some(_) => extremes(&trajectory, grid, &trajectory.sample(grid, &chosen)),
             None => extremes(&trajectory, grid, &response),
         });
-        let summary = RunSummary::new(RunFacts {
+        let mut summary = RunSummary::new(RunFacts {
             model,
             scenario: &scenario.name,
             contact_mode: request.contact,
@@ -321,7 +325,21 @@ impl RespondReport {
             contact: &contact,
             peaks: peaks.as_deref().map(|peaks| (chosen.as_slice(), peaks)),
         });
-        let plotted = plotted_channels.map(|channels| trajectory.sample(grid, &channels));
+        let mut plotted = plotted_channels.map(|channels| trajectory.sample(grid, &channels));
+        if request.absolute {
+            let offsets = static_offsets(&chosen, &statics.displacement);
+            add_offsets(&mut response, &offsets);
+            if let Some(plotted) = &mut plotted {
+                let offsets = static_offsets(&plotted.channels, &statics.displacement);
+                add_offsets(plotted, &offsets);
+            }
+            if let Some(extremes) = &mut summary.extremes {
+                for (entry, offset) in extremes.iter_mut().zip(&offsets) {
+                    entry.minimum += offset;
+                    entry.maximum += offset;
+                }
+            }
+        }
         Ok(RespondReport {
             response,
             limits: request.at.as_ref().map(|instants| instants.iter().map(|i| i.side).collect()),
@@ -478,5 +496,32 @@ impl Serialize for RespondReport {
         map.serialize_entry("summary", &self.summary)?;
         map.serialize_entry("t", &self.response.times)?;
         map.end()
+    }
+}
+
+/// Each channel's static value, for `absolute`: a displacement's or a link
+/// deflection's row applied to the static displacement (every rail at
+/// height zero); zero for the other measures (velocities and accelerations
+/// vanish at rest, a force is total already, a rise and a height are
+/// absolute).
+fn static_offsets(channels: &[Channel], static_displacement: &[f64]) -> Vec<f64> {
+    channels
+        .iter()
+        .map(|channel| match channel.measure {
+            Measure::Displacement | Measure::Deflection => {
+                channel.row.displacement.iter().zip(static_displacement).map(|(a, q)| a * q).sum()
+            }
+            _ => 0.0,
+        })
+        .collect()
+}
+
+fn add_offsets(response: &mut Response, offsets: &[f64]) {
+    for (c, &offset) in offsets.iter().enumerate() {
+        if offset != 0.0 {
+            for value in response.values.col_mut(c).iter_mut() {
+                *value += offset;
+            }
+        }
     }
 }

@@ -6,10 +6,10 @@
 use railmodal_catalogue::{MODELS, model, scenario};
 use railmodal_duhamel::Instant;
 use railmodal_report::{
-    CheckReport, ConvergeReport, ConvergeRequest, FrequencyGrid, FrfReport, FrfSource, MatricesReport,
-    ModesReport, PolynomialReport, RespondReport, RespondRequest, StaticReport, Stepper, SweepReport,
-    SweepRequest, SymbolicMatricesReport, SymbolicPolynomialReport, SymbolicRequest, VerifyReport,
-    VerifyRequest,
+    CheckReport, CompareReport, CompareRequest, ConvergeReport, ConvergeRequest, FitReport, FitRequest,
+    FrequencyGrid, FrfReport, FrfSource, MatricesReport, MeasuredRecord, ModesReport, PolynomialReport,
+    RespondReport, RespondRequest, StaticReport, Stepper, SweepReport, SweepRequest, SymbolicMatricesReport,
+    SymbolicPolynomialReport, SymbolicRequest, VerifyReport, VerifyRequest,
 };
 use railmodal_response::ContactMode;
 use serde_json::Value;
@@ -71,6 +71,7 @@ fn every_report_writes_its_keys_in_the_order_the_contract_always_had() {
         contact: ContactMode::Linear,
         at: Some(vec![Instant::at(1.0)]),
         extremes: true,
+        absolute: false,
         wheel_contact: true,
         plot: None,
     };
@@ -98,6 +99,15 @@ fn every_report_writes_its_keys_in_the_order_the_contract_always_had() {
         step: None,
     };
     assert_sorted(&json(&VerifyReport::new(&quarter, &plate, &verify).expect("verify")), "verify");
+    let record = MeasuredRecord::from_csv(
+        "m.csv",
+        "t,plate.bounce,k1:deflection\n0.5,0.001,-0.002\n1.0,0.003,0.001\n",
+    )
+    .expect("a record");
+    let run = CompareRequest { contact: ContactMode::Linear, absolute: false };
+    assert_sorted(&json(&CompareReport::new(&quarter, &plate, &record, &run).expect("compare")), "compare");
+    let fit = FitRequest { parameters: vec!["k".to_owned()], run, max_iterations: 3 };
+    assert_sorted(&json(&FitReport::new(&quarter, &plate, &record, &fit).expect("fit")), "fit");
     for method in [Stepper::Rk45, Stepper::Newmark] {
         let converge = ConvergeRequest { method, contact: ContactMode::Linear, levels: 2, start: None };
         assert_sorted(
@@ -152,6 +162,7 @@ fn a_respond_request_for_an_unknown_channel_names_the_list_it_came_from() {
         contact: ContactMode::OneSided,
         at: None,
         extremes: false,
+        absolute: false,
         wheel_contact: false,
         plot: None,
     };

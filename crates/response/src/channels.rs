@@ -30,17 +30,20 @@ pub enum Measure {
     /// A rail link's wheel's rise above its rail (m): zero in contact, and
     /// always zero in the linear model, whose wheels never leave the rail.
     Rise,
+    /// The rail's height under a rail link (m): the track input itself.
+    Height,
 }
 
 impl Measure {
     /// Every measure, in channel order.
-    pub const ALL: [Measure; 6] = [
+    pub const ALL: [Measure; 7] = [
         Measure::Displacement,
         Measure::Velocity,
         Measure::Acceleration,
         Measure::Deflection,
         Measure::Force,
         Measure::Rise,
+        Measure::Height,
     ];
 
     /// The lower-case name used in channel names and on the command line.
@@ -52,6 +55,7 @@ impl Measure {
             Measure::Deflection => "deflection",
             Measure::Force => "force",
             Measure::Rise => "rise",
+            Measure::Height => "height",
         }
     }
 }
@@ -129,7 +133,8 @@ pub struct Channel {
 
 /// Every channel of `model`, in the order: DOF displacements, velocities and
 /// accelerations; sensor displacements, velocities and accelerations; link
-/// deflections; link forces; rail links' wheel rises. The first n are the
+/// deflections; link forces; rail links' wheel rises; the rail heights under
+/// the rail links. The first n are the
 /// contract's CSV columns.
 ///
 /// The rows are the linear model's, in which every wheel stays on its rail
@@ -240,6 +245,17 @@ fn channel_list(model: &Model, preload: &dyn Fn(usize) -> f64) -> Vec<Channel> {
             subject: Subject::Link(index),
             unit: "m",
             row: ChannelRow::zero(n, r),
+        });
+    }
+    for (column, index) in model.rail_links().into_iter().enumerate() {
+        let mut row = ChannelRow::zero(n, r);
+        row.input[column] = 1.0;
+        list.push(Channel {
+            name: format!("{}:{}", model.links[index].name, Measure::Height.as_str()),
+            measure: Measure::Height,
+            subject: Subject::Link(index),
+            unit: "m",
+            row,
         });
     }
     list

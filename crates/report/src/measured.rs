@@ -1,0 +1,224 @@
+//! A measured record: a CSV of times and channels, as `compare` and `fit`
+//! read it. The header's first column is `t` (s), the others are named as
+//! railmodal's channels (SI units); one row per instant, the times
+//! increasing. Every problem is located at its cell.
+
+use std::ops::Range;
+
+use railmodal_model::{Location, ModelError, ModelErrors, Problem};
+use railmodal_response::Channel;
+
+/// A measured record.
+#[derive(Clone, Debug)]
+pub struct MeasuredRecord {
+    /// The file's name in messages.
+    pub file: String,
+    /// The instants, s, increasing.
+    pub times: Vec<f64>,
+    /// Each measured channel: its name and its values at `times`.
+    pub channels: Vec<(String, Vec<f64>)>,
+    /// The byte range of each channel's header cell, for messages.
+    header: Vec<Range<usize>>,
+}
+
+/// The cells of a line starting at byte `offset` of the text, each trimmed,
+/// with its byte range.
+fn cells(line: &str, offset: usize) -> Vec<(&str, Range<usize>)> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for piece in line.split(',') {
+        let leading = piece.len() - piece.trim_start().len();
+        let cell = piece.trim();
+        let begin = offset + start + leading;
+        out.push((cell, begin..begin + cell.len()));
+        start += piece.len() + 1;
+    }
+    out
+}
+
+impl MeasuredRecord {
+    /// Reads `text` (the file `file`): every problem located.
+    pub fn from_csv(file: &str, text: &str) -> Result<Self, ModelErrors> {
+        let mut problems: Vec<ModelError> = Vec::new();
+        let problem = |span: Range<usize>, message: String, help: &str| ModelError {
+            file: file.to_owned(),
+            location: Location::from_span(text, span),
+            problem: Problem::Measured { message, help: help.to_owned() },
+        };
+        // A UTF-8 byte-order mark is not part of the first name.
+        let body_start = if text.starts_with('\u{feff}') { '\u{feff}'.len_utf8() } else { 0 };
+        let mut lines = Vec::new();
+        let mut offset = body_start;
+        for line in text[body_start..].split_inclusive('\n') {
+            let content = line.trim_end_matches(['\n', '\r']);
+            if !content.trim().is_empty() {
+                lines.push((content, offset));
+            }
+            offset += line.len();
+        }
+        let Some(&(header_line, header_offset)) = lines.first() else {
+            let span = 0..text.len().min(1);
+            return Err(ModelErrors(vec![problem(
+                span,
+                "the measured record is empty".to_owned(),
+                "write a header `t,<channel>,…` and one row per instant",
+            )]));
+        };
+        let header = cells(header_line, header_offset);
+        if header[0].0 != "t" {
+            problems.push(problem(
+                header[0].1.clone(),
+                format!("the first column is `{}`, not `t`", header[0].0),
+                "the first column holds the times, s, and is named `t`",
+            ));
+        }
+        if header.len() < 2 {
+            problems.push(problem(
+                header[0].1.clone(),
+                "the record has no channel besides `t`".to_owned(),
+                "add columns named as railmodal's channels, e.g. `t,body.bounce`",
+            ));
+        }
+        for (index, (name, span)) in header.iter().enumerate().skip(1) {
+            if name.is_empty() {
+                problems.push(problem(
+                    span.clone(),
+                    format!("column {} has no name", index + 1),
+                    "name every column as a channel",
+                ));
+            } else if header[1..index].iter().any(|(other, _)| other == name) {
+                problems.push(problem(
+                    span.clone(),
+                    format!("the channel `{name}` is measured twice"),
+                    "keep one column per channel",
+                ));
+            }
+        }
+        let mut times = Vec::new();
+        let mut values: Vec<Vec<f64>> = vec![Vec::new(); header.len().saturating_sub(1)];
+        for &(line, line_offset) in &lines[1..] {
+            let row = cells(line, line_offset);
+            if row.len() != header.len() {
+                problems.push(problem(
+                    line_offset..line_offset + line.len(),
+                    format!("this row has {} cells, the header {}", row.len(), header.len()),
+                    "give every row a value for `t` and for each channel",
+                ));
+                continue;
+            }
+            for (column, (cell, span)) in row.iter().enumerate() {
+                match cell.parse::<f64>() {
+                    Ok(value) if value.is_finite() => {
+                        if column == 0 {
+                            if value < 0.0 || times.last().is_some_and(|&last| value <= last) {
+                                problems.push(problem(
+                                    span.clone(),
+                                    format!("the time {value} s does not follow the row before"),
+                                    "list the rows by increasing time, from t ≥ 0",
+                                ));
+                            }
+                            times.push(value);
+                        } else {
+                            values[column - 1].push(value);
+                        }
+                    }
+                    _ => problems.push(problem(
+                        span.clone(),
+                        format!("`{cell}` is not a finite number"),
+                        "write every value as a number in SI units (a blank or `nan` has no place in a fit)",
+                    )),
+                }
+            }
+            if problems.len() >= 20 {
+                break;
+            }
+        }
+        if lines.len() < 2 {
+            problems.push(problem(
+                header[0].1.clone(),
+                "the record has a header but no rows".to_owned(),
+                "add one row per instant",
+            ));
+        }
+        if !problems.is_empty() {
+            return Err(ModelErrors(problems));
+        }
+        Ok(MeasuredRecord {
+            file: file.to_owned(),
+            times,
+            channels: header.iter().skip(1).map(|(name, _)| (*name).to_owned()).zip(values).collect(),
+            header: header.iter().skip(1).map(|(_, span)| span.clone()).collect(),
+        })
+    }
+
+    /// Whether every measured channel is one of `known` (the model's
+    /// channels), each unknown name located at its header cell with the
+    /// closest known names suggested; `text` is the file's contents.
+    pub fn check_channels(&self, text: &str, known: &[Channel]) -> Result<(), ModelErrors> {
+        let names: Vec<String> = known.iter().map(|channel| channel.name.clone()).collect();
+        let problems: Vec<ModelError> = self
+            .channels
+            .iter()
+            .zip(&self.header)
+            .filter(|((name, _), _)| !names.contains(name))
+            .map(|((name, _), span)| {
+                let help = match closest_names(name, &names) {
+                    Some(close) => format!("did you mean `{close}`?"),
+                    None => {
+                        "name the column as `respond` names its channels (`body.bounce`, `3L:acceleration`, \
+                             `primary-11L:deflection`)"
+                            .to_owned()
+                    }
+                };
+                ModelError {
+                    file: self.file.clone(),
+                    location: Location::from_span(text, span.clone()),
+                    problem: Problem::Measured {
+                        message: format!("`{name}` is not a channel of the model"),
+                        help,
+                    },
+                }
+            })
+            .collect();
+        if problems.is_empty() { Ok(()) } else { Err(ModelErrors(problems)) }
+    }
+}
+
+/// The known name sharing the longest prefix with `name`, if it shares at
+/// least half of it.
+fn closest_names<'a>(name: &str, known: &'a [String]) -> Option<&'a str> {
+    let common = |a: &str, b: &str| a.chars().zip(b.chars()).take_while(|(x, y)| x == y).count();
+    known
+        .iter()
+        .map(|candidate| (common(name, candidate), candidate.as_str()))
+        .filter(|(shared, _)| 2 * shared >= name.chars().count().max(2))
+        .max_by_key(|(shared, _)| *shared)
+        .map(|(_, candidate)| candidate)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_record_reads_its_columns_and_locates_every_problem() {
+        let record =
+            MeasuredRecord::from_csv("m.csv", "\u{feff}t, body.bounce\n0,1e-3\n0.5, -2\n\n").expect("valid");
+        assert_eq!(record.times, [0.0, 0.5]);
+        assert_eq!(record.channels, [("body.bounce".to_owned(), vec![1e-3, -2.0])]);
+        let errors =
+            MeasuredRecord::from_csv("m.csv", "time,a,a\n0,1,2\n0,x,2\n1,2\n").expect_err("invalid").0;
+        let messages: Vec<(usize, usize, String)> =
+            errors.iter().map(|e| (e.location.line, e.location.column, e.problem.to_string())).collect();
+        assert_eq!(
+            messages,
+            [
+                (1, 1, "the first column is `time`, not `t`".to_owned()),
+                (1, 8, "the channel `a` is measured twice".to_owned()),
+                (3, 1, "the time 0 s does not follow the row before".to_owned()),
+                (3, 3, "`x` is not a finite number".to_owned()),
+                (4, 1, "this row has 2 cells, the header 3".to_owned()),
+            ]
+        );
+    }
+}
