@@ -107,6 +107,30 @@ const MODEL_CASES: &[Case] = &[
     case("duplicate body name", r#"name: "frame""#, r#"name: "plate""#, "duplicate body name `plate`")
         .at(r#"Body(name: "plate""#),
     case(
+        "a sensor named as a link",
+        r#"Point(name: "corner""#,
+        r#"Point(name: "front""#,
+        "the sensor name `front` is already the name of a link",
+    ),
+    case(
+        "a link named as a parameter",
+        r#"Link(name: "rear""#,
+        r#"Link(name: "k""#,
+        "the link name `k` is already the name of a parameter",
+    ),
+    case(
+        "a load named as a body",
+        r#"Load(name: "z1""#,
+        r#"Load(name: "frame""#,
+        "the load name `frame` is already the name of a body",
+    ),
+    case(
+        "a sensor named t",
+        r#"Point(name: "corner""#,
+        r#"Point(name: "t""#,
+        "the sensor name `t` is reserved",
+    ),
+    case(
         "duplicate link name",
         r#"name: "upper-right""#,
         r#"name: "upper-left""#,

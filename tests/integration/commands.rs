@@ -83,7 +83,7 @@ fn static_csv_reads_back_to_the_same_numbers() {
         row[2].parse().expect("number")
     };
     assert_eq!(value("displacement", "plate.roll"), expected.displacement[1]);
-    assert_eq!(value("force", "k3"), expected.links[2].force);
+    assert_eq!(value("force", "spring-3"), expected.links[2].force);
 }
 
 #[test]

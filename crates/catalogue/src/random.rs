@@ -33,7 +33,8 @@ fn dofs() -> impl Strategy<Value = Vec<DofKind>> {
     ]
 }
 
-fn load(index: usize) -> impl Strategy<Value = LoadFile> {
+/// Load `index` of body `body`: names are unique in a model, across bodies.
+fn load(body: usize, index: usize) -> impl Strategy<Value = LoadFile> {
     (
         0.1..100.0f64,
         -1.0..1.0f64,
@@ -44,7 +45,7 @@ fn load(index: usize) -> impl Strategy<Value = LoadFile> {
         .prop_map(move |(mass, x, y, z, size)| {
             let (a, b, h) = size.unwrap_or((0.0, 0.0, 0.0));
             LoadFile {
-                name: format!("load-{index}"),
+                name: format!("load-{body}-{index}"),
                 mass: Num::Value(mass),
                 position: (Num::Value(x), Num::Value(y), Num::Value(z)),
                 size: (Num::Value(a), Num::Value(b), Num::Value(h)),
@@ -68,7 +69,7 @@ fn body(index: usize) -> impl Strategy<Value = Placed> {
         proptest::collection::vec(0..2usize, 0..=2),
     )
         .prop_flat_map(move |(dofs, mass, (x, y, z), (jx, jy, correlation), loads)| {
-            let loads: Vec<_> = (0..loads.len()).map(load).collect();
+            let loads: Vec<_> = (0..loads.len()).map(|load_index| load(index, load_index)).collect();
             loads.prop_map(move |loads| Placed {
                 body: BodyFile {
                     name: format!("body-{index}"),

@@ -150,6 +150,25 @@ pub enum Problem {
         /// The repeated name.
         name: String,
     },
+    /// Two things of different kinds share a name: every name is unique in
+    /// the model, since channels, CSV columns and formulas are named by it.
+    #[error("the {kind} name `{name}` is already the name of a {other}")]
+    NameClash {
+        /// What is being named.
+        kind: NameKind,
+        /// The name.
+        name: String,
+        /// What already has it.
+        other: NameKind,
+    },
+    /// A name that output columns reserve (`t`, the time).
+    #[error("the {kind} name `{name}` is reserved: it is the time column of every response")]
+    ReservedName {
+        /// What is being named.
+        kind: NameKind,
+        /// The name.
+        name: String,
+    },
     /// A name has characters that would make DOF names, CSV headers or
     /// formulas ambiguous.
     #[error("{kind} name `{name}` {reason}")]
@@ -334,6 +353,10 @@ impl Problem {
                 "use a letter or `_`, then letters, digits or `_` (a parameter is a symbol of formulas)".to_owned()
             }
             Problem::InvalidName { .. } => "use letters, digits, `_` and `-`".to_owned(),
+            Problem::NameClash { .. } | Problem::ReservedName { .. } => {
+                "give it a name of its own: every name (body, load, link, sensor, parameter) is unique in the model"
+                    .to_owned()
+            }
             Problem::UnknownBody { name, known, .. } => suggestion(name, known, "bodies"),
             Problem::UnknownParameter { name, known } => {
                 if known.is_empty() {

@@ -280,6 +280,9 @@ pub(crate) struct Checker<'a> {
     warnings: Vec<Warning>,
     parameters: Vec<Parameter>,
     used_parameters: HashSet<String>,
+    /// Every name given so far and its kind: names are unique across all
+    /// kinds (channels, CSV columns and formulas are named by them).
+    names: std::collections::HashMap<String, NameKind>,
 }
 
 impl<'a> Checker<'a> {
@@ -288,6 +291,7 @@ impl<'a> Checker<'a> {
             file,
             text,
             tree: SpanTree::new(text),
+            names: std::collections::HashMap::new(),
             errors: Vec::new(),
             warnings: Vec::new(),
             parameters: Vec::new(),
@@ -374,8 +378,21 @@ impl<'a> Checker<'a> {
         if let Some(reason) = kind.invalid_reason(name) {
             self.error(path, Problem::InvalidName { kind, name: name.to_owned(), reason });
         }
+        if name == "t" {
+            self.error(path, Problem::ReservedName { kind, name: name.to_owned() });
+        }
         if !seen.insert(name.to_owned()) {
             self.error(path, Problem::DuplicateName { kind, name: name.to_owned() });
+        } else if let Some(&other) = self.names.get(name) {
+            // The same kind here is a load of another body.
+            let problem = if other == kind {
+                Problem::DuplicateName { kind, name: name.to_owned() }
+            } else {
+                Problem::NameClash { kind, name: name.to_owned(), other }
+            };
+            self.error(path, problem);
+        } else {
+            self.names.insert(name.to_owned(), kind);
         }
     }
 

@@ -172,12 +172,12 @@ mod tests {
     const NAMED: &str = r#"Model(
         name: "named",
         parameters: { "m": 10.0, "jx": 1.0, "dxy": 0.2, "k": 100.0, "b": 5.0, "a": 0.4 },
-        bodies: [Body(name: "b", dofs: [Bounce, Roll, Pitch], mass: 5.0, centre_of_mass: (0.0, 0.0, 0.0),
+        bodies: [Body(name: "plate", dofs: [Bounce, Roll, Pitch], mass: 5.0, centre_of_mass: (0.0, 0.0, 0.0),
             inertia: (jx: "jx", jy: 1.0, dxy: "dxy"), loads: [Load(name: "l", mass: "m", position: (0.5, 0.2, 0.0), size: ("a", 0.1, 0.1))])],
         links: [
-            Link(name: "a", at: (1.0, 1.0), upper: "b", lower: Rail(Left), stiffness: "k", damping: "b"),
-            Link(name: "c", at: (-1.0, 1.0), upper: "b", lower: Rail(Left), stiffness: 100.0),
-            Link(name: "d", at: (0.0, -1.0), upper: "b", lower: Rail(Right), stiffness: 100.0),
+            Link(name: "s1", at: (1.0, 1.0), upper: "plate", lower: Rail(Left), stiffness: "k", damping: "b"),
+            Link(name: "s2", at: (-1.0, 1.0), upper: "plate", lower: Rail(Left), stiffness: 100.0),
+            Link(name: "s3", at: (0.0, -1.0), upper: "plate", lower: Rail(Right), stiffness: 100.0),
         ],
     )"#;
 
@@ -224,23 +224,23 @@ mod tests {
     fn every_rule_a_sweep_checks_names_its_quantity() {
         assert_eq!(
             refused(NAMED, "jx", -0.5),
-            Problem::Negative { what: "jx of body `b`".to_owned(), value: -0.5, unit: " kg·m²" }
+            Problem::Negative { what: "jx of body `plate`".to_owned(), value: -0.5, unit: " kg·m²" }
         );
         assert_eq!(
             refused(NAMED, "b", -2.0),
-            Problem::Negative { what: "damping of link `a`".to_owned(), value: -2.0, unit: " N·s/m" }
+            Problem::Negative { what: "damping of link `s1`".to_owned(), value: -2.0, unit: " N·s/m" }
         );
         assert_eq!(
             refused(NAMED, "a", -0.1),
             Problem::Negative {
-                what: "size along x of load `l` on body `b`".to_owned(),
+                what: "size along x of load `l` on body `plate`".to_owned(),
                 value: -0.1,
                 unit: " m"
             }
         );
         match refused(NAMED, "dxy", 50.0) {
             Problem::InertiaNotPositiveDefinite { body, jx, jy, dxy, product, dxy_squared } => {
-                assert_eq!(body, "b");
+                assert_eq!(body, "plate");
                 assert!(product <= dxy_squared, "{product} > {dxy_squared}");
                 assert_eq!((product, dxy_squared), (jx * jy, dxy * dxy));
                 // About the combined centre of mass, the load at (0.5, 0.2)
