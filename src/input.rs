@@ -13,6 +13,9 @@ pub(crate) enum Failure {
     Read { path: PathBuf, error: std::io::Error },
     /// A file is not a valid model or scenario.
     Invalid { text: String, errors: ModelErrors },
+    /// A scenario or the profiles it reads are not valid: each error is in
+    /// the file its `file` names, `sources` holding each file's text.
+    InvalidFiles { sources: Vec<(String, String)>, errors: ModelErrors },
     /// A valid model whose equations railmodal refuses to solve, or whose
     /// response cannot be computed (the file's name and text locate the
     /// body at fault).
@@ -32,6 +35,7 @@ impl Failure {
                 format!("error: cannot read `{}`: {}\n", path.display(), io_reason(error))
             }
             Failure::Invalid { text, errors } => diagnostic::model_errors(errors, text),
+            Failure::InvalidFiles { sources, errors } => diagnostic::model_errors_in(errors, sources),
             Failure::Report { file, text, error } => diagnostic::report_error(file, text, error),
             Failure::Write { path, reason } => format!(
                 "error: cannot write `{}`: {reason}\n  = help: name a file in an existing, writable directory\n",
@@ -124,14 +128,28 @@ pub(crate) fn measured(
 /// standard error.
 pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> {
     let text = read(path)?;
-    match Scenario::from_ron(&path.display().to_string(), &text, model) {
+    let file = path.display().to_string();
+    // A `ProfileFile`'s path is relative to the scenario file's directory;
+    // the texts read are kept for the diagnostics that point into them.
+    let directory = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut sources: Vec<(String, String)> = vec![(file.clone(), text.clone())];
+    let mut read_profile = |relative: &str| -> Result<(String, String), String> {
+        let profile = directory.join(relative);
+        let name = profile.display().to_string();
+        let contents = std::fs::read(&profile).map_err(|error| io_reason(&error))?;
+        let contents = String::from_utf8(contents).map_err(|_| "the file is not UTF-8 text".to_owned())?;
+        sources.push((name.clone(), contents.clone()));
+        Ok((name, contents))
+    };
+    let result = Scenario::from_ron_reading(&file, &text, model, &mut read_profile);
+    match result {
         Ok((scenario, warnings)) => {
             for warning in &warnings {
                 crate::output::to_stderr(&diagnostic::warning(warning, &text));
             }
             Ok(scenario)
         }
-        Err(errors) => Err(Failure::Invalid { text, errors }),
+        Err(errors) => Err(Failure::InvalidFiles { sources, errors }),
     }
 }
 

@@ -119,9 +119,15 @@ pub(crate) fn set_class_defaults(py: Python<'_>) -> PyResult<()> {
     py.get_type::<RequestError>().setattr("help", py.None())
 }
 
-/// A `ModelError` for every problem of a file that is not valid.
-pub(crate) fn model_errors(py: Python<'_>, text: &str, errors: &ModelErrors) -> PyErr {
-    let problems = errors
+/// A `ModelError` for every problem of a scenario and the profiles it
+/// reads (`sources`: each file's name and text, the scenario first).
+pub(crate) fn model_errors_in(py: Python<'_>, sources: &[(String, String)], errors: &ModelErrors) -> PyErr {
+    model_error(py, railmodal_report::diagnostic::model_errors_in(errors, sources), problems_of(errors))
+}
+
+/// Every problem as a `Problem`.
+fn problems_of(errors: &ModelErrors) -> Vec<Problem> {
+    errors
         .0
         .iter()
         .map(|error| Problem {
@@ -131,8 +137,12 @@ pub(crate) fn model_errors(py: Python<'_>, text: &str, errors: &ModelErrors) -> 
             column: Some(error.location.column),
             help: error.problem.help(),
         })
-        .collect();
-    model_error(py, diagnostic::render_model_errors(text, errors), problems)
+        .collect()
+}
+
+/// A `ModelError` for every problem of a file that is not valid.
+pub(crate) fn model_errors(py: Python<'_>, text: &str, errors: &ModelErrors) -> PyErr {
+    model_error(py, diagnostic::render_model_errors(text, errors), problems_of(errors))
 }
 
 /// A `ModelError` for problems of values given from Python: `problems`,

@@ -1,6 +1,6 @@
 //! `railmodal.Scenario`: a validated scenario file.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use pyo3::prelude::*;
@@ -27,13 +27,33 @@ pub struct PyScenario {
 impl PyScenario {
     /// Validates `text` for `model`, named `file` in messages; warnings go
     /// to Python's `warnings` as `ModelWarning`s.
-    fn parse(py: Python<'_>, text: String, file: String, model: &PyModel) -> PyResult<Self> {
-        match Scenario::from_ron(&file, &text, &model.model) {
+    /// A `ProfileFile`'s path is relative to `directory`.
+    fn parse(
+        py: Python<'_>,
+        text: String,
+        file: String,
+        model: &PyModel,
+        directory: &Path,
+    ) -> PyResult<Self> {
+        let mut sources: Vec<(String, String)> = vec![(file.clone(), text.clone())];
+        let mut read = |relative: &str| -> Result<(String, String), String> {
+            let path = directory.join(relative);
+            let name = path.display().to_string();
+            let bytes = std::fs::read(&path).map_err(|error| {
+                let text = error.to_string();
+                text.find(" (os error").map_or(text.clone(), |end| text[..end].to_owned())
+            })?;
+            let contents = String::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned())?;
+            sources.push((name.clone(), contents.clone()));
+            Ok((name, contents))
+        };
+        let result = Scenario::from_ron_reading(&file, &text, &model.model, &mut read);
+        match result {
             Ok((scenario, warnings)) => {
                 errors::warn(py, &text, &warnings)?;
                 Ok(PyScenario { scenario, file: file.into() })
             }
-            Err(problems) => Err(errors::model_errors(py, &text, &problems)),
+            Err(problems) => Err(errors::model_errors_in(py, &sources, &problems)),
         }
     }
 }
@@ -51,18 +71,20 @@ impl PyScenario {
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf, model: PyRef<'_, PyModel>) -> PyResult<Self> {
         let (text, file) = crate::read::read(py, &path)?;
-        Self::parse(py, text, file, &model)
+        let directory = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Self::parse(py, text, file, &model, &directory)
     }
 
     /// Validates the scenario file text ``text`` for ``model``; ``name`` is
-    /// the file name used in messages.
+    /// the file name used in messages. A ``ProfileFile``'s path is relative
+    /// to the current directory.
     ///
     /// Raises :class:`ModelError` if the text is not a valid scenario;
     /// warnings are issued as :class:`ModelWarning`.
     #[staticmethod]
     #[pyo3(signature = (text, model, name = "<string>"))]
     fn from_ron(py: Python<'_>, text: String, model: PyRef<'_, PyModel>, name: &str) -> PyResult<Self> {
-        Self::parse(py, text, name.to_owned(), &model)
+        Self::parse(py, text, name.to_owned(), &model, Path::new("."))
     }
 
     /// The scenario's free-text name (its ``name:`` field).

@@ -142,3 +142,21 @@ def test_damped_modes_come_as_complex_eigenvalues_with_negative_real_parts(wagon
     undamped = railmodal.Model.load(MODELS / "wagon.ron").modes()
     assert undamped.damped is None and undamped.damped_eigenvalues is None
     assert np.all(np.isnan(undamped.damping_ratios))
+
+
+def test_a_profile_file_is_read_beside_its_scenario(tmp_path):
+    model = railmodal.Model.load(MODELS / "quarter.ron")
+    (tmp_path / "profiles").mkdir()
+    (tmp_path / "profiles" / "dip.csv").write_text("s,h\n0.0,0.0\n0.2,-0.003\n0.4,0.0\n")
+    text = 'Scenario(name: "dip", speed: 0.5, start: -0.5, duration: 2.0, step: 0.01, track: (left: [{}]))'
+    (tmp_path / "dip.ron").write_text(text.format('ProfileFile(path: "profiles/dip.csv")'))
+    from_file = railmodal.Scenario.load(tmp_path / "dip.ron", model)
+    inline = railmodal.Scenario.from_ron(text.format("Profile([(0.0, 0.0), (0.2, -0.003), (0.4, 0.0)])"), model)
+    ours, theirs = model.respond(from_file, outputs="plate.bounce"), model.respond(inline, outputs="plate.bounce")
+    assert np.array_equal(ours["plate.bounce"], theirs["plate.bounce"]) and np.abs(ours["plate.bounce"]).max() > 1e-4
+    (tmp_path / "profiles" / "dip.csv").write_text("s,h\n0.0,0.0\n0.2,oops\n")
+    with pytest.raises(railmodal.ModelError) as raised:
+        railmodal.Scenario.load(tmp_path / "dip.ron", model)
+    error = raised.value
+    assert error.file.endswith("dip.csv") and (error.line, error.column) == (3, 5)
+    assert "3 | 0.2,oops" in str(error)

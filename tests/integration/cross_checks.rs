@@ -441,6 +441,8 @@ fn lifting(elements: Vec<ProfileElement>, scale: f64) -> Vec<ProfileElement> {
             ProfileElement::Profile(points) => {
                 ProfileElement::Profile(points.into_iter().map(|(s, h)| (s, scale(h))).collect())
             }
+            // The generator writes no files.
+            file @ ProfileElement::ProfileFile { .. } => file,
         })
         .collect()
 }

@@ -557,3 +557,72 @@ fn a_sweep_npz_holds_the_csv_columns() {
     }
     assert_eq!(metadata["parameter"], "k_s");
 }
+
+/// `ProfileFile(path: …)` reads a measured profile relative to the
+/// scenario file and is the `Profile` of the same points: the response is
+/// the same value for value.
+#[test]
+fn a_profile_file_is_the_profile_of_its_points() {
+    let directory = fresh_directory("profile-file");
+    let points = [(0.0, 0.0), (0.1, 0.004), (0.25, 0.006), (0.25, -0.002), (0.6, 0.0)];
+    let csv: String =
+        std::iter::once("s,h\n".to_owned()).chain(points.iter().map(|(s, h)| format!("{s},{h}\n"))).collect();
+    std::fs::create_dir_all(directory.join("tracks")).expect("directory");
+    std::fs::write(directory.join("tracks").join("measured.csv"), csv).expect("csv");
+    let scenario = |track: &str| {
+        format!(
+            "Scenario(name: \"measured\", speed: 0.5, start: -0.5, duration: 3.0, step: 0.001, track: (left: [{track}], right: [{track}]))"
+        )
+    };
+    let inline: Vec<String> = points.iter().map(|(s, h)| format!("({s:?}, {h:?})")).collect();
+    let from_file = directory.join("from-file.ron");
+    std::fs::write(&from_file, scenario("ProfileFile(path: \"tracks/measured.csv\")")).expect("scenario");
+    let written = directory.join("inline.ron");
+    std::fs::write(&written, scenario(&format!("Profile([{}])", inline.join(", ")))).expect("scenario");
+    let run = |path: &std::path::Path| {
+        railmodal([
+            "respond".to_owned(),
+            model_fixture("spatial"),
+            path.display().to_string(),
+            "--quiet".to_owned(),
+        ])
+    };
+    let (file_run, inline_run) = (run(&from_file), run(&written));
+    assert_eq!(file_run.status, Some(0), "{}", file_run.stderr);
+    assert_eq!(file_run.stdout, inline_run.stdout, "the same response, value for value");
+    assert!(file_run.stdout.lines().count() == 3002);
+}
+
+/// A profile's problems are located in its CSV, by line and column; a
+/// missing file at the path in the scenario.
+#[test]
+fn a_profile_files_problems_are_located_in_it() {
+    let directory = fresh_directory("profile-file-errors");
+    std::fs::write(directory.join("bad.csv"), "s,h\n0,0\n0.5,abc\n0.4,0.1\n0.2,0.1\n").expect("csv");
+    let scenario = directory.join("bad.ron");
+    std::fs::write(
+        &scenario,
+        "Scenario(name: \"bad\", speed: 0.5, duration: 1.0, step: 0.01,\n    track: (left: [ProfileFile(path: \"bad.csv\")], right: [ProfileFile(path: \"missing.csv\")]))\n",
+    )
+    .expect("scenario");
+    let run = railmodal(["check".to_owned(), model_fixture("spatial"), scenario.display().to_string()]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    let csv = directory.join("bad.csv").display().to_string();
+    assert!(
+        run.stderr.contains(&format!("error: `abc` is not a finite number\n --> {csv}:3:5")),
+        "{}",
+        run.stderr
+    );
+    assert!(run.stderr.contains("3 | 0.5,abc"), "the CSV's own line is shown: {}", run.stderr);
+    assert!(
+        run.stderr.contains(&format!("error: s = 0.2 m comes after s = 0.4 m\n --> {csv}:5:1")),
+        "{}",
+        run.stderr
+    );
+    assert!(
+        run.stderr.contains("cannot read the profile `missing.csv`: No such file or directory"),
+        "{}",
+        run.stderr
+    );
+    assert!(run.stderr.contains("bad.ron:2:"), "{}", run.stderr);
+}

@@ -307,8 +307,8 @@ pub enum Problem {
         /// The previous point's s.
         previous: f64,
     },
-    /// A measured record (a CSV of times and channels) that cannot be used
-    /// as it is.
+    /// A measured file that cannot be used as it is: a record of times and
+    /// channels (`compare`, `fit`), or a profile of a `ProfileFile`.
     #[error("{message}")]
     Measured {
         /// What is wrong, naming the offending cell.

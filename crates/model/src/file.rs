@@ -303,6 +303,14 @@ pub enum ProfileElement {
     /// Piecewise linear through the points (s, h); 0 before the first point,
     /// the last value after the last; a repeated s is a jump.
     Profile(Vec<(f64, f64)>),
+    /// A measured profile read from a CSV file of distance s (m) and height
+    /// h (m), an optional header row, s non-decreasing (a repeated s a
+    /// jump); the path is relative to the scenario file. Read, it is the
+    /// `Profile` of the same points.
+    ProfileFile {
+        /// The CSV file, relative to the scenario file's directory.
+        path: String,
+    },
 }
 
 impl ProfileElement {
@@ -313,6 +321,7 @@ impl ProfileElement {
             ProfileElement::Ramp { .. } => "Ramp",
             ProfileElement::Step { .. } => "Step",
             ProfileElement::Profile(_) => "Profile",
+            ProfileElement::ProfileFile { .. } => "ProfileFile",
         }
     }
 }

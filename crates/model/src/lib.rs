@@ -39,7 +39,7 @@ pub use model::{
     SMALLEST_MAGNITUDE, Sensor,
 };
 pub use number::Num;
-pub use scenario::{MAX_SAMPLES, Scenario};
+pub use scenario::{MAX_SAMPLES, ReadProfile, Scenario};
 pub use signal::{Knot, RailProfile, Signal};
 
 /// Where body `body` (an index into the model's bodies) is defined in the

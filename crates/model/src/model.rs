@@ -308,6 +308,21 @@ impl<'a> Checker<'a> {
         self.errors.push(ModelError { file: self.file.to_owned(), location, problem });
     }
 
+    /// A problem in another file (a `ProfileFile`'s CSV), located in it.
+    pub(crate) fn error_in(
+        &mut self,
+        file: &str,
+        text: &str,
+        span: std::ops::Range<usize>,
+        problem: Problem,
+    ) {
+        self.errors.push(ModelError {
+            file: file.to_owned(),
+            location: Location::from_span(text, span),
+            problem,
+        });
+    }
+
     pub(crate) fn warn(&mut self, path: &[Seg], message: String) {
         let location = self.location(path);
         self.warnings.push(Warning { file: self.file.to_owned(), location, message });

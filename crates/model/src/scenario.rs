@@ -1,5 +1,7 @@
 //! The validated scenario: a run at constant speed over two rail profiles.
 
+use std::ops::Range;
+
 use crate::error::{ModelErrors, Problem, Warning};
 use crate::file::{ProfileElement, Rail, ScenarioFile};
 use crate::locate::Seg;
@@ -32,10 +34,28 @@ pub struct Scenario {
 impl Scenario {
     /// Parses and validates a scenario file for `model`. Warns where a rail
     /// has a profile but no link of the model stands on it.
+    ///
+    /// A `ProfileFile` cannot be read this way (an error at it says so):
+    /// use [`Scenario::from_ron_reading`].
     pub fn from_ron(file: &str, text: &str, model: &Model) -> Result<(Scenario, Vec<Warning>), ModelErrors> {
+        Scenario::from_ron_reading(file, text, model, &mut |_| {
+            Err("this caller reads no other files: read the scenario with its directory".to_owned())
+        })
+    }
+
+    /// [`Scenario::from_ron`], reading each `ProfileFile` with `read`: given
+    /// the path as written, it returns the file's name for messages and its
+    /// text, or why it cannot be read. Problems in a profile's CSV are
+    /// located in it (their `file` is its name).
+    pub fn from_ron_reading(
+        file: &str,
+        text: &str,
+        model: &Model,
+        read: &mut ReadProfile<'_>,
+    ) -> Result<(Scenario, Vec<Warning>), ModelErrors> {
         let raw: ScenarioFile = parse(file, text)?;
         let mut checker = Checker::new(file, text);
-        let scenario = scenario(&mut checker, &raw, model);
+        let scenario = scenario(&mut checker, &raw, model, read);
         checker.finish(scenario)
     }
 
@@ -72,13 +92,22 @@ impl Scenario {
     }
 }
 
+/// Reads a `ProfileFile`: given the path as written, the file's name for
+/// messages and its text, or why it cannot be read.
+pub type ReadProfile<'a> = dyn FnMut(&str) -> Result<(String, String), String> + 'a;
+
 /// duration / step + 1, rounded down, allowing for the rounding of a
 /// duration that is a whole number of steps (30 s / 1 ms).
 fn sample_count(duration: f64, step: f64) -> f64 {
     (duration / step * (1.0 + 4.0 * f64::EPSILON)).floor() + 1.0
 }
 
-fn scenario(checker: &mut Checker<'_>, raw: &ScenarioFile, model: &Model) -> Scenario {
+fn scenario(
+    checker: &mut Checker<'_>,
+    raw: &ScenarioFile,
+    model: &Model,
+    read: &mut ReadProfile<'_>,
+) -> Scenario {
     let field = |name: &'static str| [Seg::Field(name)];
     let number = |checker: &mut Checker<'_>, name: &'static str, value: f64, positive: bool| {
         let value = checker.finite(&field(name), value, || format!("`{name}`"));
@@ -99,12 +128,35 @@ fn scenario(checker: &mut Checker<'_>, raw: &ScenarioFile, model: &Model) -> Sce
         }
     }
 
-    let rail = |checker: &mut Checker<'_>, rail: Rail, elements: &[ProfileElement]| {
+    let mut rail = |checker: &mut Checker<'_>, rail: Rail, elements: &[ProfileElement]| {
         let path = [Seg::Field("track"), Seg::Field(rail.as_str())];
+        let mut resolved = Vec::with_capacity(elements.len());
         for (index, element) in elements.iter().enumerate() {
             let mut here = path.to_vec();
             here.push(Seg::Index(index));
-            self::element(checker, &here, element, rail, index);
+            match element {
+                ProfileElement::ProfileFile { path: csv } => {
+                    here.push(Seg::Field("path"));
+                    let points = match read(csv) {
+                        Ok((name, csv_text)) => profile_points(checker, &name, &csv_text),
+                        Err(reason) => {
+                            checker.error(
+                                &here,
+                                Problem::Measured {
+                                    message: format!("cannot read the profile `{csv}`: {reason}"),
+                                    help: "give the CSV's path relative to the scenario file".to_owned(),
+                                },
+                            );
+                            Vec::new()
+                        }
+                    };
+                    resolved.push(ProfileElement::Profile(points));
+                }
+                element => {
+                    self::element(checker, &here, element, rail, index);
+                    resolved.push(element.clone());
+                }
+            }
         }
         let used = model.links.iter().any(|link| link.rail() == Some(rail));
         if !elements.is_empty() && !used {
@@ -113,7 +165,7 @@ fn scenario(checker: &mut Checker<'_>, raw: &ScenarioFile, model: &Model) -> Sce
                 format!("the {rail} rail has a profile but no link of model `{}` stands on it", model.name),
             );
         }
-        RailProfile::new(elements.to_vec())
+        RailProfile::new(resolved)
     };
     let left = rail(checker, Rail::Left, &raw.track.left);
     let right = rail(checker, Rail::Right, &raw.track.right);
@@ -139,6 +191,8 @@ fn element(checker: &mut Checker<'_>, path: &[Seg], element: &ProfileElement, ra
             checker.finite(&at("at"), *s, || what("at"));
             checker.finite(&at("height"), *height, || what("height"));
         }
+        // Read and checked by `profile_points` where the file is read.
+        ProfileElement::ProfileFile { .. } => {}
         ProfileElement::Profile(points) => {
             let point = |point: usize, coordinate: usize| {
                 let mut path = path.to_vec();
@@ -182,4 +236,117 @@ fn element(checker: &mut Checker<'_>, path: &[Seg], element: &ProfileElement, ra
             }
         }
     }
+}
+
+/// The points of a `ProfileFile`'s CSV `text` (named `file`): two columns,
+/// s and h in m, an optional header row, s non-decreasing and at most two
+/// points at one s (a jump). Every problem is reported at its cell; the
+/// points are read in one pass (a million are no burden).
+fn profile_points(checker: &mut Checker<'_>, file: &str, text: &str) -> Vec<(f64, f64)> {
+    let problem = |message: String, help: &str| Problem::Measured { message, help: help.to_owned() };
+    let mut points: Vec<(f64, f64)> = Vec::new();
+    let mut errors = 0;
+    let mut offset = if text.starts_with('\u{feff}') { '\u{feff}'.len_utf8() } else { 0 };
+    let mut first = true;
+    for line in text[offset..].split_inclusive('\n') {
+        let start = offset;
+        offset += line.len();
+        let content = line.trim_end_matches(['\n', '\r']);
+        if content.trim().is_empty() {
+            continue;
+        }
+        let cells: Vec<(&str, Range<usize>)> = {
+            let mut cells = Vec::new();
+            let mut at = start;
+            for piece in content.split(',') {
+                let begin = at + (piece.len() - piece.trim_start().len());
+                cells.push((piece.trim(), begin..begin + piece.trim().len()));
+                at += piece.len() + 1;
+            }
+            cells
+        };
+        let header = first && cells.iter().any(|(cell, _)| cell.parse::<f64>().is_err());
+        first = false;
+        if header {
+            continue;
+        }
+        if errors >= 20 {
+            break;
+        }
+        if cells.len() != 2 {
+            checker.error_in(
+                file,
+                text,
+                start..start + content.len(),
+                problem(
+                    format!("this row has {} cells; a profile has two, s and h", cells.len()),
+                    "write `s,h` in m on every row",
+                ),
+            );
+            errors += 1;
+            continue;
+        }
+        let mut values = [0.0; 2];
+        let mut good = true;
+        for (index, (cell, span)) in cells.iter().enumerate() {
+            match cell.parse::<f64>() {
+                Ok(value) if value.is_finite() => values[index] = value,
+                _ => {
+                    checker.error_in(
+                        file,
+                        text,
+                        span.clone(),
+                        problem(format!("`{cell}` is not a finite number"), "write s and h as numbers in m"),
+                    );
+                    errors += 1;
+                    good = false;
+                }
+            }
+        }
+        if !good {
+            continue;
+        }
+        let [s, h] = values;
+        let span = cells[0].1.clone();
+        match points.last() {
+            Some(&(previous, _)) if s < previous => {
+                checker.error_in(
+                    file,
+                    text,
+                    span,
+                    problem(
+                        format!("s = {s} m comes after s = {previous} m"),
+                        "list the points in increasing s; repeat an s to make a jump",
+                    ),
+                );
+                errors += 1;
+                continue;
+            }
+            _ => {}
+        }
+        let same = points.iter().rev().take_while(|&&(other, _)| other == s).count();
+        if same >= 2 {
+            checker.error_in(
+                file,
+                text,
+                span,
+                problem(
+                    format!("a third point at s = {s} m; a jump takes exactly two"),
+                    "keep only the value just before and the value just after the jump",
+                ),
+            );
+            errors += 1;
+            continue;
+        }
+        points.push((s, h));
+    }
+    if points.is_empty() && errors == 0 {
+        checker.error_in(
+            file,
+            text,
+            0..text.len().min(1),
+            problem("the profile has no points".to_owned(), "write one `s,h` row per point"),
+        );
+    }
+    points
 }

@@ -110,8 +110,13 @@ pub struct RailProfile {
 
 impl RailProfile {
     /// A profile from validated elements (non-negative lengths, profile
-    /// points in non-decreasing s).
+    /// points in non-decreasing s), every `ProfileFile` already read into
+    /// its `Profile` (validation does so).
     pub fn new(elements: Vec<ProfileElement>) -> Self {
+        assert!(
+            !elements.iter().any(|element| matches!(element, ProfileElement::ProfileFile { .. })),
+            "a ProfileFile is read into a Profile before its rail's profile is built"
+        );
         RailProfile { elements }
     }
 
@@ -131,6 +136,7 @@ impl RailProfile {
                 }
                 ProfileElement::Step { at, .. } => vec![*at],
                 ProfileElement::Profile(points) => points.iter().map(|&(s, _)| s).collect(),
+                ProfileElement::ProfileFile { .. } => unreachable!("RailProfile::new refuses a ProfileFile"),
             })
             .collect();
         points.sort_by(f64::total_cmp);
@@ -223,6 +229,7 @@ fn element_value(element: &ProfileElement, s: f64, side: Side) -> f64 {
         }
         ProfileElement::Step { at, height } => ramp(at, 0.0, height, s, side),
         ProfileElement::Profile(ref points) => profile_value(points, s, side),
+        ProfileElement::ProfileFile { .. } => unreachable!("RailProfile::new refuses a ProfileFile"),
     }
 }
 
@@ -257,6 +264,7 @@ fn element_slope(element: &ProfileElement, s: f64) -> f64 {
                 0.0
             }
         }
+        ProfileElement::ProfileFile { .. } => unreachable!("RailProfile::new refuses a ProfileFile"),
         ProfileElement::Step { .. } => 0.0,
         ProfileElement::Profile(ref points) => {
             let count = points.partition_point(|&(point, _)| point <= s);
