@@ -91,7 +91,10 @@ fn text(file: &str, report: &CheckReport) -> String {
         let names: Vec<String> = report
             .sensors
             .iter()
-            .map(|s| format!("{} on {} at ({}, {})", s.name, s.body, s.at[0], s.at[1]))
+            .map(|s| match &s.lower {
+                None => format!("{} on {} at ({}, {})", s.name, s.body, s.at[0], s.at[1]),
+                Some(lower) => format!("{} from {lower} to {} at ({}, {})", s.name, s.body, s.at[0], s.at[1]),
+            })
             .collect();
         let _ = writeln!(out, "{} sensors: {}", report.sensors.len(), names.join("; "));
     }

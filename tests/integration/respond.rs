@@ -626,3 +626,70 @@ fn a_profile_files_problems_are_located_in_it() {
     );
     assert!(run.stderr.contains("bad.ron:2:"), "{}", run.stderr);
 }
+
+/// A `Relative` sensor is `u_upper − u_lower` at its point: between two
+/// bodies, the difference of the two `Point` sensors there; to a rail, the
+/// body's point minus the rail's height under the wheel at that x. Both
+/// routes (closed form and stepper) agree on it.
+#[test]
+fn a_relative_sensor_is_the_difference_of_its_ends() {
+    let model = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/integration/models/transducers.ron");
+    let outputs = "2L,body-2L,bogie-2L,1L,bogie-1L,p11L:height,2L:velocity,1L:velocity,bogie-1L:velocity";
+    let run = railmodal([
+        "respond",
+        model,
+        &scenario_fixture("wedges-I"),
+        "--outputs",
+        outputs,
+        "--contact",
+        "linear",
+        "--quiet",
+    ]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let mut lifted = 0;
+    for line in run.stdout.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|cell| cell.parse().expect("number")).collect();
+        let scale = v[1..].iter().fold(1e-6f64, |m, x| m.max(x.abs()));
+        // One subtraction apart: a few ulps of the largest value.
+        assert!((v[1] - (v[2] - v[3])).abs() <= 4.0 * f64::EPSILON * scale, "2L at t = {}", v[0]);
+        assert!((v[4] - (v[5] - v[6])).abs() <= 4.0 * f64::EPSILON * scale, "1L at t = {}", v[0]);
+        lifted += usize::from(v[6] != 0.0);
+    }
+    assert!(lifted > 10, "the wedge passes under the wheel: {lifted} samples");
+    let verify = railmodal(["verify", model, &scenario_fixture("wedges-I"), "--contact", "linear"]);
+    assert_eq!(verify.status, Some(0), "{}{}", verify.stdout, verify.stderr);
+    let check = railmodal(["check", model, "--format", "json"]);
+    let sensors = json(&check)["sensors"].clone();
+    assert_eq!(sensors[0]["lower"], "bogie-1");
+    assert_eq!(sensors[3]["lower"], "left rail");
+    assert!(sensors[1].get("lower").is_none(), "a point has no lower end: {}", sensors[1]);
+}
+
+/// A sensor relative to a rail stands where a wheel of that rail does (the
+/// rail's height is known there); elsewhere it is refused at its `at`, with
+/// the wheels' x, and one between a body and itself at its `lower`.
+#[test]
+fn a_relative_sensor_off_the_wheels_is_refused() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/integration/models/transducers.ron"
+    ))
+    .expect("model");
+    let off = text.replace("lower: Rail(Left), at: (5.35, 1.0)", "lower: Rail(Left), at: (5.0, 1.0)");
+    let run = railmodal(["check".to_owned(), write_temp("off-wheel.ron", &off).display().to_string()]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains(
+            "sensor `1L` is relative to the left rail at x = 5 m, where no link of that rail stands"
+        ),
+        "{}",
+        run.stderr
+    );
+    assert!(run.stderr.contains("(-4.45, 5.35, 3.55 m)"), "{}", run.stderr);
+    let itself = text.replace(
+        "upper: \"body\", lower: Body(\"bogie-1\"), at: (4.45, 1.1)",
+        "upper: \"body\", lower: Body(\"body\"), at: (4.45, 1.1)",
+    );
+    let run = railmodal(["check".to_owned(), write_temp("self-sensor.ron", &itself).display().to_string()]);
+    assert!(run.stderr.contains("sensor `2L` measures body `body` against itself"), "{}", run.stderr);
+}

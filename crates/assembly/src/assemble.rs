@@ -96,16 +96,35 @@ pub fn link_deflection_row<Q: Quantities>(
     OutputRow { dofs, inputs }
 }
 
-/// The vertical displacement of sensor `sensor`.
+/// The DOF part of sensor `sensor`'s output: a point's vertical
+/// displacement, or a relative sensor's `u_upper − u_lower` (a rail below
+/// adds `−h` under the rail link at its x: [`sensor_rail_column`]).
 pub fn sensor_row<Q: Quantities>(model: &Model, quantities: &Q, sensor: usize) -> Vec<Q::Scalar> {
-    let body = model.sensors[sensor].body;
-    point_row(
-        model,
-        quantities,
-        body,
-        quantities.sensor_position(sensor, 0),
-        quantities.sensor_position(sensor, 1),
-    )
+    let spec = &model.sensors[sensor];
+    let (x, y) = (quantities.sensor_position(sensor, 0), quantities.sensor_position(sensor, 1));
+    let mut row = point_row(model, quantities, spec.body, x.clone(), y.clone());
+    if let Some(LinkEnd::Body(lower)) = spec.lower {
+        let lower_row = point_row(model, quantities, lower, x, y);
+        for (entry, lower_entry) in row.iter_mut().zip(lower_row) {
+            if !lower_entry.is_zero() {
+                *entry = entry.clone() - lower_entry;
+            }
+        }
+    }
+    row
+}
+
+/// The input column (index into [`Model::rail_links`]) whose height a
+/// sensor relative to a rail subtracts: the rail link of that rail at the
+/// sensor's x (validation guarantees one). `None` for any other sensor.
+pub fn sensor_rail_column(model: &Model, sensor: usize) -> Option<usize> {
+    let spec = &model.sensors[sensor];
+    let Some(LinkEnd::Rail(rail)) = spec.lower else { return None };
+    let x = spec.at[0].value;
+    let link = model.rail_links().into_iter().filter(|&link| model.links[link].rail() == Some(rail)).min_by(
+        |&a, &b| (model.links[a].at[0].value - x).abs().total_cmp(&(model.links[b].at[0].value - x).abs()),
+    )?;
+    Some(rail_column(model, link))
 }
 
 /// The input column (index into [`Model::rail_links`]) of rail link `link`.

@@ -26,7 +26,10 @@ mod statics;
 mod symbolic;
 mod system;
 
-pub use assemble::{Assembled, OutputRow, assemble, link_deflection_row, point_row, rail_column, sensor_row};
+pub use assemble::{
+    Assembled, OutputRow, assemble, link_deflection_row, point_row, rail_column, sensor_rail_column,
+    sensor_row,
+};
 pub use charpoly::{OverBudget, PENCIL_LIMIT, characteristic_polynomial, pencil_determinant};
 pub use error::AssemblyError;
 pub use expression::{Expression, Monomial, ParseError};

@@ -287,6 +287,29 @@ pub enum Problem {
         /// The body.
         body: String,
     },
+    /// A relative sensor whose two ends are one body.
+    #[error("sensor `{sensor}` measures body `{body}` against itself")]
+    SelfSensor {
+        /// The sensor.
+        sensor: String,
+        /// The body.
+        body: String,
+    },
+    /// A sensor relative to a rail at an x where no rail link of that rail
+    /// stands: the rail's height is known only under its links.
+    #[error(
+        "sensor `{sensor}` is relative to the {rail} rail at x = {x} m, where no link of that rail stands"
+    )]
+    SensorOffRailLinks {
+        /// The sensor.
+        sensor: String,
+        /// The rail.
+        rail: crate::Rail,
+        /// Its x, m.
+        x: f64,
+        /// The x of each link on that rail, m.
+        link_xs: Vec<f64>,
+    },
     /// The scenario asks for more output samples than the tool will allocate.
     #[error(
         "the scenario asks for {samples} output samples (duration / step + 1), more than the limit of {limit}"
@@ -380,6 +403,19 @@ impl Problem {
             }
             Problem::EmptyLink { .. } => {
                 "give it `stiffness: …` (N/m) and/or `damping: …` (N·s/m) greater than zero, or remove it".to_owned()
+            }
+            Problem::SelfSensor { .. } => {
+                "a relative sensor joins two different bodies, or a body and `Rail(Left)` / `Rail(Right)`".to_owned()
+            }
+            Problem::SensorOffRailLinks { link_xs, .. } => {
+                if link_xs.is_empty() {
+                    "no link stands on that rail: measure relative to a body, or use a `Point` sensor".to_owned()
+                } else {
+                    format!(
+                        "put it at the x of a wheel on that rail ({} m), where the rail's height is the wheel's input",
+                        link_xs.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
+                    )
+                }
             }
             Problem::SelfLink { .. } => {
                 "a link joins two different bodies, or a body and `Rail(Left)` / `Rail(Right)`".to_owned()

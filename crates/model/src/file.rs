@@ -236,6 +236,20 @@ pub enum SensorFile {
         /// Plan position (x, y) in the vehicle frame, m.
         at: (Num, Num),
     },
+    /// `Relative(name: …, upper: …, lower: Body(…) | Rail(…), at: (x, y))`:
+    /// the relative vertical displacement `u_upper − u_lower` at a plan
+    /// point (a displacement transducer between two bodies, or between a
+    /// body and its rail), with the sign of a link's deflection.
+    Relative {
+        /// Unique sensor name.
+        name: String,
+        /// The body above.
+        upper: String,
+        /// What is below: another body, or a rail.
+        lower: LowerFile,
+        /// Plan position (x, y) in the vehicle frame, m.
+        at: (Num, Num),
+    },
 }
 
 /// A scenario file: `Scenario(name: …, speed: …, duration: …, step: …, track: (…))`.

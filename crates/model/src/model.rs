@@ -162,15 +162,21 @@ impl Link {
     }
 }
 
-/// A named point of a body whose vertical motion is an output.
+/// A named point of a body whose vertical motion is an output: absolute
+/// (`Point`), or relative to what is below it (`Relative`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sensor {
     /// Unique name.
     pub name: String,
-    /// The body, by index into [`Model::bodies`].
+    /// The body, by index into [`Model::bodies`] (a relative sensor's
+    /// upper body).
     pub body: usize,
     /// Plan position (x, y), m.
     pub at: [Quantity; 2],
+    /// A relative sensor's lower end: the output is `u_body − u_lower` at
+    /// `at`. A rail stands for its height under the rail link of that rail
+    /// at the same x (validation requires one). `None` for a point.
+    pub lower: Option<LinkEnd>,
 }
 
 /// One generalised coordinate: a body and one of its DOF kinds.
@@ -457,7 +463,7 @@ impl<'a> Checker<'a> {
             .sensors
             .iter()
             .enumerate()
-            .map(|(index, sensor)| self.sensor(index, sensor, &body_names, &mut seen))
+            .map(|(index, sensor)| self.sensor(index, sensor, &body_names, &links, &mut seen))
             .collect();
 
         for (index, (name, _)) in raw.parameters.0.iter().enumerate() {
@@ -690,13 +696,62 @@ impl<'a> Checker<'a> {
         index: usize,
         raw: &SensorFile,
         bodies: &[String],
+        links: &[Link],
         seen: &mut HashSet<String>,
     ) -> Sensor {
-        let SensorFile::Point { name, body, at } = raw;
         let here = |field: &'static str| vec![Seg::Field("sensors"), Seg::Index(index), Seg::Field(field)];
+        let (name, upper_field, upper, at) = match raw {
+            SensorFile::Point { name, body, at } => (name, "body", body, at),
+            SensorFile::Relative { name, upper, at, .. } => (name, "upper", upper, at),
+        };
         self.name(&here("name"), NameKind::Sensor, name, seen);
-        let body = self.body_ref(&here("body"), body, format!("body of sensor `{name}`"), bodies);
+        let role = if upper_field == "body" {
+            format!("body of sensor `{name}`")
+        } else {
+            format!("upper body of sensor `{name}`")
+        };
+        let body = self.body_ref(&here(upper_field), upper, role, bodies);
         let at = self.point2(&here("at"), at, &|axis| format!("position {axis} of sensor `{name}`"));
-        Sensor { name: name.clone(), body: body.unwrap_or(0), at }
+        let lower = match raw {
+            SensorFile::Point { .. } => None,
+            SensorFile::Relative { lower: LowerFile::Body(lower), .. } => {
+                let mut path = here("lower");
+                path.push(Seg::Index(0));
+                let lower_body =
+                    self.body_ref(&path, lower, format!("lower body of sensor `{name}`"), bodies);
+                if lower_body.is_some() && lower_body == body {
+                    self.error(
+                        &here("lower"),
+                        Problem::SelfSensor { sensor: name.clone(), body: lower.clone() },
+                    );
+                }
+                lower_body.map(LinkEnd::Body)
+            }
+            SensorFile::Relative { lower: LowerFile::Rail(rail), .. } => {
+                // The rail's height is known under each rail link: the
+                // sensor stands at one's x (its y may differ).
+                let x = at[0].value;
+                let on_rail: Vec<f64> = links
+                    .iter()
+                    .filter(|link| link.rail() == Some(*rail))
+                    .map(|link| link.at[0].value)
+                    .collect();
+                if x.is_finite()
+                    && !on_rail.iter().any(|&link_x| (link_x - x).abs() <= 1e-9 * link_x.abs().max(1.0))
+                {
+                    self.error(
+                        &here("at"),
+                        Problem::SensorOffRailLinks {
+                            sensor: name.clone(),
+                            rail: *rail,
+                            x,
+                            link_xs: on_rail,
+                        },
+                    );
+                }
+                Some(LinkEnd::Rail(*rail))
+            }
+        };
+        Sensor { name: name.clone(), body: body.unwrap_or(0), at, lower }
     }
 }

@@ -117,8 +117,12 @@ pub struct CheckLink {
 pub struct CheckSensor {
     /// Its plan position (x, y), m.
     pub at: [f64; 2],
-    /// The body it is on.
+    /// The body it is on (a relative sensor's upper body).
     pub body: String,
+    /// A relative sensor's lower end: a body's name or `left rail`; absent
+    /// for a point.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lower: Option<String>,
     /// The sensor's name.
     pub name: String,
 }
@@ -233,6 +237,7 @@ impl CheckReport {
                 .map(|s| CheckSensor {
                     at: [s.at[0].value, s.at[1].value],
                     body: model.bodies[s.body].name.clone(),
+                    lower: s.lower.map(|lower| lower_name(model, lower)),
                     name: s.name.clone(),
                 })
                 .collect(),

@@ -11,7 +11,7 @@
 use faer::Mat;
 use railmodal_model::{DofKind, Model};
 
-use railmodal_assembly::{Numeric, StaticEquilibrium, link_deflection_row, sensor_row};
+use railmodal_assembly::{Numeric, StaticEquilibrium, link_deflection_row, sensor_rail_column, sensor_row};
 
 /// What a channel measures.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -201,6 +201,16 @@ fn channel_list(model: &Model, preload: &dyn Fn(usize) -> f64) -> Vec<Channel> {
         for (index, sensor) in model.sensors.iter().enumerate() {
             let mut row = ChannelRow::zero(n, r);
             place(&mut row, measure, &sensor_row(model, &quantities, index));
+            // Relative to a rail: minus its height and rate under the rail
+            // link at that x (its second derivative is zero between the
+            // track's breakpoints).
+            if let Some(column) = sensor_rail_column(model, index) {
+                match measure {
+                    Measure::Displacement => row.input[column] = -1.0,
+                    Measure::Velocity => row.input_rate[column] = -1.0,
+                    _ => {}
+                }
+            }
             list.push(Channel {
                 name: suffixed(&sensor.name, measure),
                 measure,
