@@ -336,7 +336,8 @@ pub(crate) struct FitArgs {
     pub(crate) scenario: PathBuf,
     /// The measured record (CSV: header `t,<channel>,…`, one row per instant).
     pub(crate) measured: PathBuf,
-    /// A parameter to fit (a name in the model's `parameters`); repeat for
+    /// A parameter to fit (a name in the model's `parameters`), optionally
+    /// with bounds the fit stays within (`k_s=1e5..5e6`); repeat for
     /// several.
     #[arg(long = "parameter", value_name = "NAME", required = true)]
     pub(crate) parameters: Vec<String>,

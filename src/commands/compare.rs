@@ -78,8 +78,16 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
     let loaded = input::model(&args.model)?;
     let scenario = input::scenario(&args.scenario, &loaded.model)?;
     let record = input::measured(&args.measured, &loaded, args.contact.mode())?;
+    let mut names = Vec::new();
+    let mut bounds = Vec::new();
+    for given in &args.parameters {
+        let (name, bound) = parse_bounded(given)?;
+        names.push(name);
+        bounds.push(bound);
+    }
     let request = FitRequest {
-        parameters: args.parameters.clone(),
+        parameters: names,
+        bounds,
         run: CompareRequest { contact: args.contact.mode(), absolute: args.absolute },
         max_iterations: args.max_iterations,
     };
@@ -116,6 +124,26 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
                 ]);
             }
             table.render(&mut out);
+            if report.parameters.len() > 1 {
+                let _ = writeln!(out, "\nCorrelation of the estimates:");
+                let mut headers = vec![String::new()];
+                headers.extend(report.parameters.iter().map(|p| p.name.clone()));
+                let mut matrix = Table::new(headers);
+                for (p, row) in report.parameters.iter().zip(&report.correlation) {
+                    let mut cells = vec![p.name.clone()];
+                    cells.extend(row.iter().map(|r| r.map_or_else(|| "—".to_owned(), |r| format!("{r:.3}"))));
+                    matrix.row(cells);
+                }
+                matrix.render(&mut out);
+            }
+            if !report.non_identifiable.is_empty() {
+                let _ = writeln!(
+                    out,
+                    "\nNot identifiable from this record (the residual is flat along a combination of them; \
+                     their values are not estimates): {}",
+                    report.non_identifiable.join(", ")
+                );
+            }
             let _ = writeln!(
                 out,
                 "\nrms residual {} (relative to the signals); {} iterations; {}",
@@ -143,4 +171,21 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
         outcome.files.push((path.clone(), text.into_bytes()));
     }
     Ok(outcome)
+}
+
+/// `NAME` or `NAME=lo..hi`.
+fn parse_bounded(text: &str) -> Result<(String, Option<(f64, f64)>), Failure> {
+    let bad = || Failure::Argument {
+        message: format!("--parameter `{text}` is neither NAME nor NAME=lo..hi"),
+        help: Some("write the parameter's name, or its name and bounds such as k_s=1e5..5e6".to_owned()),
+    };
+    match text.split_once('=') {
+        None => Ok((text.trim().to_owned(), None)),
+        Some((name, range)) => {
+            let (low, high) = range.split_once("..").ok_or_else(bad)?;
+            let low: f64 = low.trim().parse().map_err(|_| bad())?;
+            let high: f64 = high.trim().parse().map_err(|_| bad())?;
+            Ok((name.trim().to_owned(), Some((low, high))))
+        }
+    }
 }

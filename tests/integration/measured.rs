@@ -161,3 +161,116 @@ fn a_bad_record_is_located_at_its_cell() {
     assert_eq!(fit.status, Some(2), "{}", fit.stderr);
     assert!(fit.stderr.contains("`k_z` is not a parameter of the model"), "{}", fit.stderr);
 }
+
+/// Noise the test can repeat: a linear congruential generator's uniform
+/// numbers summed by twelve (about normal, σ = 1).
+struct Noise(u64);
+
+impl Noise {
+    fn next(&mut self) -> f64 {
+        let mut sum = 0.0;
+        for _ in 0..12 {
+            self.0 = self.0.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            sum += (self.0 >> 11) as f64 / (1u64 << 53) as f64;
+        }
+        sum - 6.0
+    }
+}
+
+/// The test: a stiffness, a damping and a load position recovered
+/// from a noisy record (2 % of each channel's rms, seeded) from starting
+/// values a third off, within 3 standard errors and 2 %; and a parameter
+/// the record cannot see reported as such, not estimated.
+#[test]
+fn fit_recovers_three_parameters_from_a_noisy_record_and_names_what_it_cannot_see() {
+    let base = std::fs::read_to_string(model_fixture("wagon-D-damped")).expect("fixture");
+    let with = |k_s: &str, b_s: &str, x: &str| {
+        assert!(base.contains("position: (2.6, -0.9, 1.305)"), "the load moved");
+        base.replace("\"k_s\": 1.2e6", &format!("\"k_s\": {k_s}"))
+            .replace("\"b_s\": 8.0e3", &format!("\"b_s\": {b_s}, \"x_unit\": {x}, \"unseen\": 1.0"))
+            .replace("position: (2.6, -0.9, 1.305)", "position: (\"x_unit\", -0.9, 1.305)")
+    };
+    let truth = write_temp("fit-truth.ron", &with("1.5e6", "1.1e4", "3.0"));
+    let start = write_temp("fit-start.ron", &with("1.0e6", "7.0e3", "2.0"));
+    let times: Vec<String> = (0..=400).map(|i| format!("{}", f64::from(i) * 0.015)).collect();
+    let channels = "body.bounce,body.roll,body.pitch,primary-11L:deflection,primary-22R:deflection,secondary-1L:deflection";
+    let clean = railmodal([
+        "respond".to_owned(),
+        truth.display().to_string(),
+        scenario_fixture("wedges-III"),
+        "--outputs".to_owned(),
+        channels.to_owned(),
+        "--contact".to_owned(),
+        "linear".to_owned(),
+        "--at".to_owned(),
+        times.join(","),
+        "--quiet".to_owned(),
+    ]);
+    assert_eq!(clean.status, Some(0), "{}", clean.stderr);
+    let mut lines = clean.stdout.lines();
+    let header = lines.next().expect("header").to_owned();
+    let rows: Vec<Vec<f64>> =
+        lines.map(|l| l.split(',').map(|c| c.parse().expect("number")).collect()).collect();
+    let columns = rows[0].len();
+    let rms: Vec<f64> = (0..columns)
+        .map(|c| (rows.iter().map(|r| r[c] * r[c]).sum::<f64>() / rows.len() as f64).sqrt())
+        .collect();
+    let mut noise = Noise(20_261_216);
+    let mut noisy = header + "\n";
+    for row in &rows {
+        let cells: Vec<String> = row
+            .iter()
+            .enumerate()
+            .map(
+                |(c, v)| {
+                    if c == 0 { format!("{v}") } else { format!("{}", v + 0.02 * rms[c] * noise.next()) }
+                },
+            )
+            .collect();
+        noisy.push_str(&cells.join(","));
+        noisy.push('\n');
+    }
+    let measured = write_temp("fit-noisy.csv", &noisy).display().to_string();
+    let run = railmodal([
+        "fit".to_owned(),
+        start.display().to_string(),
+        scenario_fixture("wedges-III"),
+        measured,
+        "--contact".to_owned(),
+        "linear".to_owned(),
+        "--parameter".to_owned(),
+        "k_s=1e5..5e6".to_owned(),
+        "--parameter".to_owned(),
+        "b_s".to_owned(),
+        "--parameter".to_owned(),
+        "x_unit=0..4".to_owned(),
+        "--parameter".to_owned(),
+        "unseen".to_owned(),
+        "--format".to_owned(),
+        "json".to_owned(),
+    ]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let report = json(&run);
+    assert_eq!(report["converged"], true, "{report}");
+    assert_eq!(report["non_identifiable"], serde_json::json!(["unseen"]), "{report}");
+    for (name, truth) in [("k_s", 1.5e6), ("b_s", 1.1e4), ("x_unit", 3.0)] {
+        let fitted = report["parameters"]
+            .as_array()
+            .expect("parameters")
+            .iter()
+            .find(|p| p["name"] == name)
+            .expect(name);
+        let value = fitted["value"].as_f64().expect("value");
+        let error = fitted["standard_error"].as_f64().expect("a standard error");
+        assert!((value - truth).abs() <= 3.0 * error, "{name}: {value} ± {error} against {truth}");
+        assert!((value / truth - 1.0).abs() <= 0.02, "{name}: {value} against {truth}");
+    }
+    let unseen = &report["parameters"][3];
+    assert!(unseen["standard_error"].is_null(), "{unseen}");
+    let correlation = report["correlation"].as_array().expect("matrix");
+    assert_eq!(correlation[0][0], 1.0);
+    assert!(correlation[3][3].is_null());
+    // The weighted residual is the noise: 2 % of each channel's rms.
+    let rms_residual = report["rms_residual"].as_f64().expect("rms");
+    assert!((0.015..0.025).contains(&rms_residual), "{rms_residual}");
+}

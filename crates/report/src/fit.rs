@@ -18,8 +18,12 @@ use crate::{MeasuredRecord, ReportError};
 #[derive(Clone, Debug)]
 pub struct FitRequest {
     /// The parameters to fit (names in the model's `parameters`), starting
-    /// from the model's values.
+    /// from the model's values, each with optional bounds `[lo, hi]` the
+    /// fit stays within.
     pub parameters: Vec<String>,
+    /// Per parameter, its bounds (or none): every trial step is clamped to
+    /// them.
+    pub bounds: Vec<Option<(f64, f64)>>,
     /// How the model is run.
     pub run: CompareRequest,
     /// The most Levenberg–Marquardt iterations.
@@ -33,12 +37,20 @@ pub struct FitReport {
     /// Whether the iteration stopped because no step reduces the residual
     /// any more (not at the iteration limit).
     pub converged: bool,
+    /// The estimates' correlation matrix, from the Jacobian at the optimum
+    /// (`null` entries where a parameter is not identifiable).
+    pub correlation: Vec<Vec<Option<f64>>>,
     /// Levenberg–Marquardt iterations taken.
     pub iterations: usize,
     /// The record's file.
     pub measured: String,
     /// The model's name.
     pub model: String,
+    /// Parameters the record does not determine: together they span a
+    /// direction in which the residual is flat (to 10⁻¹⁰ of the best
+    /// determined one), so their values are not estimates; empty when every
+    /// parameter is determined.
+    pub non_identifiable: Vec<String>,
     /// Each fitted parameter.
     pub parameters: Vec<FittedParameter>,
     /// √(mean of the squared weighted residuals) at the fit: about the
@@ -127,6 +139,56 @@ fn squared(values: &[f64]) -> f64 {
     values.iter().map(|v| v * v).sum()
 }
 
+/// The inverse of the normal matrix `JᵀJ` on the directions the record
+/// determines, and which parameters take part in a flat one: in the
+/// scaled matrix `C = D⁻¹ JᵀJ D⁻¹` (D² its diagonal, so that units do not
+/// matter) an eigenvalue below 10⁻¹⁰ of the largest is a direction the
+/// residual does not feel; a parameter with a component above 0.1 in such
+/// a direction is not identifiable. The pseudo-inverse leaves those
+/// directions out.
+fn covariance(normal: &Mat<f64>) -> (Mat<f64>, Vec<bool>) {
+    let p = normal.nrows();
+    let scale: Vec<f64> = (0..p).map(|j| normal[(j, j)].sqrt()).collect();
+    let mut flat = vec![false; p];
+    let usable: Vec<bool> = scale.iter().map(|s| *s > 0.0 && s.is_finite()).collect();
+    for j in 0..p {
+        flat[j] = !usable[j];
+    }
+    let scaled = Mat::from_fn(p, p, |i, j| {
+        if usable[i] && usable[j] {
+            normal[(i, j)] / (scale[i] * scale[j])
+        } else {
+            f64::from(u8::from(i == j))
+        }
+    });
+    let Ok(eigen) = scaled.self_adjoint_eigen(faer::Side::Lower) else {
+        return (Mat::from_fn(p, p, |_, _| f64::NAN), vec![true; p]);
+    };
+    let values: Vec<f64> = (0..p).map(|k| eigen.S()[k]).collect();
+    let largest = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let vectors = eigen.U();
+    let mut inverse = Mat::<f64>::zeros(p, p);
+    for k in 0..p {
+        if values[k] <= 1e-10 * largest {
+            for j in 0..p {
+                if vectors[(j, k)].abs() > 0.1 {
+                    flat[j] = true;
+                }
+            }
+            continue;
+        }
+        for i in 0..p {
+            for j in 0..p {
+                inverse[(i, j)] += vectors[(i, k)] * vectors[(j, k)] / values[k];
+            }
+        }
+    }
+    let covariance = Mat::from_fn(p, p, |i, j| {
+        if usable[i] && usable[j] { inverse[(i, j)] / (scale[i] * scale[j]) } else { f64::NAN }
+    });
+    (covariance, flat)
+}
+
 /// Solves the small symmetric system `a x = b` (partial-pivot LU).
 fn solve(a: &Mat<f64>, b: &[f64]) -> Vec<f64> {
     let rhs = Mat::from_fn(b.len(), 1, |i, _| b[i]);
@@ -146,6 +208,7 @@ impl FitReport {
         if request.parameters.is_empty() {
             return Err(ReportError::request("fit needs at least one parameter to fit", None));
         }
+        assert_eq!(request.bounds.len(), request.parameters.len(), "one bound (or none) per parameter");
         let known: Vec<&str> = model.parameters.iter().map(|p| p.name.as_str()).collect();
         let mut initial = Vec::new();
         for (index, name) in request.parameters.iter().enumerate() {
@@ -170,6 +233,25 @@ impl FitReport {
                 if rms > 0.0 { rms } else { 1.0 }
             })
             .collect();
+        for ((name, bound), &value) in request.parameters.iter().zip(&request.bounds).zip(&initial) {
+            if let Some((low, high)) = *bound
+                && !(low.is_finite() && high.is_finite() && low < high && (low..=high).contains(&value))
+            {
+                return Err(ReportError::request(
+                    format!(
+                        "the bounds {low}..{high} of `{name}` do not hold its value {value} with lo < hi"
+                    ),
+                    Some("write NAME=lo..hi around the model file's value".to_owned()),
+                ));
+            }
+        }
+        let clamp = |values: Vec<f64>| -> Vec<f64> {
+            values
+                .into_iter()
+                .zip(&request.bounds)
+                .map(|(value, bound)| bound.map_or(value, |(low, high)| value.clamp(low, high)))
+                .collect()
+        };
         let residuals = Residuals { model, scenario, record, request, scales };
         let Some(mut current) = residuals.at(&initial)? else {
             return Err(ReportError::request("the model's own parameter values are not valid", None));
@@ -191,7 +273,8 @@ impl FitReport {
                     normal[(i, j)] + if i == j { lambda * normal[(j, j)].max(1e-12 * largest) } else { 0.0 }
                 });
                 let step = solve(&damped, &gradient.iter().map(|g| -g).collect::<Vec<_>>());
-                let trial: Vec<f64> = values.iter().zip(&step).map(|(v, d)| v + d).collect();
+                let trial: Vec<f64> = clamp(values.iter().zip(&step).map(|(v, d)| v + d).collect());
+                let step: Vec<f64> = trial.iter().zip(&values).map(|(t, v)| t - v).collect();
                 let tried = if step.iter().all(|d| d.is_finite()) { residuals.at(&trial)? } else { None };
                 match tried {
                     Some(next) if squared(&next) < sum => {
@@ -220,11 +303,25 @@ impl FitReport {
         let jacobian = residuals.jacobian(&values, &current)?;
         let normal = jacobian.transpose() * &jacobian;
         let variance = (n > p).then(|| sum / (n - p) as f64);
+        let (covariance, flat) = covariance(&normal);
         let standard_errors: Vec<Option<f64>> = (0..p)
             .map(|j| {
-                let unit: Vec<f64> = (0..p).map(|i| f64::from(u8::from(i == j))).collect();
-                let column = solve(&normal, &unit);
-                variance.map(|s2| (s2 * column[j]).sqrt()).filter(|e| e.is_finite())
+                let determined = !flat[j];
+                variance
+                    .filter(|_| determined)
+                    .map(|s2| (s2 * covariance[(j, j)]).sqrt())
+                    .filter(|e| e.is_finite())
+            })
+            .collect();
+        let correlation = (0..p)
+            .map(|i| {
+                (0..p)
+                    .map(|j| {
+                        (!flat[i] && !flat[j])
+                            .then(|| covariance[(i, j)] / (covariance[(i, i)] * covariance[(j, j)]).sqrt())
+                            .filter(|r| r.is_finite())
+                    })
+                    .collect()
             })
             .collect();
         let mut fitted = model.clone();
@@ -234,9 +331,17 @@ impl FitReport {
         }
         Ok(FitReport {
             converged,
+            correlation,
             iterations,
             measured: record.file.clone(),
             model: model.name.clone(),
+            non_identifiable: request
+                .parameters
+                .iter()
+                .zip(&flat)
+                .filter(|(_, flat)| **flat)
+                .map(|(name, _)| name.clone())
+                .collect(),
             parameters: request
                 .parameters
                 .iter()

@@ -106,7 +106,7 @@ fn every_report_writes_its_keys_in_the_order_the_contract_always_had() {
     .expect("a record");
     let run = CompareRequest { contact: ContactMode::Linear, absolute: false };
     assert_sorted(&json(&CompareReport::new(&quarter, &plate, &record, &run).expect("compare")), "compare");
-    let fit = FitRequest { parameters: vec!["k".to_owned()], run, max_iterations: 3 };
+    let fit = FitRequest { parameters: vec!["k".to_owned()], bounds: vec![None], run, max_iterations: 3 };
     assert_sorted(&json(&FitReport::new(&quarter, &plate, &record, &fit).expect("fit")), "fit");
     for method in [Stepper::Rk45, Stepper::Newmark] {
         let converge = ConvergeRequest { method, contact: ContactMode::Linear, levels: 2, start: None };
