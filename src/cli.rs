@@ -19,6 +19,9 @@ pub(crate) enum Command {
     /// Validate a model (and a scenario) and summarise it: DOFs, bodies with
     /// their combined mass properties, links, inputs, sensors.
     Check(CheckArgs),
+    /// Print a commented starting file: a model with every kind of field,
+    /// or a scenario with every kind of track element (both pass `check`).
+    Template(TemplateArgs),
     /// The natural-frequency table: undamped modes with their energy shares
     /// and a description, and the damped modes when the model has dampers.
     Modes(ModesArgs),
@@ -304,6 +307,23 @@ pub(crate) struct ConvergeArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub(crate) format: Format,
+}
+
+/// The arguments of `railmodal template`.
+#[derive(Debug, Args)]
+pub(crate) struct TemplateArgs {
+    /// Which file to start.
+    #[arg(value_enum)]
+    pub(crate) kind: TemplateKind,
+}
+
+/// The files `template` starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum TemplateKind {
+    /// A model file.
+    Model,
+    /// A scenario file.
+    Scenario,
 }
 
 /// The arguments of `railmodal compare`.

@@ -36,6 +36,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Check(args) => commands::check::run(args).map(Outcome::from),
+        Command::Template(args) => Ok(Outcome::from(commands::template::run(args))),
         Command::Modes(args) => commands::modes::run(args),
         Command::Polynomial(args) => commands::polynomial::run(args).map(Outcome::from),
         Command::Frf(args) => commands::frf::run(args),

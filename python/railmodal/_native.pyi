@@ -5,7 +5,7 @@ Units are SI throughout (kg, m, s, N/m, N·s/m, kg·m², rad).
 """
 
 import os
-from typing import Any, Optional, Sequence, Union, final
+from typing import Any, Mapping, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -133,6 +133,28 @@ class Model:
         names in ``outputs`` (default all), ``contact`` ``"one-sided"`` or
         ``"linear"``, ``at`` times (s; ``"T-"`` just before T) instead of the
         grid."""
+    def compare(
+        self,
+        scenario: "Scenario",
+        measured: Union[_Path, Mapping[str, npt.ArrayLike]],
+        contact: str = "one-sided",
+        absolute: bool = False,
+    ) -> dict[str, Any]:
+        """The response against a measured record (a CSV path, or a mapping
+        with ``"t"`` and one array per channel): the dict of ``railmodal
+        compare --format json``."""
+    def fit(
+        self,
+        scenario: "Scenario",
+        measured: Union[_Path, Mapping[str, npt.ArrayLike]],
+        parameters: Union[Sequence[str], Mapping[str, Optional[tuple[float, float]]]],
+        contact: str = "one-sided",
+        absolute: bool = False,
+        max_iterations: int = 50,
+    ) -> dict[str, Any]:
+        """Least squares of the response on a measured record over the
+        named parameters (optionally bounded): the dict of ``railmodal fit
+        --format json``."""
     def verify(
         self,
         scenario: "Scenario",

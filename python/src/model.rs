@@ -407,6 +407,79 @@ impl PyModel {
         compute::to_python(py, &report)
     }
 
+    /// The response against a measured record, evaluated exactly at its
+    /// instants, as ``railmodal compare`` computes it: the dict of
+    /// ``compare --format json`` (per channel ``rms_error``,
+    /// ``normalised_rms_error``, ``peak_error``, ``correlation``).
+    /// ``measured``: a CSV path (``t`` then channels named as
+    /// :meth:`respond` names them, SI units), or a mapping (a dict, a
+    /// DataFrame) with ``"t"`` and one array per channel.
+    #[pyo3(signature = (scenario, measured, contact = "one-sided", absolute = false))]
+    fn compare<'py>(
+        &self,
+        py: Python<'py>,
+        scenario: PyRef<'_, PyScenario>,
+        measured: &Bound<'py, PyAny>,
+        contact: &str,
+        absolute: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let record = measured_record(py, measured)?;
+        let request = railmodal_report::CompareRequest { contact: compute::contact_mode(contact)?, absolute };
+        let (model, scenario) = (self.model.clone(), scenario.scenario.clone());
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let report = compute::interruptible(py, &stop, move || {
+            railmodal_report::CompareReport::new(&model, &scenario, &record, &request)
+        })?
+        .map_err(|error| compute::failure(self, error))?;
+        compute::to_python(py, &report)
+    }
+
+    /// Least squares of the response on a measured record over the named
+    /// parameters, as ``railmodal fit`` computes it (Levenberg–Marquardt
+    /// from this model's values, each channel weighted by 1/rms of its
+    /// measurement): the dict of ``fit --format json`` (``parameters`` with
+    /// ``value`` and ``standard_error``, ``correlation``,
+    /// ``non_identifiable``, ``rms_residual``, ``converged``).
+    /// ``parameters``: names, or a dict name → ``(lo, hi)`` bounds or
+    /// ``None``. ``model.with_parameters(**{p["name"]: p["value"] for p in
+    /// fit["parameters"]})`` is the fitted model.
+    #[pyo3(signature = (scenario, measured, parameters, contact = "one-sided", absolute = false, max_iterations = 50))]
+    #[allow(clippy::too_many_arguments)]
+    fn fit<'py>(
+        &self,
+        py: Python<'py>,
+        scenario: PyRef<'_, PyScenario>,
+        measured: &Bound<'py, PyAny>,
+        parameters: &Bound<'py, PyAny>,
+        contact: &str,
+        absolute: bool,
+        max_iterations: usize,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let record = measured_record(py, measured)?;
+        let (names, bounds): (Vec<String>, Vec<Option<(f64, f64)>>) = match parameters.cast::<PyDict>() {
+            Ok(dict) => dict
+                .iter()
+                .map(|(name, bound)| Ok((name.extract::<String>()?, bound.extract::<Option<(f64, f64)>>()?)))
+                .collect::<PyResult<Vec<_>>>()?
+                .into_iter()
+                .unzip(),
+            Err(_) => parameters.extract::<Vec<String>>()?.into_iter().map(|name| (name, None)).unzip(),
+        };
+        let request = railmodal_report::FitRequest {
+            parameters: names,
+            bounds,
+            run: railmodal_report::CompareRequest { contact: compute::contact_mode(contact)?, absolute },
+            max_iterations,
+        };
+        let (model, scenario) = (self.model.clone(), scenario.scenario.clone());
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let report = compute::interruptible(py, &stop, move || {
+            railmodal_report::FitReport::new(&model, &scenario, &record, &request)
+        })?
+        .map_err(|error| compute::failure(self, error))?;
+        compute::to_python(py, &report)
+    }
+
     fn __repr__(&self) -> String {
         format!("<railmodal.Model {:?} from {:?}>", self.model.name, &*self.file)
     }
@@ -455,4 +528,39 @@ fn parse_time(text: &str) -> PyResult<f64> {
             Some("give times like 11.7, or \"11.7-\" for the value just before 11.7 s"),
         )
     })
+}
+
+/// A measured record from Python: a CSV path, or a mapping with `"t"` and
+/// one array per channel.
+fn measured_record(
+    py: Python<'_>,
+    measured: &Bound<'_, PyAny>,
+) -> PyResult<railmodal_report::MeasuredRecord> {
+    use pyo3::types::PyMapping;
+    if let Ok(mapping) = measured.cast::<PyMapping>() {
+        let mut times = None;
+        let mut channels = Vec::new();
+        for key in mapping.keys()?.iter() {
+            let name: String = key.extract()?;
+            let values: Vec<f64> = py
+                .import("numpy")?
+                .call_method1("asarray", (mapping.get_item(&key)?, "float64"))?
+                .call_method0("tolist")?
+                .extract()?;
+            if name == "t" {
+                times = Some(values);
+            } else {
+                channels.push((name, values));
+            }
+        }
+        let Some(times) = times else {
+            return Err(errors::request_error("a measured mapping needs the times under \"t\"", None));
+        };
+        return railmodal_report::MeasuredRecord::from_columns("<measured>", times, channels)
+            .map_err(|error| errors::request_error(&error.to_string(), None));
+    }
+    let path: PathBuf = measured.extract()?;
+    let (text, file) = crate::read::read(py, &path)?;
+    railmodal_report::MeasuredRecord::from_csv(&file, &text)
+        .map_err(|problems| errors::model_errors(py, &text, &problems))
 }

@@ -191,3 +191,26 @@ def test_the_format_pages_npz_example_reads_the_command_lines_archive(cli, tmp_p
     assert namespace["units"]["primary-11L:height"] == "m"
     assert np.array_equal(namespace["frame"]["body.bounce"].to_numpy(), railmodal.Model.load(MODELS / "wagon.ron").respond(
         railmodal.Scenario.load(SCENARIOS / "wedges-I.ron", railmodal.Model.load(MODELS / "wagon.ron")), outputs="body.bounce", wheels=False)["body.bounce"])
+
+
+def test_compare_and_fit_are_the_command_lines(cli, tmp_path):
+    path = MODELS / "wagon-damped.ron"
+    model = railmodal.Model.load(path)
+    run = railmodal.Scenario.load(SCENARIOS / "wedges-III.ron", model)
+    truth = model.with_parameters(k_s=1.4e6)
+    times = np.arange(0, 301) * 0.02
+    response = truth.respond(run, outputs=["body.bounce", "primary-11L:deflection"], contact="linear", at=list(times), wheels=False)
+    record = {"t": response.t, **response.channels}
+    csv = tmp_path / "measured.csv"
+    rows = np.column_stack([response.t] + [response[name] for name in response.names])
+    csv.write_text("t," + ",".join(response.names) + "\n" + "\n".join(",".join(repr(float(v)) for v in row) for row in rows) + "\n")
+    theirs = cli("compare", path, SCENARIOS / "wedges-III.ron", csv, "--contact", "linear", "--format", "json")
+    same(model.compare(run, csv, contact="linear"), theirs)
+    from_arrays = model.compare(run, record, contact="linear")
+    assert [c["rms_error"] for c in from_arrays["channels"]] == [c["rms_error"] for c in theirs["channels"]]
+    fitted = model.fit(run, csv, {"k_s": (1e5, 5e6)}, contact="linear")
+    theirs = cli("fit", path, SCENARIOS / "wedges-III.ron", csv, "--contact", "linear", "--parameter", "k_s=1e5..5e6",
+                 "--format", "json")
+    fitted["measured"] = theirs["measured"] = "same record"
+    same(fitted, theirs)
+    assert abs(fitted["parameters"][0]["value"] / 1.4e6 - 1) < 1e-9

@@ -10,6 +10,7 @@ pub(crate) mod respond;
 pub(crate) mod statics;
 pub(crate) mod sweep;
 pub(crate) mod symbolic;
+pub(crate) mod template;
 pub(crate) mod verify;
 
 use railmodal_model::DofKind;

@@ -519,3 +519,35 @@ fn an_unwritable_standard_error_does_not_abort_the_run() {
     let bad = run(&["static".to_owned(), "no/such/model.ron".to_owned()]);
     assert_eq!(bad.status.code(), Some(2), "{:?}", bad.status);
 }
+
+/// `template model` and `template scenario` print starting files that
+/// pass `check` together and run, with every kind of body, link, sensor
+/// and track element in them.
+#[test]
+fn the_templates_are_valid_files_that_run() {
+    let model = crate::support::railmodal(["template", "model"]);
+    let scenario = crate::support::railmodal(["template", "scenario"]);
+    assert_eq!((model.status, scenario.status), (Some(0), Some(0)));
+    for kind in ["Load(", "Body(\"bogie\")", "Rail(Left)", "Point(", "Relative("] {
+        assert!(model.stdout.contains(kind), "the model template lacks {kind}");
+    }
+    for kind in ["Wedge(", "Ramp(", "Step(", "Profile(", "ProfileFile("] {
+        assert!(scenario.stdout.contains(kind), "the scenario template lacks {kind}");
+    }
+    let model_path = crate::support::write_temp("template-model.ron", &model.stdout);
+    let scenario_path = crate::support::write_temp("template-scenario.ron", &scenario.stdout);
+    let check = crate::support::railmodal([
+        "check",
+        model_path.to_str().expect("utf-8"),
+        scenario_path.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(check.status, Some(0), "{}", check.stderr);
+    assert!(check.stderr.is_empty(), "no warnings: {}", check.stderr);
+    let respond = crate::support::railmodal([
+        "respond",
+        model_path.to_str().expect("utf-8"),
+        scenario_path.to_str().expect("utf-8"),
+        "--summary",
+    ]);
+    assert_eq!(respond.status, Some(0), "{}", respond.stderr);
+}

@@ -151,6 +151,42 @@ impl MeasuredRecord {
         })
     }
 
+    /// A record from columns already in memory (from Python, say): `times`
+    /// increasing from t ≥ 0, every channel as long and finite. `file`
+    /// names it in reports.
+    pub fn from_columns(
+        file: &str,
+        times: Vec<f64>,
+        channels: Vec<(String, Vec<f64>)>,
+    ) -> Result<Self, crate::ReportError> {
+        let bad = |message: String| crate::ReportError::request(message, None);
+        if times.is_empty() || channels.is_empty() {
+            return Err(bad("a measured record needs times and at least one channel".to_owned()));
+        }
+        if let Some(index) = (0..times.len())
+            .find(|&i| !times[i].is_finite() || times[i] < 0.0 || (i > 0 && times[i] <= times[i - 1]))
+        {
+            return Err(bad(format!(
+                "the measured time {} (row {index}) does not follow the one before",
+                times[index]
+            )));
+        }
+        for (name, values) in &channels {
+            if values.len() != times.len() {
+                return Err(bad(format!(
+                    "channel `{name}` has {} values for {} times",
+                    values.len(),
+                    times.len()
+                )));
+            }
+            if let Some(value) = values.iter().find(|v| !v.is_finite()) {
+                return Err(bad(format!("channel `{name}` holds {value}, not a finite number")));
+            }
+        }
+        let header = vec![0..0; channels.len()];
+        Ok(MeasuredRecord { file: file.to_owned(), times, channels, header })
+    }
+
     /// Whether every measured channel is one of `known` (the model's
     /// channels), each unknown name located at its header cell with the
     /// closest known names suggested; `text` is the file's contents.
