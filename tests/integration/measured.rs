@@ -274,3 +274,43 @@ fn fit_recovers_three_parameters_from_a_noisy_record_and_names_what_it_cannot_se
     let rms_residual = report["rms_residual"].as_f64().expect("rms");
     assert!((0.015..0.025).contains(&rms_residual), "{rms_residual}");
 }
+
+/// Against a perturbed model, `compare`'s figures are the ones computed
+/// here from the two records: rms and peak of the difference, the rms
+/// relative to the measurement's, and Pearson's correlation.
+#[test]
+fn compare_gives_the_figures_computed_independently() {
+    let measured = record(&with_values("1.35e6", "9.0e3"), "compare-independent");
+    let model = record(&wagon_text(), "compare-model");
+    let read = |path: &str| -> Vec<Vec<f64>> {
+        std::fs::read_to_string(path)
+            .expect("record")
+            .lines()
+            .skip(1)
+            .map(|line| line.split(',').map(|cell| cell.parse().expect("number")).collect())
+            .collect()
+    };
+    let (x, m) = (read(&measured), read(&model));
+    let report = json(&run("compare", &measured, &[]));
+    for (c, channel) in report["channels"].as_array().expect("channels").iter().enumerate() {
+        let column = c + 1;
+        let n = x.len() as f64;
+        let errors: Vec<f64> = m.iter().zip(&x).map(|(m, x)| m[column] - x[column]).collect();
+        let rms = (errors.iter().map(|e| e * e).sum::<f64>() / n).sqrt();
+        let measured_rms = (x.iter().map(|r| r[column] * r[column]).sum::<f64>() / n).sqrt();
+        let peak = errors.iter().fold(0.0f64, |p, e| p.max(e.abs()));
+        let (mean_m, mean_x) =
+            (m.iter().map(|r| r[column]).sum::<f64>() / n, x.iter().map(|r| r[column]).sum::<f64>() / n);
+        let covariance: f64 =
+            m.iter().zip(&x).map(|(a, b)| (a[column] - mean_m) * (b[column] - mean_x)).sum();
+        let spread = |rows: &[Vec<f64>], mean: f64| {
+            rows.iter().map(|r| (r[column] - mean).powi(2)).sum::<f64>().sqrt()
+        };
+        let correlation = covariance / (spread(&m, mean_m) * spread(&x, mean_x));
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+        assert!(close(channel["rms_error"].as_f64().expect("rms"), rms), "{channel} against {rms}");
+        assert!(close(channel["peak_error"].as_f64().expect("peak"), peak), "{channel} against {peak}");
+        assert!(close(channel["normalised_rms_error"].as_f64().expect("n"), rms / measured_rms), "{channel}");
+        assert!((channel["correlation"].as_f64().expect("r") - correlation).abs() < 1e-12, "{channel}");
+    }
+}

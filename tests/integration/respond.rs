@@ -693,3 +693,37 @@ fn a_relative_sensor_off_the_wheels_is_refused() {
     let run = railmodal(["check".to_owned(), write_temp("self-sensor.ron", &itself).display().to_string()]);
     assert!(run.stderr.contains("sensor `2L` measures body `body` against itself"), "{}", run.stderr);
 }
+
+/// A relative sensor at a link's point, between the link's two ends, reads
+/// that link's deflection: body–bogie at a secondary spring, bogie–rail at
+/// a wheel.
+#[test]
+fn a_relative_sensor_at_a_link_is_its_deflection() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/integration/models/transducers.ron"))
+        .expect("model")
+        .replace(
+            "sensors: [",
+            "sensors: [\n        Relative(name: \"at-s1L\", upper: \"body\", lower: Body(\"bogie-1\"), at: (4.45, 0.95)),\n        Relative(name: \"at-p12R\", upper: \"bogie-1\", lower: Rail(Right), at: (3.55, -0.75)),",
+        );
+    let model = write_temp("transducers-at-links.ron", &text);
+    let run = railmodal([
+        "respond".to_owned(),
+        model.display().to_string(),
+        scenario_fixture("wedges-I"),
+        "--outputs".to_owned(),
+        "at-s1L,s1L:deflection,at-p12R,p12R:deflection".to_owned(),
+        "--contact".to_owned(),
+        "linear".to_owned(),
+        "--quiet".to_owned(),
+    ]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let mut moving = 0;
+    for line in run.stdout.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|cell| cell.parse().expect("number")).collect();
+        let scale = v[1..].iter().fold(1e-9f64, |m, x| m.max(x.abs()));
+        assert!((v[1] - v[2]).abs() <= 4.0 * f64::EPSILON * scale, "at t = {}: {} ≠ {}", v[0], v[1], v[2]);
+        assert!((v[3] - v[4]).abs() <= 4.0 * f64::EPSILON * scale, "at t = {}: {} ≠ {}", v[0], v[3], v[4]);
+        moving += usize::from(v[4] != 0.0);
+    }
+    assert!(moving > 100);
+}
