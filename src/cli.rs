@@ -342,6 +342,16 @@ pub(crate) struct CompareArgs {
     /// (for traces that include the static seating).
     #[arg(long)]
     pub(crate) absolute: bool,
+    /// A measured column that is a channel of another name:
+    /// `MEASURED=CHANNEL` (e.g. `LVDT-3=primary-11L:deflection`); repeat for
+    /// several.
+    #[arg(long = "map", value_name = "MEASURED=CHANNEL")]
+    pub(crate) maps: Vec<String>,
+    /// Estimate the time offset τ that best aligns the model with the
+    /// record (the model at t + τ, within a tenth of the record's length),
+    /// and compare there.
+    #[arg(long)]
+    pub(crate) align: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub(crate) format: Format,
@@ -367,6 +377,10 @@ pub(crate) struct FitArgs {
     /// Fit displacements and deflections from the unloaded geometry.
     #[arg(long)]
     pub(crate) absolute: bool,
+    /// A measured column that is a channel of another name:
+    /// `MEASURED=CHANNEL`; repeat for several.
+    #[arg(long = "map", value_name = "MEASURED=CHANNEL")]
+    pub(crate) maps: Vec<String>,
     /// The most Levenberg–Marquardt iterations.
     #[arg(long, default_value_t = 50)]
     pub(crate) max_iterations: usize,

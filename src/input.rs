@@ -114,10 +114,27 @@ pub(crate) fn measured(
     path: &Path,
     loaded: &LoadedModel,
     contact: railmodal_response::ContactMode,
+    maps: &[String],
 ) -> Result<railmodal_report::MeasuredRecord, Failure> {
     let text = read(path)?;
-    let record = railmodal_report::MeasuredRecord::from_csv(&path.display().to_string(), &text)
+    let mut record = railmodal_report::MeasuredRecord::from_csv(&path.display().to_string(), &text)
         .map_err(|errors| Failure::Invalid { text: text.clone(), errors })?;
+    for map in maps {
+        let Some((from, to)) = map.split_once('=') else {
+            return Err(Failure::Argument {
+                message: format!("--map `{map}` is not MEASURED=CHANNEL"),
+                help: Some("write the measured column's name, `=`, and the channel it is".to_owned()),
+            });
+        };
+        let Some(column) = record.channels.iter_mut().find(|(name, _)| name == from.trim()) else {
+            let columns: Vec<&str> = record.channels.iter().map(|(name, _)| name.as_str()).collect();
+            return Err(Failure::Argument {
+                message: format!("--map `{map}`: the record has no column `{}`", from.trim()),
+                help: Some(format!("its columns are: {}", columns.join(", "))),
+            });
+        };
+        column.0 = to.trim().to_owned();
+    }
     let known = railmodal_report::run_channels(&loaded.model, contact)
         .map_err(|error| loaded.report_failure(error))?;
     record.check_channels(&text, &known).map_err(|errors| Failure::Invalid { text, errors })?;

@@ -139,6 +139,7 @@ class Model:
         measured: Union[_Path, Mapping[str, npt.ArrayLike]],
         contact: str = "one-sided",
         absolute: bool = False,
+        align: bool = False,
     ) -> dict[str, Any]:
         """The response against a measured record (a CSV path, or a mapping
         with ``"t"`` and one array per channel): the dict of ``railmodal

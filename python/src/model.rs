@@ -414,7 +414,9 @@ impl PyModel {
     /// ``measured``: a CSV path (``t`` then channels named as
     /// :meth:`respond` names them, SI units), or a mapping (a dict, a
     /// DataFrame) with ``"t"`` and one array per channel.
-    #[pyo3(signature = (scenario, measured, contact = "one-sided", absolute = false))]
+    /// ``align=True`` first estimates the time offset τ at which the model
+    /// (at the record's t + τ) matches best (``time_offset``).
+    #[pyo3(signature = (scenario, measured, contact = "one-sided", absolute = false, align = false))]
     fn compare<'py>(
         &self,
         py: Python<'py>,
@@ -422,13 +424,16 @@ impl PyModel {
         measured: &Bound<'py, PyAny>,
         contact: &str,
         absolute: bool,
+        align: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let record = measured_record(py, measured)?;
         let request = railmodal_report::CompareRequest { contact: compute::contact_mode(contact)?, absolute };
         let (model, scenario) = (self.model.clone(), scenario.scenario.clone());
         let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
         let report = compute::interruptible(py, &stop, move || {
-            railmodal_report::CompareReport::new(&model, &scenario, &record, &request)
+            let clock =
+                if align { railmodal_report::Clock::Align } else { railmodal_report::Clock::AsRecorded };
+            railmodal_report::CompareReport::with_clock(&model, &scenario, &record, &request, clock)
         })?
         .map_err(|error| compute::failure(self, error))?;
         compute::to_python(py, &report)

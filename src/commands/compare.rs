@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use railmodal_report::{CompareReport, CompareRequest, FitReport, FitRequest};
+use railmodal_report::{Clock, CompareReport, CompareRequest, FitReport, FitRequest};
 
 use crate::cli::{CompareArgs, FitArgs, Format};
 use crate::commands::json_text;
@@ -19,9 +19,10 @@ fn maybe(value: Option<f64>, digits: usize) -> String {
 pub(crate) fn compare(args: &CompareArgs) -> Result<String, Failure> {
     let loaded = input::model(&args.model)?;
     let scenario = input::scenario(&args.scenario, &loaded.model)?;
-    let record = input::measured(&args.measured, &loaded, args.contact.mode())?;
+    let record = input::measured(&args.measured, &loaded, args.contact.mode(), &args.maps)?;
     let request = CompareRequest { contact: args.contact.mode(), absolute: args.absolute };
-    let report = CompareReport::new(&loaded.model, &scenario, &record, &request)
+    let clock = if args.align { Clock::Align } else { Clock::AsRecorded };
+    let report = CompareReport::with_clock(&loaded.model, &scenario, &record, &request, clock)
         .map_err(|error| loaded.report_failure(error))?;
     Ok(match args.format {
         Format::Json => json_text(&report),
@@ -44,9 +45,13 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<String, Failure> {
         }
         Format::Text => {
             let mut out = format!(
-                "compare: `{}` over `{}` against `{}` ({} instants; error = model − measured)\n\n",
+                "compare: `{}` over `{}` against `{}` ({} instants; error = model − measured)\n",
                 report.model, report.scenario, report.measured, report.samples
             );
+            if let Some(offset) = report.time_offset {
+                let _ = writeln!(out, "aligned: the model at t + τ, τ = {} s", significant(offset, 6));
+            }
+            out.push('\n');
             let mut table = Table::new([
                 "channel",
                 "unit",
@@ -77,7 +82,7 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
     }
     let loaded = input::model(&args.model)?;
     let scenario = input::scenario(&args.scenario, &loaded.model)?;
-    let record = input::measured(&args.measured, &loaded, args.contact.mode())?;
+    let record = input::measured(&args.measured, &loaded, args.contact.mode(), &args.maps)?;
     let mut names = Vec::new();
     let mut bounds = Vec::new();
     for given in &args.parameters {

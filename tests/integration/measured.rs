@@ -314,3 +314,33 @@ fn compare_gives_the_figures_computed_independently() {
         assert!((channel["correlation"].as_f64().expect("r") - correlation).abs() < 1e-12, "{channel}");
     }
 }
+
+/// `--align` finds the offset of a record whose clock started late, and
+/// `--map` reads a column named otherwise as the channel it is.
+#[test]
+fn compare_aligns_a_late_clock_and_maps_column_names() {
+    let own = std::fs::read_to_string(record(&wagon_text(), "align-own")).expect("record");
+    let mut lines = own.lines();
+    let header = lines.next().expect("header").replacen("body.bounce", "LVDT-1", 1);
+    let late: Vec<String> = lines
+        .filter_map(|line| {
+            let (t, rest) = line.split_once(',').expect("row");
+            let t: f64 = t.parse().expect("time");
+            (t >= 0.5).then(|| format!("{},{rest}", t - 0.137))
+        })
+        .collect();
+    let path =
+        write_temp("align-late.csv", &format!("{header}\n{}\n", late.join("\n"))).display().to_string();
+    let unmapped = run("compare", &path, &[]);
+    assert_eq!(unmapped.status, Some(2));
+    assert!(unmapped.stderr.contains("`LVDT-1` is not a channel of the model"), "{}", unmapped.stderr);
+    let plain = json(&run("compare", &path, &["--map", "LVDT-1=body.bounce"]));
+    assert!(plain.get("time_offset").is_none());
+    assert!(plain["channels"][0]["normalised_rms_error"].as_f64().expect("n") > 0.05, "the clocks disagree");
+    let aligned = json(&run("compare", &path, &["--map", "LVDT-1=body.bounce", "--align"]));
+    let offset = aligned["time_offset"].as_f64().expect("an offset");
+    assert!((offset - 0.137).abs() < 1e-6, "{offset}");
+    for channel in aligned["channels"].as_array().expect("channels") {
+        assert!(channel["normalised_rms_error"].as_f64().expect("n") < 1e-4, "{channel}");
+    }
+}

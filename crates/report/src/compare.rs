@@ -19,6 +19,18 @@ pub struct CompareRequest {
     pub absolute: bool,
 }
 
+/// How `compare` treats the record's clock.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Clock {
+    /// The record's t is the scenario's t.
+    AsRecorded,
+    /// Estimate the time offset τ that best aligns the model with the
+    /// record (the model evaluated at t + τ), within a tenth of the
+    /// record's length either way: a recording started at an unknown
+    /// instant.
+    Align,
+}
+
 /// The model against a measured record, channel by channel. Serialised,
 /// this is `compare --format json` (fields in alphabetical order).
 #[derive(Clone, Debug, Serialize)]
@@ -33,6 +45,10 @@ pub struct CompareReport {
     pub samples: usize,
     /// The scenario's name.
     pub scenario: String,
+    /// With alignment: the offset τ, s, at which the model (evaluated at
+    /// the record's t + τ) matches the record best.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_offset: Option<f64>,
 }
 
 /// One channel of the model against its measurement (e = model − measured).
@@ -97,6 +113,82 @@ fn correlation(a: &[f64], b: &[f64]) -> Option<f64> {
     (aa > 0.0 && bb > 0.0).then(|| (ab / (aa * bb).sqrt()).clamp(-1.0, 1.0))
 }
 
+/// `record` with every time moved by `offset`.
+fn shifted(record: &MeasuredRecord, offset: f64) -> MeasuredRecord {
+    let mut moved = record.clone();
+    for time in &mut moved.times {
+        *time += offset;
+    }
+    moved
+}
+
+/// The residual of the model against `record` at offset τ: Σ over channels
+/// of Σ (model − measured)² / (rms of the measurement)².
+fn misfit(
+    model: &Model,
+    scenario: &Scenario,
+    record: &MeasuredRecord,
+    request: &CompareRequest,
+    offset: f64,
+) -> Result<f64, ReportError> {
+    let report = model_at_record(model, scenario, &shifted(record, offset), request)?;
+    Ok(record
+        .channels
+        .iter()
+        .enumerate()
+        .map(|(c, (_, measured))| {
+            let scale = root_mean_square(measured.iter().copied()).max(f64::MIN_POSITIVE);
+            report
+                .response
+                .channel(c)
+                .iter()
+                .zip(measured)
+                .map(|(m, x)| ((m - x) / scale).powi(2))
+                .sum::<f64>()
+        })
+        .sum())
+}
+
+/// The offset τ minimising [`misfit`]: a scan of 201 offsets over ± a tenth
+/// of the record's length (never before t = 0), then golden-section search
+/// in the best one's bracket, to 10⁻⁹ of the record's length.
+fn best_offset(
+    model: &Model,
+    scenario: &Scenario,
+    record: &MeasuredRecord,
+    request: &CompareRequest,
+) -> Result<f64, ReportError> {
+    let (first, last) = (record.times[0], record.times[record.times.len() - 1]);
+    let reach = 0.1 * (last - first).max(scenario.step);
+    let (low, high) = ((-reach).max(-first), reach);
+    let count = 200;
+    let offsets: Vec<f64> = (0..=count).map(|i| low + (high - low) * i as f64 / count as f64).collect();
+    let mut best = (0, f64::INFINITY);
+    for (index, &offset) in offsets.iter().enumerate() {
+        let value = misfit(model, scenario, record, request, offset)?;
+        if value < best.1 {
+            best = (index, value);
+        }
+    }
+    let (mut a, mut b) = (offsets[best.0.saturating_sub(1)], offsets[(best.0 + 1).min(count)]);
+    let ratio = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut c, mut d) = (b - ratio * (b - a), a + ratio * (b - a));
+    let (mut fc, mut fd) =
+        (misfit(model, scenario, record, request, c)?, misfit(model, scenario, record, request, d)?);
+    while b - a > 1e-9 * (last - first).max(scenario.step) {
+        if fc < fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - ratio * (b - a);
+            fc = misfit(model, scenario, record, request, c)?;
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + ratio * (b - a);
+            fd = misfit(model, scenario, record, request, d)?;
+        }
+    }
+    Ok(0.5 * (a + b))
+}
+
 impl CompareReport {
     /// `model` over `scenario` against `record`.
     pub fn new(
@@ -105,7 +197,23 @@ impl CompareReport {
         record: &MeasuredRecord,
         request: &CompareRequest,
     ) -> Result<Self, ReportError> {
-        let report = model_at_record(model, scenario, record, request)?;
+        Self::with_clock(model, scenario, record, request, Clock::AsRecorded)
+    }
+
+    /// [`CompareReport::new`], aligning the clocks first if asked.
+    pub fn with_clock(
+        model: &Model,
+        scenario: &Scenario,
+        record: &MeasuredRecord,
+        request: &CompareRequest,
+        clock: Clock,
+    ) -> Result<Self, ReportError> {
+        let time_offset = match clock {
+            Clock::AsRecorded => None,
+            Clock::Align => Some(best_offset(model, scenario, record, request)?),
+        };
+        let evaluated = shifted(record, time_offset.unwrap_or(0.0));
+        let report = model_at_record(model, scenario, &evaluated, request)?;
         let response = &report.response;
         let channels = record
             .channels
@@ -132,6 +240,7 @@ impl CompareReport {
             model: model.name.clone(),
             samples: record.times.len(),
             scenario: scenario.name.clone(),
+            time_offset,
         })
     }
 }

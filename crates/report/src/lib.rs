@@ -46,7 +46,7 @@ mod symbolic;
 mod verify;
 
 pub use check::{CheckBody, CheckInput, CheckLink, CheckQuantity, CheckReport, CheckScenario, CheckSensor};
-pub use compare::{ChannelComparison, CompareReport, CompareRequest};
+pub use compare::{ChannelComparison, Clock, CompareReport, CompareRequest};
 pub use error::ReportError;
 pub use fit::{FitReport, FitRequest, FittedParameter};
 pub use frf::{FrequencyGrid, FrfReport, FrfSource, MAX_FREQUENCIES};
