@@ -125,6 +125,18 @@ const MODEL_CASES: &[Case] = &[
         "the load name `frame` is already the name of a body",
     ),
     case(
+        "a model name with a newline",
+        r#"name: "test bench""#,
+        r#"name: "test\n\\input{/etc/passwd}""#,
+        "the model's name holds the control character U+000A",
+    ),
+    case(
+        "a model name with a terminal escape",
+        r#"name: "test bench""#,
+        r#"name: "test \u{1b}[2J bench""#,
+        "the model's name holds the control character U+001B",
+    ),
+    case(
         "a sensor named t",
         r#"Point(name: "corner""#,
         r#"Point(name: "t""#,

@@ -161,6 +161,14 @@ pub enum Problem {
         /// What already has it.
         other: NameKind,
     },
+    /// A free-text name holding a control character.
+    #[error("{what} holds the control character U+{code:04X}")]
+    ControlCharacter {
+        /// Whose name.
+        what: &'static str,
+        /// The character's code point.
+        code: u32,
+    },
     /// A name that output columns reserve (`t`, the time).
     #[error("the {kind} name `{name}` is reserved: it is the time column of every response")]
     ReservedName {
@@ -376,6 +384,10 @@ impl Problem {
                 "use a letter or `_`, then letters, digits or `_` (a parameter is a symbol of formulas)".to_owned()
             }
             Problem::InvalidName { .. } => "use letters, digits, `_` and `-`".to_owned(),
+            Problem::ControlCharacter { .. } => {
+                "write the name on one line, without control characters (it goes into headings, LaTeX and terminals)"
+                    .to_owned()
+            }
             Problem::NameClash { .. } | Problem::ReservedName { .. } => {
                 "give it a name of its own: every name (body, load, link, sensor, parameter) is unique in the model"
                     .to_owned()

@@ -417,7 +417,18 @@ impl<'a> Checker<'a> {
         }
     }
 
+    /// A free-text name (a model's or scenario's `name`) goes into table
+    /// headings, LaTeX comments and terminals: no control characters (a
+    /// newline would end a LaTeX comment, an escape sequence would drive
+    /// the terminal).
+    pub(crate) fn free_text(&mut self, path: &[Seg], what: &'static str, text: &str) {
+        if let Some(character) = text.chars().find(|c| c.is_control()) {
+            self.error(path, Problem::ControlCharacter { what, code: u32::from(character) });
+        }
+    }
+
     fn model(&mut self, raw: &ModelFile) -> Model {
+        self.free_text(&[Seg::Field("name")], "the model's name", &raw.name);
         let gravity = self.finite(&[Seg::Field("gravity")], raw.gravity, || "gravity".to_owned());
         self.non_negative(
             &[Seg::Field("gravity")],

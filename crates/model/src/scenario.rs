@@ -109,6 +109,7 @@ fn scenario(
     read: &mut ReadProfile<'_>,
 ) -> Scenario {
     let field = |name: &'static str| [Seg::Field(name)];
+    checker.free_text(&field("name"), "the scenario's name", &raw.name);
     let number = |checker: &mut Checker<'_>, name: &'static str, value: f64, positive: bool| {
         let value = checker.finite(&field(name), value, || format!("`{name}`"));
         if positive {
