@@ -352,6 +352,10 @@ pub(crate) struct CompareArgs {
     /// and compare there.
     #[arg(long)]
     pub(crate) align: bool,
+    /// Also draw measured and modelled values of each channel against the
+    /// record's time to this SVG file (written whole or not at all).
+    #[arg(long, value_name = "FILE.svg")]
+    pub(crate) plot: Option<std::path::PathBuf>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     pub(crate) format: Format,

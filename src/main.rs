@@ -46,7 +46,7 @@ fn main() -> ExitCode {
             outcome
         }),
         Command::Converge(args) => commands::verify::converge(args),
-        Command::Compare(args) => commands::compare::compare(args).map(Outcome::from),
+        Command::Compare(args) => commands::compare::compare(args),
         Command::Fit(args) => commands::compare::fit(args),
         Command::Static(args) => commands::statics::run(args).map(Outcome::from),
         Command::Sweep(args) => commands::sweep::run(args),

@@ -10,13 +10,17 @@ use crate::commands::json_text;
 use crate::format::{Table, csv_field, exact, significant};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
+use crate::plot;
 
 /// An optional figure, or a dash.
 fn maybe(value: Option<f64>, digits: usize) -> String {
     value.map_or_else(|| "—".to_owned(), |value| significant(value, digits))
 }
 
-pub(crate) fn compare(args: &CompareArgs) -> Result<String, Failure> {
+pub(crate) fn compare(args: &CompareArgs) -> Result<Outcome, Failure> {
+    if let Some(plot) = &args.plot {
+        output::check_plot_destination(plot)?;
+    }
     let loaded = input::model(&args.model)?;
     let scenario = input::scenario(&args.scenario, &loaded.model)?;
     let record = input::measured(&args.measured, &loaded, args.contact.mode(), &args.maps)?;
@@ -24,7 +28,7 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<String, Failure> {
     let clock = if args.align { Clock::Align } else { Clock::AsRecorded };
     let report = CompareReport::with_clock(&loaded.model, &scenario, &record, &request, clock)
         .map_err(|error| loaded.report_failure(error))?;
-    Ok(match args.format {
+    let mut outcome = Outcome::from(match args.format {
         Format::Json => json_text(&report),
         Format::Csv => {
             let mut out =
@@ -73,7 +77,38 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<String, Failure> {
             table.render(&mut out);
             out
         }
-    })
+    });
+    if let Some(path) = &args.plot {
+        outcome.files.push((path.clone(), comparison_plot(&report)?.into_bytes()));
+    }
+    Ok(outcome)
+}
+
+/// One panel per channel: the measured values as markers, the model's as a
+/// line, against the record's time.
+fn comparison_plot(report: &CompareReport) -> Result<String, Failure> {
+    let panels: Vec<plot::LinePanel> = report
+        .channels
+        .iter()
+        .enumerate()
+        .map(|(index, channel)| {
+            let points = |values: &[f64]| report.times.iter().copied().zip(values.iter().copied()).collect();
+            plot::LinePanel {
+                title: if index == 0 {
+                    format!("{} against `{}`: {}", report.model, report.measured, channel.name)
+                } else {
+                    channel.name.clone()
+                },
+                x: plot::Axis::linear("time t (as recorded)", "s"),
+                y: plot::Axis::linear(&channel.name, channel.unit),
+                series: vec![
+                    plot::Series::markers("measured", points(&channel.measured)),
+                    plot::Series::line("model", points(&channel.modelled)),
+                ],
+            }
+        })
+        .collect();
+    plot::line_panels(&panels).map_err(|message| Failure::Argument { message, help: None })
 }
 
 pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {

@@ -344,3 +344,21 @@ fn compare_aligns_a_late_clock_and_maps_column_names() {
         assert!(channel["normalised_rms_error"].as_f64().expect("n") < 1e-4, "{channel}");
     }
 }
+
+/// `compare --plot` draws each channel's measured and modelled values, one
+/// panel per channel, the legend naming both.
+#[test]
+fn compare_plots_measured_against_modelled() {
+    let measured = record(&with_values("1.35e6", "9.0e3"), "compare-plot");
+    let plot = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("compare-{}.svg", std::process::id()));
+    let drawn = run("compare", &measured, &["--plot", plot.to_str().expect("utf-8")]);
+    assert_eq!(drawn.status, Some(0), "{}", drawn.stderr);
+    let svg = std::fs::read_to_string(&plot).expect("the plot is written");
+    assert!(svg.starts_with("<svg") || svg.contains("<svg"), "an SVG");
+    for text in ["measured", "model", "body.bounce", "secondary-2R:force"] {
+        assert!(svg.contains(text), "the plot lacks {text}");
+    }
+    let png = run("compare", &measured, &["--plot", "x.png"]).stderr;
+    assert!(png.contains("plots are SVG"), "{png}");
+}

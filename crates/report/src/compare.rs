@@ -49,6 +49,9 @@ pub struct CompareReport {
     /// the record's t + τ) matches the record best.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub time_offset: Option<f64>,
+    /// The record's times, s (as recorded, before any offset).
+    #[serde(skip)]
+    pub times: Vec<f64>,
 }
 
 /// One channel of the model against its measurement (e = model − measured).
@@ -67,6 +70,12 @@ pub struct ChannelComparison {
     pub rms_error: f64,
     /// The channel's unit.
     pub unit: &'static str,
+    /// The model's values at the record's instants (for a plot).
+    #[serde(skip)]
+    pub modelled: Vec<f64>,
+    /// The measured values.
+    #[serde(skip)]
+    pub measured: Vec<f64>,
 }
 
 /// The model's values of the record's channels at its instants.
@@ -231,6 +240,8 @@ impl CompareReport {
                     peak_error: errors.map(f64::abs).fold(0.0, f64::max),
                     rms_error,
                     unit: response.channels[c].unit,
+                    modelled: computed.to_vec(),
+                    measured: measured.clone(),
                 }
             })
             .collect();
@@ -241,6 +252,7 @@ impl CompareReport {
             samples: record.times.len(),
             scenario: scenario.name.clone(),
             time_offset,
+            times: record.times.clone(),
         })
     }
 }
