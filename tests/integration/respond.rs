@@ -727,3 +727,23 @@ fn a_relative_sensor_at_a_link_is_its_deflection() {
     }
     assert!(moving > 100);
 }
+
+/// A time so late that the closed form has lost the phase of its fastest
+/// mode (ε·|λ|·t above 10⁻⁶ rad) is refused, not printed as NaN or noise
+/// (issue 14, item 7).
+#[test]
+fn a_time_beyond_the_closed_forms_phase_is_refused() {
+    for at in ["1e200", "1e17"] {
+        let run =
+            respond("wagon", "wedges-I", &["--outputs", "body.bounce", "--at", at, "--contact", "linear"]);
+        assert_eq!(run.status, Some(2), "--at {at}: {}", run.stdout);
+        assert!(run.stderr.contains("is beyond what the closed form keeps"), "{}", run.stderr);
+        assert!(run.stderr.contains("help: evaluate at times up to about"), "{}", run.stderr);
+    }
+    let fine = respond(
+        "wagon",
+        "wedges-I",
+        &["--outputs", "body.bounce", "--at", "1e4", "--contact", "linear", "--quiet"],
+    );
+    assert_eq!(fine.status, Some(0), "{}", fine.stderr);
+}

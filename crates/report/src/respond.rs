@@ -287,6 +287,24 @@ impl RespondReport {
 
         let basis = ModalBasis::new(&system)?;
         let end = request.at.iter().flatten().map(|instant| instant.time).fold(grid.end(), f64::max);
+        // The closed form evaluates e^{λt}: its phase |λ|·t is known to
+        // about ε·|λ|·t radians. Past 10⁻⁶ rad the values are no longer
+        // the response's, so say so rather than print them.
+        let fastest = basis.eigenvalues.iter().map(|lambda| lambda.norm()).fold(0.0, f64::max);
+        let phase_error = fastest * end * f64::EPSILON;
+        // NaN (an infinite time) fails too.
+        if phase_error.is_nan() || phase_error > 1e-6 {
+            return Err(ReportError::request(
+                format!(
+                    "t = {end:e} s is beyond what the closed form keeps: its fastest mode's phase |λ|·t is known to \
+                     only about {phase_error:.1e} rad there"
+                ),
+                Some(format!(
+                    "evaluate at times up to about {} s (1e-6 rad of phase)",
+                    significant_seconds(1e-6 / (fastest * f64::EPSILON))
+                )),
+            ));
+        }
         let signals = scenario.signals(model);
         let trajectory = match request.contact {
             ContactMode::Linear => Trajectory::new(&basis, &signals, end),
@@ -524,4 +542,9 @@ fn add_offsets(response: &mut Response, offsets: &[f64]) {
             }
         }
     }
+}
+
+/// A time in seconds to three significant digits, for messages.
+fn significant_seconds(seconds: f64) -> String {
+    format!("{seconds:.3e}")
 }
