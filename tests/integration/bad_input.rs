@@ -563,8 +563,20 @@ fn a_body_that_nothing_holds_is_a_clear_error() {
         1,
     );
     let path = write_temp("loose-body", &text);
-    for command in ["check", "static"] {
-        let run = railmodal([command.as_ref(), path.as_os_str()]);
+    // One judgement of validity (issue 14, item 4): every analysis of the
+    // model refuses it as `check` does, none prints a 0 Hz mode.
+    let commands: [&[&str]; 6] = [
+        &["check"],
+        &["static"],
+        &["modes"],
+        &["polynomial"],
+        &["frf", "--input", "front", "--output", "plate.bounce"],
+        &["sweep", "--parameter", "k", "--from", "1000", "--to", "3000", "--steps", "3"],
+    ];
+    for command in commands {
+        let mut arguments: Vec<std::ffi::OsString> = vec![command[0].into(), path.clone().into()];
+        arguments.extend(command[1..].iter().map(std::ffi::OsString::from));
+        let run = railmodal(arguments);
         assert_eq!(run.status, Some(2), "{}", run.stderr);
         assert!(run.stderr.contains("nothing holds loose.bounce"), "{}", run.stderr);
         // Pointed at the body's name, on the line the edit added.

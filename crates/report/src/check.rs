@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use railmodal_assembly::{System, static_equilibrium};
+use railmodal_assembly::System;
 use railmodal_model::{Model, Quantity, Scenario};
 use serde::Serialize;
 
@@ -166,7 +166,7 @@ impl CheckReport {
     /// known to exist (a model is only usable if it does).
     pub fn new(model: &Model, scenario: Option<&Scenario>) -> Result<Self, ReportError> {
         let system = System::new(model);
-        static_equilibrium(model, &system)?;
+        crate::usable(model, &system)?;
         let scenario = scenario.map(|scenario| {
             let signals = scenario.signals(model);
             CheckScenario {

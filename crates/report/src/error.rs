@@ -35,6 +35,18 @@ pub enum ReportError {
     },
 }
 
+/// Whether `model` describes a vehicle the analyses can serve: its static
+/// equilibrium under gravity exists, so every motion is held by a spring.
+/// The one judgement of validity every command makes (a motion nothing
+/// holds would otherwise show as a 0 Hz mode), with the located error
+/// `check` and `static` give.
+pub fn usable(
+    model: &railmodal_model::Model,
+    system: &railmodal_assembly::System,
+) -> Result<(), ReportError> {
+    railmodal_assembly::static_equilibrium(model, system).map(|_| ()).map_err(ReportError::from)
+}
+
 impl ReportError {
     /// A [`ReportError::Request`].
     pub fn request(message: impl Into<String>, help: Option<String>) -> Self {

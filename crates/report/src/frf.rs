@@ -193,6 +193,7 @@ impl FrfReport {
         frequencies: Vec<f64>,
     ) -> Result<Self, ReportError> {
         let system = System::new(model);
+        crate::usable(model, &system)?;
         let channel = find_output(model, label, output)?;
         let omegas: Vec<f64> = frequencies.iter().map(|f| f * std::f64::consts::TAU).collect();
         let response = match &source {

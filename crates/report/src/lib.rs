@@ -47,7 +47,7 @@ mod verify;
 
 pub use check::{CheckBody, CheckInput, CheckLink, CheckQuantity, CheckReport, CheckScenario, CheckSensor};
 pub use compare::{ChannelComparison, Clock, CompareReport, CompareRequest};
-pub use error::ReportError;
+pub use error::{ReportError, usable};
 pub use fit::{FitReport, FitRequest, FittedParameter};
 pub use frf::{FrequencyGrid, FrfReport, FrfSource, MAX_FREQUENCIES};
 pub use matrices::{MatricesReport, MatrixColumns, NamedMatrix};

@@ -133,6 +133,7 @@ impl ModesReport {
     /// The modes of `model`.
     pub fn new(model: &Model) -> Result<Self, ReportError> {
         let system = System::new(model);
+        crate::usable(model, &system)?;
         let modes = undamped_modes(&system)?;
         let summaries = summarise(model, &system, &modes);
         let damped = if system.is_damped() { Some(damped_modes(&system)?) } else { None };

@@ -80,6 +80,7 @@ impl PolynomialReport {
     /// `with_residues`.
     pub fn new(model: &Model, with_residues: bool) -> Result<Self, ReportError> {
         let system = System::new(model);
+        crate::usable(model, &system)?;
         let modes = undamped_modes(&system)?;
         let polynomial = frequency_polynomial(&system, &modes)?;
         let residues = with_residues.then(|| {

@@ -107,6 +107,9 @@ impl SweepReport {
                 }),
             ));
         }
+        // The model as written must be a vehicle; each step's value is
+        // checked by the sweep's own validation and modal solve.
+        crate::usable(model, &railmodal_assembly::System::new(model))?;
         let rows = sweep_until(model, parameter, values, slice, progress)
             .map_err(|error| ReportError::request(format!("{label}: {error}"), None))?;
         let modes = rows.first().map_or(0, |row| row.frequencies_hz.len());
