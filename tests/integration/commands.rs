@@ -551,3 +551,38 @@ fn the_templates_are_valid_files_that_run() {
     ]);
     assert_eq!(respond.status, Some(0), "{}", respond.stderr);
 }
+
+/// Shards concatenate to the whole table even when there are more shards
+/// than steps (some shards then hold no step, the first one only the
+/// header, with every mode's column) (issue 14, item 8).
+#[test]
+fn more_shards_than_steps_still_concatenate_to_the_whole_table() {
+    let sweep = |steps: &str, shard: Option<String>| {
+        let mut arguments: Vec<String> = [
+            "sweep",
+            &model_fixture("wagon"),
+            "--parameter",
+            "k_s",
+            "--from",
+            "1e5",
+            "--to",
+            "1e6",
+            "--steps",
+            steps,
+        ]
+        .iter()
+        .map(|s| (*s).to_owned())
+        .collect();
+        if let Some(shard) = shard {
+            arguments.extend(["--shard".to_owned(), shard]);
+        }
+        let run = crate::support::railmodal(arguments);
+        assert_eq!(run.status, Some(0), "{}", run.stderr);
+        run.stdout
+    };
+    for (steps, shards) in [("5", 8), ("3", 4), ("2", 3)] {
+        let joined: String = (1..=shards).map(|k| sweep(steps, Some(format!("{k}/{shards}")))).collect();
+        assert_eq!(joined, sweep(steps, None), "{steps} steps in {shards} shards");
+        assert!(joined.starts_with("k_s,mode1_hz,mode2_hz"), "{joined}");
+    }
+}

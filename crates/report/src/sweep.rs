@@ -112,7 +112,9 @@ impl SweepReport {
         crate::usable(model, &railmodal_assembly::System::new(model))?;
         let rows = sweep_until(model, parameter, values, slice, progress)
             .map_err(|error| ReportError::request(format!("{label}: {error}"), None))?;
-        let modes = rows.first().map_or(0, |row| row.frequencies_hz.len());
+        // One curve per mode even for a slice with no steps (a shard beyond
+        // the values), so that the shards' headers agree.
+        let modes = rows.first().map_or(model.dofs.len(), |row| row.frequencies_hz.len());
         Ok(SweepReport {
             frequencies_hz: (0..modes)
                 .map(|c| rows.iter().map(|row| row.frequencies_hz[c]).collect())
