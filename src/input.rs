@@ -86,7 +86,7 @@ impl LoadedModel {
 
 fn read(path: &Path) -> Result<String, Failure> {
     std::fs::read(path).map_err(|error| Failure::Read { path: path.to_owned(), error }).and_then(|bytes| {
-        String::from_utf8(bytes).map_err(|_| Failure::Read {
+        String::from_utf8(bytes).map(railmodal_model::without_byte_order_mark).map_err(|_| Failure::Read {
             path: path.to_owned(),
             error: std::io::Error::new(std::io::ErrorKind::InvalidData, "the file is not UTF-8 text"),
         })

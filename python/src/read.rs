@@ -26,7 +26,7 @@ pub(crate) fn read(py: Python<'_>, path: &Path) -> PyResult<(String, String)> {
             Err(failed) => failed,
         }
     })?;
-    Ok((text, file))
+    Ok((railmodal_model::without_byte_order_mark(text), file))
 }
 
 /// The OS error without the "(os error 2)" suffix, as Python words it.

@@ -160,3 +160,9 @@ def test_a_profile_file_is_read_beside_its_scenario(tmp_path):
     error = raised.value
     assert error.file.endswith("dip.csv") and (error.line, error.column) == (3, 5)
     assert "3 | 0.2,oops" in str(error)
+
+
+def test_a_byte_order_mark_is_read_past(tmp_path):
+    path = tmp_path / "bom.ron"
+    path.write_bytes(b"\xef\xbb\xbf" + (MODELS / "quarter.ron").read_bytes())
+    assert railmodal.Model.load(path).name == "quarter model"

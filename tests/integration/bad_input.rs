@@ -723,3 +723,19 @@ fn an_unused_parameter_is_warned_about() {
     assert_eq!(run.status, Some(0), "{}", run.stderr);
     assert!(run.stderr.contains("warning: parameter `spare` is defined but never used"), "{}", run.stderr);
 }
+
+/// A UTF-8 byte-order mark, which some editors write, is not a syntax
+/// error, and locations after it are those an editor shows (issue 14,
+/// item 9).
+#[test]
+fn a_byte_order_mark_is_read_past() {
+    let valid = write_temp("bom-valid.ron", &format!("\u{feff}{MODEL}"));
+    let run = railmodal(["check".as_ref(), valid.as_os_str()]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let invalid =
+        write_temp("bom-invalid.ron", &format!("\u{feff}{}", MODEL.replacen("mass: \"m\"", "mass: -1.0", 1)));
+    let run = railmodal(["check".as_ref(), invalid.as_os_str()]);
+    assert_eq!(run.status, Some(2));
+    let line = MODEL.lines().position(|l| l.contains("mass: \"m\"")).expect("line") + 1;
+    assert!(run.stderr.contains(&format!("{}:{line}:19", invalid.display())), "{}", run.stderr);
+}

@@ -42,6 +42,16 @@ pub use number::Num;
 pub use scenario::{MAX_SAMPLES, ReadProfile, Scenario};
 pub use signal::{Knot, RailProfile, Signal};
 
+/// `text` without a leading UTF-8 byte-order mark, which some editors write
+/// and RON does not read: front ends strip it as they read a file, so that
+/// every location is in the text as an editor shows it.
+pub fn without_byte_order_mark(text: String) -> String {
+    match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_owned(),
+        None => text,
+    }
+}
+
 /// Where body `body` (an index into the model's bodies) is defined in the
 /// model file's `text`: its `name` field. For errors found after
 /// validation, such as a body that no spring holds.
