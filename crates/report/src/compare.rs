@@ -78,7 +78,27 @@ pub struct ChannelComparison {
     pub measured: Vec<f64>,
 }
 
-/// The model's values of the record's channels at its instants.
+/// Whether every channel of `record` is a channel of `model` (a column
+/// named as a channel group, `force` say, would otherwise expand to many).
+/// Checked once per report: a fit's or an alignment's evaluations change
+/// values, never names.
+pub(crate) fn check_record(
+    model: &Model,
+    record: &MeasuredRecord,
+    contact: ContactMode,
+) -> Result<(), ReportError> {
+    let known = crate::run_channels(model, contact)?;
+    match record.channels.iter().find(|(name, _)| !known.iter().any(|c| &c.name == name)) {
+        Some((name, _)) => Err(ReportError::request(
+            format!("the measured channel `{name}` is not a channel of the model"),
+            Some("name the column as `respond` names its channels".to_owned()),
+        )),
+        None => Ok(()),
+    }
+}
+
+/// The model's values of the record's channels at its instants (the
+/// channels checked by [`check_record`]).
 pub(crate) fn model_at_record(
     model: &Model,
     scenario: &Scenario,
@@ -94,13 +114,6 @@ pub(crate) fn model_at_record(
         wheel_contact: false,
         plot: None,
     };
-    let known = crate::run_channels(model, request.contact)?;
-    if let Some((name, _)) = record.channels.iter().find(|(name, _)| !known.iter().any(|c| &c.name == name)) {
-        return Err(ReportError::request(
-            format!("the measured channel `{name}` is not a channel of the model"),
-            Some("name the column as `respond` names its channels".to_owned()),
-        ));
-    }
     RespondReport::new(model, scenario, &respond)
 }
 
@@ -217,6 +230,7 @@ impl CompareReport {
         request: &CompareRequest,
         clock: Clock,
     ) -> Result<Self, ReportError> {
+        check_record(model, record, request.contact)?;
         let time_offset = match clock {
             Clock::AsRecorded => None,
             Clock::Align => Some(best_offset(model, scenario, record, request)?),

@@ -11,7 +11,7 @@ use faer::Mat;
 use railmodal_model::{Model, Scenario};
 use serde::Serialize;
 
-use crate::compare::{CompareRequest, model_at_record};
+use crate::compare::{CompareRequest, check_record, model_at_record};
 use crate::{MeasuredRecord, ReportError};
 
 /// What to fit.
@@ -205,6 +205,7 @@ impl FitReport {
         record: &MeasuredRecord,
         request: &FitRequest,
     ) -> Result<Self, ReportError> {
+        check_record(model, record, request.run.contact)?;
         if request.parameters.is_empty() {
             return Err(ReportError::request("fit needs at least one parameter to fit", None));
         }

@@ -300,8 +300,8 @@ impl RespondReport {
                      only about {phase_error:.1e} rad there"
                 ),
                 Some(format!(
-                    "evaluate at times up to about {} s (1e-6 rad of phase)",
-                    significant_seconds(1e-6 / (fastest * f64::EPSILON))
+                    "evaluate at times up to about {:.3e} s (1e-6 rad of phase)",
+                    1e-6 / (fastest * f64::EPSILON)
                 )),
             ));
         }
@@ -542,9 +542,4 @@ fn add_offsets(response: &mut Response, offsets: &[f64]) {
             }
         }
     }
-}
-
-/// A time in seconds to three significant digits, for messages.
-fn significant_seconds(seconds: f64) -> String {
-    format!("{seconds:.3e}")
 }

@@ -170,3 +170,21 @@ fn a_respond_request_for_an_unknown_channel_names_the_list_it_came_from() {
         RespondReport::with_names(&wagon, &wedges, &request, ["outputs=", "plot="]).expect_err("refused");
     assert!(error.to_string().starts_with("outputs= `body.bounc` is neither"), "{error}");
 }
+
+/// A record column named as a channel group (`force`) or as nothing the
+/// model has is refused by both `compare` and `fit`, not expanded.
+#[test]
+fn a_record_channel_the_model_lacks_is_refused() {
+    let quarter = model("quarter");
+    let plate = scenario("plate-wedge", &quarter);
+    let run = CompareRequest { contact: ContactMode::Linear, absolute: false };
+    for column in ["force", "plate.bouncy"] {
+        let record =
+            MeasuredRecord::from_columns("m", vec![0.5, 1.0], vec![(column.to_owned(), vec![0.0, 0.0])])
+                .expect("a record");
+        let error = CompareReport::new(&quarter, &plate, &record, &run).expect_err("refused");
+        assert!(error.to_string().contains(&format!("`{column}` is not a channel")), "{error}");
+        let fit = FitRequest { parameters: vec!["k".to_owned()], bounds: vec![None], run, max_iterations: 3 };
+        assert!(FitReport::new(&quarter, &plate, &record, &fit).is_err());
+    }
+}
