@@ -22,3 +22,8 @@ doc:
 # Regenerate docs/validation.md from this build (CI fails when it is stale).
 validation:
     RAILMODAL_BLESS=1 cargo test --test integration validation
+
+# The source's campaign (fixtures/campaign/README.md): regenerate docs/validation.md
+# and print its campaign tables and the source's statements beside the model.
+campaign: validation
+    sed -n '/^## The source.s campaign/,$p' docs/validation.md

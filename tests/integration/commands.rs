@@ -160,12 +160,13 @@ fn check_summarises_the_model_and_the_scenario() {
     assert_eq!(body["jx"].as_f64(), Some(properties.jx));
     assert_eq!(body["dxy"].as_f64(), Some(properties.dxy));
     assert_eq!(value["scenario"]["samples"], 30001);
-    // III: the right wedge starts 0.9 m later, so the right wheel of the
-    // leading wheelset (x = 5.35, 1 m before the origin) meets it at 1.9 s.
+    // III: the right rail's first wedge starts 0.75 m later, so the right
+    // wheel of the leading wheelset (x = 5.6, 1 m before the origin) meets
+    // it at 1.75 s.
     let right = &value["scenario"]["inputs"][1];
     assert_eq!(right["link"], "primary-11R");
     let first = right["breakpoints"][0].as_f64().expect("time");
-    assert!((first - 1.9).abs() < 1e-12, "{first}");
+    assert!((first - 1.75).abs() < 1e-12, "{first}");
 }
 
 #[test]

@@ -232,7 +232,7 @@ proptest! {
 #[test]
 fn verify_passes_the_fixtures_and_exits_1_above_its_tolerance() {
     for (model, scenario) in
-        [("wagon-B", "wedges-III"), ("wagon-D-damped", "wedges-IV"), ("spatial", "plate-wedge")]
+        [("wagon-C", "wedges-III"), ("wagon-D-damped", "wedges-IV"), ("spatial", "plate-wedge")]
     {
         let run =
             railmodal(["verify", &model_fixture(model), &scenario_fixture(scenario), "--format", "json"]);
@@ -245,7 +245,7 @@ fn verify_passes_the_fixtures_and_exits_1_above_its_tolerance() {
     }
     let strict = railmodal([
         "verify",
-        &model_fixture("wagon-B"),
+        &model_fixture("wagon-C"),
         &scenario_fixture("wedges-III"),
         "--tolerance",
         "1e-15",

@@ -81,7 +81,7 @@ fn the_wagon_has_the_stated_masses_and_geometry() {
     // Tare: 9000 kg body + 2 × 2200 kg sprung bogie parts (wheelsets on the rails).
     assert_eq!(model.total_mass(), 13_400.0);
     let x: Vec<f64> = model.rail_links().iter().map(|&i| model.links[i].at[0].value).collect();
-    assert_eq!(x, [5.35, 5.35, 3.55, 3.55, -3.55, -3.55, -5.35, -5.35]);
+    assert_eq!(x, [5.6, 5.6, 3.8, 3.8, -3.8, -3.8, -5.6, -5.6]);
     // Load B: 8000 kg at y = −0.9 on a 9000 kg body at y = 0.
     let b = catalogue::model("wagon-B");
     let centre = b.bodies[0].mass_properties.centre_of_mass;
@@ -94,19 +94,26 @@ fn the_wedge_scenarios_reach_the_wheels_when_the_readme_says() {
     let model = catalogue::model("wagon");
     let scenario = catalogue::scenario("wedges-I", &model);
     let signals = scenario.signals(&model);
-    // Leading wheelset (x = 5.35) at 1 s; trailing (x = −5.35) at 11.7 s.
+    // Leading wheelset (x = 5.6) at 1 s; trailing (x = −5.6) at 12.2 s.
     let first = |input: usize| signals[input].knots()[0].at;
     assert!((first(0) - 1.0).abs() < 1e-12);
-    assert!((first(7) - 11.7).abs() < 1e-12);
+    assert!((first(7) - 12.2).abs() < 1e-12);
     // Each wedge: up at 0.06 m/s for 0.5 s, then a 30 mm drop.
     let knots = signals[0].knots();
     assert_eq!(knots.len(), 2);
     assert!((knots[0].slope_after - 0.06).abs() < 1e-15);
     assert!((knots[1].jump() + 0.03).abs() < 1e-15);
     assert_eq!(scenario.sample_count(), 30_001);
-    // IV: three connected wedges, left only.
+    // IV: three connected wedges on each rail, the right ones 0.25 m
+    // later: a rise, three drops back to the rail's level (rising again at
+    // once), so four knots, on both rails; the right wheel meets its first
+    // wedge 0.25 s after the left.
     let scenario = catalogue::scenario("wedges-IV", &model);
     let signals = scenario.signals(&model);
     assert_eq!(signals[0].knots().len(), 4);
-    assert!(signals[1].is_zero());
+    assert_eq!(signals[1].knots().len(), 4);
+    assert!((signals[1].knots()[0].at - signals[0].knots()[0].at - 0.25).abs() < 1e-12);
+    // II: the left rail only.
+    let scenario = catalogue::scenario("wedges-II", &model);
+    assert!(scenario.signals(&model)[1].is_zero());
 }

@@ -1,6 +1,7 @@
 //! End-to-end and cross-crate tests: one test binary, one module per concern.
 
 mod bad_input;
+mod campaign;
 mod commands;
 mod cross_checks;
 mod docs;

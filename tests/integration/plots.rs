@@ -494,7 +494,7 @@ fn a_plot_path_that_is_a_directory_is_refused() {
 fn respond_plot_draws_the_chosen_channels_one_panel_per_measure() {
     let directory = fresh_directory("plot");
     let path = directory.join("forces.svg");
-    let (model, scenario) = (model_fixture("wagon-B-damped"), scenario_fixture("wedges-III"));
+    let (model, scenario) = (model_fixture("wagon-B-damped"), scenario_fixture("wedges-II"));
     let args = [
         "respond",
         &model,
@@ -561,7 +561,7 @@ fn on_whole_pixels(svg: &str) -> String {
 fn the_figure_checks_catch_each_fault_they_look_for() {
     let directory = fresh_directory("faults");
     let path = directory.join("respond.svg");
-    let (model, scenario) = (model_fixture("wagon-B-damped"), scenario_fixture("wedges-III"));
+    let (model, scenario) = (model_fixture("wagon-B-damped"), scenario_fixture("wedges-II"));
     let args = [
         "respond",
         &model,

@@ -134,7 +134,7 @@ fn outputs_select_groups_and_channels_in_the_order_asked() {
 /// damper's velocity jump at a wedge drop shows as two rows at one time.
 #[test]
 fn instants_and_the_limits_of_a_jump() {
-    // The leading wheels drop off the wedges at t = 1.5 s (start −6.35, x = 5.35, 0.5 m wedge at 1 m/s).
+    // The leading wheels drop off the wedges at t = 1.5 s (start −6.6, x = 5.6, 0.5 m wedge at 1 m/s).
     let run = respond(
         "wagon-D-damped",
         "wedges-I",
@@ -223,12 +223,12 @@ fn json_holds_times_channels_and_the_summary() {
     assert_eq!(value["summary"]["modal_basis"], "damped complex modes");
 }
 
-/// The summary names each wheel's smallest force and, in case B-III
+/// The summary names each wheel's smallest force and, in case B-II
 /// (undamped: the oscillation persists), the left wheels' loss of contact
-/// at the first wedge drop, t = 1.5 s.
+/// at the wedge's drop, t = 1.5 s, while the loaded right ones stay down.
 #[test]
 fn the_summary_reports_extremes_and_loss_of_contact() {
-    let run = respond("wagon-B", "wedges-III", &["--summary", "--outputs", "displacement"]);
+    let run = respond("wagon-B", "wedges-II", &["--summary", "--outputs", "displacement"]);
     assert_eq!(run.status, Some(0), "{}", run.stderr);
     assert!(run.stderr.is_empty(), "the summary goes to standard output with --summary: {}", run.stderr);
     assert!(run.stdout.contains("Extremes over the grid"), "{}", run.stdout);
@@ -241,7 +241,7 @@ fn the_summary_reports_extremes_and_loss_of_contact() {
     let right = run.stdout.lines().find(|line| line.starts_with("primary-11R ")).expect("wheel row");
     assert!(right.contains(" no "), "{right}");
     let json_summary =
-        respond("wagon-B", "wedges-III", &["--summary", "--format", "json", "--outputs", "body.bounce"]);
+        respond("wagon-B", "wedges-II", &["--summary", "--format", "json", "--outputs", "body.bounce"]);
     let value = json(&json_summary);
     assert_eq!(value["extremes"][0]["name"], "body.bounce");
     assert_eq!(value["contact"], "one-sided");
@@ -253,7 +253,7 @@ fn the_summary_reports_extremes_and_loss_of_contact() {
     assert!(rise > 0.0 && rise <= 0.03 + 1e-9, "a wheel rises at most as far as the rail dropped: {rise}");
     assert!(first["time_in_air"].as_f64().expect("time in air") > 1.0);
     // Without --summary the short summary goes to standard error.
-    let plain = respond("wagon-B", "wedges-III", &["--outputs", "body.bounce"]);
+    let plain = respond("wagon-B", "wedges-II", &["--outputs", "body.bounce"]);
     assert!(
         plain.stderr.contains("Wheel–rail contact (one-sided") && plain.stderr.contains("primary-11L"),
         "{}",
@@ -274,7 +274,7 @@ fn the_summary_reports_extremes_and_loss_of_contact() {
         "tension in the linear model"
     );
     assert!(value["wheels"][0]["contact_lost"][0].get("max_rise").is_none());
-    let text = respond("wagon-B", "wedges-III", &["--contact", "linear", "--outputs", "body.bounce"]);
+    let text = respond("wagon-B", "wedges-II", &["--contact", "linear", "--outputs", "body.bounce"]);
     assert!(
         text.stderr.contains(
             "linear model describes no real vehicle after that instant; rerun with --contact one-sided"
@@ -377,7 +377,7 @@ fn a_long_csv_record_streams_in_bounded_memory() {
     let text = std::fs::read_to_string(&path).expect("the CSV");
     let rows: Vec<&str> = text.lines().collect();
     assert_eq!(rows.len(), 1 + 1_000_001);
-    assert_eq!(rows[0].split(',').count(), 12, "t and 11 displacements");
+    assert_eq!(rows[0].split(',').count(), 16, "t and 15 displacements (9 DOFs, 6 sensors)");
     assert!(rows[rows.len() - 1].starts_with("100,"), "{}", rows[rows.len() - 1]);
     std::fs::remove_file(&path).expect("clean up");
     // Held in memory, the same record is more than the limit allows: the

@@ -225,18 +225,22 @@ fn report() -> String {
          where the two routes locate each lift-off and touchdown independently: their count\n\
          (the same on both routes, wheel by wheel and in order) and the largest difference of\n\
          their instants. The undamped wagons rattle for the whole 30 s, hundreds of impacts, and\n\
-         the stepper carries its local error from flight to flight: on `wagon` its differences\n\
-         fall tenfold with each tenfold tighter tolerance (event instants 1.1·10⁻⁶, 1.1·10⁻⁷,\n\
-         1.2·10⁻⁸ s at 10⁻¹⁰, 10⁻¹¹, 10⁻¹²), converging to the closed form.\n\n\
+         the stepper carries its local error from flight to flight: on `wagon` over `wedges-II`\n\
+         its differences fall tenfold with each tenfold tighter tolerance (event instants\n\
+         4.7·10⁻⁸, 4.4·10⁻⁹, 4.4·10⁻¹⁰ s at 10⁻¹⁰, 10⁻¹¹, 10⁻¹²), converging to the closed form.\n\
+         The table uses the one-rail case II: over the cases with wedges on both rails the\n\
+         undamped wagon's record depends so strongly on each impact that at 10⁻¹⁰ the stepper's\n\
+         accumulated error eventually changes one (`wagon` over `wedges-I`: the first differing\n\
+         event at 26.1 s, then 26.9 s at 10⁻¹¹ and 29.3 s at 10⁻¹², moving later as the stepper\n\
+         converges), and `verify` says so.\n\n\
          | model | scenario | linear | one-sided | contact events | event instants [s] |\n|---|---|---:|---:|---:|---:|\n",
     );
-    // The asymmetric case III for every load, undamped and damped, and the
-    // plates' wedge: the full 45-pair sweep is `railmodal verify` on each
-    // (see docs/ARCHITECTURE.md); here the report stays quick to regenerate.
+    // The one-rail case II for every load, undamped and damped, and the
+    // plates' wedge; here the report stays quick to regenerate.
     let pairs = catalogue::MODELS
         .iter()
         .filter(|stem| stem.starts_with("wagon"))
-        .map(|stem| (*stem, "wedges-III"))
+        .map(|stem| (*stem, "wedges-II"))
         .chain(["quarter", "planar", "spatial"].into_iter().map(|stem| (stem, "plate-wedge")));
     for (stem, scenario) in pairs {
         let (linear, _, _) = closed_against_stepper(stem, scenario, ContactMode::Linear);
@@ -249,6 +253,7 @@ fn report() -> String {
             bound(instants)
         );
     }
+    out.push_str(&crate::campaign::section());
     out
 }
 

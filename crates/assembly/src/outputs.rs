@@ -3,7 +3,7 @@
 
 use railmodal_model::Model;
 
-use crate::assemble::{OutputRow, link_deflection_row, sensor_row};
+use crate::assemble::{OutputRow, link_deflection_row, sensor_rail_column, sensor_row};
 use crate::quantities::Numeric;
 
 /// What a named output measures.
@@ -41,7 +41,11 @@ pub fn named_output(model: &Model, name: &str) -> Option<NamedOutput> {
         return Some(NamedOutput { name: name.to_owned(), kind: OutputKind::Dof, row });
     }
     if let Some(index) = model.sensors.iter().position(|sensor| sensor.name == name) {
-        let row = OutputRow { dofs: sensor_row(model, &quantities, index), inputs: vec![0.0; inputs] };
+        let mut row = OutputRow { dofs: sensor_row(model, &quantities, index), inputs: vec![0.0; inputs] };
+        // Relative to a rail: minus the rail's height under it.
+        if let Some(column) = sensor_rail_column(model, index) {
+            row.inputs[column] = -1.0;
+        }
         return Some(NamedOutput { name: name.to_owned(), kind: OutputKind::Sensor, row });
     }
     let index = model.links.iter().position(|link| link.name == name)?;

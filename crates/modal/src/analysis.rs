@@ -212,7 +212,17 @@ fn describe(model: &Model, phi: &[f64], dominant: &[(usize, f64)]) -> String {
             None => groups.push(vec![part]),
         }
     }
-    groups.iter().map(|group| describe_group(model, phi, group)).collect::<Vec<_>>().join(", ")
+    let text = groups.iter().map(|group| describe_group(model, phi, group)).collect::<Vec<_>>().join(", ");
+    // Two bodies each in one DOF of its own kind ("body pitch, bogie-2
+    // bounce"): two modes can share that, so say how the two are phased.
+    if let [first, second] = &groups[..]
+        && let ([(_, first)], [(_, second)]) = (&first[..], &second[..])
+        && let ([a], [b]) = (&first[..], &second[..])
+        && let Some(opposed) = opposed(phi[*a], phi[*b])
+    {
+        return format!("{text} ({})", phase_word(opposed));
+    }
+    text
 }
 
 /// "bogie-1 + bogie-2 bounce (antiphase)", "plate roll + pitch (in phase)".
@@ -460,7 +470,11 @@ mod tests {
         assert_eq!(d([1.0, 0.0, 0.0, 0.9, 0.0, 0.0, 0.5, 0.0, 0.0]), "a + b + c bounce (in phase)");
         // Groups of different kinds are listed apart, each with its phase.
         assert_eq!(d([0.0, 0.0, 0.3, 1.0, 0.0, 0.0, -1.0, 0.0, 0.0]), "a pitch, b + c bounce (antiphase)");
-        assert_eq!(d([0.0, 0.5, 0.0, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0]), "a roll, b pitch");
+        // Two bodies in one DOF each: two modes can share the DOFs, so the
+        // phase between them is said (wagon-C has two "body pitch, bogie-2
+        // bounce" modes, one of each phase).
+        assert_eq!(d([0.0, 0.5, 0.0, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0]), "a roll, b pitch (in phase)");
+        assert_eq!(d([0.0, 0.5, 0.0, 0.0, 0.0, -0.3, 0.0, 0.0, 0.0]), "a roll, b pitch (antiphase)");
         // Two kinds in two bodies: one phase if both kinds agree, else each.
         assert_eq!(d([1.0, 0.0, 0.5, -1.0, 0.0, -0.5, 0.0, 0.0, 0.0]), "a + b bounce + pitch (antiphase)");
         assert_eq!(

@@ -82,6 +82,7 @@ pub fn weighted_frequency_response(
         (&output.acceleration, n, "acceleration"),
         (&output.input, r, "input"),
         (&output.input_rate, r, "input rate"),
+        (&output.input_acceleration, r, "input acceleration"),
     ] {
         assert_eq!(coefficients.len(), length, "output row's {what} coefficients");
     }
@@ -109,7 +110,10 @@ pub fn weighted_frequency_response(
             let response = faer::linalg::solvers::Solve::solve(&dynamic.partial_piv_lu(), &force);
             let mut value = c64::new(0.0, 0.0);
             for c in 0..r {
-                value += (c64::new(output.input[c], 0.0) + i_omega * output.input_rate[c]) * w[c];
+                let coefficient =
+                    c64::new(output.input[c] - omega * omega * output.input_acceleration[c], 0.0)
+                        + i_omega * output.input_rate[c];
+                value += coefficient * w[c];
             }
             for i in 0..n {
                 let coefficient = c64::new(

@@ -202,8 +202,8 @@ fn an_asymmetric_bogie_couples_its_pitch() {
     // Breaking the bogie's own symmetry (one primary spring 20 % stiffer)
     // couples its pitch with its bounce and roll: no pure pitch mode is left.
     let text = catalogue::model_text("wagon-B").replacen(
-        "Link(name: \"primary-11L\", at: (5.35, 1.0), upper: \"bogie-1\", lower: Rail(Left), stiffness: \"k_p\")",
-        "Link(name: \"primary-11L\", at: (5.35, 1.0), upper: \"bogie-1\", lower: Rail(Left), stiffness: 1.08e6)",
+        "Link(name: \"primary-11L\", at: (5.6, 1.0), upper: \"bogie-1\", lower: Rail(Left), stiffness: \"k_p\")",
+        "Link(name: \"primary-11L\", at: (5.6, 1.0), upper: \"bogie-1\", lower: Rail(Left), stiffness: 1.08e6)",
         1,
     );
     let (model, _) = Model::from_ron("asymmetric bogie", &text).expect("valid");
@@ -332,7 +332,8 @@ fn the_quarter_model_frequency_response_is_the_textbook_transmissibility() {
 #[test]
 fn a_static_lift_of_every_rail_lifts_every_point_and_deflects_no_link() {
     // At ω = 0 the responses to all inputs add up to a rigid lift of the
-    // whole vehicle: 1 for every bounce DOF and sensor, 0 for every link.
+    // whole vehicle: 1 for every bounce DOF and point sensor, 0 for every
+    // link and relative sensor (both its ends lift).
     use railmodal_assembly::{OutputKind, named_output, output_names};
     use railmodal_modal::frequency_response;
     for &stem in catalogue::MODELS {
@@ -345,7 +346,10 @@ fn a_static_lift_of_every_rail_lifts_every_point_and_deflects_no_link() {
             let expected = match output.kind {
                 OutputKind::Dof if name.ends_with(".bounce") => 1.0,
                 OutputKind::Dof | OutputKind::LinkDeflection => 0.0,
-                OutputKind::Sensor => 1.0,
+                OutputKind::Sensor => {
+                    let sensor = model.sensors.iter().find(|s| s.name == name).expect("a sensor");
+                    if sensor.lower.is_none() { 1.0 } else { 0.0 }
+                }
             };
             assert!((total - expected).abs() < 1e-9, "{stem}: {name}: {total}");
         }

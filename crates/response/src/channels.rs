@@ -85,6 +85,11 @@ pub struct ChannelRow {
     pub input: Vec<f64>,
     /// Coefficients of the rail height rates h' (r).
     pub input_rate: Vec<f64>,
+    /// Coefficients of the rail heights' second derivatives h'' (r): a
+    /// rail-relative sensor's acceleration. A piecewise-linear track has
+    /// h'' = 0 between its breakpoints, so the time responses never use
+    /// it; a harmonic track's frequency response does (h'' = −ω² h).
+    pub input_acceleration: Vec<f64>,
     /// The constant part (a link's static force).
     pub constant: f64,
 }
@@ -98,6 +103,7 @@ impl ChannelRow {
             acceleration: vec![0.0; n],
             input: vec![0.0; r],
             input_rate: vec![0.0; r],
+            input_acceleration: vec![0.0; r],
             constant: 0.0,
         }
     }
@@ -201,13 +207,13 @@ fn channel_list(model: &Model, preload: &dyn Fn(usize) -> f64) -> Vec<Channel> {
         for (index, sensor) in model.sensors.iter().enumerate() {
             let mut row = ChannelRow::zero(n, r);
             place(&mut row, measure, &sensor_row(model, &quantities, index));
-            // Relative to a rail: minus its height and rate under the rail
-            // link at that x (its second derivative is zero between the
-            // track's breakpoints).
+            // Relative to a rail: minus its height, rate or second
+            // derivative under the rail link at that x.
             if let Some(column) = sensor_rail_column(model, index) {
                 match measure {
                     Measure::Displacement => row.input[column] = -1.0,
                     Measure::Velocity => row.input_rate[column] = -1.0,
+                    Measure::Acceleration => row.input_acceleration[column] = -1.0,
                     _ => {}
                 }
             }

@@ -1,0 +1,473 @@
+//! The source's measurement campaign (Klimenda et al. 2022, §3.2–3.3) run on
+//! the fixtures: every load (A–D) over every wedge case (I–IV), without and
+//! with dampers, and the source's qualitative statements set beside what the
+//! model gives. `fixtures/campaign/README.md` says what each case is and
+//! which choices are ours; [`section`] is the part of `docs/validation.md`
+//! the validation test regenerates and checks, so the table cannot go stale.
+//! `just campaign` regenerates and prints it.
+
+use std::fmt::Write as _;
+
+use railmodal_catalogue as catalogue;
+use railmodal_duhamel::Instant;
+use railmodal_report::{RespondReport, RespondRequest, WheelSummary};
+use railmodal_response::ContactMode;
+
+/// The wedge cases, by scenario fixture.
+const CASES: [&str; 4] = ["I", "II", "III", "IV"];
+
+/// The source's transducers as the channels that read what they read:
+/// 1L/1R are frame to wheelset, which is the primary spring's length even
+/// while the wheel flies (the sensors `1L`/`1R` measure to the rail).
+const ONE_L: &str = "primary-11L:deflection";
+const ONE_R: &str = "primary-11R:deflection";
+
+/// What one run gives the table and the statements.
+struct Run {
+    /// Largest |1L|, |1R|, |2L|, |2R|, m.
+    one: [f64; 2],
+    two: [f64; 2],
+    /// 1L's largest extension and compression from static, m.
+    one_left_range: (f64, f64),
+    /// Static 2L − 2R from the unloaded geometry, m.
+    two_static_difference: f64,
+    /// Largest |3L:acceleration|, |3R:acceleration| (m/s²) and when 3L's is.
+    three: [f64; 2],
+    three_left_time: f64,
+    /// Largest |bogie-1.roll| and |bogie-1.pitch|, rad.
+    bogie_roll: f64,
+    bogie_pitch: f64,
+    wheels: Vec<WheelSummary>,
+    /// The leading wheels' drop instants (left, right), s.
+    drops: [Vec<f64>; 2],
+    /// When 1L stays within 5 % of its peak, s after the last wheel has
+    /// left the last wedge (negative: before; None: not within the record).
+    settles_after: Option<f64>,
+    end: f64,
+}
+
+fn stem(load: &str, damped: bool) -> String {
+    format!("wagon-{load}{}", if damped { "-damped" } else { "" })
+}
+
+fn run(load: &str, case: &str, damped: bool) -> Run {
+    let model = catalogue::model(&stem(load, damped));
+    let scenario = catalogue::scenario(&format!("wedges-{case}"), &model);
+    let names = [
+        ONE_L,
+        ONE_R,
+        "2L",
+        "2R",
+        "3L:acceleration",
+        "3R:acceleration",
+        "bogie-1.roll",
+        "bogie-1.pitch",
+        "primary-11L:height",
+        "primary-11R:height",
+        "height",
+    ];
+    let request = RespondRequest {
+        outputs: names.iter().map(|name| (*name).to_owned()).collect(),
+        contact: ContactMode::OneSided,
+        at: None,
+        extremes: false,
+        absolute: false,
+        wheel_contact: true,
+        plot: None,
+    };
+    let report = RespondReport::new(&model, &scenario, &request).expect("the campaign's runs are valid");
+    let response = &report.response;
+    let column = |name: &str| response.channel(response.find(name).expect("a requested channel"));
+    let peak = |name: &str| column(name).iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let times = &response.times;
+    let drops_of = |name: &str| -> Vec<f64> {
+        let h = column(name);
+        (1..h.len()).filter(|&i| h[i - 1] - h[i] > 0.02).map(|i| times[i]).collect()
+    };
+    // The last instant any wheel's rail height is not zero: the excitation
+    // is over after the next sample.
+    let heights: Vec<usize> =
+        (0..response.channels.len()).filter(|&c| response.channels[c].name.ends_with(":height")).collect();
+    let last_feature = (0..times.len())
+        .rev()
+        .find(|&i| heights.iter().any(|&c| response.values[(i, c)] != 0.0))
+        .map_or(0.0, |i| times[(i + 1).min(times.len() - 1)]);
+    let one_left = column(ONE_L);
+    let one_peak = peak(ONE_L);
+    let last_large =
+        (0..times.len()).rev().find(|&i| one_left[i].abs() > 0.05 * one_peak).map_or(0.0, |i| times[i]);
+    let end = *times.last().expect("samples");
+    let three_left = column("3L:acceleration");
+    let three_left_index = (0..three_left.len())
+        .max_by(|&a, &b| three_left[a].abs().total_cmp(&three_left[b].abs()))
+        .expect("samples");
+
+    let statics_request = RespondRequest {
+        outputs: vec!["2L".to_owned(), "2R".to_owned()],
+        at: Some(vec![Instant::at(0.0)]),
+        absolute: true,
+        wheel_contact: false,
+        ..request
+    };
+    let statics = RespondReport::new(&model, &scenario, &statics_request).expect("static seating");
+    Run {
+        one: [one_peak, peak(ONE_R)],
+        two: [peak("2L"), peak("2R")],
+        one_left_range: (
+            one_left.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            one_left.iter().copied().fold(f64::INFINITY, f64::min),
+        ),
+        two_static_difference: statics.response.values[(0, 0)] - statics.response.values[(0, 1)],
+        three: [three_left[three_left_index].abs(), peak("3R:acceleration")],
+        three_left_time: times[three_left_index],
+        bogie_roll: peak("bogie-1.roll"),
+        bogie_pitch: peak("bogie-1.pitch"),
+        wheels: report.summary.wheels,
+        drops: [drops_of("primary-11L:height"), drops_of("primary-11R:height")],
+        settles_after: (last_large < end - 1.0).then_some(last_large - last_feature),
+        end,
+    }
+}
+
+fn mm(value: f64) -> String {
+    format!("{:.1}", value * 1e3)
+}
+
+impl Run {
+    /// The wheel with the smallest total force: its link, Q_min and Q₀, N.
+    fn weakest_wheel(&self) -> &WheelSummary {
+        self.wheels.iter().min_by(|a, b| a.minimum_force.total_cmp(&b.minimum_force)).expect("wheels")
+    }
+
+    /// Flights of the left and the right wheels.
+    fn flights(&self) -> [usize; 2] {
+        let side = |suffix: char| {
+            self.wheels.iter().filter(|w| w.link.ends_with(suffix)).map(|w| w.contact_lost.len()).sum()
+        };
+        [side('L'), side('R')]
+    }
+
+    fn wheel(&self, link: &str) -> &WheelSummary {
+        self.wheels.iter().find(|w| w.link == link).expect("a wagon wheel")
+    }
+
+    /// Of the leading wheel on `side` (0 left, 1 right): after how many of
+    /// its drops off a wedge it is in the air, of how many, and its time in
+    /// the air over the record, s.
+    fn flights_after_drops(&self, side: usize) -> (usize, usize, f64) {
+        let wheel = self.wheel(["primary-11L", "primary-11R"][side]);
+        let drops = &self.drops[side];
+        // A drop is sampled at the first grid instant after it (1 ms grid):
+        // the wheel is in the air after it if a flight starts by then and
+        // ends after the drop.
+        let in_air = |t: f64| wheel.contact_lost.iter().any(|f| f.start <= t && f.end > t - 1e-3);
+        let followed = drops.iter().filter(|&&t| in_air(t)).count();
+        (followed, drops.len(), wheel.time_in_air.unwrap_or(0.0))
+    }
+
+    fn settles(&self) -> String {
+        match self.settles_after {
+            None => format!("not within {:.0} s", self.end),
+            Some(t) if t > 0.0 => format!("{t:.1} s"),
+            Some(_) => "before it".to_owned(),
+        }
+    }
+}
+
+fn table(out: &mut String, damped: bool, runs: &[(&str, &str, &Run)]) {
+    let _ = writeln!(
+        out,
+        "\n### {}\n\n\
+         | case | 1L / 1R [mm] | 2L / 2R [mm] | 2L − 2R static [mm] | smallest wheel force [kN] | flights left / right | 3L / 3R [m/s²] | 1L within 5 % |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|",
+        if damped {
+            "With the dampers of `wagon-damped` (5 kN·s/m per primary spring, 8 kN·s/m per secondary group)"
+        } else {
+            "Without dampers, as the source's wagon (`wagon-<load>`)"
+        }
+    );
+    for (load, case, run) in runs {
+        let weakest = run.weakest_wheel();
+        let [left, right] = run.flights();
+        let _ = writeln!(
+            out,
+            "| {load}-{case} | {} / {} | {} / {} | {:+.1} | {:.1} (`{}`, Q₀ {:.1}) | {left} / {right} | {:.2} / {:.2} | {} |",
+            mm(run.one[0]),
+            mm(run.one[1]),
+            mm(run.two[0]),
+            mm(run.two[1]),
+            run.two_static_difference * 1e3,
+            weakest.minimum_force / 1e3,
+            weakest.link,
+            weakest.static_force / 1e3,
+            run.three[0],
+            run.three[1],
+            run.settles(),
+        );
+    }
+}
+
+/// One statement of the source beside the model's figures: the case, the
+/// source's words, what the undamped and the damped fixtures give, and
+/// whether they agree by the stated criterion.
+struct Statement {
+    case: &'static str,
+    source: &'static str,
+    criterion: &'static str,
+    model: [String; 2],
+    agrees: [bool; 2],
+}
+
+fn verdict(agrees: bool) -> &'static str {
+    if agrees { "agrees" } else { "**differs**" }
+}
+
+fn statements<'r>(find: &dyn Fn(&str, &str, bool) -> &'r Run) -> Vec<Statement> {
+    let both = |f: &dyn Fn(&Run) -> (String, bool), load: &str, case: &str| {
+        let (a, b) = (f(find(load, case, false)), f(find(load, case, true)));
+        ([a.0, b.0], [a.1, b.1])
+    };
+    let mut list = Vec::new();
+    let mut push = |case, source, criterion, (model, agrees): ([String; 2], [bool; 2])| {
+        list.push(Statement { case, source, criterion, model, agrees });
+    };
+    push(
+        "A-I",
+        "\"The waveform [1L, frame to wheelset] is symmetric about zero displacement.\"",
+        "largest extension and compression of 1L within 25 % of each other",
+        both(
+            &|r| {
+                let (up, down) = r.one_left_range;
+                let agrees = (up + down).abs() <= 0.25 * up.max(-down);
+                (format!("+{} / {} mm", mm(up), mm(down)), agrees)
+            },
+            "A",
+            "I",
+        ),
+    );
+    push(
+        "A-I",
+        "\"The chassis frame is rotated relative to the longitudinal and transverse axes when crossing the wedges.\"",
+        "the leading bogie both rolls and pitches (above 10⁻⁶ rad)",
+        both(
+            &|r| {
+                (
+                    format!("roll {:.1e} rad, pitch {:.1e} rad", r.bogie_roll, r.bogie_pitch),
+                    r.bogie_roll > 1e-6 && r.bogie_pitch > 1e-6,
+                )
+            },
+            "A",
+            "I",
+        ),
+    );
+    push(
+        "A-IV",
+        "\"At certain stages the chassis wheel loses contact with the rail.\"",
+        "the leading wheels fly",
+        both(
+            &|r| {
+                let flights =
+                    r.wheel("primary-11L").contact_lost.len() + r.wheel("primary-11R").contact_lost.len();
+                (format!("{flights} flights of 11L and 11R"), flights > 0)
+            },
+            "A",
+            "IV",
+        ),
+    );
+    push(
+        "D-I",
+        "\"The maximum displacement [1L/1R] is less than that of variant A-IV.\"",
+        "largest |1L|, |1R| of D-I below A-IV's",
+        {
+            let f = |damped| {
+                let (d, a) = (find("D", "I", damped), find("A", "IV", damped));
+                let (d, a) = (d.one[0].max(d.one[1]), a.one[0].max(a.one[1]));
+                (format!("{} against {} mm", mm(d), mm(a)), d < a)
+            };
+            let (a, b) = (f(false), f(true));
+            ([a.0, b.0], [a.1, b.1])
+        },
+    );
+    push(
+        "D-I",
+        "\"The [body to frame, 2L/2R] displacements are much larger at their maximum values than between the chassis frame and the wheelset … reach a maximum of about 18 mm.\"",
+        "largest |2L|, |2R| at least 1.5 × the largest |1L|, |1R|, and 18 mm within 30 %",
+        both(
+            &|r| {
+                let (two, one) = (r.two[0].max(r.two[1]), r.one[0].max(r.one[1]));
+                (
+                    format!("{} against {} mm", mm(two), mm(one)),
+                    two >= 1.5 * one && (two * 1e3 - 18.0).abs() <= 0.3 * 18.0,
+                )
+            },
+            "D",
+            "I",
+        ),
+    );
+    push(
+        "D-IV",
+        "\"Displacement … between the chassis frame and the wheelset reaches more than 20 mm at the maximum (this is less than the wedge height).\"",
+        "largest |1L|, |1R| between 20 mm and the wedges' 30 mm",
+        both(
+            &|r| {
+                let one = r.one[0].max(r.one[1]);
+                (format!("{} mm", mm(one)), one > 0.020 && one < 0.030)
+            },
+            "D",
+            "IV",
+        ),
+    );
+    push(
+        "D-IV",
+        "\"The decay to an acceptable value occurs relatively quickly, in about 20 s.\"",
+        "1L within 5 % of its peak 10–30 s after the last wedge",
+        both(&|r| (r.settles(), r.settles_after.is_some_and(|t| (10.0..=30.0).contains(&t))), "D", "IV"),
+    );
+    push(
+        "B-III",
+        "\"The larger amplitude after dropping from the wedges are on the unloaded side.\" (B is loaded on the right)",
+        "largest |1L| above the largest |1R|",
+        both(
+            &|r| (format!("1L {} mm, 1R {} mm", mm(r.one[0]), mm(r.one[1])), r.one[0] > r.one[1]),
+            "B",
+            "III",
+        ),
+    );
+    push(
+        "B-III",
+        "\"On the unloaded side, there is a significant loss of wheel–rail contact after each wedge, while on the loaded side there are only two significant peaks, after the first and last wedges.\"",
+        "the leading left wheel flies after every drop and the right one after only two of its three",
+        both(
+            &|r| {
+                let (left, left_drops, left_air) = r.flights_after_drops(0);
+                let (right, right_drops, right_air) = r.flights_after_drops(1);
+                (
+                    format!(
+                        "11L after {left} of {left_drops} drops ({:.0} ms in the air), 11R after {right} of {right_drops} ({:.0} ms)",
+                        left_air * 1e3,
+                        right_air * 1e3
+                    ),
+                    left == left_drops && right == 2 && right_drops == 3,
+                )
+            },
+            "B",
+            "III",
+        ),
+    );
+    push(
+        "B-III",
+        "\"The relative displacement between the car body and the chassis frame [2L, 2R] are relatively far apart (about 35 mm) … the left side was already lightened before the test.\"",
+        "static 2L − 2R within 30 % of 35 mm, 2L the longer",
+        both(
+            &|r| {
+                let d = r.two_static_difference * 1e3;
+                (format!("{d:+.1} mm"), d > 0.0 && (d - 35.0).abs() <= 0.3 * 35.0)
+            },
+            "B",
+            "III",
+        ),
+    );
+    push(
+        "B-III",
+        "\"The maximum deflections of the loaded side are higher than those of the unloaded side when jumping off the wedges.\"",
+        "largest |2R| above the largest |2L|",
+        both(
+            &|r| (format!("2L {} mm, 2R {} mm", mm(r.two[0]), mm(r.two[1])), r.two[1] > r.two[0]),
+            "B",
+            "III",
+        ),
+    );
+    push(
+        "B-III",
+        "\"The vertical acceleration in the middle of the car body … was higher on the unloaded side (3L) than on the loaded side (3R).\"",
+        "largest |3L:acceleration| above the largest |3R:acceleration|",
+        both(
+            &|r| (format!("3L {:.2}, 3R {:.2} m/s²", r.three[0], r.three[1]), r.three[0] > r.three[1]),
+            "B",
+            "III",
+        ),
+    );
+    push(
+        "B-III",
+        "\"The maximum value was reached after crossing the first wedge, and the maxima decreased when crossing the other wedges.\"",
+        "3L's largest acceleration before the leading left wheel drops off its second wedge",
+        both(
+            &|r| {
+                let second = r.drops[0].get(1).copied().unwrap_or(f64::INFINITY);
+                (
+                    format!("at {:.2} s (second drop {second:.2} s)", r.three_left_time),
+                    r.three_left_time < second,
+                )
+            },
+            "B",
+            "III",
+        ),
+    );
+    list
+}
+
+/// The campaign's part of `docs/validation.md`.
+pub(crate) fn section() -> String {
+    let mut runs: Vec<(&str, &str, bool, Run)> = Vec::new();
+    for damped in [false, true] {
+        for load in catalogue::WAGON_LOADS {
+            for case in CASES {
+                runs.push((load, case, damped, run(load, case, damped)));
+            }
+        }
+    }
+    let find = |load: &str, case: &str, damped: bool| -> &Run {
+        &runs.iter().find(|(l, c, d, _)| *l == load && *c == case && *d == damped).expect("every case runs").3
+    };
+    let mut out = String::from(
+        "\n## The source's campaign\n\n\
+         Every load of the source's wagon (A–D) over every wedge case (I–IV), as\n\
+         `fixtures/campaign/README.md` defines them from the source's text (what the text\n\
+         leaves open — wedge height and length, positions, speed — is chosen and marked so\n\
+         there), with one-sided contact. 1L/1R are the leading wheelset's primary springs\n\
+         (frame to wheelset, the spring's length while the wheel flies), 2L/2R and 3L/3R the\n\
+         fixtures' sensors; displacements are from static equilibrium, their largest\n\
+         magnitude over the 30 s record; \"2L − 2R static\" is the seating the source's traces\n\
+         include (`respond --absolute` at t = 0). Flights are lift-off to touchdown, every\n\
+         wheel; \"1L within 5 %\" is how long after the last wheel leaves the last wedge 1L stays\n\
+         within 5 % of its peak. `just campaign` prints these tables.\n",
+    );
+    for damped in [false, true] {
+        let selected: Vec<(&str, &str, &Run)> =
+            runs.iter().filter(|(_, _, d, _)| *d == damped).map(|(l, c, _, r)| (*l, *c, r)).collect();
+        table(&mut out, damped, &selected);
+    }
+    out.push_str(
+        "\n### The source's statements beside the model\n\n\
+         The source reports its measurements in words and figures without numbers for most\n\
+         of them; each statement below is judged by the criterion in its row, on the\n\
+         undamped wagon (the source's, \"without damping (shock absorbers)\") and on the\n\
+         damped variant. Where they differ the model is not tuned to agree: its masses,\n\
+         stiffnesses and the wedges' height are chosen, and its wheelsets are rigid on the\n\
+         rails (as in the source's model).\n\n\
+         | case | the source | criterion | undamped | verdict | damped | verdict |\n|---|---|---|---|---|---|---|\n",
+    );
+    let statements = statements(&find);
+    for statement in &statements {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            statement.case,
+            statement.source,
+            statement.criterion,
+            statement.model[0],
+            verdict(statement.agrees[0]),
+            statement.model[1],
+            verdict(statement.agrees[1]),
+        );
+    }
+    let agreeing = |i: usize| statements.iter().filter(|s| s.agrees[i]).count();
+    let _ = writeln!(
+        out,
+        "\nOf {} statements, {} agree with the undamped wagon and {} with the damped one.",
+        statements.len(),
+        agreeing(0),
+        agreeing(1)
+    );
+    out
+}
