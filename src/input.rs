@@ -87,18 +87,22 @@ impl LoadedModel {
     }
 }
 
-fn read(path: &Path) -> Result<String, Failure> {
-    std::fs::read(path).map_err(|error| Failure::Read { path: path.to_owned(), error }).and_then(|bytes| {
-        String::from_utf8(bytes).map(railmodal_model::without_byte_order_mark).map_err(|_| Failure::Read {
-            path: path.to_owned(),
-            error: std::io::Error::new(std::io::ErrorKind::InvalidData, "the file is not UTF-8 text"),
+fn read(path: &Path, limit: u64) -> Result<String, Failure> {
+    railmodal_report::read_bounded(path, limit)
+        .map_err(|error| Failure::Read { path: path.to_owned(), error })
+        .and_then(|bytes| {
+            String::from_utf8(bytes).map(railmodal_model::without_byte_order_mark).map_err(|_| {
+                Failure::Read {
+                    path: path.to_owned(),
+                    error: std::io::Error::new(std::io::ErrorKind::InvalidData, "the file is not UTF-8 text"),
+                }
+            })
         })
-    })
 }
 
 /// Reads and validates a model file; warnings go to standard error.
 pub(crate) fn model(path: &Path) -> Result<LoadedModel, Failure> {
-    let text = read(path)?;
+    let text = read(path, railmodal_model::MAX_FILE_BYTES)?;
     let file = path.display().to_string();
     match Model::from_ron(&file, &text) {
         Ok((model, warnings)) => {
@@ -119,7 +123,7 @@ pub(crate) fn measured(
     contact: railmodal_response::ContactMode,
     maps: &[String],
 ) -> Result<railmodal_report::MeasuredRecord, Failure> {
-    let text = read(path)?;
+    let text = read(path, railmodal_model::MAX_DATA_FILE_BYTES)?;
     let mut record = railmodal_report::MeasuredRecord::from_csv(&path.display().to_string(), &text)
         .map_err(|errors| Failure::Invalid { text: text.clone(), errors })?;
     for map in maps {
@@ -147,7 +151,7 @@ pub(crate) fn measured(
 /// Reads and validates a scenario file for `model`; warnings go to
 /// standard error.
 pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> {
-    let text = read(path)?;
+    let text = read(path, railmodal_model::MAX_FILE_BYTES)?;
     let file = path.display().to_string();
     // A `ProfileFile`'s path is relative to the scenario file's directory;
     // the texts read are kept for the diagnostics that point into them.
@@ -156,7 +160,8 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
     let mut read_profile = |relative: &str| -> Result<(String, String), String> {
         let profile = directory.join(relative);
         let name = profile.display().to_string();
-        let contents = std::fs::read(&profile).map_err(|error| io_reason(&error))?;
+        let contents = railmodal_report::read_bounded(&profile, railmodal_model::MAX_DATA_FILE_BYTES)
+            .map_err(|error| io_reason(&error))?;
         let contents = String::from_utf8(contents).map_err(|_| "the file is not UTF-8 text".to_owned())?;
         sources.push((name.clone(), contents.clone()));
         Ok((name, contents))

@@ -58,7 +58,7 @@ impl PyModel {
     /// warnings are issued as :class:`ModelWarning`.
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        let (text, file) = crate::read::read(py, &path)?;
+        let (text, file) = crate::read::read(py, &path, railmodal_model::MAX_FILE_BYTES)?;
         Self::parse(py, text, file)
     }
 
@@ -565,7 +565,7 @@ fn measured_record(
             .map_err(|error| errors::request_error(&error.to_string(), None));
     }
     let path: PathBuf = measured.extract()?;
-    let (text, file) = crate::read::read(py, &path)?;
+    let (text, file) = crate::read::read(py, &path, railmodal_model::MAX_DATA_FILE_BYTES)?;
     railmodal_report::MeasuredRecord::from_csv(&file, &text)
         .map_err(|problems| errors::model_errors(py, &text, &problems))
 }

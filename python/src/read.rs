@@ -6,19 +6,21 @@ use std::path::Path;
 use pyo3::exceptions::{PyOSError, PyUnicodeDecodeError};
 use pyo3::prelude::*;
 
-/// The text of the file at `path` and its name for messages (the path as
-/// given, as the command line names it).
+/// The text of the file at `path` (at most `limit` bytes) and its name for
+/// messages (the path as given, as the command line names it).
 ///
 /// A file that cannot be read raises the `OSError` subclass of its errno
 /// (`FileNotFoundError`, `PermissionError`, `IsADirectoryError`, …) with the
 /// path as `filename`; a file that is not UTF-8 raises `UnicodeDecodeError`.
-pub(crate) fn read(py: Python<'_>, path: &Path) -> PyResult<(String, String)> {
+pub(crate) fn read(py: Python<'_>, path: &Path, limit: u64) -> PyResult<(String, String)> {
     let file = path.display().to_string();
     // Read with the interpreter released: a file on a slow disk or network
     // share should not hold up other threads.
-    let bytes = py.detach(|| std::fs::read(path)).map_err(|error| match error.raw_os_error() {
-        Some(errno) => PyOSError::new_err((errno, reason(&error), file.clone())),
-        None => PyErr::from(error),
+    let bytes = py.detach(|| railmodal_report::read_bounded(path, limit)).map_err(|error| {
+        match error.raw_os_error() {
+            Some(errno) => PyOSError::new_err((errno, reason(&error), file.clone())),
+            None => PyErr::from(error),
+        }
     })?;
     let text = String::from_utf8(bytes).map_err(|error| {
         match PyUnicodeDecodeError::new_utf8(py, error.as_bytes(), error.utf8_error()) {

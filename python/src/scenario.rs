@@ -39,10 +39,12 @@ impl PyScenario {
         let mut read = |relative: &str| -> Result<(String, String), String> {
             let path = directory.join(relative);
             let name = path.display().to_string();
-            let bytes = std::fs::read(&path).map_err(|error| {
-                let text = error.to_string();
-                text.find(" (os error").map_or(text.clone(), |end| text[..end].to_owned())
-            })?;
+            let bytes = railmodal_report::read_bounded(&path, railmodal_model::MAX_DATA_FILE_BYTES).map_err(
+                |error| {
+                    let text = error.to_string();
+                    text.find(" (os error").map_or(text.clone(), |end| text[..end].to_owned())
+                },
+            )?;
             let contents = String::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned())?;
             sources.push((name.clone(), contents.clone()));
             Ok((name, contents))
@@ -70,7 +72,7 @@ impl PyScenario {
     /// issued as :class:`ModelWarning`.
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf, model: PyRef<'_, PyModel>) -> PyResult<Self> {
-        let (text, file) = crate::read::read(py, &path)?;
+        let (text, file) = crate::read::read(py, &path, railmodal_model::MAX_FILE_BYTES)?;
         let directory = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Self::parse(py, text, file, &model, &directory)
     }

@@ -302,23 +302,56 @@ fn csv_rows(
     }
 }
 
+/// The response as a text table, laid out as [`Table`] lays one out, but
+/// without holding its cells: a first pass finds each column's width, a
+/// second writes the rows (a record near [`railmodal_report::MAX_VALUES`]
+/// would otherwise hold that many strings, several GB).
 fn table(response: &Response, limits: Option<&[Side]>) -> String {
     let mut headers = vec!["t [s]".to_owned()];
     if limits.is_some() {
         headers.push("limit".to_owned());
     }
     headers.extend(response.channels.iter().map(|c| format!("{} [{}]", c.name, c.unit)));
-    let mut table = Table::new(headers);
-    for (row, &t) in response.times.iter().enumerate() {
-        let mut cells = vec![significant(t, 6)];
-        if let Some(limits) = limits {
-            cells.push(limit_name(limits[row]).to_owned());
+    let first_channel = headers.len() - response.channels.len();
+    let cell = |row: usize, column: usize| -> String {
+        match (column, limits) {
+            (0, _) => significant(response.times[row], 6),
+            (1, Some(limits)) => limit_name(limits[row]).to_owned(),
+            _ => significant(response.values[(row, column - first_channel)], 6),
         }
-        cells.extend((0..response.channels.len()).map(|c| significant(response.values[(row, c)], 6)));
-        table.row(cells);
+    };
+    let rows = response.times.len();
+    let mut widths: Vec<usize> = headers.iter().map(|header| header.chars().count()).collect();
+    for row in 0..rows {
+        for (column, width) in widths.iter_mut().enumerate() {
+            *width = (*width).max(cell(row, column).chars().count());
+        }
     }
+    // The first column left-aligned, the others right-aligned; each line
+    // without trailing blanks.
+    let line = |out: &mut String, cells: &mut dyn Iterator<Item = String>| {
+        let start = out.len();
+        for (column, text) in cells.enumerate() {
+            let pad = widths[column] - text.chars().count();
+            if column > 0 {
+                out.push_str("  ");
+                out.extend(std::iter::repeat_n(' ', pad));
+                out.push_str(&text);
+            } else {
+                out.push_str(&text);
+                out.extend(std::iter::repeat_n(' ', pad));
+            }
+        }
+        let kept = out[start..].trim_end().len();
+        out.truncate(start + kept);
+        out.push('\n');
+    };
     let mut out = String::new();
-    table.render(&mut out);
+    line(&mut out, &mut headers.iter().cloned());
+    line(&mut out, &mut widths.iter().map(|&width| "-".repeat(width)));
+    for row in 0..rows {
+        line(&mut out, &mut (0..headers.len()).map(|column| cell(row, column)));
+    }
     out
 }
 

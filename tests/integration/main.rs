@@ -7,6 +7,7 @@ mod cross_checks;
 mod docs;
 mod fixtures;
 mod frf;
+mod limits;
 mod measured;
 mod plots;
 mod properties;

@@ -78,7 +78,7 @@ pub fn link_deflection_row<Q: Quantities>(
     let x = || quantities.link_position(link, 0);
     let y = || quantities.link_position(link, 1);
     let mut dofs = point_row(model, quantities, spec.upper, x(), y());
-    let mut inputs = vec![Q::Scalar::zero(); model.rail_links().len()];
+    let mut inputs = vec![Q::Scalar::zero(); model.inputs.len()];
     match spec.lower {
         LinkEnd::Body(lower) => {
             let lower_row = point_row(model, quantities, lower, x(), y());
@@ -132,17 +132,15 @@ pub fn sensor_rail_column(model: &Model, sensor: usize) -> Option<usize> {
 /// # Panics
 /// If the link does not stand on a rail.
 pub fn rail_column(model: &Model, link: usize) -> usize {
-    model
-        .rail_links()
-        .iter()
-        .position(|&index| index == link)
+    model.links[link]
+        .input
         .unwrap_or_else(|| panic!("link `{}` does not stand on a rail", model.links[link].name))
 }
 
 /// Assembles M, B, K, Ke, Be and the gravity vector of `model`.
 pub fn assemble<Q: Quantities>(model: &Model, quantities: &Q) -> Assembled<Q::Scalar> {
     let n = model.dofs.len();
-    let inputs = model.rail_links().len();
+    let inputs = model.inputs.len();
     let mut mass = Matrix::zeros(n, n);
     let mut gravity = vec![Q::Scalar::zero(); n];
     for body in 0..model.bodies.len() {

@@ -79,6 +79,17 @@ pub enum AssemblyError {
         /// The most the expansion takes.
         limit: usize,
     },
+    /// A term budget larger than memory can hold.
+    #[error(
+        "a budget of {budget} terms is more than the expansion may hold ({limit}: each term is a \
+         rational coefficient and its exponents, about 270 bytes)"
+    )]
+    BudgetTooLarge {
+        /// The budget asked for.
+        budget: usize,
+        /// The largest budget taken.
+        limit: usize,
+    },
     /// A closed-form result would have more terms than the budget.
     #[error(
         "the closed-form frequency polynomial needs more than {budget} terms \
@@ -110,6 +121,7 @@ impl AssemblyError {
             | AssemblyError::SymbolClash { .. }
             | AssemblyError::UnknownSymbol { .. }
             | AssemblyError::TooManyDofs { .. }
+            | AssemblyError::BudgetTooLarge { .. }
             | AssemblyError::OverBudget { .. } => None,
         }
     }

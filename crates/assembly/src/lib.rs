@@ -41,6 +41,7 @@ pub use quantities::{Numeric, Quantities};
 pub use scalar::Scalar;
 pub use statics::{LinkLoad, StaticEquilibrium, static_equilibrium};
 pub use symbolic::{
-    ClosedFormPolynomial, Derived, Keep, SymbolInfo, Symbolic, SymbolicAssembly, TERM_BUDGET, derived_symbol,
+    ClosedFormPolynomial, Derived, Keep, MAX_TERM_BUDGET, SymbolInfo, Symbolic, SymbolicAssembly,
+    TERM_BUDGET, derived_symbol,
 };
 pub use system::System;

@@ -33,7 +33,7 @@ pub struct NamedOutput {
 /// holds a dot, which sensor and link names cannot.)
 pub fn named_output(model: &Model, name: &str) -> Option<NamedOutput> {
     let quantities = Numeric::new(model);
-    let inputs = model.rail_links().len();
+    let inputs = model.inputs.len();
     if let Some(index) = model.dof_names().iter().position(|dof| dof == name) {
         let mut dofs = vec![0.0; model.dofs.len()];
         dofs[index] = 1.0;

@@ -416,6 +416,12 @@ pub struct ClosedFormPolynomial {
 /// every quantity symbolic, small enough to answer in about a second.
 pub const TERM_BUDGET: usize = 200_000;
 
+/// The largest term budget taken: each term held costs about 270 bytes
+/// (a rational coefficient and its exponents), so 5·10⁶ terms are about
+/// 1.4 GB; a larger budget is refused before expanding, instead of the
+/// expansion aborting when memory runs out.
+pub const MAX_TERM_BUDGET: usize = 5_000_000;
+
 /// The symbolic equations of motion of a model.
 #[derive(Clone, Debug)]
 pub struct SymbolicAssembly<'a> {
@@ -454,6 +460,9 @@ impl<'a> SymbolicAssembly<'a> {
             |terms: usize, rows_done: usize| AssemblyError::OverBudget { budget, terms, rows_done, rows: n };
         if n > PENCIL_LIMIT {
             return Err(AssemblyError::TooManyDofs { dofs: n, limit: PENCIL_LIMIT });
+        }
+        if budget > MAX_TERM_BUDGET {
+            return Err(AssemblyError::BudgetTooLarge { budget, limit: MAX_TERM_BUDGET });
         }
         let coefficients = pencil_determinant(&self.assembled.mass, &self.assembled.stiffness, budget)
             .map_err(|stopped| over(stopped.terms, stopped.rows_done))?;

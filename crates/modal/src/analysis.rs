@@ -78,7 +78,37 @@ const NODAL_LINE_SHARE: f64 = 1e-3;
 pub fn summarise(model: &Model, system: &System, modes: &Modes) -> Vec<ModeSummary> {
     let extents = body_extents(model);
     let root = mass_root(&system.mass);
-    (0..modes.len()).map(|k| summarise_mode(model, system, &root, &modes.shapes, k, &extents)).collect()
+    // M Φ and M^½ Φ for every mode at once (one product each, instead of a
+    // strided matrix–vector product per mode).
+    let context = Context {
+        extents,
+        mass_shapes: &system.mass * &modes.shapes,
+        root_shapes: &root * &modes.shapes,
+        body_dofs: body_dofs(model),
+    };
+    (0..modes.len()).map(|k| summarise_mode(model, &context, &modes.shapes, k)).collect()
+}
+
+/// What every mode's summary needs, computed once.
+struct Context {
+    extents: Vec<[f64; 4]>,
+    mass_shapes: Mat<f64>,
+    root_shapes: Mat<f64>,
+    /// Per body, the index of its bounce, roll and pitch DOF (if it has it).
+    body_dofs: Vec<[Option<usize>; 3]>,
+}
+
+fn body_dofs(model: &Model) -> Vec<[Option<usize>; 3]> {
+    let mut table = vec![[None; 3]; model.bodies.len()];
+    for (index, dof) in model.dofs.iter().enumerate() {
+        let slot = match dof.kind {
+            DofKind::Bounce => 0,
+            DofKind::Roll => 1,
+            DofKind::Pitch => 2,
+        };
+        table[dof.body][slot] = Some(index);
+    }
+    table
 }
 
 /// The symmetric positive definite square root of the (symmetric positive
@@ -135,19 +165,12 @@ pub(crate) fn mass_root(mass: &Mat<f64>) -> Mat<f64> {
     root
 }
 
-fn summarise_mode(
-    model: &Model,
-    system: &System,
-    root: &Mat<f64>,
-    shapes: &Mat<f64>,
-    k: usize,
-    extents: &[[f64; 4]],
-) -> ModeSummary {
-    let n = system.len();
+fn summarise_mode(model: &Model, context: &Context, shapes: &Mat<f64>, k: usize) -> ModeSummary {
+    let n = shapes.nrows();
     let phi: Vec<f64> = (0..n).map(|i| shapes[(i, k)]).collect();
-    let m_phi: Vec<f64> = (0..n).map(|i| (0..n).map(|j| system.mass[(i, j)] * phi[j]).sum()).collect();
+    let m_phi: Vec<f64> = (0..n).map(|i| context.mass_shapes[(i, k)]).collect();
     let norm: f64 = phi.iter().zip(&m_phi).map(|(a, b)| a * b).sum();
-    let psi: Vec<f64> = (0..n).map(|i| (0..n).map(|j| root[(i, j)] * phi[j]).sum()).collect();
+    let psi: Vec<f64> = (0..n).map(|i| context.root_shapes[(i, k)]).collect();
     let energy: f64 = psi.iter().map(|v| v * v).sum();
     let dof_shares: Vec<f64> = psi.iter().map(|v| v * v / energy).collect();
     let length = energy.sqrt();
@@ -176,8 +199,8 @@ fn summarise_mode(
 
     let nodal_lines = (0..model.bodies.len())
         .filter(|&body| body_shares[body] >= NODAL_LINE_SHARE)
-        .filter_map(|body| nodal_line(model, &phi, body))
-        .filter(|line| crosses(line, &extents[line.body]))
+        .filter_map(|body| nodal_line(model, &phi, body, &context.body_dofs[body]))
+        .filter(|line| crosses(line, &context.extents[line.body]))
         .collect();
     ModeSummary {
         dof_shares,
@@ -288,15 +311,10 @@ fn phase_word(opposed: bool) -> &'static str {
     if opposed { "antiphase" } else { "in phase" }
 }
 
-fn component(model: &Model, phi: &[f64], body: usize, kind: DofKind) -> f64 {
-    model.dofs.iter().position(|d| d.body == body && d.kind == kind).map_or(0.0, |i| phi[i])
-}
-
-/// Where `w + (y − Y) φx − (x − X) φy = 0` on body `body`, if it turns.
-fn nodal_line(model: &Model, phi: &[f64], body: usize) -> Option<NodalLine> {
-    let w = component(model, phi, body, DofKind::Bounce);
-    let roll = component(model, phi, body, DofKind::Roll);
-    let pitch = component(model, phi, body, DofKind::Pitch);
+/// Where `w + (y − Y) φx − (x − X) φy = 0` on body `body`, if it turns
+/// (`dofs`: its bounce, roll and pitch DOF).
+fn nodal_line(model: &Model, phi: &[f64], body: usize, dofs: &[Option<usize>; 3]) -> Option<NodalLine> {
+    let [w, roll, pitch] = dofs.map(|dof| dof.map_or(0.0, |i| phi[i]));
     // The gradient of u over the plan is (−φy, φx).
     let gradient = [-pitch, roll];
     let length = gradient[0].hypot(gradient[1]);
@@ -310,38 +328,44 @@ fn nodal_line(model: &Model, phi: &[f64], body: usize) -> Option<NodalLine> {
     Some(NodalLine { body, point, direction: [roll / length, pitch / length], distance: w.abs() / length })
 }
 
-/// [x_min, x_max, y_min, y_max] of what is attached to each body.
+/// [x_min, x_max, y_min, y_max] of what is attached to each body: one pass
+/// over the links and sensors, so the work grows with the model's size.
 fn body_extents(model: &Model) -> Vec<[f64; 4]> {
-    model
+    let mut extents: Vec<[f64; 4]> = model
         .bodies
         .iter()
-        .enumerate()
-        .map(|(index, body)| {
+        .map(|body| {
             let [cx, cy, _] = body.mass_properties.centre_of_mass;
-            let mut extent = [cx, cx, cy, cy];
-            let mut include = |x: f64, y: f64| {
-                extent[0] = extent[0].min(x);
-                extent[1] = extent[1].max(x);
-                extent[2] = extent[2].min(y);
-                extent[3] = extent[3].max(y);
-            };
-            for link in &model.links {
-                if link.upper == index || link.lower == LinkEnd::Body(index) {
-                    include(link.at[0].value, link.at[1].value);
-                }
-            }
-            for sensor in model.sensors.iter().filter(|s| s.body == index) {
-                include(sensor.at[0].value, sensor.at[1].value);
-            }
-            for load in &body.loads {
-                let [x, y, _] = load.position.clone().map(|q| q.value);
-                let [a, b, _] = load.size.clone().map(|q| q.value);
-                include(x - a / 2.0, y - b / 2.0);
-                include(x + a / 2.0, y + b / 2.0);
-            }
-            extent
+            [cx, cx, cy, cy]
         })
-        .collect()
+        .collect();
+    let include = |extent: &mut [f64; 4], x: f64, y: f64| {
+        extent[0] = extent[0].min(x);
+        extent[1] = extent[1].max(x);
+        extent[2] = extent[2].min(y);
+        extent[3] = extent[3].max(y);
+    };
+    for link in &model.links {
+        let (x, y) = (link.at[0].value, link.at[1].value);
+        include(&mut extents[link.upper], x, y);
+        if let LinkEnd::Body(lower) = link.lower
+            && lower != link.upper
+        {
+            include(&mut extents[lower], x, y);
+        }
+    }
+    for sensor in &model.sensors {
+        include(&mut extents[sensor.body], sensor.at[0].value, sensor.at[1].value);
+    }
+    for (extent, body) in extents.iter_mut().zip(&model.bodies) {
+        for load in &body.loads {
+            let [x, y, _] = load.position.clone().map(|q| q.value);
+            let [a, b, _] = load.size.clone().map(|q| q.value);
+            include(extent, x - a / 2.0, y - b / 2.0);
+            include(extent, x + a / 2.0, y + b / 2.0);
+        }
+    }
+    extents
 }
 
 /// Whether the line crosses the rectangle (touching counts).

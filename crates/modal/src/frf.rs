@@ -207,7 +207,7 @@ pub fn track_frequency_response(
     output: &ChannelRow,
     omegas: &[f64],
 ) -> Vec<c64> {
-    assert_eq!(model.rail_links().len(), system.inputs.len(), "the system is the model's");
+    assert_eq!(model.inputs.len(), system.inputs.len(), "the system is the model's");
     weighted_frequency_response(system, output, omegas, |omega| track_weights(model, track, speed, omega))
 }
 

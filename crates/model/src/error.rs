@@ -318,6 +318,17 @@ pub enum Problem {
         /// The x of each link on that rail, m.
         link_xs: Vec<f64>,
     },
+    /// A model larger than railmodal computes with (docs/format.md,
+    /// "Limits"): refused before anything of its size is allocated.
+    #[error("the model has {count} {what}, more than the limit of {limit}")]
+    TooLarge {
+        /// What is counted: `bodies`, `DOFs`, `links`, …
+        what: &'static str,
+        /// How many the file has.
+        count: usize,
+        /// The most railmodal takes.
+        limit: usize,
+    },
     /// The scenario asks for more output samples than the tool will allocate.
     #[error(
         "the scenario asks for {samples} output samples (duration / step + 1), more than the limit of {limit}"
@@ -431,6 +442,11 @@ impl Problem {
             }
             Problem::SelfLink { .. } => {
                 "a link joins two different bodies, or a body and `Rail(Left)` / `Rail(Right)`".to_owned()
+            }
+            Problem::TooLarge { .. } => {
+                "the matrices are dense (memory grows with the square of the DOFs, the eigen solution \
+                 with their cube): split the model, or reduce what it lists"
+                    .to_owned()
             }
             Problem::TooManySamples { .. } => {
                 "use a larger `step` or a shorter `duration`".to_owned()

@@ -150,6 +150,9 @@ pub struct Link {
     pub stiffness: Quantity,
     /// Damping b, N·s/m.
     pub damping: Quantity,
+    /// On a rail: its input column, the index among [`Model::rail_links`]
+    /// (the columns of Ke and Be); `None` between two bodies.
+    pub input: Option<usize>,
 }
 
 impl Link {
@@ -205,6 +208,9 @@ pub struct Model {
     pub sensors: Vec<Sensor>,
     /// The generalised coordinates: by body (file order), then bounce, roll, pitch.
     pub dofs: Vec<Dof>,
+    /// The links that stand on a rail, by index into `links`, in file
+    /// order: the inputs (each link's [`Link::input`] is its place here).
+    pub inputs: Vec<usize>,
 }
 
 impl Model {
@@ -214,6 +220,13 @@ impl Model {
     pub fn from_ron(file: &str, text: &str) -> Result<(Model, Vec<Warning>), ModelErrors> {
         let raw = ModelFile::from_ron(file, text)?;
         let mut checker = Checker::new(file, text);
+        let too_large = crate::limits::model_limits(&raw);
+        if !too_large.is_empty() {
+            for (path, problem) in too_large {
+                checker.error(&path, problem);
+            }
+            return Err(checker.into_errors());
+        }
         let model = checker.model(&raw);
         checker.finish(model)
     }
@@ -231,7 +244,7 @@ impl Model {
     /// Indices of the links that stand on a rail, in file order: the input
     /// channels (columns of Ke and Be).
     pub fn rail_links(&self) -> Vec<usize> {
-        (0..self.links.len()).filter(|&index| self.links[index].rail().is_some()).collect()
+        self.inputs.clone()
     }
 
     /// The index of the body called `name`.
@@ -289,6 +302,9 @@ pub(crate) struct Checker<'a> {
     /// Every name given so far and its kind: names are unique across all
     /// kinds (channels, CSV columns and formulas are named by them).
     names: std::collections::HashMap<String, NameKind>,
+    /// Each body's index by name (the first of a repeated name), so that a
+    /// reference costs the same however many bodies there are.
+    body_lookup: std::collections::HashMap<String, usize>,
 }
 
 impl<'a> Checker<'a> {
@@ -298,6 +314,7 @@ impl<'a> Checker<'a> {
             text,
             tree: SpanTree::new(text),
             names: std::collections::HashMap::new(),
+            body_lookup: std::collections::HashMap::new(),
             errors: Vec::new(),
             warnings: Vec::new(),
             parameters: Vec::new(),
@@ -332,6 +349,11 @@ impl<'a> Checker<'a> {
     pub(crate) fn warn(&mut self, path: &[Seg], message: String) {
         let location = self.location(path);
         self.warnings.push(Warning { file: self.file.to_owned(), location, message });
+    }
+
+    /// The errors found so far, for a check that stops early.
+    pub(crate) fn into_errors(self) -> ModelErrors {
+        ModelErrors(self.errors)
     }
 
     pub(crate) fn finish<T>(self, value: T) -> Result<(T, Vec<Warning>), ModelErrors> {
@@ -458,16 +480,24 @@ impl<'a> Checker<'a> {
             );
         }
         let body_names: Vec<String> = raw.bodies.iter().map(|body| body.name.clone()).collect();
+        for (index, name) in body_names.iter().enumerate() {
+            self.body_lookup.entry(name.clone()).or_insert(index);
+        }
         let bodies: Vec<Body> =
             raw.bodies.iter().enumerate().map(|(index, body)| self.body(index, body)).collect();
 
         let mut seen = HashSet::new();
-        let links: Vec<Link> = raw
+        let mut links: Vec<Link> = raw
             .links
             .iter()
             .enumerate()
             .map(|(index, link)| self.link(index, link, &body_names, &mut seen))
             .collect();
+        let mut inputs = Vec::new();
+        for (index, link) in links.iter_mut().enumerate().filter(|(_, link)| link.rail().is_some()) {
+            link.input = Some(inputs.len());
+            inputs.push(index);
+        }
 
         let mut seen = HashSet::new();
         let sensors = raw
@@ -499,6 +529,7 @@ impl<'a> Checker<'a> {
             links,
             sensors,
             dofs,
+            inputs,
         }
     }
 
@@ -652,7 +683,7 @@ impl<'a> Checker<'a> {
     }
 
     fn body_ref(&mut self, path: &[Seg], name: &str, role: String, bodies: &[String]) -> Option<usize> {
-        let found = bodies.iter().position(|body| body == name);
+        let found = self.body_lookup.get(name).copied();
         if found.is_none() {
             let mut known = bodies.to_vec();
             known.dedup();
@@ -699,6 +730,7 @@ impl<'a> Checker<'a> {
             lower: lower.unwrap_or(LinkEnd::Rail(Rail::Left)),
             stiffness,
             damping,
+            input: None,
         }
     }
 

@@ -21,10 +21,12 @@
 //! - [`CompareReport`], [`FitReport`]: the model against a
 //!   [`MeasuredRecord`] (`compare`, `fit`);
 //! - [`diagnostic`]: located error messages in rustc's style, the text
-//!   every front end shows for a bad file.
+//!   every front end shows for a bad file; [`read_bounded`]: how every
+//!   front end reads an input file, within its size limit.
 //!
 //! Architecture invariant: no front end's concerns here — no argument
-//! parsing, no files written, no process exit codes. A numerical refusal
+//! parsing, no files written (inputs are read only by [`read_bounded`]), no
+//! process exit codes. A numerical refusal
 //! is a [`ReportError`], never a panic.
 
 #![deny(missing_docs)]
@@ -39,6 +41,7 @@ mod matrices;
 mod measured;
 mod modes;
 mod polynomial;
+mod read;
 mod respond;
 mod statics;
 mod sweep;
@@ -54,6 +57,7 @@ pub use matrices::{MatricesReport, MatrixColumns, NamedMatrix};
 pub use measured::MeasuredRecord;
 pub use modes::{DampedModeEntry, DominantDof, ModeEntry, ModesReport, NodalLineEntry};
 pub use polynomial::{PolynomialReport, ResidueEntry, ResiduesReport};
+pub use read::read_bounded;
 pub use respond::{
     ChannelExtremes, Flight, GROUPS, MAX_VALUES, RespondReport, RespondRequest, RowWriter, RunSummary,
     StreamError, WheelSummary, default_plot_channels, example_channels, limit_name, run_channels, select,

@@ -7,7 +7,7 @@ use railmodal_modal::{SweepError, sweep_until, sweep_value, sweep_values};
 use railmodal_model::Model;
 use serde::Serialize;
 
-use crate::{ReportError, StreamError};
+use crate::{MAX_VALUES, ReportError, StreamError};
 
 /// The most steps one sweep may have (each row is a few hundred bytes).
 pub const MAX_STEPS: usize = 100_000_000;
@@ -56,8 +56,9 @@ impl SweepReport {
         request.check()?;
         let SweepRequest { parameter, steps, shard: (index, count), .. } = *request;
         assert!(index >= 1 && index <= count, "shard {index}/{count}");
+        let slice = (index - 1) * steps / count..index * steps / count;
+        held_values(slice.len(), model)?;
         let values = sweep_values(request.from, request.to, steps);
-        let slice = (index - 1) * values.len() / count..index * values.len() / count;
         Self::build(model, label, parameter, &values, slice, [index, count], |done| {
             progress(done);
             ControlFlow::Continue(())
@@ -77,6 +78,7 @@ impl SweepReport {
         if values.is_empty() {
             return Err(ReportError::request("a sweep needs at least one value", None));
         }
+        held_values(values.len(), model)?;
         if let Some(value) = values.iter().find(|value| !value.is_finite()) {
             return Err(ReportError::request(
                 format!("the swept value {value} is not a finite number"),
@@ -199,6 +201,25 @@ fn sweepable(model: &Model, label: &str, parameter: &str) -> Result<(), ReportEr
         crate::usable(model, &railmodal_assembly::System::new(model))?;
         Ok(())
     }
+}
+
+/// Whether `steps` rows of `model`'s frequencies (and the values) fit in
+/// [`MAX_VALUES`], checked before any of them is allocated.
+fn held_values(steps: usize, model: &Model) -> Result<(), ReportError> {
+    let values = steps.saturating_mul(model.dofs.len() + 1);
+    if values > MAX_VALUES {
+        return Err(ReportError::request(
+            format!(
+                "{steps} steps × {} columns = {values} values is more than a sweep holds in memory ({MAX_VALUES})",
+                model.dofs.len() + 1
+            ),
+            Some(
+                "write CSV to a file or to standard output (it streams, with no limit), or sweep fewer steps"
+                    .to_owned(),
+            ),
+        ));
+    }
+    Ok(())
 }
 
 impl SweepRequest<'_> {

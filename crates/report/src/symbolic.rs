@@ -44,6 +44,9 @@ fn refusal(model: &Model, label: &str, error: AssemblyError) -> ReportError {
         AssemblyError::TooManyDofs { .. } => {
             Some("`matrices --symbolic` still gives every entry as a formula".to_owned())
         }
+        AssemblyError::BudgetTooLarge { limit, .. } => Some(format!(
+            "give a budget of at most {limit}, and keep fewer quantities symbolic (--symbols) if that is not enough"
+        )),
         AssemblyError::OverBudget { .. } => Some(if parameters.is_empty() {
             "keep only some quantities symbolic with --symbols NAME,… (the derived body quantities), or raise --budget"
                 .to_owned()

@@ -162,7 +162,7 @@ pub fn dynamic_channels(model: &Model) -> Vec<Channel> {
 /// Every channel, each link force with the constant `preload(link)`.
 fn channel_list(model: &Model, preload: &dyn Fn(usize) -> f64) -> Vec<Channel> {
     let n = model.dofs.len();
-    let r = model.rail_links().len();
+    let r = model.inputs.len();
     let quantities = Numeric::new(model);
     let unit = |kind: DofKind, measure: Measure| match (kind, measure) {
         (DofKind::Bounce, Measure::Displacement) => "m",

@@ -1,0 +1,90 @@
+//! Inputs too large to hold are refused before they are allocated, with
+//! the limit named (docs/format.md, "Limits"); each run here is held to an
+//! address space that the input's full size would exceed, so a regression
+//! fails instead of exhausting the machine.
+
+use crate::support::{model_fixture, railmodal_within, write_temp};
+
+/// 256 MiB: the binary and a small model fit many times over.
+const SMALL: u64 = 256 * 1024;
+
+#[test]
+fn a_device_that_never_ends_is_refused_after_the_file_limit() {
+    let run = railmodal_within(SMALL, &["check", "/dev/zero"]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("cannot read `/dev/zero`"), "{}", run.stderr);
+    assert!(run.stderr.contains("larger than 32 MiB"), "{}", run.stderr);
+}
+
+#[test]
+fn a_model_of_ten_thousand_bodies_is_refused_before_its_matrices_exist() {
+    // Its mass matrix alone would be 800 MB; the refusal needs a few MB.
+    let mut text = String::from("Model(name: \"big\", bodies: [\n");
+    for i in 0..10_000 {
+        text.push_str(&format!(
+            "Body(name: \"b{i}\", dofs: [Bounce], mass: 10.0, centre_of_mass: (0.0, {i}.0, 0.0)),\n"
+        ));
+    }
+    text.push_str("], links: [\n");
+    for i in 0..10_000 {
+        text.push_str(&format!(
+            "Link(name: \"l{i}\", at: (0.0, {i}.0), upper: \"b{i}\", lower: Rail(Left), stiffness: 1000.0),\n"
+        ));
+    }
+    text.push_str("])\n");
+    let path = write_temp("ten-thousand-bodies", &text);
+    for command in ["check", "modes", "static"] {
+        let run = railmodal_within(SMALL, &[command, path.to_str().expect("utf-8")]);
+        assert_eq!(run.status, Some(2), "{command}: {}", run.stderr);
+        assert!(
+            run.stderr.contains("the model has 10000 bodies, more than the limit of 1000"),
+            "{}",
+            run.stderr
+        );
+        assert!(
+            run.stderr.contains("the model has 10000 DOFs, more than the limit of 1000"),
+            "{}",
+            run.stderr
+        );
+        // Located at the list: line 1, where `bodies: [` is.
+        assert!(run.stderr.contains(".ron:1:"), "{}", run.stderr);
+        assert!(!run.stderr.contains("panicked"), "{}", run.stderr);
+    }
+}
+
+#[test]
+fn a_term_budget_beyond_memory_is_refused_before_expanding() {
+    let run = railmodal_within(
+        SMALL,
+        &["polynomial", &model_fixture("spatial"), "--symbolic", "--budget", "100000000000"],
+    );
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("more than the expansion may hold (5000000"), "{}", run.stderr);
+    assert!(run.stderr.contains("help: give a budget of at most 5000000"), "{}", run.stderr);
+}
+
+#[test]
+fn a_sweep_held_in_memory_is_refused_beyond_the_value_limit() {
+    // 10⁸ steps of 10 columns as JSON would hold 8 GB; CSV streams instead.
+    let run = railmodal_within(
+        SMALL,
+        &[
+            "sweep",
+            &model_fixture("wagon-B"),
+            "--parameter",
+            "k_s",
+            "--from",
+            "6e5",
+            "--to",
+            "2.4e6",
+            "--steps",
+            "100000000",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("100000000 steps × 10 columns"), "{}", run.stderr);
+    assert!(run.stderr.contains("CSV to a file or to standard output"), "{}", run.stderr);
+    assert!(run.stdout.is_empty());
+}
