@@ -343,6 +343,32 @@ const MODEL_CASES: &[Case] = &[
     ),
 ];
 
+/// Strings where numbers go (issue 14, item 9: each gave a bare "Expected
+/// float").
+const STRING_NUMBER_CASES: &[Case] = &[
+    case(
+        "a number written as a string",
+        r#""m": 20.0"#,
+        r#""m": "20.0""#,
+        "the number 20.0 is written as a string",
+    )
+    .help("write it without the quotes: 20.0"),
+    case(
+        "a parameter naming a parameter",
+        r#""k": 2000.0"#,
+        r#""k": "m""#,
+        "parameter \"k\" is given the name `m`: a parameter's value is a number, not another parameter",
+    )
+    .help("only the quantities of bodies, loads and links"),
+    case(
+        "gravity naming a parameter",
+        "    parameters:",
+        "    gravity: \"g\",\n    parameters:",
+        "`gravity` takes a number, not the name `g`",
+    )
+    .at("gravity: \"g\""),
+];
+
 impl Case {
     const fn at(self, line_of: &'static str) -> Case {
         Case { line_of, ..self }
@@ -354,6 +380,7 @@ impl Case {
 }
 
 const SCENARIO_CASES: &[Case] = &[
+    case("a name for a speed", "speed: 0.5", "speed: \"v\"", "`speed` takes a number, not the name `v`"),
     case("zero speed", "speed: 0.5", "speed: 0.0", "`speed` must be positive, found 0 m/s"),
     case("negative speed", "speed: 0.5", "speed: -1", "`speed` must be positive, found -1 m/s"),
     case("zero step", "step: 0.001", "step: 0.0", "`step` must be positive, found 0 s"),
@@ -515,6 +542,15 @@ fn the_bench_files_are_valid() {
 fn every_bad_model_is_rejected_with_its_location() {
     run_cases(MODEL, MODEL_CASES, |text| {
         let path = write_temp("bad-model", text);
+        let run = railmodal(["check".as_ref(), path.as_os_str()]);
+        (path.display().to_string(), run)
+    });
+}
+
+#[test]
+fn a_string_where_a_number_goes_is_named_for_what_it_is() {
+    run_cases(MODEL, STRING_NUMBER_CASES, |text| {
+        let path = write_temp("string-number", text);
         let run = railmodal(["check".as_ref(), path.as_os_str()]);
         (path.display().to_string(), run)
     });
@@ -738,4 +774,48 @@ fn a_byte_order_mark_is_read_past() {
     assert_eq!(run.status, Some(2));
     let line = MODEL.lines().position(|l| l.contains("mass: \"m\"")).expect("line") + 1;
     assert!(run.stderr.contains(&format!("{}:{line}:19", invalid.display())), "{}", run.stderr);
+}
+
+/// Errors found after validation — a sweep's value that breaks the model, a
+/// symbol that two things would share — point at the parameter in the file
+/// (issue 14, item 9: they carried the file name only).
+#[test]
+fn errors_found_after_validation_are_located_at_the_parameter() {
+    let wagon = crate::support::model_fixture("wagon-B");
+    let text = std::fs::read_to_string(&wagon).expect("fixture");
+    let parameters_line = 1 + text.lines().position(|line| line.contains("\"k_s\":")).expect("k_s");
+    let column = 1 + text.lines().nth(parameters_line - 1).expect("line").find("\"k_s\"").expect("key");
+    for format in ["csv", "json"] {
+        let run = railmodal([
+            "sweep",
+            &wagon,
+            "--parameter",
+            "k_s",
+            "--from",
+            "1e6",
+            "--to",
+            "-1e6",
+            "--steps",
+            "5",
+            "--format",
+            format,
+        ]);
+        assert_eq!(run.status, Some(2), "{}", run.stderr);
+        assert!(run.stdout.is_empty(), "{format}: nothing printed before the refusal");
+        assert!(
+            run.stderr.contains("at step 2 (k_s = 0): link `secondary-1L` has neither stiffness nor damping"),
+            "{}",
+            run.stderr
+        );
+        assert!(run.stderr.contains(&format!("wagon-B.ron:{parameters_line}:{column}\n")), "{}", run.stderr);
+        assert!(run.stderr.contains("= help: choose --from and --to"), "{}", run.stderr);
+    }
+    let clash = MODEL.replace(r#""b": 15.0 }"#, r#""b": 15.0, "m_plate": 1.0 }"#);
+    let path = write_temp("symbol-clash", &clash);
+    let run = railmodal(["matrices".as_ref(), path.as_os_str(), "--symbolic".as_ref()]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("the symbol `m_plate` would stand for both"), "{}", run.stderr);
+    let line = 1 + clash.lines().position(|l| l.contains("\"m_plate\"")).expect("the parameter");
+    assert!(run.stderr.contains(&format!(".ron:{line}:")), "{}", run.stderr);
+    assert!(run.stderr.contains("= help: rename the parameter"), "{}", run.stderr);
 }

@@ -600,7 +600,7 @@ fn a_sweep_that_breaks_half_way_prints_no_row() {
     let run = railmodal(args);
     assert_eq!(run.status, Some(2), "{}", run.stderr);
     assert_eq!(run.stdout, "", "no row before the error");
-    assert!(run.stderr.contains("at k_s = 0"), "{}", run.stderr);
+    assert!(run.stderr.contains("at step 2 (k_s = 0)"), "{}", run.stderr);
     let path = fresh_directory("sweep-breaks").join("table.csv");
     std::fs::write(&path, "an earlier table").expect("seed");
     let mut with_file: Vec<&str> = args.to_vec();

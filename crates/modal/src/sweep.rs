@@ -37,8 +37,10 @@ pub enum SweepError {
         total: usize,
     },
     /// The parameter value makes the model invalid.
-    #[error("at {parameter} = {value}: {problem}")]
+    #[error("at step {step} ({parameter} = {value}): {problem}")]
     Invalid {
+        /// The step, by index in the whole sweep (from 0).
+        step: usize,
         /// The parameter.
         parameter: String,
         /// Its value at the failing step.
@@ -47,8 +49,10 @@ pub enum SweepError {
         problem: Problem,
     },
     /// The modal solve failed.
-    #[error("at {parameter} = {value}: {error}")]
+    #[error("at step {step} ({parameter} = {value}): {error}")]
     Modal {
+        /// The step, by index in the whole sweep (from 0).
+        step: usize,
         /// The parameter.
         parameter: String,
         /// Its value at the failing step.
@@ -141,11 +145,13 @@ pub fn sweep_each(
         let value_here = value(step);
         // The one judgement of validity, whichever path solves.
         model.set_parameter(parameter, value_here).map_err(|problem| SweepError::Invalid {
+            step,
             parameter: parameter.to_owned(),
             value: value_here,
             problem,
         })?;
-        let modal = |error| SweepError::Modal { parameter: parameter.to_owned(), value: value_here, error };
+        let modal =
+            |error| SweepError::Modal { step, parameter: parameter.to_owned(), value: value_here, error };
         if let Some(linear) = &mut linear
             && let Some(modes) = linear.modes(value, step)
         {

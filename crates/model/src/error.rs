@@ -123,6 +123,22 @@ pub enum Problem {
         /// `ron`'s description of the problem.
         message: String,
     },
+    /// A number written as a string (`"20.0"`).
+    #[error("the number {text} is written as a string")]
+    QuotedNumber {
+        /// The text between the quotes.
+        text: String,
+    },
+    /// A name where only a number is allowed: `gravity`, a parameter's
+    /// value, every number of a scenario.
+    #[error("{}", name_where_number(.name, .key.as_deref()))]
+    NameWhereNumber {
+        /// The name as written.
+        name: String,
+        /// The key it is the value of (`gravity`, `"k"` for a parameter), if
+        /// one is written before it.
+        key: Option<String>,
+    },
     /// A struct or struct variant has a field its type does not have (every
     /// file type rejects unknown fields, so a misspelt optional field is
     /// not silently left at its default).
@@ -370,11 +386,28 @@ pub enum Problem {
     },
 }
 
+fn name_where_number(name: &str, key: Option<&str>) -> String {
+    match key {
+        Some(key) if key.starts_with('"') => {
+            format!(
+                "parameter {key} is given the name `{name}`: a parameter's value is a number, not another parameter"
+            )
+        }
+        Some(key) => format!("`{key}` takes a number, not the name `{name}`"),
+        None => format!("a number goes here, not the name `{name}`"),
+    }
+}
+
 impl Problem {
     /// A sentence saying what would be right, where there is one to say.
     pub fn help(&self) -> Option<String> {
         Some(match self {
             Problem::Syntax { .. } => return None,
+            Problem::QuotedNumber { text } => format!("write it without the quotes: {}", text.trim()),
+            Problem::NameWhereNumber { .. } => "only the quantities of bodies, loads and links (masses, inertias, \
+                positions, stiffnesses, dampings) may name a parameter; a parameter's value, `gravity` and \
+                every number of a scenario are written as numbers"
+                .to_owned(),
             Problem::UnknownField { container, expected, .. } => {
                 let fields = expected.iter().map(|field| format!("`{field}`")).collect::<Vec<_>>();
                 let fields = match fields.split_last() {

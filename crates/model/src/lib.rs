@@ -65,6 +65,20 @@ pub fn locate_body(text: &str, body: usize) -> Location {
     Location::from_span(text, locate::SpanTree::new(text).span(&path))
 }
 
+/// Where parameter `name` is defined in the model file's `text`: its key in
+/// the `parameters` map (`None` if the file defines no such parameter). For
+/// errors about a value the parameter is given, such as a sweep's.
+pub fn locate_parameter(text: &str, name: &str) -> Option<Location> {
+    let tree = locate::SpanTree::new(text);
+    let parameters = tree.span(&[locate::Seg::Field("parameters")]);
+    (0..)
+        .map(|index| tree.span(&[locate::Seg::Field("parameters"), locate::Seg::Key(index)]))
+        // Past the last entry the path stops at the map itself.
+        .take_while(|key| *key != parameters)
+        .find(|key| text[key.clone()].trim_matches('"') == name)
+        .map(|key| Location::from_span(text, key))
+}
+
 /// The model file's `text` with the named parameters' values replaced by
 /// `values` (name, value), everything else — comments, layout, the other
 /// numbers — as written; values print as the shortest text that reads back

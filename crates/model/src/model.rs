@@ -278,6 +278,19 @@ pub(crate) fn parse<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> R
             let problem = Problem::UnknownField { field: found.clone(), container: outer.clone(), expected };
             return ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }]);
         }
+        // A string where a number goes: a number in quotes, or a name where
+        // no name is allowed (gravity, a parameter's value, a scenario).
+        if matches!(error.code, ron::Error::ExpectedFloat | ron::Error::ExpectedInteger)
+            && let Some((literal, span)) = string_literal_at(text, location.span.start)
+        {
+            let problem = if literal.trim().parse::<f64>().is_ok_and(f64::is_finite) {
+                Problem::QuotedNumber { text: literal }
+            } else {
+                Problem::NameWhereNumber { name: literal, key: key_before(text, location.span.start) }
+            };
+            let location = Location::from_span(text, span);
+            return ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }]);
+        }
         // An error where nothing but white space follows is the file ending
         // in the middle of a value: say so rather than what token ron wanted.
         let end = Location::from_line_column(text, error.span.end.line, error.span.end.col);
@@ -288,6 +301,36 @@ pub(crate) fn parse<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> R
         };
         ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }])
     })
+}
+
+/// The string literal at byte `start` of `text` or after white space there
+/// (no escapes: names and numbers have none), and its span with the quotes.
+fn string_literal_at(text: &str, start: usize) -> Option<(String, std::ops::Range<usize>)> {
+    // ron points at the white space before the value.
+    let after = text.get(start..)?;
+    let start = start + (after.len() - after.trim_start().len());
+    let rest = text[start..].strip_prefix('"')?;
+    let end = rest.find(['"', '\n'])?;
+    rest[end..].starts_with('"').then(|| (rest[..end].to_owned(), start..start + end + 2))
+}
+
+/// The key written before the value at byte `start`: `gravity` in
+/// `gravity: "g"`, `"k"` (quotes kept) in a map's `"k": "m"`.
+fn key_before(text: &str, start: usize) -> Option<String> {
+    let before = text.get(..start)?.trim_end().strip_suffix(':')?.trim_end();
+    if let Some(quoted) = before.strip_suffix('"') {
+        let open = quoted.rfind('"')?;
+        return Some(format!("\"{}\"", &quoted[open + 1..]));
+    }
+    let key: String = before
+        .chars()
+        .rev()
+        .take_while(|c| c.is_alphanumeric() || *c == '_')
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
+    (!key.is_empty()).then_some(key)
 }
 
 /// Collects the problems of one file, each with its location.

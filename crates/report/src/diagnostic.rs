@@ -9,9 +9,15 @@ use std::fmt::Write as _;
 
 use railmodal_assembly::AssemblyError;
 use railmodal_duhamel::DuhamelError;
+use railmodal_modal::SweepError;
 use railmodal_model::{Location, ModelError, ModelErrors, Warning};
 
 use crate::ReportError;
+
+/// The most characters of a line a diagnostic shows: a longer line is cut
+/// to this many around the column, starting [`SHOWN_BEFORE`] before it.
+const SHOWN: usize = 120;
+const SHOWN_BEFORE: usize = 40;
 
 /// One located message about `text` (the file's contents).
 pub fn located(
@@ -29,20 +35,42 @@ pub fn located(
     let _ = writeln!(out, "{gutter}--> {file}:{}:{}", location.line, location.column);
     if let Some(line) = text.lines().nth(location.line.saturating_sub(1)) {
         let line = line.trim_end_matches('\r');
-        let _ = writeln!(out, "{gutter} |");
-        let _ = writeln!(out, "{line_number} | {line}");
         // Underline the span's part on this line, at least one column (a
         // span may end the line, or sit on its line break).
         let line_start = text[..location.span.start].rfind('\n').map_or(0, |newline| newline + 1);
         let line_end = line_start + line.len();
         let start = location.span.start.min(line_end);
         let end = location.span.end.clamp(start, line_end);
+        let column = location.column.saturating_sub(1);
         let width = text[start..end].chars().count().max(1);
-        let indent: String = line
-            .chars()
-            .take(location.column.saturating_sub(1))
-            .map(|c| if c == '\t' { '\t' } else { ' ' })
+        // A long line (a whole file on one line, a 4 MB profile) is shown
+        // as a window around the column, its cut ends marked with `…`.
+        let length = line.chars().count();
+        let (from, to) = if length <= SHOWN {
+            (0, length)
+        } else {
+            let from = column.saturating_sub(SHOWN_BEFORE);
+            (from, (from + SHOWN).min(length))
+        };
+        let byte = |chars: usize| line.char_indices().nth(chars).map_or(line.len(), |(index, _)| index);
+        let (cut_before, cut_after) = (from > 0, to < length);
+        let shown = &line[byte(from)..byte(to)];
+        let _ = writeln!(out, "{gutter} |");
+        let _ = writeln!(
+            out,
+            "{line_number} | {}{shown}{}",
+            if cut_before { "…" } else { "" },
+            if cut_after { "…" } else { "" }
+        );
+        let indent: String = std::iter::repeat_n(' ', usize::from(cut_before))
+            .chain(
+                line[byte(from)..]
+                    .chars()
+                    .take(column.saturating_sub(from))
+                    .map(|c| if c == '\t' { '\t' } else { ' ' }),
+            )
             .collect();
+        let width = width.min(to.saturating_sub(column)).max(1);
         let _ = writeln!(out, "{gutter} | {indent}{}", "^".repeat(width));
     }
     if let Some(help) = help {
@@ -110,6 +138,12 @@ pub fn report_error(file: &str, text: &str, error: &ReportError) -> String {
                 ),
                 _ => None,
             };
+            if let AssemblyError::SymbolClash { symbol, .. } = error
+                && let Some(location) = railmodal_model::locate_parameter(text, symbol)
+            {
+                let help = "rename the parameter or the body so that the names differ";
+                return located("error", &error.to_string(), file, &location, text, Some(help));
+            }
             match error.body() {
                 Some(body) => {
                     let location = railmodal_model::locate_body(text, body);
@@ -147,6 +181,20 @@ pub fn report_error(file: &str, text: &str, error: &ReportError) -> String {
             format!("error: {file}: {error}{help}\n")
         }
         ReportError::Stepper(error) => format!("error: {file}: the numeric stepper failed: {error}\n"),
+        ReportError::Sweep(error) => {
+            let (parameter, help) = match &**error {
+                SweepError::Invalid { parameter, .. } => (
+                    parameter,
+                    Some("choose --from and --to so that every value of the sweep leaves the model valid"),
+                ),
+                SweepError::Modal { parameter, .. } => (parameter, None),
+                SweepError::Stopped { .. } => return format!("error: {file}: {error}\n"),
+            };
+            match railmodal_model::locate_parameter(text, parameter) {
+                Some(location) => located("error", &error.to_string(), file, &location, text, help),
+                None => format!("error: {file}: {error}\n"),
+            }
+        }
         ReportError::Request { message, help } => match help {
             Some(help) => format!("error: {message}\n  = help: {help}\n"),
             None => format!("error: {message}\n"),
@@ -174,6 +222,29 @@ mod tests {
             out,
             "error: mass must be positive\n --> m.ron:2:11\n  |\n2 |     mass: -5.0,\n  |           ^^^^\n  = help: write a positive number\n"
         );
+    }
+
+    #[test]
+    fn a_long_line_is_shown_as_a_window_around_the_column() {
+        // A 4 MB line with the fault in the middle.
+        let filler = "1.0, ".repeat(400_000);
+        let text = format!("Model([{filler}-5.0, {filler}])\n");
+        let start = 7 + filler.len();
+        let location = Location::from_span(&text, start..start + 4);
+        let out = located("error", "negative", "m.ron", &location, &text, None);
+        assert!(out.len() < 400, "{} bytes", out.len());
+        let lines: Vec<&str> = out.lines().collect();
+        let shown = lines[3].strip_prefix("1 | ").expect("the line");
+        assert!(shown.starts_with('…') && shown.ends_with('…'), "{shown}");
+        assert_eq!(shown.chars().count(), SHOWN + 2);
+        // The carets stand under the fault in the window.
+        let carets = lines[4].strip_prefix("  | ").expect("the underline");
+        let at = carets.find('^').expect("carets");
+        assert_eq!(carets.trim_start().len(), 4, "{carets}");
+        assert_eq!(shown.chars().skip(at).take(4).collect::<String>(), "-5.0");
+        // A short line is shown whole.
+        let out = located("error", "x", "f", &Location::from_span("ab -5.0\n", 3..7), "ab -5.0\n", None);
+        assert!(out.contains("1 | ab -5.0\n  |    ^^^^\n"), "{out}");
     }
 
     #[test]

@@ -24,6 +24,13 @@ pub enum ReportError {
     /// The numeric stepper failed.
     #[error("the numeric stepper failed: {0}")]
     Stepper(#[from] TimestepError),
+    /// A sweep's step made the model invalid or could not be solved: which
+    /// step, the parameter's value there, and why (located at the
+    /// parameter's definition).
+    /// (Boxed: a `Problem` inside would make every `Result` of a report
+    /// as large.)
+    #[error(transparent)]
+    Sweep(Box<railmodal_modal::SweepError>),
     /// The request itself is at fault: it names a channel, link or
     /// parameter the model does not have, or a value out of range.
     #[error("{message}")]
@@ -45,6 +52,12 @@ pub fn usable(
     system: &railmodal_assembly::System,
 ) -> Result<(), ReportError> {
     railmodal_assembly::static_equilibrium(model, system).map(|_| ()).map_err(ReportError::from)
+}
+
+impl From<railmodal_modal::SweepError> for ReportError {
+    fn from(error: railmodal_modal::SweepError) -> Self {
+        ReportError::Sweep(Box::new(error))
+    }
 }
 
 impl ReportError {

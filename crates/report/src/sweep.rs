@@ -98,8 +98,7 @@ impl SweepReport {
         progress: impl FnMut(usize) -> ControlFlow<()>,
     ) -> Result<Self, ReportError> {
         sweepable(model, label, parameter)?;
-        let rows = sweep_until(model, parameter, values, slice, progress)
-            .map_err(|error| ReportError::request(format!("{label}: {error}"), None))?;
+        let rows = sweep_until(model, parameter, values, slice, progress).map_err(ReportError::from)?;
         // One curve per mode even for a slice with no steps (a shard beyond
         // the values), so that the shards' headers agree.
         let modes = rows.first().map_or(model.dofs.len(), |row| row.frequencies_hz.len());
@@ -139,8 +138,8 @@ impl SweepReport {
         for step in checkpoints.chain(slice.clone()) {
             let value = sweep_value(from, to, steps, step);
             if let Err(problem) = probe.set_parameter(parameter, value) {
-                let error = SweepError::Invalid { parameter: parameter.to_owned(), value, problem };
-                return Err(StreamError::Report(ReportError::request(format!("{label}: {error}"), None)));
+                let error = SweepError::Invalid { step, parameter: parameter.to_owned(), value, problem };
+                return Err(StreamError::Report(ReportError::from(error)));
             }
         }
         writer.header(parameter, model.dofs.len(), [index, count]).map_err(StreamError::Write)?;
@@ -165,7 +164,7 @@ impl SweepReport {
         if let Some(error) = failed.into_inner() {
             return Err(StreamError::Write(error));
         }
-        result.map_err(|error| StreamError::Report(ReportError::request(format!("{label}: {error}"), None)))
+        result.map_err(|error| StreamError::Report(ReportError::from(error)))
     }
 }
 

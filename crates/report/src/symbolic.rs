@@ -35,6 +35,13 @@ impl SymbolicRequest {
 /// A symbolic assembly's refusal, with what would help; `label` names the
 /// model (its file).
 fn refusal(model: &Model, label: &str, error: AssemblyError) -> ReportError {
+    // A clash of names is located in the file, at the parameter (the
+    // front end renders it: `diagnostic::report_error`).
+    if let AssemblyError::SymbolClash { symbol, .. } = &error
+        && model.parameters.iter().any(|parameter| &parameter.name == symbol)
+    {
+        return ReportError::Assembly(error);
+    }
     let parameters: Vec<&str> = model.parameters.iter().map(|p| p.name.as_str()).collect();
     let help = match &error {
         AssemblyError::UnknownSymbol { known, .. } => Some(format!("the symbols are: {}", known.join(", "))),
