@@ -14,7 +14,15 @@ pub(crate) fn significant(value: f64, digits: usize) -> String {
     let exponent = value.abs().log10().floor() as i32;
     if (-3..6).contains(&exponent) {
         let decimals = (digits as i32 - 1 - exponent).max(0) as usize;
-        format!("{value:.decimals$}")
+        let text = format!("{value:.decimals$}");
+        // Rounding up across a power of ten (9.99996 to "10.0000") gains a
+        // digit: keep `digits` significant, as for 10.00002 ("10.000").
+        let shown = text.chars().filter(char::is_ascii_digit).skip_while(|&c| c == '0').count();
+        if decimals > 0 && shown > digits {
+            let decimals = decimals - 1;
+            return format!("{value:.decimals$}");
+        }
+        text
     } else {
         format!("{value:.*e}", digits.saturating_sub(1))
     }
@@ -336,6 +344,17 @@ impl Decimal {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rounding_up_to_a_power_of_ten_keeps_the_significant_digits() {
+        // 10 mm of rise computed as 9.999999999999998 or 10.000000000000002
+        // prints the same.
+        assert_eq!(significant(9.999999999999998, 5), "10.000");
+        assert_eq!(significant(10.000000000000002, 5), "10.000");
+        assert_eq!(significant(-9.99996, 5), "-10.000");
+        assert_eq!(significant(0.0099999999, 4), "0.01000");
+        assert_eq!(significant(9.9994, 5), "9.9994");
+    }
 
     #[test]
     fn significant_digits_switch_to_scientific_outside_the_readable_range() {

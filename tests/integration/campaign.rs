@@ -117,7 +117,11 @@ fn run(load: &str, case: &str, damped: bool) -> Run {
             one_left.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             one_left.iter().copied().fold(f64::INFINITY, f64::min),
         ),
-        two_static_difference: statics.response.values[(0, 0)] - statics.response.values[(0, 1)],
+        // A symmetric load's difference is rounding: 0, not a signed zero
+        // that differs from machine to machine.
+        two_static_difference: Some(statics.response.values[(0, 0)] - statics.response.values[(0, 1)])
+            .filter(|d| d.abs() > 1e-9)
+            .unwrap_or(0.0),
         three: [three_left[three_left_index].abs(), peak("3R:acceleration")],
         three_left_time: times[three_left_index],
         bogie_roll: peak("bogie-1.roll"),
@@ -251,8 +255,11 @@ fn statements<'r>(find: &dyn Fn(&str, &str, bool) -> &'r Run) -> Vec<Statement> 
         "the leading bogie both rolls and pitches (above 10⁻⁶ rad)",
         both(
             &|r| {
+                // Below 10⁻¹² rad a rotation is rounding, whose last digits
+                // differ from machine to machine.
+                let angle = |a: f64| if a < 1e-12 { "< 1e-12".to_owned() } else { format!("{a:.1e}") };
                 (
-                    format!("roll {:.1e} rad, pitch {:.1e} rad", r.bogie_roll, r.bogie_pitch),
+                    format!("roll {} rad, pitch {} rad", angle(r.bogie_roll), angle(r.bogie_pitch)),
                     r.bogie_roll > 1e-6 && r.bogie_pitch > 1e-6,
                 )
             },

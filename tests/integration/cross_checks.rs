@@ -593,3 +593,47 @@ fn a_damper_impulse_throws_a_landing_wheel_off_again() {
     }
     assert!(worst(&closed, &stepped.response) <= 1e-7);
 }
+
+/// Two wheels reaching track features at the same instant compute it by
+/// different roundings: 12L meets a wedge at s = 0 at 0 + 6.6 − 3.8 = 2.8 s,
+/// 11R one at s = 1.8 at 1.8 + 6.6 − 5.6 = 2.8000000000000007 s. Kept
+/// apart, the two breakpoints made RK45's step collapse to 10⁻¹⁴ s ("the
+/// requested tolerance 1e-10 cannot be met"), so `verify` failed for the
+/// wrong reason; merged into one instant, both routes agree.
+#[test]
+fn verify_serves_wheels_reaching_features_within_rounding_of_each_other() {
+    let text = std::fs::read_to_string(scenario_fixture("wedges-I")).expect("fixture");
+    let right = text.find("right: [").expect("right rail");
+    let at = right + text[right..].find("Wedge(start: 0.0").expect("right wedge");
+    let edited = format!("{}Wedge(start: 1.8{}", &text[..at], &text[at + "Wedge(start: 0.0".len()..]);
+    let scenario = crate::support::write_temp("coinciding-breakpoints", &edited);
+    let run = railmodal([
+        "verify",
+        &model_fixture("wagon-damped"),
+        scenario.to_str().expect("utf-8"),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let value = json(&run);
+    assert_eq!(value["passed"], true);
+    assert!(value["max_relative_difference"].as_f64().expect("figure") < 1e-7);
+}
+
+/// `converge` estimates its work before doing any: twelve levels of
+/// Newmark from a fifth of the output step would take 10⁸ steps (it ran
+/// 107 s before refusing); refused at once, saying why.
+#[test]
+fn converge_refuses_work_beyond_its_budget_before_starting() {
+    let run = railmodal([
+        "converge",
+        &model_fixture("spatial"),
+        &scenario_fixture("plate-wedge"),
+        "--levels",
+        "12",
+    ]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("would take 1.02e8 Newmark steps over the 5 s record"), "{}", run.stderr);
+    assert!(run.stderr.contains("help: give fewer --levels or a larger --start step"), "{}", run.stderr);
+    assert!(run.stdout.is_empty());
+}

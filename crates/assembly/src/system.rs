@@ -27,6 +27,12 @@ pub struct System {
     pub input_damping: Mat<f64>,
     /// The generalised force of gravity.
     pub gravity: Vec<f64>,
+    /// K and B of the links between bodies alone, assembled on their own:
+    /// a regime with wheels off the rail adds the wheels in contact to
+    /// these rather than subtracting the flying ones from K and B, which
+    /// would cancel a stiff wheel's terms down to rounding (a 10⁹ stiffness
+    /// ratio left a spurious ω² of −6·10⁻⁷ rad²/s² for a free motion).
+    pub body_links: (Mat<f64>, Mat<f64>),
     /// The same matrices in the assembly's own type (for printing and the
     /// normalised form).
     pub assembled: Assembled<f64>,
@@ -40,7 +46,21 @@ impl System {
 
     /// The numeric system of `model` from its already assembled matrices.
     pub fn from_assembled(model: &Model, assembled: Assembled<f64>) -> Self {
+        let n = model.dofs.len();
+        let quantities = Numeric::new(model);
+        let (mut stiffness, mut damping) = (Mat::<f64>::zeros(n, n), Mat::<f64>::zeros(n, n));
+        for (index, link) in model.links.iter().enumerate().filter(|(_, link)| link.rail().is_none()) {
+            let row = crate::assemble::link_deflection_row(model, &quantities, index).dofs;
+            let nonzero: Vec<usize> = (0..n).filter(|&i| row[i] != 0.0).collect();
+            for &i in &nonzero {
+                for &j in &nonzero {
+                    stiffness[(i, j)] += link.stiffness.value * row[i] * row[j];
+                    damping[(i, j)] += link.damping.value * row[i] * row[j];
+                }
+            }
+        }
         System {
+            body_links: (stiffness, damping),
             dofs: model.dof_names(),
             inputs: model.rail_links().into_iter().map(|index| model.links[index].name.clone()).collect(),
             mass: assembled.mass.to_faer(),

@@ -261,3 +261,41 @@ fn a_point_row_follows_the_sign_convention() {
     let expected = [1.0, 0.25, -0.5];
     assert!(row.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-15), "{row:?}");
 }
+
+#[test]
+fn the_links_between_bodies_plus_every_rail_link_make_k_and_b() {
+    // `System::body_links` is what the one-sided regimes build on: adding
+    // each rail link's k a aᵀ (and b a aᵀ) must give K (and B) back.
+    for (stem, model) in all_models() {
+        let system = System::new(&model);
+        let quantities = Numeric::new(&model);
+        let (mut stiffness, mut damping) = system.body_links.clone();
+        for index in model.rail_links() {
+            let row = link_deflection_row(&model, &quantities, index).dofs;
+            let (k, b) = (model.links[index].stiffness.value, model.links[index].damping.value);
+            for i in 0..row.len() {
+                for j in 0..row.len() {
+                    stiffness[(i, j)] += k * row[i] * row[j];
+                    damping[(i, j)] += b * row[i] * row[j];
+                }
+            }
+        }
+        let n = system.len();
+        let entries =
+            |m: &faer::Mat<f64>| (0..n).flat_map(move |i| (0..n).map(move |j| m[(i, j)])).collect::<Vec<_>>();
+        let (k_scale, b_scale) = (max_abs(entries(&system.stiffness)), max_abs(entries(&system.damping)));
+        for i in 0..n {
+            for j in 0..n {
+                assert!(
+                    (stiffness[(i, j)] - system.stiffness[(i, j)]).abs() <= RELATIVE * k_scale,
+                    "{stem}: K[{i},{j}]"
+                );
+                assert!(
+                    (damping[(i, j)] - system.damping[(i, j)]).abs()
+                        <= RELATIVE * b_scale.max(f64::MIN_POSITIVE),
+                    "{stem}: B[{i},{j}]"
+                );
+            }
+        }
+    }
+}

@@ -557,10 +557,7 @@ impl<'a, 's> Regimes<'a, 's> {
             .flat_map(|i| (0..n).map(move |j| (i, j)))
             .map(|(i, j)| system.damping[(i, j)].abs())
             .fold(0.0, f64::max);
-        let mut bodies = system.damping.clone();
-        for wheel in wheels {
-            subtract_outer(&mut bodies, wheel.damping, &wheel.row);
-        }
+        let bodies = &system.body_links.1;
         let rest = (0..n)
             .flat_map(|i| (0..n).map(move |j| (i, j)))
             .map(|(i, j)| bodies[(i, j)].abs())
@@ -585,9 +582,15 @@ impl<'a, 's> Regimes<'a, 's> {
         }
         let system = self.system;
         let mut equations = Equations::of(system);
+        // The links between bodies plus the wheels still on the rail: built
+        // up, not by subtracting the flying wheels from K and B, so that a
+        // stiff wheel's terms do not cancel to rounding when it flies.
+        (equations.stiffness, equations.damping) = system.body_links.clone();
+        for wheel in self.wheels.iter().filter(|wheel| !flying[wheel.input]) {
+            add_outer(&mut equations.stiffness, wheel.stiffness, &wheel.row);
+            add_outer(&mut equations.damping, wheel.damping, &wheel.row);
+        }
         for wheel in self.wheels.iter().filter(|wheel| flying[wheel.input]) {
-            subtract_outer(&mut equations.stiffness, wheel.stiffness, &wheel.row);
-            subtract_outer(&mut equations.damping, wheel.damping, &wheel.row);
             for i in 0..system.len() {
                 equations.input_stiffness[(i, wheel.input)] = 0.0;
                 equations.input_damping[(i, wheel.input)] = 0.0;
@@ -610,13 +613,13 @@ impl<'a, 's> Regimes<'a, 's> {
 }
 
 /// X −= s a aᵀ.
-fn subtract_outer(matrix: &mut Mat<f64>, scale: f64, row: &[f64]) {
+fn add_outer(matrix: &mut Mat<f64>, scale: f64, row: &[f64]) {
     if scale == 0.0 {
         return;
     }
     for i in 0..row.len() {
         for j in 0..row.len() {
-            matrix[(i, j)] -= scale * row[i] * row[j];
+            matrix[(i, j)] += scale * row[i] * row[j];
         }
     }
 }

@@ -381,3 +381,27 @@ fn samples_streamed_block_by_block_are_the_whole_record() {
         assert_eq!((stopped, calls), (Err("full"), 1));
     }
 }
+
+/// The planar plate with its front springs 10⁹ times its rear ones: when
+/// the front wheels fly, the regime's stiffness was K minus their k a aᵀ,
+/// which cancelled the 10¹² N/m terms to rounding and left the free pitch
+/// about the rear wheels with ω² = −6·10⁻⁷ rad²/s², refused as "the stiffness
+/// matrix is indefinite". Built up from the links between bodies and the
+/// wheels still on the rail, every regime has its free motion at ω² = 0
+/// to rounding and the run completes; the front wheels bounce while the
+/// rear ones stay down through most of it.
+#[test]
+fn a_stiff_wheel_that_flies_leaves_no_rounding_in_the_regime() {
+    let text = catalogue::model_text("planar").replace("\"k_front\": 2200.0", "\"k_front\": 2.2e12");
+    let model = Model::from_ron("stiff front", &text).expect("valid").0;
+    let case = case(model);
+    let scenario = catalogue::scenario("plate-wedge", &case.model);
+    let signals = scenario.signals(&case.model);
+    let grid = Grid { step: scenario.step, count: scenario.sample_count() };
+    let trajectory = Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &signals, grid.end())
+        .expect("every regime of the stiff plate has a modal basis");
+    assert!(trajectory.events().len() > 10, "the stiff front wheels bounce");
+    // The whole record is finite: no regime's basis is made of rounding.
+    let response = trajectory.sample(grid, &case.channels);
+    assert!(response.values.col_iter().all(|column| column.iter().all(|v| v.is_finite())));
+}

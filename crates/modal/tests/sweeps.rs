@@ -61,13 +61,17 @@ fn a_curve_follows_its_mode_through_a_crossing() {
 }
 
 #[test]
-fn a_step_that_breaks_the_model_is_reported_with_its_value() {
+fn a_step_that_breaks_the_model_is_reported_with_its_step_and_value() {
     let model = catalogue::model("quarter");
     let values = sweep_values(2000.0, -2000.0, 5);
     let error = sweep(&model, "k", &values, 0..5, |_| {}).expect_err("negative stiffness");
     assert!(
-        error.to_string().starts_with("at k = -1000: stiffness of link `k1` must not be negative"),
+        error.to_string().starts_with("at step 3 (k = -1000): stiffness of link `k1` must not be negative"),
         "{error}"
+    );
+    assert!(
+        matches!(error, railmodal_modal::SweepError::Invalid { step: 3, value: -1000.0, .. }),
+        "which step and value: {error:?}"
     );
 }
 

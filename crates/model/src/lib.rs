@@ -45,7 +45,7 @@ pub use model::{
 };
 pub use number::Num;
 pub use scenario::{MAX_SAMPLES, ReadProfile, Scenario};
-pub use signal::{Knot, RailProfile, Signal};
+pub use signal::{Knot, RailProfile, SIMULTANEOUS, Signal, merge_simultaneous};
 
 /// `text` without a leading UTF-8 byte-order mark, which some editors write
 /// and RON does not read: front ends strip it as they read a file, so that

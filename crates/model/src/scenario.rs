@@ -78,9 +78,12 @@ impl Scenario {
     }
 
     /// One input signal per rail link of `model`, in the order of
-    /// [`Model::rail_links`] (the columns of Ke and Be).
+    /// [`Model::rail_links`] (the columns of Ke and Be). Breakpoints of
+    /// different wheels within a relative 10⁻¹² of each other are one
+    /// instant ([`crate::signal::merge_simultaneous`]), so that every route
+    /// sees the same breakpoints.
     pub fn signals(&self, model: &Model) -> Vec<Signal> {
-        model
+        let mut signals: Vec<Signal> = model
             .rail_links()
             .into_iter()
             .map(|index| {
@@ -88,7 +91,9 @@ impl Scenario {
                 let rail = link.rail().unwrap_or(Rail::Left);
                 self.profile(rail).signal(self.speed, self.start, link.at[0].value)
             })
-            .collect()
+            .collect();
+        crate::signal::merge_simultaneous(&mut signals);
+        signals
     }
 }
 

@@ -37,6 +37,39 @@ pub struct Signal {
     knots: Vec<Knot>,
 }
 
+/// Knot times of different signals closer than this, relative to the
+/// larger time (and to 1 s near zero), are one instant.
+pub const SIMULTANEOUS: f64 = 1e-12;
+
+/// Merges the knots of `signals` that are one instant written twice: two
+/// wheels reaching track features at the same time compute it by different
+/// roundings (`(s − start − x)/v` for different s and x), and two
+/// breakpoints a few ulps apart would make a numeric stepper step between
+/// them (its step collapsing to 10⁻¹⁴ s) and the closed form solve a
+/// regime that lasts no time. Each cluster of times within [`SIMULTANEOUS`]
+/// of its earliest takes the earliest; the inputs move by at most that,
+/// far below anything the model or a measurement resolves.
+pub fn merge_simultaneous(signals: &mut [Signal]) {
+    let mut times: Vec<f64> = signals.iter().flat_map(|s| s.knots.iter().map(|k| k.at)).collect();
+    times.sort_by(f64::total_cmp);
+    let close = |first: f64, t: f64| t - first <= SIMULTANEOUS * first.abs().max(t.abs()).max(1.0);
+    let mut instants: Vec<f64> = Vec::new();
+    for t in times {
+        if instants.last().is_none_or(|&first| !close(first, t)) {
+            instants.push(t);
+        }
+    }
+    for signal in signals {
+        signal.move_knots(|at| {
+            let next = instants.partition_point(|&first| first <= at);
+            match next.checked_sub(1) {
+                Some(index) if close(instants[index], at) => instants[index],
+                _ => at,
+            }
+        });
+    }
+}
+
 impl Signal {
     /// A signal from knots in strictly increasing `at`.
     ///
@@ -58,6 +91,19 @@ impl Signal {
     /// The knots, in increasing time.
     pub fn knots(&self) -> &[Knot] {
         &self.knots
+    }
+
+    /// Moves each knot to `instant(at)` where that keeps the knots in
+    /// strictly increasing order (see [`merge_simultaneous`]).
+    fn move_knots(&mut self, instant: impl Fn(f64) -> f64) {
+        for k in 0..self.knots.len() {
+            let moved = instant(self.knots[k].at);
+            let after_previous = k == 0 || self.knots[k - 1].at < moved;
+            let before_next = k + 1 == self.knots.len() || moved < self.knots[k + 1].at;
+            if after_previous && before_next {
+                self.knots[k].at = moved;
+            }
+        }
     }
 
     /// Whether the signal is 0 everywhere.
@@ -281,6 +327,38 @@ fn element_slope(element: &ProfileElement, s: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+
+    fn steps_at(times: &[f64]) -> Signal {
+        Signal::from_knots(
+            times.iter().map(|&at| Knot { at, before: 0.0, after: 0.01, slope_after: 0.0 }).collect(),
+        )
+    }
+
+    #[test]
+    fn breakpoints_of_two_wheels_within_rounding_become_one_instant() {
+        // 11R reaches s = 1.8 and 12L s = 0 "at 2.8 s", computed as
+        // 1.8 + 6.6 − 5.6 = 2.8000000000000007 and 0 + 6.6 − 3.8 = 2.8.
+        let (late, early) = (1.8 - -6.6 - 5.6, 0.0 - -6.6 - 3.8);
+        assert!(late > early && late - early < 1e-15);
+        let mut signals = vec![steps_at(&[1.0, late]), steps_at(&[early, 5.0]), steps_at(&[2.8 + 1e-9])];
+        merge_simultaneous(&mut signals);
+        assert_eq!(signals[0].knots()[1].at, early);
+        assert_eq!(signals[1].knots()[0].at, early);
+        // 10⁻⁹ s apart is two instants; other knots do not move.
+        assert_eq!(signals[2].knots()[0].at, 2.8 + 1e-9);
+        assert_eq!((signals[0].knots()[0].at, signals[1].knots()[1].at), (1.0, 5.0));
+    }
+
+    #[test]
+    fn a_signal_keeps_its_own_knots_apart() {
+        // Two knots of one signal within the tolerance stay two: merging
+        // them would leave the signal's knots out of order.
+        let mut signals = vec![steps_at(&[3.0, 3.0 + 1e-14])];
+        merge_simultaneous(&mut signals);
+        let knots = signals[0].knots();
+        assert!(knots[0].at < knots[1].at);
+    }
+
     use super::*;
 
     fn wedge(start: f64, length: f64, height: f64) -> ProfileElement {

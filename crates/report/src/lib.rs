@@ -69,5 +69,5 @@ pub use symbolic::{
 };
 pub use verify::{
     ChannelCheck, ConvergeLevel, ConvergeReport, ConvergeRequest, DEFAULT_RK45_TOLERANCE, EventsReport,
-    MAX_SAMPLES, StatisticsReport, Stepper, VerifyReport, VerifyRequest,
+    MAX_NEWMARK_STEPS, MAX_SAMPLES, StatisticsReport, Stepper, VerifyReport, VerifyRequest,
 };

@@ -337,6 +337,10 @@ impl VerifyReport {
     }
 }
 
+/// The most Newmark steps `converge` takes over all its levels, estimated
+/// before it starts (10⁸: about a minute on the 9-DOF wagon).
+pub const MAX_NEWMARK_STEPS: f64 = 1e8;
+
 /// What `converge` is asked.
 #[derive(Clone, Copy, Debug)]
 pub struct ConvergeRequest {
@@ -396,6 +400,23 @@ impl ConvergeReport {
                 format!("--levels {} is out of range", request.levels),
                 Some("give 2 to 12 refinement levels".to_owned()),
             ));
+        }
+        if request.method == Stepper::Newmark {
+            // The work, estimated before any of it is done: the step halves
+            // at each level, so the steps double.
+            let first = request.start.unwrap_or(scenario.step / 5.0);
+            let steps: f64 =
+                (0..request.levels).map(|level| scenario.duration / first * 2f64.powi(level as i32)).sum();
+            if steps.is_nan() || steps > MAX_NEWMARK_STEPS {
+                return Err(ReportError::request(
+                    format!(
+                        "--levels {} from a step of {first:e} s would take {steps:.2e} Newmark steps over the {} s \
+                         record, more than {MAX_NEWMARK_STEPS:e} (about half a microsecond each for the 9-DOF wagon)",
+                        request.levels, scenario.duration
+                    ),
+                    Some("give fewer --levels or a larger --start step".to_owned()),
+                ));
+            }
         }
         let case = Case::new(model, scenario, request.contact)?;
         let (closed, _, _) = case.closed_form()?;
