@@ -442,6 +442,19 @@ impl<'a> Checker<'a> {
         }
     }
 
+    /// A coordinate: as [`Checker::quantity`], but a finite literal below
+    /// the smallest magnitude is taken as written: a generated file's
+    /// −5.55·10⁻¹⁷ m is zero with rounding, and a coordinate that small
+    /// multiplies nothing into overflow or underflow that matters.
+    fn coordinate(&mut self, path: &[Seg], num: &Num, what: impl FnOnce() -> String) -> Quantity {
+        match num {
+            Num::Value(value) if value.is_finite() && value.abs() < SMALLEST_MAGNITUDE => {
+                Quantity::literal(*value)
+            }
+            _ => self.quantity(path, num, what),
+        }
+    }
+
     fn quantity(&mut self, path: &[Seg], num: &Num, what: impl FnOnce() -> String) -> Quantity {
         match num {
             Num::Value(value) => Quantity::literal(self.finite(path, *value, what)),
@@ -585,7 +598,7 @@ impl<'a> Checker<'a> {
         let mut at = |index: usize, num: &Num, axis: &str| {
             let mut path = path.to_vec();
             path.push(Seg::Index(index));
-            self.quantity(&path, num, || what(axis))
+            self.coordinate(&path, num, || what(axis))
         };
         [at(0, &point.0, "x"), at(1, &point.1, "y"), at(2, &point.2, "z")]
     }
@@ -594,7 +607,7 @@ impl<'a> Checker<'a> {
         let mut at = |index: usize, num: &Num, axis: &str| {
             let mut path = path.to_vec();
             path.push(Seg::Index(index));
-            self.quantity(&path, num, || what(axis))
+            self.coordinate(&path, num, || what(axis))
         };
         [at(0, &point.0, "x"), at(1, &point.1, "y")]
     }
