@@ -33,12 +33,14 @@ pub enum AssemblyError {
         largest: f64,
     },
     /// No motion is free (every scaled eigenvalue of the stiffness matrix
-    /// is above rounding), yet its Cholesky factorisation failed: the
-    /// matrix as a whole is too ill-conditioned to solve, and no body is
-    /// to blame.
+    /// is above rounding), but the smallest is so small against the largest
+    /// (stiffnesses about 10¹² apart, or a spring almost where another
+    /// acts) that a solve would keep only a few digits, or its Cholesky
+    /// factorisation failed: the matrix as a whole is too ill-conditioned,
+    /// and no body is to blame.
     #[error(
-        "the stiffness matrix is too ill-conditioned to solve: its Cholesky factorisation failed \
-         (scaled eigenvalues from {smallest:.2e} to {largest:.2e})"
+        "the stiffness matrix is too ill-conditioned to solve accurately: its scaled eigenvalues run \
+         from {smallest:.2e} to {largest:.2e}, a ratio beyond what a double resolves with digits to spare"
     )]
     IllConditionedStiffness {
         /// The smallest eigenvalue of the Jacobi-scaled stiffness matrix.

@@ -32,6 +32,11 @@ pub struct StaticEquilibrium {
     pub condition: f64,
 }
 
+/// A scaled eigenvalue within this many `n·ε·λ_max` of zero is zero: the
+/// solver's own rounding (a motion no spring resists comes out near
+/// `n·ε·λ_max`).
+const SINGULAR_FACTOR: f64 = 10.0;
+
 /// Solves `K q = g` and reports every link's deflection and force.
 ///
 /// Fails with [`AssemblyError::UnheldDof`] when a DOF has no stiffness,
@@ -58,7 +63,15 @@ pub fn static_equilibrium(model: &Model, system: &System) -> Result<StaticEquili
     let smallest = values[0];
     let largest = values[n - 1];
     // The Jacobi-scaled stiffness is singular when its smallest eigenvalue
-    // is rounding of the largest.
+    // is rounding of the largest: a motion that deflects no spring. Between
+    // that and the noise floor the motion is held, but by a stiffness so
+    // small against the rest (a ratio near 10¹²) that a solve would lose
+    // all but a few digits: refused as what it is, ill-conditioned.
+    if smallest > SINGULAR_FACTOR * n as f64 * f64::EPSILON * largest
+        && smallest <= crate::noise::eigen_noise_floor(n, largest)
+    {
+        return Err(AssemblyError::IllConditionedStiffness { smallest, largest });
+    }
     if smallest <= crate::noise::eigen_noise_floor(n, largest) {
         let vectors = eigen.U();
         // The free motion in physical units, largest components first.

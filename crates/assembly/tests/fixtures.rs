@@ -299,3 +299,33 @@ fn the_links_between_bodies_plus_every_rail_link_make_k_and_b() {
         }
     }
 }
+
+#[test]
+fn a_stiffness_ratio_near_the_limit_of_a_double_is_refused_as_ill_conditioned() {
+    // A 400 kg body on a 1 kN/m spring carrying a 1 kg body on a 10¹⁵ N/m
+    // one: every motion is held (the pair moves on the soft spring), but
+    // the scaled eigenvalues are 10¹² apart. It was refused as a motion
+    // that "deflects no spring", which is false; the true reason is the
+    // conditioning. A motion that does deflect no spring is still named.
+    let text = |hard: &str| {
+        format!(
+            "Model(name: \"ratio\", bodies: [\
+             Body(name: \"a\", dofs: [Bounce], mass: 400.0, centre_of_mass: (0.0, 0.0, 0.0)),\
+             Body(name: \"b\", dofs: [Bounce], mass: 1.0, centre_of_mass: (0.0, 0.0, 0.0))], links: [\
+             Link(name: \"soft\", at: (0.0, 0.0), upper: \"a\", lower: Rail(Left), stiffness: 1000.0),\
+             Link(name: \"hard\", at: (0.0, 0.0), upper: \"b\", lower: Body(\"a\"), stiffness: {hard})])"
+        )
+    };
+    let model = Model::from_ron("ratio.ron", &text("1e15")).expect("valid").0;
+    let error = static_equilibrium(&model, &System::new(&model)).expect_err("refused");
+    assert!(matches!(error, railmodal_assembly::AssemblyError::IllConditionedStiffness { .. }), "{error}");
+    // 10⁹ apart is solved.
+    let model = Model::from_ron("ratio.ron", &text("1e12")).expect("valid").0;
+    let statics = static_equilibrium(&model, &System::new(&model)).expect("solved");
+    let expected = -401.0 * model.gravity / 1000.0;
+    assert!(
+        (statics.displacement[0] - expected).abs() <= 1e-6 * expected.abs(),
+        "{:?}",
+        statics.displacement
+    );
+}
