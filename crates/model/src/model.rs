@@ -333,6 +333,45 @@ fn key_before(text: &str, start: usize) -> Option<String> {
     (!key.is_empty()).then_some(key)
 }
 
+/// What is wrong with the inertia `props` of body `name` for its DOFs
+/// (`whose`: "with its loads", or "its own, without its loads"): Jx where it
+/// rolls and Jy where it pitches must be positive, and Jx·Jy above Dxy²
+/// where it does both. The one rule for a file's bodies and a sweep's.
+pub(crate) fn inertia_problems(
+    name: &str,
+    dofs: DofSet,
+    props: &MassProperties,
+    whose: &str,
+) -> Vec<Problem> {
+    let mut problems = Vec::new();
+    let (jx, jy, dxy) = (props.jx, props.jy, props.dxy);
+    if dofs.roll && jx.is_finite() && jx <= 0.0 {
+        problems.push(Problem::NotPositive {
+            what: format!("Jx of body `{name}` ({whose}; it rolls)"),
+            value: jx,
+            unit: " kg·m²",
+        });
+    }
+    if dofs.pitch && jy.is_finite() && jy <= 0.0 {
+        problems.push(Problem::NotPositive {
+            what: format!("Jy of body `{name}` ({whose}; it pitches)"),
+            value: jy,
+            unit: " kg·m²",
+        });
+    }
+    if dofs.roll && dofs.pitch && jx > 0.0 && jy > 0.0 && jx * jy <= dxy * dxy {
+        problems.push(Problem::InertiaNotPositiveDefinite {
+            body: name.to_owned(),
+            jx,
+            jy,
+            dxy,
+            product: jx * jy,
+            dxy_squared: dxy * dxy,
+        });
+    }
+    problems
+}
+
 /// Collects the problems of one file, each with its location.
 pub(crate) struct Checker<'a> {
     file: &'a str,
@@ -688,9 +727,14 @@ impl<'a> Checker<'a> {
                 jy: base.jy.value,
                 dxy: base.dxy.value,
             }];
+            // The base's own inertia must be physical too: loads can make
+            // an impossible base (Dxy² > Jx·Jy) look positive definite.
+            if !loads.is_empty() {
+                self.inertia(&here("inertia"), name, dofs, &parts[0], "its own, without its loads");
+            }
             parts.extend(loads.iter().map(Load::mass_properties));
             let combined = MassProperties::combine(&parts);
-            self.inertia(&here("inertia"), name, dofs, &combined);
+            self.inertia(&here("inertia"), name, dofs, &combined, "with its loads");
             combined
         } else {
             MassProperties {
@@ -705,36 +749,11 @@ impl<'a> Checker<'a> {
         Body { name: name.clone(), dofs, base, loads, mass_properties }
     }
 
-    fn inertia(&mut self, path: &Path, name: &str, dofs: DofSet, combined: &MassProperties) {
-        if dofs.roll {
-            self.positive(
-                path,
-                combined.jx,
-                || format!("Jx of body `{name}` (with its loads; it rolls)"),
-                " kg·m²",
-            );
-        }
-        if dofs.pitch {
-            self.positive(
-                path,
-                combined.jy,
-                || format!("Jy of body `{name}` (with its loads; it pitches)"),
-                " kg·m²",
-            );
-        }
-        let (jx, jy, dxy) = (combined.jx, combined.jy, combined.dxy);
-        if dofs.roll && dofs.pitch && jx > 0.0 && jy > 0.0 && jx * jy <= dxy * dxy {
-            self.error(
-                path,
-                Problem::InertiaNotPositiveDefinite {
-                    body: name.to_owned(),
-                    jx,
-                    jy,
-                    dxy,
-                    product: jx * jy,
-                    dxy_squared: dxy * dxy,
-                },
-            );
+    /// Checks the inertia `combined` of body `name` (`whose`: "with its
+    /// loads", or the base's own) for the DOFs it has.
+    fn inertia(&mut self, path: &Path, name: &str, dofs: DofSet, combined: &MassProperties, whose: &str) {
+        for problem in inertia_problems(name, dofs, combined, whose) {
+            self.error(path, problem);
         }
     }
 

@@ -123,34 +123,16 @@ fn check_body(body: &mut Body) -> Result<(), Problem> {
         jy: base.jy.value,
         dxy: base.dxy.value,
     }];
+    let base_problems = if body.loads.is_empty() {
+        Vec::new()
+    } else {
+        crate::model::inertia_problems(name, body.dofs, &parts[0], "its own, without its loads")
+    };
     parts.extend(body.loads.iter().map(Load::mass_properties));
     let combined = MassProperties::combine(&parts);
-    let with_loads =
-        |axis: &str, needed: &str| format!("{axis} of body `{name}` (with its loads; it {needed})");
-    if body.dofs.roll && combined.jx <= 0.0 {
-        return Err(Problem::NotPositive {
-            what: with_loads("Jx", "rolls"),
-            value: combined.jx,
-            unit: " kg·m²",
-        });
-    }
-    if body.dofs.pitch && combined.jy <= 0.0 {
-        return Err(Problem::NotPositive {
-            what: with_loads("Jy", "pitches"),
-            value: combined.jy,
-            unit: " kg·m²",
-        });
-    }
-    let (jx, jy, dxy) = (combined.jx, combined.jy, combined.dxy);
-    if body.dofs.roll && body.dofs.pitch && jx * jy <= dxy * dxy {
-        return Err(Problem::InertiaNotPositiveDefinite {
-            body: name.clone(),
-            jx,
-            jy,
-            dxy,
-            product: jx * jy,
-            dxy_squared: dxy * dxy,
-        });
+    let problems = crate::model::inertia_problems(name, body.dofs, &combined, "with its loads");
+    if let Some(problem) = base_problems.into_iter().chain(problems).next() {
+        return Err(problem);
     }
     body.mass_properties = combined;
     Ok(())
@@ -257,9 +239,10 @@ mod tests {
                 assert_eq!(body, "plate");
                 assert!(product <= dxy_squared, "{product} > {dxy_squared}");
                 assert_eq!((product, dxy_squared), (jx * jy, dxy * dxy));
-                // About the combined centre of mass, the load at (0.5, 0.2)
-                // adds the reduced mass (5·10/15 kg) times Δx·Δy to the 50.
-                assert!((dxy - (50.0 + 5.0 * 10.0 / 15.0 * 0.5 * 0.2)).abs() < 1e-12, "{dxy}");
+                // The base alone is judged first: its own Dxy of 50 is
+                // impossible, whatever the load at (0.5, 0.2) adds to the
+                // combination.
+                assert_eq!(dxy, 50.0);
             }
             other => panic!("{other:?}"),
         }
