@@ -12,9 +12,12 @@ bench:
 fmt:
     cargo fmt --all
 
-# A long run of the file-mangling property tests (CI runs a bounded number).
+# Long runs of the property tests against hostile input (CI runs a bounded number):
+# mangled model and scenario files; outputs onto links, loops, devices and
+# directories; names and file names holding control characters.
 fuzz:
     PROPTEST_CASES=20000 cargo test --release --test integration mangled
+    PROPTEST_CASES=2000 cargo test --release --test integration hostile
 
 doc:
     RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps

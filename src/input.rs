@@ -34,14 +34,14 @@ impl Failure {
     pub(crate) fn render(&self) -> String {
         match self {
             Failure::Read { path, error } => {
-                format!("error: cannot read `{}`: {}\n", path.display(), io_reason(error))
+                format!("error: cannot read `{}`: {}\n", shown(path), io_reason(error))
             }
             Failure::Invalid { text, errors } => diagnostic::model_errors(errors, text),
             Failure::InvalidFiles { sources, errors } => diagnostic::model_errors_in(errors, sources),
             Failure::Report { file, text, error } => diagnostic::report_error(file, text, error),
             Failure::Write { path, reason } => format!(
                 "error: cannot write `{}`: {reason}\n  = help: name a file in an existing, writable directory\n",
-                path.display()
+                shown(path)
             ),
             Failure::Output { reason } => format!("error: cannot write the output: {reason}\n"),
             Failure::Argument { message, help } => match help {
@@ -50,6 +50,12 @@ impl Failure {
             },
         }
     }
+}
+
+/// A path as a message shows it: on one line, its control characters
+/// visible (a file may be named `a⏎b` or hold an escape sequence).
+pub(crate) fn shown(path: &Path) -> String {
+    diagnostic::visible_line(&path.display().to_string()).into_owned()
 }
 
 /// A fault of the request found before any file is read (only

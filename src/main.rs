@@ -34,7 +34,20 @@ fn main() -> ExitCode {
     // The matrices here are tiny: threads cost more than they give.
     faer::set_global_parallelism(faer::Par::Seq);
 
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // Help and version go to standard output as clap prints them; a
+        // usage error quotes the argument, so it goes through `to_stderr`,
+        // which shows its control characters.
+        Err(error) if error.use_stderr() => {
+            output::to_stderr(&error.render().to_string());
+            return ExitCode::from(BAD_INPUT);
+        }
+        Err(error) => {
+            let _ = error.print();
+            return ExitCode::SUCCESS;
+        }
+    };
     let result = match &cli.command {
         Command::Check(args) => commands::check::run(args).map(Outcome::from),
         Command::Template(args) => Ok(Outcome::from(commands::template::run(args))),

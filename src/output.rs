@@ -37,7 +37,13 @@ impl From<String> for Outcome {
 /// Writes to standard error, whatever it is: a closed or full standard
 /// error (`2>/dev/full`) loses the text but must not abort the run, as
 /// `eprint!` would (it panics, and the panic hook's own `eprint!` aborts).
+/// Control characters other than line breaks and tabs are made visible
+/// ([`diagnostic::visible`]): whatever a message quotes (a path, an
+/// argument, a line of a file) cannot drive the terminal.
+///
+/// [`diagnostic::visible`]: railmodal_report::diagnostic::visible
 pub(crate) fn to_stderr(text: &str) {
+    let text = railmodal_report::diagnostic::visible(text);
     let mut stderr = std::io::stderr().lock();
     let _ = stderr.write_all(text.as_bytes()).and_then(|()| stderr.flush());
 }
@@ -49,15 +55,18 @@ pub(crate) fn stdout_failure(error: &std::io::Error) -> Option<Failure> {
 }
 
 /// Fails early, before any computation, if `path` cannot be the name of a
-/// new or replaced file: its directory is missing, or it is a directory.
+/// new or replaced file: it is a directory, a loop of symbolic links, or
+/// the directory of the file it finally names (through its links) is
+/// missing.
 pub(crate) fn check_destination(path: &Path) -> Result<(), Failure> {
     let failure = |reason: &str| Failure::Write { path: path.to_owned(), reason: reason.to_owned() };
     if path.file_name().is_none() || path.is_dir() {
         return Err(failure("it is a directory, not a file name"));
     }
-    let directory = directory_of(path);
+    let target = resolved(path).map_err(failure)?;
+    let directory = directory_of(&target);
     if !directory.is_dir() {
-        return Err(failure(&format!("the directory `{}` does not exist", directory.display())));
+        return Err(failure(&format!("the directory `{}` does not exist", crate::input::shown(directory))));
     }
     Ok(())
 }
@@ -179,7 +188,8 @@ impl Staged {
     pub(crate) fn create(path: &Path) -> Result<Self, Failure> {
         let failure =
             |error: std::io::Error| Failure::Write { path: path.to_owned(), reason: io_reason(&error) };
-        let target = resolved(path);
+        let target = resolved(path)
+            .map_err(|reason| Failure::Write { path: path.to_owned(), reason: reason.to_owned() })?;
         let metadata = std::fs::metadata(&target).ok();
         if let Some(metadata) = &metadata
             && !metadata.is_file()
@@ -318,21 +328,22 @@ pub(crate) fn write_all_or_none(files: &[(PathBuf, Vec<u8>)], mut ready: Vec<Rea
 
 /// The file a path finally names: symbolic links followed (a dangling
 /// link's target, relative to the link's directory), so that a write
-/// replaces the target and keeps the link.
-fn resolved(path: &Path) -> PathBuf {
+/// replaces the target and keeps the link. `Err` for a loop of links (or a
+/// chain longer than the 40 links Linux follows), which names no file: the
+/// write is refused rather than replacing one of the links.
+fn resolved(path: &Path) -> Result<PathBuf, &'static str> {
     let mut current = path.to_owned();
-    // A cycle of links ends the walk; the rename then fails with its reason.
     for _ in 0..40 {
         match std::fs::symlink_metadata(&current) {
             Ok(metadata) if metadata.file_type().is_symlink() => match std::fs::read_link(&current) {
                 Ok(target) if target.is_absolute() => current = target,
                 Ok(target) => current = directory_of(&current).join(target),
-                Err(_) => break,
+                Err(_) => return Ok(current),
             },
-            _ => break,
+            _ => return Ok(current),
         }
     }
-    current
+    Err("it is a loop of symbolic links (or a chain of more than 40), which names no file")
 }
 
 #[cfg(test)]
@@ -403,6 +414,29 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&target).expect("read"), "new");
         let mode = std::fs::metadata(&target).expect("target").permissions().mode() & 0o777;
         assert_eq!(mode, 0o600);
+        std::fs::remove_dir_all(&directory).expect("clean up");
+    }
+
+    /// Regression: `--output` onto a loop of links (`a → b → a`) renamed a
+    /// file over one of them, breaking the loop; a link into a missing
+    /// directory was found out only after the work. Both are refused by the
+    /// early check, and nothing is changed.
+    #[cfg(unix)]
+    #[test]
+    fn a_loop_of_links_and_a_link_into_nowhere_are_refused_before_the_work() {
+        let directory = std::env::temp_dir().join(format!("railmodal-loop-{}", std::process::id()));
+        std::fs::create_dir_all(&directory).expect("directory");
+        let (a, b) = (directory.join("a.csv"), directory.join("b.csv"));
+        std::os::unix::fs::symlink("b.csv", &a).expect("symlink");
+        std::os::unix::fs::symlink("a.csv", &b).expect("symlink");
+        let Err(Failure::Write { reason, .. }) = check_destination(&a) else { panic!("accepted a loop") };
+        assert!(reason.contains("loop of symbolic links"), "{reason}");
+        assert!(write_atomically(&a, b"new").is_err());
+        assert!(std::fs::symlink_metadata(&a).expect("a").file_type().is_symlink());
+        let nowhere = directory.join("nowhere.csv");
+        std::os::unix::fs::symlink("missing/file.csv", &nowhere).expect("symlink");
+        let Err(Failure::Write { reason, .. }) = check_destination(&nowhere) else { panic!("accepted") };
+        assert!(reason.contains("does not exist"), "{reason}");
         std::fs::remove_dir_all(&directory).expect("clean up");
     }
 

@@ -29,7 +29,12 @@ fn quantity(q: &CheckQuantity) -> String {
 
 fn text(file: &str, report: &CheckReport) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "{file}: model `{}` is valid", report.model);
+    let _ = writeln!(
+        out,
+        "{}: model `{}` is valid",
+        railmodal_report::diagnostic::visible_line(file),
+        report.model
+    );
     let _ = writeln!(out, "\n{} DOFs: {}", report.dofs.len(), report.dofs.join(", "));
 
     let _ = writeln!(out, "\nBodies, with their loads combined (centre of mass and inertia about it):");

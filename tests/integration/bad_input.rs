@@ -137,6 +137,12 @@ const MODEL_CASES: &[Case] = &[
         "the model's name holds the control character U+001B",
     ),
     case(
+        "a model name with a right-to-left override",
+        r#"name: "test bench""#,
+        r#"name: "test \u{202e}hcneb""#,
+        "the model's name holds the control character U+202E",
+    ),
+    case(
         "a sensor named t",
         r#"Point(name: "corner""#,
         r#"Point(name: "t""#,

@@ -608,3 +608,27 @@ fn a_sweep_that_breaks_half_way_prints_no_row() {
     assert_eq!(railmodal(with_file).status, Some(2));
     assert_eq!(std::fs::read_to_string(&path).expect("read"), "an earlier table");
 }
+
+/// Regression: an argument clap refused (`--outputs` given a terminal
+/// escape, an unknown flag) was quoted raw by clap's own printer, and a
+/// model whose line held a raw ESC had it echoed under the message: the
+/// terminal obeyed them. Every message now shows them (`␛`), with status 2.
+#[test]
+fn escapes_in_arguments_and_files_are_shown_not_obeyed() {
+    let raw = |text: &str| text.chars().any(|c| c.is_control() && c != '\n' && c != '\t');
+    let flag = crate::support::railmodal(["modes", "--\u{1b}[2J"]);
+    assert_eq!(flag.status, Some(2));
+    assert!(flag.stderr.contains("'--␛[2J'") && !raw(&flag.stderr), "{:?}", flag.stderr);
+    let value = crate::support::railmodal(["respond", "m.ron", "s.ron", "--contact", "\u{1b}]0;x\u{7}"]);
+    assert_eq!(value.status, Some(2));
+    assert!(value.stderr.contains("␛]0;x␇") && !raw(&value.stderr), "{:?}", value.stderr);
+    let text = std::fs::read_to_string(crate::support::model_fixture("quarter")).expect("fixture");
+    let model = crate::support::write_temp("escape", &text.replace("quarter model", "a\u{1b}[2Jb"));
+    let file = crate::support::railmodal(["check", model.to_str().expect("UTF-8")]);
+    assert_eq!(file.status, Some(2));
+    assert!(file.stderr.contains("name: \"a␛[2Jb\"") && !raw(&file.stderr), "{:?}", file.stderr);
+    // Help still goes to standard output, with status 0.
+    let help = crate::support::railmodal(["--help"]);
+    assert_eq!(help.status, Some(0));
+    assert!(help.stdout.contains("Usage:"), "{:?}", help);
+}

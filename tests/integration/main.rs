@@ -7,6 +7,7 @@ mod cross_checks;
 mod docs;
 mod fixtures;
 mod frf;
+mod hostile;
 mod limits;
 mod measured;
 mod plots;

@@ -57,6 +57,15 @@ impl NameKind {
     }
 }
 
+/// A character that text must not carry into a terminal, a heading or a
+/// LaTeX comment: a control character (a line break, a tab, an escape) or a
+/// bidirectional control (U+202A–U+202E, U+2066–U+2069), which makes a
+/// terminal or an editor show the text after it reordered. Free-text names
+/// refuse them; diagnostics show them visibly.
+pub fn is_hidden_control(c: char) -> bool {
+    c.is_control() || matches!(c, '\u{202A}'..='\u{202E}' | '\u{2066}'..='\u{2069}')
+}
+
 impl fmt::Display for NameKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.as_str())
@@ -177,7 +186,9 @@ pub enum Problem {
         /// What already has it.
         other: NameKind,
     },
-    /// A free-text name holding a control character.
+    /// A free-text name holding a control character, or a bidirectional
+    /// control (U+202A–U+202E, U+2066–U+2069), which reorders the text
+    /// shown after it.
     #[error("{what} holds the control character U+{code:04X}")]
     ControlCharacter {
         /// Whose name.

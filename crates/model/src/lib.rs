@@ -29,7 +29,7 @@ mod scenario;
 mod signal;
 mod sweep;
 
-pub use error::{Location, ModelError, ModelErrors, NameKind, Problem, Warning};
+pub use error::{Location, ModelError, ModelErrors, NameKind, Problem, Warning, is_hidden_control};
 pub use file::{
     BodyFile, DofKind, InertiaFile, LinkFile, LoadFile, LowerFile, ModelFile, Parameters, ProfileElement,
     Rail, ScenarioFile, SensorFile, TrackFile, to_ron,

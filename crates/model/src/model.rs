@@ -537,9 +537,10 @@ impl<'a> Checker<'a> {
     /// A free-text name (a model's or scenario's `name`) goes into table
     /// headings, LaTeX comments and terminals: no control characters (a
     /// newline would end a LaTeX comment, an escape sequence would drive
-    /// the terminal).
+    /// the terminal) and no bidirectional controls (which make a terminal
+    /// or an editor show the text after them reordered).
     pub(crate) fn free_text(&mut self, path: &[Seg], what: &'static str, text: &str) {
-        if let Some(character) = text.chars().find(|c| c.is_control()) {
+        if let Some(character) = text.chars().find(|&c| crate::is_hidden_control(c)) {
             self.error(path, Problem::ControlCharacter { what, code: u32::from(character) });
         }
     }

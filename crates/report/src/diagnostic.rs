@@ -5,6 +5,7 @@
 //! what would be right. No colours, so that the text is the same in a
 //! terminal, a log and a test.
 
+use std::borrow::Cow;
 use std::fmt::Write as _;
 
 use railmodal_assembly::AssemblyError;
@@ -19,7 +20,43 @@ use crate::ReportError;
 const SHOWN: usize = 120;
 const SHOWN_BEFORE: usize = 40;
 
-/// One located message about `text` (the file's contents).
+/// `text` as it may be shown on a terminal: every control character
+/// except the line break and the tab made visible, so that a name or a
+/// file's line holding an escape sequence (ESC `[2J`), a carriage return or
+/// a bell is printed as what it is instead of driving the terminal.
+/// C0 controls and DEL become their Unicode control pictures (ESC is `␛`),
+/// C1 controls and the bidirectional overrides (which reorder what
+/// follows them, "Trojan source") `�`; each stays one character wide, so an
+/// underline below a shown line keeps its column.
+pub fn visible(text: &str) -> Cow<'_, str> {
+    shown_with(text, &['\n', '\t'])
+}
+
+/// [`visible`] for text that must stay on one line (a file name in a
+/// `-->` line, a path in a message): line breaks are made visible too.
+pub fn visible_line(text: &str) -> Cow<'_, str> {
+    shown_with(text, &['\t'])
+}
+
+fn shown_with<'a>(text: &'a str, kept: &[char]) -> Cow<'a, str> {
+    let hidden = |c: char| !kept.contains(&c) && railmodal_model::is_hidden_control(c);
+    if !text.chars().any(hidden) {
+        return Cow::Borrowed(text);
+    }
+    Cow::Owned(
+        text.chars()
+            .map(|c| match c {
+                c if !hidden(c) => c,
+                '\0'..='\u{1F}' => char::from_u32(0x2400 + u32::from(c)).unwrap_or('\u{FFFD}'),
+                '\u{7F}' => '\u{2421}',
+                _ => '\u{FFFD}',
+            })
+            .collect(),
+    )
+}
+
+/// One located message about `text` (the file's contents). Every part is
+/// shown [`visible`]: the file's own line may hold anything.
 pub fn located(
     severity: &str,
     message: &str,
@@ -29,10 +66,10 @@ pub fn located(
     help: Option<&str>,
 ) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "{severity}: {message}");
+    let _ = writeln!(out, "{severity}: {}", visible(message));
     let line_number = location.line.to_string();
     let gutter = " ".repeat(line_number.len());
-    let _ = writeln!(out, "{gutter}--> {file}:{}:{}", location.line, location.column);
+    let _ = writeln!(out, "{gutter}--> {}:{}:{}", visible_line(file), location.line, location.column);
     if let Some(line) = text.lines().nth(location.line.saturating_sub(1)) {
         let line = line.trim_end_matches('\r');
         // Underline the span's part on this line, at least one column (a
@@ -54,7 +91,7 @@ pub fn located(
         };
         let byte = |chars: usize| line.char_indices().nth(chars).map_or(line.len(), |(index, _)| index);
         let (cut_before, cut_after) = (from > 0, to < length);
-        let shown = &line[byte(from)..byte(to)];
+        let shown = visible(&line[byte(from)..byte(to)]);
         let _ = writeln!(out, "{gutter} |");
         let _ = writeln!(
             out,
@@ -74,7 +111,7 @@ pub fn located(
         let _ = writeln!(out, "{gutter} | {indent}{}", "^".repeat(width));
     }
     if let Some(help) = help {
-        let _ = writeln!(out, "{gutter} = help: {help}");
+        let _ = writeln!(out, "{gutter} = help: {}", visible(help));
     }
     out
 }
@@ -107,7 +144,7 @@ pub fn model_errors_in(errors: &ModelErrors, sources: &[(String, String)]) -> St
         out.push_str(&model_error(error, text_of(&error.file)));
         out.push('\n');
     }
-    let file = sources.first().map_or("", |(name, _)| name.as_str());
+    let file = visible_line(sources.first().map_or("", |(name, _)| name.as_str()));
     let count = errors.0.len();
     let _ =
         writeln!(out, "error: `{file}` is not valid: {count} problem{}", if count == 1 { "" } else { "s" });
@@ -126,6 +163,7 @@ pub fn model_errors(errors: &ModelErrors, text: &str) -> String {
 /// the command line prints it: an assembly failure about one body is
 /// located at that body; each kind of refusal says what would help.
 pub fn report_error(file: &str, text: &str, error: &ReportError) -> String {
+    let file = &*visible_line(file);
     match error {
         ReportError::Assembly(error) => {
             let help = match error {
@@ -245,6 +283,30 @@ mod tests {
         // A short line is shown whole.
         let out = located("error", "x", "f", &Location::from_span("ab -5.0\n", 3..7), "ab -5.0\n", None);
         assert!(out.contains("1 | ab -5.0\n  |    ^^^^\n"), "{out}");
+    }
+
+    /// Regression: a file whose line held a raw ESC `[2J` had it echoed
+    /// under the message, clearing the user's terminal.
+    #[test]
+    fn control_characters_are_shown_not_obeyed() {
+        assert_eq!(visible("a\u{1b}[2Jb\n\tc\u{7}\u{7f}"), "a␛[2Jb\n\tc␇␡");
+        assert_eq!(visible("\u{9b}x\u{202e}y\u{2066}"), "\u{FFFD}x\u{FFFD}y\u{FFFD}");
+        assert_eq!(visible_line("a\nb\rc\td"), "a␊b␍c\td");
+        assert!(matches!(visible("plain ψ text"), Cow::Borrowed(_)));
+        let text = "name: \"a\u{1b}[2Jb\",\n";
+        let start = text.find('"').expect("quote");
+        let out = located(
+            "error",
+            "bad \u{1b}]0;title\u{7}",
+            "m\u{1b}.ron",
+            &Location::from_span(text, start..start + 9),
+            text,
+            None,
+        );
+        assert!(!out.chars().any(|c| c.is_control() && c != '\n'), "{out:?}");
+        // One character for one: the underline keeps its column.
+        assert!(out.contains("1 | name: \"a␛[2Jb\",\n  |       ^^^^^^^^^\n"), "{out}");
+        assert!(out.contains("--> m␛.ron:1:7"), "{out}");
     }
 
     #[test]
