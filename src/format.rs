@@ -11,20 +11,18 @@ pub(crate) fn significant(value: f64, digits: usize) -> String {
     if !value.is_finite() {
         return value.to_string();
     }
-    let exponent = value.abs().log10().floor() as i32;
+    // The exponent after rounding to `digits` (9.99996 to 4 digits is
+    // 1.000e1, 999 999.7 to 5 is 1.0000e6): it decides fixed or
+    // scientific and the decimals, so that rounding up across a power of
+    // ten neither gains a digit ("10.0000" for "10.000") nor leaves the
+    // fixed range unnoticed ("1000000").
+    let scientific = format!("{value:.*e}", digits.saturating_sub(1));
+    let exponent: i32 = scientific.rsplit('e').next().and_then(|e| e.parse().ok()).unwrap_or(0);
     if (-3..6).contains(&exponent) {
         let decimals = (digits as i32 - 1 - exponent).max(0) as usize;
-        let text = format!("{value:.decimals$}");
-        // Rounding up across a power of ten (9.99996 to "10.0000") gains a
-        // digit: keep `digits` significant, as for 10.00002 ("10.000").
-        let shown = text.chars().filter(char::is_ascii_digit).skip_while(|&c| c == '0').count();
-        if decimals > 0 && shown > digits {
-            let decimals = decimals - 1;
-            return format!("{value:.decimals$}");
-        }
-        text
+        format!("{value:.decimals$}")
     } else {
-        format!("{value:.*e}", digits.saturating_sub(1))
+        scientific
     }
 }
 
@@ -363,6 +361,12 @@ mod tests {
         assert_eq!(significant(1.2e6, 3), "1.20e6");
         assert_eq!(significant(3.0e-5, 2), "3.0e-5");
         assert_eq!(significant(0.0, 5), "0");
+        // Rounding up across a power of ten keeps the digits and the range.
+        assert_eq!(significant(9.99996, 5), "10.000");
+        assert_eq!(significant(10.00002, 5), "10.000");
+        assert_eq!(significant(0.00099996, 3), "0.00100");
+        assert_eq!(significant(999_999.7, 5), "1.0000e6");
+        assert_eq!(significant(99_999.7, 5), "100000");
     }
 
     #[test]

@@ -680,7 +680,7 @@ fn a_mechanism_is_located_at_the_body_that_moves() {
 /// A track that puts a wheel in tension before anything moves (one rail
 /// 0.2 m above the other under a plate that only bounces): the one-sided
 /// response has no static state to start from, and says so with what to do;
-/// the linear model still runs.
+/// the linear model still runs. The message is located at the wheel's link.
 #[test]
 fn a_wheel_in_tension_at_the_start_is_refused_with_help() {
     let model = write_temp(
@@ -700,6 +700,8 @@ fn a_wheel_in_tension_at_the_start_is_refused_with_help() {
         assert_eq!(run.status, Some(2), "{command}: {}", run.stderr);
         assert!(run.stderr.contains("wheel `w2` carries -5.095000e3 N at t = 0 (tension)"), "{}", run.stderr);
         assert!(run.stderr.contains("help: start the run"), "{}", run.stderr);
+        // Located at the wheel's link (line 4 of the model: `name: "w2"`).
+        assert!(run.stderr.contains(&format!("--> {}:4:24", model.display())), "{}", run.stderr);
         assert!(run.stdout.is_empty());
     }
     let linear = railmodal([

@@ -88,3 +88,35 @@ fn a_sweep_held_in_memory_is_refused_beyond_the_value_limit() {
     assert!(run.stderr.contains("CSV to a file or to standard output"), "{}", run.stderr);
     assert!(run.stdout.is_empty());
 }
+
+/// Regression: a shard of a long sweep held in memory (JSON, a plot) made
+/// the list of all the sweep's values first, 800 MB for 10⁸ steps, to
+/// compute 1000 of them. Each value is now made when its step is.
+#[test]
+fn a_shard_of_a_long_sweep_holds_only_its_own_rows() {
+    let run = railmodal_within(
+        SMALL,
+        &[
+            "sweep",
+            &model_fixture("quarter"),
+            "--parameter",
+            "k",
+            "--from",
+            "1000",
+            "--to",
+            "3000",
+            "--steps",
+            "100000000",
+            "--shard",
+            "3/100000",
+            "--format",
+            "json",
+        ],
+    );
+    let value = crate::support::json(&run);
+    let values = value["values"].as_array().expect("values");
+    assert_eq!(values.len(), 1000);
+    // Step 2000 of 10⁸: from + (to − from)·2000/(10⁸ − 1).
+    let expected = 1000.0 + 2000.0 * (2000.0 / 99_999_999.0);
+    assert_eq!(values[0].as_f64(), Some(expected));
+}

@@ -79,6 +79,22 @@ pub fn locate_parameter(text: &str, name: &str) -> Option<Location> {
         .map(|key| Location::from_span(text, key))
 }
 
+/// Where link `name` is defined in the model file's `text`: its `name`
+/// field (`None` if the file has no such link). For errors found after
+/// validation about one link, such as a wheel in tension at the start.
+pub fn locate_link(text: &str, name: &str) -> Option<Location> {
+    let tree = locate::SpanTree::new(text);
+    let links = tree.span(&[locate::Seg::Field("links")]);
+    (0..)
+        .map(|index| {
+            tree.span(&[locate::Seg::Field("links"), locate::Seg::Index(index), locate::Seg::Field("name")])
+        })
+        // Past the last link the path stops at the list itself.
+        .take_while(|span| *span != links)
+        .find(|span| text[span.clone()].trim_matches('"') == name)
+        .map(|span| Location::from_span(text, span))
+}
+
 /// The model file's `text` with the named parameters' values replaced by
 /// `values` (name, value), everything else — comments, layout, the other
 /// numbers — as written; values print as the shortest text that reads back

@@ -216,6 +216,14 @@ pub fn report_error(file: &str, text: &str, error: &ReportError) -> String {
                 }
                 _ => "",
             };
+            // A wheel in tension is located at its link: the model's
+            // loads, or the track under it at the start, put it there.
+            if let DuhamelError::TensileStart { wheel, .. } = error
+                && let Some(location) = railmodal_model::locate_link(text, wheel)
+            {
+                let help = help.trim_start_matches("\n  = help: ");
+                return located("error", &error.to_string(), file, &location, text, Some(help));
+            }
             format!("error: {file}: {error}{help}\n")
         }
         ReportError::Stepper(error) => format!("error: {file}: the numeric stepper failed: {error}\n"),

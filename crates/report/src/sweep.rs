@@ -3,7 +3,7 @@
 
 use std::ops::{ControlFlow, Range};
 
-use railmodal_modal::{SweepError, sweep_until, sweep_value, sweep_values};
+use railmodal_modal::{SweepError, sweep_each, sweep_value};
 use railmodal_model::Model;
 use serde::Serialize;
 
@@ -58,8 +58,11 @@ impl SweepReport {
         assert!(index >= 1 && index <= count, "shard {index}/{count}");
         let slice = (index - 1) * steps / count..index * steps / count;
         held_values(slice.len(), model)?;
-        let values = sweep_values(request.from, request.to, steps);
-        Self::build(model, label, parameter, &values, slice, [index, count], |done| {
+        // Each value computed when its step is: a shard of a long sweep
+        // holds its own rows only, not the whole sweep's values.
+        let (from, to) = (request.from, request.to);
+        let value = |step| sweep_value(from, to, steps, step);
+        Self::build(model, label, parameter, &value, slice, [index, count], |done| {
             progress(done);
             ControlFlow::Continue(())
         })
@@ -85,20 +88,22 @@ impl SweepReport {
                 None,
             ));
         }
-        Self::build(model, label, parameter, values, 0..values.len(), [1, 1], progress)
+        Self::build(model, label, parameter, &|step| values[step], 0..values.len(), [1, 1], progress)
     }
 
     fn build(
         model: &Model,
         label: &str,
         parameter: &str,
-        values: &[f64],
+        value: &dyn Fn(usize) -> f64,
         slice: Range<usize>,
         shard: [usize; 2],
         progress: impl FnMut(usize) -> ControlFlow<()>,
     ) -> Result<Self, ReportError> {
         sweepable(model, label, parameter)?;
-        let rows = sweep_until(model, parameter, values, slice, progress).map_err(ReportError::from)?;
+        let mut rows = Vec::with_capacity(slice.len());
+        sweep_each(model, parameter, value, slice, progress, |row| rows.push(row))
+            .map_err(ReportError::from)?;
         // One curve per mode even for a slice with no steps (a shard beyond
         // the values), so that the shards' headers agree.
         let modes = rows.first().map_or(model.dofs.len(), |row| row.frequencies_hz.len());
