@@ -221,8 +221,9 @@ impl Staged {
         })
     }
 
-    /// Where the bytes go (buffered).
-    pub(crate) fn writer(&mut self) -> &mut impl std::io::Write {
+    /// Where the bytes go (buffered; seekable where the destination is a
+    /// file, for a format written out of order such as `.npz`).
+    pub(crate) fn writer(&mut self) -> &mut (impl std::io::Write + std::io::Seek) {
         &mut self.file
     }
 

@@ -87,15 +87,17 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
             None => Outcome::from(text),
         });
     }
-    // CSV of the grid streams: rows are written block by block as they
-    // are computed, with memory bounded whatever the record's length.
+    // CSV and NPZ of the grid stream: rows are written block by block as
+    // they are computed, with memory bounded whatever the record's length.
     // Instants, extremes, plots and the other formats hold the record.
-    if request.format == RespondFormat::Csv
-        && !request.summary
-        && request.at.is_none()
-        && request.plot.is_none()
-    {
-        return stream_csv(request, &loaded, &scenario, &computation);
+    if !request.summary && request.at.is_none() && request.plot.is_none() {
+        match (request.format, &request.output) {
+            (RespondFormat::Csv, _) => return stream_csv(request, &loaded, &scenario, &computation),
+            (RespondFormat::Npz, Some(path)) => {
+                return stream_npz(request, &loaded, &scenario, &computation, path);
+            }
+            _ => {}
+        }
     }
     let report = RespondReport::new(&loaded.model, &scenario, &computation)
         .map_err(|error| loaded.report_failure(error))?;
@@ -186,6 +188,65 @@ fn stream_csv(
     }
 }
 
+/// Streams the grid's `.npz` into `--output`'s temporary (renamed with
+/// the run's other outputs): laid out before the first row, each block's
+/// slice of every column written at its place ([`crate::npz::NpzWriter`]).
+fn stream_npz(
+    request: &RespondArgs,
+    loaded: &input::LoadedModel,
+    scenario: &railmodal_model::Scenario,
+    computation: &RespondRequest,
+    path: &std::path::Path,
+) -> Result<Outcome, Failure> {
+    let mut staged = output::Staged::create(path)?;
+    let failure = |error: std::io::Error| Failure::Write {
+        path: path.to_owned(),
+        reason: match error.kind() {
+            std::io::ErrorKind::NotSeekable => {
+                "an .npz archive is written out of order: it needs a file, not a pipe".to_owned()
+            }
+            _ => input::io_reason(&error),
+        },
+    };
+    let mut writer = NpzRows { out: Some(staged.writer()), archive: None, channels: Vec::new() };
+    let result = RespondReport::stream(&loaded.model, scenario, computation, &mut writer);
+    let NpzRows { archive, channels, .. } = writer;
+    let summary = result.map_err(|error| match error {
+        StreamError::Report(error) => loaded.report_failure(error),
+        StreamError::Write(error) => failure(error),
+    })?;
+    let metadata = npz_metadata(&channels, None, &summary)?;
+    let archive = archive.expect("the stream writes its header before it ends");
+    archive.finish(&metadata).map_err(failure)?;
+    let stderr = if request.quiet { String::new() } else { summary_text(&summary) };
+    Ok(Outcome { stderr, written: vec![staged.finish()?], ..Outcome::default() })
+}
+
+/// The `.npz` of [`archive`], a block of rows at a time.
+struct NpzRows<W: std::io::Write + std::io::Seek> {
+    /// The destination, until the header lays the archive out in it.
+    out: Option<W>,
+    archive: Option<crate::npz::NpzWriter<W>>,
+    channels: Vec<Channel>,
+}
+
+impl<W: std::io::Write + std::io::Seek> RowWriter for NpzRows<W> {
+    type Error = std::io::Error;
+
+    fn header(&mut self, channels: &[Channel], rows: usize) -> Result<(), std::io::Error> {
+        let out = self.out.take().expect("one header");
+        let names = std::iter::once("t").chain(channels.iter().map(|channel| channel.name.as_str()));
+        self.archive = Some(crate::npz::NpzWriter::new(out, names, rows));
+        self.channels = channels.to_vec();
+        Ok(())
+    }
+
+    fn rows(&mut self, times: &[f64], values: MatRef<'_, f64>) -> Result<(), std::io::Error> {
+        let archive = self.archive.as_mut().expect("rows after the header");
+        archive.rows(times.len(), |c, row| if c == 0 { times[row] } else { values[(row, c - 1)] })
+    }
+}
+
 /// The CSV of [`csv`], a block of rows at a time.
 struct CsvWriter<'a, W> {
     out: &'a mut W,
@@ -196,7 +257,7 @@ struct CsvWriter<'a, W> {
 impl<W: std::io::Write> RowWriter for CsvWriter<'_, W> {
     type Error = std::io::Error;
 
-    fn header(&mut self, channels: &[Channel]) -> Result<(), std::io::Error> {
+    fn header(&mut self, channels: &[Channel], _rows: usize) -> Result<(), std::io::Error> {
         self.text.clear();
         csv_header(&mut self.text, channels, false);
         self.out.write_all(self.text.as_bytes())
@@ -215,13 +276,28 @@ impl<W: std::io::Write> RowWriter for CsvWriter<'_, W> {
 /// `before` per row) and the run's summary.
 fn archive(report: &RespondReport) -> Result<Vec<u8>, String> {
     let response = &report.response;
+    let metadata = npz_metadata(&response.channels, report.limits.as_deref(), &report.summary)
+        .map_err(|failure| failure.render())?;
+    let columns = std::iter::once(("t", response.times.as_slice())).chain(
+        response.channels.iter().enumerate().map(|(c, channel)| (channel.name.as_str(), response.channel(c))),
+    );
+    crate::npz::npz(columns, &metadata)
+}
+
+/// The `.npz`'s `metadata.json`: the model, the scenario, each channel's
+/// unit and measure, the limits of `--at` instants and the run's summary.
+fn npz_metadata(
+    channels: &[Channel],
+    limits: Option<&[Side]>,
+    summary: &RunSummary,
+) -> Result<String, Failure> {
     #[derive(serde::Serialize)]
     struct Metadata<'a> {
         channels: Vec<ChannelMetadata<'a>>,
         limit: Option<Vec<&'static str>>,
         model: &'a str,
         scenario: &'a str,
-        summary: &'a railmodal_report::RunSummary,
+        summary: &'a RunSummary,
     }
     #[derive(serde::Serialize)]
     struct ChannelMetadata<'a> {
@@ -230,8 +306,7 @@ fn archive(report: &RespondReport) -> Result<Vec<u8>, String> {
         unit: &'static str,
     }
     let metadata = Metadata {
-        channels: response
-            .channels
+        channels: channels
             .iter()
             .map(|channel| ChannelMetadata {
                 measure: channel.measure.as_str(),
@@ -239,16 +314,13 @@ fn archive(report: &RespondReport) -> Result<Vec<u8>, String> {
                 unit: channel.unit,
             })
             .collect(),
-        limit: report.limits.as_ref().map(|limits| limits.iter().map(|&side| limit_name(side)).collect()),
-        model: &report.summary.model,
-        scenario: &report.summary.scenario,
-        summary: &report.summary,
+        limit: limits.map(|limits| limits.iter().map(|&side| limit_name(side)).collect()),
+        model: &summary.model,
+        scenario: &summary.scenario,
+        summary,
     };
-    let metadata = serde_json::to_string(&metadata).map_err(|error| format!("internal error: {error}"))?;
-    let columns = std::iter::once(("t", response.times.as_slice())).chain(
-        response.channels.iter().enumerate().map(|(c, channel)| (channel.name.as_str(), response.channel(c))),
-    );
-    crate::npz::npz(columns, &metadata)
+    serde_json::to_string(&metadata)
+        .map_err(|error| Failure::Argument { message: format!("internal error: {error}"), help: None })
 }
 
 /// The contract's CSV: `t`, then one column per channel (with `--at` and a

@@ -120,3 +120,40 @@ fn a_shard_of_a_long_sweep_holds_only_its_own_rows() {
     let expected = 1000.0 + 2000.0 * (2000.0 / 99_999_999.0);
     assert_eq!(values[0].as_f64(), Some(expected));
 }
+
+/// Regression: `--format npz` held the whole record and then the whole
+/// archive (two copies, 440 MB for 2.5·10⁶ samples of ten columns), and
+/// refused a record beyond the values limit. It streams now: laid out
+/// first, each block's slice of each column written at its place.
+#[test]
+fn an_npz_streams_with_bounded_memory() {
+    let scenario = write_temp(
+        "long-npz",
+        "Scenario(name: \"long\", speed: 0.5, start: -0.5, duration: 2.5, step: 0.000001, \
+         track: (left: [Wedge(start: 0.0, length: 0.2, height: 0.01)]))",
+    );
+    let path = crate::support::fresh_directory("long-npz").join("long.npz");
+    let run = railmodal_within(
+        SMALL,
+        &[
+            "respond",
+            &model_fixture("spatial"),
+            scenario.to_str().expect("utf-8"),
+            "--contact",
+            "linear",
+            "--outputs",
+            "displacement,velocity,acceleration",
+            "--quiet",
+            "--format",
+            "npz",
+            "--output",
+            path.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let (arrays, _) = crate::support::read_npz(&path);
+    assert_eq!(arrays[0].0, "t");
+    assert!(arrays.iter().all(|(_, values)| values.len() == 2_500_001));
+    assert!((arrays[0].1[2_500_000] - 2.5).abs() < 1e-12);
+    std::fs::remove_file(&path).expect("clean up");
+}

@@ -450,6 +450,49 @@ fn npz_holds_the_csv_columns_bit_for_bit() {
     assert_eq!(metadata["summary"]["contact"], "one-sided");
 }
 
+/// The streamed archive (the grid, written as it is computed) and the one
+/// built from the whole record (here because a plot needs the record) are
+/// the same bytes: one writer, one layout.
+#[test]
+fn a_streamed_npz_is_the_archive_of_the_whole_record() {
+    let directory = fresh_directory("npz-streamed");
+    let (streamed, held, plot) = (directory.join("a.npz"), directory.join("b.npz"), directory.join("p.svg"));
+    let path = |p: &std::path::Path| p.to_str().expect("utf-8").to_owned();
+    let a = respond("wagon-B", "wedges-II", &["--format", "npz", "--output", &path(&streamed), "--quiet"]);
+    let b = respond(
+        "wagon-B",
+        "wedges-II",
+        &["--format", "npz", "--output", &path(&held), "--plot", &path(&plot), "--quiet"],
+    );
+    assert_eq!((a.status, b.status), (Some(0), Some(0)), "{}{}", a.stderr, b.stderr);
+    let (a, b) = (std::fs::read(&streamed).expect("a"), std::fs::read(&held).expect("b"));
+    assert!(a.len() > 100_000 && a == b, "{} and {} bytes", a.len(), b.len());
+}
+
+/// An archive is laid out first and written out of order: into a pipe it
+/// cannot be, and the message says so (instead of "Illegal seek").
+#[cfg(unix)]
+#[test]
+fn an_npz_into_a_pipe_is_refused_with_the_reason() {
+    let fifo = fresh_directory("npz-fifo").join("pipe.npz");
+    if !std::process::Command::new("mkfifo").arg(&fifo).status().is_ok_and(|status| status.success()) {
+        return; // no mkfifo here: nothing to check the rule against
+    }
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read(fifo).expect("read the FIFO"))
+    };
+    let run =
+        respond("quarter", "plate-wedge", &["--format", "npz", "--output", fifo.to_str().expect("utf-8")]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("an .npz archive is written out of order: it needs a file, not a pipe"),
+        "{}",
+        run.stderr
+    );
+    let _ = reader.join();
+}
+
 #[test]
 fn npz_needs_an_output_file_and_samples() {
     for extra in [&["--format", "npz"][..], &["--format", "npz", "--summary", "--output", "x.npz"][..]] {

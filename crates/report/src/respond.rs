@@ -340,7 +340,7 @@ impl RespondReport {
         );
         prepare(model, scenario, request, ["--outputs", "--plot-channels"], |run| {
             Ok((|| {
-                writer.header(&run.chosen)?;
+                writer.header(&run.chosen, run.grid.count)?;
                 let offsets = if request.absolute {
                     static_offsets(&run.chosen, &run.statics.displacement)
                 } else {
@@ -366,8 +366,9 @@ impl RespondReport {
 pub trait RowWriter {
     /// Why writing failed.
     type Error;
-    /// Before any row: the channels, in column order.
-    fn header(&mut self, channels: &[Channel]) -> Result<(), Self::Error>;
+    /// Before any row: the channels, in column order, and how many rows
+    /// will follow (a writer that lays out its file first needs it).
+    fn header(&mut self, channels: &[Channel], rows: usize) -> Result<(), Self::Error>;
     /// A block of rows: the grid's times and samples × channels values.
     fn rows(&mut self, times: &[f64], values: MatRef<'_, f64>) -> Result<(), Self::Error>;
 }
