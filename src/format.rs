@@ -141,6 +141,7 @@ pub(crate) fn push_exact(out: &mut String, value: f64) {
         let _ = if decimal_notation { write!(out, "{value}") } else { write!(out, "{value:e}") };
         return;
     }
+    let whole = value == value.trunc();
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(value);
     if decimal_notation {
@@ -148,7 +149,10 @@ pub(crate) fn push_exact(out: &mut String, value: f64) {
         // exponents −5 to 15, except that it marks whole numbers with `.0`.
         // Whether a double is below 10⁻⁵ or 10¹⁵ and whether its shortest
         // decimal is, agree (each boundary is its own shortest decimal).
-        out.push_str(text.strip_suffix(".0").unwrap_or(text));
+        // Whole is judged on the value, not by reading the text's last two
+        // bytes back (a load that waits for zmij's wide stores: an eighth
+        // of a CSV's time).
+        out.push_str(if whole { &text[..text.len() - 2] } else { text });
     } else {
         Decimal::parse(text).write(out);
     }
@@ -222,6 +226,68 @@ pub(crate) fn push_grid_time(out: &mut String, value: f64) {
         decimal.round_to_15();
     }
     decimal.write(out);
+}
+
+/// The times of one uniform grid as [`push_grid_time`] prints them, from
+/// integers: where the step's shortest decimal is m·10⁻ᵈ (0.0003 is 3·10⁻⁴)
+/// with m of at most nine digits, sample s is at the decimal (s·m)·10⁻ᵈ,
+/// and while s·m has at most 15 digits, rounding s·step to 15 significant
+/// digits gives exactly that decimal (the product and the step's binary
+/// rounding move it by under 4·10⁻¹⁶ of itself, less than half a unit in
+/// its 15th digit): the text is s·m's digits with the point put in. Other
+/// steps and times (scientific notation, more digits) are
+/// [`push_grid_time`]'s.
+pub(crate) struct GridClock {
+    step: f64,
+    /// The step as `mantissa · 10^-decimals`, if it is short.
+    short: Option<(u64, u32)>,
+}
+
+impl GridClock {
+    pub(crate) fn new(step: f64) -> Self {
+        let mut buffer = zmij::Buffer::new();
+        let short = (step.is_finite() && step > 0.0)
+            .then(|| Decimal::parse(buffer.format_finite(step)))
+            .filter(|decimal| decimal.len <= 9 && decimal.exponent < 0 && decimal.exponent > -12)
+            .map(|decimal| {
+                let digits = &decimal.digits[..decimal.len];
+                let mantissa = digits.iter().fold(0u64, |n, &digit| 10 * n + u64::from(digit - b'0'));
+                // value = 0.d₁…dₙ × 10^(exponent + 1) = mantissa × 10^(exponent + 1 − n)
+                (mantissa, (decimal.len as i32 - 1 - decimal.exponent) as u32)
+            });
+        GridClock { step, short }
+    }
+
+    /// Sample `s`'s time appended to `out`.
+    pub(crate) fn push(&self, out: &mut String, s: usize) {
+        const LARGEST: u64 = 1_000_000_000_000_000;
+        if let Some((mantissa, decimals)) = self.short
+            && let Some(n) = (s as u64).checked_mul(mantissa).filter(|&n| n < LARGEST)
+            // At least 10⁻⁵, below which the layout is scientific.
+            && (decimals <= 5 || n >= 10u64.pow(decimals - 5) || n == 0)
+        {
+            // n's digits, right-aligned, zero-padded to one before the point.
+            let decimals = decimals as usize;
+            let mut digits = [b'0'; 24];
+            let (mut rest, mut first) = (n, digits.len());
+            while rest > 0 {
+                first -= 1;
+                digits[first] = b'0' + (rest % 10) as u8;
+                rest /= 10;
+            }
+            let first = first.min(digits.len() - decimals - 1);
+            let text = std::str::from_utf8(&digits[first..]).unwrap_or("0");
+            let (whole, fraction) = text.split_at(text.len() - decimals);
+            out.push_str(whole);
+            let fraction = fraction.trim_end_matches('0');
+            if !fraction.is_empty() {
+                out.push('.');
+                out.push_str(fraction);
+            }
+            return;
+        }
+        push_grid_time(out, s as f64 * self.step);
+    }
 }
 
 /// A finite number as ±0.d₁d₂…dₙ × 10^(exponent + 1): significant digits
@@ -430,6 +496,21 @@ mod tests {
             assert_eq!(exact(value), exact_by_format(value), "{value:e}");
             assert_eq!(exact(-value), exact_by_format(-value), "{:e}", -value);
         }
+        // Whole numbers of every size in the decimal range, and their
+        // neighbours (whole is judged on the value, not the text).
+        for exponent in 0..15 {
+            let whole = 10f64.powi(exponent) * 7.0;
+            for value in [
+                whole,
+                whole + 1.0,
+                whole - 1.0,
+                f64::from_bits(whole.to_bits() + 1),
+                2f64.powi(exponent * 3),
+            ] {
+                assert_eq!(exact(value), exact_by_format(value), "{value:e}");
+                assert_eq!(exact(-value), exact_by_format(-value), "{:e}", -value);
+            }
+        }
     }
 
     #[test]
@@ -440,6 +521,33 @@ mod tests {
             for s in (0..200_000).step_by(7) {
                 let t = s as f64 * step;
                 assert_eq!(grid_time(t), grid_time_by_format(t), "{s} × {step}");
+            }
+        }
+        // The clock's integer path gives the same text.
+        for step in [
+            0.001,
+            0.0003,
+            0.0001,
+            0.00025,
+            0.002,
+            0.005,
+            0.01,
+            1e-5,
+            1e-6,
+            3e-7,
+            0.1,
+            1.0 / 3.0,
+            0.0007,
+            2.5,
+            1.0,
+            10.0,
+        ] {
+            let clock = GridClock::new(step);
+            for s in (0..400_000).step_by(3).chain([10usize.pow(9), 10usize.pow(12) + 7, 10usize.pow(15) / 3])
+            {
+                let mut text = String::new();
+                clock.push(&mut text, s);
+                assert_eq!(text, grid_time(s as f64 * step), "{s} × {step}");
             }
         }
         // Midpoints: 16 significant digits ending in 5.

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 
 use faer::MatRef;
-use railmodal_duhamel::{Instant, Side};
+use railmodal_duhamel::{Grid, Instant, Side};
 use railmodal_report::{
     Flight, RespondReport, RespondRequest, RowWriter, RunSummary, StreamError, WheelSummary, limit_name,
 };
@@ -11,7 +11,7 @@ use railmodal_response::{Channel, ContactMode, Measure, Response};
 
 use crate::cli::{RespondArgs, RespondFormat};
 use crate::commands::{json_series, json_text};
-use crate::format::{Table, csv_field, push_exact, push_grid_time, significant};
+use crate::format::{GridClock, Table, csv_field, push_exact, push_grid_time, significant};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
@@ -155,7 +155,7 @@ fn stream_csv(
     match &request.output {
         Some(path) => {
             let mut staged = output::Staged::create(path)?;
-            let mut writer = CsvWriter { out: staged.writer(), text: String::new() };
+            let mut writer = CsvWriter { out: staged.writer(), text: String::new(), clock: None };
             let summary = RespondReport::stream(&loaded.model, scenario, computation, &mut writer).map_err(
                 |error| match error {
                     StreamError::Report(error) => loaded.report_failure(error),
@@ -167,7 +167,7 @@ fn stream_csv(
         }
         None => {
             let mut stdout = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
-            let mut writer = CsvWriter { out: &mut stdout, text: String::new() };
+            let mut writer = CsvWriter { out: &mut stdout, text: String::new(), clock: None };
             let result = RespondReport::stream(&loaded.model, scenario, computation, &mut writer)
                 .map_err(|error| match error {
                     StreamError::Report(error) => Some(loaded.report_failure(error)),
@@ -233,15 +233,15 @@ struct NpzRows<W: std::io::Write + std::io::Seek> {
 impl<W: std::io::Write + std::io::Seek> RowWriter for NpzRows<W> {
     type Error = std::io::Error;
 
-    fn header(&mut self, channels: &[Channel], rows: usize) -> Result<(), std::io::Error> {
+    fn header(&mut self, channels: &[Channel], grid: Grid) -> Result<(), std::io::Error> {
         let out = self.out.take().expect("one header");
         let names = std::iter::once("t").chain(channels.iter().map(|channel| channel.name.as_str()));
-        self.archive = Some(crate::npz::NpzWriter::new(out, names, rows));
+        self.archive = Some(crate::npz::NpzWriter::new(out, names, grid.count));
         self.channels = channels.to_vec();
         Ok(())
     }
 
-    fn rows(&mut self, times: &[f64], values: MatRef<'_, f64>) -> Result<(), std::io::Error> {
+    fn rows(&mut self, _: usize, times: &[f64], values: MatRef<'_, f64>) -> Result<(), std::io::Error> {
         let archive = self.archive.as_mut().expect("rows after the header");
         archive.rows(times.len(), |c, row| if c == 0 { times[row] } else { values[(row, c - 1)] })
     }
@@ -252,20 +252,24 @@ struct CsvWriter<'a, W> {
     out: &'a mut W,
     /// One block's text, reused.
     text: String,
+    /// The grid's times, from the header.
+    clock: Option<GridClock>,
 }
 
 impl<W: std::io::Write> RowWriter for CsvWriter<'_, W> {
     type Error = std::io::Error;
 
-    fn header(&mut self, channels: &[Channel], _rows: usize) -> Result<(), std::io::Error> {
+    fn header(&mut self, channels: &[Channel], grid: Grid) -> Result<(), std::io::Error> {
+        self.clock = Some(GridClock::new(grid.step));
         self.text.clear();
         csv_header(&mut self.text, channels, false);
         self.out.write_all(self.text.as_bytes())
     }
 
-    fn rows(&mut self, times: &[f64], values: MatRef<'_, f64>) -> Result<(), std::io::Error> {
+    fn rows(&mut self, start: usize, times: &[f64], values: MatRef<'_, f64>) -> Result<(), std::io::Error> {
         self.text.clear();
-        csv_rows(&mut self.text, times, None, values, true);
+        let clock = self.clock.as_ref().expect("rows after the header");
+        csv_rows(&mut self.text, times.len(), None, values, |out, row| clock.push(out, start + row));
         self.out.write_all(self.text.as_bytes())
     }
 }
@@ -328,7 +332,10 @@ fn npz_metadata(
 fn csv(response: &Response, limits: Option<&[Side]>, on_grid: bool) -> String {
     let mut out = String::with_capacity((response.times.len() + 1) * (response.channels.len() + 1) * 22);
     csv_header(&mut out, &response.channels, limits.is_some());
-    csv_rows(&mut out, &response.times, limits, response.values.as_ref(), on_grid);
+    let times = &response.times;
+    csv_rows(&mut out, times.len(), limits, response.values.as_ref(), |out, row| {
+        if on_grid { push_grid_time(out, times[row]) } else { push_exact(out, times[row]) }
+    });
     out
 }
 
@@ -345,23 +352,19 @@ fn csv_header(out: &mut String, channels: &[Channel], with_limits: bool) {
     out.push('\n');
 }
 
-/// CSV rows, one per time: grid times are printed as their decimal
-/// multiples of the step, times given with `--at` exactly, values as the
-/// shortest text that reads back as the same double. Appends to `out`
-/// without allocating per value.
+/// CSV rows, one per time, each started by `time` (which writes row r's
+/// time: a grid's as its decimal multiple of the step, times given with
+/// `--at` exactly); values as the shortest text that reads back as the same
+/// double. Appends to `out` without allocating per value.
 fn csv_rows(
     out: &mut String,
-    times: &[f64],
+    rows: usize,
     limits: Option<&[Side]>,
     values: MatRef<'_, f64>,
-    on_grid: bool,
+    mut time: impl FnMut(&mut String, usize),
 ) {
-    for (row, &t) in times.iter().enumerate() {
-        if on_grid {
-            push_grid_time(out, t);
-        } else {
-            push_exact(out, t);
-        }
+    for row in 0..rows {
+        time(out, row);
         if let Some(limits) = limits {
             out.push(',');
             out.push_str(limit_name(limits[row]));

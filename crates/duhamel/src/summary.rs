@@ -105,55 +105,85 @@ impl WheelContact {
     }
 }
 
+/// What [`inspect`] shows the points of each channel to.
+trait Visitor {
+    /// Channel `c`'s value at `instant`.
+    fn point(&mut self, c: usize, instant: Instant, value: f64);
+
+    /// Channel `c`'s samples at the grid's indices `first, first + 1, …`
+    /// (no breakpoint among them): [`Visitor::point`] for each, unless a
+    /// visitor does it faster.
+    fn samples(&mut self, c: usize, first: usize, step: f64, values: &[f64]) {
+        for (k, &value) in values.iter().enumerate() {
+            self.point(c, Instant::at((first + k) as f64 * step), value);
+        }
+    }
+}
+
 /// Visits every channel at every inspection point in time order: the grid's
 /// samples (streamed block by block, so memory does not grow with the
 /// record) and both limits of every breakpoint; at a breakpoint on a sample's
-/// own time, the left limit, the sample, then the value after.
-fn inspect(
-    trajectory: &Trajectory<'_>,
-    grid: Grid,
-    channels: &[Channel],
-    mut visit: impl FnMut(usize, Instant, f64),
-) {
+/// own time, the left limit, the sample, then the value after. Each
+/// channel's points come in time order; the channels of a block are visited
+/// one after another, a column at a time, the samples between breakpoints
+/// as one run.
+fn inspect<V: Visitor>(trajectory: &Trajectory<'_>, grid: Grid, channels: &[Channel], visitor: &mut V) {
     let breakpoints: Vec<f64> = trajectory.breakpoints().filter(|&t| t <= grid.end()).collect();
     let limits: Vec<Instant> =
         breakpoints.iter().flat_map(|&time| [Instant::before(time), Instant::at(time)]).collect();
     let at_breakpoints = trajectory.evaluate(&limits, channels);
-    let mut next = 0;
-    let limit = |visit: &mut dyn FnMut(usize, Instant, f64), index: usize, side: Side| {
+    let limit = |visitor: &mut V, c: usize, index: usize, side: Side| {
         let row = 2 * index + usize::from(side == Side::After);
-        for c in 0..channels.len() {
-            visit(c, limits[row], at_breakpoints.values[(row, c)]);
-        }
+        visitor.point(c, limits[row], at_breakpoints.values[(row, c)]);
     };
+    let mut next = 0;
+    // The breakpoints a block meets: (the row they come before or are on,
+    // the breakpoint, whether it is on that row's time).
+    let mut marks: Vec<(usize, usize, bool)> = Vec::new();
     let streamed: Result<(), std::convert::Infallible> =
         trajectory.sample_by_blocks(grid, channels, |start, values| {
+            marks.clear();
             for row in 0..values.nrows() {
                 let time = (start + row) as f64 * grid.step;
                 while next < breakpoints.len() && breakpoints[next] < time {
-                    limit(&mut visit, next, Side::Before);
-                    limit(&mut visit, next, Side::After);
+                    marks.push((row, next, false));
                     next += 1;
                 }
-                let on_breakpoint = next < breakpoints.len() && breakpoints[next] == time;
-                if on_breakpoint {
-                    limit(&mut visit, next, Side::Before);
-                }
-                for c in 0..values.ncols() {
-                    visit(c, Instant::at(time), values[(row, c)]);
-                }
-                if on_breakpoint {
-                    limit(&mut visit, next, Side::After);
+                if next < breakpoints.len() && breakpoints[next] == time {
+                    marks.push((row, next, true));
                     next += 1;
+                }
+            }
+            for c in 0..values.ncols() {
+                let Some(column) = values.as_ref().col(c).try_as_col_major() else {
+                    unreachable!("a block's columns are contiguous")
+                };
+                let column = column.as_slice();
+                let mut row = 0;
+                for &(at, index, on) in &marks {
+                    if at > row {
+                        visitor.samples(c, start + row, grid.step, &column[row..at]);
+                        row = at;
+                    }
+                    limit(visitor, c, index, Side::Before);
+                    if on {
+                        visitor.point(c, Instant::at((start + at) as f64 * grid.step), column[at]);
+                        row = at + 1;
+                    }
+                    limit(visitor, c, index, Side::After);
+                }
+                if row < column.len() {
+                    visitor.samples(c, start + row, grid.step, &column[row..]);
                 }
             }
             Ok(())
         });
     let Ok(()) = streamed;
-    while next < breakpoints.len() {
-        limit(&mut visit, next, Side::Before);
-        limit(&mut visit, next, Side::After);
-        next += 1;
+    for index in next..breakpoints.len() {
+        for c in 0..channels.len() {
+            limit(visitor, c, index, Side::Before);
+            limit(visitor, c, index, Side::After);
+        }
     }
 }
 
@@ -161,29 +191,66 @@ fn inspect(
 /// and both limits of every breakpoint, streamed (memory does not grow with
 /// the record).
 pub fn extremes(trajectory: &Trajectory<'_>, grid: Grid, channels: &[Channel]) -> Vec<Extremes> {
-    let mut result = vec![
-        Extremes {
-            minimum: f64::INFINITY,
-            time_of_minimum: 0.0,
-            minimum_before_jump: false,
-            maximum: f64::NEG_INFINITY,
-            time_of_maximum: 0.0,
-            maximum_before_jump: false,
-        };
-        channels.len()
-    ];
-    inspect(trajectory, grid, channels, |c, instant, value| {
-        let entry = &mut result[c];
-        if value < entry.minimum {
-            (entry.minimum, entry.time_of_minimum) = (value, instant.time);
-            entry.minimum_before_jump = instant.side == Side::Before;
+    struct Running(Vec<Extremes>);
+    impl Visitor for Running {
+        fn point(&mut self, c: usize, instant: Instant, value: f64) {
+            let entry = &mut self.0[c];
+            if value < entry.minimum {
+                (entry.minimum, entry.time_of_minimum) = (value, instant.time);
+                entry.minimum_before_jump = instant.side == Side::Before;
+            }
+            if value > entry.maximum {
+                (entry.maximum, entry.time_of_maximum) = (value, instant.time);
+                entry.maximum_before_jump = instant.side == Side::Before;
+            }
         }
-        if value > entry.maximum {
-            (entry.maximum, entry.time_of_maximum) = (value, instant.time);
-            entry.maximum_before_jump = instant.side == Side::Before;
+
+        /// The run's first smallest and first largest sample, judged as
+        /// one point each: the smallest and largest values found over
+        /// eight independent lanes (a loop that vectorises), then their
+        /// first occurrences.
+        fn samples(&mut self, c: usize, first: usize, step: f64, values: &[f64]) {
+            let (mut low, mut high) = ([f64::INFINITY; 8], [f64::NEG_INFINITY; 8]);
+            let chunks = values.chunks_exact(8);
+            for &value in chunks.remainder() {
+                (low[0], high[0]) = (low[0].min(value), high[0].max(value));
+            }
+            for chunk in chunks {
+                for lane in 0..8 {
+                    (low[lane], high[lane]) = (low[lane].min(chunk[lane]), high[lane].max(chunk[lane]));
+                }
+            }
+            let smallest = low.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+            let largest = high.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+            // Equal to a zero of either sign: the first zero, as a
+            // comparison sample by sample finds it.
+            // Eight at a time, then within the eight that hold it: a loop
+            // that vectorises, where `position` compares one by one.
+            let first_equal = |extreme: f64| {
+                let chunk = values
+                    .chunks(8)
+                    .position(|chunk| chunk.iter().fold(false, |seen, &v| seen | (v == extreme)))?;
+                let within = values[8 * chunk..].iter().position(|&value| value == extreme)?;
+                Some(8 * chunk + within)
+            };
+            for extreme in [smallest, largest] {
+                if let Some(k) = first_equal(extreme) {
+                    self.point(c, Instant::at((first + k) as f64 * step), values[k]);
+                }
+            }
         }
-    });
-    result
+    }
+    let unseen = Extremes {
+        minimum: f64::INFINITY,
+        time_of_minimum: 0.0,
+        minimum_before_jump: false,
+        maximum: f64::NEG_INFINITY,
+        time_of_maximum: 0.0,
+        maximum_before_jump: false,
+    };
+    let mut running = Running(vec![unseen; channels.len()]);
+    inspect(trajectory, grid, channels, &mut running);
+    running.0
 }
 
 /// The contact summary of each wheel, given the total-force channels of the
@@ -332,7 +399,13 @@ fn one_sided_contact(
 fn bonded_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -> Vec<WheelContact> {
     let mut inspectors: Vec<Inspector<'_, '_>> =
         forces.iter().map(|channel| Inspector::new(trajectory, channel)).collect();
-    inspect(trajectory, grid, forces, |c, instant, value| inspectors[c].visit(instant, value));
+    struct Each<'i, 't, 'a>(&'i mut [Inspector<'t, 'a>]);
+    impl Visitor for Each<'_, '_, '_> {
+        fn point(&mut self, c: usize, instant: Instant, value: f64) {
+            self.0[c].visit(instant, value);
+        }
+    }
+    inspect(trajectory, grid, forces, &mut Each(&mut inspectors));
     inspectors.into_iter().map(|inspector| inspector.finish(grid)).collect()
 }
 

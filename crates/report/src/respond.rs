@@ -340,7 +340,7 @@ impl RespondReport {
         );
         prepare(model, scenario, request, ["--outputs", "--plot-channels"], |run| {
             Ok((|| {
-                writer.header(&run.chosen, run.grid.count)?;
+                writer.header(&run.chosen, run.grid)?;
                 let offsets = if request.absolute {
                     static_offsets(&run.chosen, &run.statics.displacement)
                 } else {
@@ -352,7 +352,7 @@ impl RespondReport {
                     add_offsets(values.as_mut(), &offsets);
                     times.clear();
                     times.extend((start..start + values.nrows()).map(|s| s as f64 * step));
-                    writer.rows(&times, values.as_ref())
+                    writer.rows(start, &times, values.as_ref())
                 })?;
                 Ok(run.summary(None))
             })())
@@ -366,11 +366,13 @@ impl RespondReport {
 pub trait RowWriter {
     /// Why writing failed.
     type Error;
-    /// Before any row: the channels, in column order, and how many rows
-    /// will follow (a writer that lays out its file first needs it).
-    fn header(&mut self, channels: &[Channel], rows: usize) -> Result<(), Self::Error>;
-    /// A block of rows: the grid's times and samples × channels values.
-    fn rows(&mut self, times: &[f64], values: MatRef<'_, f64>) -> Result<(), Self::Error>;
+    /// Before any row: the channels, in column order, and the grid (a
+    /// writer that lays out its file first needs the number of rows; one
+    /// that prints times, the step).
+    fn header(&mut self, channels: &[Channel], grid: railmodal_duhamel::Grid) -> Result<(), Self::Error>;
+    /// A block of rows: the grid index of its first, the grid's times and
+    /// samples × channels values.
+    fn rows(&mut self, start: usize, times: &[f64], values: MatRef<'_, f64>) -> Result<(), Self::Error>;
 }
 
 /// Why a streamed run stopped.
