@@ -187,59 +187,61 @@ fn inspect<V: Visitor>(trajectory: &Trajectory<'_>, grid: Grid, channels: &[Chan
     }
 }
 
+/// Each channel's extremes so far.
+struct Running(Vec<Extremes>);
+impl Visitor for Running {
+    fn point(&mut self, c: usize, instant: Instant, value: f64) {
+        let entry = &mut self.0[c];
+        if value < entry.minimum {
+            (entry.minimum, entry.time_of_minimum) = (value, instant.time);
+            entry.minimum_before_jump = instant.side == Side::Before;
+        }
+        if value > entry.maximum {
+            (entry.maximum, entry.time_of_maximum) = (value, instant.time);
+            entry.maximum_before_jump = instant.side == Side::Before;
+        }
+    }
+
+    /// The run's first smallest and first largest sample, judged as
+    /// one point each: the smallest and largest values found over
+    /// eight independent lanes (a loop that vectorises), then their
+    /// first occurrences.
+    fn samples(&mut self, c: usize, first: usize, step: f64, values: &[f64]) {
+        let (mut low, mut high) = ([f64::INFINITY; 8], [f64::NEG_INFINITY; 8]);
+        let chunks = values.chunks_exact(8);
+        for &value in chunks.remainder() {
+            (low[0], high[0]) = (low[0].min(value), high[0].max(value));
+        }
+        for chunk in chunks {
+            for lane in 0..8 {
+                (low[lane], high[lane]) = (low[lane].min(chunk[lane]), high[lane].max(chunk[lane]));
+            }
+        }
+        let smallest = low.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+        let largest = high.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+        // The first sample equal to each (a zero of either sign equals
+        // both: the first zero, as comparing sample by sample finds it),
+        // eight at a time and then within the eight that hold it: a loop
+        // that vectorises, where `position` compares one by one.
+        let first_equal = |extreme: f64| {
+            let chunk = values
+                .chunks(8)
+                .position(|chunk| chunk.iter().fold(false, |seen, &v| seen | (v == extreme)))?;
+            let within = values[8 * chunk..].iter().position(|&value| value == extreme)?;
+            Some(8 * chunk + within)
+        };
+        for extreme in [smallest, largest] {
+            if let Some(k) = first_equal(extreme) {
+                self.point(c, Instant::at((first + k) as f64 * step), values[k]);
+            }
+        }
+    }
+}
+
 /// The extremes of every channel over the grid `trajectory` is sampled on
 /// and both limits of every breakpoint, streamed (memory does not grow with
 /// the record).
 pub fn extremes(trajectory: &Trajectory<'_>, grid: Grid, channels: &[Channel]) -> Vec<Extremes> {
-    struct Running(Vec<Extremes>);
-    impl Visitor for Running {
-        fn point(&mut self, c: usize, instant: Instant, value: f64) {
-            let entry = &mut self.0[c];
-            if value < entry.minimum {
-                (entry.minimum, entry.time_of_minimum) = (value, instant.time);
-                entry.minimum_before_jump = instant.side == Side::Before;
-            }
-            if value > entry.maximum {
-                (entry.maximum, entry.time_of_maximum) = (value, instant.time);
-                entry.maximum_before_jump = instant.side == Side::Before;
-            }
-        }
-
-        /// The run's first smallest and first largest sample, judged as
-        /// one point each: the smallest and largest values found over
-        /// eight independent lanes (a loop that vectorises), then their
-        /// first occurrences.
-        fn samples(&mut self, c: usize, first: usize, step: f64, values: &[f64]) {
-            let (mut low, mut high) = ([f64::INFINITY; 8], [f64::NEG_INFINITY; 8]);
-            let chunks = values.chunks_exact(8);
-            for &value in chunks.remainder() {
-                (low[0], high[0]) = (low[0].min(value), high[0].max(value));
-            }
-            for chunk in chunks {
-                for lane in 0..8 {
-                    (low[lane], high[lane]) = (low[lane].min(chunk[lane]), high[lane].max(chunk[lane]));
-                }
-            }
-            let smallest = low.iter().fold(f64::INFINITY, |a, &b| a.min(b));
-            let largest = high.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
-            // Equal to a zero of either sign: the first zero, as a
-            // comparison sample by sample finds it.
-            // Eight at a time, then within the eight that hold it: a loop
-            // that vectorises, where `position` compares one by one.
-            let first_equal = |extreme: f64| {
-                let chunk = values
-                    .chunks(8)
-                    .position(|chunk| chunk.iter().fold(false, |seen, &v| seen | (v == extreme)))?;
-                let within = values[8 * chunk..].iter().position(|&value| value == extreme)?;
-                Some(8 * chunk + within)
-            };
-            for extreme in [smallest, largest] {
-                if let Some(k) = first_equal(extreme) {
-                    self.point(c, Instant::at((first + k) as f64 * step), values[k]);
-                }
-            }
-        }
-    }
     let unseen = Extremes {
         minimum: f64::INFINITY,
         time_of_minimum: 0.0,
@@ -807,6 +809,35 @@ mod tests {
 
     use super::*;
     use crate::basis::ModalBasis;
+
+    proptest::proptest! {
+        /// A run of samples judged at once gives what judging them one by
+        /// one gives: values, times and the first occurrence of ties
+        /// (values drawn from few, zeros of both signs among them).
+        #[test]
+        fn a_run_of_samples_is_judged_as_its_points_are(
+            values in proptest::collection::vec(proptest::sample::select(vec![-2.0, -0.0, 0.0, 0.5, 3.0, 3.0, 7.25]), 1..40),
+            cut in 0usize..40,
+        ) {
+            let unseen = Extremes {
+                minimum: f64::INFINITY,
+                time_of_minimum: 0.0,
+                minimum_before_jump: false,
+                maximum: f64::NEG_INFINITY,
+                time_of_maximum: 0.0,
+                maximum_before_jump: false,
+            };
+            let (mut by_points, mut by_runs) = (Running(vec![unseen]), Running(vec![unseen]));
+            for (k, &value) in values.iter().enumerate() {
+                by_points.point(0, Instant::at(k as f64 * 0.5), value);
+            }
+            let cut = cut.min(values.len());
+            by_runs.samples(0, 0, 0.5, &values[..cut]);
+            by_runs.samples(0, cut, 0.5, &values[cut..]);
+            let bits = |e: &Extremes| (e.minimum.to_bits(), e.time_of_minimum, e.maximum.to_bits(), e.time_of_maximum);
+            proptest::prop_assert_eq!(bits(&by_points.0[0]), bits(&by_runs.0[0]));
+        }
+    }
 
     /// Every rail link's force channel of a fixture, with the run over a
     /// scenario in both contact modes.
