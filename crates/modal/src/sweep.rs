@@ -283,17 +283,25 @@ fn track(reference: &Labelled, modes: &Modes, mass: &Mat<f64>, scratch: &mut Vec
     // scratch[..n²]: M ψ of each curve's reference shape, a row per curve;
     // scratch[n²..]: the MACs, a row per curve (the buffer is the
     // caller's, reused from step to step).
+    // Columns as slices (faer stores them contiguously), and M's rows as
+    // its columns (M is symmetric): dot products of slices, which the
+    // compiler unrolls, instead of indexing entry by entry.
+    fn column(matrix: &Mat<f64>, k: usize) -> &[f64] {
+        match matrix.col(k).try_as_col_major() {
+            Some(column) => column.as_slice(),
+            None => unreachable!("faer stores the columns of an owned matrix contiguously"),
+        }
+    }
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     scratch.clear();
     for curve in 0..n {
-        let psi = reference.labels[curve];
-        scratch.extend(
-            (0..n).map(|i| (0..n).map(|j| mass[(i, j)] * reference.modes.shapes[(j, psi)]).sum::<f64>()),
-        );
+        let psi = column(&reference.modes.shapes, reference.labels[curve]);
+        scratch.extend((0..n).map(|i| dot(column(mass, i), psi)));
     }
     for curve in 0..n {
         for k in 0..n {
-            let dot: f64 = (0..n).map(|i| scratch[curve * n + i] * shapes[(i, k)]).sum();
-            scratch.push(dot * dot);
+            let product = dot(&scratch[curve * n..(curve + 1) * n], column(shapes, k));
+            scratch.push(product * product);
         }
     }
     let macs = &scratch[n * n..];

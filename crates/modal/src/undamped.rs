@@ -207,36 +207,46 @@ pub(crate) fn fix_sign(shapes: &mut Mat<f64>, k: usize) {
 fn canonical_basis(shapes: &mut Mat<f64>, mass: &Mat<f64>, start: usize, end: usize) {
     let n = shapes.nrows();
     let m = end - start;
-    // coordinates[j][c] = (M φ_c)_j.
-    let coordinates: Vec<Vec<f64>> = (0..n)
-        .map(|j| (start..end).map(|c| (0..n).map(|i| mass[(j, i)] * shapes[(i, c)]).sum()).collect())
-        .collect();
-    let mut picked: Vec<Vec<f64>> = Vec::with_capacity(m);
-    while picked.len() < m {
-        let mut best: Option<(f64, Vec<f64>)> = None;
-        for (dof, unit) in coordinates.iter().enumerate() {
-            let mut a = unit.clone();
-            for p in &picked {
-                let c: f64 = p.iter().zip(&a).map(|(x, y)| x * y).sum();
-                a.iter_mut().zip(p).for_each(|(x, y)| *x -= c * y);
-            }
+    // coordinates[j·m + c] = (M φ_c)_j. Flat buffers, a few per call: a
+    // sweep over a symmetric vehicle calls this at every step.
+    let mut coordinates = Vec::with_capacity(n * m);
+    for j in 0..n {
+        coordinates.extend((start..end).map(|c| (0..n).map(|i| mass[(j, i)] * shapes[(i, c)]).sum::<f64>()));
+    }
+    // What is left of DOF `dof`'s unit motion once the picked directions
+    // are taken out of it, into `a`.
+    let project = |a: &mut Vec<f64>, picked: &[f64], dof: usize| {
+        a.clear();
+        a.extend_from_slice(&coordinates[dof * m..(dof + 1) * m]);
+        for p in picked.chunks_exact(m) {
+            let c: f64 = p.iter().zip(a.iter()).map(|(x, y)| x * y).sum();
+            a.iter_mut().zip(p).for_each(|(x, y)| *x -= c * y);
+        }
+    };
+    let mut picked: Vec<f64> = Vec::with_capacity(m * m);
+    let mut a = Vec::with_capacity(m);
+    while picked.len() < m * m {
+        let mut best: Option<(f64, usize)> = None;
+        for dof in 0..n {
+            project(&mut a, &picked, dof);
             // The fraction of the DOF's unit motion (its kinetic energy)
             // that lies in what is left of the eigenspace.
             let fraction = a.iter().map(|x| x * x).sum::<f64>() / mass[(dof, dof)];
             // Ties (within 10⁻⁶) go to the lower DOF index.
-            if best.as_ref().is_none_or(|(f, _)| fraction > f * (1.0 + 1e-6)) {
-                best = Some((fraction, a));
+            if best.is_none_or(|(f, _)| fraction > f * (1.0 + 1e-6)) {
+                best = Some((fraction, dof));
             }
         }
-        let Some((_, mut a)) = best else { break };
+        let Some((_, dof)) = best else { break };
+        project(&mut a, &picked, dof);
         let norm = a.iter().map(|x| x * x).sum::<f64>().sqrt();
-        a.iter_mut().for_each(|x| *x /= norm);
-        picked.push(a);
+        picked.extend(a.iter().map(|x| x / norm));
     }
-    let old: Vec<Vec<f64>> = (start..end).map(|c| (0..n).map(|i| shapes[(i, c)]).collect()).collect();
-    for (offset, a) in picked.iter().enumerate() {
+    let old: Vec<f64> =
+        (start..end).flat_map(|c| (0..n).map(move |i| (i, c))).map(|(i, c)| shapes[(i, c)]).collect();
+    for (offset, a) in picked.chunks_exact(m).enumerate() {
         for i in 0..n {
-            shapes[(i, start + offset)] = (0..m).map(|c| a[c] * old[c][i]).sum();
+            shapes[(i, start + offset)] = (0..m).map(|c| a[c] * old[c * n + i]).sum();
         }
     }
 }
