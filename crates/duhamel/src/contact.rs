@@ -144,6 +144,9 @@ pub struct ContactEvent {
 #[derive(Clone, Debug)]
 struct EventRow {
     modal: Vec<c64>,
+    /// |modal[k]|, for the bounds (a hypot each, kept rather than redone
+    /// at every step of the search).
+    modal_norm: Vec<f64>,
     rigid: Vec<f64>,
     rigid_rate: Vec<f64>,
     heights: Vec<f64>,
@@ -156,6 +159,7 @@ impl EventRow {
         let (m, p, r) = (basis.len(), basis.rigid_len(), basis.inputs());
         let mut row = EventRow {
             modal: vec![c64::new(0.0, 0.0); m],
+            modal_norm: Vec::new(),
             rigid: vec![0.0; p],
             rigid_rate: vec![0.0; p],
             heights: vec![0.0; r],
@@ -173,6 +177,7 @@ impl EventRow {
                 Feature::Rate(i) => row.rates[i] = value,
             }
         }
+        row.modal_norm = row.modal.iter().map(|c| c.norm()).collect();
         row
     }
 }
@@ -220,6 +225,12 @@ struct Derivatives {
     z: Vec<c64>,
     z1: Vec<c64>,
     z2: Vec<c64>,
+    /// Per mode, |z2[k]|, its growth over the rest of the interval and
+    /// |λ_k|: the modal parts of every wheel's curvature bounds, computed
+    /// once a step for all the wheels (hypot and exp were most of a step).
+    z2_norm: Vec<f64>,
+    growth: Vec<f64>,
+    lambda_norm: Vec<f64>,
     p: Vec<f64>,
     p1: Vec<f64>,
     p2: Vec<f64>,
@@ -231,10 +242,30 @@ fn derivatives(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> Derivatives {
     let z1: Vec<c64> = (0..basis.len())
         .map(|k| basis.eigenvalues[k] * z[k] + anchor.forcing[k] + anchor.forcing_slope[k] * tau)
         .collect();
-    let z2 = (0..basis.len()).map(|k| basis.eigenvalues[k] * z1[k] + anchor.forcing_slope[k]).collect();
+    let z2: Vec<c64> =
+        (0..basis.len()).map(|k| basis.eigenvalues[k] * z1[k] + anchor.forcing_slope[k]).collect();
     let (p, p1) = propagate_rigid(anchor, tau);
     let p2 = (0..p.len()).map(|j| anchor.rigid_forcing[j] + anchor.rigid_forcing_slope[j] * tau).collect();
-    Derivatives { z, z1, z2, p, p1, p2, heights: anchor.heights_at(tau) }
+    let z2_norm = z2.iter().map(|z| z.norm()).collect();
+    let lambda_norm = basis.eigenvalues.iter().map(|lambda| lambda.norm()).collect();
+    let heights = anchor.heights_at(tau);
+    Derivatives { z, z1, z2, z2_norm, growth: Vec::new(), lambda_norm, p, p1, p2, heights }
+}
+
+impl Derivatives {
+    /// Fills [`Derivatives::growth`] for the `remaining` time of the
+    /// interval (a decaying mode's is 1: exp(0), without the call).
+    fn with_growth(mut self, basis: &ModalBasis, remaining: f64) -> Self {
+        self.growth = basis
+            .eigenvalues
+            .iter()
+            .map(|lambda| {
+                let rate = lambda.re.max(0.0);
+                if rate == 0.0 { 1.0 } else { (rate * remaining).exp() }
+            })
+            .collect();
+        self
+    }
 }
 
 /// Rounding of a sum of terms of these magnitudes.
@@ -259,14 +290,7 @@ impl EventRow {
         sum
     }
 
-    fn local(
-        &self,
-        basis: &ModalBasis,
-        state: &Derivatives,
-        anchor: &Anchor,
-        tau: f64,
-        remaining: f64,
-    ) -> Local {
+    fn local(&self, state: &Derivatives, anchor: &Anchor, tau: f64, remaining: f64) -> Local {
         let (mut value, mut first, mut second) = (self.constant, 0.0, 0.0);
         let mut size = [self.constant.abs(), 0.0, 0.0];
         let (mut second_bound, mut third_bound) = (0.0, 0.0);
@@ -284,12 +308,9 @@ impl EventRow {
             size[0] += terms(state.z[k]);
             size[1] += terms(state.z1[k]);
             size[2] += terms(state.z2[k]);
-            let magnitude = c.norm();
-            let lambda = basis.eigenvalues[k];
-            let growth = (lambda.re.max(0.0) * remaining).exp();
-            let curvature = magnitude * state.z2[k].norm() * growth;
+            let curvature = self.modal_norm[k] * state.z2_norm[k] * state.growth[k];
             second_bound += curvature;
-            third_bound += curvature * lambda.norm();
+            third_bound += curvature * state.lambda_norm[k];
         }
         let (mut rigid_now, mut rigid_end, mut rigid_third) = (0.0, 0.0, 0.0);
         for j in 0..self.rigid.len() {
@@ -379,15 +400,20 @@ fn cubic_step(f: f64, f1: f64, f2: f64, c: f64) -> f64 {
     let p = |s: f64| f + s * (f1 + s * (0.5 * f2 - s * c / 6.0));
     // P'(s) = f₁ + f₂ s − c s²/2.
     let discriminant = f2 * f2 + 2.0 * c * f1;
-    let mut ends: Vec<f64> = if discriminant >= 0.0 {
+    // The positive critical points, ascending (at most two: no list to
+    // allocate, at every step of every wheel's search).
+    let ends = if discriminant >= 0.0 {
         let root = discriminant.sqrt();
-        [(f2 - root) / c, (f2 + root) / c].into_iter().filter(|&s| s > 0.0).collect()
+        let (mut first, mut second) = ((f2 - root) / c, (f2 + root) / c);
+        if first.total_cmp(&second).is_gt() {
+            (first, second) = (second, first);
+        }
+        [first, second]
     } else {
-        Vec::new()
+        [f64::NAN; 2]
     };
-    ends.sort_by(f64::total_cmp);
     let mut low = 0.0;
-    for end in ends.into_iter().map(Some).chain(std::iter::once(None)) {
+    for end in ends.into_iter().filter(|&s| s > 0.0).map(Some).chain(std::iter::once(None)) {
         let high = match end {
             Some(end) if p(end) > 0.0 => {
                 low = end;
@@ -447,9 +473,8 @@ fn march(
     for _ in 0..MAX_STEPS {
         let tau = t - anchor.time;
         let remaining = (until - t).max(0.0);
-        let state = derivatives(basis, anchor, tau);
-        let locals: Vec<Local> =
-            rows.iter().map(|row| row.local(basis, &state, anchor, tau, remaining)).collect();
+        let state = derivatives(basis, anchor, tau).with_growth(basis, remaining);
+        let locals: Vec<Local> = rows.iter().map(|row| row.local(&state, anchor, tau, remaining)).collect();
         // A function below zero beyond its rounding (or at zero and
         // falling): at the anchor the event is now, later it crossed since
         // the last safe time. Within rounding of zero is not a crossing:
