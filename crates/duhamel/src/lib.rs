@@ -61,5 +61,5 @@ pub use basis::{BasisKind, CONDITION_LIMIT, Equations, ModalBasis};
 pub use contact::{ContactEvent, ContactEventKind, MAX_EVENTS, PROBE, Regime};
 pub use error::DuhamelError;
 pub use evaluate::{BLOCK, Grid};
-pub use summary::{ContactLoss, Extremes, WheelContact, extremes, wheel_contact};
+pub use summary::{ContactLoss, Extremes, WheelContact, extremes, extremes_and_contact, wheel_contact};
 pub use trajectory::{Instant, Side, State, Trajectory};

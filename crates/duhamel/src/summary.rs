@@ -47,6 +47,17 @@ pub struct Extremes {
 }
 
 impl Extremes {
+    /// Before any point: every value is below the minimum and above the
+    /// maximum.
+    const UNSEEN: Extremes = Extremes {
+        minimum: f64::INFINITY,
+        time_of_minimum: 0.0,
+        minimum_before_jump: false,
+        maximum: f64::NEG_INFINITY,
+        time_of_maximum: 0.0,
+        maximum_before_jump: false,
+    };
+
     /// The larger magnitude of the two.
     pub fn peak(&self) -> f64 {
         self.minimum.abs().max(self.maximum.abs())
@@ -242,15 +253,7 @@ impl Visitor for Running {
 /// and both limits of every breakpoint, streamed (memory does not grow with
 /// the record).
 pub fn extremes(trajectory: &Trajectory<'_>, grid: Grid, channels: &[Channel]) -> Vec<Extremes> {
-    let unseen = Extremes {
-        minimum: f64::INFINITY,
-        time_of_minimum: 0.0,
-        minimum_before_jump: false,
-        maximum: f64::NEG_INFINITY,
-        time_of_maximum: 0.0,
-        maximum_before_jump: false,
-    };
-    let mut running = Running(vec![unseen; channels.len()]);
+    let mut running = Running(vec![Extremes::UNSEEN; channels.len()]);
     inspect(trajectory, grid, channels, &mut running);
     running.0
 }
@@ -290,6 +293,71 @@ pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]
         }
     }
     bonded_contact(trajectory, grid, forces)
+}
+
+/// [`extremes`] of `channels` and [`wheel_contact`] of `forces` (the rail
+/// links' total forces), the same values, in one pass over the grid where
+/// both need the samples (bonded wheels): a force among `channels` is
+/// sampled once for both.
+pub fn extremes_and_contact(
+    trajectory: &Trajectory<'_>,
+    grid: Grid,
+    channels: &[Channel],
+    forces: &[Channel],
+) -> (Vec<Extremes>, Vec<WheelContact>) {
+    if trajectory.contact() == ContactMode::OneSided {
+        return (extremes(trajectory, grid, channels), wheel_contact(trajectory, grid, forces));
+    }
+    // The channels sampled: `channels`, then the forces not among them;
+    // each force's column in that list.
+    let mut sampled = channels.to_vec();
+    let columns: Vec<usize> = forces
+        .iter()
+        .map(|force| {
+            channels.iter().position(|channel| channel == force).unwrap_or_else(|| {
+                sampled.push(force.clone());
+                sampled.len() - 1
+            })
+        })
+        .collect();
+    let mut inspector_of = vec![None; sampled.len()];
+    for (f, &column) in columns.iter().enumerate() {
+        inspector_of[column] = Some(f);
+    }
+    struct Both<'i, 't, 'a> {
+        running: Running,
+        inspectors: Vec<Inspector<'t, 'a>>,
+        inspector_of: &'i [Option<usize>],
+    }
+    impl Visitor for Both<'_, '_, '_> {
+        fn point(&mut self, c: usize, instant: Instant, value: f64) {
+            if c < self.running.0.len() {
+                self.running.point(c, instant, value);
+            }
+            if let Some(f) = self.inspector_of[c] {
+                self.inspectors[f].visit(instant, value);
+            }
+        }
+
+        fn samples(&mut self, c: usize, first: usize, step: f64, values: &[f64]) {
+            if c < self.running.0.len() {
+                self.running.samples(c, first, step, values);
+            }
+            if let Some(f) = self.inspector_of[c] {
+                for (k, &value) in values.iter().enumerate() {
+                    self.inspectors[f].visit(Instant::at((first + k) as f64 * step), value);
+                }
+            }
+        }
+    }
+    let mut both = Both {
+        running: Running(vec![Extremes::UNSEEN; channels.len()]),
+        inspectors: forces.iter().map(|channel| Inspector::new(trajectory, channel)).collect(),
+        inspector_of: &inspector_of,
+    };
+    inspect(trajectory, grid, &sampled, &mut both);
+    let contact = both.inspectors.into_iter().map(|inspector| inspector.finish(grid)).collect();
+    (both.running.0, contact)
 }
 
 /// The link whose force `channel` is.
@@ -819,15 +887,7 @@ mod tests {
             values in proptest::collection::vec(proptest::sample::select(vec![-2.0, -0.0, 0.0, 0.5, 3.0, 3.0, 7.25]), 1..40),
             cut in 0usize..40,
         ) {
-            let unseen = Extremes {
-                minimum: f64::INFINITY,
-                time_of_minimum: 0.0,
-                minimum_before_jump: false,
-                maximum: f64::NEG_INFINITY,
-                time_of_maximum: 0.0,
-                maximum_before_jump: false,
-            };
-            let (mut by_points, mut by_runs) = (Running(vec![unseen]), Running(vec![unseen]));
+            let (mut by_points, mut by_runs) = (Running(vec![Extremes::UNSEEN]), Running(vec![Extremes::UNSEEN]));
             for (k, &value) in values.iter().enumerate() {
                 by_points.point(0, Instant::at(k as f64 * 0.5), value);
             }
@@ -862,6 +922,43 @@ mod tests {
         for trajectory in [&linear, &one_sided] {
             for force in &forces {
                 check(trajectory, force);
+            }
+        }
+    }
+
+    /// One pass for the extremes and the wheels gives what the two passes
+    /// give, bit for bit: the displacements with the forces not among
+    /// them, and every channel with the forces among them; linear and
+    /// one-sided.
+    #[test]
+    fn extremes_and_contact_in_one_pass_are_those_of_two() {
+        let model = catalogue::model("wagon-B");
+        let scenario = catalogue::scenario("wedges-III", &model);
+        let system = System::new(&model);
+        let statics = static_equilibrium(&model, &system).expect("statics");
+        let basis = ModalBasis::new(&system).expect("basis");
+        let all = channels(&model, &statics);
+        let forces: Vec<Channel> = all
+            .iter()
+            .filter(|c| {
+                c.measure == Measure::Force
+                    && matches!(c.subject, Subject::Link(link) if model.links[link].rail().is_some())
+            })
+            .cloned()
+            .collect();
+        let displacements: Vec<Channel> =
+            all.iter().filter(|c| c.measure == Measure::Displacement).cloned().collect();
+        let signals = scenario.signals(&model);
+        let grid = Grid { step: 0.002, count: 6001 };
+        let linear = Trajectory::new(&basis, &signals, grid.end());
+        let one_sided =
+            Trajectory::one_sided(&basis, &system, &wheels(&model, &statics), &signals, grid.end())
+                .expect("one-sided");
+        for trajectory in [&linear, &one_sided] {
+            for chosen in [&displacements, &all] {
+                let (peaks, contact) = extremes_and_contact(trajectory, grid, chosen, &forces);
+                assert_eq!(peaks, extremes(trajectory, grid, chosen));
+                assert_eq!(contact, wheel_contact(trajectory, grid, &forces));
             }
         }
     }

@@ -4,7 +4,8 @@
 use faer::{MatMut, MatRef};
 use railmodal_assembly::{StaticEquilibrium, System, static_equilibrium};
 use railmodal_duhamel::{
-    BasisKind, Extremes, Grid, Instant, ModalBasis, Side, Trajectory, WheelContact, extremes, wheel_contact,
+    BasisKind, Extremes, Grid, Instant, ModalBasis, Side, Trajectory, WheelContact, extremes,
+    extremes_and_contact, wheel_contact,
 };
 use railmodal_model::{Model, Scenario};
 use railmodal_response::{Channel, ContactMode, Measure, Response, Subject, channels, wheels};
@@ -472,8 +473,16 @@ impl Run<'_> {
     /// The summary with the extremes the request asks for, from the
     /// unloaded geometry with `absolute`.
     fn summary_with_extremes(&self) -> RunSummary {
-        let peaks = self.request.extremes.then(|| extremes(&self.trajectory, self.grid, &self.chosen));
-        let mut summary = self.summary(peaks.as_deref());
+        let mut summary = match (self.request.extremes, self.request.wheel_contact) {
+            // Both from one pass over the grid.
+            (true, true) => {
+                let (peaks, contact) =
+                    extremes_and_contact(&self.trajectory, self.grid, &self.chosen, &self.wheel_forces());
+                self.summary_of(Some(&peaks), contact)
+            }
+            (true, false) => self.summary(Some(&extremes(&self.trajectory, self.grid, &self.chosen))),
+            (false, _) => self.summary(None),
+        };
         if self.request.absolute
             && let Some(extremes) = &mut summary.extremes
         {
@@ -489,22 +498,30 @@ impl Run<'_> {
     /// The run's summary, with the wheel contact if the request wants it
     /// and these extremes of the chosen channels.
     fn summary(&self, peaks: Option<&[Extremes]>) -> RunSummary {
-        let model = self.model;
-        let trajectory = &self.trajectory;
         let contact = if self.request.wheel_contact {
-            let wheel_forces: Vec<Channel> = self
-                .all
-                .iter()
-                .filter(|c| {
-                    c.measure == Measure::Force
-                        && matches!(c.subject, Subject::Link(link) if model.links[link].rail().is_some())
-                })
-                .cloned()
-                .collect();
-            wheel_contact(trajectory, self.grid, &wheel_forces)
+            wheel_contact(&self.trajectory, self.grid, &self.wheel_forces())
         } else {
             Vec::new()
         };
+        self.summary_of(peaks, contact)
+    }
+
+    /// The rail links' total-force channels.
+    fn wheel_forces(&self) -> Vec<Channel> {
+        self.all
+            .iter()
+            .filter(|c| {
+                c.measure == Measure::Force
+                    && matches!(c.subject, Subject::Link(link) if self.model.links[link].rail().is_some())
+            })
+            .cloned()
+            .collect()
+    }
+
+    /// The summary of these extremes and this wheel contact.
+    fn summary_of(&self, peaks: Option<&[Extremes]>, contact: Vec<WheelContact>) -> RunSummary {
+        let model = self.model;
+        let trajectory = &self.trajectory;
         let end = self.grid.end();
         RunSummary::new(RunFacts {
             model,
