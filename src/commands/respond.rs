@@ -442,7 +442,8 @@ fn summary_text(summary: &RunSummary) -> String {
     };
     let _ = writeln!(
         out,
-        "respond: `{}` over `{}`: {} samples, t = 0 … {} s, {} breakpoints and events; {}; {} (κ = {})",
+        "respond: `{}` over `{}`: {} samples, t = 0 … {} s, {} breakpoints and events; {}; {} (κ = {}; \
+         phases to {} rad by the end)",
         summary.model,
         summary.scenario,
         summary.samples,
@@ -450,7 +451,8 @@ fn summary_text(summary: &RunSummary) -> String {
         summary.breakpoints,
         contact,
         summary.modal_basis,
-        significant(summary.modal_condition_number, 3)
+        significant(summary.modal_condition_number, 3),
+        significant(summary.phase_accuracy_rad, 2)
     );
     if summary.breakpoints == 0 {
         let _ = writeln!(

@@ -886,3 +886,35 @@ fn an_interrupted_run_leaves_no_temporary_and_the_target_as_it_was() {
         assert_eq!(std::fs::read_to_string(&target).expect("target"), "an earlier result", "SIG{signal}");
     }
 }
+
+/// The summary states how far the record's phases can have drifted by its
+/// end: for one undamped oscillator of ω = 100 rad/s, the solver's ω error
+/// n·ε·ω²/(2ω) plus the rounding of ω·t, (1/2 + 1)·ε·ω·t, linear in t.
+#[test]
+fn the_summary_states_the_phase_accuracy_of_the_record() {
+    let model = write_temp(
+        "phase-oscillator",
+        "Model(name: \"oscillator\", bodies: [Body(name: \"mass\", dofs: [Bounce], mass: 1.0, \
+         centre_of_mass: (0.0, 0.0, 0.0))], links: [Link(name: \"spring\", at: (0.0, 0.0), upper: \"mass\", \
+         lower: Rail(Left), stiffness: 10000.0)])",
+    );
+    for duration in [10.0, 20.0] {
+        let scenario = write_temp(
+            "phase-scenario",
+            &format!(
+                "Scenario(name: \"step\", speed: 1.0, duration: {duration:?}, step: 0.01, \
+                 track: (left: [Step(at: 0.5, height: 0.001)]))"
+            ),
+        );
+        let (model, scenario) = (model.to_str().expect("utf-8"), scenario.to_str().expect("utf-8"));
+        let run =
+            railmodal(["respond", model, scenario, "--contact", "linear", "--summary", "--format", "json"]);
+        let summary = json(&run);
+        let expected = 1.5 * f64::EPSILON * 100.0 * duration;
+        let stated = summary["phase_accuracy_rad"].as_f64().expect("phase_accuracy_rad");
+        assert!((stated - expected).abs() <= 1e-9 * expected, "{stated} against {expected}");
+        let text = railmodal(["respond", model, scenario, "--contact", "linear", "--summary"]);
+        let shown = format!("phases to {expected:.1e} rad by the end");
+        assert!(text.stdout.contains(&shown), "{shown} in {}", text.stdout);
+    }
+}

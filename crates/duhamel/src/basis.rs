@@ -135,6 +135,31 @@ pub struct ModalBasis {
 }
 
 impl ModalBasis {
+    /// How far, in radians, the phase of the closed form's e^{λt} can be
+    /// from the exact response's at time `t`, largest over the modes: the
+    /// eigen solver's error in λ times t, plus the rounding of λ·t itself
+    /// (ε|λ|t). A backward-stable symmetric solver gets ω² to about
+    /// n·ε·ω²_max, so ω to n·ε·ω²_max/(2ω) — the soft modes' phases drift
+    /// first; a damped basis's λ is known to about κ·m·ε·|λ|_max (its
+    /// eigenvector condition κ, Bauer–Fike). Values over a record stay the
+    /// response's while this is small; it grows linearly with t.
+    pub fn phase_accuracy(&self, t: f64) -> f64 {
+        let m = self.eigenvalues.len() as f64;
+        let largest = self.eigenvalues.iter().map(|lambda| lambda.norm()).fold(0.0, f64::max);
+        self.eigenvalues
+            .iter()
+            .map(|lambda| lambda.norm())
+            .filter(|&size| size > 0.0)
+            .map(|size| {
+                let solver = match self.kind {
+                    BasisKind::Undamped => 0.5 * m * f64::EPSILON * largest * largest / size,
+                    BasisKind::Damped => self.condition * m * f64::EPSILON * largest,
+                };
+                (solver + f64::EPSILON * size) * t.abs()
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// The basis of `system`: the undamped route when it has no dampers,
     /// the damped route otherwise. A zero-frequency mode is refused: on its
     /// rails a model with a free motion has no static equilibrium to start

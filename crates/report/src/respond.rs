@@ -91,6 +91,12 @@ pub struct RunSummary {
     pub modal_condition_number: f64,
     /// The model's name.
     pub model: String,
+    /// How far, in radians, a mode's phase in the record can have drifted
+    /// from the exact response's by the grid's end: the eigenvalues' error
+    /// times t ([`ModalBasis::phase_accuracy`]), the largest over the
+    /// run's bases (one per contact regime). It grows with the record's
+    /// length: an undamped record keeps every cycle.
+    pub phase_accuracy_rad: f64,
     /// Samples of the grid.
     pub samples: usize,
     /// The scenario's name.
@@ -531,6 +537,11 @@ impl Run<'_> {
             basis: self.basis,
             events: trajectory.events().iter().filter(|event| event.time <= end).count(),
             breakpoints: trajectory.breakpoints().filter(|&t| t <= end).count(),
+            phase_accuracy: trajectory
+                .regimes()
+                .iter()
+                .map(|regime| regime.basis.phase_accuracy(end))
+                .fold(self.basis.phase_accuracy(end), f64::max),
             contact: &contact,
             peaks: peaks.map(|peaks| (self.chosen.as_slice(), peaks)),
         })
@@ -546,6 +557,9 @@ struct RunFacts<'a> {
     basis: &'a ModalBasis,
     events: usize,
     breakpoints: usize,
+    /// The largest [`ModalBasis::phase_accuracy`] at the grid's end over
+    /// the run's bases (each contact regime has its own).
+    phase_accuracy: f64,
     contact: &'a [WheelContact],
     peaks: Option<(&'a [Channel], &'a [Extremes])>,
 }
@@ -622,6 +636,7 @@ impl RunSummary {
                 BasisKind::Damped => "damped complex modes",
             },
             modal_condition_number: facts.basis.condition,
+            phase_accuracy_rad: facts.phase_accuracy,
             model: facts.model.name.clone(),
             samples: facts.grid.count,
             scenario: facts.scenario.to_owned(),
