@@ -83,8 +83,14 @@ pub(crate) struct NpzWriter<W: Write + Seek> {
 
 impl<W: Write + Seek> NpzWriter<W> {
     /// An archive of the columns `names` (each stored as `NAME.npy`), of
-    /// `rows` values each, written into `out` from its start.
-    pub(crate) fn new<'a>(out: W, names: impl IntoIterator<Item = &'a str>, rows: usize) -> Self {
+    /// `rows` values each, written into `out` from its start. A name longer
+    /// than a zip member's name may be (65 535 bytes with `.npy`) is an
+    /// `InvalidInput` error: a model file may name a body with a megabyte.
+    pub(crate) fn new<'a>(
+        out: W,
+        names: impl IntoIterator<Item = &'a str>,
+        rows: usize,
+    ) -> std::io::Result<Self> {
         let rows = rows as u64;
         let header = npy_header(rows);
         let size = header.len() as u64 + 8 * rows;
@@ -93,6 +99,15 @@ impl<W: Write + Seek> NpzWriter<W> {
             .into_iter()
             .map(|name| {
                 let name = format!("{name}.npy");
+                if name.len() > usize::from(u16::MAX) {
+                    return Err(std::io::Error::new(
+                        std::io::ErrorKind::InvalidInput,
+                        format!(
+                            "a channel's name of {} bytes is longer than a zip member's name may be (65 535 with `.npy`)",
+                            name.len()
+                        ),
+                    ));
+                }
                 let member = Member {
                     offset,
                     size,
@@ -102,10 +117,10 @@ impl<W: Write + Seek> NpzWriter<W> {
                     name,
                 };
                 offset = member.data_offset() + size;
-                member
+                Ok(member)
             })
-            .collect();
-        NpzWriter { out, rows, rows_written: 0, members, end_of_columns: offset }
+            .collect::<std::io::Result<_>>()?;
+        Ok(NpzWriter { out, rows, rows_written: 0, members, end_of_columns: offset })
     }
 
     /// The next rows of every column: `column(c, row)` is column c's value
@@ -286,7 +301,8 @@ pub(crate) fn npz<'a>(
     assert!(columns.iter().all(|(_, values)| values.len() == rows), "columns of one length");
     let size: usize = columns.iter().map(|(name, _)| 8 * rows + 128 + 2 * name.len() + 100).sum();
     let buffer = std::io::Cursor::new(Vec::with_capacity(size + 2 * metadata.len() + 256));
-    let mut writer = NpzWriter::new(buffer, columns.iter().map(|(name, _)| *name), rows);
+    let mut writer = NpzWriter::new(buffer, columns.iter().map(|(name, _)| *name), rows)
+        .map_err(|error| format!("cannot build the .npz archive: {error}"))?;
     let internal = |error: std::io::Error| format!("internal error building the .npz archive: {error}");
     for start in (0..rows).step_by(4096) {
         let count = (rows - start).min(4096);
@@ -342,7 +358,8 @@ mod tests {
         let rows = 20_000;
         let t: Vec<f64> = (0..rows).map(|i| i as f64 * 0.001).collect();
         let x: Vec<f64> = (0..rows).map(|i| (i as f64).sin()).collect();
-        let mut writer = NpzWriter::new(std::io::Cursor::new(Vec::new()), ["t", "ψ-1.bounce"], rows);
+        let mut writer =
+            NpzWriter::new(std::io::Cursor::new(Vec::new()), ["t", "ψ-1.bounce"], rows).expect("short names");
         for start in (0..rows).step_by(777) {
             let count = (rows - start).min(777);
             writer.rows(count, |c, row| [&t, &x][c][start + row]).expect("rows");
@@ -378,6 +395,21 @@ mod tests {
         assert_eq!(local_header("a.npy", 7, 10).len(), 35);
     }
 
+    /// A name longer than a zip member's name may be is refused: cut to
+    /// the header's 16 bits it would leave an archive no reader opens.
+    #[test]
+    fn a_name_too_long_for_a_zip_member_is_refused() {
+        let long = "b".repeat(70_000);
+        let refused = NpzWriter::new(std::io::Cursor::new(Vec::new()), [long.as_str()], 3);
+        let Err(error) = refused else { panic!("accepted") };
+        assert!(
+            error.to_string().contains("70004 bytes is longer than a zip member's name may be"),
+            "{error}"
+        );
+        let fits = "b".repeat(65_531);
+        assert!(NpzWriter::new(std::io::Cursor::new(Vec::new()), [fits.as_str()], 3).is_ok());
+    }
+
     /// An archive whose columns sit beyond 4 GiB cannot be written in a
     /// test, but one whose member count needs the ZIP64 end record can:
     /// 70 000 columns of one value.
@@ -385,7 +417,8 @@ mod tests {
     fn an_archive_of_more_than_65535_members_reads_back() {
         let names: Vec<String> = (0..70_000).map(|i| format!("c{i}")).collect();
         let mut writer =
-            NpzWriter::new(std::io::Cursor::new(Vec::new()), names.iter().map(String::as_str), 1);
+            NpzWriter::new(std::io::Cursor::new(Vec::new()), names.iter().map(String::as_str), 1)
+                .expect("short names");
         writer.rows(1, |c, _| c as f64).expect("rows");
         let members = members(writer.finish("{}").expect("finish").into_inner());
         assert_eq!(members.len(), 70_001);

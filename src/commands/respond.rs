@@ -199,14 +199,17 @@ fn stream_npz(
     path: &std::path::Path,
 ) -> Result<Outcome, Failure> {
     let mut staged = output::Staged::create(path)?;
-    let failure = |error: std::io::Error| Failure::Write {
-        path: path.to_owned(),
-        reason: match error.kind() {
-            std::io::ErrorKind::NotSeekable => {
-                "an .npz archive is written out of order: it needs a file, not a pipe".to_owned()
-            }
-            _ => input::io_reason(&error),
+    let failure = |error: std::io::Error| match error.kind() {
+        // A name the archive cannot hold: the model's, not the file's.
+        std::io::ErrorKind::InvalidInput => Failure::Argument {
+            message: format!("cannot write `{}` as .npz: {error}", input::shown(path)),
+            help: Some("shorten the name in the model, or write CSV".to_owned()),
         },
+        std::io::ErrorKind::NotSeekable => Failure::Write {
+            path: path.to_owned(),
+            reason: "an .npz archive is written out of order: it needs a file, not a pipe".to_owned(),
+        },
+        _ => Failure::Write { path: path.to_owned(), reason: input::io_reason(&error) },
     };
     let mut writer = NpzRows { out: Some(staged.writer()), archive: None, channels: Vec::new() };
     let result = RespondReport::stream(&loaded.model, scenario, computation, &mut writer);
@@ -236,7 +239,7 @@ impl<W: std::io::Write + std::io::Seek> RowWriter for NpzRows<W> {
     fn header(&mut self, channels: &[Channel], grid: Grid) -> Result<(), std::io::Error> {
         let out = self.out.take().expect("one header");
         let names = std::iter::once("t").chain(channels.iter().map(|channel| channel.name.as_str()));
-        self.archive = Some(crate::npz::NpzWriter::new(out, names, grid.count));
+        self.archive = Some(crate::npz::NpzWriter::new(out, names, grid.count)?);
         self.channels = channels.to_vec();
         Ok(())
     }

@@ -493,6 +493,29 @@ fn an_npz_into_a_pipe_is_refused_with_the_reason() {
     let _ = reader.join();
 }
 
+/// A name longer than a zip member's may be (a model file may name a body
+/// with 70 000 letters) is refused, and nothing is written: cut to the
+/// header's 16 bits it would leave an archive no reader opens.
+#[test]
+fn an_npz_of_a_name_too_long_for_a_zip_member_is_refused() {
+    let text = std::fs::read_to_string(model_fixture("quarter")).expect("fixture");
+    let model = write_temp("long-name", &text.replace("\"plate\"", &format!("\"{}\"", "p".repeat(70_000))));
+    let path = fresh_directory("npz-long-name").join("long.npz");
+    let run = railmodal([
+        "respond",
+        model.to_str().expect("utf-8"),
+        &scenario_fixture("plate-wedge"),
+        "--format",
+        "npz",
+        "--output",
+        path.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("longer than a zip member's name may be"), "{}", run.stderr);
+    assert!(run.stderr.contains("help: shorten the name in the model, or write CSV"), "{}", run.stderr);
+    assert!(!path.exists());
+}
+
 #[test]
 fn npz_needs_an_output_file_and_samples() {
     for extra in [&["--format", "npz"][..], &["--format", "npz", "--summary", "--output", "x.npz"][..]] {
