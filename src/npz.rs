@@ -185,21 +185,27 @@ impl<W: Write + Seek> NpzWriter<W> {
     }
 }
 
-/// A stored member's local header (ZIP64 sizes where it needs them).
-fn local_header(name: &str, crc: u32, size: u64) -> Vec<u8> {
-    let zip64 = size >= ZIP32_LIMIT;
-    let mut out = Vec::with_capacity(Member::local_header_length(name, size) as usize);
-    out.extend_from_slice(&0x0403_4b50u32.to_le_bytes());
-    out.extend_from_slice(&(if zip64 { 45u16 } else { 20 }).to_le_bytes());
+/// The fields a member's local and central headers share, from the
+/// version needed to the name's length: stored, UTF-8 name, dated
+/// 1980-01-01 00:00, both sizes `size32` (0xFFFFFFFF where ZIP64 holds them).
+fn shared_fields(out: &mut Vec<u8>, zip64: bool, crc: u32, size32: u32, name: &str) {
+    out.extend_from_slice(&(if zip64 { 45u16 } else { 20 }).to_le_bytes()); // needed
     out.extend_from_slice(&UTF8_NAMES.to_le_bytes());
     out.extend_from_slice(&0u16.to_le_bytes()); // stored
     out.extend_from_slice(&0u16.to_le_bytes()); // 00:00:00
     out.extend_from_slice(&0x0021u16.to_le_bytes()); // 1980-01-01
     out.extend_from_slice(&crc.to_le_bytes());
-    let size32 = if zip64 { u32::MAX } else { size as u32 };
     out.extend_from_slice(&size32.to_le_bytes());
     out.extend_from_slice(&size32.to_le_bytes());
     out.extend_from_slice(&(name.len() as u16).to_le_bytes());
+}
+
+/// A stored member's local header (ZIP64 sizes where it needs them).
+fn local_header(name: &str, crc: u32, size: u64) -> Vec<u8> {
+    let zip64 = size >= ZIP32_LIMIT;
+    let mut out = Vec::with_capacity(Member::local_header_length(name, size) as usize);
+    out.extend_from_slice(&0x0403_4b50u32.to_le_bytes());
+    shared_fields(&mut out, zip64, crc, if zip64 { u32::MAX } else { size as u32 }, name);
     out.extend_from_slice(&(if zip64 { 20u16 } else { 0 }).to_le_bytes());
     out.extend_from_slice(name.as_bytes());
     if zip64 {
@@ -232,15 +238,7 @@ fn central_header(name: &str, crc: u32, size: u64, offset: u64) -> Vec<u8> {
     let mut out = Vec::with_capacity(46 + name.len() + 4 + extra.len());
     out.extend_from_slice(&0x0201_4b50u32.to_le_bytes());
     out.extend_from_slice(&(if zip64 { 45u16 } else { 20 }).to_le_bytes()); // made by
-    out.extend_from_slice(&(if zip64 { 45u16 } else { 20 }).to_le_bytes()); // needed
-    out.extend_from_slice(&UTF8_NAMES.to_le_bytes());
-    out.extend_from_slice(&0u16.to_le_bytes());
-    out.extend_from_slice(&0u16.to_le_bytes());
-    out.extend_from_slice(&0x0021u16.to_le_bytes());
-    out.extend_from_slice(&crc.to_le_bytes());
-    out.extend_from_slice(&size32.to_le_bytes());
-    out.extend_from_slice(&size32.to_le_bytes());
-    out.extend_from_slice(&(name.len() as u16).to_le_bytes());
+    shared_fields(&mut out, zip64, crc, size32, name);
     out.extend_from_slice(&(if zip64 { 4 + extra.len() as u16 } else { 0 }).to_le_bytes());
     out.extend_from_slice(&0u16.to_le_bytes()); // comment
     out.extend_from_slice(&0u16.to_le_bytes()); // disk

@@ -11,7 +11,7 @@ use railmodal_response::{Channel, ContactMode, Measure, Response};
 
 use crate::cli::{RespondArgs, RespondFormat};
 use crate::commands::{json_series, json_text};
-use crate::format::{GridClock, Table, csv_field, push_exact, push_grid_time, significant};
+use crate::format::{GridClock, Table, csv_field, push_exact, significant};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
@@ -118,7 +118,10 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
     } else {
         let limits = report.limits.as_deref().filter(|list| list.contains(&Side::Before));
         match request.format {
-            RespondFormat::Csv => csv(&report.response, limits, report.on_grid).into_bytes(),
+            RespondFormat::Csv => {
+                let clock = report.on_grid.then(|| GridClock::new(scenario.step));
+                csv(&report.response, limits, clock.as_ref()).into_bytes()
+            }
             RespondFormat::Json => json_series(&report, request.pretty).into_bytes(),
             RespondFormat::Text => table(&report.response, limits).into_bytes(),
             RespondFormat::Npz => {
@@ -331,13 +334,16 @@ fn npz_metadata(
 }
 
 /// The contract's CSV: `t`, then one column per channel (with `--at` and a
-/// left limit among the instants, a `limit` column after `t`).
-fn csv(response: &Response, limits: Option<&[Side]>, on_grid: bool) -> String {
+/// left limit among the instants, a `limit` column after `t`). Times of the
+/// grid (`clock`, whose row r is sample r) as the streamed CSV prints them,
+/// `--at` times exactly.
+fn csv(response: &Response, limits: Option<&[Side]>, clock: Option<&GridClock>) -> String {
     let mut out = String::with_capacity((response.times.len() + 1) * (response.channels.len() + 1) * 22);
     csv_header(&mut out, &response.channels, limits.is_some());
     let times = &response.times;
-    csv_rows(&mut out, times.len(), limits, response.values.as_ref(), |out, row| {
-        if on_grid { push_grid_time(out, times[row]) } else { push_exact(out, times[row]) }
+    csv_rows(&mut out, times.len(), limits, response.values.as_ref(), |out, row| match clock {
+        Some(clock) => clock.push(out, row),
+        None => push_exact(out, times[row]),
     });
     out
 }

@@ -450,6 +450,33 @@ fn npz_holds_the_csv_columns_bit_for_bit() {
     assert_eq!(metadata["summary"]["contact"], "one-sided");
 }
 
+/// The streamed CSV and the one built from the whole record (a plot needs
+/// the record) are the same bytes: grid times from one clock on both
+/// routes (0.0003·s written as its decimal multiple, not the product's
+/// 17 digits).
+#[test]
+fn a_streamed_csv_is_the_csv_of_the_whole_record() {
+    let directory = fresh_directory("csv-streamed");
+    let scenario = std::fs::read_to_string(scenario_fixture("wedges-II")).expect("fixture");
+    let scenario = write_temp("csv-streamed", &scenario.replace("step: 0.001", "step: 0.0003"));
+    let (streamed, held, plot) = (directory.join("a.csv"), directory.join("b.csv"), directory.join("p.svg"));
+    let run = |extra: &[&std::path::Path]| {
+        let mut args = vec!["respond".to_owned(), model_fixture("wagon-B"), scenario.display().to_string()];
+        args.extend(["--outputs", "displacement", "--quiet", "--output"].map(str::to_owned));
+        args.extend(extra.iter().map(|p| p.display().to_string()));
+        railmodal(args)
+    };
+    let a = run(&[&streamed]);
+    let mut with_plot = vec![held.as_path()];
+    let flag = std::path::Path::new("--plot");
+    with_plot.extend([flag, plot.as_path()]);
+    let b = run(&with_plot);
+    assert_eq!((a.status, b.status), (Some(0), Some(0)), "{}{}", a.stderr, b.stderr);
+    let (a, b) = (std::fs::read_to_string(&streamed).expect("a"), std::fs::read_to_string(&held).expect("b"));
+    assert!(a.lines().nth(8).is_some_and(|row| row.starts_with("0.0021,")), "{}", &a[..200]);
+    assert!(a.len() > 100_000 && a == b, "{} and {} bytes", a.len(), b.len());
+}
+
 /// The streamed archive (the grid, written as it is computed) and the one
 /// built from the whole record (here because a plot needs the record) are
 /// the same bytes: one writer, one layout.
