@@ -87,17 +87,53 @@ fn check_model(label: &str, model: &Model) {
             );
         }
     }
-    // Each derived symbol's definition gives its value.
+    // Each derived symbol's definition gives its value, to the rounding of
+    // the numeric combination of the body's parts.
     for (symbol, info) in symbolic.quantities.symbols() {
         if let Some(definition) = &info.definition {
             let value = symbolic.evaluate(definition);
-            let scale = definition.magnitude(&|s| symbolic.quantities.value(s)).max(info.value.abs());
+            let parts = info.derived_from.map_or(0.0, |(body, quantity)| parts_scale(model, body, quantity));
+            let scale =
+                definition.magnitude(&|s| symbolic.quantities.value(s)).max(info.value.abs()).max(parts);
             assert!(
                 (value - info.value).abs() <= RELATIVE * scale,
                 "{label}: {symbol} = {definition} is {value}, not {}",
                 info.value
             );
         }
+    }
+}
+
+/// The size of the terms the numeric combination of body `body`'s parts
+/// (its base and loads) sums for `quantity`: its rounding is ε times this,
+/// not times the result, where the parts cancel. The exact formula keeps no
+/// such terms (regression: a random model's Y of 1.3·10⁻⁷ m, the loads' y
+/// of order 10⁻² cancelling, differed from the exact one by 1.8·10⁻¹² of
+/// itself).
+fn parts_scale(model: &Model, body: usize, quantity: Derived) -> f64 {
+    let body = &model.bodies[body];
+    let base = &body.base;
+    let parts: Vec<railmodal_model::MassProperties> = std::iter::once(railmodal_model::MassProperties {
+        mass: base.mass.value,
+        centre_of_mass: base.centre_of_mass.clone().map(|q| q.value),
+        jx: base.jx.value,
+        jy: base.jy.value,
+        dxy: base.dxy.value,
+    })
+    .chain(body.loads.iter().map(|load| load.mass_properties()))
+    .collect();
+    let total: f64 = parts.iter().map(|p| p.mass).sum();
+    let sum = |term: &dyn Fn(&railmodal_model::MassProperties, [f64; 3]) -> f64| {
+        parts.iter().map(|p| term(p, p.centre_of_mass)).sum::<f64>()
+    };
+    match quantity {
+        Derived::Mass => total,
+        Derived::X => sum(&|p, c| p.mass * c[0].abs()) / total,
+        Derived::Y => sum(&|p, c| p.mass * c[1].abs()) / total,
+        Derived::Z => sum(&|p, c| p.mass * c[2].abs()) / total,
+        Derived::Jx => sum(&|p, c| p.jx.abs() + p.mass * (c[1] * c[1] + c[2] * c[2])),
+        Derived::Jy => sum(&|p, c| p.jy.abs() + p.mass * (c[0] * c[0] + c[2] * c[2])),
+        Derived::Dxy => sum(&|p, c| p.dxy.abs() + p.mass * (c[0] * c[1]).abs()),
     }
 }
 
@@ -414,4 +450,30 @@ fn the_term_budget_is_enforced_and_reported() {
     };
     assert_eq!((budget, rows), (1000, 9));
     assert!(terms > 1000 && rows_done < 9);
+}
+
+/// Regression (a random model CI drew): loads whose y nearly cancel leave
+/// a centre of mass of about 10⁻⁷ m whose numeric value carries the
+/// rounding of the 10⁻² m terms; the exact formula agrees to that
+/// rounding, not to 10⁻¹² of the tiny result.
+#[test]
+fn a_centre_of_mass_where_the_parts_cancel_agrees_to_their_rounding() {
+    let mut found_cancellation = false;
+    for k in 1..200 {
+        let y = 0.0137 + k as f64 * 1.1e-5;
+        let text = format!(
+            "Model(name: \"cancel\", bodies: [Body(name: \"deck\", dofs: [Bounce, Roll, Pitch], mass: 3.1, \
+             centre_of_mass: (0.1, {y:?}, 0.2), inertia: (jx: 1.0, jy: 2.0), \
+             loads: [Load(name: \"a\", mass: 7.3, position: (-0.3, {:?}, 0.4), size: (0.1, 0.1, 0.1))])], \
+             links: [Link(name: \"k1\", at: (0.5, 0.5), upper: \"deck\", lower: Rail(Left), stiffness: 1000.0), \
+             Link(name: \"k2\", at: (-0.5, 0.5), upper: \"deck\", lower: Rail(Left), stiffness: 1000.0), \
+             Link(name: \"k3\", at: (0.0, -0.5), upper: \"deck\", lower: Rail(Right), stiffness: 1000.0)])",
+            -(3.1 * y - 1.3e-9) / 7.3
+        );
+        let (model, _) = Model::from_ron("cancel", &text).expect("valid");
+        let centre = model.bodies[0].mass_properties.centre_of_mass[1];
+        found_cancellation |= centre.abs() < 1e-6;
+        check_model("cancel", &model);
+    }
+    assert!(found_cancellation, "the parts did not cancel: the test proves nothing");
 }
