@@ -18,7 +18,9 @@ use railmodal_response::{Channel, Response};
 
 use crate::map::{Feature, OutputMap, maps};
 use crate::phi::exp_phi;
-use crate::trajectory::{Instant, Trajectory, propagate, propagate_rigid};
+use crate::trajectory::{
+    Instant, Trajectory, propagate, propagate_mode, propagate_rigid, propagate_rigid_one,
+};
 
 /// Samples per block of the fast path: large enough that the per-block
 /// anchor (one complex exponential per mode) and the matrix product's
@@ -62,11 +64,30 @@ impl Trajectory<'_> {
     /// If an instant lies outside the run.
     pub fn evaluate(&self, instants: &[Instant], channels: &[Channel]) -> Response {
         let maps = maps(&self.regimes, &self.wheels, channels);
+        // Per regime, the modes some channel reads: only their exponentials
+        // are evaluated (a channel of a symmetric vehicle may read few).
+        let modes: Vec<Vec<usize>> = maps.iter().map(OutputMap::modes).collect();
         let mut values = Mat::<f64>::zeros(instants.len(), channels.len());
+        let (mut modal, mut features) = (Vec::new(), Vec::new());
         for (row, &instant) in instants.iter().enumerate() {
-            let state = self.state(instant);
-            for (c, value) in maps[state.regime].apply(&state).into_iter().enumerate() {
-                values[(row, c)] = value;
+            let anchor = self.anchor_of(instant);
+            let (basis, tau, map) = (self.basis_of(anchor), instant.time - anchor.time, &maps[anchor.regime]);
+            modal.resize(basis.len(), c64::new(0.0, 0.0));
+            for &k in &modes[anchor.regime] {
+                modal[k] = propagate_mode(basis, anchor, tau, k);
+            }
+            // The values `Trajectory::state` gives, feature by feature.
+            features.clear();
+            features.extend(map.features.iter().map(|feature| match *feature {
+                Feature::Real(k) => modal[k].re,
+                Feature::Imaginary(k) => modal[k].im,
+                Feature::Rigid(j) => propagate_rigid_one(anchor, tau, j).0,
+                Feature::RigidRate(j) => propagate_rigid_one(anchor, tau, j).1,
+                Feature::Height(r) => anchor.heights[r] + anchor.rates[r] * tau,
+                Feature::Rate(r) => anchor.rates[r],
+            }));
+            for c in 0..channels.len() {
+                values[(row, c)] = map.combine(c, &features);
             }
         }
         Response {
@@ -354,5 +375,66 @@ impl ModeTable {
                     er[j] * z.im + ei[j] * z.re + pr[j] * g.im + pi[j] * g.re + qr[j] * g1.im + qi[j] * g1.re;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use railmodal_assembly::{System, static_equilibrium};
+    use railmodal_catalogue as catalogue;
+    use railmodal_response::{channels, wheels};
+
+    use super::*;
+    use crate::basis::ModalBasis;
+
+    /// `evaluate`, which propagates only the features its channels read,
+    /// gives bit for bit what the whole state and its map give, at random
+    /// instants and at both limits of every breakpoint and contact event:
+    /// the undamped and damped wagon and the plane plate, linear and
+    /// one-sided (flying wheels' relaxation coordinates and free motions).
+    #[test]
+    fn evaluating_features_is_applying_the_map_to_the_state() {
+        let mut free_motions = 0;
+        for (stem, scenario) in
+            [("wagon-B", "wedges-III"), ("wagon-B-damped", "wedges-III"), ("planar", "plate-wedge")]
+        {
+            let model = catalogue::model(stem);
+            let scenario = catalogue::scenario(scenario, &model);
+            let system = System::new(&model);
+            let statics = static_equilibrium(&model, &system).expect("statics");
+            let basis = ModalBasis::new(&system).expect("basis");
+            let all = channels(&model, &statics);
+            let signals = scenario.signals(&model);
+            let end = scenario.duration.min(8.0);
+            let linear = Trajectory::new(&basis, &signals, end);
+            let one_sided = Trajectory::one_sided(&basis, &system, &wheels(&model, &statics), &signals, end)
+                .expect("one-sided");
+            for trajectory in [&linear, &one_sided] {
+                free_motions +=
+                    trajectory.regimes.iter().filter(|regime| regime.basis.rigid_len() > 0).count();
+                let mut instants: Vec<Instant> =
+                    (0..500).map(|i| Instant::at(end * (i as f64 * 0.618_034).fract())).collect();
+                for &time in
+                    trajectory.anchors.iter().map(|anchor| &anchor.time).filter(|&&t| t > 0.0 && t <= end)
+                {
+                    instants.extend([Instant::before(time), Instant::at(time)]);
+                }
+                let response = trajectory.evaluate(&instants, &all);
+                let maps = maps(&trajectory.regimes, &trajectory.wheels, &all);
+                for (row, &instant) in instants.iter().enumerate() {
+                    let state = trajectory.state(instant);
+                    let expected = maps[state.regime].apply(&state);
+                    for (c, value) in expected.into_iter().enumerate() {
+                        assert_eq!(
+                            response.values[(row, c)].to_bits(),
+                            value.to_bits(),
+                            "{stem} {} at {instant:?}",
+                            all[c].name
+                        );
+                    }
+                }
+            }
+        }
+        assert!(free_motions > 0, "some regime has a free motion");
     }
 }

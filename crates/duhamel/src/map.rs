@@ -146,16 +146,28 @@ impl OutputMap {
                 Feature::Rate(r) => state.rates[r],
             })
             .collect();
-        (0..self.constants.len())
-            .map(|c| {
-                self.constants[c]
-                    + features
-                        .iter()
-                        .enumerate()
-                        .map(|(f, value)| value * self.coefficients[(f, c)])
-                        .sum::<f64>()
+        (0..self.constants.len()).map(|c| self.combine(c, &features)).collect()
+    }
+
+    /// Channel c's value from the features' values (in `features`' order).
+    pub(crate) fn combine(&self, c: usize, features: &[f64]) -> f64 {
+        self.constants[c]
+            + features.iter().enumerate().map(|(f, value)| value * self.coefficients[(f, c)]).sum::<f64>()
+    }
+
+    /// The modes whose Re z or Im z some channel uses, ascending.
+    pub(crate) fn modes(&self) -> Vec<usize> {
+        let mut modes: Vec<usize> = self
+            .features
+            .iter()
+            .filter_map(|feature| match *feature {
+                Feature::Real(k) | Feature::Imaginary(k) => Some(k),
+                _ => None,
             })
-            .collect()
+            .collect();
+        modes.sort_unstable();
+        modes.dedup();
+        modes
     }
 }
 

@@ -218,18 +218,22 @@ impl Visitor for Running {
     /// eight independent lanes (a loop that vectorises), then their
     /// first occurrences.
     fn samples(&mut self, c: usize, first: usize, step: f64, values: &[f64]) {
+        // Compared as `point` compares (a NaN is never smaller or larger),
+        // which is also one vector instruction where `f64::min` is three.
+        let lower = |low: f64, value: f64| if value < low { value } else { low };
+        let higher = |high: f64, value: f64| if value > high { value } else { high };
         let (mut low, mut high) = ([f64::INFINITY; 8], [f64::NEG_INFINITY; 8]);
         let chunks = values.chunks_exact(8);
         for &value in chunks.remainder() {
-            (low[0], high[0]) = (low[0].min(value), high[0].max(value));
+            (low[0], high[0]) = (lower(low[0], value), higher(high[0], value));
         }
         for chunk in chunks {
             for lane in 0..8 {
-                (low[lane], high[lane]) = (low[lane].min(chunk[lane]), high[lane].max(chunk[lane]));
+                (low[lane], high[lane]) = (lower(low[lane], chunk[lane]), higher(high[lane], chunk[lane]));
             }
         }
-        let smallest = low.iter().fold(f64::INFINITY, |a, &b| a.min(b));
-        let largest = high.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
+        let smallest = low.into_iter().fold(f64::INFINITY, lower);
+        let largest = high.into_iter().fold(f64::NEG_INFINITY, higher);
         // The first sample equal to each (a zero of either sign equals
         // both: the first zero, as comparing sample by sample finds it),
         // eight at a time and then within the eight that hold it: a loop
@@ -344,9 +348,7 @@ pub fn extremes_and_contact(
                 self.running.samples(c, first, step, values);
             }
             if let Some(f) = self.inspector_of[c] {
-                for (k, &value) in values.iter().enumerate() {
-                    self.inspectors[f].visit(Instant::at((first + k) as f64 * step), value);
-                }
+                self.inspectors[f].visit_run(first, step, values);
             }
         }
     }
@@ -474,6 +476,10 @@ fn bonded_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -
         fn point(&mut self, c: usize, instant: Instant, value: f64) {
             self.0[c].visit(instant, value);
         }
+
+        fn samples(&mut self, c: usize, first: usize, step: f64, values: &[f64]) {
+            self.0[c].visit_run(first, step, values);
+        }
     }
     inspect(trajectory, grid, forces, &mut Each(&mut inspectors));
     inspectors.into_iter().map(|inspector| inspector.finish(grid)).collect()
@@ -551,6 +557,41 @@ impl<'t, 'a> Inspector<'t, 'a> {
         }
         self.before_previous = self.previous;
         self.previous = Some((here, value));
+    }
+
+    /// [`Inspector::visit`] for the samples at the grid's indices `first,
+    /// first + 1, …` (no breakpoint among them), in a loop that stays out
+    /// of `visit` until a sample is one it would act on: a new smallest
+    /// value, a change of sign, or a sampled local minimum. The first two
+    /// samples may follow a breakpoint's limits and take `visit` itself.
+    fn visit_run(&mut self, first: usize, step: f64, values: &[f64]) {
+        let instant = |k: usize| Instant::at((first + k) as f64 * step);
+        let head = values.len().min(2);
+        for (k, &value) in values[..head].iter().enumerate() {
+            self.visit(instant(k), value);
+        }
+        // From here on the last two points are samples of this run, so
+        // their times increase strictly, as `visit`'s local minimum asks.
+        let mut acted_at = head;
+        for k in head..values.len() {
+            let (before, middle, value) = (values[k - 2], values[k - 1], values[k]);
+            if value < self.minimum.0
+                || (value < 0.0) != (middle < 0.0)
+                || (middle < before && middle <= value)
+            {
+                if acted_at < k {
+                    self.before_previous = Some((instant(k - 2), before));
+                    self.previous = Some((instant(k - 1), middle));
+                }
+                self.visit(instant(k), value);
+                acted_at = k + 1;
+            }
+        }
+        let n = values.len();
+        if acted_at < n {
+            self.before_previous = Some((instant(n - 2), values[n - 2]));
+            self.previous = Some((instant(n - 1), values[n - 1]));
+        }
     }
 
     /// The lower bound of the force between two inspection points of one
@@ -799,22 +840,53 @@ fn newton_crossing(
         }
         let step = value / slope;
         let next = time - step;
-        // Close to the root: bracket it by a few steps' width on each side
-        // and let the bisection below take the last ulps.
+        // Within a few ulps of the root: step ulp by ulp to where the sign
+        // changes, two or three evaluations where bisecting a bracket of a
+        // few steps' width took eight.
         if step.abs() <= 16.0 * f64::EPSILON * time.abs().max(1.0) {
-            let width = (4.0 * step.abs()).max(8.0 * f64::EPSILON * time.abs().max(1.0));
-            let (left, right) = ((next - width).max(low), (next + width).min(high));
-            if left > low && !new_sign(at(left)[0]) {
-                low = left;
-            }
-            if right < high && new_sign(at(right)[0]) {
-                high = right;
+            if let Some(first) = first_with_new_sign(&|t| at(t)[0], next, low, high, &new_sign) {
+                return first;
             }
             break;
         }
         time = next;
     }
     crossing(&|t| at(t)[0], Instant::at(low), Instant::at(high), falling)
+}
+
+/// The first f64 time after `low` (old sign) and up to `high` (new sign)
+/// at which `value_at` has the new sign while the time one ulp before it
+/// does not, found by stepping ulps from `guess`; `None` if that is more
+/// than a few ulps from `guess`. It is an end of a bisection's last
+/// bracket: where rounding makes the sign change more than once between
+/// ulps, either finds one of the changes.
+fn first_with_new_sign(
+    value_at: &dyn Fn(f64) -> f64,
+    guess: f64,
+    low: f64,
+    high: f64,
+    new_sign: &dyn Fn(f64) -> bool,
+) -> Option<f64> {
+    const ULPS: usize = 8;
+    let mut time = guess.clamp(low.next_up(), high);
+    if new_sign(value_at(time)) {
+        for _ in 0..ULPS {
+            let before = time.next_down();
+            if before <= low || !new_sign(value_at(before)) {
+                return Some(time);
+            }
+            time = before;
+        }
+    } else {
+        for _ in 0..ULPS {
+            let after = time.next_up();
+            if after >= high || new_sign(value_at(after)) {
+                return Some(after.min(high));
+            }
+            time = after;
+        }
+    }
+    None
 }
 
 /// The minimum of `value_at` on [low, high] by golden-section search (the
@@ -899,9 +971,95 @@ mod tests {
         }
     }
 
+    /// A run of samples visited at once leaves an inspector as visiting
+    /// them one by one does: minimum, losses (their ends refined on the
+    /// exact formula), local minima and the last two points. Random runs
+    /// of forces drawn from few values of both signs (so minima, ties and
+    /// crossings are frequent), cut into runs at random, on a wheel force
+    /// of the undamped wagon.
+    #[test]
+    fn a_run_of_samples_is_inspected_as_its_points_are() {
+        let model = catalogue::model("wagon-B");
+        let system = System::new(&model);
+        let statics = static_equilibrium(&model, &system).expect("statics");
+        let basis = ModalBasis::new(&system).expect("basis");
+        let scenario = catalogue::scenario("wedges-III", &model);
+        let signals = scenario.signals(&model);
+        let trajectory = Trajectory::new(&basis, &signals, 2.0);
+        let force = channels(&model, &statics)
+            .into_iter()
+            .find(|c| {
+                c.measure == Measure::Force
+                    && matches!(c.subject, Subject::Link(link) if model.links[link].rail().is_some())
+            })
+            .expect("a wheel force");
+        let state = |i: &Inspector<'_, '_>| {
+            format!(
+                "{:?}",
+                (i.minimum, i.loss_start, &i.losses, &i.local_minima, i.previous, i.before_previous)
+            )
+        };
+        let choices = [-2.0e4, -1.0, -0.0, 0.0, 3.0, 3.0, 5.0e4, 7.25e4];
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = |bound: usize| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % bound as u64) as usize
+        };
+        for _ in 0..300 {
+            let count = 1 + next(60);
+            let values: Vec<f64> = (0..count).map(|_| choices[next(choices.len())]).collect();
+            let step = 2.0 / 64.0;
+            let (mut by_points, mut by_runs) =
+                (Inspector::new(&trajectory, &force), Inspector::new(&trajectory, &force));
+            for (k, &value) in values.iter().enumerate() {
+                by_points.visit(Instant::at(k as f64 * step), value);
+            }
+            let mut start = 0;
+            while start < count {
+                let end = (start + 1 + next(12)).min(count);
+                by_runs.visit_run(start, step, &values[start..end]);
+                start = end;
+            }
+            assert_eq!(state(&by_points), state(&by_runs), "{values:?}");
+        }
+    }
+
+    /// A loss of contact starts at a time with the force below zero whose
+    /// ulp before is not, and ends at a time with the force at or above
+    /// zero whose ulp before is below: where the exact formula changes
+    /// sign, to the resolution of f64 time. The undamped wagon, linear
+    /// (its rails pull the wheels down hundreds of times); one-sided runs
+    /// take their losses from the event search instead.
+    #[test]
+    fn a_loss_of_contact_begins_and_ends_where_the_force_changes_sign() {
+        let mut checked = 0;
+        with_runs("wagon-B", "wedges-III", |trajectory, force| {
+            if trajectory.contact() == ContactMode::OneSided {
+                return;
+            }
+            let grid = Grid { step: 0.001, count: (trajectory.end() / 0.001) as usize };
+            let inspector = Inspector::new(trajectory, force);
+            let contact = wheel_contact(trajectory, grid, std::slice::from_ref(force));
+            for loss in &contact[0].losses {
+                for (time, negative_at) in [(loss.start, true), (loss.end, false)] {
+                    if trajectory.breakpoints().any(|b| b == time) || time >= grid.end() || time <= 0.0 {
+                        continue;
+                    }
+                    let value = |t: f64| inspector.at(t)[0];
+                    assert_eq!(value(time) < 0.0, negative_at, "{} at {time}", force.name);
+                    assert_eq!(value(time.next_down()) < 0.0, !negative_at, "{} before {time}", force.name);
+                    checked += 1;
+                }
+            }
+        });
+        assert!(checked > 50, "only {checked} ends checked");
+    }
+
     /// Every rail link's force channel of a fixture, with the run over a
     /// scenario in both contact modes.
-    fn with_runs(stem: &str, scenario: &str, check: impl Fn(&Trajectory<'_>, &Channel)) {
+    fn with_runs(stem: &str, scenario: &str, mut check: impl FnMut(&Trajectory<'_>, &Channel)) {
         let model = catalogue::model(stem);
         let scenario = catalogue::scenario(scenario, &model);
         let system = System::new(&model);

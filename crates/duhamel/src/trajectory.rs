@@ -301,14 +301,22 @@ impl<'a> Trajectory<'a> {
     /// # Panics
     /// If the time is outside [0, end].
     pub fn state(&self, instant: Instant) -> State {
+        let anchor = self.anchor_of(instant);
+        state_at(self.basis_of(anchor), anchor, instant.time - anchor.time)
+    }
+
+    /// The anchor an instant's exact state propagates from.
+    ///
+    /// # Panics
+    /// If the time is outside [0, end].
+    pub(crate) fn anchor_of(&self, instant: Instant) -> &Anchor {
         assert!(
             (0.0..=self.end).contains(&instant.time),
             "t = {} outside the run [0, {}]",
             instant.time,
             self.end
         );
-        let anchor = &self.anchors[self.interval(instant)];
-        state_at(self.basis_of(anchor), anchor, instant.time - anchor.time)
+        &self.anchors[self.interval(instant)]
     }
 }
 
@@ -327,30 +335,26 @@ pub(crate) fn state_at(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> State {
 
 /// z at τ after an anchor, by the exact formula.
 pub(crate) fn propagate(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> Vec<c64> {
-    (0..basis.len())
-        .map(|k| {
-            let x = basis.eigenvalues[k] * tau;
-            let (exp, phi1, phi2) = exp_phi(x);
-            exp * anchor.state[k]
-                + anchor.forcing[k] * (phi1 * tau)
-                + anchor.forcing_slope[k] * (phi2 * (tau * tau))
-        })
-        .collect()
+    (0..basis.len()).map(|k| propagate_mode(basis, anchor, tau, k)).collect()
+}
+
+/// z_k at τ after an anchor: `e^{λτ} z₀ + τφ₁(λτ) g₀ + τ²φ₂(λτ) g₁`.
+pub(crate) fn propagate_mode(basis: &ModalBasis, anchor: &Anchor, tau: f64, k: usize) -> c64 {
+    let x = basis.eigenvalues[k] * tau;
+    let (exp, phi1, phi2) = exp_phi(x);
+    exp * anchor.state[k] + anchor.forcing[k] * (phi1 * tau) + anchor.forcing_slope[k] * (phi2 * (tau * tau))
 }
 
 /// The rigid coordinates and rates at τ after an anchor:
 /// `p = p₀ + p₀' τ + f₀ τ²/2 + f₁ τ³/6`, `p' = p₀' + f₀ τ + f₁ τ²/2`.
 pub(crate) fn propagate_rigid(anchor: &Anchor, tau: f64) -> (Vec<f64>, Vec<f64>) {
+    (0..anchor.rigid.len()).map(|j| propagate_rigid_one(anchor, tau, j)).unzip()
+}
+
+/// [`propagate_rigid`] of the rigid coordinate j alone: (p_j, p'_j).
+pub(crate) fn propagate_rigid_one(anchor: &Anchor, tau: f64, j: usize) -> (f64, f64) {
     let (half, sixth) = (0.5 * tau * tau, tau * tau * tau / 6.0);
-    (0..anchor.rigid.len())
-        .map(|j| {
-            let (p, rate, f0, f1) = (
-                anchor.rigid[j],
-                anchor.rigid_rate[j],
-                anchor.rigid_forcing[j],
-                anchor.rigid_forcing_slope[j],
-            );
-            (p + rate * tau + f0 * half + f1 * sixth, rate + f0 * tau + f1 * half)
-        })
-        .unzip()
+    let (p, rate, f0, f1) =
+        (anchor.rigid[j], anchor.rigid_rate[j], anchor.rigid_forcing[j], anchor.rigid_forcing_slope[j]);
+    (p + rate * tau + f0 * half + f1 * sixth, rate + f0 * tau + f1 * half)
 }
