@@ -163,26 +163,25 @@ pub fn sweep_each(
     };
     let (modes, _) = solve(0)?;
     let n = modes.len();
-    let mut reference = Labelled { modes, labels: (0..n).collect() };
-    let mut scratch = Vec::with_capacity(n * n);
+    let mut tracker = Tracker::new(Labelled { modes, labels: (0..n).collect() });
     let mut reference_step = 0;
     // The checkpoint that step `range.start` is matched against.
     let first_reference = range.start.saturating_sub(1) / BLOCK * BLOCK;
     while reference_step < first_reference {
         reference_step += BLOCK;
         let (modes, mass) = solve(reference_step)?;
-        let labels = track(&reference, &modes, &mass, &mut scratch);
-        reference = Labelled { modes, labels };
+        let labels = tracker.track(&modes, &mass);
+        tracker.set_reference(Labelled { modes, labels });
     }
     for (done, step) in range.enumerate() {
         let labelled = if step == 0 {
             None
         } else {
             let (modes, mass) = solve(step)?;
-            let labels = track(&reference, &modes, &mass, &mut scratch);
+            let labels = tracker.track(&modes, &mass);
             Some(Labelled { modes, labels })
         };
-        let current = labelled.as_ref().unwrap_or(&reference);
+        let current = labelled.as_ref().unwrap_or(&tracker.reference);
         each(SweepRow {
             step,
             value: value(step),
@@ -191,7 +190,7 @@ pub fn sweep_each(
         if let Some(labelled) = labelled
             && step % BLOCK == 0
         {
-            reference = labelled;
+            tracker.set_reference(labelled);
         }
         if progress(done + 1).is_break() {
             return Err(SweepError::Stopped { done: done + 1, total });
@@ -269,53 +268,79 @@ impl LinearStiffness {
     }
 }
 
-/// The labels of `modes` by greedy MAC matching against `reference`'s
-/// labelled shapes.
-///
-/// Where every curve has exactly one MAC above ½ and those pick distinct
-/// modes (no crossing under way: nearly every step), they are the labels:
-/// such a pair is the largest of its row and of its column, so greedy
-/// matching takes it whatever it takes before. Only otherwise are the n²
-/// pairs sorted.
-fn track(reference: &Labelled, modes: &Modes, mass: &Mat<f64>, scratch: &mut Vec<f64>) -> Vec<usize> {
-    let n = modes.len();
-    let shapes = &modes.shapes;
-    // scratch[..n²]: M ψ of each curve's reference shape, a row per curve;
-    // scratch[n²..]: the MACs, a row per curve (the buffer is the
-    // caller's, reused from step to step).
-    // Columns as slices (faer stores them contiguously), and M's rows as
-    // its columns (M is symmetric): dot products of slices, which the
-    // compiler unrolls, instead of indexing entry by entry.
-    fn column(matrix: &Mat<f64>, k: usize) -> &[f64] {
-        match matrix.col(k).try_as_col_major() {
-            Some(column) => column.as_slice(),
-            None => unreachable!("faer stores the columns of an owned matrix contiguously"),
-        }
+/// MAC tracking against one reference, with what a block's steps share.
+struct Tracker {
+    reference: Labelled,
+    /// M ψ of each curve's reference shape, a row per curve, and the mass
+    /// they were computed with: kept while the reference and the mass are
+    /// the same (a whole block of a stiffness sweep, whose M is fixed).
+    mass_shapes: Vec<f64>,
+    mass: Option<Rc<Mat<f64>>>,
+    /// The MACs, a row per curve (reused from step to step).
+    macs: Vec<f64>,
+}
+
+impl Tracker {
+    fn new(reference: Labelled) -> Self {
+        Tracker { reference, mass_shapes: Vec::new(), mass: None, macs: Vec::new() }
     }
-    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-    scratch.clear();
-    for curve in 0..n {
-        let psi = column(&reference.modes.shapes, reference.labels[curve]);
-        scratch.extend((0..n).map(|i| dot(column(mass, i), psi)));
+
+    /// A new reference: M ψ is computed again at the next step.
+    fn set_reference(&mut self, reference: Labelled) {
+        self.reference = reference;
+        self.mass = None;
     }
-    for curve in 0..n {
-        for k in 0..n {
-            let product = dot(&scratch[curve * n..(curve + 1) * n], column(shapes, k));
-            scratch.push(product * product);
-        }
-    }
-    let macs = &scratch[n * n..];
-    let mut labels = Vec::with_capacity(n);
-    let mut taken = vec![false; n];
-    for row in macs.chunks_exact(n) {
-        let mut above = (0..n).filter(|&k| row[k] > 0.5);
-        match (above.next(), above.next()) {
-            (Some(k), None) if !taken[k] => {
-                taken[k] = true;
-                labels.push(k);
+
+    /// The labels of `modes` by greedy MAC matching against the reference's
+    /// labelled shapes.
+    ///
+    /// Where every curve has exactly one MAC above ½ and those pick distinct
+    /// modes (no crossing under way: nearly every step), they are the labels:
+    /// such a pair is the largest of its row and of its column, so greedy
+    /// matching takes it whatever it takes before. Only otherwise are the n²
+    /// pairs sorted.
+    fn track(&mut self, modes: &Modes, mass: &Rc<Mat<f64>>) -> Vec<usize> {
+        let reference = &self.reference;
+        let n = modes.len();
+        let shapes = &modes.shapes;
+        // Columns as slices (faer stores them contiguously), and M's rows as
+        // its columns (M is symmetric): dot products of slices, which the
+        // compiler unrolls, instead of indexing entry by entry.
+        fn column(matrix: &Mat<f64>, k: usize) -> &[f64] {
+            match matrix.col(k).try_as_col_major() {
+                Some(column) => column.as_slice(),
+                None => unreachable!("faer stores the columns of an owned matrix contiguously"),
             }
-            _ => return crate::matching::greedy_match(n, n, |curve, k| macs[curve * n + k]),
         }
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        if !self.mass.as_ref().is_some_and(|kept| Rc::ptr_eq(kept, mass)) {
+            self.mass_shapes.clear();
+            for curve in 0..n {
+                let psi = column(&reference.modes.shapes, reference.labels[curve]);
+                self.mass_shapes.extend((0..n).map(|i| dot(column(mass, i), psi)));
+            }
+            self.mass = Some(Rc::clone(mass));
+        }
+        self.macs.clear();
+        for curve in 0..n {
+            for k in 0..n {
+                let product = dot(&self.mass_shapes[curve * n..(curve + 1) * n], column(shapes, k));
+                self.macs.push(product * product);
+            }
+        }
+        let macs = &self.macs[..];
+        let mut labels = Vec::with_capacity(n);
+        let mut taken = vec![false; n];
+        for row in macs.chunks_exact(n) {
+            let mut above = (0..n).filter(|&k| row[k] > 0.5);
+            match (above.next(), above.next()) {
+                (Some(k), None) if !taken[k] => {
+                    taken[k] = true;
+                    labels.push(k);
+                }
+                _ => return crate::matching::greedy_match(n, n, |curve, k| macs[curve * n + k]),
+            }
+        }
+        labels
     }
-    labels
 }
