@@ -158,6 +158,99 @@ pub(crate) fn push_exact(out: &mut String, value: f64) {
     }
 }
 
+/// [`push_exact`] for the numbers of one row after another, copying the
+/// text of a number already written in the same row (the same bits)
+/// instead of formatting it again. A vehicle's response repeats itself
+/// within a row: a symmetric wagon's left and right wheels, the rails'
+/// heights under them, a sensor on a body's centre and that body's own
+/// bounce: about half the numbers of the wagon's 85 channels. The text is
+/// the text `push_exact` gives, by construction: the same bits are the
+/// same number.
+pub(crate) struct RowMemo {
+    /// Open addressing by the bits, at most half full; a slot belongs to
+    /// this row if its generation is the row's.
+    slots: Vec<MemoSlot>,
+    mask: usize,
+    /// 64 − log₂ of the table's size: the hash is the product's top bits.
+    shift: u32,
+    generation: u32,
+    /// The last number written, for the commonest repeat.
+    last: MemoSlot,
+}
+
+#[derive(Clone, Copy, Default)]
+struct MemoSlot {
+    bits: u64,
+    start: usize,
+    end: usize,
+    generation: u32,
+}
+
+impl RowMemo {
+    /// A memo for rows of at most `columns` numbers.
+    pub(crate) fn new(columns: usize) -> Self {
+        let size = (2 * columns).next_power_of_two().max(2);
+        RowMemo {
+            slots: vec![MemoSlot::default(); size],
+            mask: size - 1,
+            shift: 64 - size.trailing_zeros(),
+            generation: 1,
+            last: MemoSlot::default(),
+        }
+    }
+
+    /// The numbers that follow belong to a new row (whose text may start
+    /// anywhere in `out`, even where the last row's was).
+    pub(crate) fn next_row(&mut self) {
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.slots.fill(MemoSlot::default());
+            self.last = MemoSlot::default();
+            self.generation = 1;
+        }
+    }
+
+    /// `value` appended to `out` as [`push_exact`] appends it.
+    ///
+    /// # Panics
+    /// If a row holds more numbers than the memo was made for.
+    pub(crate) fn push(&mut self, out: &mut String, value: f64) {
+        // Zeros and non-finite numbers are written at once anyway.
+        if value == 0.0 || !value.is_finite() {
+            push_exact(out, value);
+            return;
+        }
+        let bits = value.to_bits();
+        // The commonest repeat is the column before (left and right).
+        if bits == self.last.bits && self.last.generation == self.generation {
+            out.extend_from_within(self.last.start..self.last.end);
+            return;
+        }
+        // Fibonacci hashing: the high bits of the product mix all of the
+        // value's bits.
+        let mut index = (bits.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> self.shift) as usize;
+        let mut probes = 0;
+        loop {
+            let slot = &mut self.slots[index];
+            if slot.generation != self.generation {
+                let start = out.len();
+                push_exact(out, value);
+                *slot = MemoSlot { bits, start, end: out.len(), generation: self.generation };
+                self.last = *slot;
+                return;
+            }
+            if slot.bits == bits {
+                out.extend_from_within(slot.start..slot.end);
+                self.last = *slot;
+                return;
+            }
+            probes += 1;
+            assert!(probes < self.slots.len(), "more numbers in a row than the memo was made for");
+            index = (index + 1) & self.mask;
+        }
+    }
+}
+
 /// Whether two shortest decimals may lie equally close to `value`: zmij
 /// then picks the even one and Rust's `format!` the one away from zero,
 /// so `format!` decides. A tie needs the exact binary value to have at
@@ -576,6 +669,66 @@ mod tests {
             proptest::prop_assert_eq!(exact(value), exact_by_format(value));
             proptest::prop_assert_eq!(grid_time(value), grid_time_by_format(value));
         }
+    }
+
+    proptest::proptest! {
+        /// Rows written through the memo are the rows `push_exact` writes:
+        /// numbers drawn from few (so that a row repeats some, next to
+        /// each other and apart, and rows share them), zeros of both
+        /// signs, NaN and infinities among them; each row after a prefix
+        /// of its own (a time), rows as long as the memo takes.
+        #[test]
+        fn rows_through_the_memo_are_the_rows_push_exact_writes(
+            rows in proptest::collection::vec(
+                proptest::collection::vec(
+                    proptest::sample::select(vec![
+                        0.1, -0.1, 1.0 / 3.0, 1e-7, 2.5e20, 0.0, -0.0, f64::NAN, f64::INFINITY, 16854.214277098887,
+                    ]),
+                    0..12,
+                ),
+                1..8,
+            ),
+            columns in 11usize..13,
+        ) {
+            let mut memo = RowMemo::new(columns);
+            let (mut through_memo, mut direct) = (String::new(), String::new());
+            for (r, row) in rows.iter().enumerate() {
+                let prefix = "t".repeat(r);
+                through_memo.push_str(&prefix);
+                direct.push_str(&prefix);
+                memo.next_row();
+                for &value in row {
+                    through_memo.push(',');
+                    memo.push(&mut through_memo, value);
+                    direct.push(',');
+                    push_exact(&mut direct, value);
+                }
+            }
+            proptest::prop_assert_eq!(through_memo, direct);
+        }
+    }
+
+    /// A memo's generations wrap round after 2³² rows: its slots are
+    /// cleared then, so that no number of a row four billion rows back is
+    /// taken for one of this row's.
+    #[test]
+    fn the_memo_forgets_every_row_when_its_generations_wrap() {
+        let mut memo = RowMemo::new(2);
+        let mut out = String::new();
+        memo.push(&mut out, 0.25);
+        // Four billion rows later, 0.25's slot would look like this row's.
+        memo.generation = u32::MAX;
+        for slot in memo.slots.iter_mut().chain([&mut memo.last]) {
+            if slot.bits == 0.25f64.to_bits() {
+                slot.generation = 1;
+            }
+        }
+        memo.next_row();
+        assert_eq!(memo.generation, 1);
+        out.clear();
+        out.push_str("1,");
+        memo.push(&mut out, 0.25);
+        assert_eq!(out, "1,0.25");
     }
 
     #[test]

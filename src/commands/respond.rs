@@ -11,7 +11,7 @@ use railmodal_response::{Channel, ContactMode, Measure, Response};
 
 use crate::cli::{RespondArgs, RespondFormat};
 use crate::commands::{json_series, json_text};
-use crate::format::{GridClock, Table, csv_field, push_exact, significant};
+use crate::format::{GridClock, RowMemo, Table, csv_field, push_exact, significant};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
@@ -372,15 +372,17 @@ fn csv_rows(
     values: MatRef<'_, f64>,
     mut time: impl FnMut(&mut String, usize),
 ) {
+    let mut memo = RowMemo::new(values.ncols());
     for row in 0..rows {
         time(out, row);
         if let Some(limits) = limits {
             out.push(',');
             out.push_str(limit_name(limits[row]));
         }
+        memo.next_row();
         for c in 0..values.ncols() {
             out.push(',');
-            push_exact(out, values[(row, c)]);
+            memo.push(out, values[(row, c)]);
         }
         out.push('\n');
     }
