@@ -18,9 +18,9 @@
 
 use std::io::{Seek, SeekFrom, Write};
 
-/// A column's bytes are written once this many are waiting: few writes,
-/// and a small buffer per column.
-const PENDING: usize = 1 << 16;
+/// A column's values are written once this many are waiting (64 KiB):
+/// few writes, and a small buffer per column.
+const PENDING: usize = 1 << 13;
 
 /// Above this, a size or an offset needs the ZIP64 records.
 const ZIP32_LIMIT: u64 = 0xFFFF_FFFF;
@@ -54,8 +54,9 @@ struct Member {
     /// Bytes of its content written so far.
     written: u64,
     crc: crc32fast::Hasher,
-    /// Content waiting to be written.
-    pending: Vec<u8>,
+    /// Values waiting to be written: kept as numbers, so that a block's
+    /// column is one copy in and its bytes one view out.
+    pending: Vec<f64>,
 }
 
 impl Member {
@@ -113,27 +114,41 @@ impl<W: Write + Seek> NpzWriter<W> {
                     size,
                     written: 0,
                     crc: crc32fast::Hasher::new(),
-                    pending: header.clone(),
+                    pending: Vec::with_capacity(PENDING),
                     name,
                 };
                 offset = member.data_offset() + size;
                 Ok(member)
             })
-            .collect::<std::io::Result<_>>()?;
-        Ok(NpzWriter { out, rows, rows_written: 0, members, end_of_columns: offset })
+            .collect::<std::io::Result<Vec<Member>>>()?;
+        let mut writer = NpzWriter { out, rows, rows_written: 0, members, end_of_columns: offset };
+        // Every member's `.npy` header at the start of its content.
+        for member in &mut writer.members {
+            writer.out.seek(SeekFrom::Start(member.data_offset()))?;
+            writer.out.write_all(&header)?;
+            member.crc.update(&header);
+            member.written = header.len() as u64;
+        }
+        Ok(writer)
     }
 
-    /// The next rows of every column: `column(c, row)` is column c's value
-    /// at row `row` of this block of `count` rows.
-    pub(crate) fn rows(&mut self, count: usize, column: impl Fn(usize, usize) -> f64) -> std::io::Result<()> {
+    /// The next `count` rows of every column: `column(c)` is column c's
+    /// values in this block.
+    ///
+    /// # Panics
+    /// If a column's block is not `count` long, or the rows would be more
+    /// than the archive was laid out for.
+    pub(crate) fn rows<'c>(
+        &mut self,
+        count: usize,
+        column: impl Fn(usize) -> &'c [f64],
+    ) -> std::io::Result<()> {
         assert!(self.rows_written + count as u64 <= self.rows, "more rows than the archive was laid out for");
         for c in 0..self.members.len() {
+            let values = column(c);
+            assert_eq!(values.len(), count, "every column's block has the block's rows");
             let member = &mut self.members[c];
-            let start = member.pending.len();
-            member.pending.resize(start + 8 * count, 0);
-            for (row, bytes) in member.pending[start..].chunks_exact_mut(8).enumerate() {
-                bytes.copy_from_slice(&column(c, row).to_le_bytes());
-            }
+            member.pending.extend_from_slice(values);
             if member.pending.len() >= PENDING {
                 Self::flush_member(&mut self.out, member)?;
             }
@@ -146,10 +161,11 @@ impl<W: Write + Seek> NpzWriter<W> {
         if member.pending.is_empty() {
             return Ok(());
         }
+        let bytes = little_endian(&member.pending);
         out.seek(SeekFrom::Start(member.data_offset() + member.written))?;
-        out.write_all(&member.pending)?;
-        member.crc.update(&member.pending);
-        member.written += member.pending.len() as u64;
+        out.write_all(&bytes)?;
+        member.crc.update(&bytes);
+        member.written += bytes.len() as u64;
         member.pending.clear();
         Ok(())
     }
@@ -182,6 +198,16 @@ impl<W: Write + Seek> NpzWriter<W> {
         self.out.write_all(&end_of_directory(entries, directory.len() as u64, directory_offset))?;
         self.out.flush()?;
         Ok(self.out)
+    }
+}
+
+/// The values as `<f8` stores them: on a little-endian machine their own
+/// bytes, viewed in place.
+fn little_endian(values: &[f64]) -> std::borrow::Cow<'_, [u8]> {
+    if cfg!(target_endian = "little") {
+        std::borrow::Cow::Borrowed(bytemuck::cast_slice(values))
+    } else {
+        std::borrow::Cow::Owned(values.iter().flat_map(|value| value.to_le_bytes()).collect())
     }
 }
 
@@ -304,7 +330,7 @@ pub(crate) fn npz<'a>(
     let internal = |error: std::io::Error| format!("internal error building the .npz archive: {error}");
     for start in (0..rows).step_by(4096) {
         let count = (rows - start).min(4096);
-        writer.rows(count, |c, row| columns[c].1[start + row]).map_err(internal)?;
+        writer.rows(count, |c| &columns[c].1[start..start + count]).map_err(internal)?;
     }
     Ok(writer.finish(metadata).map_err(internal)?.into_inner())
 }
@@ -360,7 +386,7 @@ mod tests {
             NpzWriter::new(std::io::Cursor::new(Vec::new()), ["t", "ψ-1.bounce"], rows).expect("short names");
         for start in (0..rows).step_by(777) {
             let count = (rows - start).min(777);
-            writer.rows(count, |c, row| [&t, &x][c][start + row]).expect("rows");
+            writer.rows(count, |c| &[&t, &x][c][start..start + count]).expect("rows");
         }
         let bytes = writer.finish("{\"model\":\"m\"}").expect("finish").into_inner();
         let members = members(bytes);
@@ -417,7 +443,8 @@ mod tests {
         let mut writer =
             NpzWriter::new(std::io::Cursor::new(Vec::new()), names.iter().map(String::as_str), 1)
                 .expect("short names");
-        writer.rows(1, |c, _| c as f64).expect("rows");
+        let values: Vec<f64> = (0..names.len()).map(|c| c as f64).collect();
+        writer.rows(1, |c| &values[c..c + 1]).expect("rows");
         let members = members(writer.finish("{}").expect("finish").into_inner());
         assert_eq!(members.len(), 70_001);
         assert_eq!(values_of(&members[69_999].1), [69_999.0]);

@@ -249,7 +249,13 @@ impl<W: std::io::Write + std::io::Seek> RowWriter for NpzRows<W> {
 
     fn rows(&mut self, _: usize, times: &[f64], values: MatRef<'_, f64>) -> Result<(), std::io::Error> {
         let archive = self.archive.as_mut().expect("rows after the header");
-        archive.rows(times.len(), |c, row| if c == 0 { times[row] } else { values[(row, c - 1)] })
+        archive.rows(times.len(), |c| match c {
+            0 => times,
+            _ => match values.col(c - 1).try_as_col_major() {
+                Some(column) => column.as_slice(),
+                None => unreachable!("a block's columns are contiguous"),
+            },
+        })
     }
 }
 
