@@ -6,6 +6,7 @@ mod cli;
 mod commands;
 mod format;
 mod input;
+mod json_series;
 mod npz;
 mod output;
 mod plot;

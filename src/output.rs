@@ -221,6 +221,17 @@ impl Staged {
         })
     }
 
+    /// Where a format that holds part of its text in a file of its own
+    /// (a long record's JSON) makes that file: beside the destination, on
+    /// the file system that takes the output anyway; the system's
+    /// temporary folder when the destination is a device or a pipe.
+    pub(crate) fn scratch_directory(&self) -> PathBuf {
+        match &self.temporary {
+            Some(_) => directory_of(&self.target).to_owned(),
+            None => std::env::temp_dir(),
+        }
+    }
+
     /// Where the bytes go (buffered; seekable where the destination is a
     /// file, for a format written out of order such as `.npz`).
     pub(crate) fn writer(&mut self) -> &mut (impl std::io::Write + std::io::Seek) {

@@ -110,6 +110,41 @@ def respond_peer(railmodal, runs, work):
     for name, seconds in rows:
         print(f"  respond {name:32} {seconds:8.4f} s   {reference / seconds:6.1f}× lsim")
 
+    # Where the time of the file outputs goes, in the same run: the same
+    # command into /dev/null (everything but the file system), and the
+    # file system alone: the output's bytes put into a file the way
+    # railmodal puts them (a temporary file beside it, written, synced,
+    # renamed over the old one). A goal below the second figure cannot be
+    # met on this machine by any program that writes the same file.
+    print("  where the file outputs' time goes:")
+    for name, extra in commands.items():
+        if "--output" not in extra:
+            continue
+        path = extra[extra.index("--output") + 1]
+        into_null = extra[: extra.index("--output") + 1] + [os.devnull]
+        command = [railmodal, "respond", model, scenario, "--contact", "linear", "--quiet"] + into_null
+        computing = median_time(lambda: run(command), runs)
+        size = os.path.getsize(path)
+        filing = median_time(lambda: write_like_railmodal(path, size), runs)
+        print(f"    {name:32} into {os.devnull} {computing:7.4f} s; its {size / 1e6:.0f} MB into a "
+              f"file alone {filing:7.4f} s (the goal's floor: {reference / filing:5.1f}× lsim)")
+
+
+def write_like_railmodal(path, size):
+    """Seconds to replace `path` with `size` bytes as railmodal replaces
+    an output: a temporary file in the same directory, written in 64 KiB
+    writes, synced, renamed over the old file."""
+    block = b"\0" * 65536
+    start = time.perf_counter()
+    temporary = path + ".floor.partial"
+    with open(temporary, "wb", buffering=0) as out:
+        for _ in range(size // len(block)):
+            out.write(block)
+        out.write(block[: size % len(block)])
+        os.fsync(out.fileno())
+    os.replace(temporary, path)
+    return time.perf_counter() - start
+
 
 def sweep_peer(railmodal, runs, work, steps=100_000):
     with open(os.path.join(FIXTURES, "models", "wagon-B.ron")) as source:

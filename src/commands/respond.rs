@@ -13,6 +13,7 @@ use crate::cli::{RespondArgs, RespondFormat};
 use crate::commands::{json_series, json_text};
 use crate::format::{GridClock, RowMemo, Table, csv_field, push_exact, significant};
 use crate::input::{self, Failure};
+use crate::json_series::{self, JsonColumns};
 use crate::output::{self, Outcome};
 use crate::plot;
 
@@ -93,6 +94,9 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
     if !request.summary && request.at.is_none() && request.plot.is_none() {
         match (request.format, &request.output) {
             (RespondFormat::Csv, _) => return stream_csv(request, &loaded, &scenario, &computation),
+            (RespondFormat::Json, _) if !request.pretty => {
+                return stream_json(request, &loaded, &scenario, &computation);
+            }
             (RespondFormat::Npz, Some(path)) => {
                 return stream_npz(request, &loaded, &scenario, &computation, path);
             }
@@ -154,7 +158,6 @@ fn stream_csv(
     scenario: &railmodal_model::Scenario,
     computation: &RespondRequest,
 ) -> Result<Outcome, Failure> {
-    let summary_of = |summary: &RunSummary| if request.quiet { String::new() } else { summary_text(summary) };
     match &request.output {
         Some(path) => {
             let mut staged = output::Staged::create(path)?;
@@ -166,7 +169,7 @@ fn stream_csv(
                 },
             )?;
             let written = vec![staged.finish()?];
-            Ok(Outcome { stderr: summary_of(&summary), written, ..Outcome::default() })
+            Ok(Outcome { stderr: summary_unless_quiet(request, &summary), written, ..Outcome::default() })
         }
         None => {
             let mut stdout = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
@@ -181,7 +184,9 @@ fn stream_csv(
                     stdout.flush().map(|()| summary).map_err(|error| output::stdout_failure(&error))
                 });
             match result {
-                Ok(summary) => Ok(Outcome { stderr: summary_of(&summary), ..Outcome::default() }),
+                Ok(summary) => {
+                    Ok(Outcome { stderr: summary_unless_quiet(request, &summary), ..Outcome::default() })
+                }
                 // A closed pipe (`railmodal … | head`) is the reader's
                 // choice: the rows it took were whole.
                 Err(None) => Ok(Outcome::default()),
@@ -189,6 +194,69 @@ fn stream_csv(
             }
         }
     }
+}
+
+/// The grid's compact JSON to `--output` (through its temporary) or to
+/// standard output, its columns gathered as the blocks are computed
+/// ([`JsonColumns`]): no limit on the record's length.
+fn stream_json(
+    request: &RespondArgs,
+    loaded: &input::LoadedModel,
+    scenario: &railmodal_model::Scenario,
+    computation: &RespondRequest,
+) -> Result<Outcome, Failure> {
+    // A long record's columns wait in a scratch file until they are whole.
+    let scratch_failure = |directory: &std::path::Path, error: &std::io::Error| Failure::Argument {
+        message: format!(
+            "cannot keep the JSON's columns in a scratch file in `{}`: {}",
+            input::shown(directory),
+            input::io_reason(error)
+        ),
+        help: Some(if request.output.is_some() {
+            "free room beside the output (the scratch file grows to the output's size), or write CSV, which needs none"
+                .to_owned()
+        } else {
+            "set TMPDIR to a writable folder with room for the record's text, or write CSV, which needs none"
+                .to_owned()
+        }),
+    };
+    let gathered = |directory: &std::path::Path| -> Result<(JsonColumns, RunSummary), Failure> {
+        let mut columns = JsonColumns::new(directory, json_series::BUDGET);
+        let summary =
+            RespondReport::stream(&loaded.model, scenario, computation, &mut columns).map_err(|error| {
+                match error {
+                    StreamError::Report(error) => loaded.report_failure(error),
+                    StreamError::Write(error) => scratch_failure(directory, &error),
+                }
+            })?;
+        Ok((columns, summary))
+    };
+    match &request.output {
+        Some(path) => {
+            let mut staged = output::Staged::create(path)?;
+            let (columns, summary) = gathered(&staged.scratch_directory())?;
+            columns.finish(&summary, staged.writer()).map_err(|error| staged.failure(&error))?;
+            let written = vec![staged.finish()?];
+            Ok(Outcome { stderr: summary_unless_quiet(request, &summary), written, ..Outcome::default() })
+        }
+        None => {
+            let (columns, summary) = gathered(&std::env::temp_dir())?;
+            let mut stdout = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+            match columns.finish(&summary, &mut stdout).map_err(|error| output::stdout_failure(&error)) {
+                Ok(()) => {
+                    Ok(Outcome { stderr: summary_unless_quiet(request, &summary), ..Outcome::default() })
+                }
+                // A closed pipe is the reader's choice.
+                Err(None) => Ok(Outcome::default()),
+                Err(Some(failure)) => Err(failure),
+            }
+        }
+    }
+}
+
+/// The summary for standard error, unless `--quiet`.
+fn summary_unless_quiet(request: &RespondArgs, summary: &RunSummary) -> String {
+    if request.quiet { String::new() } else { summary_text(summary) }
 }
 
 /// Streams the grid's `.npz` into `--output`'s temporary (renamed with
@@ -224,8 +292,11 @@ fn stream_npz(
     let metadata = npz_metadata(&channels, None, &summary)?;
     let archive = archive.expect("the stream writes its header before it ends");
     archive.finish(&metadata).map_err(failure)?;
-    let stderr = if request.quiet { String::new() } else { summary_text(&summary) };
-    Ok(Outcome { stderr, written: vec![staged.finish()?], ..Outcome::default() })
+    Ok(Outcome {
+        stderr: summary_unless_quiet(request, &summary),
+        written: vec![staged.finish()?],
+        ..Outcome::default()
+    })
 }
 
 /// The `.npz` of [`archive`], a block of rows at a time.

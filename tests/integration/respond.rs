@@ -325,8 +325,8 @@ fn output_files_are_written_whole_or_not_at_all() {
     assert_eq!(entries, ["b3.csv"], "no temporary file left behind");
 }
 
-/// More values than a run may hold in memory (JSON, text, NPZ, extremes
-/// and plots hold the whole record) are refused before anything is
+/// More values than a run may hold in memory (a text table, pretty JSON,
+/// `--at` and plots hold the whole record) are refused before anything is
 /// allocated, with what to change.
 #[test]
 fn too_many_values_are_refused_before_allocating() {
@@ -339,12 +339,17 @@ fn too_many_values_are_refused_before_allocating() {
         &model_fixture("wagon"),
         scenario.to_str().expect("utf-8"),
         "--format",
-        "json",
+        "text",
     ]);
     assert_eq!(run.status, Some(2), "{}", run.stderr);
     assert!(run.stderr.contains("values is more than one run holds in memory"), "{}", run.stderr);
     assert!(run.stderr.contains("help: write CSV to a file or to standard output"), "{}", run.stderr);
 }
+
+/// 100 s at 0.1 ms over one wedge: 10⁶ samples, 1.5·10⁷ values of the
+/// wagon's displacements.
+const LONG_SCENARIO: &str = "Scenario(name: \"long\", speed: 1.0, start: -6.35, duration: 100.0, step: 1e-4, \
+                             track: (left: [Wedge(start: 0.0, length: 0.5, height: 0.03)], right: []))";
 
 /// CSV streams: a record of 1.1·10⁷ values (88 MB as doubles) is written
 /// whole under an address-space limit of 64 MiB, which holding it would
@@ -353,11 +358,7 @@ fn too_many_values_are_refused_before_allocating() {
 #[cfg(unix)]
 #[test]
 fn a_long_csv_record_streams_in_bounded_memory() {
-    let scenario = write_temp(
-        "long",
-        "Scenario(name: \"long\", speed: 1.0, start: -6.35, duration: 100.0, step: 1e-4, \
-         track: (left: [Wedge(start: 0.0, length: 0.5, height: 0.03)], right: []))",
-    );
+    let scenario = write_temp("long", LONG_SCENARIO);
     let path = scenario.with_extension("csv");
     let model = model_fixture("wagon");
     let run = railmodal_within(
@@ -391,10 +392,85 @@ fn a_long_csv_record_streams_in_bounded_memory() {
             "--outputs",
             "displacement",
             "--format",
-            "json",
+            "text",
         ],
     );
     assert_ne!(held.status, Some(0), "the whole record fit under the limit: the test proves nothing");
+}
+
+/// A long record's JSON to standard output keeps its columns in the
+/// system's temporary folder: where that folder cannot take them, the run
+/// says so, with what to do, and fails with status 2 instead of panicking.
+#[cfg(unix)]
+#[test]
+fn json_whose_scratch_folder_is_missing_is_refused_with_the_reason() {
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_railmodal"))
+        .args([
+            "respond",
+            &model_fixture("wagon"),
+            &scenario_fixture("wedges-I"),
+            "--format",
+            "json",
+            "--quiet",
+        ])
+        .env("TMPDIR", "/nonexistent-railmodal-scratch")
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr
+            .contains("cannot keep the JSON's columns in a scratch file in `/nonexistent-railmodal-scratch`"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("help: set TMPDIR to a writable folder"), "{stderr}");
+    assert!(output.stdout.is_empty(), "nothing on standard output");
+}
+
+/// Compact JSON streams too: the same record of 1.5·10⁷ values (120 MB as
+/// doubles, 0.3 GB of text) is written under an address-space limit of
+/// 128 MiB, its columns gathered in a spill file beside the output that
+/// is gone afterwards; the JSON reads back with every sample of every
+/// channel. Regression: JSON held the record and its whole text, and
+/// aborted ("memory allocation of … bytes failed") under such a limit.
+#[cfg(unix)]
+#[test]
+fn a_long_json_record_streams_in_bounded_memory() {
+    let scenario = write_temp("long-json", LONG_SCENARIO);
+    let directory = scenario.with_extension("d");
+    std::fs::create_dir_all(&directory).expect("a folder of its own");
+    let path = directory.join("long.json");
+    let model = model_fixture("wagon");
+    let run = railmodal_within(
+        128 * 1024,
+        &[
+            "respond",
+            &model,
+            scenario.to_str().expect("utf-8"),
+            "--outputs",
+            "displacement",
+            "--quiet",
+            "--format",
+            "json",
+            "--output",
+            path.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let json: serde_json::Value =
+        serde_json::from_reader(std::io::BufReader::new(std::fs::File::open(&path).expect("the JSON")))
+            .expect("valid JSON");
+    let t = json["t"].as_array().expect("t");
+    assert_eq!(t.len(), 1_000_001);
+    assert_eq!(t[t.len() - 1].as_f64(), Some(100.0));
+    let channels = json["channels"].as_array().expect("channels");
+    assert_eq!(channels.len(), 15, "9 DOFs and 6 sensors");
+    assert!(channels.iter().all(|channel| channel["values"].as_array().map(Vec::len) == Some(1_000_001)));
+    std::fs::remove_file(&path).expect("clean up");
+    let left: Vec<_> = std::fs::read_dir(&directory).expect("list").collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+    std::fs::remove_dir(&directory).expect("clean up");
 }
 
 /// The channel catalogue used by the CLI: every measure of every DOF,
