@@ -201,6 +201,24 @@ impl<W: Write + Seek> NpzWriter<W> {
     }
 }
 
+/// What a failure to write the archive at `path` tells the user: a name
+/// the archive cannot hold is the model's fault, not the file's; a pipe
+/// cannot take an archive written out of order.
+pub(crate) fn failure(path: &std::path::Path, error: &std::io::Error) -> crate::input::Failure {
+    use crate::input::{Failure, io_reason, shown};
+    match error.kind() {
+        std::io::ErrorKind::InvalidInput => Failure::Argument {
+            message: format!("cannot write `{}` as .npz: {error}", shown(path)),
+            help: Some("shorten the name in the model, or write CSV".to_owned()),
+        },
+        std::io::ErrorKind::NotSeekable => Failure::Write {
+            path: path.to_owned(),
+            reason: "an .npz archive is written out of order: it needs a file, not a pipe".to_owned(),
+        },
+        _ => Failure::Write { path: path.to_owned(), reason: io_reason(error) },
+    }
+}
+
 /// The values as `<f8` stores them: on a little-endian machine their own
 /// bytes, viewed in place.
 fn little_endian(values: &[f64]) -> std::borrow::Cow<'_, [u8]> {

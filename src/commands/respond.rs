@@ -270,18 +270,7 @@ fn stream_npz(
     path: &std::path::Path,
 ) -> Result<Outcome, Failure> {
     let mut staged = output::Staged::create(path)?;
-    let failure = |error: std::io::Error| match error.kind() {
-        // A name the archive cannot hold: the model's, not the file's.
-        std::io::ErrorKind::InvalidInput => Failure::Argument {
-            message: format!("cannot write `{}` as .npz: {error}", input::shown(path)),
-            help: Some("shorten the name in the model, or write CSV".to_owned()),
-        },
-        std::io::ErrorKind::NotSeekable => Failure::Write {
-            path: path.to_owned(),
-            reason: "an .npz archive is written out of order: it needs a file, not a pipe".to_owned(),
-        },
-        _ => Failure::Write { path: path.to_owned(), reason: input::io_reason(&error) },
-    };
+    let failure = |error: std::io::Error| crate::npz::failure(path, &error);
     let mut writer = NpzRows { out: Some(staged.writer()), archive: None, channels: Vec::new() };
     let result = RespondReport::stream(&loaded.model, scenario, computation, &mut writer);
     let NpzRows { archive, channels, .. } = writer;

@@ -60,14 +60,20 @@ pub(crate) fn run(args: &SweepArgs) -> Result<Outcome, Failure> {
             bar.set_position(done as u64);
         }
     };
-    // CSV without a plot streams: each row is written as its step is
-    // solved, whatever the number of steps.
-    if format == SweepFormat::Csv && plot.is_none() {
-        let outcome = stream_csv(&loaded, &request, table, &mut progress);
-        if let Some(bar) = bar {
-            bar.finish_and_clear();
+    // CSV and NPZ without a plot stream: each row is written as its step
+    // is solved, whatever the number of steps.
+    if plot.is_none() {
+        let outcome = match (format, table) {
+            (SweepFormat::Csv, _) => Some(stream_csv(&loaded, &request, table, &mut progress)),
+            (SweepFormat::Npz, Some(path)) => Some(stream_npz(&loaded, &request, path, &mut progress)),
+            _ => None,
+        };
+        if let Some(outcome) = outcome {
+            if let Some(bar) = bar {
+                bar.finish_and_clear();
+            }
+            return outcome;
         }
-        return outcome;
     }
     let report = SweepReport::new(&loaded.model, &loaded.file, &request, &mut progress)
         .map_err(|error| loaded.report_failure(error))?;
@@ -147,7 +153,7 @@ struct CsvWriter<'a, W> {
 impl<W: std::io::Write> SweepWriter for CsvWriter<'_, W> {
     type Error = std::io::Error;
 
-    fn header(&mut self, parameter: &str, curves: usize, shard: [usize; 2]) -> Result<(), std::io::Error> {
+    fn header(&mut self, parameter: &str, curves: usize, shard: [usize; 2], _: usize) -> std::io::Result<()> {
         if shard[0] != 1 {
             return Ok(());
         }
@@ -211,6 +217,20 @@ fn stream_csv(
 /// `mode1_hz` …) as float64 arrays, and `metadata.json` with the model,
 /// the parameter and the shard.
 fn archive(report: &SweepReport) -> Result<Vec<u8>, String> {
+    let metadata = npz_metadata(&report.model, &report.parameter, report.shard)?;
+    let names = curve_names(report.frequencies_hz.len());
+    let columns = std::iter::once((report.parameter.as_str(), report.values.as_slice()))
+        .chain(names.iter().map(String::as_str).zip(report.frequencies_hz.iter().map(Vec::as_slice)));
+    crate::npz::npz(columns, &metadata)
+}
+
+/// `mode1_hz`, `mode2_hz`, …: the curves' columns.
+fn curve_names(curves: usize) -> Vec<String> {
+    (1..=curves).map(|mode| format!("mode{mode}_hz")).collect()
+}
+
+/// The sweep's `.npz` `metadata.json`.
+fn npz_metadata(model: &str, parameter: &str, shard: [usize; 2]) -> Result<String, String> {
     #[derive(serde::Serialize)]
     struct Metadata<'a> {
         model: &'a str,
@@ -218,11 +238,90 @@ fn archive(report: &SweepReport) -> Result<Vec<u8>, String> {
         shard: [usize; 2],
         unit: &'static str,
     }
-    let metadata =
-        Metadata { model: &report.model, parameter: &report.parameter, shard: report.shard, unit: "Hz" };
-    let metadata = serde_json::to_string(&metadata).map_err(|error| format!("internal error: {error}"))?;
-    let names: Vec<String> = (1..=report.frequencies_hz.len()).map(|mode| format!("mode{mode}_hz")).collect();
-    let columns = std::iter::once((report.parameter.as_str(), report.values.as_slice()))
-        .chain(names.iter().map(String::as_str).zip(report.frequencies_hz.iter().map(Vec::as_slice)));
-    crate::npz::npz(columns, &metadata)
+    serde_json::to_string(&Metadata { model, parameter, shard, unit: "Hz" })
+        .map_err(|error| format!("internal error: {error}"))
+}
+
+/// [`archive`], streamed: rows gather into blocks of every column, each
+/// block written at its place in an archive laid out at the header.
+struct NpzWriter<W: std::io::Write + std::io::Seek> {
+    /// The destination, until the header lays the archive out in it.
+    out: Option<W>,
+    archive: Option<crate::npz::NpzWriter<W>>,
+    shard: [usize; 2],
+    parameter: String,
+    /// This block's rows, a column each: the parameter, then the curves.
+    columns: Vec<Vec<f64>>,
+}
+
+impl<W: std::io::Write + std::io::Seek> NpzWriter<W> {
+    const BLOCK: usize = 1024;
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        let archive = self.archive.as_mut().expect("rows after the header");
+        let count = self.columns[0].len();
+        if count > 0 {
+            archive.rows(count, |c| &self.columns[c])?;
+            self.columns.iter_mut().for_each(Vec::clear);
+        }
+        Ok(())
+    }
+}
+
+impl<W: std::io::Write + std::io::Seek> SweepWriter for NpzWriter<W> {
+    type Error = std::io::Error;
+
+    fn header(
+        &mut self,
+        parameter: &str,
+        curves: usize,
+        shard: [usize; 2],
+        rows: usize,
+    ) -> std::io::Result<()> {
+        let out = self.out.take().expect("one header");
+        let names = curve_names(curves);
+        let columns = std::iter::once(parameter).chain(names.iter().map(String::as_str));
+        self.archive = Some(crate::npz::NpzWriter::new(out, columns, rows)?);
+        self.columns = vec![Vec::with_capacity(Self::BLOCK); curves + 1];
+        (self.shard, self.parameter) = (shard, parameter.to_owned());
+        Ok(())
+    }
+
+    fn row(&mut self, value: f64, frequencies_hz: &[f64]) -> std::io::Result<()> {
+        self.columns[0].push(value);
+        for (column, &frequency) in self.columns[1..].iter_mut().zip(frequencies_hz) {
+            column.push(frequency);
+        }
+        if self.columns[0].len() == Self::BLOCK { self.flush() } else { Ok(()) }
+    }
+}
+
+/// Streams the `.npz` into `--output`'s temporary: the archive laid out
+/// before the first row, each block of rows written at its place.
+fn stream_npz(
+    loaded: &input::LoadedModel,
+    request: &SweepRequest<'_>,
+    path: &std::path::Path,
+    progress: &mut dyn FnMut(usize),
+) -> Result<Outcome, Failure> {
+    let mut staged = output::Staged::create(path)?;
+    let failure = |error: std::io::Error| crate::npz::failure(path, &error);
+    let mut writer = NpzWriter {
+        out: Some(staged.writer()),
+        archive: None,
+        shard: [1, 1],
+        parameter: String::new(),
+        columns: Vec::new(),
+    };
+    let streamed = SweepReport::stream(&loaded.model, &loaded.file, request, &mut writer, progress);
+    streamed.map_err(|error| match error {
+        StreamError::Report(error) => loaded.report_failure(error),
+        StreamError::Write(error) => failure(error),
+    })?;
+    writer.flush().map_err(failure)?;
+    let metadata = npz_metadata(&loaded.model.name, &writer.parameter, writer.shard)
+        .map_err(|message| Failure::Argument { message, help: None })?;
+    let archive = writer.archive.expect("the stream writes its header before it ends");
+    archive.finish(&metadata).map_err(failure)?;
+    Ok(Outcome { written: vec![staged.finish()?], ..Outcome::default() })
 }

@@ -157,3 +157,37 @@ fn an_npz_streams_with_bounded_memory() {
     assert!((arrays[0].1[2_500_000] - 2.5).abs() < 1e-12);
     std::fs::remove_file(&path).expect("clean up");
 }
+
+/// A sweep's NPZ streams too: 5·10⁵ steps of the quarter car (1.5·10⁶
+/// values) under an address-space limit of 40 MiB, which the held rows and
+/// archive (24 MB) exceeded. Regression: it held both and aborted.
+#[test]
+fn a_sweep_npz_streams_with_bounded_memory() {
+    let path = crate::support::fresh_directory("long-sweep-npz").join("sweep.npz");
+    let run = railmodal_within(
+        40 * 1024,
+        &[
+            "sweep",
+            &model_fixture("quarter"),
+            "--parameter",
+            "k",
+            "--from",
+            "1000",
+            "--to",
+            "3000",
+            "--steps",
+            "500000",
+            "--format",
+            "npz",
+            "--output",
+            path.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let (arrays, metadata) = crate::support::read_npz(&path);
+    assert_eq!(arrays[0].0, "k");
+    assert!(arrays.iter().all(|(_, values)| values.len() == 500_000));
+    assert_eq!((arrays[0].1[0], arrays[0].1[499_999]), (1000.0, 3000.0));
+    assert_eq!(metadata["shard"], serde_json::json!([1, 1]));
+    std::fs::remove_file(&path).expect("clean up");
+}

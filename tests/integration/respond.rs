@@ -741,6 +741,26 @@ fn a_sweep_npz_holds_the_csv_columns() {
         assert_eq!(values.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), expected);
     }
     assert_eq!(metadata["parameter"], "k_s");
+    // Streamed (as here) or held (a plot needs the rows), whole or a
+    // shard, the archive is the same bytes.
+    for shard in [None, Some("2/3")] {
+        let shard: Vec<&str> = shard.map(|shard| vec!["--shard", shard]).unwrap_or_default();
+        let streamed = directory.join("streamed.npz");
+        let held = directory.join("held.npz");
+        let plot = directory.join("held.svg");
+        let run = |path: &std::path::Path, extra: &[&str]| {
+            let mut list = shard.clone();
+            list.extend(["--format", "npz", "--output", path.to_str().expect("utf-8")]);
+            list.extend(extra);
+            let run = railmodal(arguments(&list));
+            assert_eq!(run.status, Some(0), "{}", run.stderr);
+            std::fs::read(path).expect("the archive")
+        };
+        assert!(
+            run(&streamed, &[]) == run(&held, &["--plot", plot.to_str().expect("utf-8")]),
+            "streamed and held archives differ ({shard:?})"
+        );
+    }
 }
 
 /// `ProfileFile(path: …)` reads a measured profile relative to the

@@ -147,7 +147,9 @@ impl SweepReport {
                 return Err(StreamError::Report(ReportError::from(error)));
             }
         }
-        writer.header(parameter, model.dofs.len(), [index, count]).map_err(StreamError::Write)?;
+        writer
+            .header(parameter, model.dofs.len(), [index, count], slice.len())
+            .map_err(StreamError::Write)?;
         let failed = std::cell::RefCell::new(None);
         let result = railmodal_modal::sweep_each(
             model,
@@ -177,9 +179,16 @@ impl SweepReport {
 pub trait SweepWriter {
     /// Why writing failed.
     type Error;
-    /// Before any row: the parameter, the number of curves and the shard
-    /// (`[index, count]`).
-    fn header(&mut self, parameter: &str, curves: usize, shard: [usize; 2]) -> Result<(), Self::Error>;
+    /// Before any row: the parameter, the number of curves, the shard
+    /// (`[index, count]`) and how many rows will follow (a writer that
+    /// lays out its file first needs it).
+    fn header(
+        &mut self,
+        parameter: &str,
+        curves: usize,
+        shard: [usize; 2],
+        rows: usize,
+    ) -> Result<(), Self::Error>;
     /// One step: the parameter's value and each curve's frequency, Hz.
     fn row(&mut self, value: f64, frequencies_hz: &[f64]) -> Result<(), Self::Error>;
 }
