@@ -171,6 +171,13 @@ pub(crate) struct Ready {
     linked: bool,
 }
 
+/// Bytes for standard output as text, without copying them (a held record's
+/// text may be hundreds of megabytes); anything not UTF-8, which the
+/// formats never write, shown lossily.
+pub(crate) fn into_text(bytes: Vec<u8>) -> String {
+    String::from_utf8(bytes).unwrap_or_else(|error| String::from_utf8_lossy(error.as_bytes()).into_owned())
+}
+
 /// The owner, the group and whether other hard links exist, of an existing
 /// file.
 #[cfg(unix)]

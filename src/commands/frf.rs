@@ -99,11 +99,7 @@ pub(crate) fn run(args: &FrfArgs) -> Result<Outcome, Failure> {
             Ok(Outcome { files, ..Outcome::default() })
         }
         // Standard output is text: NPZ was refused without --file.
-        None => Ok(Outcome {
-            stdout: String::from_utf8_lossy(&contents).into_owned(),
-            files,
-            ..Outcome::default()
-        }),
+        None => Ok(Outcome { stdout: output::into_text(contents), files, ..Outcome::default() }),
     }
 }
 

@@ -127,7 +127,7 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
                 csv(&report.response, limits, clock.as_ref()).into_bytes()
             }
             RespondFormat::Json => json_series(&report, request.pretty).into_bytes(),
-            RespondFormat::Text => table(&report.response, limits).into_bytes(),
+            RespondFormat::Text => table(&report.response, limits)?.into_bytes(),
             RespondFormat::Npz => {
                 archive(&report).map_err(|message| Failure::Argument { message, help: None })?
             }
@@ -141,12 +141,7 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
             Ok(Outcome { stdout: String::new(), stderr, files, ..Outcome::default() })
         }
         // Standard output is text: NPZ was refused without --output.
-        None => Ok(Outcome {
-            stdout: String::from_utf8_lossy(&text).into_owned(),
-            stderr,
-            files,
-            ..Outcome::default()
-        }),
+        None => Ok(Outcome { stdout: output::into_text(text), stderr, files, ..Outcome::default() }),
     }
 }
 
@@ -458,7 +453,7 @@ fn csv_rows(
 /// without holding its cells: a first pass finds each column's width, a
 /// second writes the rows (a record near [`railmodal_report::MAX_VALUES`]
 /// would otherwise hold that many strings, several GB).
-fn table(response: &Response, limits: Option<&[Side]>) -> String {
+fn table(response: &Response, limits: Option<&[Side]>) -> Result<String, Failure> {
     let mut headers = vec!["t [s]".to_owned()];
     if limits.is_some() {
         headers.push("limit".to_owned());
@@ -498,13 +493,30 @@ fn table(response: &Response, limits: Option<&[Side]>) -> String {
         out.truncate(start + kept);
         out.push('\n');
     };
+    // The whole text asked for at once (a line of cells, which are ASCII,
+    // at most its widths and separators; the headers' line at most that
+    // and their own bytes): a table the machine cannot hold is refused
+    // here, and the lines never reallocate.
+    let line_bytes = widths.iter().map(|width| width + 2).sum::<usize>() + 1;
+    let header_bytes = line_bytes + headers.iter().map(String::len).sum::<usize>();
+    let total = line_bytes.saturating_mul(rows + 1).saturating_add(header_bytes);
     let mut out = String::new();
+    if out.try_reserve_exact(total).is_err() {
+        return Err(Failure::Argument {
+            message: format!(
+                "not enough memory for the text table of {rows} rows × {} columns ({:.0} MB)",
+                headers.len(),
+                (total as f64 / 1e6).ceil()
+            ),
+            help: Some("write CSV, NPZ or compact JSON, which stream in bounded memory".to_owned()),
+        });
+    }
     line(&mut out, &mut headers.iter().cloned());
     line(&mut out, &mut widths.iter().map(|&width| "-".repeat(width)));
     for row in 0..rows {
         line(&mut out, &mut (0..headers.len()).map(|column| cell(row, column)));
     }
-    out
+    Ok(out)
 }
 
 /// The run's summary as text: the modal basis, extremes (with

@@ -110,11 +110,7 @@ pub(crate) fn run(args: &SweepArgs) -> Result<Outcome, Failure> {
             Ok(Outcome { stdout: String::new(), files, ..Outcome::default() })
         }
         // Standard output is text: NPZ was refused without --output.
-        None => Ok(Outcome {
-            stdout: String::from_utf8_lossy(&contents).into_owned(),
-            files,
-            ..Outcome::default()
-        }),
+        None => Ok(Outcome { stdout: output::into_text(contents), files, ..Outcome::default() }),
     }
 }
 

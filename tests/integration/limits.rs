@@ -191,3 +191,70 @@ fn a_sweep_npz_streams_with_bounded_memory() {
     assert_eq!(metadata["shard"], serde_json::json!([1, 1]));
     std::fs::remove_file(&path).expect("clean up");
 }
+
+/// The wedges of case I over 30 s on a finer grid (`step` seconds).
+fn wedges_on_a_grid_of(step: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(crate::support::scenario_fixture("wedges-I")).expect("the fixture");
+    assert!(text.contains("step: 0.001"), "the fixture's step");
+    write_temp("fine-wedges", &text.replace("step: 0.001", &format!("step: {step}")))
+}
+
+/// A record the machine cannot hold, though under the value limit (a plot
+/// holds it: 5·10⁵ samples of the wagon's 85 channels, 340 MB, under a
+/// 256 MiB address space), is refused with what to do, status 2, no file
+/// written. Regression: the matrix's allocation failed inside faer, and
+/// the run ended as "internal error: railmodal has a bug".
+#[test]
+fn a_held_record_beyond_the_memory_at_hand_is_refused_with_what_to_do() {
+    let scenario = wedges_on_a_grid_of("0.00006");
+    let directory = crate::support::fresh_directory("held-beyond-memory");
+    let (plot, csv) = (directory.join("plot.svg"), directory.join("o.csv"));
+    let run = railmodal_within(
+        SMALL,
+        &[
+            "respond",
+            &model_fixture("wagon"),
+            scenario.to_str().expect("utf-8"),
+            "--quiet",
+            "--plot",
+            plot.to_str().expect("utf-8"),
+            "--output",
+            csv.to_str().expect("utf-8"),
+        ],
+    );
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("not enough memory to hold 500001 samples × 85 channels"), "{}", run.stderr);
+    assert!(run.stderr.contains("CSV, NPZ and compact JSON stream in bounded memory"), "{}", run.stderr);
+    assert!(!run.stderr.contains("internal error"), "{}", run.stderr);
+    assert_eq!(std::fs::read_dir(&directory).expect("list").count(), 0, "nothing written");
+}
+
+/// A text table whose record fits but whose text does not (2.5·10⁵ rows
+/// of 15 displacements: 30 MB of doubles, 67 MB of table, under 100 MiB)
+/// is refused with what to do, status 2. Regression: the table's text
+/// grew until an allocation failed, and the process aborted.
+#[test]
+fn a_text_table_beyond_the_memory_at_hand_is_refused_with_what_to_do() {
+    let scenario = wedges_on_a_grid_of("0.00012");
+    let run = railmodal_within(
+        100 * 1024,
+        &[
+            "respond",
+            &model_fixture("wagon"),
+            scenario.to_str().expect("utf-8"),
+            "--quiet",
+            "--outputs",
+            "displacement",
+            "--format",
+            "text",
+        ],
+    );
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("not enough memory for the text table of 250001 rows × 16 columns"),
+        "{}",
+        run.stderr
+    );
+    assert!(run.stderr.contains("help: write CSV, NPZ or compact JSON"), "{}", run.stderr);
+    assert!(run.stdout.is_empty());
+}
