@@ -57,6 +57,7 @@ impl Drop for Spill {
     fn drop(&mut self) {
         if let Some(path) = &self.path {
             let _ = std::fs::remove_file(path);
+            crate::output::unregister(path);
         }
     }
 }
@@ -165,7 +166,14 @@ impl Spill {
         };
         // Where an open file can lose its name, it does at once: nothing is
         // left behind, whatever stops the run.
-        let path = if cfg!(unix) && std::fs::remove_file(&path).is_ok() { None } else { Some(path) };
+        // Elsewhere it goes when the spill does, or with the outputs'
+        // temporaries if the run is interrupted.
+        let path = if cfg!(unix) && std::fs::remove_file(&path).is_ok() {
+            None
+        } else {
+            crate::output::register(&path);
+            Some(path)
+        };
         Ok(Spill { file, path, pieces: vec![Vec::new(); channels], length: 0 })
     }
 }

@@ -104,13 +104,15 @@ pub(crate) fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), Failu
 /// handler when the run is interrupted.
 static TEMPORARIES: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
 
-fn register(temporary: &Path) {
+/// Removes `temporary` if the run is interrupted ([`remove_temporaries_on_interrupt`]).
+pub(crate) fn register(temporary: &Path) {
     if let Ok(mut list) = TEMPORARIES.lock() {
         list.push(temporary.to_owned());
     }
 }
 
-fn unregister(temporary: &Path) {
+/// [`register`] undone: the file is gone or has become an output.
+pub(crate) fn unregister(temporary: &Path) {
     if let Ok(mut list) = TEMPORARIES.lock() {
         list.retain(|path| path != temporary);
     }

@@ -230,9 +230,9 @@ fn a_held_record_beyond_the_memory_at_hand_is_refused_with_what_to_do() {
 }
 
 /// A text table whose record fits but whose text does not (2.5·10⁵ rows
-/// of 15 displacements: 30 MB of doubles, 67 MB of table, under 100 MiB)
-/// is refused with what to do, status 2. Regression: the table's text
-/// grew until an allocation failed, and the process aborted.
+/// of 15 displacements: 32 MB of doubles and times, 67 MB of table, under
+/// 100 MiB) is refused with what to do, status 2. Regression: the table's
+/// text grew until an allocation failed, and the process aborted.
 #[test]
 fn a_text_table_beyond_the_memory_at_hand_is_refused_with_what_to_do() {
     let scenario = wedges_on_a_grid_of("0.00012");

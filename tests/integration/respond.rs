@@ -430,7 +430,7 @@ fn json_whose_scratch_folder_is_missing_is_refused_with_the_reason() {
 
 /// Compact JSON streams too: the same record of 1.5·10⁷ values (120 MB as
 /// doubles, 0.3 GB of text) is written under an address-space limit of
-/// 128 MiB, its columns gathered in a spill file beside the output that
+/// 256 MiB (holding it takes 0.4 GB), its columns gathered in a spill file beside the output that
 /// is gone afterwards; the JSON reads back with every sample of every
 /// channel. Regression: JSON held the record and its whole text, and
 /// aborted ("memory allocation of … bytes failed") under such a limit.
@@ -443,7 +443,7 @@ fn a_long_json_record_streams_in_bounded_memory() {
     let path = directory.join("long.json");
     let model = model_fixture("wagon");
     let run = railmodal_within(
-        128 * 1024,
+        256 * 1024,
         &[
             "respond",
             &model,

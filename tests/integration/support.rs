@@ -43,6 +43,12 @@ pub(crate) fn railmodal_within(kib: u64, args: &[&str]) -> Run {
         .arg(env!("CARGO_BIN_EXE_railmodal"))
         .args(args)
         .env_remove("RUST_BACKTRACE")
+        // One malloc arena: a second thread's first allocation (the
+        // interrupt handler's) would otherwise reserve 64–128 MiB of
+        // address space at a moment of its own, and the limit would judge
+        // glibc's timing instead of railmodal's memory (a JSON run in CI
+        // failed so).
+        .env("MALLOC_ARENA_MAX", "1")
         .output()
         .expect("sh runs");
     Run::of(&output)
