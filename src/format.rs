@@ -163,7 +163,7 @@ pub(crate) fn push_exact(out: &mut String, value: f64) {
 /// instead of formatting it again. A vehicle's response repeats itself
 /// within a row: a symmetric wagon's left and right wheels, the rails'
 /// heights under them, a sensor on a body's centre and that body's own
-/// bounce: about half the numbers of the wagon's 85 channels. The text is
+/// bounce: about half the numbers of the wagon's channels. The text is
 /// the text `push_exact` gives, by construction: the same bits are the
 /// same number.
 pub(crate) struct RowMemo {

@@ -32,8 +32,6 @@ pub(crate) const BUDGET: usize = 16 << 20;
 pub(crate) struct JsonColumns {
     channels: Vec<Channel>,
     grid: Option<Grid>,
-    /// Rows taken so far.
-    rows: usize,
     /// Each channel's values not yet spilled, comma-separated.
     pending: Vec<Vec<u8>>,
     pending_bytes: usize,
@@ -69,7 +67,6 @@ impl JsonColumns {
         JsonColumns {
             channels: Vec::new(),
             grid: None,
-            rows: 0,
             pending: Vec::new(),
             pending_bytes: 0,
             budget,
@@ -203,18 +200,17 @@ impl RowWriter for JsonColumns {
         Ok(())
     }
 
-    fn rows(&mut self, _: usize, times: &[f64], values: MatRef<'_, f64>) -> std::io::Result<()> {
+    fn rows(&mut self, start: usize, _: &[f64], values: MatRef<'_, f64>) -> std::io::Result<()> {
         for (c, text) in self.pending.iter_mut().enumerate() {
             let before = text.len();
             for (row, &value) in values.col(c).iter().enumerate() {
-                if self.rows + row > 0 {
+                if start + row > 0 {
                     text.push(b',');
                 }
                 push_number(text, value);
             }
             self.pending_bytes += text.len() - before;
         }
-        self.rows += times.len();
         if self.pending_bytes >= self.budget {
             self.spill()?;
         }

@@ -244,8 +244,6 @@ struct NpzWriter<W: std::io::Write + std::io::Seek> {
     /// The destination, until the header lays the archive out in it.
     out: Option<W>,
     archive: Option<crate::npz::NpzWriter<W>>,
-    shard: [usize; 2],
-    parameter: String,
     /// This block's rows, a column each: the parameter, then the curves.
     columns: Vec<Vec<f64>>,
 }
@@ -267,19 +265,12 @@ impl<W: std::io::Write + std::io::Seek> NpzWriter<W> {
 impl<W: std::io::Write + std::io::Seek> SweepWriter for NpzWriter<W> {
     type Error = std::io::Error;
 
-    fn header(
-        &mut self,
-        parameter: &str,
-        curves: usize,
-        shard: [usize; 2],
-        rows: usize,
-    ) -> std::io::Result<()> {
+    fn header(&mut self, parameter: &str, curves: usize, _: [usize; 2], rows: usize) -> std::io::Result<()> {
         let out = self.out.take().expect("one header");
         let names = curve_names(curves);
         let columns = std::iter::once(parameter).chain(names.iter().map(String::as_str));
         self.archive = Some(crate::npz::NpzWriter::new(out, columns, rows)?);
         self.columns = vec![Vec::with_capacity(Self::BLOCK); curves + 1];
-        (self.shard, self.parameter) = (shard, parameter.to_owned());
         Ok(())
     }
 
@@ -302,20 +293,14 @@ fn stream_npz(
 ) -> Result<Outcome, Failure> {
     let mut staged = output::Staged::create(path)?;
     let failure = |error: std::io::Error| crate::npz::failure(path, &error);
-    let mut writer = NpzWriter {
-        out: Some(staged.writer()),
-        archive: None,
-        shard: [1, 1],
-        parameter: String::new(),
-        columns: Vec::new(),
-    };
+    let mut writer = NpzWriter { out: Some(staged.writer()), archive: None, columns: Vec::new() };
     let streamed = SweepReport::stream(&loaded.model, &loaded.file, request, &mut writer, progress);
     streamed.map_err(|error| match error {
         StreamError::Report(error) => loaded.report_failure(error),
         StreamError::Write(error) => failure(error),
     })?;
     writer.flush().map_err(failure)?;
-    let metadata = npz_metadata(&loaded.model.name, &writer.parameter, writer.shard)
+    let metadata = npz_metadata(&loaded.model.name, request.parameter, [request.shard.0, request.shard.1])
         .map_err(|message| Failure::Argument { message, help: None })?;
     let archive = writer.archive.expect("the stream writes its header before it ends");
     archive.finish(&metadata).map_err(failure)?;

@@ -79,6 +79,17 @@ pub enum DuhamelError {
         /// Where.
         time: f64,
     },
+    /// A record to be held has more values than the memory at hand.
+    #[error(
+        "not enough memory to hold {samples} samples × {channels} channels ({} MB of doubles)",
+        (*samples as f64 * (*channels + 1) as f64 * 8.0 / 1e6).ceil()
+    )]
+    OutOfMemory {
+        /// The record's samples.
+        samples: usize,
+        /// Its channels.
+        channels: usize,
+    },
     /// An eigen or singular-value decomposition did not converge.
     #[error("the {what} did not converge")]
     NoConvergence {

@@ -16,6 +16,7 @@ use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, Par, c64};
 use railmodal_response::{Channel, Response};
 
+use crate::error::DuhamelError;
 use crate::map::{Feature, OutputMap, maps};
 use crate::phi::exp_phi;
 use crate::trajectory::{
@@ -100,12 +101,29 @@ impl Trajectory<'_> {
     /// The channels on a uniform grid, by the fast path.
     ///
     /// # Panics
-    /// If the grid extends beyond the run or its step is not positive.
+    /// If the grid extends beyond the run or its step is not positive, or
+    /// the record does not fit in memory ([`try_sample`](Self::try_sample)
+    /// says so instead).
     pub fn sample(&self, grid: Grid, channels: &[Channel]) -> Response {
-        let mut values = Mat::<f64>::zeros(grid.count, channels.len());
+        self.try_sample(grid, channels).unwrap_or_else(|error| panic!("{error}"))
+    }
+
+    /// [`sample`](Self::sample), with the record's memory asked for before
+    /// it is filled: [`DuhamelError::OutOfMemory`] where the machine cannot
+    /// hold it, rather than an allocation that fails inside the matrix.
+    ///
+    /// # Panics
+    /// If the grid extends beyond the run or its step is not positive.
+    pub fn try_sample(&self, grid: Grid, channels: &[Channel]) -> Result<Response, DuhamelError> {
+        let (samples, columns) = (grid.count, channels.len());
+        let (mut values, mut times) = (Mat::<f64>::new(), Vec::new());
+        if values.try_reserve(samples, columns).is_err() || times.try_reserve_exact(samples).is_err() {
+            return Err(DuhamelError::OutOfMemory { samples, channels: columns });
+        }
+        values.resize_with(samples, columns, |_, _| 0.0);
         self.sample_into(grid, channels, values.as_mut());
-        let times = (0..grid.count).map(|s| s as f64 * grid.step).collect();
-        Response { times, channels: channels.to_vec(), values }
+        times.extend((0..samples).map(|s| s as f64 * grid.step));
+        Ok(Response { times, channels: channels.to_vec(), values })
     }
 
     /// [`sample`](Self::sample) into a caller's matrix (grid.count ×

@@ -209,19 +209,9 @@ fn canonical_basis(shapes: &mut Mat<f64>, mass: &Mat<f64>, start: usize, end: us
     let m = end - start;
     // coordinates[j·m + c] = (M φ_c)_j. Flat buffers, a few per call: a
     // sweep over a symmetric vehicle calls this at every step.
-    // M's row j is its column j (M is symmetric): dot products of
-    // contiguous columns, not entry-by-entry indexing.
-    fn column(matrix: &Mat<f64>, k: usize) -> &[f64] {
-        match matrix.col(k).try_as_col_major() {
-            Some(column) => column.as_slice(),
-            None => unreachable!("faer stores the columns of an owned matrix contiguously"),
-        }
-    }
     let mut coordinates = Vec::with_capacity(n * m);
     for j in 0..n {
-        let row = column(mass, j);
-        coordinates
-            .extend((start..end).map(|c| row.iter().zip(column(shapes, c)).map(|(x, y)| x * y).sum::<f64>()));
+        coordinates.extend((start..end).map(|c| (0..n).map(|i| mass[(j, i)] * shapes[(i, c)]).sum::<f64>()));
     }
     // What is left of DOF `dof`'s unit motion once the picked directions
     // are taken out of it, into `a`.

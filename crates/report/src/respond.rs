@@ -1,7 +1,7 @@
 //! What `respond` reports: the closed-form time response on the scenario's
 //! grid or at chosen instants, and the run's summary.
 
-use faer::{Mat, MatMut, MatRef};
+use faer::{MatMut, MatRef};
 use railmodal_assembly::{StaticEquilibrium, System, static_equilibrium};
 use railmodal_duhamel::{
     BasisKind, Extremes, Grid, Instant, ModalBasis, Side, Trajectory, WheelContact, extremes,
@@ -702,36 +702,24 @@ impl Serialize for RespondReport {
     }
 }
 
-/// The channels on the grid, held: `Trajectory::sample` into a matrix
-/// whose memory is asked for first, so that a record the machine cannot
-/// hold is a clear refusal with what to do rather than an allocation that
-/// fails inside the matrix type. `outputs` is the front end's name for the
-/// channel list.
+/// The channels on the grid, held ([`Trajectory::try_sample`]): a record
+/// the machine cannot hold is a refusal with what to do. `outputs` is the
+/// front end's name for the channel list.
 fn held_samples(
     trajectory: &Trajectory<'_>,
     grid: Grid,
     channels: &[Channel],
     outputs: &str,
 ) -> Result<Response, ReportError> {
-    let (rows, columns) = (grid.count, channels.len());
-    let mut values = Mat::<f64>::new();
-    let mut times = Vec::new();
-    if values.try_reserve(rows, columns).is_err() || times.try_reserve_exact(rows).is_err() {
-        let megabytes = (rows as f64 * (columns + 1) as f64 * 8.0 / 1e6).ceil();
-        return Err(ReportError::request(
-            format!(
-                "not enough memory to hold {rows} samples × {columns} channels ({megabytes} MB of doubles)"
-            ),
+    trajectory.try_sample(grid, channels).map_err(|error| {
+        ReportError::request(
+            error.to_string(),
             Some(format!(
                 "without a plot or instants, CSV, NPZ and compact JSON stream in bounded memory; or choose fewer \
                  channels with {outputs}, or a larger `step` in the scenario"
             )),
-        ));
-    }
-    values.resize_with(rows, columns, |_, _| 0.0);
-    trajectory.sample_into(grid, channels, values.as_mut());
-    times.extend((0..rows).map(|s| s as f64 * grid.step));
-    Ok(Response { times, channels: channels.to_vec(), values })
+        )
+    })
 }
 
 /// Each channel's static value, for `absolute`: a displacement's or a link
