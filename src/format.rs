@@ -1,6 +1,6 @@
 //! Number formatting and aligned text tables.
 
-use std::fmt::Write as _;
+use std::fmt::Write;
 
 /// `value` with `digits` significant digits, in fixed notation for
 /// magnitudes from 10⁻³ to 10⁶ and in scientific notation beyond.
@@ -117,29 +117,43 @@ pub(crate) fn exact(value: f64) -> String {
     out
 }
 
-/// [`exact`], appended to `out` without allocating: the digits come from
-/// zmij's shortest round-trip conversion (the one serde_json uses), laid
-/// out as Rust's `{}`/`{:e}` would lay out the same digits, so the text is
-/// what `format!` gave before, byte for byte, at a fraction of the cost.
+/// [`exact`], appended to `out` without allocating.
 pub(crate) fn push_exact(out: &mut String, value: f64) {
+    let mut room = [0; NUMBER_ROOM];
+    let length = write_exact(&mut room, value);
+    out.push_str(ascii(&room[..length]));
+}
+
+/// The room a number's text is written into: the longest text
+/// [`write_exact`] and [`GridClock::write`] write is 24 bytes (a sign, 17
+/// digits, a point and `e-324`; or `-0.0000` and 17 digits), and the rest
+/// lets a text be moved in whole 8-byte pieces.
+pub(crate) const NUMBER_ROOM: usize = 32;
+
+/// [`exact`]'s text at the start of `room`; returns its length. The digits
+/// come from zmij's shortest round-trip conversion (the one serde_json
+/// uses), laid out as Rust's `{}`/`{:e}` would lay out the same digits, so
+/// the text is what `format!` gave before, byte for byte, at a fraction of
+/// the cost.
+pub(crate) fn write_exact(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize {
     if !value.is_finite() {
-        out.push_str(if value.is_nan() {
-            "NaN"
+        let text: &[u8] = if value.is_nan() {
+            b"NaN"
         } else if value > 0.0 {
-            "inf"
+            b"inf"
         } else {
-            "-inf"
-        });
-        return;
+            b"-inf"
+        };
+        return copy_short(room, text);
     }
     if value == 0.0 {
-        out.push_str(if value.is_sign_negative() { "-0" } else { "0" });
-        return;
+        return copy_short(room, if value.is_sign_negative() { b"-0" } else { b"0" });
     }
     let decimal_notation = (1e-5..1e15).contains(&value.abs());
     if may_be_a_tie(value) {
-        let _ = if decimal_notation { write!(out, "{value}") } else { write!(out, "{value:e}") };
-        return;
+        let mut writer = RoomWriter { room, length: 0 };
+        let _ = if decimal_notation { write!(writer, "{value}") } else { write!(writer, "{value:e}") };
+        return writer.length;
     }
     let whole = value == value.trunc();
     let mut buffer = zmij::Buffer::new();
@@ -152,102 +166,57 @@ pub(crate) fn push_exact(out: &mut String, value: f64) {
         // Whole is judged on the value, not by reading the text's last two
         // bytes back (a load that waits for zmij's wide stores: an eighth
         // of a CSV's time).
-        out.push_str(if whole { &text[..text.len() - 2] } else { text });
+        let text = text.as_bytes();
+        copy_short(room, if whole { &text[..text.len() - 2] } else { text })
     } else {
-        Decimal::parse(text).write(out);
+        let mut writer = RoomWriter { room, length: 0 };
+        let _ = Decimal::parse(text).write(&mut writer);
+        writer.length
     }
 }
 
-/// [`push_exact`] for the numbers of one row after another, copying the
-/// text of a number already written in the same row (the same bits)
-/// instead of formatting it again. A vehicle's response repeats itself
-/// within a row: a symmetric wagon's left and right wheels, the rails'
-/// heights under them, a sensor on a body's centre and that body's own
-/// bounce: about half the numbers of the wagon's channels. The text is
-/// the text `push_exact` gives, by construction: the same bits are the
-/// same number.
-pub(crate) struct RowMemo {
-    /// Open addressing by the bits, at most half full; a slot belongs to
-    /// this row if its generation is the row's.
-    slots: Vec<MemoSlot>,
-    mask: usize,
-    /// 64 − log₂ of the table's size: the hash is the product's top bits.
-    shift: u32,
-    generation: u32,
-    /// The last number written, for the commonest repeat.
-    last: MemoSlot,
-}
-
-#[derive(Clone, Copy, Default)]
-struct MemoSlot {
-    bits: u64,
-    start: usize,
-    end: usize,
-    generation: u32,
-}
-
-impl RowMemo {
-    /// A memo for rows of at most `columns` numbers.
-    pub(crate) fn new(columns: usize) -> Self {
-        let size = (2 * columns).next_power_of_two().max(2);
-        RowMemo {
-            slots: vec![MemoSlot::default(); size],
-            mask: size - 1,
-            shift: 64 - size.trailing_zeros(),
-            generation: 1,
-            last: MemoSlot::default(),
+/// `text` (at most 24 bytes) at the start of `room`, in overlapping 8- or
+/// 4-byte moves rather than a copy of variable length (a call into the C
+/// library's `memmove` for every number: a ninth of a CSV's time).
+/// Returns its length.
+#[inline(always)]
+fn copy_short(room: &mut [u8; NUMBER_ROOM], text: &[u8]) -> usize {
+    let length = text.len();
+    if length >= 8 {
+        room[..8].copy_from_slice(&text[..8]);
+        if length > 16 {
+            room[8..16].copy_from_slice(&text[8..16]);
+        }
+        room[length - 8..length].copy_from_slice(&text[length - 8..]);
+    } else if length >= 4 {
+        room[..4].copy_from_slice(&text[..4]);
+        room[length - 4..length].copy_from_slice(&text[length - 4..]);
+    } else {
+        for (to, &from) in room.iter_mut().zip(text) {
+            *to = from;
         }
     }
+    length
+}
 
-    /// The numbers that follow belong to a new row (whose text may start
-    /// anywhere in `out`, even where the last row's was).
-    pub(crate) fn next_row(&mut self) {
-        self.generation = self.generation.wrapping_add(1);
-        if self.generation == 0 {
-            self.slots.fill(MemoSlot::default());
-            self.last = MemoSlot::default();
-            self.generation = 1;
-        }
-    }
+/// A number's text as `&str`: every byte this module writes is ASCII.
+fn ascii(bytes: &[u8]) -> &str {
+    std::str::from_utf8(bytes).expect("a number's text is ASCII")
+}
 
-    /// `value` appended to `out` as [`push_exact`] appends it.
-    ///
-    /// # Panics
-    /// If a row holds more numbers than the memo was made for.
-    pub(crate) fn push(&mut self, out: &mut String, value: f64) {
-        // Zeros and non-finite numbers are written at once anyway.
-        if value == 0.0 || !value.is_finite() {
-            push_exact(out, value);
-            return;
-        }
-        let bits = value.to_bits();
-        // The commonest repeat is the column before (left and right).
-        if bits == self.last.bits && self.last.generation == self.generation {
-            out.extend_from_within(self.last.start..self.last.end);
-            return;
-        }
-        // Fibonacci hashing: the high bits of the product mix all of the
-        // value's bits.
-        let mut index = (bits.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> self.shift) as usize;
-        let mut probes = 0;
-        loop {
-            let slot = &mut self.slots[index];
-            if slot.generation != self.generation {
-                let start = out.len();
-                push_exact(out, value);
-                *slot = MemoSlot { bits, start, end: out.len(), generation: self.generation };
-                self.last = *slot;
-                return;
-            }
-            if slot.bits == bits {
-                out.extend_from_within(slot.start..slot.end);
-                self.last = *slot;
-                return;
-            }
-            probes += 1;
-            assert!(probes < self.slots.len(), "more numbers in a row than the memo was made for");
-            index = (index + 1) & self.mask;
-        }
+/// `write!` into a number's room. A text longer than the room is a bug
+/// here (none is longer than 24 bytes), reported as `fmt::Error`.
+struct RoomWriter<'a> {
+    room: &'a mut [u8; NUMBER_ROOM],
+    length: usize,
+}
+
+impl std::fmt::Write for RoomWriter<'_> {
+    fn write_str(&mut self, text: &str) -> std::fmt::Result {
+        let end = self.length + text.len();
+        self.room.get_mut(self.length..end).ok_or(std::fmt::Error)?.copy_from_slice(text.as_bytes());
+        self.length = end;
+        Ok(())
     }
 }
 
@@ -283,18 +252,19 @@ fn may_be_a_tie(value: f64) -> bool {
     digits < 18.01
 }
 
-/// [`push_grid_time`] into a new string.
+/// [`write_grid_time`] into a new string.
 #[cfg(test)]
 pub(crate) fn grid_time(value: f64) -> String {
-    let mut out = String::new();
-    push_grid_time(&mut out, value);
-    out
+    let mut room = [0; NUMBER_ROOM];
+    let length = write_grid_time(&mut room, value);
+    ascii(&room[..length]).to_owned()
 }
 
-/// A time of a uniform grid, `s·step`, appended to `out`: to 15
-/// significant digits, so that 9 × 0.001 reads 0.009 rather than
-/// 0.009000000000000001 (the two differ by less than one part in 10¹⁵, far
-/// below any step), then laid out as [`push_exact`] lays out numbers.
+/// A time of a uniform grid, `s·step`, at the start of `room` (its length
+/// returned): to 15 significant digits, so that 9 × 0.001 reads 0.009
+/// rather than 0.009000000000000001 (the two differ by less than one part
+/// in 10¹⁵, far below any step), then laid out as [`write_exact`] lays out
+/// numbers.
 ///
 /// The rounding to 15 digits is done on the shortest digits, which is
 /// exact except at one case: rounding the exact binary value and rounding
@@ -303,25 +273,27 @@ pub(crate) fn grid_time(value: f64) -> String {
 /// interval would be a shorter (or, with 16 digits, a closer) candidate
 /// than S. Only when S is itself that midpoint (16 digits ending in 5) is
 /// the binary value rounded directly.
-pub(crate) fn push_grid_time(out: &mut String, value: f64) {
+pub(crate) fn write_grid_time(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize {
     if !value.is_finite() || value == 0.0 {
-        push_exact(out, value);
-        return;
+        return write_exact(room, value);
     }
     let mut buffer = zmij::Buffer::new();
     let mut decimal = Decimal::parse(buffer.format_finite(value));
     if decimal.len > 15 {
         if may_be_a_tie(value) || (decimal.len == 16 && decimal.digits[15] == b'5') {
-            let rounded: f64 = format!("{value:.14e}").parse().unwrap_or(value);
-            push_exact(out, rounded);
-            return;
+            let mut writer = RoomWriter { room, length: 0 };
+            let _ = write!(writer, "{value:.14e}");
+            let rounded: f64 = ascii(&writer.room[..writer.length]).parse().unwrap_or(value);
+            return write_exact(room, rounded);
         }
         decimal.round_to_15();
     }
-    decimal.write(out);
+    let mut writer = RoomWriter { room, length: 0 };
+    let _ = decimal.write(&mut writer);
+    writer.length
 }
 
-/// The times of one uniform grid as [`push_grid_time`] prints them, from
+/// The times of one uniform grid as [`write_grid_time`] writes them, from
 /// integers: where the step's shortest decimal is m·10⁻ᵈ (0.0003 is 3·10⁻⁴)
 /// with m of at most nine digits, sample s is at the decimal (s·m)·10⁻ᵈ,
 /// and while s·m has at most 15 digits, rounding s·step to 15 significant
@@ -329,7 +301,7 @@ pub(crate) fn push_grid_time(out: &mut String, value: f64) {
 /// rounding move it by under 4·10⁻¹⁶ of itself, less than half a unit in
 /// its 15th digit): the text is s·m's digits with the point put in. Other
 /// steps and times (scientific notation, more digits) are
-/// [`push_grid_time`]'s.
+/// [`write_grid_time`]'s.
 pub(crate) struct GridClock {
     step: f64,
     /// The step as `mantissa · 10^-decimals`, if it is short.
@@ -351,8 +323,8 @@ impl GridClock {
         GridClock { step, short }
     }
 
-    /// Sample `s`'s time appended to `out`.
-    pub(crate) fn push(&self, out: &mut String, s: usize) {
+    /// Sample `s`'s time at the start of `room`; returns its length.
+    pub(crate) fn write(&self, room: &mut [u8; NUMBER_ROOM], s: usize) -> usize {
         const LARGEST: u64 = 1_000_000_000_000_000;
         if let Some((mantissa, decimals)) = self.short
             && let Some(n) = (s as u64).checked_mul(mantissa).filter(|&n| n < LARGEST)
@@ -369,17 +341,18 @@ impl GridClock {
                 rest /= 10;
             }
             let first = first.min(digits.len() - decimals - 1);
-            let text = std::str::from_utf8(&digits[first..]).unwrap_or("0");
-            let (whole, fraction) = text.split_at(text.len() - decimals);
-            out.push_str(whole);
-            let fraction = fraction.trim_end_matches('0');
-            if !fraction.is_empty() {
-                out.push('.');
-                out.push_str(fraction);
+            let (whole, fraction) = digits[first..].split_at(digits.len() - first - decimals);
+            let length = copy_short(room, whole);
+            let fraction =
+                &fraction[..fraction.iter().rposition(|&digit| digit != b'0').map_or(0, |last| last + 1)];
+            if fraction.is_empty() {
+                return length;
             }
-            return;
+            room[length] = b'.';
+            room[length + 1..length + 1 + fraction.len()].copy_from_slice(fraction);
+            return length + 1 + fraction.len();
         }
-        push_grid_time(out, s as f64 * self.step);
+        write_grid_time(room, s as f64 * self.step)
     }
 }
 
@@ -461,39 +434,38 @@ impl Decimal {
     }
 
     /// `{}` between 10⁻⁵ and 10¹⁵, `{:e}` beyond, as [`exact`] lays out.
-    fn write(&self, out: &mut String) {
-        if self.negative {
-            out.push('-');
-        }
-        let digits = &self.digits[..self.len];
+    /// (A [`RoomWriter`] never fails: no text is longer than its room.)
+    fn write(&self, out: &mut impl Write) -> std::fmt::Result {
         // Every byte is an ASCII digit.
-        let text = |range: std::ops::Range<usize>| std::str::from_utf8(&digits[range]).unwrap_or("");
+        let text = |range: std::ops::Range<usize>| ascii(&self.digits[range]);
+        if self.negative {
+            out.write_char('-')?;
+        }
         if self.len == 0 {
-            out.push('0');
+            out.write_char('0')
         } else if (-5..15).contains(&self.exponent) {
             if self.exponent >= 0 {
                 let whole = self.exponent as usize + 1;
                 if self.len <= whole {
-                    out.push_str(text(0..self.len));
-                    (self.len..whole).for_each(|_| out.push('0'));
+                    out.write_str(text(0..self.len))?;
+                    (self.len..whole).try_for_each(|_| out.write_char('0'))
                 } else {
-                    out.push_str(text(0..whole));
-                    out.push('.');
-                    out.push_str(text(whole..self.len));
+                    out.write_str(text(0..whole))?;
+                    out.write_char('.')?;
+                    out.write_str(text(whole..self.len))
                 }
             } else {
-                out.push_str("0.");
-                (1..-self.exponent).for_each(|_| out.push('0'));
-                out.push_str(text(0..self.len));
+                out.write_str("0.")?;
+                (1..-self.exponent).try_for_each(|_| out.write_char('0'))?;
+                out.write_str(text(0..self.len))
             }
         } else {
-            out.push_str(text(0..1));
+            out.write_str(text(0..1))?;
             if self.len > 1 {
-                out.push('.');
-                out.push_str(text(1..self.len));
+                out.write_char('.')?;
+                out.write_str(text(1..self.len))?;
             }
-            out.push('e');
-            let _ = write!(out, "{}", self.exponent);
+            write!(out, "e{}", self.exponent)
         }
     }
 }
@@ -638,9 +610,9 @@ mod tests {
             let clock = GridClock::new(step);
             for s in (0..400_000).step_by(3).chain([10usize.pow(9), 10usize.pow(12) + 7, 10usize.pow(15) / 3])
             {
-                let mut text = String::new();
-                clock.push(&mut text, s);
-                assert_eq!(text, grid_time(s as f64 * step), "{s} × {step}");
+                let mut room = [0; NUMBER_ROOM];
+                let length = clock.write(&mut room, s);
+                assert_eq!(ascii(&room[..length]), grid_time(s as f64 * step), "{s} × {step}");
             }
         }
         // Midpoints: 16 significant digits ending in 5.
@@ -669,66 +641,6 @@ mod tests {
             proptest::prop_assert_eq!(exact(value), exact_by_format(value));
             proptest::prop_assert_eq!(grid_time(value), grid_time_by_format(value));
         }
-    }
-
-    proptest::proptest! {
-        /// Rows written through the memo are the rows `push_exact` writes:
-        /// numbers drawn from few (so that a row repeats some, next to
-        /// each other and apart, and rows share them), zeros of both
-        /// signs, NaN and infinities among them; each row after a prefix
-        /// of its own (a time), rows as long as the memo takes.
-        #[test]
-        fn rows_through_the_memo_are_the_rows_push_exact_writes(
-            rows in proptest::collection::vec(
-                proptest::collection::vec(
-                    proptest::sample::select(vec![
-                        0.1, -0.1, 1.0 / 3.0, 1e-7, 2.5e20, 0.0, -0.0, f64::NAN, f64::INFINITY, 16854.214277098887,
-                    ]),
-                    0..12,
-                ),
-                1..8,
-            ),
-            columns in 11usize..13,
-        ) {
-            let mut memo = RowMemo::new(columns);
-            let (mut through_memo, mut direct) = (String::new(), String::new());
-            for (r, row) in rows.iter().enumerate() {
-                let prefix = "t".repeat(r);
-                through_memo.push_str(&prefix);
-                direct.push_str(&prefix);
-                memo.next_row();
-                for &value in row {
-                    through_memo.push(',');
-                    memo.push(&mut through_memo, value);
-                    direct.push(',');
-                    push_exact(&mut direct, value);
-                }
-            }
-            proptest::prop_assert_eq!(through_memo, direct);
-        }
-    }
-
-    /// A memo's generations wrap round after 2³² rows: its slots are
-    /// cleared then, so that no number of a row four billion rows back is
-    /// taken for one of this row's.
-    #[test]
-    fn the_memo_forgets_every_row_when_its_generations_wrap() {
-        let mut memo = RowMemo::new(2);
-        let mut out = String::new();
-        memo.push(&mut out, 0.25);
-        // Four billion rows later, 0.25's slot would look like this row's.
-        memo.generation = u32::MAX;
-        for slot in memo.slots.iter_mut().chain([&mut memo.last]) {
-            if slot.bits == 0.25f64.to_bits() {
-                slot.generation = 1;
-            }
-        }
-        memo.next_row();
-        assert_eq!(memo.generation, 1);
-        out.clear();
-        out.push_str("1,");
-        memo.push(&mut out, 0.25);
-        assert_eq!(out, "1,0.25");
     }
 
     #[test]

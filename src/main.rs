@@ -4,6 +4,7 @@
 
 mod cli;
 mod commands;
+mod csv_text;
 mod format;
 mod input;
 mod json_series;

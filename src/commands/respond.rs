@@ -11,7 +11,8 @@ use railmodal_response::{Channel, ContactMode, Measure, Response};
 
 use crate::cli::{RespondArgs, RespondFormat};
 use crate::commands::{json_series, json_text};
-use crate::format::{GridClock, RowMemo, Table, csv_field, push_exact, significant};
+use crate::csv_text::CsvText;
+use crate::format::{GridClock, Table, csv_field, significant};
 use crate::input::{self, Failure};
 use crate::json_series::{self, JsonColumns};
 use crate::output::{self, Outcome};
@@ -124,7 +125,7 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
         match request.format {
             RespondFormat::Csv => {
                 let clock = report.on_grid.then(|| GridClock::new(scenario.step));
-                csv(&report.response, limits, clock.as_ref()).into_bytes()
+                csv(&report.response, limits, clock.as_ref())
             }
             RespondFormat::Json => json_series(&report, request.pretty).into_bytes(),
             RespondFormat::Text => table(&report.response, limits)?.into_bytes(),
@@ -156,7 +157,7 @@ fn stream_csv(
     match &request.output {
         Some(path) => {
             let mut staged = output::Staged::create(path)?;
-            let mut writer = CsvWriter { out: staged.writer(), text: String::new(), clock: None };
+            let mut writer = CsvWriter { out: staged.writer(), text: CsvText::default(), clock: None };
             let summary = RespondReport::stream(&loaded.model, scenario, computation, &mut writer).map_err(
                 |error| match error {
                     StreamError::Report(error) => loaded.report_failure(error),
@@ -168,7 +169,7 @@ fn stream_csv(
         }
         None => {
             let mut stdout = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
-            let mut writer = CsvWriter { out: &mut stdout, text: String::new(), clock: None };
+            let mut writer = CsvWriter { out: &mut stdout, text: CsvText::default(), clock: None };
             let result = RespondReport::stream(&loaded.model, scenario, computation, &mut writer)
                 .map_err(|error| match error {
                     StreamError::Report(error) => Some(loaded.report_failure(error)),
@@ -318,7 +319,7 @@ impl<W: std::io::Write + std::io::Seek> RowWriter for NpzRows<W> {
 struct CsvWriter<'a, W> {
     out: &'a mut W,
     /// One block's text, reused.
-    text: String,
+    text: CsvText,
     /// The grid's times, from the header.
     clock: Option<GridClock>,
 }
@@ -328,15 +329,16 @@ impl<W: std::io::Write> RowWriter for CsvWriter<'_, W> {
 
     fn header(&mut self, channels: &[Channel], grid: Grid) -> Result<(), std::io::Error> {
         self.clock = Some(GridClock::new(grid.step));
-        self.text.clear();
-        csv_header(&mut self.text, channels, false);
-        self.out.write_all(self.text.as_bytes())
+        let mut header = String::new();
+        csv_header(&mut header, channels, false);
+        self.out.write_all(header.as_bytes())
     }
 
     fn rows(&mut self, start: usize, times: &[f64], values: MatRef<'_, f64>) -> Result<(), std::io::Error> {
         self.text.clear();
         let clock = self.clock.as_ref().expect("rows after the header");
-        csv_rows(&mut self.text, times.len(), None, values, |out, row| clock.push(out, start + row));
+        debug_assert_eq!(times.len(), values.nrows());
+        self.text.rows(values, |text, row| text.grid_time(clock, start + row));
         self.out.write_all(self.text.as_bytes())
     }
 }
@@ -398,15 +400,24 @@ fn npz_metadata(
 /// left limit among the instants, a `limit` column after `t`). Times of the
 /// grid (`clock`, whose row r is sample r) as the streamed CSV prints them,
 /// `--at` times exactly.
-fn csv(response: &Response, limits: Option<&[Side]>, clock: Option<&GridClock>) -> String {
-    let mut out = String::with_capacity((response.times.len() + 1) * (response.channels.len() + 1) * 22);
-    csv_header(&mut out, &response.channels, limits.is_some());
+fn csv(response: &Response, limits: Option<&[Side]>, clock: Option<&GridClock>) -> Vec<u8> {
+    let mut header = String::new();
+    csv_header(&mut header, &response.channels, limits.is_some());
+    let mut text =
+        CsvText::with_capacity(header.len() + (response.times.len() * (response.channels.len() + 1) * 22));
+    text.push_str(&header);
     let times = &response.times;
-    csv_rows(&mut out, times.len(), limits, response.values.as_ref(), |out, row| match clock {
-        Some(clock) => clock.push(out, row),
-        None => push_exact(out, times[row]),
+    text.rows(response.values.as_ref(), |text, row| {
+        match clock {
+            Some(clock) => text.grid_time(clock, row),
+            None => text.number(times[row]),
+        }
+        if let Some(limits) = limits {
+            text.push_byte(b',');
+            text.push_str(limit_name(limits[row]));
+        }
     });
-    out
+    text.into_bytes()
 }
 
 /// The CSV's header row.
@@ -420,33 +431,6 @@ fn csv_header(out: &mut String, channels: &[Channel], with_limits: bool) {
         out.push_str(&csv_field(&channel.name));
     }
     out.push('\n');
-}
-
-/// CSV rows, one per time, each started by `time` (which writes row r's
-/// time: a grid's as its decimal multiple of the step, times given with
-/// `--at` exactly); values as the shortest text that reads back as the same
-/// double. Appends to `out` without allocating per value.
-fn csv_rows(
-    out: &mut String,
-    rows: usize,
-    limits: Option<&[Side]>,
-    values: MatRef<'_, f64>,
-    mut time: impl FnMut(&mut String, usize),
-) {
-    let mut memo = RowMemo::new(values.ncols());
-    for row in 0..rows {
-        time(out, row);
-        if let Some(limits) = limits {
-            out.push(',');
-            out.push_str(limit_name(limits[row]));
-        }
-        memo.next_row();
-        for c in 0..values.ncols() {
-            out.push(',');
-            memo.push(out, values[(row, c)]);
-        }
-        out.push('\n');
-    }
 }
 
 /// The response as a text table, laid out as [`Table`] lays one out, but
