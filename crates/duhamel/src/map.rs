@@ -19,6 +19,7 @@ use railmodal_response::{Channel, ChannelRow, Measure, Subject, Wheel};
 
 use crate::basis::ModalBasis;
 use crate::contact::Regime;
+#[cfg(test)]
 use crate::trajectory::State;
 
 /// One feature of the modal state and inputs that some channel uses.
@@ -132,7 +133,9 @@ impl OutputMap {
         }
     }
 
-    /// The channels' values at one state.
+    /// The channels' values at one state (the tests' reference for the
+    /// fast paths).
+    #[cfg(test)]
     pub(crate) fn apply(&self, state: &State) -> Vec<f64> {
         let features: Vec<f64> = self
             .features

@@ -413,32 +413,32 @@ fn one_sided_contact(
         row: ChannelRow::zero(channel.row.displacement.len(), channel.row.input.len()),
     };
     let rise_maps = maps(trajectory.regimes(), trajectory.wheels(), std::slice::from_ref(&rise));
-    let rise_at = |time: f64| {
-        let state = trajectory.state(Instant::at(time));
-        rise_maps[state.regime].apply(&state)[0]
-    };
-    // A scan finer than a tenth of the fastest period, then golden section.
+    let rise = ExactChannel::new(trajectory, &rise_maps);
+    // A scan finer than a tenth of the fastest period, then Newton's method
+    // on the exact derivative about the highest sample (golden section
+    // where Newton cannot settle: a kink or two maxima in the bracket).
     let fastest = trajectory
         .regimes()
         .iter()
         .flat_map(|regime| regime.basis.eigenvalues.iter().map(|lambda| lambda.norm()))
         .fold(1e-9, f64::max);
+    let fall = |time: f64| rise.at(time).map(|derivative| -derivative);
     let losses: Vec<ContactLoss> = flights
         .into_iter()
         .map(|(start, end, open)| {
             let pieces = (((end - start) * fastest / 0.6).ceil() as usize).clamp(8, 100_000);
             let spacing = (end - start) / pieces as f64;
-            let (mut best_time, mut best) = (start, rise_at(start));
+            let (mut best_time, mut best) = (start, rise.at(start)[0]);
             for i in 1..=pieces {
                 let time = if i == pieces { end } else { start + i as f64 * spacing };
-                let value = rise_at(time);
+                let value = rise.at(time)[0];
                 if value > best {
                     (best_time, best) = (time, value);
                 }
             }
             let low = (best_time - spacing).max(start);
             let high = (best_time + spacing).min(end);
-            let (time, negative) = golden_minimum(&|time| -rise_at(time), low, high);
+            let (time, negative) = newton_minimum(&fall, low, best_time, high);
             let max_rise = if -negative > best { (-negative, time) } else { (best, best_time) };
             ContactLoss { start, end, open, max_rise: Some((max_rise.0.max(0.0), max_rise.1)) }
         })
@@ -489,9 +489,9 @@ fn bonded_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -
 struct Inspector<'t, 'a> {
     trajectory: &'t Trajectory<'a>,
     channel: &'t Channel,
-    /// The channel in every regime, for exact values and derivatives at
-    /// any time: the refinements evaluate it thousands of times.
-    formulas: Vec<Formula>,
+    /// The channel's exact values and derivatives: the refinements
+    /// evaluate it thousands of times.
+    exact: ExactChannel<'t, 'a>,
     /// Per anchor of the trajectory: a bound on |f''| over its interval.
     curvature: Vec<f64>,
     /// The last two points.
@@ -512,7 +512,7 @@ impl<'t, 'a> Inspector<'t, 'a> {
         Inspector {
             trajectory,
             channel,
-            formulas: maps.iter().map(Formula::new).collect(),
+            exact: ExactChannel::new(trajectory, &maps),
             curvature,
             previous: None,
             before_previous: None,
@@ -526,8 +526,7 @@ impl<'t, 'a> Inspector<'t, 'a> {
     /// The force and its first two derivatives at `time` (just after it
     /// at a breakpoint).
     fn at(&self, time: f64) -> [f64; 3] {
-        let anchor = &self.trajectory.anchors[self.trajectory.interval(Instant::at(time))];
-        self.formulas[anchor.regime].at(self.trajectory.basis_of(anchor), anchor, time - anchor.time)
+        self.exact.at(time)
     }
 
     fn visit(&mut self, here: Instant, value: f64) {
@@ -693,6 +692,27 @@ fn curvature_bounds(trajectory: &Trajectory<'_>, channel_maps: &[OutputMap]) -> 
                 .sum()
         })
         .collect()
+}
+
+/// One channel of a trajectory, exactly, at any time: its [`Formula`] in
+/// every regime.
+struct ExactChannel<'t, 'a> {
+    trajectory: &'t Trajectory<'a>,
+    formulas: Vec<Formula>,
+}
+
+impl<'t, 'a> ExactChannel<'t, 'a> {
+    /// The channel of `channel_maps` (one map per regime, one channel).
+    fn new(trajectory: &'t Trajectory<'a>, channel_maps: &[OutputMap]) -> Self {
+        ExactChannel { trajectory, formulas: channel_maps.iter().map(Formula::new).collect() }
+    }
+
+    /// The value and its first two derivatives at `time` (just after it at
+    /// a breakpoint).
+    fn at(&self, time: f64) -> [f64; 3] {
+        let anchor = &self.trajectory.anchors[self.trajectory.interval(Instant::at(time))];
+        self.formulas[anchor.regime].at(self.trajectory.basis_of(anchor), anchor, time - anchor.time)
+    }
 }
 
 /// One channel in one regime, as `Re Σ c_k z_k` over the modes plus its
@@ -945,7 +965,7 @@ fn crossing(value_at: &dyn Fn(f64) -> f64, from: Instant, to: Instant, falling: 
 mod tests {
     use railmodal_assembly::{System, static_equilibrium};
     use railmodal_catalogue as catalogue;
-    use railmodal_response::{Measure, Subject, channels, wheels};
+    use railmodal_response::{ChannelRow, Measure, Subject, channels, wheels};
 
     use super::*;
     use crate::basis::ModalBasis;
@@ -1055,6 +1075,71 @@ mod tests {
             }
         });
         assert!(checked > 50, "only {checked} ends checked");
+    }
+
+    /// A flight's largest rise is the rise at its time, and nothing in the
+    /// flight rises higher on a scan forty times finer than the search's
+    /// own (the rise evaluated from the whole state, not the search's
+    /// merged formula): the undamped and the damped wagon, one-sided, over
+    /// the three wedges a rail. The allowance, 10⁻¹³ m, is far above the
+    /// rounding of a rise (terms of centimetres, ε of them is 10⁻¹⁸ m) and
+    /// far below a sampled peak's error between the search's samples.
+    #[test]
+    fn a_flights_largest_rise_is_its_highest_point() {
+        const ALLOWANCE: f64 = 1e-13;
+        let mut flights = 0;
+        for stem in ["wagon-B", "wagon-B-damped"] {
+            with_runs(stem, "wedges-III", |trajectory, force| {
+                if trajectory.contact() != ContactMode::OneSided {
+                    return;
+                }
+                let grid = Grid { step: 0.001, count: (trajectory.end() / 0.001) as usize };
+                let rise = Channel {
+                    name: String::new(),
+                    measure: Measure::Rise,
+                    subject: force.subject,
+                    unit: "m",
+                    row: ChannelRow::zero(force.row.displacement.len(), force.row.input.len()),
+                };
+                let rise_maps = maps(trajectory.regimes(), trajectory.wheels(), std::slice::from_ref(&rise));
+                let rise_at = |time: f64| {
+                    let state = trajectory.state(Instant::at(time));
+                    rise_maps[state.regime].apply(&state)[0]
+                };
+                let fastest = trajectory
+                    .regimes()
+                    .iter()
+                    .flat_map(|regime| regime.basis.eigenvalues.iter().map(|lambda| lambda.norm()))
+                    .fold(1e-9, f64::max);
+                for loss in &wheel_contact(trajectory, grid, std::slice::from_ref(force))[0].losses {
+                    let (highest, when) = loss.max_rise.expect("a one-sided flight has its largest rise");
+                    assert!(
+                        loss.start <= when && when <= loss.end,
+                        "{}: {when} outside its flight",
+                        force.name
+                    );
+                    assert!(
+                        (rise_at(when) - highest).abs() <= ALLOWANCE,
+                        "{}: {highest} m at {when}, where the rise is {}",
+                        force.name,
+                        rise_at(when)
+                    );
+                    let pieces =
+                        40 * (((loss.end - loss.start) * fastest / 0.6).ceil() as usize).clamp(8, 100_000);
+                    for i in 0..=pieces {
+                        let time = loss.start + (loss.end - loss.start) * i as f64 / pieces as f64;
+                        assert!(
+                            rise_at(time) <= highest + ALLOWANCE,
+                            "{}: {} m at {time} above the largest rise {highest} m at {when}",
+                            force.name,
+                            rise_at(time)
+                        );
+                    }
+                    flights += 1;
+                }
+            });
+        }
+        assert!(flights > 100, "only {flights} flights checked");
     }
 
     /// Every rail link's force channel of a fixture, with the run over a
