@@ -11,6 +11,7 @@ mod json_series;
 mod npz;
 mod output;
 mod plot;
+mod writeback;
 
 use std::io::Write as _;
 use std::process::ExitCode;

@@ -12,6 +12,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::input::{Failure, io_reason};
+use crate::writeback::Writeback;
 
 /// What a command produced: standard output and named files.
 #[derive(Default)]
@@ -162,7 +163,7 @@ pub(crate) struct Staged {
     owner: Option<(u32, u32)>,
     /// The existing target has other hard links.
     linked: bool,
-    file: std::io::BufWriter<std::fs::File>,
+    file: std::io::BufWriter<Writeback>,
 }
 
 /// A complete temporary, waiting for the run's other outputs.
@@ -211,7 +212,7 @@ impl Staged {
                 permissions: None,
                 owner: None,
                 linked: false,
-                file: std::io::BufWriter::with_capacity(1 << 16, file),
+                file: std::io::BufWriter::with_capacity(1 << 16, Writeback::new(file, false)),
             });
         }
         let name = target.file_name().map(|name| name.to_string_lossy().into_owned()).unwrap_or_default();
@@ -226,7 +227,7 @@ impl Staged {
             permissions: metadata.map(|metadata| metadata.permissions()),
             owner,
             linked,
-            file: std::io::BufWriter::with_capacity(1 << 16, file),
+            file: std::io::BufWriter::with_capacity(1 << 16, Writeback::new(file, true)),
         })
     }
 
@@ -259,10 +260,9 @@ impl Staged {
     /// Flushes and syncs the temporary and gives it the target's
     /// permissions.
     pub(crate) fn finish(mut self) -> Result<Ready, Failure> {
-        let result = self
-            .file
-            .flush()
-            .and_then(|()| if self.temporary.is_some() { self.file.get_ref().sync_all() } else { Ok(()) });
+        let result = self.file.flush().and_then(|()| self.file.get_mut().stop_syncing()).and_then(|()| {
+            if self.temporary.is_some() { self.file.get_ref().file().sync_all() } else { Ok(()) }
+        });
         let result = result.and_then(|()| match (&self.temporary, &self.permissions) {
             (Some(temporary), Some(permissions)) => std::fs::set_permissions(temporary, permissions.clone()),
             _ => Ok(()),
