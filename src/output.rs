@@ -200,7 +200,16 @@ impl Staged {
             |error: std::io::Error| Failure::Write { path: path.to_owned(), reason: io_reason(&error) };
         let target = resolved(path)
             .map_err(|reason| Failure::Write { path: path.to_owned(), reason: reason.to_owned() })?;
-        let metadata = std::fs::metadata(&target).ok();
+        // A link the kernel follows where its text leads nowhere names what
+        // the kernel opens: `/dev/stdout` into a pipe reads
+        // `/proc/self/fd/1` → `pipe:[…]`, a name in no folder.
+        let (target, metadata) = match std::fs::metadata(&target) {
+            Ok(metadata) => (target, Some(metadata)),
+            Err(_) => match std::fs::metadata(path) {
+                Ok(metadata) if !metadata.is_file() => (path.to_owned(), Some(metadata)),
+                _ => (target, None),
+            },
+        };
         if let Some(metadata) = &metadata
             && !metadata.is_file()
         {

@@ -572,6 +572,26 @@ fn a_streamed_npz_is_the_archive_of_the_whole_record() {
     assert!(a.len() > 100_000 && a == b, "{} and {} bytes", a.len(), b.len());
 }
 
+/// Regression: `--output /dev/stdout` into a pipe was refused ("cannot
+/// write `/dev/stdout`: No such file or directory"): the link's text,
+/// `/proc/self/fd/1` → `pipe:[…]`, was followed by hand to a name in no
+/// folder. What the kernel opens is written now, as a pipe is.
+#[cfg(target_os = "linux")]
+#[test]
+fn output_to_dev_stdout_into_a_pipe_is_the_pipe() {
+    if !std::path::Path::new("/dev/stdout").exists() {
+        return; // no /dev/stdout here: nothing to check the rule against
+    }
+    let run = respond(
+        "quarter",
+        "plate-wedge",
+        &["--quiet", "--outputs", "displacement", "--output", "/dev/stdout"],
+    );
+    let direct = respond("quarter", "plate-wedge", &["--quiet", "--outputs", "displacement"]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    assert!(run.stdout.starts_with("t,") && run.stdout == direct.stdout, "{}", run.stdout);
+}
+
 /// An archive is laid out first and written out of order: into a pipe it
 /// cannot be, and the message says so (instead of "Illegal seek").
 #[cfg(unix)]
