@@ -101,18 +101,28 @@ pub struct WheelContact {
     pub losses: Vec<ContactLoss>,
 }
 
+/// Rises within this fraction of each other are equal but for rounding:
+/// a rise is a sum of terms of centimetres computed to a few ulps
+/// (10⁻¹⁷ m), far below this, and this is far below anything a
+/// measurement or the table's four digits resolve.
+pub const RISE_TIE: f64 = 1e-9;
+
 impl WheelContact {
     /// The total time off the rail (one-sided) or in tension (linear), s.
     pub fn time_lost(&self) -> f64 {
         self.losses.iter().map(|loss| loss.end - loss.start).sum()
     }
 
-    /// The largest rise of any flight, m, and when (one-sided contact).
+    /// The largest rise of any flight, m, and when (one-sided contact):
+    /// the first flight's whose rise is within [`RISE_TIE`] of the
+    /// largest. Flights that rise equally but for rounding (a wheel left
+    /// behind by drops of one depth rises exactly that depth at each) are
+    /// one answer, reported at its first occurrence, whatever the
+    /// rounding of the formula that computed them.
     pub fn largest_rise(&self) -> Option<(f64, f64)> {
-        self.losses.iter().filter_map(|loss| loss.max_rise).fold(None, |best, (rise, time)| match best {
-            Some((top, _)) if top >= rise => best,
-            _ => Some((rise, time)),
-        })
+        let rises = || self.losses.iter().filter_map(|loss| loss.max_rise);
+        let top = rises().map(|(rise, _)| rise).reduce(f64::max)?;
+        rises().find(|&(rise, _)| rise >= top - RISE_TIE * top.abs())
     }
 }
 
@@ -1140,6 +1150,37 @@ mod tests {
             });
         }
         assert!(flights > 100, "only {flights} flights checked");
+    }
+
+    /// Regression: the largest rise of a wheel left behind by three drops
+    /// of 30 mm moved from the second drop to the first when the rises'
+    /// formula changed its rounding (0.03 plus a few ulps at each). Rises
+    /// equal but for rounding are reported at the first; a rise larger by
+    /// more than rounding wins wherever it is.
+    #[test]
+    fn equal_rises_are_reported_at_the_first() {
+        let flight = |start: f64, rise: f64| ContactLoss {
+            start,
+            end: start + 0.01,
+            open: false,
+            max_rise: Some((rise, start)),
+        };
+        let ulps = |n: u64| f64::from_bits(0.03f64.to_bits() + n);
+        let wheel = |losses: Vec<ContactLoss>| WheelContact {
+            channel: String::new(),
+            link: 0,
+            static_force: 1.0,
+            minimum_force: 0.0,
+            time_of_minimum: 0.0,
+            unloading_ratio: Some(1.0),
+            losses,
+        };
+        let tied =
+            wheel(vec![flight(1.5, ulps(1)), flight(3.0, ulps(3)), flight(4.5, 0.03), flight(6.0, 0.01)]);
+        assert_eq!(tied.largest_rise(), Some((ulps(1), 1.5)));
+        let larger_later = wheel(vec![flight(1.5, 0.03), flight(3.0, 0.03 * (1.0 + 1e-6))]);
+        assert_eq!(larger_later.largest_rise(), Some((0.03 * (1.0 + 1e-6), 3.0)));
+        assert_eq!(wheel(Vec::new()).largest_rise(), None);
     }
 
     /// Every rail link's force channel of a fixture, with the run over a
