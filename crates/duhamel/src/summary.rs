@@ -105,7 +105,7 @@ pub struct WheelContact {
 /// a rise is a sum of terms of centimetres computed to a few ulps
 /// (10⁻¹⁷ m), far below this, and this is far below anything a
 /// measurement or the table's four digits resolve.
-pub const RISE_TIE: f64 = 1e-9;
+const RISE_TIE: f64 = 1e-9;
 
 impl WheelContact {
     /// The total time off the rail (one-sided) or in tension (linear), s.
@@ -114,8 +114,8 @@ impl WheelContact {
     }
 
     /// The largest rise of any flight, m, and when (one-sided contact):
-    /// the first flight's whose rise is within [`RISE_TIE`] of the
-    /// largest. Flights that rise equally but for rounding (a wheel left
+    /// the first flight's whose rise is within 10⁻⁹ of the largest
+    /// (`RISE_TIE`). Flights that rise equally but for rounding (a wheel left
     /// behind by drops of one depth rises exactly that depth at each) are
     /// one answer, reported at its first occurrence, whatever the
     /// rounding of the formula that computed them.
