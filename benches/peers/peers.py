@@ -29,6 +29,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 import numpy as np
@@ -113,8 +114,8 @@ def respond_peer(railmodal, runs, work):
     # Where the time of the file outputs goes, in the same run: the same
     # command into /dev/null (everything but the file system), and the
     # file system alone: the output's bytes put into a file the way
-    # railmodal puts them (a temporary file beside it, written, synced,
-    # renamed over the old one). A goal below the second figure cannot be
+    # railmodal puts them (a temporary file beside it, written and synced
+    # along the way, synced, renamed over the old one). A goal below the second figure cannot be
     # met on this machine by any program that writes the same file.
     print("  where the file outputs' time goes:")
     for name, extra in commands.items():
@@ -133,14 +134,39 @@ def respond_peer(railmodal, runs, work):
 def write_like_railmodal(path, size):
     """Seconds to replace `path` with `size` bytes as railmodal replaces
     an output: a temporary file in the same directory, written in 64 KiB
-    writes, synced, renamed over the old file."""
+    writes while a second thread syncs it after every 4 MiB (so that the
+    disk's work overlaps the writing), synced, renamed over the old file."""
     block = b"\0" * 65536
+    stride = 4 << 20
     start = time.perf_counter()
     temporary = path + ".floor.partial"
     with open(temporary, "wb", buffering=0) as out:
+        # A wake-up while one is waiting adds nothing (one sync covers every
+        # page written before it), as in railmodal.
+        wake = threading.Event()
+        done = threading.Event()
+
+        def syncer():
+            while True:
+                wake.wait()
+                wake.clear()
+                if done.is_set():
+                    return
+                os.fdatasync(out.fileno())
+
+        thread = threading.Thread(target=syncer)
+        thread.start()
+        pending = 0
         for _ in range(size // len(block)):
             out.write(block)
+            pending += len(block)
+            if pending >= stride:
+                pending = 0
+                wake.set()
         out.write(block[: size % len(block)])
+        done.set()
+        wake.set()
+        thread.join()
         os.fsync(out.fileno())
     os.replace(temporary, path)
     return time.perf_counter() - start
