@@ -52,6 +52,12 @@ impl CsvText {
         self.bytes
     }
 
+    /// The text's bytes, `empty` taking their place (the text then empty).
+    pub(crate) fn take_bytes(&mut self, mut empty: Vec<u8>) -> Vec<u8> {
+        empty.clear();
+        std::mem::replace(&mut self.bytes, empty)
+    }
+
     pub(crate) fn push_str(&mut self, text: &str) {
         self.bytes.extend_from_slice(text.as_bytes());
     }

@@ -9,7 +9,7 @@
 
 use std::fs::File;
 use std::io::{self, Seek, SeekFrom, Write};
-use std::sync::mpsc::{SyncSender, sync_channel};
+use std::sync::mpsc::{Receiver, SyncSender, channel, sync_channel};
 use std::thread::JoinHandle;
 
 /// A file being written, whose written pages a thread of its own syncs
@@ -120,6 +120,61 @@ impl Seek for Writeback {
     }
 }
 
+/// Buffers handed to a thread that writes them in order ([`write_behind`]),
+/// so that the write calls (the kernel's copy into its page cache, a sixth
+/// of a large CSV's time) overlap the computing of the next buffer.
+/// Written buffers come back for reuse: nothing is copied.
+pub(crate) struct Behind {
+    to_writer: SyncSender<Vec<u8>>,
+    returned: Receiver<Vec<u8>>,
+}
+
+/// The writing thread has stopped on an error, which [`write_behind`]
+/// returns.
+#[derive(Debug)]
+pub(crate) struct Stopped;
+
+impl Behind {
+    /// An empty buffer: one the thread has written, if there is one.
+    pub(crate) fn buffer(&self) -> Vec<u8> {
+        let mut buffer = self.returned.try_recv().unwrap_or_default();
+        buffer.clear();
+        buffer
+    }
+
+    /// Hands `bytes` to the thread (waiting while two are queued).
+    pub(crate) fn send(&self, bytes: Vec<u8>) -> Result<(), Stopped> {
+        self.to_writer.send(bytes).map_err(|_| Stopped)
+    }
+}
+
+/// Runs `produce` with a [`Behind`] whose buffers a thread writes into
+/// `out`, in order; returns what `produce` returned and the first error of
+/// a write (the writing stops there, and `produce`'s next
+/// [`Behind::send`] says so).
+pub(crate) fn write_behind<W: Write + Send, T>(
+    out: &mut W,
+    produce: impl FnOnce(&Behind) -> T,
+) -> (T, io::Result<()>) {
+    std::thread::scope(|scope| {
+        // Two queued: the thread always has the next while one is filled.
+        let (to_writer, queued) = sync_channel::<Vec<u8>>(2);
+        let (to_producer, returned) = channel::<Vec<u8>>();
+        let writer = scope.spawn(move || -> io::Result<()> {
+            for bytes in queued {
+                out.write_all(&bytes)?;
+                let _ = to_producer.send(bytes);
+            }
+            out.flush()
+        });
+        let behind = Behind { to_writer, returned };
+        let produced = produce(&behind);
+        // The queue's end: the thread writes what is queued and returns.
+        drop(behind);
+        (produced, writer.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -146,5 +201,44 @@ mod tests {
         expected[7..16].copy_from_slice(b"railmodal");
         assert!(std::fs::read(&path).expect("read back") == expected, "the bytes as written");
         std::fs::remove_dir_all(&directory).expect("cleaned");
+    }
+
+    /// Buffers written behind arrive in order, whole, reused as they come
+    /// back; a write that fails stops the thread, the producer's next
+    /// send says so, and the error is returned.
+    #[test]
+    fn buffers_written_behind_arrive_in_order_and_a_failure_is_returned() {
+        let mut out = Vec::new();
+        let ((), written) = write_behind(&mut out, |behind| {
+            for k in 0..50u8 {
+                let mut buffer = behind.buffer();
+                buffer.extend(std::iter::repeat_n(k, 1000 + usize::from(k)));
+                behind.send(buffer).expect("the thread writes");
+            }
+        });
+        written.expect("written");
+        let expected: Vec<u8> =
+            (0..50u8).flat_map(|k| std::iter::repeat_n(k, 1000 + usize::from(k))).collect();
+        assert!(out == expected, "{} bytes, {} expected", out.len(), expected.len());
+
+        /// Takes 3000 bytes, then fails.
+        struct Full(usize);
+        impl Write for Full {
+            fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+                if self.0 >= 3000 {
+                    return Err(io::Error::new(io::ErrorKind::StorageFull, "no space left"));
+                }
+                self.0 += bytes.len();
+                Ok(bytes.len())
+            }
+            fn flush(&mut self) -> io::Result<()> {
+                Ok(())
+            }
+        }
+        let (stopped, written) = write_behind(&mut Full(0), |behind| {
+            (0..1000).map(|_| behind.send(vec![0; 1000])).find_map(Result::err)
+        });
+        assert!(stopped.is_some(), "the producer was told the writing stopped");
+        assert_eq!(written.expect_err("the failure").kind(), io::ErrorKind::StorageFull);
     }
 }

@@ -17,6 +17,7 @@ use crate::input::{self, Failure};
 use crate::json_series::{self, JsonColumns};
 use crate::output::{self, Outcome};
 use crate::plot;
+use crate::writeback::{self, write_behind};
 
 /// Points per curve beyond which a plot shows each pixel column's minimum
 /// and maximum instead of every sample (peaks stay visible).
@@ -157,19 +158,26 @@ fn stream_csv(
     match &request.output {
         Some(path) => {
             let mut staged = output::Staged::create(path)?;
-            let mut writer = CsvWriter { out: staged.writer(), text: CsvText::default(), clock: None };
-            let summary = RespondReport::stream(&loaded.model, scenario, computation, &mut writer).map_err(
-                |error| match error {
-                    StreamError::Report(error) => loaded.report_failure(error),
-                    StreamError::Write(error) => staged.failure(&error),
-                },
-            )?;
+            // The file's write calls on a thread of their own, behind the
+            // formatting of the next block.
+            let (streamed, written) = write_behind(staged.writer(), |behind| {
+                let mut writer = CsvWriter { out: WrittenBehind(behind), text: CsvText::default(), clock: None };
+                RespondReport::stream(&loaded.model, scenario, computation, &mut writer)
+            });
+            let summary = match (streamed, written) {
+                (Err(StreamError::Report(error)), _) => return Err(loaded.report_failure(error)),
+                // The write's own reason, not that the thread stopped.
+                (_, Err(error)) | (Err(StreamError::Write(error)), Ok(())) => {
+                    return Err(staged.failure(&error));
+                }
+                (Ok(summary), Ok(())) => summary,
+            };
             let written = vec![staged.finish()?];
             Ok(Outcome { stderr: summary_unless_quiet(request, &summary), written, ..Outcome::default() })
         }
         None => {
             let mut stdout = std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
-            let mut writer = CsvWriter { out: &mut stdout, text: CsvText::default(), clock: None };
+            let mut writer = CsvWriter { out: Direct(&mut stdout), text: CsvText::default(), clock: None };
             let result = RespondReport::stream(&loaded.model, scenario, computation, &mut writer)
                 .map_err(|error| match error {
                     StreamError::Report(error) => Some(loaded.report_failure(error)),
@@ -315,23 +323,54 @@ impl<W: std::io::Write + std::io::Seek> RowWriter for NpzRows<W> {
     }
 }
 
-/// The CSV of [`csv`], a block of rows at a time.
-struct CsvWriter<'a, W> {
-    out: &'a mut W,
+/// The CSV of [`csv`], a block of rows at a time, into `out`.
+struct CsvWriter<S> {
+    out: S,
     /// One block's text, reused.
     text: CsvText,
     /// The grid's times, from the header.
     clock: Option<GridClock>,
 }
 
-impl<W: std::io::Write> RowWriter for CsvWriter<'_, W> {
+/// Where a CSV's blocks go.
+trait BlockSink {
+    /// `text`'s bytes written (or handed on), `text` left empty.
+    fn take(&mut self, text: &mut CsvText) -> std::io::Result<()>;
+}
+
+/// Into a writer, there and then.
+struct Direct<'a, W>(&'a mut W);
+
+impl<W: std::io::Write> BlockSink for Direct<'_, W> {
+    fn take(&mut self, text: &mut CsvText) -> std::io::Result<()> {
+        self.0.write_all(text.as_bytes())?;
+        text.clear();
+        Ok(())
+    }
+}
+
+/// To the thread of [`write_behind`], the text's bytes themselves (a
+/// written buffer comes back in their place).
+struct WrittenBehind<'a>(&'a writeback::Behind);
+
+impl BlockSink for WrittenBehind<'_> {
+    fn take(&mut self, text: &mut CsvText) -> std::io::Result<()> {
+        let bytes = text.take_bytes(self.0.buffer());
+        // Stopped: the thread's own error is what the caller reports.
+        self.0.send(bytes).map_err(|_| std::io::Error::other("the file's writing stopped"))
+    }
+}
+
+impl<S: BlockSink> RowWriter for CsvWriter<S> {
     type Error = std::io::Error;
 
     fn header(&mut self, channels: &[Channel], grid: Grid) -> Result<(), std::io::Error> {
         self.clock = Some(GridClock::new(grid.step));
         let mut header = String::new();
         csv_header(&mut header, channels, false);
-        self.out.write_all(header.as_bytes())
+        self.text.clear();
+        self.text.push_str(&header);
+        self.out.take(&mut self.text)
     }
 
     fn rows(&mut self, start: usize, times: &[f64], values: MatRef<'_, f64>) -> Result<(), std::io::Error> {
@@ -339,7 +378,7 @@ impl<W: std::io::Write> RowWriter for CsvWriter<'_, W> {
         let clock = self.clock.as_ref().expect("rows after the header");
         debug_assert_eq!(times.len(), values.nrows());
         self.text.rows(values, |text, row| text.grid_time(clock, start + row));
-        self.out.write_all(self.text.as_bytes())
+        self.out.take(&mut self.text)
     }
 }
 

@@ -572,6 +572,70 @@ fn a_streamed_npz_is_the_archive_of_the_whole_record() {
     assert!(a.len() > 100_000 && a == b, "{} and {} bytes", a.len(), b.len());
 }
 
+/// A file that cannot grow stops a streamed output midway: status 2, the
+/// reason, the old file as it was and no temporary left. Here the file
+/// size is limited to 1 MiB with SIGXFSZ ignored, so that a write fails
+/// with EFBIG as it would with ENOSPC on a full disk: CSV (written behind,
+/// on a thread of its own), NPZ, JSON (its scratch file too) and a sweep's
+/// CSV.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_write_that_fails_midway_leaves_the_old_file_and_says_why() {
+    let directory = fresh_directory("file-too-large");
+    let (wagon, wedges) = (model_fixture("wagon"), scenario_fixture("wedges-I"));
+    let respond = ["respond", wagon.as_str(), wedges.as_str(), "--quiet"];
+    let sweep_model = model_fixture("wagon-B");
+    let sweep = [
+        "sweep",
+        sweep_model.as_str(),
+        "--parameter",
+        "k_s",
+        "--from",
+        "6e5",
+        "--to",
+        "2.4e6",
+        "--steps",
+        "100000",
+    ];
+    let cases: [(&str, Vec<&str>); 4] = [
+        ("r.csv", respond.to_vec()),
+        ("r.npz", [respond.as_slice(), &["--format", "npz"]].concat()),
+        ("r.json", [respond.as_slice(), &["--format", "json"]].concat()),
+        ("s.csv", sweep.to_vec()),
+    ];
+    for (name, args) in cases {
+        let path = directory.join(name);
+        std::fs::write(&path, "old").expect("seed");
+        let output = std::process::Command::new("sh")
+            .arg("-c")
+            .arg("ulimit -f 1024 && trap '' XFSZ && exec \"$0\" \"$@\"")
+            .arg(env!("CARGO_BIN_EXE_railmodal"))
+            .args(&args)
+            .arg("--output")
+            .arg(&path)
+            .env_remove("RUST_BACKTRACE")
+            .output()
+            .expect("sh runs");
+        let run = crate::support::Run::of(&output);
+        assert_eq!(run.status, Some(2), "{name}: {}", run.stderr);
+        // The output, or (JSON past 16 MB) the scratch file beside it.
+        assert!(
+            (run.stderr.contains("cannot write") || run.stderr.contains("cannot keep the JSON's columns"))
+                && run.stderr.contains("File too large"),
+            "{name}: {}",
+            run.stderr
+        );
+        assert!(!run.stderr.contains("panicked") && !run.stderr.contains("internal error"), "{}", run.stderr);
+        assert_eq!(std::fs::read_to_string(&path).expect("the old file"), "old", "{name}");
+        let left: Vec<String> = std::fs::read_dir(&directory)
+            .expect("list")
+            .map(|entry| entry.expect("entry").file_name().to_string_lossy().into_owned())
+            .filter(|file| file.contains("partial") || file.starts_with('.'))
+            .collect();
+        assert!(left.is_empty(), "{name}: left behind {left:?}");
+    }
+}
+
 /// Regression: `--output /dev/stdout` into a pipe was refused ("cannot
 /// write `/dev/stdout`: No such file or directory"): the link's text,
 /// `/proc/self/fd/1` → `pipe:[…]`, was followed by hand to a name in no

@@ -23,7 +23,7 @@ pub(crate) fn railmodal<S: AsRef<std::ffi::OsStr>>(args: impl IntoIterator<Item 
 }
 
 impl Run {
-    fn of(output: &std::process::Output) -> Self {
+    pub(crate) fn of(output: &std::process::Output) -> Self {
         Run {
             status: output.status.code(),
             stdout: String::from_utf8_lossy(&output.stdout).into_owned(),
