@@ -152,7 +152,8 @@ pub(crate) fn write_exact(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize {
     let decimal_notation = (1e-5..1e15).contains(&value.abs());
     if may_be_a_tie(value) {
         let mut writer = RoomWriter { room, length: 0 };
-        let _ = if decimal_notation { write!(writer, "{value}") } else { write!(writer, "{value:e}") };
+        let written = if decimal_notation { write!(writer, "{value}") } else { write!(writer, "{value:e}") };
+        debug_assert!(written.is_ok(), "{value:e} outgrew its room");
         return writer.length;
     }
     let whole = value == value.trunc();
@@ -170,7 +171,8 @@ pub(crate) fn write_exact(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize {
         copy_short(room, if whole { &text[..text.len() - 2] } else { text })
     } else {
         let mut writer = RoomWriter { room, length: 0 };
-        let _ = Decimal::parse(text).write(&mut writer);
+        let written = Decimal::parse(text).write(&mut writer);
+        debug_assert!(written.is_ok(), "{value:e} outgrew its room");
         writer.length
     }
 }
@@ -182,6 +184,7 @@ pub(crate) fn write_exact(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize {
 #[inline(always)]
 fn copy_short(room: &mut [u8; NUMBER_ROOM], text: &[u8]) -> usize {
     let length = text.len();
+    debug_assert!(length <= 24, "a number's text of {length} bytes");
     if length >= 8 {
         room[..8].copy_from_slice(&text[..8]);
         if length > 16 {
@@ -282,14 +285,16 @@ pub(crate) fn write_grid_time(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize
     if decimal.len > 15 {
         if may_be_a_tie(value) || (decimal.len == 16 && decimal.digits[15] == b'5') {
             let mut writer = RoomWriter { room, length: 0 };
-            let _ = write!(writer, "{value:.14e}");
+            let written = write!(writer, "{value:.14e}");
+            debug_assert!(written.is_ok(), "{value:e} outgrew its room");
             let rounded: f64 = ascii(&writer.room[..writer.length]).parse().unwrap_or(value);
             return write_exact(room, rounded);
         }
         decimal.round_to_15();
     }
     let mut writer = RoomWriter { room, length: 0 };
-    let _ = decimal.write(&mut writer);
+    let written = decimal.write(&mut writer);
+    debug_assert!(written.is_ok(), "{value:e} outgrew its room");
     writer.length
 }
 

@@ -64,7 +64,7 @@ pub(crate) fn check_destination(path: &Path) -> Result<(), Failure> {
     if path.file_name().is_none() || path.is_dir() {
         return Err(failure("it is a directory, not a file name"));
     }
-    let target = resolved(path).map_err(failure)?;
+    let (target, _) = destination(path).map_err(failure)?;
     let directory = directory_of(&target);
     if !directory.is_dir() {
         return Err(failure(&format!("the directory `{}` does not exist", crate::input::shown(directory))));
@@ -198,18 +198,8 @@ impl Staged {
     pub(crate) fn create(path: &Path) -> Result<Self, Failure> {
         let failure =
             |error: std::io::Error| Failure::Write { path: path.to_owned(), reason: io_reason(&error) };
-        let target = resolved(path)
+        let (target, metadata) = destination(path)
             .map_err(|reason| Failure::Write { path: path.to_owned(), reason: reason.to_owned() })?;
-        // A link the kernel follows where its text leads nowhere names what
-        // the kernel opens: `/dev/stdout` into a pipe reads
-        // `/proc/self/fd/1` → `pipe:[…]`, a name in no folder.
-        let (target, metadata) = match std::fs::metadata(&target) {
-            Ok(metadata) => (target, Some(metadata)),
-            Err(_) => match std::fs::metadata(path) {
-                Ok(metadata) if !metadata.is_file() => (path.to_owned(), Some(metadata)),
-                _ => (target, None),
-            },
-        };
         if let Some(metadata) = &metadata
             && !metadata.is_file()
         {
@@ -354,6 +344,27 @@ pub(crate) fn write_all_or_none(files: &[(PathBuf, Vec<u8>)], mut ready: Vec<Rea
         file.commit()?;
     }
     Ok(())
+}
+
+/// Where a write into `path` lands, and what is there now: the file its
+/// symbolic links finally name ([`resolved`]). Where that text leads
+/// nowhere but the kernel opens the path, the path itself, written as the
+/// kernel opens it: `/dev/stdout` into a pipe reads `/proc/self/fd/1` →
+/// `pipe:[…]`, a name in no folder. An open regular file with no name in
+/// any folder (`/dev/fd/3` of a deleted file) is refused: it cannot be
+/// replaced, and a file named after the link's text would be left behind.
+fn destination(path: &Path) -> Result<(PathBuf, Option<std::fs::Metadata>), &'static str> {
+    let target = resolved(path)?;
+    match std::fs::metadata(&target) {
+        Ok(metadata) => Ok((target, Some(metadata))),
+        Err(_) => match std::fs::metadata(path) {
+            Ok(metadata) if metadata.is_file() => Err(
+                "it is an open file with no name in any folder (deleted, or in another mount namespace), which cannot be replaced: name the file itself",
+            ),
+            Ok(metadata) => Ok((path.to_owned(), Some(metadata))),
+            Err(_) => Ok((target, None)),
+        },
+    }
 }
 
 /// The file a path finally names: symbolic links followed (a dangling

@@ -161,7 +161,8 @@ fn stream_csv(
             // The file's write calls on a thread of their own, behind the
             // formatting of the next block.
             let (streamed, written) = write_behind(staged.writer(), |behind| {
-                let mut writer = CsvWriter { out: WrittenBehind(behind), text: CsvText::default(), clock: None };
+                let mut writer =
+                    CsvWriter { out: WrittenBehind(behind), text: CsvText::default(), clock: None };
                 RespondReport::stream(&loaded.model, scenario, computation, &mut writer)
             });
             let summary = match (streamed, written) {

@@ -574,7 +574,9 @@ fn a_streamed_npz_is_the_archive_of_the_whole_record() {
 
 /// A file that cannot grow stops a streamed output midway: status 2, the
 /// reason, the old file as it was and no temporary left. Here the file
-/// size is limited to 1 MiB with SIGXFSZ ignored, so that a write fails
+/// size is limited (`ulimit -f 2048`: 1 MiB in dash's 512-byte blocks,
+/// 2 MiB in bash's kilobytes; every output here is larger) with SIGXFSZ
+/// ignored, so that a write fails
 /// with EFBIG as it would with ENOSPC on a full disk: CSV (written behind,
 /// on a thread of its own), NPZ, JSON (its scratch file too) and a sweep's
 /// CSV.
@@ -608,7 +610,7 @@ fn a_write_that_fails_midway_leaves_the_old_file_and_says_why() {
         std::fs::write(&path, "old").expect("seed");
         let output = std::process::Command::new("sh")
             .arg("-c")
-            .arg("ulimit -f 1024 && trap '' XFSZ && exec \"$0\" \"$@\"")
+            .arg("ulimit -f 2048 && trap '' XFSZ && exec \"$0\" \"$@\"")
             .arg(env!("CARGO_BIN_EXE_railmodal"))
             .args(&args)
             .arg("--output")
@@ -654,6 +656,32 @@ fn output_to_dev_stdout_into_a_pipe_is_the_pipe() {
     let direct = respond("quarter", "plate-wedge", &["--quiet", "--outputs", "displacement"]);
     assert_eq!(run.status, Some(0), "{}", run.stderr);
     assert!(run.stdout.starts_with("t,") && run.stdout == direct.stdout, "{}", run.stdout);
+}
+
+/// `--output /dev/fd/3` of a file deleted while open names no file that a
+/// run could replace: refused before any work, with the reason, and no
+/// file named after the link's text (`x (deleted)`) left behind (found in
+/// review: one was).
+#[cfg(target_os = "linux")]
+#[test]
+fn output_to_an_open_deleted_file_is_refused() {
+    let directory = fresh_directory("open-deleted");
+    let (quarter, wedge) = (model_fixture("quarter"), scenario_fixture("plate-wedge"));
+    let output = std::process::Command::new("sh")
+        .arg("-c")
+        .arg("exec 3>\"$1/x\" && rm \"$1/x\" && exec \"$0\" respond \"$2\" \"$3\" --quiet --output /dev/fd/3")
+        .arg(env!("CARGO_BIN_EXE_railmodal"))
+        .arg(&directory)
+        .arg(&quarter)
+        .arg(&wedge)
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("sh runs");
+    let run = crate::support::Run::of(&output);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("an open file with no name in any folder"), "{}", run.stderr);
+    let left: Vec<_> = std::fs::read_dir(&directory).expect("list").collect();
+    assert!(left.is_empty(), "{left:?}");
 }
 
 /// An archive is laid out first and written out of order: into a pipe it

@@ -805,11 +805,13 @@ impl Formula {
     }
 }
 
-/// The smallest value of a force near a sampled local minimum at `here`
-/// between `low` and `high` (no breakpoint inside): Newton on f' = 0 with
-/// the exact f'' from `here`, kept inside the bracket; where f'' ≤ 0 or a
-/// step leaves the bracket (two minima between samples), golden section on
-/// the value. A few evaluations where the old search took eighty.
+/// The smallest value of a function (a force; a flight's rise, negated)
+/// near a sampled local minimum at `here` between `low` and `high`: Newton
+/// on f' = 0 with the exact f'' from `here`, kept inside the bracket; where
+/// f'' ≤ 0, a step leaves the bracket (two minima between samples) or
+/// Newton does not settle (a kink of the rail's profile inside, where f'
+/// jumps), golden section on the value. A few evaluations where the old
+/// search took eighty.
 fn newton_minimum(at: &dyn Fn(f64) -> [f64; 3], low: f64, here: f64, high: f64) -> (f64, f64) {
     let mut time = here;
     let [mut value, mut slope, mut curvature] = at(time);

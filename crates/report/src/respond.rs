@@ -133,7 +133,10 @@ pub struct ChannelExtremes {
 pub struct WheelSummary {
     /// Flights (one-sided) or intervals of tension (linear).
     pub contact_lost: Vec<Flight>,
-    /// One-sided contact: the largest rise of any flight, m (0 if none).
+    /// One-sided contact: the largest rise of any flight, m (0 if none);
+    /// of flights that rise equally but for rounding (within 10⁻⁹ of the
+    /// largest), the first's, so it may be that much below the largest
+    /// `contact_lost[].max_rise`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub largest_rise: Option<f64>,
     /// The rail link's name.
@@ -149,7 +152,7 @@ pub struct WheelSummary {
     pub time_of_minimum: f64,
     /// The largest ΔQ/Q₀ (`null` without static load).
     pub unloading_ratio: Option<f64>,
-    /// When the largest rise occurs, s.
+    /// When the largest rise occurs (the first of equal rises), s.
     #[serde(skip)]
     pub time_of_largest_rise: Option<f64>,
 }
