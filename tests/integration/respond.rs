@@ -638,6 +638,30 @@ fn a_write_that_fails_midway_leaves_the_old_file_and_says_why() {
     }
 }
 
+/// A CSV into a file (its blocks written on a thread of their own, behind
+/// the formatting) is the bytes the same run prints on standard output
+/// (written there and then), every channel over thirty blocks, in both
+/// contact modes.
+#[test]
+fn a_csv_into_a_file_is_the_csv_on_standard_output() {
+    let directory = fresh_directory("file-is-stdout");
+    for contact in ["one-sided", "linear"] {
+        let path = directory.join(format!("{contact}.csv"));
+        let filed = respond(
+            "wagon-B",
+            "wedges-III",
+            &["--quiet", "--contact", contact, "--output", path.to_str().expect("utf-8")],
+        );
+        let printed = respond("wagon-B", "wedges-III", &["--quiet", "--contact", contact]);
+        assert_eq!((filed.status, printed.status), (Some(0), Some(0)), "{}{}", filed.stderr, printed.stderr);
+        let written = std::fs::read_to_string(&path).expect("written");
+        assert!(
+            written.lines().count() == 30_002 && written == printed.stdout,
+            "{contact}: the file differs"
+        );
+    }
+}
+
 /// Regression: `--output /dev/stdout` into a pipe was refused ("cannot
 /// write `/dev/stdout`: No such file or directory"): the link's text,
 /// `/proc/self/fd/1` → `pipe:[…]`, was followed by hand to a name in no
