@@ -179,8 +179,7 @@ pub(crate) fn write_exact(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize {
 
 /// `text` (at most 24 bytes) at the start of `room`, in overlapping 8- or
 /// 4-byte moves rather than a copy of variable length (a call into the C
-/// library's `memmove` for every number: a ninth of a CSV's time).
-/// Returns its length.
+/// library's `memmove` for every number). Returns its length.
 #[inline(always)]
 fn copy_short(room: &mut [u8; NUMBER_ROOM], text: &[u8]) -> usize {
     let length = text.len();

@@ -367,15 +367,11 @@ impl<S: BlockSink> RowWriter for CsvWriter<S> {
 
     fn header(&mut self, channels: &[Channel], grid: Grid) -> Result<(), std::io::Error> {
         self.clock = Some(GridClock::new(grid.step));
-        let mut header = String::new();
-        csv_header(&mut header, channels, false);
-        self.text.clear();
-        self.text.push_str(&header);
+        csv_header(&mut self.text, channels, false);
         self.out.take(&mut self.text)
     }
 
     fn rows(&mut self, start: usize, times: &[f64], values: MatRef<'_, f64>) -> Result<(), std::io::Error> {
-        self.text.clear();
         let clock = self.clock.as_ref().expect("rows after the header");
         debug_assert_eq!(times.len(), values.nrows());
         self.text.rows(values, |text, row| text.grid_time(clock, start + row));
@@ -441,11 +437,8 @@ fn npz_metadata(
 /// grid (`clock`, whose row r is sample r) as the streamed CSV prints them,
 /// `--at` times exactly.
 fn csv(response: &Response, limits: Option<&[Side]>, clock: Option<&GridClock>) -> Vec<u8> {
-    let mut header = String::new();
-    csv_header(&mut header, &response.channels, limits.is_some());
-    let mut text =
-        CsvText::with_capacity(header.len() + (response.times.len() * (response.channels.len() + 1) * 22));
-    text.push_str(&header);
+    let mut text = CsvText::with_capacity((response.times.len() + 1) * (response.channels.len() + 1) * 22);
+    csv_header(&mut text, &response.channels, limits.is_some());
     let times = &response.times;
     text.rows(response.values.as_ref(), |text, row| {
         match clock {
@@ -461,16 +454,16 @@ fn csv(response: &Response, limits: Option<&[Side]>, clock: Option<&GridClock>) 
 }
 
 /// The CSV's header row.
-fn csv_header(out: &mut String, channels: &[Channel], with_limits: bool) {
-    out.push('t');
+fn csv_header(out: &mut CsvText, channels: &[Channel], with_limits: bool) {
+    out.push_byte(b't');
     if with_limits {
         out.push_str(",limit");
     }
     for channel in channels {
-        out.push(',');
+        out.push_byte(b',');
         out.push_str(&csv_field(&channel.name));
     }
-    out.push('\n');
+    out.push_byte(b'\n');
 }
 
 /// The response as a text table, laid out as [`Table`] lays one out, but

@@ -408,6 +408,34 @@ fn flights(trajectory: &Trajectory<'_>, channel: &Channel, grid: Grid) -> Vec<(f
     list
 }
 
+/// The rise channel (the wheel's height above its rail) of a rail link's
+/// force channel.
+fn rise_of(force: &Channel) -> Channel {
+    Channel {
+        name: String::new(),
+        measure: Measure::Rise,
+        subject: force.subject,
+        unit: "m",
+        row: ChannelRow::zero(force.row.displacement.len(), force.row.input.len()),
+    }
+}
+
+/// The scan of a flight `span` seconds long: pieces shorter than a tenth of
+/// the trajectory's fastest period (`fastest`, the largest |λ| of any
+/// regime), at least 8.
+fn scan_pieces(span: f64, fastest: f64) -> usize {
+    ((span * fastest / 0.6).ceil() as usize).clamp(8, 100_000)
+}
+
+/// The largest |λ| of any regime of `trajectory`.
+fn fastest_rate(trajectory: &Trajectory<'_>) -> f64 {
+    trajectory
+        .regimes()
+        .iter()
+        .flat_map(|regime| regime.basis.eigenvalues.iter().map(|lambda| lambda.norm()))
+        .fold(1e-9, f64::max)
+}
+
 /// The summary of a wheel that flies: its flights, each with its largest
 /// rise.
 fn one_sided_contact(
@@ -415,28 +443,17 @@ fn one_sided_contact(
     channel: &Channel,
     flights: Vec<(f64, f64, bool)>,
 ) -> WheelContact {
-    let rise = Channel {
-        name: String::new(),
-        measure: Measure::Rise,
-        subject: channel.subject,
-        unit: "m",
-        row: ChannelRow::zero(channel.row.displacement.len(), channel.row.input.len()),
-    };
-    let rise_maps = maps(trajectory.regimes(), trajectory.wheels(), std::slice::from_ref(&rise));
+    let rise_maps = maps(trajectory.regimes(), trajectory.wheels(), std::slice::from_ref(&rise_of(channel)));
     let rise = ExactChannel::new(trajectory, &rise_maps);
     // A scan finer than a tenth of the fastest period, then Newton's method
     // on the exact derivative about the highest sample (golden section
     // where Newton cannot settle: a kink or two maxima in the bracket).
-    let fastest = trajectory
-        .regimes()
-        .iter()
-        .flat_map(|regime| regime.basis.eigenvalues.iter().map(|lambda| lambda.norm()))
-        .fold(1e-9, f64::max);
+    let fastest = fastest_rate(trajectory);
     let fall = |time: f64| rise.at(time).map(|derivative| -derivative);
     let losses: Vec<ContactLoss> = flights
         .into_iter()
         .map(|(start, end, open)| {
-            let pieces = (((end - start) * fastest / 0.6).ceil() as usize).clamp(8, 100_000);
+            let pieces = scan_pieces(end - start, fastest);
             let spacing = (end - start) / pieces as f64;
             let (mut best_time, mut best) = (start, rise.at(start)[0]);
             for i in 1..=pieces {
@@ -977,7 +994,7 @@ fn crossing(value_at: &dyn Fn(f64) -> f64, from: Instant, to: Instant, falling: 
 mod tests {
     use railmodal_assembly::{System, static_equilibrium};
     use railmodal_catalogue as catalogue;
-    use railmodal_response::{ChannelRow, Measure, Subject, channels, wheels};
+    use railmodal_response::{Measure, Subject, channels, wheels};
 
     use super::*;
     use crate::basis::ModalBasis;
@@ -1106,23 +1123,13 @@ mod tests {
                     return;
                 }
                 let grid = Grid { step: 0.001, count: (trajectory.end() / 0.001) as usize };
-                let rise = Channel {
-                    name: String::new(),
-                    measure: Measure::Rise,
-                    subject: force.subject,
-                    unit: "m",
-                    row: ChannelRow::zero(force.row.displacement.len(), force.row.input.len()),
-                };
-                let rise_maps = maps(trajectory.regimes(), trajectory.wheels(), std::slice::from_ref(&rise));
+                let rise_maps =
+                    maps(trajectory.regimes(), trajectory.wheels(), std::slice::from_ref(&rise_of(force)));
                 let rise_at = |time: f64| {
                     let state = trajectory.state(Instant::at(time));
                     rise_maps[state.regime].apply(&state)[0]
                 };
-                let fastest = trajectory
-                    .regimes()
-                    .iter()
-                    .flat_map(|regime| regime.basis.eigenvalues.iter().map(|lambda| lambda.norm()))
-                    .fold(1e-9, f64::max);
+                let fastest = fastest_rate(trajectory);
                 for loss in &wheel_contact(trajectory, grid, std::slice::from_ref(force))[0].losses {
                     let (highest, when) = loss.max_rise.expect("a one-sided flight has its largest rise");
                     assert!(
@@ -1136,8 +1143,7 @@ mod tests {
                         force.name,
                         rise_at(when)
                     );
-                    let pieces =
-                        40 * (((loss.end - loss.start) * fastest / 0.6).ceil() as usize).clamp(8, 100_000);
+                    let pieces = 40 * scan_pieces(loss.end - loss.start, fastest);
                     for i in 0..=pieces {
                         let time = loss.start + (loss.end - loss.start) * i as f64 / pieces as f64;
                         assert!(
