@@ -474,6 +474,44 @@ impl Decimal {
     }
 }
 
+/// `text` for LaTeX's text mode: its special characters escaped.
+pub(crate) fn latex_escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '\\' => out.push_str("\\textbackslash{}"),
+            '&' | '%' | '$' | '#' | '_' | '{' | '}' => {
+                out.push('\\');
+                out.push(c);
+            }
+            '~' => out.push_str("\\textasciitilde{}"),
+            '^' => out.push_str("\\textasciicircum{}"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// `text` as Markdown's inline text shows it literally: every ASCII
+/// punctuation character with an inline meaning in CommonMark or GitHub's
+/// tables (emphasis, code spans, links, raw HTML and entities, strike-out,
+/// a table cell's `|`) behind a backslash. Regression: a model named with a
+/// backtick closed the heading's code span, and `<img onerror=…>` after it
+/// became raw HTML.
+pub(crate) fn markdown_escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if matches!(
+            c,
+            '\\' | '`' | '*' | '_' | '[' | ']' | '<' | '>' | '|' | '&' | '~' | '!' | '(' | ')' | '$'
+        ) {
+            out.push('\\');
+        }
+        out.push(c);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -652,5 +690,15 @@ mod tests {
         assert_eq!(csv_field("body.bounce"), "body.bounce");
         assert_eq!(csv_field("flat wagon, load B"), "\"flat wagon, load B\"");
         assert_eq!(csv_field("a\"b"), "\"a\"\"b\"");
+    }
+
+    #[test]
+    fn a_name_cannot_open_raw_html_or_close_a_span_in_markdown() {
+        assert_eq!(
+            markdown_escape("x`<img src=x onerror=alert(1)>"),
+            "x\\`\\<img src=x onerror=alert\\(1\\)\\>"
+        );
+        assert_eq!(markdown_escape("a|b *c* _d_ &amp;"), "a\\|b \\*c\\* \\_d\\_ \\&amp;");
+        assert_eq!(markdown_escape("wagon B, load 1"), "wagon B, load 1");
     }
 }

@@ -93,7 +93,10 @@ impl LoadedModel {
     }
 }
 
-fn read(path: &Path, limit: u64) -> Result<String, Failure> {
+/// `path`'s text; `role` says what it is to the run ("the model file"),
+/// for the refusal of an output written over it.
+fn read(path: &Path, limit: u64, role: &'static str) -> Result<String, Failure> {
+    crate::output::note_input(path, role);
     railmodal_report::read_bounded(path, limit)
         .map_err(|error| Failure::Read { path: path.to_owned(), error })
         .and_then(|bytes| {
@@ -108,7 +111,7 @@ fn read(path: &Path, limit: u64) -> Result<String, Failure> {
 
 /// Reads and validates a model file; warnings go to standard error.
 pub(crate) fn model(path: &Path) -> Result<LoadedModel, Failure> {
-    let text = read(path, railmodal_model::MAX_FILE_BYTES)?;
+    let text = read(path, railmodal_model::MAX_FILE_BYTES, "the model file")?;
     let file = path.display().to_string();
     match Model::from_ron(&file, &text) {
         Ok((model, warnings)) => {
@@ -129,9 +132,10 @@ pub(crate) fn measured(
     contact: railmodal_response::ContactMode,
     maps: &[String],
 ) -> Result<railmodal_report::MeasuredRecord, Failure> {
-    let text = read(path, railmodal_model::MAX_DATA_FILE_BYTES)?;
+    let text = read(path, railmodal_model::MAX_DATA_FILE_BYTES, "the measured record")?;
     let mut record = railmodal_report::MeasuredRecord::from_csv(&path.display().to_string(), &text)
         .map_err(|errors| Failure::Invalid { text: text.clone(), errors })?;
+    let mut renames = Vec::with_capacity(maps.len());
     for map in maps {
         let Some((from, to)) = map.split_once('=') else {
             return Err(Failure::Argument {
@@ -139,15 +143,15 @@ pub(crate) fn measured(
                 help: Some("write the measured column's name, `=`, and the channel it is".to_owned()),
             });
         };
-        let Some(column) = record.channels.iter_mut().find(|(name, _)| name == from.trim()) else {
-            let columns: Vec<&str> = record.channels.iter().map(|(name, _)| name.as_str()).collect();
-            return Err(Failure::Argument {
-                message: format!("--map `{map}`: the record has no column `{}`", from.trim()),
-                help: Some(format!("its columns are: {}", columns.join(", "))),
-            });
-        };
-        column.0 = to.trim().to_owned();
+        renames.push((from.trim(), to.trim()));
     }
+    // All at once: `--map A=B --map B=A` swaps the two columns.
+    record.rename_columns(&renames).map_err(|error| match request_failure(error) {
+        Failure::Argument { message, help } => {
+            Failure::Argument { message: format!("--map: {message}"), help }
+        }
+        failure => failure,
+    })?;
     let known = railmodal_report::run_channels(&loaded.model, contact)
         .map_err(|error| loaded.report_failure(error))?;
     record.check_channels(&text, &known).map_err(|errors| Failure::Invalid { text, errors })?;
@@ -157,7 +161,7 @@ pub(crate) fn measured(
 /// Reads and validates a scenario file for `model`; warnings go to
 /// standard error.
 pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> {
-    let text = read(path, railmodal_model::MAX_FILE_BYTES)?;
+    let text = read(path, railmodal_model::MAX_FILE_BYTES, "the scenario file")?;
     let file = path.display().to_string();
     // A `ProfileFile`'s path is relative to the scenario file's directory;
     // the texts read are kept for the diagnostics that point into them.
@@ -166,6 +170,7 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
     let mut read_profile = |relative: &str| -> Result<(String, String), String> {
         let profile = directory.join(relative);
         let name = profile.display().to_string();
+        crate::output::note_input(&profile, "a track profile of the scenario");
         let contents = railmodal_report::read_bounded(&profile, railmodal_model::MAX_DATA_FILE_BYTES)
             .map_err(|error| io_reason(&error))?;
         let contents = String::from_utf8(contents).map_err(|_| "the file is not UTF-8 text".to_owned())?;

@@ -150,17 +150,7 @@ impl JsonColumns {
 
 impl Spill {
     fn create(directory: &Path, channels: usize) -> std::io::Result<Self> {
-        let mut attempt = 0;
-        let (file, path) = loop {
-            let path = directory.join(format!(".railmodal-json.{}.{attempt}.spill", std::process::id()));
-            match std::fs::OpenOptions::new().read(true).write(true).create_new(true).open(&path) {
-                Ok(file) => break (file, path),
-                Err(error) if error.kind() == std::io::ErrorKind::AlreadyExists && attempt < 100 => {
-                    attempt += 1
-                }
-                Err(error) => return Err(error),
-            }
-        };
+        let (file, path) = crate::output::create_exclusive(directory, ".railmodal-json.", ".spill")?;
         // Where an open file can lose its name, it does at once: nothing is
         // left behind, whatever stops the run.
         // Elsewhere it goes when the spill does, or with the outputs'

@@ -33,7 +33,7 @@ fn main() -> ExitCode {
             "internal error: railmodal has a bug, please report it with the input that caused it: {info}\n"
         ));
     }));
-    output::remove_temporaries_on_interrupt();
+    output::remove_temporaries_on_signals();
     // The matrices here are tiny: threads cost more than they give.
     faer::set_global_parallelism(faer::Par::Seq);
 

@@ -8,6 +8,7 @@
 //! interrupted or failed run never leaves half a file or clobbers an
 //! existing one.
 
+use std::fs::File;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -56,20 +57,82 @@ pub(crate) fn stdout_failure(error: &std::io::Error) -> Option<Failure> {
 }
 
 /// Fails early, before any computation, if `path` cannot be the name of a
-/// new or replaced file: it is a directory, a loop of symbolic links, or
-/// the directory of the file it finally names (through its links) is
-/// missing.
+/// new or replaced file: it is a directory, a loop of symbolic links, one
+/// of the files the run has read, or the directory of the file it finally
+/// names (through its links) is missing. Called once the inputs are read.
 pub(crate) fn check_destination(path: &Path) -> Result<(), Failure> {
     let failure = |reason: &str| Failure::Write { path: path.to_owned(), reason: reason.to_owned() };
     if path.file_name().is_none() || path.is_dir() {
         return Err(failure("it is a directory, not a file name"));
     }
-    let (target, _) = destination(path).map_err(failure)?;
+    let (target, metadata) = destination(path).map_err(failure)?;
+    refuse_an_input(path, metadata.as_ref())?;
     let directory = directory_of(&target);
     if !directory.is_dir() {
         return Err(failure(&format!("the directory `{}` does not exist", crate::input::shown(directory))));
     }
     Ok(())
+}
+
+/// The files this run reads, each with what it is to the run: no output
+/// may be written over one ([`refuse_an_input`]).
+static INPUTS: std::sync::Mutex<Vec<Input>> = std::sync::Mutex::new(Vec::new());
+
+struct Input {
+    path: PathBuf,
+    role: &'static str,
+    /// Device and inode (Unix); elsewhere the canonical path.
+    identity: Identity,
+}
+
+#[cfg(unix)]
+type Identity = (u64, u64);
+#[cfg(not(unix))]
+type Identity = PathBuf;
+
+#[cfg(unix)]
+fn identity(_: &Path, metadata: &std::fs::Metadata) -> Option<Identity> {
+    use std::os::unix::fs::MetadataExt as _;
+    Some((metadata.dev(), metadata.ino()))
+}
+
+#[cfg(not(unix))]
+fn identity(path: &Path, _: &std::fs::Metadata) -> Option<Identity> {
+    std::fs::canonicalize(path).ok()
+}
+
+/// Notes that the run reads `path` (`role`: "the model file", ...), so
+/// that no output replaces it. Only a regular file can be lost so: a
+/// device such as `/dev/stdin` may be read and written by one run.
+pub(crate) fn note_input(path: &Path, role: &'static str) {
+    let Ok(metadata) = std::fs::metadata(path) else { return };
+    if !metadata.is_file() {
+        return;
+    }
+    if let (Some(identity), Ok(mut inputs)) = (identity(path, &metadata), INPUTS.lock()) {
+        inputs.push(Input { path: path.to_owned(), role, identity });
+    }
+}
+
+/// Refuses a destination that is one of the run's inputs (the same file,
+/// by device and inode: through a symbolic or hard link too), before a
+/// byte of it is replaced. Regression: `respond quarter.ron wedge.ron
+/// --output quarter.ron` succeeded and destroyed the model.
+fn refuse_an_input(path: &Path, metadata: Option<&std::fs::Metadata>) -> Result<(), Failure> {
+    let Some(metadata) = metadata.filter(|metadata| metadata.is_file()) else { return Ok(()) };
+    let Some(identity) = identity(path, metadata) else { return Ok(()) };
+    let Ok(inputs) = INPUTS.lock() else { return Ok(()) };
+    match inputs.iter().find(|input| input.identity == identity) {
+        Some(input) => Err(Failure::Write {
+            path: path.to_owned(),
+            reason: format!(
+                "it is {} this run reads (`{}`): writing the output there would destroy it; name another file",
+                input.role,
+                crate::input::shown(&input.path)
+            ),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// [`check_destination`] for a plot: the figure is SVG, so the name must say
@@ -101,11 +164,12 @@ pub(crate) fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), Failu
     staged.finish()?.commit()
 }
 
-/// The temporaries being written, removed by [`remove_temporaries_on_interrupt`]'s
-/// handler when the run is interrupted.
+/// Named temporaries being written (where the file system cannot keep one
+/// without a name) and spill files that keep their name: removed by the
+/// signal handler ([`remove_temporaries_on_signals`]).
 static TEMPORARIES: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
 
-/// Removes `temporary` if the run is interrupted ([`remove_temporaries_on_interrupt`]).
+/// Removes `temporary` if a signal ends the run ([`remove_temporaries_on_signals`]).
 pub(crate) fn register(temporary: &Path) {
     if let Ok(mut list) = TEMPORARIES.lock() {
         list.push(temporary.to_owned());
@@ -119,29 +183,196 @@ pub(crate) fn unregister(temporary: &Path) {
     }
 }
 
-/// On SIGINT, SIGTERM or SIGHUP (Ctrl-C on Windows): every temporary of an
-/// output being written is removed and the process exits with 130, the
-/// shell's status for an interrupt, leaving every destination as it was.
-/// Regression: an interrupted `--output` left a hidden `.NAME.PID.partial`
-/// beside its target.
-pub(crate) fn remove_temporaries_on_interrupt() {
-    // Without a handler (one already set, or no signals here) the run goes
-    // on; only the clean-up on an interrupt is lost.
-    let _ = ctrlc::set_handler(|| {
-        if let Ok(list) = TEMPORARIES.lock() {
-            for path in list.iter() {
-                let _ = std::fs::remove_file(path);
+/// The exit status of a run ended by a signal: the shell's status for an
+/// interrupt, whichever signal it was.
+const INTERRUPTED: i32 = 130;
+
+fn clean_up_and_exit(signal: &str) -> ! {
+    if let Ok(list) = TEMPORARIES.lock() {
+        for path in list.iter() {
+            let _ = std::fs::remove_file(path);
+        }
+    }
+    to_stderr(&format!("railmodal: stopped by {signal}; no output file was changed\n"));
+    std::process::exit(INTERRUPTED);
+}
+
+/// On every signal whose default action ends the process and that a
+/// program may catch (SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2,
+/// SIGALRM, SIGVTALRM, SIGPROF, SIGXCPU, SIGIO, SIGPWR and the real-time
+/// signals on Linux), every named temporary is removed and the process
+/// exits with 130, leaving every destination as it was. SIGXFSZ (past
+/// `ulimit -f`) is caught and ignored, so that the write that crossed the
+/// limit fails with EFBIG and is reported like a full disk. A temporary
+/// kept without a name ([`Staged`], Linux) needs none of this: whatever
+/// ends the run, SIGKILL and an abort included, the kernel frees it.
+/// Regression: SIGUSR1, SIGALRM and SIGXFSZ left a hidden multi-megabyte
+/// temporary beside the target.
+#[cfg(unix)]
+pub(crate) fn remove_temporaries_on_signals() {
+    let mut caught = vec![
+        libc::SIGINT,
+        libc::SIGTERM,
+        libc::SIGHUP,
+        libc::SIGQUIT,
+        libc::SIGUSR1,
+        libc::SIGUSR2,
+        libc::SIGALRM,
+        libc::SIGVTALRM,
+        libc::SIGPROF,
+        libc::SIGXCPU,
+        libc::SIGXFSZ,
+    ];
+    #[cfg(target_os = "linux")]
+    {
+        caught.extend([libc::SIGIO, libc::SIGPWR]);
+        caught.extend(libc::SIGRTMIN()..=libc::SIGRTMAX());
+    }
+    // Without the handler (no signals here) the run goes on; only the
+    // clean-up is lost.
+    let Ok(mut signals) = signal_hook::iterator::Signals::new(&caught) else { return };
+    let _ = std::thread::Builder::new().name("signals".to_owned()).stack_size(64 << 10).spawn(move || {
+        for signal in signals.forever() {
+            if signal != libc::SIGXFSZ {
+                clean_up_and_exit(&signal_name(signal));
             }
         }
-        to_stderr("railmodal: interrupted; no output file was changed\n");
-        std::process::exit(130);
     });
+}
+
+#[cfg(unix)]
+fn signal_name(signal: i32) -> String {
+    let names = [
+        (libc::SIGINT, "SIGINT"),
+        (libc::SIGTERM, "SIGTERM"),
+        (libc::SIGHUP, "SIGHUP"),
+        (libc::SIGQUIT, "SIGQUIT"),
+        (libc::SIGUSR1, "SIGUSR1"),
+        (libc::SIGUSR2, "SIGUSR2"),
+        (libc::SIGALRM, "SIGALRM"),
+        (libc::SIGVTALRM, "SIGVTALRM"),
+        (libc::SIGPROF, "SIGPROF"),
+        (libc::SIGXCPU, "SIGXCPU"),
+    ];
+    names
+        .iter()
+        .find(|(number, _)| *number == signal)
+        .map_or_else(|| format!("signal {signal}"), |(_, name)| (*name).to_owned())
+}
+
+/// Ctrl-C (and the console's close) where there are no Unix signals.
+#[cfg(not(unix))]
+pub(crate) fn remove_temporaries_on_signals() {
+    let _ = ctrlc::set_handler(|| clean_up_and_exit("an interrupt"));
+}
+
+/// `{prefix}{16 hex digits}{suffix}`, the digits from a hash keyed by the
+/// system's randomness (std's `RandomState`): another user cannot know the
+/// name in advance to plant a link there.
+pub(crate) fn unpredictable_name(prefix: &str, suffix: &str) -> String {
+    use std::hash::{BuildHasher as _, Hasher as _};
+    static DRAWN: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let mut hasher = std::collections::hash_map::RandomState::new().build_hasher();
+    hasher.write_u64(DRAWN.fetch_add(1, std::sync::atomic::Ordering::Relaxed));
+    hasher.write_u32(std::process::id());
+    let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default();
+    hasher.write_u128(now.as_nanos());
+    format!("{prefix}{:016x}{suffix}", hasher.finish())
+}
+
+/// A new file in `directory`, created exclusively (`O_CREAT | O_EXCL`,
+/// which follows no link, so a planted symbolic or hard link is an
+/// existing name, never written through) under an unpredictable name,
+/// open for reading and writing.
+pub(crate) fn create_exclusive(
+    directory: &Path,
+    prefix: &str,
+    suffix: &str,
+) -> std::io::Result<(File, PathBuf)> {
+    let mut last = None;
+    for _ in 0..64 {
+        let path = directory.join(unpredictable_name(prefix, suffix));
+        match std::fs::OpenOptions::new().read(true).write(true).create_new(true).open(&path) {
+            Ok(file) => return Ok((file, path)),
+            Err(error) if error.kind() == std::io::ErrorKind::AlreadyExists => last = Some(error),
+            Err(error) => return Err(error),
+        }
+    }
+    Err(last.unwrap_or_else(|| std::io::Error::from(std::io::ErrorKind::AlreadyExists)))
+}
+
+/// A file with no name in `directory` (Linux's `O_TMPFILE`), given one only
+/// when the run's outputs are complete ([`link_into`]); `None` where the
+/// file system cannot make one, or where `/proc` is missing and it could
+/// not be named later.
+#[cfg(target_os = "linux")]
+fn create_unnamed(directory: &Path) -> Option<File> {
+    use std::os::unix::fs::OpenOptionsExt as _;
+    if !Path::new("/proc/self/fd").is_dir() {
+        return None;
+    }
+    std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .custom_flags(libc::O_TMPFILE)
+        .mode(0o666)
+        .open(directory)
+        .ok()
+}
+
+#[cfg(not(target_os = "linux"))]
+fn create_unnamed(_: &Path) -> Option<File> {
+    None
+}
+
+/// Gives an unnamed file ([`create_unnamed`]) an unpredictable name in
+/// `directory`: a hard link made from `/proc/self/fd/N`, which needs no
+/// privilege (linking the descriptor itself, `AT_EMPTY_PATH`, does). The
+/// link fails rather than replace anything, so a planted name is skipped.
+#[cfg(target_os = "linux")]
+fn link_into(file: &File, directory: &Path, prefix: &str) -> std::io::Result<PathBuf> {
+    use std::os::fd::AsRawFd as _;
+    let source = format!("/proc/self/fd/{}", file.as_raw_fd());
+    for _ in 0..64 {
+        let path = directory.join(unpredictable_name(prefix, ".partial"));
+        let linked = nix::unistd::linkat(
+            nix::fcntl::AT_FDCWD,
+            source.as_str(),
+            nix::fcntl::AT_FDCWD,
+            &path,
+            nix::fcntl::AtFlags::AT_SYMLINK_FOLLOW,
+        );
+        match linked {
+            Ok(()) => return Ok(path),
+            Err(nix::errno::Errno::EEXIST) => {}
+            Err(errno) => return Err(std::io::Error::from(errno)),
+        }
+    }
+    Err(std::io::Error::from(std::io::ErrorKind::AlreadyExists))
+}
+
+#[cfg(not(target_os = "linux"))]
+fn link_into(_: &File, _: &Path, _: &str) -> std::io::Result<PathBuf> {
+    unreachable!("no file is created without a name here")
+}
+
+/// Where an output's bytes wait for the run's other outputs.
+enum Temporary {
+    /// A file with no name (Linux): nothing is left behind, whatever ends
+    /// the run; linked beside the target at commit.
+    Unnamed,
+    /// A file created exclusively under an unpredictable name beside the
+    /// target, removed on an error or a signal.
+    Named(PathBuf),
 }
 
 /// An output file being written: a temporary beside its target, renamed
 /// over it only by [`Ready::commit`], so that a run's outputs appear all
 /// together or not at all. Dropped before that (an error, a panic), the
-/// temporary is removed and the target is untouched.
+/// temporary is removed and the target is untouched. Where the platform
+/// allows, the temporary has no name until then (Linux's `O_TMPFILE`); the
+/// name it is given, and the name elsewhere, is unpredictable and created
+/// exclusively, so no one can plant a link to be written through.
 ///
 /// What `path` names is kept for what it is: a symbolic link stays a link
 /// and its target is replaced; an existing file keeps its permissions and,
@@ -152,12 +383,13 @@ pub(crate) fn remove_temporaries_on_interrupt() {
 /// destination that is not a regular file (a device such as `/dev/null`, a
 /// FIFO) is written into directly, since renaming over it would replace the
 /// device node with a plain file — only such a destination can be left
-/// part-written, by an I/O error.
+/// part-written, by an I/O error. A destination that is one of the run's
+/// input files is refused ([`refuse_an_input`]).
 pub(crate) struct Staged {
     path: PathBuf,
     target: PathBuf,
     /// `None` when writing straight into a device or FIFO.
-    temporary: Option<PathBuf>,
+    temporary: Option<Temporary>,
     permissions: Option<std::fs::Permissions>,
     /// The existing target's owner and group (Unix).
     owner: Option<(u32, u32)>,
@@ -170,8 +402,10 @@ pub(crate) struct Staged {
 pub(crate) struct Ready {
     target: PathBuf,
     path: PathBuf,
-    temporary: Option<PathBuf>,
+    temporary: Option<Temporary>,
     linked: bool,
+    /// The temporary, open: an unnamed one lives only as long as this.
+    file: Option<File>,
 }
 
 /// Bytes for standard output as text, without copying them (a held record's
@@ -194,12 +428,20 @@ fn ownership(_: &std::fs::Metadata) -> (Option<(u32, u32)>, bool) {
     (None, false)
 }
 
+/// The hidden name a temporary of `target` is given: `.NAME.` and the
+/// random digits, so that a user who finds one knows what it was for.
+fn temporary_prefix(target: &Path) -> String {
+    let name = target.file_name().map(|name| name.to_string_lossy().into_owned()).unwrap_or_default();
+    format!(".{name}.")
+}
+
 impl Staged {
     pub(crate) fn create(path: &Path) -> Result<Self, Failure> {
         let failure =
             |error: std::io::Error| Failure::Write { path: path.to_owned(), reason: io_reason(&error) };
         let (target, metadata) = destination(path)
             .map_err(|reason| Failure::Write { path: path.to_owned(), reason: reason.to_owned() })?;
+        refuse_an_input(path, metadata.as_ref())?;
         if let Some(metadata) = &metadata
             && !metadata.is_file()
         {
@@ -214,10 +456,16 @@ impl Staged {
                 file: std::io::BufWriter::with_capacity(1 << 16, Writeback::new(file, false)),
             });
         }
-        let name = target.file_name().map(|name| name.to_string_lossy().into_owned()).unwrap_or_default();
-        let temporary = directory_of(&target).join(format!(".{name}.{}.partial", std::process::id()));
-        let file = std::fs::File::create(&temporary).map_err(failure)?;
-        register(&temporary);
+        let directory = directory_of(&target);
+        let (file, temporary) = match create_unnamed(directory) {
+            Some(file) => (file, Temporary::Unnamed),
+            None => {
+                let (file, temporary) =
+                    create_exclusive(directory, &temporary_prefix(&target), ".partial").map_err(failure)?;
+                register(&temporary);
+                (file, Temporary::Named(temporary))
+            }
+        };
         let (owner, linked) = metadata.as_ref().map_or((None, false), ownership);
         Ok(Staged {
             path: path.to_owned(),
@@ -257,76 +505,109 @@ impl Staged {
     }
 
     /// Flushes and syncs the temporary and gives it the target's
-    /// permissions.
+    /// permissions and, where allowed, its owner.
     pub(crate) fn finish(mut self) -> Result<Ready, Failure> {
+        let staging = self.temporary.is_some();
         let result = self.file.flush().and_then(|()| self.file.get_mut().stop_syncing()).and_then(|()| {
-            if self.temporary.is_some() { self.file.get_ref().file().sync_all() } else { Ok(()) }
-        });
-        let result = result.and_then(|()| match (&self.temporary, &self.permissions) {
-            (Some(temporary), Some(permissions)) => std::fs::set_permissions(temporary, permissions.clone()),
-            _ => Ok(()),
+            let file = self.file.get_ref().file();
+            if staging {
+                file.sync_all()?;
+                if let Some(permissions) = &self.permissions {
+                    file.set_permissions(permissions.clone())?;
+                }
+            }
+            Ok(())
         });
         result.map_err(|error| self.failure(&error))?;
         #[cfg(unix)]
-        if let (Some(temporary), Some((uid, gid))) = (&self.temporary, self.owner) {
+        if let (true, Some((uid, gid))) = (staging, self.owner) {
             // Only root may give a file away, and a user only to their own
             // groups: where that is not allowed the new file is the user's.
-            let _ = std::os::unix::fs::chown(temporary, Some(uid), Some(gid))
-                .or_else(|_| std::os::unix::fs::chown(temporary, None, Some(gid)));
+            let file = self.file.get_ref().file();
+            let _ = std::os::unix::fs::fchown(file, Some(uid), Some(gid))
+                .or_else(|_| std::os::unix::fs::fchown(file, None, Some(gid)));
         }
+        // A second descriptor of the same open file keeps an unnamed
+        // temporary alive once this one is dropped.
+        let file = match staging {
+            true => Some(self.file.get_ref().file().try_clone().map_err(|error| self.failure(&error))?),
+            false => None,
+        };
         Ok(Ready {
             target: self.target.clone(),
             path: self.path.clone(),
             temporary: self.temporary.take(),
             linked: self.linked,
+            file,
         })
+    }
+}
+
+/// A named temporary removed, and forgotten by the signal handler.
+fn discard(temporary: &Temporary) {
+    if let Temporary::Named(path) = temporary {
+        let _ = std::fs::remove_file(path);
+        unregister(path);
     }
 }
 
 impl Drop for Staged {
     fn drop(&mut self) {
         if let Some(temporary) = &self.temporary {
-            let _ = std::fs::remove_file(temporary);
-            unregister(temporary);
+            discard(temporary);
         }
     }
 }
 
 impl Ready {
-    /// Renames the temporary over the target.
+    /// Renames the temporary over the target (an unnamed one first given a
+    /// name beside it), or copies it into a target with other hard links.
     pub(crate) fn commit(mut self) -> Result<(), Failure> {
-        match self.temporary.take() {
-            Some(temporary) => {
-                let replaced = if self.linked {
-                    // Into the same inode, so that its other names see it.
-                    std::fs::File::open(&temporary)
-                        .and_then(|mut from| {
-                            let mut into =
-                                std::fs::OpenOptions::new().write(true).truncate(true).open(&self.target)?;
-                            std::io::copy(&mut from, &mut into)?;
-                            into.sync_all()
-                        })
-                        .and_then(|()| std::fs::remove_file(&temporary))
-                } else {
-                    std::fs::rename(&temporary, &self.target)
-                };
-                let replaced = replaced.map_err(|error| {
-                    let _ = std::fs::remove_file(&temporary);
-                    Failure::Write { path: self.path.clone(), reason: io_reason(&error) }
-                });
-                unregister(&temporary);
-                replaced
-            }
-            None => Ok(()),
+        let (Some(temporary), Some(file)) = (self.temporary.take(), self.file.take()) else {
+            return Ok(());
+        };
+        if self.linked {
+            // Into the same inode, so that its other names see it.
+            let copied = copy_into(&file, &self.target);
+            discard(&temporary);
+            return copied.map_err(|error| self.failure(&error));
         }
+        let named = match temporary {
+            Temporary::Named(path) => Ok(path),
+            Temporary::Unnamed => {
+                link_into(&file, directory_of(&self.target), &temporary_prefix(&self.target))
+                    .inspect(|path| register(path))
+            }
+        };
+        let renamed = named.and_then(|named| {
+            let renamed = std::fs::rename(&named, &self.target);
+            if renamed.is_err() {
+                let _ = std::fs::remove_file(&named);
+            }
+            unregister(&named);
+            renamed
+        });
+        renamed.map_err(|error| self.failure(&error))
     }
+
+    fn failure(&self, error: &std::io::Error) -> Failure {
+        Failure::Write { path: self.path.clone(), reason: io_reason(error) }
+    }
+}
+
+/// The whole of `file` copied over what `target` holds, synced.
+fn copy_into(mut file: &File, target: &Path) -> std::io::Result<()> {
+    use std::io::Seek as _;
+    file.seek(std::io::SeekFrom::Start(0))?;
+    let mut into = std::fs::OpenOptions::new().write(true).truncate(true).open(target)?;
+    std::io::copy(&mut file, &mut into)?;
+    into.sync_all()
 }
 
 impl Drop for Ready {
     fn drop(&mut self) {
         if let Some(temporary) = &self.temporary {
-            let _ = std::fs::remove_file(temporary);
-            unregister(temporary);
+            discard(temporary);
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+use railmodal_report::diagnostic::visible_line;
 use railmodal_report::{Clock, CompareReport, CompareRequest, FitReport, FitRequest};
 
 use crate::cli::{CompareArgs, FitArgs, Format};
@@ -18,12 +19,12 @@ fn maybe(value: Option<f64>, digits: usize) -> String {
 }
 
 pub(crate) fn compare(args: &CompareArgs) -> Result<Outcome, Failure> {
-    if let Some(plot) = &args.plot {
-        output::check_plot_destination(plot)?;
-    }
     let loaded = input::model(&args.model)?;
     let scenario = input::scenario(&args.scenario, &loaded.model)?;
     let record = input::measured(&args.measured, &loaded, args.contact.mode(), &args.maps)?;
+    if let Some(plot) = &args.plot {
+        output::check_plot_destination(plot)?;
+    }
     let request = CompareRequest { contact: args.contact.mode(), absolute: args.absolute };
     let clock = if args.align { Clock::Align } else { Clock::AsRecorded };
     let report = CompareReport::with_clock(&loaded.model, &scenario, &record, &request, clock)
@@ -50,7 +51,10 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<Outcome, Failure> {
         Format::Text => {
             let mut out = format!(
                 "compare: `{}` over `{}` against `{}` ({} instants; error = model − measured)\n",
-                report.model, report.scenario, report.measured, report.samples
+                report.model,
+                report.scenario,
+                visible_line(&report.measured),
+                report.samples
             );
             if let Some(offset) = report.time_offset {
                 let _ = writeln!(out, "aligned: the model at t + τ, τ = {} s", significant(offset, 6));
@@ -95,7 +99,7 @@ fn comparison_plot(report: &CompareReport) -> Result<String, Failure> {
             let points = |values: &[f64]| report.times.iter().copied().zip(values.iter().copied()).collect();
             plot::LinePanel {
                 title: if index == 0 {
-                    format!("{} against `{}`: {}", report.model, report.measured, channel.name)
+                    format!("{} against `{}`: {}", report.model, visible_line(&report.measured), channel.name)
                 } else {
                     channel.name.clone()
                 },
@@ -112,12 +116,12 @@ fn comparison_plot(report: &CompareReport) -> Result<String, Failure> {
 }
 
 pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
-    if let Some(path) = &args.output {
-        output::check_destination(path)?;
-    }
     let loaded = input::model(&args.model)?;
     let scenario = input::scenario(&args.scenario, &loaded.model)?;
     let record = input::measured(&args.measured, &loaded, args.contact.mode(), &args.maps)?;
+    if let Some(path) = &args.output {
+        output::check_destination(path)?;
+    }
     let mut names = Vec::new();
     let mut bounds = Vec::new();
     for given in &args.parameters {
@@ -152,7 +156,10 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
         Format::Text => {
             let mut out = format!(
                 "fit: `{}` over `{}` to `{}` ({} measured values, each channel weighted by 1/rms of its measurement)\n\n",
-                report.model, report.scenario, report.measured, report.samples
+                report.model,
+                report.scenario,
+                visible_line(&report.measured),
+                report.samples
             );
             let mut table = Table::new(["parameter", "initial", "fitted", "standard error"]);
             for p in &report.parameters {

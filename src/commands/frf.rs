@@ -31,12 +31,6 @@ pub(crate) fn run(args: &FrfArgs) -> Result<Outcome, Failure> {
     // The request's own faults first, before any file is read.
     source.check().map_err(input::request_failure)?;
     let frequencies = grid.frequencies().map_err(input::request_failure)?;
-    if let Some(plot) = plot {
-        output::check_plot_destination(plot)?;
-    }
-    if let Some(file) = &args.file {
-        output::check_destination(file)?;
-    }
     if format == FrfFormat::Npz && args.file.is_none() {
         return Err(Failure::Argument {
             message: "--format npz writes a binary archive: it needs --file FILE.npz".to_owned(),
@@ -46,6 +40,12 @@ pub(crate) fn run(args: &FrfArgs) -> Result<Outcome, Failure> {
         });
     }
     let loaded = input::model(&args.model)?;
+    if let Some(plot) = plot {
+        output::check_plot_destination(plot)?;
+    }
+    if let Some(file) = &args.file {
+        output::check_destination(file)?;
+    }
     let report = FrfReport::at(&loaded.model, &loaded.file, source, output, frequencies)
         .map_err(|error| loaded.report_failure(error))?;
     let unit = report.unit.as_str();

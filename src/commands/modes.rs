@@ -6,16 +6,16 @@ use railmodal_report::{ModeEntry, ModesReport};
 
 use crate::cli::{ModesArgs, TableFormat};
 use crate::commands::json_text;
-use crate::format::{Table, csv_field, exact, significant};
+use crate::format::{Table, csv_field, exact, latex_escape, markdown_escape, significant};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
 
 pub(crate) fn run(args: &ModesArgs) -> Result<Outcome, Failure> {
+    let loaded = input::model(&args.model)?;
     if let Some(plot) = &args.plot {
         output::check_plot_destination(plot)?;
     }
-    let loaded = input::model(&args.model)?;
     let report = ModesReport::new(&loaded.model).map_err(|error| loaded.report_failure(error))?;
     let stdout = match args.format {
         TableFormat::Text => text(&report),
@@ -106,18 +106,19 @@ fn dominant(mode: &ModeEntry) -> String {
         .join(", ")
 }
 
-fn heading(report: &ModesReport) -> String {
+/// The table's title, with the model's name as `name` shows it.
+fn heading(report: &ModesReport, name: impl Fn(&str) -> String) -> String {
     let damping = match (&report.damped_modes, report.paired()) {
         (None, _) => "undamped",
         (Some(_), true) => "ζ from the damped mode of the same shape",
         (Some(_), false) => "damped modes listed separately",
     };
-    format!("Natural frequencies of `{}` ({} DOFs; {damping})", report.model, report.dofs.len())
+    format!("Natural frequencies of {} ({} DOFs; {damping})", name(&report.model), report.dofs.len())
 }
 
 fn text(report: &ModesReport) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "{}\n", heading(report));
+    let _ = writeln!(out, "{}\n", heading(report, |name| format!("`{name}`")));
     let damped = report.paired();
     let mut headers = vec!["mode", "f [Hz]", "ω [rad/s]"];
     if damped {
@@ -199,7 +200,10 @@ fn fixed3(value: f64) -> String {
 
 fn markdown(report: &ModesReport) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "{}\n", heading(report));
+    // Names are the user's: escaped, so that a backtick or `<` in one
+    // cannot close a span or open raw HTML (no code span: it would show
+    // the escapes).
+    let _ = writeln!(out, "{}\n", heading(report, |name| format!("*{}*", markdown_escape(name))));
     let damped = report.paired();
     let zeta_header = if damped { " ζ |" } else { "" };
     let zeta_rule = if damped { "---:|" } else { "" };
@@ -216,8 +220,8 @@ fn markdown(report: &ModesReport) -> String {
             mode.mode,
             significant(mode.frequency_hz, 5),
             significant(mode.omega_rad_s, 5),
-            dominant(mode),
-            mode.description
+            markdown_escape(&dominant(mode)),
+            markdown_escape(&mode.description)
         );
     }
     if let (Some(damped), false) = (&report.damped_modes, report.paired()) {
@@ -238,27 +242,10 @@ fn markdown(report: &ModesReport) -> String {
     out
 }
 
-fn latex_escape(text: &str) -> String {
-    let mut out = String::new();
-    for c in text.chars() {
-        match c {
-            '\\' => out.push_str("\\textbackslash{}"),
-            '&' | '%' | '$' | '#' | '_' | '{' | '}' => {
-                out.push('\\');
-                out.push(c);
-            }
-            '~' => out.push_str("\\textasciitilde{}"),
-            '^' => out.push_str("\\textasciicircum{}"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
-
 fn latex(report: &ModesReport) -> String {
     let mut out = String::new();
     let damped = report.paired();
-    let _ = writeln!(out, "% {}", latex_escape(&heading(report)));
+    let _ = writeln!(out, "% {}", latex_escape(&heading(report, |name| format!("`{name}`"))));
     let _ = writeln!(out, "\\begin{{tabular}}{{r r r{} l}}", if damped { " r" } else { "" });
     let _ = writeln!(out, "\\hline");
     let _ = writeln!(

@@ -44,12 +44,6 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
         Some(times) => Some(times.iter().map(|text| parse_instant(text)).collect::<Result<Vec<_>, _>>()?),
         None => None,
     };
-    if let Some(path) = &request.plot {
-        output::check_plot_destination(path)?;
-    }
-    if let Some(path) = &request.output {
-        output::check_destination(path)?;
-    }
     if request.format == RespondFormat::Npz && (request.output.is_none() || request.summary) {
         return Err(Failure::Argument {
             message: if request.summary {
@@ -66,6 +60,12 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
     }
     let loaded = input::model(&request.model)?;
     let scenario = input::scenario(&request.scenario, &loaded.model)?;
+    if let Some(path) = &request.plot {
+        output::check_plot_destination(path)?;
+    }
+    if let Some(path) = &request.output {
+        output::check_destination(path)?;
+    }
     let computation = RespondRequest {
         outputs: request.outputs.clone(),
         contact: request.contact.mode(),

@@ -37,13 +37,13 @@ pub(crate) fn run(args: &SweepArgs) -> Result<Outcome, Failure> {
             ),
         });
     }
+    let loaded = input::model(path)?;
     if let Some(plot) = plot {
         output::check_plot_destination(plot)?;
     }
     if let Some(path) = table {
         output::check_destination(path)?;
     }
-    let loaded = input::model(path)?;
     let started = Instant::now();
     let mut bar: Option<indicatif::ProgressBar> = None;
     let total =

@@ -13,12 +13,12 @@ Model(
     // Named numbers: any number below may be a name from here, so that
     // `matrices --symbolic` shows it as a symbol and `sweep` and `fit`
     // can vary it.
-    parameters: { "m_body": 8000.0, "k_s": 1.0e6, "b_s": 6000.0, "k_p": 8.0e5, "b_p": 4000.0 },
+    parameters: { "m_car": 8000.0, "k_s": 1.0e6, "b_s": 6000.0, "k_p": 8.0e5, "b_p": 4000.0 },
     bodies: [
         Body(
             name: "body",
             dofs: [Bounce, Roll, Pitch], // any non-empty subset
-            mass: "m_body",
+            mass: "m_car",
             centre_of_mass: (0.0, 0.0, 1.2), // (x, y, z), m
             inertia: (jx: 5000.0, jy: 60000.0, dxy: 0.0), // about the centre of mass, kg·m²
             // Loads are solid boxes (or point masses without `size`); the

@@ -137,11 +137,11 @@ impl Render for VerifyReport {
 }
 
 pub(crate) fn converge(request: &ConvergeArgs) -> Result<Outcome, Failure> {
+    let loaded = input::model(&request.model)?;
+    let scenario = input::scenario(&request.scenario, &loaded.model)?;
     if let Some(plot) = &request.plot {
         output::check_plot_destination(plot)?;
     }
-    let loaded = input::model(&request.model)?;
-    let scenario = input::scenario(&request.scenario, &loaded.model)?;
     let computation = railmodal_report::ConvergeRequest {
         method: request.method.into(),
         contact: request.contact.mode(),

@@ -820,10 +820,19 @@ fn errors_found_after_validation_are_located_at_the_parameter() {
     }
     let clash = MODEL.replace(r#""b": 15.0 }"#, r#""b": 15.0, "m_plate": 1.0 }"#);
     let path = write_temp("symbol-clash", &clash);
-    let run = railmodal(["matrices".as_ref(), path.as_os_str(), "--symbolic".as_ref()]);
-    assert_eq!(run.status, Some(2), "{}", run.stderr);
-    assert!(run.stderr.contains("the symbol `m_plate` would stand for both"), "{}", run.stderr);
-    let line = 1 + clash.lines().position(|l| l.contains("\"m_plate\"")).expect("the parameter");
-    assert!(run.stderr.contains(&format!(".ron:{line}:")), "{}", run.stderr);
-    assert!(run.stderr.contains("= help: rename the parameter"), "{}", run.stderr);
+    // Refused by validation, so by `check` as by the symbolic commands.
+    let check: [&std::ffi::OsStr; 2] = ["check".as_ref(), path.as_os_str()];
+    let matrices: [&std::ffi::OsStr; 3] = ["matrices".as_ref(), path.as_os_str(), "--symbolic".as_ref()];
+    for arguments in [&check[..], &matrices[..]] {
+        let run = railmodal(arguments);
+        assert_eq!(run.status, Some(2), "{}", run.stderr);
+        assert!(
+            run.stderr.contains("the parameter `m_plate` has the name of a derived quantity of body `plate`"),
+            "{}",
+            run.stderr
+        );
+        let line = 1 + clash.lines().position(|l| l.contains("\"m_plate\"")).expect("the parameter");
+        assert!(run.stderr.contains(&format!(".ron:{line}:")), "{}", run.stderr);
+        assert!(run.stderr.contains("= help: rename the parameter"), "{}", run.stderr);
+    }
 }

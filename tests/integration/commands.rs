@@ -551,6 +551,30 @@ fn the_templates_are_valid_files_that_run() {
         "--summary",
     ]);
     assert_eq!(respond.status, Some(0), "{}", respond.stderr);
+    // Regression: the template's parameter `m_body` was body `body`'s
+    // derived symbol, which `check` let through and the symbolic commands
+    // refused. Every command takes what `check` takes.
+    for command in ["matrices", "polynomial"] {
+        let symbolic =
+            crate::support::railmodal([command, model_path.to_str().expect("utf-8"), "--symbolic"]);
+        assert_eq!(symbolic.status, Some(0), "{command} --symbolic: {}", symbolic.stderr);
+    }
+}
+
+/// A parameter named as a body's derived symbol is refused by `check`
+/// (and so by every command), located at the parameter.
+#[test]
+fn a_parameter_named_as_a_derived_symbol_is_refused_by_check() {
+    let model = crate::support::write_temp(
+        "derived-clash.ron",
+        "Model(name: \"m\", parameters: { \"m_body\": 10.0 }, bodies: [\n    Body(name: \"body\", dofs: [Bounce], mass: \"m_body\", centre_of_mass: (0.0, 0.0, 0.0), inertia: (jx: 1.0, jy: 1.0)),\n], links: [\n    Link(name: \"k\", at: (0.0, 0.0), upper: \"body\", lower: Rail(Left), stiffness: 100.0),\n])\n",
+    );
+    let check = crate::support::railmodal(["check", model.to_str().expect("utf-8")]);
+    assert_eq!(check.status, Some(2), "{}", check.stderr);
+    assert!(check.stderr.contains("derived quantity of body `body`"), "{}", check.stderr);
+    assert!(check.stderr.contains(":1:"), "located on the parameters' line: {}", check.stderr);
+    let modes = crate::support::railmodal(["modes", model.to_str().expect("utf-8")]);
+    assert_eq!(modes.status, Some(2), "{}", modes.stderr);
 }
 
 /// Shards concatenate to the whole table even when there are more shards

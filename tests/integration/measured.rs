@@ -345,6 +345,41 @@ fn compare_aligns_a_late_clock_and_maps_column_names() {
     }
 }
 
+/// Regression: `--map` clashes panicked (status 101) and maps were applied
+/// one after another, so `--map body.bounce=body.roll --map
+/// body.roll=body.bounce` undid the swap and reported a perfect fit. Maps
+/// are one simultaneous renaming; a column renamed twice, or two columns
+/// left with one name, is refused with the name (status 2).
+#[test]
+fn column_maps_are_one_renaming_and_clashes_are_refused() {
+    let own = record(&wagon_text(), "map-own");
+    let perfect = json(&run("compare", &own, &[]));
+    assert!(perfect["channels"][0]["normalised_rms_error"].as_f64().expect("n") < 1e-9);
+    let swapped =
+        json(&run("compare", &own, &["--map", "body.bounce=body.roll", "--map", "body.roll=body.bounce"]));
+    for channel in &swapped["channels"].as_array().expect("channels")[..2] {
+        assert!(channel["normalised_rms_error"].as_f64().expect("n") > 0.1, "the swap is kept: {channel}");
+    }
+    let onto_existing = run("compare", &own, &["--map", "body.bounce=body.roll"]);
+    assert_eq!(onto_existing.status, Some(2), "{}", onto_existing.stderr);
+    assert!(
+        onto_existing.stderr.contains("the channel `body.roll` is measured twice"),
+        "{}",
+        onto_existing.stderr
+    );
+    let two_onto_one =
+        run("fit", &own, &["--map", "body.bounce=X", "--map", "body.roll=X", "--parameter", "k_s"]);
+    assert_eq!(two_onto_one.status, Some(2), "{}", two_onto_one.stderr);
+    assert!(two_onto_one.stderr.contains("measured twice"), "{}", two_onto_one.stderr);
+    let renamed_twice = run("compare", &own, &["--map", "body.bounce=A", "--map", "body.bounce=B"]);
+    assert_eq!(renamed_twice.status, Some(2), "{}", renamed_twice.stderr);
+    assert!(
+        renamed_twice.stderr.contains("the column `body.bounce` is renamed twice"),
+        "{}",
+        renamed_twice.stderr
+    );
+}
+
 /// `compare --plot` draws each channel's measured and modelled values, one
 /// panel per channel, the legend naming both.
 #[test]

@@ -1106,13 +1106,32 @@ fn series_json_is_compact_unless_pretty() {
     assert!(compact.stdout.len() * 5 < pretty.stdout.len() * 4, "the compact form is the small one");
 }
 
-/// Regression: SIGINT (or SIGTERM) during a long `--output` left a hidden
-/// `.NAME.PID.partial` beside the target. Now the temporary is removed,
-/// the target keeps what it held, and the exit status is 130.
-#[cfg(unix)]
-#[test]
-fn an_interrupted_run_leaves_no_temporary_and_the_target_as_it_was() {
-    let directory = fresh_directory("interrupt");
+/// Whether process `pid` has a file open in `directory` (its temporary,
+/// which on Linux has no name there: `/proc` shows `DIR/#INODE (deleted)`).
+#[cfg(target_os = "linux")]
+fn writing_into(pid: u32, directory: &std::path::Path) -> bool {
+    let Ok(entries) = std::fs::read_dir(format!("/proc/{pid}/fd")) else { return false };
+    let directory = directory.to_string_lossy().into_owned();
+    entries
+        .filter_map(Result::ok)
+        .filter_map(|entry| std::fs::read_link(entry.path()).ok())
+        .any(|link| link.to_string_lossy().starts_with(&directory))
+}
+
+/// What a directory holds, sorted.
+fn listing(directory: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(directory)
+        .expect("list")
+        .filter_map(Result::ok)
+        .map(|entry| entry.file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// A scenario whose record takes minutes to write, so that a run can be
+/// stopped while it writes.
+fn long_scenario(directory: &std::path::Path) -> std::path::PathBuf {
     let scenario = directory.join("long.ron");
     std::fs::write(
         &scenario,
@@ -1120,7 +1139,20 @@ fn an_interrupted_run_leaves_no_temporary_and_the_target_as_it_was() {
          track: (left: [Wedge(start: 0.0, length: 0.5, height: 0.03)], right: []))",
     )
     .expect("scenario");
-    for signal in ["INT", "TERM"] {
+    scenario
+}
+
+/// Regression: SIGINT (or SIGTERM) during a long `--output` left a hidden
+/// `.NAME.PID.partial` beside the target, and SIGUSR1, SIGALRM and SIGHUP
+/// did too. Now nothing is left beside the target (on Linux the temporary
+/// has no name until it is complete), the target keeps what it held, and
+/// the exit status is 130.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_run_stopped_by_a_signal_leaves_no_temporary_and_the_target_as_it_was() {
+    let directory = fresh_directory("interrupt");
+    let scenario = long_scenario(&directory);
+    for signal in ["INT", "TERM", "HUP", "USR1", "ALRM"] {
         let target = directory.join("out.csv");
         std::fs::write(&target, "an earlier result").expect("seed");
         let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_railmodal"))
@@ -1135,20 +1167,10 @@ fn an_interrupted_run_leaves_no_temporary_and_the_target_as_it_was() {
             .stderr(std::process::Stdio::piped())
             .spawn()
             .expect("railmodal starts");
-        // Wait until the temporary is being written.
-        let partial = || {
-            std::fs::read_dir(&directory)
-                .expect("list")
-                .filter_map(Result::ok)
-                .any(|entry| entry.file_name().to_string_lossy().ends_with(".partial"))
-        };
         let started = std::time::Instant::now();
-        while !partial() {
-            assert!(started.elapsed().as_secs() < 60, "no temporary appeared");
-            assert!(
-                child.try_wait().expect("poll").is_none(),
-                "the run ended before it could be interrupted"
-            );
+        while !writing_into(child.id(), &directory) {
+            assert!(started.elapsed().as_secs() < 60, "no temporary was opened");
+            assert!(child.try_wait().expect("poll").is_none(), "the run ended before it could be stopped");
             std::thread::sleep(std::time::Duration::from_millis(20));
         }
         std::thread::sleep(std::time::Duration::from_millis(100));
@@ -1158,15 +1180,138 @@ fn an_interrupted_run_leaves_no_temporary_and_the_target_as_it_was() {
             .expect("kill runs");
         assert!(sent.success());
         let output = child.wait_with_output().expect("railmodal ends");
-        assert_eq!(
-            output.status.code(),
-            Some(130),
-            "SIG{signal}: {}",
-            String::from_utf8_lossy(&output.stderr)
-        );
-        assert!(!partial(), "SIG{signal}: a temporary was left behind");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(130), "SIG{signal}: {stderr}");
+        assert!(stderr.contains(&format!("stopped by SIG{signal}")), "SIG{signal}: {stderr}");
+        assert_eq!(listing(&directory), ["long.ron", "out.csv"], "SIG{signal}: a temporary was left behind");
         assert_eq!(std::fs::read_to_string(&target).expect("target"), "an earlier result", "SIG{signal}");
     }
+}
+
+/// Regression: past `ulimit -f` the process was killed by SIGXFSZ and left
+/// its temporary. Now the write that crosses the limit fails, the run says
+/// why with status 2, and nothing is left or changed.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_file_size_limit_is_reported_and_leaves_nothing() {
+    let directory = fresh_directory("file-size-limit");
+    let scenario = long_scenario(&directory);
+    let target = directory.join("out.csv");
+    std::fs::write(&target, "an earlier result").expect("seed");
+    // 2048 blocks of 512 bytes (dash's unit): 1 MiB.
+    let output = std::process::Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -f 2048 && exec \"$0\" respond \"$1\" \"$2\" --quiet --output \"$3\"")
+        .arg(env!("CARGO_BIN_EXE_railmodal"))
+        .arg(model_fixture("wagon"))
+        .arg(&scenario)
+        .arg(&target)
+        .output()
+        .expect("sh runs");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("too large"), "the reason is given: {stderr}");
+    assert_eq!(listing(&directory), ["long.ron", "out.csv"], "a temporary was left behind");
+    assert_eq!(std::fs::read_to_string(&target).expect("target"), "an earlier result");
+}
+
+/// Regression: a link planted at the temporary's old, predictable name
+/// (`.out.csv.PID.partial`) was followed: its target was overwritten and
+/// the output became the planted link. The temporary is now created
+/// exclusively under an unpredictable name (or with none), so a planted
+/// symbolic or hard link is never written through.
+#[cfg(unix)]
+#[test]
+fn a_link_planted_at_the_temporary_is_not_followed() {
+    let directory = fresh_directory("planted");
+    let victim = directory.join("victim.txt");
+    let hard = directory.join("hard-victim.txt");
+    std::fs::write(&victim, "precious").expect("victim");
+    std::fs::write(&hard, "precious too").expect("hard victim");
+    let target = directory.join("out.csv");
+    // The next process ids are the likeliest the run will have: plant links
+    // at each one's old name.
+    let next = std::process::id();
+    for pid in next..next + 200 {
+        let _ = std::os::unix::fs::symlink(&victim, directory.join(format!(".out.csv.{pid}.partial")));
+    }
+    for pid in next + 200..next + 400 {
+        let _ = std::fs::hard_link(&hard, directory.join(format!(".out.csv.{pid}.partial")));
+    }
+    let run = crate::support::railmodal([
+        "respond",
+        &model_fixture("quarter"),
+        &scenario_fixture("plate-wedge"),
+        "--quiet",
+        "--output",
+        target.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    assert_eq!(std::fs::read_to_string(&victim).expect("victim"), "precious");
+    assert_eq!(std::fs::read_to_string(&hard).expect("hard victim"), "precious too");
+    let metadata = std::fs::symlink_metadata(&target).expect("target");
+    assert!(metadata.is_file(), "the output is a file of its own, not a planted link");
+    assert!(std::fs::read_to_string(&target).expect("target").starts_with("t,"));
+}
+
+/// Regression: an output named as one of the run's inputs (the model, the
+/// scenario, a `ProfileFile`, the measured record of `fit`) replaced it.
+/// Each is refused before any work with the reason, status 2, and the
+/// input is as it was; through a symbolic link too.
+#[cfg(unix)]
+#[test]
+fn an_output_onto_an_input_is_refused_and_the_input_kept() {
+    let directory = fresh_directory("onto-input");
+    let model = directory.join("quarter.ron");
+    std::fs::copy(model_fixture("quarter"), &model).expect("model");
+    let profile = directory.join("bump.csv");
+    std::fs::write(&profile, "s,h\n0.0,0.0\n0.5,0.01\n1.0,0.0\n").expect("profile");
+    let scenario = directory.join("bump.ron");
+    std::fs::write(
+        &scenario,
+        "Scenario(name: \"bump\", speed: 1.0, start: -1.0, duration: 3.0, step: 1e-3, \
+         track: (left: [ProfileFile(path: \"bump.csv\")], right: []))",
+    )
+    .expect("scenario");
+    let link = directory.join("also-model.ron");
+    std::os::unix::fs::symlink("quarter.ron", &link).expect("link");
+    let before: Vec<Vec<u8>> =
+        [&model, &scenario, &profile].iter().map(|path| std::fs::read(path).expect("input")).collect();
+    for (index, (output, role)) in [
+        (&model, "the model file"),
+        (&scenario, "the scenario file"),
+        (&profile, "a track profile of the scenario"),
+        (&link, "the model file"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        for flag in ["--output", "--plot"] {
+            let mut output = output.to_str().expect("utf-8").to_owned();
+            if flag == "--plot" {
+                // A plot must be named .svg: the same file through a link
+                // so named.
+                let svg = directory.join(format!("input-{index}.svg"));
+                let _ = std::fs::remove_file(&svg);
+                std::os::unix::fs::symlink(&output, &svg).expect("svg link");
+                output = svg.to_str().expect("utf-8").to_owned();
+            }
+            let run = crate::support::railmodal([
+                "respond",
+                model.to_str().expect("utf-8"),
+                scenario.to_str().expect("utf-8"),
+                "--quiet",
+                flag,
+                &output,
+            ]);
+            assert_eq!(run.status, Some(2), "{flag} {output}: {}", run.stderr);
+            assert!(run.stderr.contains(role), "{flag} {output}: {}", run.stderr);
+            assert!(run.stderr.contains("would destroy it"), "{}", run.stderr);
+        }
+    }
+    let after: Vec<Vec<u8>> =
+        [&model, &scenario, &profile].iter().map(|path| std::fs::read(path).expect("input")).collect();
+    assert!(before == after, "every input as it was");
 }
 
 /// The summary states how far the record's phases can have drifted by its
@@ -1199,4 +1344,42 @@ fn the_summary_states_the_phase_accuracy_of_the_record() {
         let shown = format!("phases to {expected:.1e} rad by the end");
         assert!(text.stdout.contains(&shown), "{shown} in {}", text.stdout);
     }
+}
+
+/// Regression: a wheel whose static load is exactly zero (a plate whose
+/// centre of mass lies on the line through two corners' midpoints, so one
+/// corner carries nothing), which the static solve rounds to −7·10⁻¹⁵ N,
+/// was refused as "tension" on level track. Tension is judged against the
+/// rounding of the static solve (the weight on the rails).
+#[test]
+fn a_wheel_with_no_static_load_is_not_tension() {
+    let corner = |x: f64, y: f64, name: &str, rail: &str| {
+        format!(
+            "Link(name: \"{name}\", at: ({x}, {y}), upper: \"plate\", lower: Rail({rail}), stiffness: 2000.0)"
+        )
+    };
+    let model = format!(
+        "Model(name: \"unloaded corner\", bodies: [Body(name: \"plate\", dofs: [Bounce, Roll, Pitch], mass: 20.0, \
+         centre_of_mass: (-1.25, -0.4, 0.1), inertia: (jx: 0.417, jy: 1.067))], links: [{}, {}, {}, {}])",
+        corner(2.5, 0.8, "k1", "Left"),
+        corner(-2.5, 0.8, "k2", "Left"),
+        corner(-2.5, -0.8, "k3", "Right"),
+        corner(2.5, -0.8, "k4", "Right"),
+    );
+    let model = write_temp("unloaded-corner.ron", &model);
+    let scenario = write_temp(
+        "unloaded-corner-level.ron",
+        "Scenario(name: \"level\", speed: 1.0, duration: 1.0, step: 0.01, track: (left: [Step(at: 100.0, height: 0.001)], right: []))",
+    );
+    let statics = railmodal(["static", model.to_str().expect("utf-8"), "--format", "json"]);
+    assert_eq!(statics.status, Some(0), "{}", statics.stderr);
+    let force = json(&statics)["links"][0]["force"].as_f64().expect("force");
+    assert!(force.abs() < 1e-12, "k1 carries nothing but rounding: {force}");
+    let run = railmodal([
+        "respond",
+        model.to_str().expect("utf-8"),
+        scenario.to_str().expect("utf-8"),
+        "--summary",
+    ]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
 }

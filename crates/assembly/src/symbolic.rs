@@ -101,9 +101,7 @@ impl std::fmt::Display for Derived {
 
 /// The derived symbol of `quantity` for body `name`.
 pub fn derived_symbol(quantity: Derived, body: &str) -> String {
-    let body: String =
-        body.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
-    format!("{quantity}_{body}")
+    railmodal_model::derived_symbol(quantity.as_str(), body)
 }
 
 /// Which symbols stay symbols.

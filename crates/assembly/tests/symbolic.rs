@@ -228,11 +228,19 @@ fn unknown_and_clashing_symbols_are_refused() {
     };
     assert_eq!(name, "k_q");
     assert!(known.contains(&"k_p".to_owned()) && known.contains(&"Jy_bogie_2".to_owned()));
-    // A parameter named like the derived mass of the body `plate`.
+    // A parameter named like the derived mass of the body `plate` is
+    // refused by validation, so no command meets it (the assembly's own
+    // check stays for models built in code).
     let text = catalogue::model_text("quarter").replace("parameters: {", "parameters: { \"m_plate\": 1.0,");
-    let (clashing, _) = Model::from_ron("clash", &text).expect("valid");
-    let error = SymbolicAssembly::new(&clashing, &Keep::All).expect_err("clash");
-    assert!(error.to_string().contains("`m_plate`") && error.to_string().contains("body `plate`"), "{error}");
+    let errors = Model::from_ron("clash", &text).expect_err("a clash");
+    assert!(
+        errors.0.iter().any(|error| matches!(
+            &error.problem,
+            railmodal_model::Problem::DerivedSymbolClash { symbol, body, other: None }
+                if symbol == "m_plate" && body == "plate"
+        )),
+        "{errors}"
+    );
 }
 
 #[test]

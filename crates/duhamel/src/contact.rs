@@ -721,10 +721,18 @@ impl<'a> Trajectory<'a> {
         let start = heights_at(signals, 0.0);
         let rest = basis.rest(&start);
         let (q, _) = basis.physical(&rest, &[], &[]);
+        // Tension is judged against the rounding of the static solve, whose
+        // scale is the weight the rails carry (every wheel's static force),
+        // and of the deflection's terms. Regression: a wheel whose static
+        // load is exactly zero, rounded to −5·10⁻¹³ N, was refused on level
+        // track.
+        let weight: f64 = wheels.iter().map(|wheel| wheel.static_force.abs()).sum();
         for wheel in wheels {
             let force =
                 wheel.static_force - wheel.stiffness * wheel.contact_deflection(&q, start[wheel.input]);
-            if force < -NOISE * (wheel.static_force.abs() + wheel.stiffness * start[wheel.input].abs()) {
+            let terms: f64 =
+                wheel.row.iter().zip(&q).map(|(a, q)| (a * q).abs()).sum::<f64>() + start[wheel.input].abs();
+            if force < -NOISE * (weight + wheel.stiffness * terms) {
                 return Err(DuhamelError::TensileStart { wheel: wheel.name.clone(), force });
             }
         }

@@ -186,6 +186,22 @@ pub enum Problem {
         /// What already has it.
         other: NameKind,
     },
+    /// A body's derived symbol (`m_<body>`, `Jx_<body>`, …: the symbolic
+    /// formulas' name for its combined mass properties) is also a
+    /// parameter's name, or another body's symbol.
+    #[error("{}", match other {
+        None => format!("the parameter `{symbol}` has the name of a derived quantity of body `{body}`: the symbolic formulas call that body's combined mass properties `{symbol}`"),
+        Some(other) => format!("body `{body}` and body `{other}` both give the symbol `{symbol}` (each character that cannot be in a symbol becomes `_`)"),
+    })]
+    DerivedSymbolClash {
+        /// The symbol.
+        symbol: String,
+        /// The body whose quantity it names.
+        body: String,
+        /// The other body that gives the same symbol; `None`: a parameter
+        /// has the name.
+        other: Option<String>,
+    },
     /// A free-text name holding a control character, or a bidirectional
     /// control (U+202A–U+202E, U+2066–U+2069), which reorders the text
     /// shown after it.
@@ -376,6 +392,18 @@ pub enum Problem {
         /// The previous point's s.
         previous: f64,
     },
+    /// A profile's segment rises or falls more steeply than railmodal
+    /// computes with: its slope times a speed could overflow.
+    #[error(
+        "{what} rises {gradient:e} m per m from the point before, steeper than {max:e}",
+        max = crate::model::LARGEST_MAGNITUDE
+    )]
+    SteepProfile {
+        /// The point at the segment's end.
+        what: String,
+        /// Δh/Δs.
+        gradient: f64,
+    },
     /// A measured file that cannot be used as it is: a record of times and
     /// channels (`compare`, `fit`), or a profile of a `ProfileFile`.
     #[error("{message}")]
@@ -443,6 +471,13 @@ impl Problem {
                 "write the name on one line, without control characters (it goes into headings, LaTeX and terminals)"
                     .to_owned()
             }
+            Problem::DerivedSymbolClash { other: None, body, .. } => format!(
+                "rename the parameter: a body's derived symbols are m_, X_, Y_, Z_, Jx_, Jy_ and Dxy_ followed by its name (for body `{body}`, a parameter such as `{}`)",
+                derived_symbol_suggestion(body)
+            ),
+            Problem::DerivedSymbolClash { other: Some(_), .. } => {
+                "rename one of the bodies so that their names differ in more than punctuation".to_owned()
+            }
             Problem::NameClash { .. } | Problem::ReservedName { .. } => {
                 "give it a name of its own: every name (body, load, link, sensor, parameter) is unique in the model"
                     .to_owned()
@@ -498,12 +533,21 @@ impl Problem {
             Problem::DecreasingProfile { .. } => {
                 "list profile points in increasing s; repeat an s to make a jump".to_owned()
             }
+            Problem::SteepProfile { .. } => {
+                "write a jump as two points at the same s (the value before, then the value after)".to_owned()
+            }
             Problem::Measured { help, .. } => help.clone(),
             Problem::AmbiguousJump { .. } => {
                 "keep only the value just before and the value just after the jump".to_owned()
             }
         })
     }
+}
+
+/// A parameter name for a body's mass that clashes with none of its
+/// derived symbols.
+fn derived_symbol_suggestion(body: &str) -> String {
+    format!("{}_mass", crate::model::derived_symbol("m", body))
 }
 
 /// The known name closest to `name`, if one is close enough to be what was

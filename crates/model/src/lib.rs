@@ -40,8 +40,8 @@ pub use limits::{
 };
 pub use mass::MassProperties;
 pub use model::{
-    BaseBody, Body, Dof, DofSet, LARGEST_MAGNITUDE, Link, LinkEnd, Load, Model, Parameter, Quantity,
-    SMALLEST_MAGNITUDE, Sensor,
+    BaseBody, Body, DERIVED_SYMBOL_PREFIXES, Dof, DofSet, LARGEST_MAGNITUDE, Link, LinkEnd, Load, Model,
+    Parameter, Quantity, SMALLEST_MAGNITUDE, Sensor, derived_symbol,
 };
 pub use number::Num;
 pub use scenario::{MAX_SAMPLES, ReadProfile, Scenario};

@@ -1,7 +1,7 @@
 //! The validated model: names resolved to indices, parameters to values,
 //! every number checked, and each body's combined mass properties.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use crate::error::{Location, ModelError, ModelErrors, NameKind, Problem, Warning};
 use crate::file::{BodyFile, DofKind, LinkFile, LowerFile, ModelFile, Rail, SensorFile, ron_options};
@@ -18,6 +18,22 @@ pub const LARGEST_MAGNITUDE: f64 = 1e15;
 
 /// The smallest magnitude of a nonzero number (see [`LARGEST_MAGNITUDE`]).
 pub const SMALLEST_MAGNITUDE: f64 = 1e-12;
+
+/// The first part of each derived symbol of a body, as the symbolic
+/// formulas name its combined mass properties: mass, centre x, y, z, roll
+/// and pitch inertia, product of inertia.
+pub const DERIVED_SYMBOL_PREFIXES: [&str; 7] = ["m", "X", "Y", "Z", "Jx", "Jy", "Dxy"];
+
+/// The symbol of a body's derived quantity (`prefix` one of
+/// [`DERIVED_SYMBOL_PREFIXES`]): `m_<body>`, each character of the body's
+/// name that cannot be in an identifier replaced by `_`. Validation
+/// refuses a model in which two such symbols, or one and a parameter, share
+/// a name, so every symbol names one thing.
+pub fn derived_symbol(prefix: &str, body: &str) -> String {
+    let body: String =
+        body.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect();
+    format!("{prefix}_{body}")
+}
 
 /// A number of the model together with where it came from, so that the
 /// symbolic assembly can show it by name and sweeps can vary it.
@@ -512,6 +528,47 @@ impl<'a> Checker<'a> {
         }
     }
 
+    /// Every derived symbol of a body ([`derived_symbol`]) names one thing:
+    /// not a parameter (located at the parameter) and not another body's
+    /// symbol (bodies `a-1` and `a_1`, located at the second). Regression:
+    /// `template model` passed `check` with a parameter `m_body` for body
+    /// `body`, and `matrices --symbolic` refused it.
+    fn derived_symbols(&mut self, raw: &ModelFile) {
+        let mut owners: HashMap<String, usize> = HashMap::new();
+        for (index, body) in raw.bodies.iter().enumerate() {
+            for prefix in DERIVED_SYMBOL_PREFIXES {
+                let symbol = derived_symbol(prefix, &body.name);
+                if let Some(parameter) = raw.parameters.0.iter().position(|(name, _)| *name == symbol) {
+                    self.error(
+                        &[Seg::Field("parameters"), Seg::Key(parameter)],
+                        Problem::DerivedSymbolClash {
+                            symbol: symbol.clone(),
+                            body: body.name.clone(),
+                            other: None,
+                        },
+                    );
+                }
+                match owners.get(&symbol) {
+                    Some(&first) if raw.bodies[first].name != body.name => {
+                        self.error(
+                            &[Seg::Field("bodies"), Seg::Index(index), Seg::Field("name")],
+                            Problem::DerivedSymbolClash {
+                                symbol,
+                                body: body.name.clone(),
+                                other: Some(raw.bodies[first].name.clone()),
+                            },
+                        );
+                        break;
+                    }
+                    Some(_) => {}
+                    None => {
+                        owners.insert(symbol, index);
+                    }
+                }
+            }
+        }
+    }
+
     fn name(&mut self, path: &[Seg], kind: NameKind, name: &str, seen: &mut HashSet<String>) {
         if let Some(reason) = kind.invalid_reason(name) {
             self.error(path, Problem::InvalidName { kind, name: name.to_owned(), reason });
@@ -575,6 +632,7 @@ impl<'a> Checker<'a> {
                 &mut seen,
             );
         }
+        self.derived_symbols(raw);
         let body_names: Vec<String> = raw.bodies.iter().map(|body| body.name.clone()).collect();
         for (index, name) in body_names.iter().enumerate() {
             self.body_lookup.entry(name.clone()).or_insert(index);

@@ -207,13 +207,13 @@ fn element(checker: &mut Checker<'_>, path: &[Seg], element: &ProfileElement, ra
             };
             let mut finite = true;
             for (number, &(s, h)) in points.iter().enumerate() {
-                let s_ok = checker.finite(&point(number, 0), s, || {
-                    format!("s of point {number} of Profile {index} on the {rail} rail")
+                let problems = profile_point_problems(points[..number].last().copied(), (s, h), || {
+                    format!("point {number} of Profile {index} on the {rail} rail")
                 });
-                let h_ok = checker.finite(&point(number, 1), h, || {
-                    format!("h of point {number} of Profile {index} on the {rail} rail")
-                });
-                finite &= s_ok.is_finite() && h_ok.is_finite();
+                for (coordinate, problem) in problems {
+                    checker.error(&point(number, coordinate), problem);
+                    finite = false;
+                }
             }
             if !finite {
                 return;
@@ -242,6 +242,40 @@ fn element(checker: &mut Checker<'_>, path: &[Seg], element: &ProfileElement, ra
             }
         }
     }
+}
+
+/// What is wrong with a profile's point `(s, h)` after `previous`, by
+/// coordinate (0 for s, 1 for h): the one rule for an inline `Profile` and
+/// a `ProfileFile`. Each number finite and no larger than
+/// [`LARGEST_MAGNITUDE`](crate::LARGEST_MAGNITUDE) (a smaller one is taken
+/// as written, as a coordinate is: a measured profile's 10⁻¹³ m is zero
+/// with rounding); the segment from `previous` no steeper than that
+/// magnitude, so that its slope times a speed cannot overflow (a steeper
+/// one is a jump: two points at one s). The order of s is checked apart.
+fn profile_point_problems(
+    previous: Option<(f64, f64)>,
+    (s, h): (f64, f64),
+    what: impl Fn() -> String,
+) -> Vec<(usize, Problem)> {
+    let largest = crate::model::LARGEST_MAGNITUDE;
+    let mut problems = Vec::new();
+    for (coordinate, (name, value)) in [("s", s), ("h", h)].into_iter().enumerate() {
+        let what = || format!("{name} of {}", what());
+        if !value.is_finite() {
+            problems.push((coordinate, Problem::NonFinite { what: what(), value }));
+        } else if value.abs() > largest {
+            problems.push((coordinate, Problem::OutOfRange { what: what(), value }));
+        }
+    }
+    if let (true, Some((previous_s, previous_h))) = (problems.is_empty(), previous)
+        && s > previous_s
+    {
+        let gradient = (h - previous_h) / (s - previous_s);
+        if gradient.is_nan() || gradient.abs() > largest {
+            problems.push((1, Problem::SteepProfile { what: what(), gradient }));
+        }
+    }
+    problems
 }
 
 /// The points of a `ProfileFile`'s CSV `text` (named `file`): two columns,
@@ -296,8 +330,8 @@ fn profile_points(checker: &mut Checker<'_>, file: &str, text: &str) -> Vec<(f64
         let mut good = true;
         for (index, (cell, span)) in cells.iter().enumerate() {
             match cell.parse::<f64>() {
-                Ok(value) if value.is_finite() => values[index] = value,
-                _ => {
+                Ok(value) => values[index] = value,
+                Err(_) => {
                     checker.error_in(
                         file,
                         text,
@@ -313,6 +347,17 @@ fn profile_points(checker: &mut Checker<'_>, file: &str, text: &str) -> Vec<(f64
             continue;
         }
         let [s, h] = values;
+        // The rule an inline `Profile` has: magnitudes and gradients.
+        let row = points.len();
+        let problems =
+            profile_point_problems(points.last().copied(), (s, h), || format!("the point on row {row}"));
+        if !problems.is_empty() {
+            for (coordinate, problem) in problems {
+                checker.error_in(file, text, cells[coordinate].1.clone(), problem);
+                errors += 1;
+            }
+            continue;
+        }
         let span = cells[0].1.clone();
         match points.last() {
             Some(&(previous, _)) if s < previous => {

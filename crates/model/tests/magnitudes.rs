@@ -23,3 +23,43 @@ fn a_tiny_stiffness_is_still_refused() {
         "{errors}"
     );
 }
+
+/// One rule for a profile's numbers, inline or from a `ProfileFile`:
+/// finite, no larger than 10¹⁵, and no segment steeper than that.
+/// Regression: a `ProfileFile` of 1e308 values panicked ("non-finite
+/// knot"), and one of 1e300 m was taken (bounce 4.5e300 m printed).
+#[test]
+fn a_profile_file_has_the_magnitude_rules_of_an_inline_profile() {
+    use railmodal_model::Scenario;
+    let model = Model::from_ron("quarter.ron", &catalogue::model_text("quarter")).expect("valid").0;
+    let from_file = |csv: &'static str| {
+        let text = "Scenario(name: \"p\", speed: 1.0, duration: 1.0, step: 0.01,\n    track: (left: [ProfileFile(path: \"p.csv\")], right: []))\n";
+        Scenario::from_ron_reading("p.ron", text, &model, &mut |_| Ok(("p.csv".to_owned(), csv.to_owned())))
+    };
+    let inline = |points: &str| {
+        let text = format!(
+            "Scenario(name: \"p\", speed: 1.0, duration: 1.0, step: 0.01,\n    track: (left: [Profile([{points}])], right: []))\n"
+        );
+        Scenario::from_ron("p.ron", &text, &model)
+    };
+    for (csv, points, what) in [
+        ("0,0\n1,1e308\n", "(0.0, 0.0), (1.0, 1e308)", "out of range"),
+        ("0,0\n1,1e300\n", "(0.0, 0.0), (1.0, 1e300)", "out of range"),
+        ("0,0\n1e-16,1.0\n", "(0.0, 0.0), (1e-16, 1.0)", "steep"),
+    ] {
+        let file_errors = from_file(csv).expect_err(what);
+        let inline_errors = inline(points).expect_err(what);
+        for errors in [&file_errors, &inline_errors] {
+            assert_eq!(errors.0.len(), 1, "{what}: {errors}");
+            let found = match what {
+                "steep" => matches!(errors.0[0].problem, Problem::SteepProfile { .. }),
+                _ => matches!(errors.0[0].problem, Problem::OutOfRange { .. }),
+            };
+            assert!(found, "{what}: {errors}");
+        }
+        assert_eq!(file_errors.0[0].file, "p.csv", "located in the CSV");
+    }
+    // A measured profile's rounding-level height is taken in both.
+    assert!(from_file("0,0\n1,1e-14\n2,0\n").is_ok());
+    assert!(inline("(0.0, 0.0), (1.0, 1e-14), (2.0, 0.0)").is_ok());
+}

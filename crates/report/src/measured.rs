@@ -187,35 +187,70 @@ impl MeasuredRecord {
         Ok(MeasuredRecord { file: file.to_owned(), times, channels, header })
     }
 
+    /// Renames columns all at once, each pair `(column, channel)`: a
+    /// simultaneous renaming, so `A → B` with `B → A` swaps the two columns
+    /// rather than undoing the first. Refused with the name: a column the
+    /// record does not have, or one renamed twice. Two columns left with
+    /// one name are found by [`MeasuredRecord::check_channels`], located.
+    pub fn rename_columns(&mut self, renames: &[(&str, &str)]) -> Result<(), crate::ReportError> {
+        for (index, (column, _)) in renames.iter().enumerate() {
+            if renames[..index].iter().any(|(other, _)| other == column) {
+                return Err(crate::ReportError::request(
+                    format!("the column `{column}` is renamed twice"),
+                    Some("rename each measured column once".to_owned()),
+                ));
+            }
+            if !self.channels.iter().any(|(name, _)| name == column) {
+                let columns: Vec<&str> = self.channels.iter().map(|(name, _)| name.as_str()).collect();
+                return Err(crate::ReportError::request(
+                    format!("the record has no column `{column}`"),
+                    Some(format!("its columns are: {}", columns.join(", "))),
+                ));
+            }
+        }
+        for (name, _) in &mut self.channels {
+            if let Some((_, channel)) = renames.iter().find(|(column, _)| column == name) {
+                *name = (*channel).to_owned();
+            }
+        }
+        Ok(())
+    }
+
     /// Whether every measured channel is one of `known` (the model's
     /// channels), each unknown name located at its header cell with the
     /// closest known names suggested; `text` is the file's contents.
     pub fn check_channels(&self, text: &str, known: &[Channel]) -> Result<(), ModelErrors> {
         let names: Vec<String> = known.iter().map(|channel| channel.name.clone()).collect();
-        let problems: Vec<ModelError> = self
-            .channels
-            .iter()
-            .zip(&self.header)
-            .filter(|((name, _), _)| !names.contains(name))
-            .map(|((name, _), span)| {
-                let help = match closest_names(name, &names) {
-                    Some(close) => format!("did you mean `{close}`?"),
-                    None => {
-                        "name the column as `respond` names its channels (`body.bounce`, `3L:acceleration`, \
-                             `primary-11L:deflection`)"
-                            .to_owned()
-                    }
-                };
-                ModelError {
-                    file: self.file.clone(),
-                    location: Location::from_span(text, span.clone()),
-                    problem: Problem::Measured {
-                        message: format!("`{name}` is not a channel of the model"),
-                        help,
-                    },
-                }
-            })
-            .collect();
+        let problem = |span: &Range<usize>, message: String, help: String| ModelError {
+            file: self.file.clone(),
+            location: Location::from_span(text, span.clone()),
+            problem: Problem::Measured { message, help },
+        };
+        let mut problems = Vec::new();
+        for (index, ((name, _), span)) in self.channels.iter().zip(&self.header).enumerate() {
+            // A renaming can give two columns one name, which the file's
+            // own header check could not see. Regression: `compare` and
+            // `fit` panicked on such a record.
+            if self.channels[..index].iter().any(|(other, _)| other == name) {
+                problems.push(problem(
+                    span,
+                    format!("the channel `{name}` is measured twice"),
+                    "keep one column per channel: this column was renamed to another's name".to_owned(),
+                ));
+            }
+        }
+        for ((name, _), span) in self.channels.iter().zip(&self.header) {
+            if names.contains(name) {
+                continue;
+            }
+            let help = match closest_names(name, &names) {
+                Some(close) => format!("did you mean `{close}`?"),
+                None => "name the column as `respond` names its channels (`body.bounce`, `3L:acceleration`, \
+                         `primary-11L:deflection`)"
+                    .to_owned(),
+            };
+            problems.push(problem(span, format!("`{name}` is not a channel of the model"), help));
+        }
         if problems.is_empty() { Ok(()) } else { Err(ModelErrors(problems)) }
     }
 }
