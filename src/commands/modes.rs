@@ -108,10 +108,12 @@ fn dominant(mode: &ModeEntry) -> String {
 
 /// The table's title, with the model's name as `name` shows it.
 fn heading(report: &ModesReport, name: impl Fn(&str) -> String) -> String {
-    let damping = match (&report.damped_modes, report.paired()) {
-        (None, _) => "undamped",
-        (Some(_), true) => "ζ from the damped mode of the same shape",
-        (Some(_), false) => "damped modes listed separately",
+    let damping = match (&report.damped_modes, report.paired(), report.classically_damped) {
+        (None, _, _) => "undamped",
+        (Some(_), true, Some(true)) => "classically damped: ζ of each mode",
+        (Some(_), false, Some(true)) => "classically damped: damped modes listed separately",
+        (Some(_), true, _) => "ζ from the damped mode of the same shape",
+        (Some(_), false, _) => "damped modes listed separately",
     };
     format!("Natural frequencies of {} ({} DOFs; {damping})", name(&report.model), report.dofs.len())
 }

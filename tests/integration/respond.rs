@@ -1383,3 +1383,43 @@ fn a_wheel_with_no_static_load_is_not_tension() {
     ]);
     assert_eq!(run.status, Some(0), "{}", run.stderr);
 }
+
+/// Regression (issue 25, item 4): a one-sided record whose contact
+/// regimes cannot keep its phases was printed "with phases to 0.32 rad by
+/// the end", with rail forces of −0.5 N, while the linear route held the
+/// 10⁻⁶ rad rule. One rule now: the regimes' bases over their own spans,
+/// refused with the reason and when the phases would still hold.
+#[test]
+fn a_one_sided_record_beyond_its_phase_accuracy_is_refused() {
+    let corner = |name: &str, x: f64, y: f64, rail: &str| {
+        format!(
+            "Link(name: \"{name}\", at: ({x}, {y}), upper: \"plate\", lower: Rail({rail}), stiffness: 1e15, damping: 15.0)"
+        )
+    };
+    let model = write_temp(
+        "stiff-plate.ron",
+        &format!(
+            "Model(name: \"stiff plate\", bodies: [Body(name: \"plate\", dofs: [Bounce, Roll, Pitch], mass: 20.0, \
+             centre_of_mass: (0.02, -0.01, 0.1), inertia: (jx: 0.417, jy: 1.067))], links: [{}, {}, {}, {}])",
+            corner("k1", 0.35, 0.2, "Left"),
+            corner("k2", -0.35, 0.2, "Left"),
+            corner("k3", -0.35, -0.2, "Right"),
+            corner("k4", 0.35, -0.2, "Right"),
+        ),
+    );
+    let scenario = write_temp(
+        "stiff-plate-bump.ron",
+        "Scenario(name: \"bump\", speed: 1.0, start: -0.5, duration: 3.0, step: 0.001, \
+         track: (left: [Wedge(start: 0.0, length: 0.2, height: 0.01)], right: []))",
+    );
+    let (model, scenario) = (model.to_str().expect("utf-8"), scenario.to_str().expect("utf-8"));
+    let one_sided = railmodal(["respond", model, scenario, "--summary"]);
+    assert_eq!(one_sided.status, Some(2), "{}", one_sided.stdout);
+    assert!(one_sided.stderr.contains("is beyond what the closed form keeps"), "{}", one_sided.stderr);
+    assert!(one_sided.stderr.contains("help: evaluate at times up to about"), "{}", one_sided.stderr);
+    let at = railmodal(["respond", model, scenario, "--at", "2.5", "--quiet"]);
+    assert_eq!(at.status, Some(2), "--at 2.5: {}", at.stdout);
+    // Bonded, the plate is classically damped and its phases hold.
+    let linear = railmodal(["respond", model, scenario, "--summary", "--contact", "linear"]);
+    assert_eq!(linear.status, Some(0), "{}", linear.stderr);
+}

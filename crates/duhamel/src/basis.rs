@@ -31,7 +31,10 @@
 use faer::linalg::solvers::{DenseSolveCore, Llt, Solve};
 use faer::{Mat, Side, c64};
 use railmodal_assembly::System;
-use railmodal_modal::{ModalError, Modes, StateEigen, state_eigen, undamped_modes};
+use railmodal_modal::{
+    ModalError, Modes, StateEigen, classical_modal_damping, classical_state_eigen, state_eigen,
+    undamped_modes,
+};
 
 use crate::error::DuhamelError;
 
@@ -132,6 +135,14 @@ pub struct ModalBasis {
     /// undamped route, whose modes are M-orthonormal): the expansion loses
     /// about log₁₀ κ digits.
     pub condition: f64,
+    /// The damping is classical (the undamped shapes diagonalise it): the
+    /// damped route's roots and eigenvectors are each mode's own, in
+    /// closed form (`railmodal_modal::classical_state_eigen`).
+    pub classical: bool,
+    /// The largest distance of a computed root from the repeated root it
+    /// was taken as (0 when none was merged: `railmodal_modal::state_eigen`):
+    /// part of [`ModalBasis::phase_accuracy`].
+    pub merged_spread: f64,
 }
 
 impl ModalBasis {
@@ -141,8 +152,10 @@ impl ModalBasis {
     /// (ε|λ|t). A backward-stable symmetric solver gets ω² to about
     /// n·ε·ω²_max, so ω to n·ε·ω²_max/(2ω) — the soft modes' phases drift
     /// first; a damped basis's λ is known to about κ·m·ε·|λ|_max (its
-    /// eigenvector condition κ, Bauer–Fike). Values over a record stay the
-    /// response's while this is small; it grows linearly with t.
+    /// eigenvector condition κ, Bauer–Fike), and a root merged into a
+    /// repeated one by up to [`ModalBasis::merged_spread`]. Values over a
+    /// record stay the response's while this is small; it grows linearly
+    /// with t.
     pub fn phase_accuracy(&self, t: f64) -> f64 {
         let m = self.eigenvalues.len() as f64;
         let largest = self.eigenvalues.iter().map(|lambda| lambda.norm()).fold(0.0, f64::max);
@@ -155,7 +168,7 @@ impl ModalBasis {
                     BasisKind::Undamped => 0.5 * m * f64::EPSILON * largest * largest / size,
                     BasisKind::Damped => self.condition * m * f64::EPSILON * largest,
                 };
-                (solver + f64::EPSILON * size) * t.abs()
+                (solver + f64::EPSILON * size + self.merged_spread) * t.abs()
             })
             .fold(0.0, f64::max)
     }
@@ -166,7 +179,7 @@ impl ModalBasis {
     /// from.
     pub fn new(system: &System) -> Result<Self, DuhamelError> {
         let modes = undamped_modes(system)?;
-        let rigid = rigid_count(&modes);
+        let rigid = rigid_count(&modes, &system.stiffness);
         if rigid > 0 {
             let largest = modes.omega_squared.iter().fold(0.0f64, |m, &v| m.max(v));
             return Err(DuhamelError::ZeroFrequency {
@@ -194,7 +207,7 @@ impl ModalBasis {
             .mass
             .llt(Side::Lower)
             .map_err(|_| railmodal_modal::ModalError::MassNotPositiveDefinite)?;
-        let rigid = rigid_count(modes);
+        let rigid = rigid_count(modes, &equations.stiffness);
         let parts = Parts::new(equations, modes, rigid, &factor);
         if equations.damped { damped(&parts) } else { Ok(undamped(&parts)) }
     }
@@ -275,12 +288,30 @@ impl ModalBasis {
 }
 
 /// How many of the lowest modes have zero frequency.
-fn rigid_count(modes: &Modes) -> usize {
+fn rigid_count(modes: &Modes, stiffness: &Mat<f64>) -> usize {
     let n = modes.len();
     let largest = modes.omega_squared.iter().fold(0.0f64, |m, &v| m.max(v));
-    // ω² at rounding level of the largest is a zero frequency.
+    // ω² at rounding level of the largest is a zero frequency, unless the
+    // mode's own strain energy says otherwise: φᵀKφ is a sum of terms
+    // K_ij φ_i φ_j, and a free motion's sum cancels to rounding of those
+    // terms, while a soft mode of a graded system (a body on 10³ N/m above
+    // a wheel on a 10¹⁵ N/m contact, ω² = 2.5 under a floor of 11) keeps
+    // its energy whole. Regression: `respond` refused such a model as
+    // having a zero frequency, though `modes` gave ω² = 2.5.
     let floor = railmodal_assembly::eigen_noise_floor(n, largest);
-    modes.omega_squared.iter().filter(|&&value| value <= floor).count()
+    let free = |k: usize| {
+        let (mut energy, mut terms) = (0.0, 0.0);
+        for i in 0..n {
+            for j in 0..n {
+                let term = stiffness[(i, j)] * modes.shapes[(i, k)] * modes.shapes[(j, k)];
+                energy += term;
+                terms += term.abs();
+            }
+        }
+        energy <= railmodal_assembly::eigen_noise_floor(n, terms)
+    };
+    // The modes ascend: the rigid ones are the lowest.
+    (0..n).take_while(|&k| modes.omega_squared[k] <= floor && free(k)).count()
 }
 
 /// What both routes start from: the undamped modes split into rigid and
@@ -376,6 +407,8 @@ impl<'a> Parts<'a> {
             rigid_input_rate: Mat::zeros(0, 0),
             rigid_load: Vec::new(),
             condition,
+            classical: false,
+            merged_spread: 0.0,
         };
         self.fill_rigid(&mut basis);
         basis
@@ -446,37 +479,15 @@ fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
     }
     let omega = &parts.modes.omega[p..];
     let reference = (omega[0] * omega[ne - 1]).sqrt();
-    let state = Mat::from_fn(2 * ne, 2 * ne, |i, j| match (i < ne, j < ne) {
-        (true, true) => 0.0,
-        (true, false) => {
-            if j - ne == i {
-                reference
-            } else {
-                0.0
-            }
-        }
-        (false, true) => {
-            if i - ne == j {
-                -omega[j] * omega[j] / reference
-            } else {
-                0.0
-            }
-        }
-        (false, false) => -modal_damping[(p + i - ne, p + j - ne)],
-    });
-    let StateEigen { kept, columns, kept_columns } = state_eigen(&state).map_err(|error| match error {
-        ModalError::DefectiveEigenvalue { eigenvalue, multiplicity, residual } => DuhamelError::Defective {
-            condition: f64::INFINITY,
-            limit: CONDITION_LIMIT,
-            digits: 16.0,
-            detail: format!(
-                "; λ = {:.6e}{:+.6e}i, {multiplicity} times a root, has fewer independent eigenvectors \
-                 (residual {residual:.1e} of ‖A‖)",
-                eigenvalue.re, eigenvalue.im
-            ),
-        },
-        other => DuhamelError::Modal(other),
-    })?;
+    // Classical damping: the modes stay uncoupled, and each one's roots and
+    // eigenvectors are written out; no eigen solver to cluster close roots
+    // of different modes (B = K crowds every slow root near −1).
+    let classical = classical_modal_damping(modal_damping.submatrix(p, p, ne, ne));
+    let eigen = match &classical {
+        Some(damping) => classical_state_eigen(omega, damping, reference),
+        None => general_state_eigen(omega, &modal_damping, p, reference)?,
+    };
+    let StateEigen { kept, columns, kept_columns, merged_spread } = eigen;
     let full = Mat::from_fn(2 * ne, 2 * ne, |i, j| columns[j][i]);
     let singular = full
         .singular_values()
@@ -519,7 +530,7 @@ fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
             })
         }
     });
-    Ok(parts.basis(
+    let mut basis = parts.basis(
         BasisKind::Damped,
         kept.iter().map(|&(lambda, _)| lambda).collect(),
         kept.iter().map(|&(_, weight)| weight).collect(),
@@ -529,7 +540,53 @@ fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
         (0..m).map(|k| modal_load[(k, 0)]).collect(),
         projection,
         condition,
-    ))
+    );
+    basis.classical = classical.is_some();
+    basis.merged_spread = merged_spread;
+    Ok(basis)
+}
+
+/// The eigen decomposition of the elastic first-order form for damping
+/// that couples the modes: faer's eigenvalues, checked eigenvectors
+/// ([`state_eigen`]).
+fn general_state_eigen(
+    omega: &[f64],
+    modal_damping: &Mat<f64>,
+    p: usize,
+    reference: f64,
+) -> Result<StateEigen, DuhamelError> {
+    let ne = omega.len();
+    let state = Mat::from_fn(2 * ne, 2 * ne, |i, j| match (i < ne, j < ne) {
+        (true, true) => 0.0,
+        (true, false) => {
+            if j - ne == i {
+                reference
+            } else {
+                0.0
+            }
+        }
+        (false, true) => {
+            if i - ne == j {
+                -omega[j] * omega[j] / reference
+            } else {
+                0.0
+            }
+        }
+        (false, false) => -modal_damping[(p + i - ne, p + j - ne)],
+    });
+    state_eigen(&state).map_err(|error| match error {
+        ModalError::DefectiveEigenvalue { eigenvalue, multiplicity, residual } => DuhamelError::Defective {
+            condition: f64::INFINITY,
+            limit: CONDITION_LIMIT,
+            digits: 16.0,
+            detail: format!(
+                "; λ = {:.6e}{:+.6e}i, {multiplicity} times a root, has fewer independent eigenvectors \
+                 (residual {residual:.1e} of ‖A‖)",
+                eigenvalue.re, eigenvalue.im
+            ),
+        },
+        other => DuhamelError::Modal(other),
+    })
 }
 
 /// The two kept eigenvalues closest to each other, for the error message.

@@ -291,6 +291,24 @@ impl<'a> Trajectory<'a> {
         count.saturating_sub(1)
     }
 
+    /// How far, in radians, the record's phases can have drifted from the
+    /// exact response's by `until`: each stretch between anchors at the
+    /// rate of its own regime's basis ([`ModalBasis::phase_accuracy`],
+    /// linear in t), summed, since an error made in one regime is carried
+    /// into the next as part of the state. A linear run's is its basis's
+    /// `phase_accuracy(until)`. The one rule of both contact modes.
+    pub fn phase_accuracy(&self, until: f64) -> f64 {
+        let mut total = 0.0;
+        for (index, anchor) in self.anchors.iter().enumerate() {
+            if anchor.time >= until {
+                break;
+            }
+            let next = self.anchors.get(index + 1).map_or(until, |next| next.time.min(until));
+            total += self.basis_of(anchor).phase_accuracy(next - anchor.time);
+        }
+        total
+    }
+
     /// The basis of an anchor's regime.
     pub(crate) fn basis_of(&self, anchor: &Anchor) -> &ModalBasis {
         &self.regimes[anchor.regime].basis

@@ -6,6 +6,7 @@
 use faer::{Mat, Side, c64};
 use railmodal_assembly::System;
 
+use crate::classical::{classical_modal_damping, modal_roots};
 use crate::error::ModalError;
 
 /// One damped mode: a complex-conjugate pair (reported once, Im λ > 0) or
@@ -31,8 +32,15 @@ pub struct DampedMode {
 /// real. The one rule for `modes` and the closed form.
 pub const REAL_TOLERANCE: f64 = 1e-10;
 
-/// The damped modes, ascending by natural frequency |λ|.
+/// The damped modes, ascending by natural frequency |λ|. Where the damping
+/// is classical (the undamped shapes diagonalise it: proportional or
+/// Rayleigh damping), each mode's roots come in closed form from its ω and
+/// modal damping, with the undamped shape ([`classical_modal_damping`]);
+/// otherwise from the eigenvalues of the first-order form.
 pub fn damped_modes(system: &System) -> Result<Vec<DampedMode>, ModalError> {
+    if let Some(modes) = classical_damped_modes(system)? {
+        return Ok(modes);
+    }
     let n = system.len();
     let factor = system.mass.llt(Side::Lower).map_err(|_| ModalError::MassNotPositiveDefinite)?;
     let solve = |matrix: &Mat<f64>| faer::linalg::solvers::Solve::solve(&factor, matrix);
@@ -73,10 +81,63 @@ pub fn damped_modes(system: &System) -> Result<Vec<DampedMode>, ModalError> {
     Ok(modes)
 }
 
-/// Eigenvalues closer than this fraction of the largest |λ| are one
-/// (repeated) eigenvalue: faer separates an exactly double root by about
-/// 10⁻¹³ relative.
-const CLUSTER: f64 = 1e-8;
+/// [`damped_modes`] of a classically damped system with no zero frequency;
+/// `None` for any other.
+fn classical_damped_modes(system: &System) -> Result<Option<Vec<DampedMode>>, ModalError> {
+    let modes = crate::undamped_modes(system)?;
+    let n = modes.len();
+    let largest = modes.omega_squared.iter().fold(0.0f64, |most, &value| most.max(value));
+    let floor = railmodal_assembly::eigen_noise_floor(n, largest);
+    if modes.omega_squared.iter().any(|&value| value <= floor) {
+        return Ok(None);
+    }
+    let modal_damping = modes.shapes.transpose() * &system.damping * &modes.shapes;
+    let Some(damping) = classical_modal_damping(modal_damping.as_ref()) else { return Ok(None) };
+    let mut damped = Vec::with_capacity(2 * n);
+    for k in 0..n {
+        let mut shape: Vec<c64> = (0..n).map(|i| c64::new(modes.shapes[(i, k)], 0.0)).collect();
+        let peak = shape.iter().fold(0.0f64, |most, z| if z.norm() > most.abs() { z.re } else { most });
+        shape.iter_mut().for_each(|z| *z /= peak);
+        let (first, second, pair) = modal_roots(modes.omega[k], damping[k]);
+        let roots = if pair { vec![first] } else { vec![first, second] };
+        for lambda in roots {
+            let magnitude = lambda.norm();
+            damped.push(DampedMode {
+                eigenvalue: lambda,
+                real: !pair,
+                natural_omega: magnitude,
+                damped_omega: if pair { lambda.im } else { 0.0 },
+                damping_ratio: if magnitude > 0.0 { -lambda.re / magnitude } else { 0.0 },
+                shape: shape.clone(),
+            });
+        }
+    }
+    damped.sort_by(|a, b| {
+        a.natural_omega.total_cmp(&b.natural_omega).then(a.eigenvalue.re.total_cmp(&b.eigenvalue.re))
+    });
+    Ok(Some(damped))
+}
+
+/// Roots closer than this fraction of the largest |λ| are examined
+/// together: they may share an eigenspace (a repeated root, which faer
+/// separates by about 10⁻¹³ relative) or be distinct but close (the slow
+/// roots of an overdamped plate, 10⁻⁷ apart).
+const NEAR: f64 = 1e-6;
+
+/// Close roots this near each other (relative to the largest |λ|) are one
+/// repeated root that the solver's rounding split: faer returns an exact
+/// double root about 10⁻¹³ apart. They are merged first, their eigenspace
+/// taken whole (orthonormal, so the basis stays as well conditioned as
+/// the problem); the spread they are merged across is stated.
+const ROUNDING_SPREAD: f64 = 1e-11;
+
+/// Close roots keep their own eigenvalues and eigenvectors when those
+/// vectors are this well conditioned as a set (κ₂ of the unit columns):
+/// they are then distinct eigenvectors, and merging the roots would put an
+/// error of their spread times t into every phase. Above it the vectors
+/// are not determined one by one (a repeated root's eigenspace), and the
+/// group's eigenspace is taken whole at the mean root.
+const DISTINCT_CONDITION: f64 = 1e4;
 
 /// A computed eigenpair is accepted when `‖A w − λ w‖ ≤ RESIDUAL·‖A‖_F` for
 /// unit w (a backward-stable solve gives about n·ε).
@@ -93,6 +154,10 @@ pub struct StateEigen {
     pub columns: Vec<Vec<c64>>,
     /// Where each kept eigenvalue's column is.
     pub kept_columns: Vec<usize>,
+    /// The largest distance of a computed root from the mean it was merged
+    /// into (0 when no roots were merged): every phase e^{λt} of a merged
+    /// root may be off by this times t.
+    pub merged_spread: f64,
 }
 
 /// The eigenvalues and checked eigenvectors of a real (state) matrix: a pair's
@@ -101,11 +166,18 @@ pub struct StateEigen {
 /// faer's eigenvalues are used, but not its eigenvectors: for a repeated
 /// complex pair (the two identical bogies of a symmetric wagon pitching) its
 /// back-substitution can return a vector that is not an eigenvector at all
-/// (residual 0.3 ‖A‖ on the damped wagon). Instead each cluster of equal
-/// eigenvalues gets the null space of `A − λ I` from an SVD (its p smallest
-/// singular vectors), which is the eigenspace whatever its multiplicity.
-/// Every pair is then checked by its residual, and a cluster whose null
-/// space is too small (a defective eigenvalue) is refused.
+/// (residual 0.3 ‖A‖ on the damped wagon). Instead each eigenvector is the
+/// null vector of `A − λ I` from an SVD (its smallest singular vector).
+/// Roots within [`NEAR`] of each other are examined as a group. Copies of
+/// one repeated root, split by rounding ([`ROUNDING_SPREAD`]), are merged:
+/// one root, the mean, whose eigenspace is the p smallest singular vectors
+/// of `A − λ̄ I`. Any other group keeps each root with its own null vector
+/// when those are well conditioned as a set ([`DISTINCT_CONDITION`]):
+/// close but distinct roots stay distinct, exactly. A group whose own
+/// vectors are not determined is merged after all. The spread of every
+/// merged group is reported ([`StateEigen::merged_spread`]). Every pair is
+/// checked by its residual; a group whose eigenspace is too small (a
+/// defective eigenvalue) is refused.
 pub fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
     let size = state.nrows();
     let eigen = state.eigen().map_err(|_| ModalError::NoConvergence { what: "state matrix" })?;
@@ -124,30 +196,107 @@ pub fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
         })
         .collect();
     let mut assigned = vec![false; upper.len()];
-    let mut kept: Vec<(c64, f64)> = Vec::new();
-    let mut columns: Vec<Vec<c64>> = Vec::new();
-    let mut kept_columns: Vec<usize> = Vec::new();
+    let mut decomposition =
+        StateEigen { kept: Vec::new(), columns: Vec::new(), kept_columns: Vec::new(), merged_spread: 0.0 };
     for first in 0..upper.len() {
         if assigned[first] {
             continue;
         }
-        let (lambda, real) = upper[first];
-        let members: Vec<usize> = (first..upper.len())
-            .filter(|&other| {
-                !assigned[other]
+        let real = upper[first].1;
+        // The group: every unassigned root of the same kind within NEAR of
+        // one already in it.
+        let mut members = vec![first];
+        assigned[first] = true;
+        let mut grown = true;
+        while grown {
+            grown = false;
+            for other in first + 1..upper.len() {
+                if !assigned[other]
                     && upper[other].1 == real
-                    && (upper[other].0 - lambda).norm() <= CLUSTER * scale
-            })
-            .collect();
-        members.iter().for_each(|&member| assigned[member] = true);
+                    && members.iter().any(|&m| (upper[other].0 - upper[m].0).norm() <= NEAR * scale)
+                {
+                    members.push(other);
+                    assigned[other] = true;
+                    grown = true;
+                }
+            }
+        }
         let mean = members.iter().fold(c64::new(0.0, 0.0), |sum, &m| sum + upper[m].0) / members.len() as f64;
-        let shifted = Mat::from_fn(size, size, |i, j| {
-            c64::new(state[(i, j)], 0.0) - if i == j { mean } else { c64::new(0.0, 0.0) }
-        });
-        let svd = shifted.svd().map_err(|_| ModalError::NoConvergence { what: "null space of A − λI" })?;
-        let right = svd.V();
-        for slot in 0..members.len() {
-            // Singular values come in nonincreasing order: the null space is last.
+        let spread = members.iter().map(|&m| (upper[m].0 - mean).norm()).fold(0.0, f64::max);
+        let accepted = |pairs: &[(c64, Vec<c64>)]| {
+            pairs.iter().all(|(lambda, column)| residual(state, column, *lambda) <= RESIDUAL * norm)
+        };
+        let merged = || -> Result<Vec<(c64, Vec<c64>)>, ModalError> {
+            Ok(null_space(state, mean, members.len(), real)?
+                .into_iter()
+                .map(|column| (mean, column))
+                .collect())
+        };
+        // A repeated root as faer returns it (its copies a rounding apart):
+        // one root, its eigenspace orthonormal.
+        let rounding_apart = members.len() > 1 && spread <= ROUNDING_SPREAD * scale;
+        let mut pairs = if rounding_apart { merged()? } else { Vec::new() };
+        let mut merging = rounding_apart && accepted(&pairs);
+        if !merging {
+            // Otherwise each root with its own vector, where those are
+            // determined: close but distinct roots stay distinct, exactly.
+            pairs = members
+                .iter()
+                .map(|&m| Ok((upper[m].0, null_space(state, upper[m].0, 1, real)?.remove(0))))
+                .collect::<Result<_, ModalError>>()?;
+            let distinct = members.len() == 1
+                || (accepted(&pairs)
+                    && set_condition(pairs.iter().map(|(_, column)| column))? <= DISTINCT_CONDITION);
+            if !distinct {
+                // A repeated root whose copies came out further apart: one
+                // root at the mean (checked below like any other).
+                pairs = merged()?;
+                merging = true;
+            }
+        }
+        if merging {
+            decomposition.merged_spread = decomposition.merged_spread.max(spread);
+        }
+        for (lambda, column) in pairs {
+            let residual = residual(state, &column, lambda);
+            if residual > RESIDUAL * norm {
+                return Err(ModalError::DefectiveEigenvalue {
+                    eigenvalue: lambda,
+                    multiplicity: members.len(),
+                    residual: residual / norm,
+                });
+            }
+            decomposition.kept_columns.push(decomposition.columns.len());
+            if real {
+                decomposition.kept.push((lambda, 1.0));
+                decomposition.columns.push(column);
+            } else {
+                decomposition.kept.push((lambda, 2.0));
+                let conjugate = column.iter().map(|z| z.conj()).collect();
+                decomposition.columns.push(column);
+                decomposition.columns.push(conjugate);
+            }
+        }
+    }
+    if decomposition.columns.len() != size {
+        return Err(ModalError::NoConvergence { what: "state matrix (unpaired roots)" });
+    }
+    Ok(decomposition)
+}
+
+/// The `count` smallest right singular vectors of `A − λ I`, unit length;
+/// for a real root, made real (the phase of each vector's largest entry
+/// removed).
+fn null_space(state: &Mat<f64>, lambda: c64, count: usize, real: bool) -> Result<Vec<Vec<c64>>, ModalError> {
+    let size = state.nrows();
+    let shifted = Mat::from_fn(size, size, |i, j| {
+        c64::new(state[(i, j)], 0.0) - if i == j { lambda } else { c64::new(0.0, 0.0) }
+    });
+    let svd = shifted.svd().map_err(|_| ModalError::NoConvergence { what: "null space of A − λI" })?;
+    let right = svd.V();
+    // Singular values come in nonincreasing order: the null space is last.
+    Ok((0..count)
+        .map(|slot| {
             let index = size - 1 - slot;
             let mut column: Vec<c64> = (0..size).map(|i| right[(i, index)]).collect();
             if real {
@@ -160,34 +309,30 @@ pub fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
             }
             let length = column.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
             column.iter_mut().for_each(|z| *z /= length);
-            let residual = (0..size)
-                .map(|i| {
-                    let image = (0..size).fold(c64::new(0.0, 0.0), |sum, j| sum + column[j] * state[(i, j)]);
-                    (image - column[i] * mean).norm_sqr()
-                })
-                .sum::<f64>()
-                .sqrt();
-            if residual > RESIDUAL * norm {
-                return Err(ModalError::DefectiveEigenvalue {
-                    eigenvalue: mean,
-                    multiplicity: members.len(),
-                    residual: residual / norm,
-                });
-            }
-            kept_columns.push(columns.len());
-            if real {
-                kept.push((mean, 1.0));
-                columns.push(column);
-            } else {
-                kept.push((mean, 2.0));
-                let conjugate = column.iter().map(|z| z.conj()).collect();
-                columns.push(column);
-                columns.push(conjugate);
-            }
-        }
-    }
-    if columns.len() != size {
-        return Err(ModalError::NoConvergence { what: "state matrix (unpaired roots)" });
-    }
-    Ok(StateEigen { kept, columns, kept_columns })
+            column
+        })
+        .collect())
+}
+
+/// ‖A w − λ w‖.
+fn residual(state: &Mat<f64>, column: &[c64], lambda: c64) -> f64 {
+    let size = state.nrows();
+    (0..size)
+        .map(|i| {
+            let image = (0..size).fold(c64::new(0.0, 0.0), |sum, j| sum + column[j] * state[(i, j)]);
+            (image - column[i] * lambda).norm_sqr()
+        })
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// κ₂ of unit columns taken together (∞ where they are dependent).
+fn set_condition<'a>(columns: impl Iterator<Item = &'a Vec<c64>>) -> Result<f64, ModalError> {
+    let columns: Vec<&Vec<c64>> = columns.collect();
+    let matrix = Mat::from_fn(columns[0].len(), columns.len(), |i, j| columns[j][i]);
+    let singular = matrix
+        .singular_values()
+        .map_err(|_| ModalError::NoConvergence { what: "singular values of close eigenvectors" })?;
+    let smallest = singular[columns.len() - 1];
+    Ok(if smallest > 0.0 { singular[0] / smallest } else { f64::INFINITY })
 }

@@ -7,7 +7,8 @@
 //!   [`summarise`] says what each mode does (energy shares per DOF and body,
 //!   modal masses, nodal lines, a description);
 //! - [`damped_modes`]: the complex modes of `M λ² + B λ + K` for any
-//!   damping;
+//!   damping, in closed form per mode where the damping is classical
+//!   ([`classical_modal_damping`]: the undamped shapes diagonalise it);
 //! - [`frequency_polynomial`]: the source's frequency polynomial by two
 //!   independent routes (a tridiagonal recurrence on the matrices; Vieta on the
 //!   eigenvalues), and its roots by Aberth–Ehrlich against the eigenvalues;
@@ -25,6 +26,7 @@
 #![deny(missing_docs)]
 
 mod analysis;
+mod classical;
 mod damped;
 mod error;
 mod frf;
@@ -36,6 +38,7 @@ mod sweep;
 mod undamped;
 
 pub use analysis::{ModeSummary, NodalLine, summarise};
+pub use classical::{classical_modal_damping, classical_state_eigen, modal_roots};
 pub use damped::{DampedMode, REAL_TOLERANCE, StateEigen, damped_modes, state_eigen};
 pub use error::ModalError;
 pub use frf::{

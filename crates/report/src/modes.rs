@@ -19,6 +19,12 @@ use crate::ReportError;
 /// order they always had.
 #[derive(Clone, Debug, Serialize)]
 pub struct ModesReport {
+    /// Whether the damping is classical (the undamped shapes diagonalise
+    /// it: proportional or Rayleigh damping), so that every damped mode is
+    /// an undamped shape with its own roots, in closed form; absent for an
+    /// undamped model.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub classically_damped: Option<bool>,
     /// κ₂ of the damped modes' eigenvector matrix as the closed form uses
     /// it (the response loses about log₁₀ κ digits); absent for an undamped
     /// model, or when the closed form refuses the damped modes
@@ -186,15 +192,16 @@ impl ModesReport {
                 }
             })
             .collect();
-        let (condition, refusal) = match &damped {
-            None => (None, None),
+        let (condition, classical, refusal) = match &damped {
+            None => (None, None, None),
             Some(_) => match railmodal_duhamel::ModalBasis::new(&system) {
-                Ok(basis) => (Some(basis.condition), None),
-                Err(error) => (None, Some(error.to_string())),
+                Ok(basis) => (Some(basis.condition), Some(basis.classical), None),
+                Err(error) => (None, None, Some(error.to_string())),
             },
         };
         Ok(ModesReport {
             damped_eigenvector_condition: condition,
+            classically_damped: classical,
             damped_modes: damped.map(|damped| damped.iter().enumerate().map(damped_entry).collect()),
             dofs: model.dof_names(),
             model: model.name.clone(),

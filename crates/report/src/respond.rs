@@ -440,24 +440,13 @@ fn prepare<R>(
     let grid = Grid { step: scenario.step, count: scenario.sample_count() };
     let basis = ModalBasis::new(&system)?;
     let end = request.at.iter().flatten().map(|instant| instant.time).fold(grid.end(), f64::max);
-    // The closed form evaluates e^{λt}: its phase |λ|·t is known to
-    // about ε·|λ|·t radians. Past 10⁻⁶ rad the values are no longer
-    // the response's, so say so rather than print them.
-    let fastest = basis.eigenvalues.iter().map(|lambda| lambda.norm()).fold(0.0, f64::max);
-    let phase_error = fastest * end * f64::EPSILON;
-    // NaN (an infinite time) fails too.
-    if phase_error.is_nan() || phase_error > 1e-6 {
-        return Err(ReportError::request(
-            format!(
-                "t = {end:e} s is beyond what the closed form keeps: its fastest mode's phase |λ|·t is known to \
-                 only about {phase_error:.1e} rad there"
-            ),
-            Some(format!(
-                "evaluate at times up to about {:.3e} s (1e-6 rad of phase)",
-                1e-6 / (fastest * f64::EPSILON)
-            )),
-        ));
-    }
+    // The closed form evaluates e^{λt}: its phase is known to the
+    // basis's phase accuracy (the solver's error in λ and the rounding of
+    // λ·t, times t). Past 10⁻⁶ rad the values are no longer the
+    // response's, so say so rather than print them: first for the basis
+    // with every wheel on its rail, before any work, then, for a one-sided
+    // run, over the regimes it met, each over its own spans.
+    phase_within_reach(basis.phase_accuracy(end), end)?;
     let signals = scenario.signals(model);
     let trajectory = match request.contact {
         ContactMode::Linear => Trajectory::new(&basis, &signals, end),
@@ -465,6 +454,7 @@ fn prepare<R>(
             Trajectory::one_sided(&basis, &system, &wheels(model, &statics), &signals, end)?
         }
     };
+    phase_within_reach(trajectory.phase_accuracy(end), end)?;
     body(Run {
         model,
         scenario,
@@ -541,15 +531,33 @@ impl Run<'_> {
             basis: self.basis,
             events: trajectory.events().iter().filter(|event| event.time <= end).count(),
             breakpoints: trajectory.breakpoints().filter(|&t| t <= end).count(),
-            phase_accuracy: trajectory
-                .regimes()
-                .iter()
-                .map(|regime| regime.basis.phase_accuracy(end))
-                .fold(self.basis.phase_accuracy(end), f64::max),
+            phase_accuracy: trajectory.phase_accuracy(end),
             contact: &contact,
             peaks: peaks.map(|peaks| (self.chosen.as_slice(), peaks)),
         })
     }
+}
+
+/// The most a record's phases may drift, rad: beyond it the closed form's
+/// values are no longer the response's, and a record is refused.
+const PHASE_LIMIT: f64 = 1e-6;
+
+/// Refuses a record whose phases can drift by more than [`PHASE_LIMIT`]
+/// by `end` (NaN, from an infinite time, too), saying up to when they hold.
+fn phase_within_reach(phase: f64, end: f64) -> Result<(), ReportError> {
+    if phase <= PHASE_LIMIT {
+        return Ok(());
+    }
+    Err(ReportError::request(
+        format!(
+            "t = {end:e} s is beyond what the closed form keeps: its phases are known to only about \
+             {phase:.1e} rad there"
+        ),
+        Some(format!(
+            "evaluate at times up to about {:.3e} s ({PHASE_LIMIT:e} rad of phase)",
+            end * PHASE_LIMIT / phase
+        )),
+    ))
 }
 
 /// What a summary is made from.

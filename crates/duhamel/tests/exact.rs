@@ -1,0 +1,151 @@
+//! The closed form against an independent augmented-matrix exponential
+//! (`reference`), on the damped models where an eigenvector route is
+//! hardest: heavily overdamped plates whose slow roots crowd together,
+//! proportional damping whose slow roots all sit near −1, and the light
+//! damping of the fixtures. Every displacement agrees to 10⁻⁹ of the
+//! motion's peak (issue 25's goal); the reference itself is good to about
+//! 10⁻¹³ (see its module), so a failure is railmodal's.
+
+mod reference;
+
+use railmodal_assembly::{System, static_equilibrium};
+use railmodal_catalogue as catalogue;
+use railmodal_duhamel::{Instant, ModalBasis, Trajectory};
+use railmodal_model::{Model, Scenario};
+use railmodal_response::{Channel, Measure, Subject, channels};
+
+/// The plate of the source's quarter model with bounce, roll and pitch on
+/// four corner links: stiffness and damping per corner.
+fn plate(corners: [(f64, f64); 4]) -> Model {
+    let at = [(0.35, 0.2, "Left"), (-0.35, 0.2, "Left"), (-0.35, -0.2, "Right"), (0.35, -0.2, "Right")];
+    let links: Vec<String> = at
+        .iter()
+        .zip(corners)
+        .enumerate()
+        .map(|(index, (&(x, y, rail), (k, b)))| {
+            format!(
+                "Link(name: \"k{}\", at: ({x}, {y}), upper: \"plate\", lower: Rail({rail}), stiffness: {k:e}, damping: {b:e})",
+                index + 1
+            )
+        })
+        .collect();
+    let text = format!(
+        "Model(name: \"plate\", bodies: [Body(name: \"plate\", dofs: [Bounce, Roll, Pitch], mass: 20.0, \
+         centre_of_mass: (0.02, -0.01, 0.1), inertia: (jx: 0.417, jy: 1.067))], links: [{}])",
+        links.join(", ")
+    );
+    Model::from_ron("plate.ron", &text).expect("a valid plate").0
+}
+
+/// A drop of both diagonals: the front-left and rear-right corners meet a
+/// 10 mm step down at different instants, then a ramp back up.
+fn diagonals(model: &Model) -> Scenario {
+    let text = "Scenario(name: \"diagonals\", speed: 1.0, start: -0.5, duration: 3.0, step: 0.001, track: (\
+                left: [Step(at: 0.0, height: -0.01), Ramp(start: 1.2, length: 0.3, height: 0.01)], \
+                right: [Step(at: 0.4, height: -0.01), Ramp(start: 1.9, length: 0.3, height: 0.01)]))";
+    Scenario::from_ron("diagonals.ron", text, model).expect("a valid scenario").0
+}
+
+fn displacement_channels(model: &Model, system: &System) -> Vec<Channel> {
+    let all = channels(model, &static_equilibrium(model, system).expect("statics"));
+    (0..system.len())
+        .map(|dof| {
+            all.iter()
+                .find(|channel| {
+                    channel.subject == Subject::Dof(dof) && channel.measure == Measure::Displacement
+                })
+                .expect("a displacement channel per DOF")
+                .clone()
+        })
+        .collect()
+}
+
+/// The largest difference between the closed form and the reference over
+/// `samples` instants, relative to the motion's peak (the largest |q|
+/// over every DOF of one kind: translations and rotations apart).
+fn worst_difference(model: &Model, scenario: &Scenario, samples: usize) -> (f64, ModalBasis) {
+    let system = System::new(model);
+    let basis = ModalBasis::new(&system).expect("a basis");
+    let signals = scenario.signals(model);
+    let end = scenario.duration;
+    let times: Vec<f64> = (0..samples).map(|s| end * s as f64 / (samples - 1) as f64).collect();
+    let chosen = displacement_channels(model, &system);
+    let trajectory = Trajectory::new(&basis, &signals, end);
+    let instants: Vec<Instant> = times.iter().map(|&t| Instant::at(t)).collect();
+    let closed = trajectory.evaluate(&instants, &chosen);
+    let exact = reference::displacements(&system, &signals, &times);
+    let mut worst: f64 = 0.0;
+    for (dof, channel) in chosen.iter().enumerate() {
+        let same_kind: Vec<usize> = (0..chosen.len()).filter(|&d| chosen[d].unit == channel.unit).collect();
+        let peak = exact.iter().flat_map(|row| same_kind.iter().map(|&d| row[d].abs())).fold(0.0, f64::max);
+        for (row, values) in exact.iter().enumerate() {
+            let difference = (closed.values[(row, dof)] - values[dof]).abs() / peak;
+            assert!(difference.is_finite(), "{} at t = {}", channel.name, times[row]);
+            worst = worst.max(difference);
+        }
+    }
+    (worst, basis)
+}
+
+/// Issue 25: a heavily overdamped plate (b = 3·10⁴ N·s/m on k = 2000 N/m)
+/// has three slow real roots within 4·10⁻⁷ of each other; the closed form
+/// merged them into one triple root and was off by 3.6·10⁻⁷ of the peak.
+/// Equal corners make the damping proportional (B = 15 K): classical.
+#[test]
+fn a_heavily_overdamped_plate_is_exact() {
+    for damping in [3e4, 1e4] {
+        let model = plate([(2000.0, damping); 4]);
+        let (worst, basis) = worst_difference(&model, &diagonals(&model), 301);
+        assert!(basis.classical, "b = {damping}: proportional damping is classical");
+        assert!(worst <= 1e-9, "b = {damping}: {worst:e} of the peak");
+    }
+}
+
+/// The same plate with unequal corners: non-proportional, still heavily
+/// overdamped. With corners that differ by 10⁻⁴ the three slow roots lie
+/// within 10⁻⁵ of each other (of 10⁻⁸ of the fast roots' size), which the
+/// general route merged into one triple root (3·10⁻⁷ of the peak off);
+/// their eigenvectors are well conditioned, so they must stay apart.
+#[test]
+fn an_overdamped_plate_with_unequal_corners_is_exact() {
+    for corners in [
+        [(2000.0, 3e4), (2100.0, 2.9e4), (1900.0, 3.1e4), (2050.0, 3.05e4)],
+        [(2000.0, 3e4), (2000.0, 3.0003e4), (2000.0, 2.9997e4), (2000.0, 3.00015e4)],
+    ] {
+        let model = plate(corners);
+        let (worst, basis) = worst_difference(&model, &diagonals(&model), 301);
+        assert!(!basis.classical, "unequal corners couple the modes");
+        assert_eq!(basis.merged_spread, 0.0, "distinct roots stay distinct");
+        assert!(worst <= 1e-9, "{corners:?}: {worst:e} of the peak");
+    }
+}
+
+/// The wagon with B = 1.0·K (every link's damping equal to its stiffness):
+/// proportional damping, refused before as "defective, condition number
+/// inf"; now classical and exact.
+#[test]
+fn the_wagon_with_proportional_damping_is_exact() {
+    let text = catalogue::model_text("wagon");
+    let text = text
+        .replace("stiffness: \"k_s\"", "stiffness: \"k_s\", damping: \"k_s\"")
+        .replace("stiffness: \"k_p\"", "stiffness: \"k_p\", damping: \"k_p\"");
+    let model = Model::from_ron("proportional.ron", &text).expect("valid").0;
+    assert!(System::new(&model).is_damped());
+    let scenario = catalogue::scenario("wedges-III", &model);
+    let shortened = Scenario { duration: 3.0, ..scenario };
+    let (worst, basis) = worst_difference(&model, &shortened, 601);
+    assert!(basis.classical);
+    assert!(worst <= 1e-9, "{worst:e} of the peak");
+}
+
+/// The light damping of the fixtures, on the general route.
+#[test]
+fn the_damped_fixtures_are_exact() {
+    for (stem, scenario) in [("spatial", "plate-wedge"), ("wagon-D-damped", "wedges-I")] {
+        let model = catalogue::model(stem);
+        let scenario = catalogue::scenario(scenario, &model);
+        let shortened = Scenario { duration: scenario.duration.min(4.0), ..scenario };
+        let (worst, _) = worst_difference(&model, &shortened, 801);
+        assert!(worst <= 1e-9, "{stem}: {worst:e} of the peak");
+    }
+}
