@@ -446,14 +446,14 @@ pub(crate) struct MatricesArgs {
     pub(crate) format: MatrixFormat,
 }
 
-/// Output formats of `static`, `verify` and `converge`.
+/// Output formats of `static`, `verify`, `converge`, `compare` and `fit`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub(crate) enum Format {
     /// Aligned, readable tables with units.
     Text,
     /// JSON on standard output, SI units.
     Json,
-    /// CSV with a header row, SI units (`static`: one value per row).
+    /// CSV with a header row, SI units, one row per item the table lists.
     Csv,
 }
 

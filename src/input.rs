@@ -154,7 +154,18 @@ pub(crate) fn measured(
     })?;
     let known = railmodal_report::run_channels(&loaded.model, contact)
         .map_err(|error| loaded.report_failure(error))?;
-    record.check_channels(&text, &known).map_err(|errors| Failure::Invalid { text, errors })?;
+    record.check_channels(&text, &known).map_err(|mut errors| {
+        // The library's help knows no flags; the way to read a column named
+        // otherwise is this command's.
+        for error in &mut errors.0 {
+            if let railmodal_model::Problem::Measured { message, help } = &mut error.problem
+                && message.ends_with("is not a channel of the model")
+            {
+                help.push_str("; or read the column as a channel with --map COLUMN=CHANNEL");
+            }
+        }
+        Failure::Invalid { text, errors }
+    })?;
     Ok(record)
 }
 

@@ -106,7 +106,9 @@ fn comparison_plot(report: &CompareReport) -> Result<String, Failure> {
                 x: plot::Axis::linear("time t (as recorded)", "s"),
                 y: plot::Axis::linear(&channel.name, channel.unit),
                 series: vec![
-                    plot::Series::markers("measured", points(&channel.measured)),
+                    // A line: thousands of measured points as markers were
+                    // a pale blob.
+                    plot::Series::line("measured", points(&channel.measured)),
                     plot::Series::line("model", points(&channel.modelled)),
                 ],
             }
@@ -140,15 +142,16 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
     let mut outcome = Outcome::from(match args.format {
         Format::Json => json_text(&report),
         Format::Csv => {
-            let mut out = String::from("parameter,initial,value,standard_error\n");
+            let mut out = String::from("parameter,initial,value,standard_error,at_bound\n");
             for p in &report.parameters {
                 let _ = writeln!(
                     out,
-                    "{},{},{},{}",
+                    "{},{},{},{},{}",
                     csv_field(&p.name),
                     exact(p.initial),
                     exact(p.value),
-                    p.standard_error.map_or(String::new(), exact)
+                    p.standard_error.map_or(String::new(), exact),
+                    p.at_bound.unwrap_or("")
                 );
             }
             out
@@ -166,7 +169,10 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
                 table.row(vec![
                     p.name.clone(),
                     significant(p.initial, 6),
-                    significant(p.value, 8),
+                    match p.at_bound {
+                        Some(side) => format!("{} (at its {side} bound)", significant(p.value, 8)),
+                        None => significant(p.value, 8),
+                    },
                     maybe(p.standard_error, 3),
                 ]);
             }
@@ -189,6 +195,16 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
                     "\nNot identifiable from this record (the residual is flat along a combination of them; \
                      their values are not estimates): {}",
                     report.non_identifiable.join(", ")
+                );
+            }
+            let pinned: Vec<&str> =
+                report.parameters.iter().filter(|p| p.at_bound.is_some()).map(|p| p.name.as_str()).collect();
+            if !pinned.is_empty() {
+                let _ = writeln!(
+                    out,
+                    "\nAt a bound (active: the residual falls further beyond it; the value is the bound's, \
+                     not an estimate, and has no standard error): {}",
+                    pinned.join(", ")
                 );
             }
             let _ = writeln!(

@@ -59,8 +59,9 @@ fn shape_plot(report: &ModesReport) -> Result<String, String> {
             }
         })
         .collect();
-    let title = format!("{}: undamped mode shapes, (M^½ φ)ᵢ scaled to the largest = 1", report.model);
-    plot::bar_panels(&title, "(M^½ φ)ᵢ / largest", &panels, 3)
+    // √M, not `M^½`: the figure has no markup for a superscript.
+    let title = format!("{}: undamped mode shapes, (√M φ)ᵢ scaled to the largest = 1", report.model);
+    plot::bar_panels(&title, "(√M φ)ᵢ / largest", &panels, 3)
 }
 
 /// The accuracy estimate as the text under the tables.

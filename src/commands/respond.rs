@@ -665,6 +665,18 @@ fn losses_text(wheel: &WheelSummary) -> String {
     if more > 0 { format!("{} (+{more} more)", intervals.join(", ")) } else { intervals.join(", ") }
 }
 
+/// What a panel of `measure` in `unit` shows: a rotation is not a
+/// displacement. Regression: roll and pitch panels were labelled
+/// "displacement [10⁻³ rad]".
+fn quantity(measure: Measure, unit: &str) -> &'static str {
+    match (measure, unit) {
+        (Measure::Displacement, "rad") => "rotation",
+        (Measure::Velocity, "rad/s") => "angular velocity",
+        (Measure::Acceleration, "rad/s²") => "angular acceleration",
+        (measure, _) => measure.as_str(),
+    }
+}
+
 /// One panel per measure and unit, channels against time.
 fn plot_response(response: &Response, model: &str, scenario: &str) -> Result<String, String> {
     let mut keys: Vec<(Measure, &str)> = Vec::new();
@@ -678,12 +690,12 @@ fn plot_response(response: &Response, model: &str, scenario: &str) -> Result<Str
         .enumerate()
         .map(|(index, &(measure, unit))| plot::LinePanel {
             title: if index == 0 {
-                format!("{model} over {scenario}: {}", measure.as_str())
+                format!("{model} over {scenario}: {}", quantity(measure, unit))
             } else {
-                measure.as_str().to_owned()
+                quantity(measure, unit).to_owned()
             },
             x: plot::Axis::linear("time t", "s"),
-            y: plot::Axis::linear(measure.as_str(), unit),
+            y: plot::Axis::linear(quantity(measure, unit), unit),
             series: (0..response.channels.len())
                 .filter(|&c| response.channels[c].measure == measure && response.channels[c].unit == unit)
                 .map(|c| {

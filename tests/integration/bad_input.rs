@@ -836,3 +836,29 @@ fn errors_found_after_validation_are_located_at_the_parameter() {
         assert!(run.stderr.contains("= help: rename the parameter"), "{}", run.stderr);
     }
 }
+
+/// What a new user tripped on (issue 26, item 20), each with the command
+/// that showed it: the model and scenario given the other way round got a
+/// bare "Expected struct `Model` but found `Scenario`"; `--outputs rise`
+/// with linear contact said the model had no links of that kind; the
+/// unknown-column error did not mention `--map`.
+#[test]
+fn a_new_users_slips_get_messages_that_say_what_to_do() {
+    let model = crate::support::model_fixture("quarter");
+    let scenario = crate::support::scenario_fixture("plate-wedge");
+    let swapped = railmodal(["respond", &scenario, &model]);
+    assert_eq!(swapped.status, Some(2), "{}", swapped.stderr);
+    assert!(
+        swapped.stderr.contains("this is a scenario file (`Scenario(…)`), where a model file is expected"),
+        "{}",
+        swapped.stderr
+    );
+    assert!(swapped.stderr.contains("the model file comes first"), "{}", swapped.stderr);
+    let rise = railmodal(["respond", &model, &scenario, "--outputs", "rise", "--contact", "linear"]);
+    assert_eq!(rise.status, Some(2), "{}", rise.stderr);
+    assert!(rise.stderr.contains("exists only with one-sided contact"), "{}", rise.stderr);
+    let measured = write_temp("unknown-column", "t,LVDT-1\n0.0,0.0\n0.1,0.001\n");
+    let compare = railmodal(["compare", &model, &scenario, measured.to_str().expect("utf-8")]);
+    assert_eq!(compare.status, Some(2), "{}", compare.stderr);
+    assert!(compare.stderr.contains("--map COLUMN=CHANNEL"), "{}", compare.stderr);
+}

@@ -642,3 +642,23 @@ fn converge_refuses_work_beyond_its_budget_before_starting() {
     assert!(run.stderr.contains("help: give fewer --levels or a larger --start step"), "{}", run.stderr);
     assert!(run.stdout.is_empty());
 }
+
+/// Regression (issue 26, item 8): `verify` of a vehicle at rest on a
+/// constant cant reported a relative difference of 7024 and exit 1: its
+/// velocities and accelerations are rounding on both routes, and one was
+/// divided by the other. They are judged at the motion's own scale too (the
+/// largest displacement times the fastest |λ|, or its square).
+#[test]
+fn verify_of_a_vehicle_at_rest_on_a_cant_agrees() {
+    let scenario = crate::support::write_temp(
+        "cant",
+        "Scenario(name: \"cant\", speed: 10.0, start: 0.0, duration: 2.0, step: 0.01, \
+         track: (left: [Step(at: -1000.0, height: 0.05)], right: []))",
+    );
+    let run = crate::support::railmodal([
+        "verify",
+        &crate::support::model_fixture("wagon-B-damped"),
+        scenario.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(run.status, Some(0), "{}{}", run.stdout, run.stderr);
+}

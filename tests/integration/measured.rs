@@ -345,6 +345,62 @@ fn compare_aligns_a_late_clock_and_maps_column_names() {
     }
 }
 
+/// Regression: a parameter the fit pins at its bound (the record's truth
+/// beyond it) was reported "converged" with a standard error as if it
+/// were free. Now it is `at_bound` (JSON, CSV and text say which bound),
+/// without a standard error; the free parameter keeps its own.
+#[test]
+fn a_parameter_pinned_at_its_bound_says_so_and_has_no_standard_error() {
+    let measured = record(&with_values("1.5e6", "1.1e4"), "fit-bound");
+    let arguments = ["--parameter", "k_s=1.0e6..1.3e6", "--parameter", "b_s"];
+    let report = json(&run("fit", &measured, &arguments));
+    let parameters = report["parameters"].as_array().expect("parameters");
+    let value = |name: &str| parameters.iter().find(|p| p["name"] == name).expect("fitted parameter").clone();
+    let (k_s, b_s) = (value("k_s"), value("b_s"));
+    assert_eq!(k_s["at_bound"], "upper", "{k_s}");
+    assert_eq!(k_s["value"].as_f64(), Some(1.3e6), "{k_s}");
+    assert!(k_s["standard_error"].is_null(), "{k_s}");
+    assert!(b_s["at_bound"].is_null() && b_s["standard_error"].as_f64().is_some(), "{b_s}");
+    let mut text_arguments = vec![
+        "fit".to_owned(),
+        model_fixture("wagon-damped"),
+        scenario_fixture("wedges-III"),
+        measured.clone(),
+        "--contact".to_owned(),
+        "linear".to_owned(),
+    ];
+    text_arguments.extend(arguments.iter().map(|a| (*a).to_owned()));
+    let text = railmodal(text_arguments);
+    assert!(text.stdout.contains("(at its upper bound)"), "{}", text.stdout);
+    assert!(text.stdout.contains("At a bound (active"), "{}", text.stdout);
+}
+
+/// Regression: a record of large finite values (±1e308) gave `inf` and
+/// `NaN` statistics (JSON `null`) with status 0: the squares overflowed.
+/// The statistics are computed on scaled values and stay finite.
+#[test]
+fn statistics_of_huge_finite_data_stay_finite() {
+    let own = std::fs::read_to_string(record(&wagon_text(), "huge-own")).expect("record");
+    let mut lines = own.lines();
+    let header = lines.next().expect("header").to_owned();
+    let rows: Vec<String> = lines
+        .enumerate()
+        .map(|(index, line)| {
+            let mut cells: Vec<&str> = line.split(',').collect();
+            cells[1] = if index % 2 == 0 { "1e308" } else { "-1e308" };
+            cells.join(",")
+        })
+        .collect();
+    let path = write_temp("huge.csv", &format!("{header}\n{}\n", rows.join("\n"))).display().to_string();
+    let run = run("compare", &path, &[]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let channel = &json(&run)["channels"][0];
+    let rms = channel["rms_error"].as_f64().expect("a finite rms error");
+    assert!((rms / 1e308 - 1.0).abs() < 1e-6, "{channel}");
+    assert!((channel["normalised_rms_error"].as_f64().expect("finite") - 1.0).abs() < 1e-6, "{channel}");
+    assert!(channel["correlation"].as_f64().is_some_and(f64::is_finite), "{channel}");
+}
+
 /// Regression: `--map` clashes panicked (status 101) and maps were applied
 /// one after another, so `--map body.bounce=body.roll --map
 /// body.roll=body.bounce` undid the swap and reported a perfect fit. Maps

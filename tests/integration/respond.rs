@@ -1315,8 +1315,10 @@ fn an_output_onto_an_input_is_refused_and_the_input_kept() {
 }
 
 /// The summary states how far the record's phases can have drifted by its
-/// end: for one undamped oscillator of ω = 100 rad/s, the solver's ω error
-/// n·ε·ω²/(2ω) plus the rounding of ω·t, (1/2 + 1)·ε·ω·t, linear in t.
+/// end: for one undamped oscillator of ω = 100 rad/s, the a posteriori
+/// bound on ω² is the rounding of its Rayleigh quotient, (n + 2)·ε·ω² (the
+/// residual is exactly zero, and no other mode is near), so ω's is
+/// 3·ε·ω/2; with the rounding of ω·t, (3/2 + 1)·ε·ω·t, linear in t.
 #[test]
 fn the_summary_states_the_phase_accuracy_of_the_record() {
     let model = write_temp(
@@ -1337,7 +1339,7 @@ fn the_summary_states_the_phase_accuracy_of_the_record() {
         let run =
             railmodal(["respond", model, scenario, "--contact", "linear", "--summary", "--format", "json"]);
         let summary = json(&run);
-        let expected = 1.5 * f64::EPSILON * 100.0 * duration;
+        let expected = 2.5 * f64::EPSILON * 100.0 * duration;
         let stated = summary["phase_accuracy_rad"].as_f64().expect("phase_accuracy_rad");
         assert!((stated - expected).abs() <= 1e-9 * expected, "{stated} against {expected}");
         let text = railmodal(["respond", model, scenario, "--contact", "linear", "--summary"]);
@@ -1422,4 +1424,36 @@ fn a_one_sided_record_beyond_its_phase_accuracy_is_refused() {
     // Bonded, the plate is classically damped and its phases hold.
     let linear = railmodal(["respond", model, scenario, "--summary", "--contact", "linear"]);
     assert_eq!(linear.status, Some(0), "{}", linear.stderr);
+}
+
+/// Regression (issue 25, item 3): a 10¹² stiffness ratio (a 40 kg wheel on
+/// a 10¹⁵ N/m contact under a 400 kg body on 10³ N/m) was refused by
+/// `respond` as a zero-frequency mode, though `modes` gives ω² = 2.5 to
+/// full relative accuracy; then its phase bound n·ε·ω²_max/(2ω) would have
+/// called 3 s unknowable. The soft mode's own strain energy and residual
+/// say otherwise: answered, with phases to about 10⁻⁸ rad over 3 s.
+#[test]
+fn a_graded_model_is_answered_with_its_own_accuracy() {
+    let model = write_temp(
+        "graded",
+        "Model(name: \"graded\", bodies: [\
+         Body(name: \"body\", dofs: [Bounce], mass: 400.0, centre_of_mass: (0.0, 0.0, 1.0)), \
+         Body(name: \"wheel\", dofs: [Bounce], mass: 40.0, centre_of_mass: (0.0, 0.0, 0.5))], links: [\
+         Link(name: \"suspension\", at: (0.0, 0.0), upper: \"body\", lower: Body(\"wheel\"), stiffness: 1e3), \
+         Link(name: \"contact\", at: (0.0, 0.0), upper: \"wheel\", lower: Rail(Left), stiffness: 1e15)])",
+    );
+    let scenario = write_temp(
+        "graded-bump",
+        "Scenario(name: \"bump\", speed: 1.0, start: -0.5, duration: 3.0, step: 0.001, \
+         track: (left: [Wedge(start: 0.0, length: 0.2, height: 0.01)], right: []))",
+    );
+    let (model, scenario) = (model.to_str().expect("utf-8"), scenario.to_str().expect("utf-8"));
+    let modes = json(&railmodal(["modes", model, "--format", "json"]));
+    let soft = modes["modes"][0]["omega_squared"].as_f64().expect("ω²");
+    assert!((soft - 2.5).abs() < 1e-3, "{soft}");
+    let run = railmodal(["respond", model, scenario, "--contact", "linear", "--summary", "--format", "json"]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let phase = json(&run)["phase_accuracy_rad"].as_f64().expect("phase_accuracy_rad");
+    // The stiff mode's own rounding of ω·t alone: ε·5·10⁶·3 = 3.3·10⁻⁹.
+    assert!(phase < 1e-7 && phase > 3e-9, "{phase}");
 }

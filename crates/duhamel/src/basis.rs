@@ -143,33 +143,29 @@ pub struct ModalBasis {
     /// was taken as (0 when none was merged: `railmodal_modal::state_eigen`):
     /// part of [`ModalBasis::phase_accuracy`].
     pub merged_spread: f64,
+    /// Per mode, a bound on the error of λ_k, 1/s: undamped, from the
+    /// mode's own residual (`railmodal_modal::Modes::eigenvalue_bounds`);
+    /// damped, κ·m·ε·|λ|_max (Bauer–Fike).
+    pub eigenvalue_errors: Vec<f64>,
 }
 
 impl ModalBasis {
     /// How far, in radians, the phase of the closed form's e^{λt} can be
     /// from the exact response's at time `t`, largest over the modes: the
-    /// eigen solver's error in λ times t, plus the rounding of λ·t itself
-    /// (ε|λ|t). A backward-stable symmetric solver gets ω² to about
-    /// n·ε·ω²_max, so ω to n·ε·ω²_max/(2ω) — the soft modes' phases drift
-    /// first; a damped basis's λ is known to about κ·m·ε·|λ|_max (its
-    /// eigenvector condition κ, Bauer–Fike), and a root merged into a
-    /// repeated one by up to [`ModalBasis::merged_spread`]. Values over a
+    /// error bound of λ ([`ModalBasis::eigenvalue_errors`]) times t, plus
+    /// the rounding of λ·t itself (ε|λ|t). An undamped mode's bound is its
+    /// own (a posteriori, from its residual: a graded model's soft mode
+    /// keeps its relative accuracy, where n·ε·ω²_max/(2ω) would lose it); a
+    /// damped basis's λ is known to about κ·m·ε·|λ|_max (its eigenvector
+    /// condition κ, Bauer–Fike), and a root merged into a repeated one by
+    /// up to [`ModalBasis::merged_spread`]. Values over a
     /// record stay the response's while this is small; it grows linearly
     /// with t.
     pub fn phase_accuracy(&self, t: f64) -> f64 {
-        let m = self.eigenvalues.len() as f64;
-        let largest = self.eigenvalues.iter().map(|lambda| lambda.norm()).fold(0.0, f64::max);
         self.eigenvalues
             .iter()
-            .map(|lambda| lambda.norm())
-            .filter(|&size| size > 0.0)
-            .map(|size| {
-                let solver = match self.kind {
-                    BasisKind::Undamped => 0.5 * m * f64::EPSILON * largest * largest / size,
-                    BasisKind::Damped => self.condition * m * f64::EPSILON * largest,
-                };
-                (solver + f64::EPSILON * size + self.merged_spread) * t.abs()
-            })
+            .zip(&self.eigenvalue_errors)
+            .map(|(lambda, error)| (error + f64::EPSILON * lambda.norm() + self.merged_spread) * t.abs())
             .fold(0.0, f64::max)
     }
 
@@ -409,6 +405,7 @@ impl<'a> Parts<'a> {
             condition,
             classical: false,
             merged_spread: 0.0,
+            eigenvalue_errors: Vec::new(),
         };
         self.fill_rigid(&mut basis);
         basis
@@ -433,7 +430,14 @@ fn undamped(parts: &Parts<'_>) -> ModalBasis {
             c64::new(0.0, parts.mass_shapes[(i - n, p + k)] / omega[k])
         }
     });
-    parts.basis(
+    let bounds = parts.modes.eigenvalue_bounds(&parts.equations.stiffness, &parts.equations.mass);
+    // |√a − √b| = |a − b| / (√a + √b): ω's error from ω²'s, either side.
+    let errors = omega
+        .iter()
+        .zip(&bounds[p..])
+        .map(|(&omega, &bound)| bound / (omega + (omega * omega - bound).max(0.0).sqrt()))
+        .collect();
+    let mut basis = parts.basis(
         BasisKind::Undamped,
         omega.iter().map(|&omega| c64::new(0.0, -omega)).collect(),
         vec![1.0; elastic],
@@ -443,7 +447,9 @@ fn undamped(parts: &Parts<'_>) -> ModalBasis {
         load.iter().zip(omega).map(|(&f, &omega)| c64::new(0.0, f / omega)).collect(),
         projection,
         1.0,
-    )
+    );
+    basis.eigenvalue_errors = errors;
+    basis
 }
 
 /// The damped route in the undamped modal coordinates η = Φᵀ M q, where
@@ -543,6 +549,8 @@ fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
     );
     basis.classical = classical.is_some();
     basis.merged_spread = merged_spread;
+    let largest = basis.eigenvalues.iter().map(|lambda| lambda.norm()).fold(0.0, f64::max);
+    basis.eigenvalue_errors = vec![condition * m as f64 * f64::EPSILON * largest; m];
     Ok(basis)
 }
 

@@ -669,8 +669,12 @@ fn with_relaxations(
         Mat::from_fn(m + extra, matrix.ncols(), |k, j| if k < m { matrix[(k, j)] } else { zero })
     };
     let mut eigenvalues = basis.eigenvalues.clone();
+    let mut eigenvalue_errors = basis.eigenvalue_errors.clone();
     for (offset, &w) in relaxing.iter().enumerate() {
-        eigenvalues.push(c64::new(-wheels[w].stiffness / wheels[w].damping, 0.0));
+        let lambda = -wheels[w].stiffness / wheels[w].damping;
+        eigenvalues.push(c64::new(lambda, 0.0));
+        // One division: correctly rounded.
+        eigenvalue_errors.push(0.5 * f64::EPSILON * lambda.abs());
         relaxation[w] = Some(m + offset);
     }
     let mut weights = basis.weights.clone();
@@ -679,6 +683,7 @@ fn with_relaxations(
     load.extend(std::iter::repeat_n(zero, extra));
     let grown = ModalBasis {
         eigenvalues,
+        eigenvalue_errors,
         weights,
         shapes: Mat::from_fn(n, m + extra, |i, k| if k < m { basis.shapes[(i, k)] } else { zero }),
         input: grow(&basis.input),

@@ -8,10 +8,11 @@
 
 mod reference;
 
+use proptest::prelude::*;
 use railmodal_assembly::{System, static_equilibrium};
-use railmodal_catalogue as catalogue;
-use railmodal_duhamel::{Instant, ModalBasis, Trajectory};
-use railmodal_model::{Model, Scenario};
+use railmodal_catalogue::{self as catalogue, random};
+use railmodal_duhamel::{DuhamelError, Instant, ModalBasis, Trajectory};
+use railmodal_model::{Model, ProfileElement, RailProfile, Scenario};
 use railmodal_response::{Channel, Measure, Subject, channels};
 
 /// The plate of the source's quarter model with bounce, roll and pitch on
@@ -62,10 +63,19 @@ fn displacement_channels(model: &Model, system: &System) -> Vec<Channel> {
 
 /// The largest difference between the closed form and the reference over
 /// `samples` instants, relative to the motion's peak (the largest |q|
-/// over every DOF of one kind: translations and rotations apart).
+/// over every DOF).
 fn worst_difference(model: &Model, scenario: &Scenario, samples: usize) -> (f64, ModalBasis) {
+    try_worst_difference(model, scenario, samples).expect("a basis")
+}
+
+/// [`worst_difference`], or the basis's refusal.
+fn try_worst_difference(
+    model: &Model,
+    scenario: &Scenario,
+    samples: usize,
+) -> Result<(f64, ModalBasis), DuhamelError> {
     let system = System::new(model);
-    let basis = ModalBasis::new(&system).expect("a basis");
+    let basis = ModalBasis::new(&system)?;
     let signals = scenario.signals(model);
     let end = scenario.duration;
     let times: Vec<f64> = (0..samples).map(|s| end * s as f64 / (samples - 1) as f64).collect();
@@ -74,17 +84,20 @@ fn worst_difference(model: &Model, scenario: &Scenario, samples: usize) -> (f64,
     let instants: Vec<Instant> = times.iter().map(|&t| Instant::at(t)).collect();
     let closed = trajectory.evaluate(&instants, &chosen);
     let exact = reference::displacements(&system, &signals, &times);
+    // The motion's peak: every DOF's, a radian counted as a metre (the
+    // bodies are metres across, so a rotation's rounding is a length's
+    // over the lever arm). A track that reaches no wheel leaves no motion:
+    // then the closed form must be zero to a picometre (or picoradian).
+    let peak = exact.iter().flatten().fold(0.0f64, |most, value| most.max(value.abs())).max(1e-12);
     let mut worst: f64 = 0.0;
     for (dof, channel) in chosen.iter().enumerate() {
-        let same_kind: Vec<usize> = (0..chosen.len()).filter(|&d| chosen[d].unit == channel.unit).collect();
-        let peak = exact.iter().flat_map(|row| same_kind.iter().map(|&d| row[d].abs())).fold(0.0, f64::max);
         for (row, values) in exact.iter().enumerate() {
             let difference = (closed.values[(row, dof)] - values[dof]).abs() / peak;
             assert!(difference.is_finite(), "{} at t = {}", channel.name, times[row]);
             worst = worst.max(difference);
         }
     }
-    (worst, basis)
+    Ok((worst, basis))
 }
 
 /// Issue 25: a heavily overdamped plate (b = 3·10⁴ N·s/m on k = 2000 N/m)
@@ -147,5 +160,67 @@ fn the_damped_fixtures_are_exact() {
         let shortened = Scenario { duration: scenario.duration.min(4.0), ..scenario };
         let (worst, _) = worst_difference(&model, &shortened, 801);
         assert!(worst <= 1e-9, "{stem}: {worst:e} of the peak");
+    }
+}
+
+/// A random scenario over `elements` per rail: 2 s at 1.3 m/s from −1 m.
+fn random_scenario(left: Vec<ProfileElement>, right: Vec<ProfileElement>) -> Scenario {
+    Scenario {
+        name: "random".to_owned(),
+        speed: 1.3,
+        start: -1.0,
+        duration: 2.0,
+        step: 0.01,
+        left: RailProfile::new(left),
+        right: RailProfile::new(right),
+    }
+}
+
+proptest! {
+    #![proptest_config(random::config(24))]
+
+    /// Random asymmetric models, damped or not, over random tracks: the
+    /// closed form agrees with the independent exponential to 10⁻⁹ of the
+    /// motion's peak, or the basis is refused with its reason (a defective
+    /// or too ill-conditioned damped basis) — never a wrong number.
+    #[test]
+    fn random_models_are_exact_or_refused(
+        model in random::model(random::Damping::Either),
+        left in proptest::collection::vec(random::profile_element(), 1..3),
+        right in proptest::collection::vec(random::profile_element(), 0..3),
+    ) {
+        let scenario = random_scenario(left, right);
+        match try_worst_difference(&model, &scenario, 101) {
+            Ok((worst, _)) => prop_assert!(worst <= 1e-9, "{worst:e} of the peak"),
+            Err(error) => prop_assert!(matches!(error, DuhamelError::Defective { .. }), "{error}"),
+        }
+    }
+
+    /// The same models with every link's damping β times its stiffness
+    /// (proportional, ζ from about 10⁻⁶ to 10 and beyond across the modes):
+    /// classical, and exact to 10⁻⁹ of the peak.
+    #[test]
+    fn proportionally_damped_random_models_are_classical_and_exact(
+        mut file in random::model_file(random::Damping::None),
+        exponent in -6.0..1.0f64,
+        left in proptest::collection::vec(random::profile_element(), 1..3),
+    ) {
+        let beta = 10f64.powf(exponent);
+        for link in &mut file.links {
+            if let railmodal_model::Num::Value(stiffness) = link.stiffness {
+                link.damping = railmodal_model::Num::Value(beta * stiffness);
+            }
+        }
+        let model = Model::from_ron("proportional", &railmodal_model::to_ron(&file)).expect("valid").0;
+        let scenario = random_scenario(left, Vec::new());
+        match try_worst_difference(&model, &scenario, 101) {
+            Ok((worst, basis)) => {
+                prop_assert!(basis.classical, "B = {beta:e} K is classical");
+                prop_assert!(worst <= 1e-9, "β = {beta:e}: {worst:e} of the peak");
+            }
+            // A mode within rounding of critical damping: one eigenvector
+            // for a double root, refused with the condition number.
+            Err(error) => prop_assert!(matches!(error, DuhamelError::Defective { .. }), "{error}"),
+        }
     }
 }

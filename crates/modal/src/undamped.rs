@@ -45,6 +45,65 @@ impl Modes {
     pub fn shape(&self, k: usize) -> Vec<f64> {
         (0..self.shapes.nrows()).map(|i| self.shapes[(i, k)]).collect()
     }
+    /// A bound on each computed ω²'s distance from an exact eigenvalue of
+    /// the pencil `(stiffness, mass)`, from the mode itself rather than the
+    /// spectrum alone: the distance from ω² to the shape's Rayleigh
+    /// quotient ρ = φᵀKφ/φᵀMφ, plus the residual bound on ρ. With
+    /// `r = Kφ − ρMφ` widened by its own rounding (each entry by
+    /// (n+2)·ε times the sum of its terms' magnitudes), β = ‖r‖_{M⁻¹}/‖φ‖_M
+    /// bounds |ρ − μ| for some eigenvalue μ, and β²/gap does (Kato–Temple)
+    /// where ρ is farther than β from every other computed ω². A graded
+    /// model's soft mode (a body on 10³ N/m above a wheel on 10¹⁵ N/m) gets
+    /// a bound of its own size's rounding, where `n·ε·ω²_max` would call it
+    /// unknown; a backward-stable solver's ω² can still be only that good,
+    /// and then the bound says so.
+    pub fn eigenvalue_bounds(&self, stiffness: &Mat<f64>, mass: &Mat<f64>) -> Vec<f64> {
+        let n = self.len();
+        let gamma = (n + 2) as f64 * f64::EPSILON;
+        let factor = mass.llt(Side::Lower).ok();
+        (0..n)
+            .map(|k| {
+                let shape = self.shapes.col(k);
+                // (Row i of matrix · φ, the sum of its terms' magnitudes.)
+                let image = |matrix: &Mat<f64>| -> Vec<(f64, f64)> {
+                    (0..n)
+                        .map(|i| {
+                            (0..n).fold((0.0, 0.0), |(sum, size), j| {
+                                let term = matrix[(i, j)] * shape[j];
+                                (sum + term, size + term.abs())
+                            })
+                        })
+                        .collect()
+                };
+                let (stiff, mass_image) = (image(stiffness), image(mass));
+                let energy: f64 = (0..n).map(|i| shape[i] * stiff[i].0).sum();
+                let energy_size: f64 = (0..n).map(|i| (shape[i] * stiff[i].1).abs()).sum();
+                let norm_squared: f64 = (0..n).map(|i| shape[i] * mass_image[i].0).sum();
+                if norm_squared.is_nan() || norm_squared <= 0.0 {
+                    return f64::INFINITY;
+                }
+                let rho = energy / norm_squared;
+                let mut widened: Mat<f64> = Mat::from_fn(n, 1, |i, _| {
+                    let residual = stiff[i].0 - rho * mass_image[i].0;
+                    residual.abs() + gamma * (stiff[i].1 + rho.abs() * mass_image[i].1)
+                });
+                let Some(factor) = &factor else { return f64::INFINITY };
+                factor.L().solve_lower_triangular_in_place(widened.as_mut());
+                let beta = (0..n).map(|i| widened[(i, 0)] * widened[(i, 0)]).sum::<f64>().sqrt()
+                    / norm_squared.sqrt()
+                    * (1.0 + gamma);
+                let gap = (0..n)
+                    .filter(|&j| j != k)
+                    .map(|j| (rho - self.omega_squared[j]).abs())
+                    .fold(f64::INFINITY, f64::min)
+                    - beta;
+                let residual_bound = if gap > beta { beta.min(beta * beta / gap) } else { beta };
+                let rounding_of_rho = gamma * energy_size / norm_squared;
+                (self.omega_squared[k] - rho).abs() + residual_bound + rounding_of_rho
+            })
+            .collect()
+    }
+
     /// How far the computed modes can be trusted, from the spectrum alone.
     pub fn accuracy(&self) -> ModeAccuracy {
         let n = self.len();

@@ -132,6 +132,15 @@ pub enum Problem {
         /// `ron`'s description of the problem.
         message: String,
     },
+    /// A model file where a scenario file is expected, or the other way
+    /// round.
+    #[error("this is a {} file (`{found}(…)`), where a {} file is expected", found.to_lowercase(), expected.to_lowercase())]
+    WrongFileKind {
+        /// `Model` or `Scenario`: what was expected.
+        expected: &'static str,
+        /// What the file holds.
+        found: String,
+    },
     /// A number written as a string (`"20.0"`).
     #[error("the number {text} is written as a string")]
     QuotedNumber {
@@ -442,6 +451,9 @@ impl Problem {
     pub fn help(&self) -> Option<String> {
         Some(match self {
             Problem::Syntax { .. } => return None,
+            Problem::WrongFileKind { .. } => {
+                "the model file comes first and the scenario file second: are they the other way round?".to_owned()
+            }
             Problem::QuotedNumber { text } => format!("write it without the quotes: {}", text.trim()),
             Problem::NameWhereNumber { .. } => "only the quantities of bodies, loads and links (masses, inertias, \
                 positions, stiffnesses, dampings) may name a parameter; a parameter's value, `gravity` and \

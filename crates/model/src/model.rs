@@ -294,6 +294,15 @@ pub(crate) fn parse<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> R
             let problem = Problem::UnknownField { field: found.clone(), container: outer.clone(), expected };
             return ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }]);
         }
+        // A model where a scenario goes, or the other way round: say which
+        // file is which. Regression: a bare "Expected struct `Model` but
+        // found `Scenario`" for arguments given in the wrong order.
+        if let ron::Error::ExpectedDifferentStructName { expected, found } = &error.code
+            && matches!((*expected, found.as_str()), ("Model", "Scenario") | ("Scenario", "Model"))
+        {
+            let problem = Problem::WrongFileKind { expected, found: found.clone() };
+            return ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }]);
+        }
         // A string where a number goes: a number in quotes, or a name where
         // no name is allowed (gravity, a parameter's value, a scenario).
         if matches!(error.code, ron::Error::ExpectedFloat | ron::Error::ExpectedInteger)

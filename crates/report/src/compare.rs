@@ -117,17 +117,38 @@ pub(crate) fn model_at_record(
     RespondReport::new(model, scenario, &respond)
 }
 
-fn root_mean_square(values: impl Iterator<Item = f64>) -> f64 {
-    let (sum, count) = values.fold((0.0, 0usize), |(sum, count), value| (sum + value * value, count + 1));
-    (sum / count.max(1) as f64).sqrt()
+/// The largest magnitude of `values` (NaN if one is NaN).
+fn largest(values: impl Iterator<Item = f64>) -> f64 {
+    values.fold(0.0, |most: f64, value| if value.is_nan() { f64::NAN } else { most.max(value.abs()) })
 }
 
+/// √(Σ v²/n), computed on the values divided by the largest, so that
+/// finite data near f64::MAX (a measured file's 1e308) gives a finite
+/// answer instead of overflowing in the squares. Regression: `compare`
+/// printed `inf` and `NaN` (JSON `null`) for such a record.
+fn root_mean_square(values: impl Iterator<Item = f64> + Clone) -> f64 {
+    let scale = largest(values.clone());
+    if !(scale > 0.0 && scale.is_finite()) {
+        return scale;
+    }
+    let (sum, count) =
+        values.fold((0.0, 0usize), |(sum, count), value| (sum + (value / scale).powi(2), count + 1));
+    scale * (sum / count.max(1) as f64).sqrt()
+}
+
+/// Pearson's correlation, on each series divided by its largest magnitude
+/// (the correlation does not change; the sums cannot overflow).
 fn correlation(a: &[f64], b: &[f64]) -> Option<f64> {
+    let (scale_a, scale_b) = (largest(a.iter().copied()), largest(b.iter().copied()));
+    if !(scale_a > 0.0 && scale_a.is_finite() && scale_b > 0.0 && scale_b.is_finite()) {
+        return None;
+    }
     let n = a.len() as f64;
-    let (mean_a, mean_b) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let (mean_a, mean_b) =
+        (a.iter().map(|x| x / scale_a).sum::<f64>() / n, b.iter().map(|y| y / scale_b).sum::<f64>() / n);
     let (mut ab, mut aa, mut bb) = (0.0, 0.0, 0.0);
     for (x, y) in a.iter().zip(b) {
-        let (dx, dy) = (x - mean_a, y - mean_b);
+        let (dx, dy) = (x / scale_a - mean_a, y / scale_b - mean_b);
         ab += dx * dy;
         aa += dx * dx;
         bb += dy * dy;
@@ -244,7 +265,9 @@ impl CompareReport {
             .enumerate()
             .map(|(c, (name, measured))| {
                 let computed = response.channel(c);
-                let errors = computed.iter().zip(measured).map(|(m, x)| m - x);
+                // Halves first: m − x of two values near ±f64::MAX would
+                // overflow; halving and doubling are exact.
+                let errors = computed.iter().zip(measured).map(|(m, x)| 2.0 * (0.5 * m - 0.5 * x));
                 let rms_error = root_mean_square(errors.clone());
                 let scale = root_mean_square(measured.iter().copied());
                 ChannelComparison {

@@ -68,13 +68,18 @@ pub struct FitReport {
 /// One fitted parameter.
 #[derive(Clone, Debug, Serialize)]
 pub struct FittedParameter {
+    /// `"lower"` or `"upper"` when the fit ended on that bound (the bound
+    /// is active: the residual would fall further beyond it, so the value is
+    /// the bound's, not an estimate); `null` otherwise.
+    pub at_bound: Option<&'static str>,
     /// The model file's value.
     pub initial: f64,
     /// The parameter's name.
     pub name: String,
-    /// √(s² (JᵀJ)⁻¹) at the fit, s² the residual variance per degree of
-    /// freedom (`null` with no degrees of freedom left, or a parameter the
-    /// record does not determine).
+    /// √(s² (JᵀJ)⁻¹) at the fit over the parameters not at a bound, s² the
+    /// residual variance per degree of freedom (`null` with no degrees of
+    /// freedom left, a parameter the record does not determine, or one at
+    /// its bound).
     pub standard_error: Option<f64>,
     /// The fitted value.
     pub value: f64,
@@ -301,10 +306,31 @@ impl FitReport {
                 }
             }
         }
+        // A parameter the fit left on a bound is pinned there, not
+        // estimated: the statistics are those of the others with it fixed.
+        // Regression: a parameter pinned at its bound was reported
+        // "converged" with a standard error as if it were free.
+        let at_bound: Vec<Option<&'static str>> = values
+            .iter()
+            .zip(&request.bounds)
+            .map(|(&value, bound)| match *bound {
+                Some((low, _)) if value == low => Some("lower"),
+                Some((_, high)) if value == high => Some("upper"),
+                _ => None,
+            })
+            .collect();
         let jacobian = residuals.jacobian(&values, &current)?;
-        let normal = jacobian.transpose() * &jacobian;
-        let variance = (n > p).then(|| sum / (n - p) as f64);
-        let (covariance, flat) = covariance(&normal);
+        let free: Vec<usize> = (0..p).filter(|&j| at_bound[j].is_none()).collect();
+        let free_jacobian = Mat::from_fn(n, free.len(), |i, f| jacobian[(i, free[f])]);
+        let normal = free_jacobian.transpose() * &free_jacobian;
+        let variance = (n > free.len()).then(|| sum / (n - free.len()) as f64);
+        let (free_covariance, free_flat) = covariance(&normal);
+        let position = |j: usize| free.iter().position(|&f| f == j);
+        let flat: Vec<bool> = (0..p).map(|j| position(j).is_none_or(|f| free_flat[f])).collect();
+        let covariance = Mat::from_fn(p, p, |i, j| match (position(i), position(j)) {
+            (Some(a), Some(b)) => free_covariance[(a, b)],
+            _ => f64::NAN,
+        });
         let standard_errors: Vec<Option<f64>> = (0..p)
             .map(|j| {
                 let determined = !flat[j];
@@ -339,15 +365,17 @@ impl FitReport {
             non_identifiable: request
                 .parameters
                 .iter()
-                .zip(&flat)
-                .filter(|(_, flat)| **flat)
+                .zip(flat.iter().zip(&at_bound))
+                .filter(|(_, (flat, at_bound))| **flat && at_bound.is_none())
                 .map(|(name, _)| name.clone())
                 .collect(),
             parameters: request
                 .parameters
                 .iter()
                 .zip(initial.iter().zip(&values).zip(standard_errors))
-                .map(|(name, ((&initial, &value), standard_error))| FittedParameter {
+                .zip(&at_bound)
+                .map(|((name, ((&initial, &value), standard_error)), &at_bound)| FittedParameter {
+                    at_bound,
                     initial,
                     name: name.clone(),
                     standard_error,

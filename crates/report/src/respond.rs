@@ -425,9 +425,17 @@ fn prepare<R>(
     let all = run_channels(model, request.contact)?;
     let chosen = select(&all, &request.outputs).map_err(|name| unknown_channel(&all, name, outputs_name))?;
     if chosen.is_empty() {
+        let asks_rise = request.outputs.iter().any(|name| name == "rise" || name.ends_with(":rise"));
         return Err(ReportError::request(
             format!("{outputs_name} selects no channel"),
-            Some("this model has no sensors or links of the kind asked for".to_owned()),
+            Some(if asks_rise && request.contact == ContactMode::Linear {
+                // Regression: said "no sensors or links of the kind asked
+                // for", though the model has wheels.
+                "a wheel's rise exists only with one-sided contact, where a wheel can leave its rail"
+                    .to_owned()
+            } else {
+                "this model has no sensors or links of the kind asked for".to_owned()
+            }),
         ));
     }
     let plotted_channels = match &request.plot {

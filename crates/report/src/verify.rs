@@ -75,6 +75,16 @@ struct Switch {
     lift: bool,
 }
 
+/// What the closed form gives a comparison.
+struct ClosedForm {
+    response: Response,
+    /// κ of the modal basis.
+    condition: f64,
+    /// The largest |λ|, 1/s.
+    fastest: f64,
+    switches: Vec<Switch>,
+}
+
 impl<'a> Case<'a> {
     fn new(model: &'a Model, scenario: &'a Scenario, contact: ContactMode) -> Result<Self, ReportError> {
         if scenario.sample_count() > MAX_SAMPLES {
@@ -102,10 +112,11 @@ impl<'a> Case<'a> {
         Ok(Case { scenario, system, contact, wheels, channels, signals, times })
     }
 
-    /// The closed form's response, its basis's condition number and its
-    /// contact events within the grid.
-    fn closed_form(&self) -> Result<(Response, f64, Vec<Switch>), ReportError> {
+    /// The closed form's response, its basis's condition number and
+    /// fastest |λ|, and its contact events within the grid.
+    fn closed_form(&self) -> Result<ClosedForm, ReportError> {
         let basis = ModalBasis::new(&self.system)?;
+        let fastest = basis.eigenvalues.iter().map(|lambda| lambda.norm()).fold(0.0, f64::max);
         let grid = Grid { step: self.scenario.step, count: self.scenario.sample_count() };
         let trajectory = match self.contact {
             ContactMode::Linear => Trajectory::new(&basis, &self.signals, grid.end()),
@@ -123,7 +134,12 @@ impl<'a> Case<'a> {
                 lift: event.kind == ContactEventKind::LiftOff,
             })
             .collect();
-        Ok((trajectory.sample(grid, &self.channels), basis.condition, switches))
+        Ok(ClosedForm {
+            response: trajectory.sample(grid, &self.channels),
+            condition: basis.condition,
+            fastest,
+            switches,
+        })
     }
 
     fn stepped(&self, method: Method) -> Result<(Response, Statistics, Vec<Switch>), ReportError> {
@@ -285,12 +301,13 @@ impl VerifyReport {
         }
         let case = Case::new(model, scenario, request.contact)?;
         let method = method_of(request.method, request.rk45_tolerance, request.step, scenario);
-        let (closed, condition, closed_events) = case.closed_form()?;
+        let ClosedForm { response: closed, condition, fastest, switches: closed_events } =
+            case.closed_form()?;
         let clock = std::time::Instant::now();
         let (stepped, statistics, stepped_events) = case.stepped(method)?;
         let seconds = clock.elapsed().as_secs_f64();
         let events = compare_events(&closed_events, &stepped_events);
-        let differences = closed.compare(&stepped);
+        let differences = closed.compare_within(&stepped, fastest);
         let worst = differences.iter().max_by(|a, b| a.max_relative.total_cmp(&b.max_relative));
         let max_relative = worst.map_or(0.0, |d| d.max_relative);
         let max_abs = differences.iter().fold(0.0f64, |m, d| m.max(d.max_abs));
@@ -419,7 +436,7 @@ impl ConvergeReport {
             }
         }
         let case = Case::new(model, scenario, request.contact)?;
-        let (closed, _, _) = case.closed_form()?;
+        let closed = case.closed_form()?.response;
         // Newmark: the step halves from a fifth of the output step; RK45:
         // the tolerance falls tenfold from 10⁻⁴.
         let mut levels: Vec<ConvergeLevel> = Vec::new();

@@ -315,6 +315,22 @@ impl Response {
     /// # Panics
     /// If the two responses do not have the same shape.
     pub fn compare(&self, other: &Response) -> Vec<ChannelDifference> {
+        self.compare_within(other, 0.0)
+    }
+
+    /// [`Response::compare`], with each velocity, acceleration, deflection
+    /// and rise also floored at [`MEASURE_FLOOR`] of the motion's own scale
+    /// for it: the largest displacement of the same kind (m or rad), times
+    /// `fastest` (the largest |λ| of the modes, 1/s) or its square for the
+    /// derivatives (`fastest` = 0 adds no floor). A vehicle at rest
+    /// on a constant cant has velocities, accelerations and deflections that
+    /// are rounding on both paths; judged against each other they gave a
+    /// relative difference of 7024 (regression), judged against what such
+    /// a motion could move they are 10⁻⁷.
+    ///
+    /// # Panics
+    /// If the two responses do not have the same shape.
+    pub fn compare_within(&self, other: &Response, fastest: f64) -> Vec<ChannelDifference> {
         assert_eq!(self.values.shape(), other.values.shape(), "responses of different shapes");
         let peaks: Vec<f64> = (0..self.channels.len())
             .map(|c| self.channel(c).iter().fold(0.0f64, |m, v| m.max(v.abs())))
@@ -332,7 +348,27 @@ impl Response {
                     .filter(|&o| self.channels[o].measure == channel.measure)
                     .map(|o| peaks[o])
                     .fold(0.0f64, f64::max);
-                let reference = peaks[c].max(PEAK_FLOOR * family).max(MEASURE_FLOOR * measure);
+                let (derivative, displacement_unit) = match (channel.measure, channel.unit) {
+                    (Measure::Velocity, "m/s") => (fastest, "m"),
+                    (Measure::Velocity, _) => (fastest, "rad"),
+                    (Measure::Acceleration, "m/s²") => (fastest * fastest, "m"),
+                    (Measure::Acceleration, _) => (fastest * fastest, "rad"),
+                    // A spring's deflection and a wheel's rise are lengths
+                    // of the same motion.
+                    (Measure::Deflection | Measure::Rise, _) if fastest > 0.0 => (1.0, "m"),
+                    _ => (0.0, ""),
+                };
+                let motion = (0..self.channels.len())
+                    .filter(|&o| {
+                        self.channels[o].measure == Measure::Displacement
+                            && self.channels[o].unit == displacement_unit
+                    })
+                    .map(|o| peaks[o])
+                    .fold(0.0f64, f64::max);
+                let reference = peaks[c]
+                    .max(PEAK_FLOOR * family)
+                    .max(MEASURE_FLOOR * measure)
+                    .max(MEASURE_FLOOR * motion * derivative);
                 let (mut max_abs, mut time) = (0.0f64, self.times.first().copied().unwrap_or(0.0));
                 for (s, (x, y)) in self.channel(c).iter().zip(other.channel(c)).enumerate() {
                     let difference = (x - y).abs();

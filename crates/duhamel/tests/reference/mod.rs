@@ -7,9 +7,10 @@
 //! agreement is evidence, not a tautology.
 //!
 //! Accuracy: the Taylor series of `e^{X}` for ‖X‖₁ ≤ 1/2, to degree 24, is
-//! exact to below 10⁻³⁰; each squaring at most doubles the relative
-//! rounding, so for the few squarings these well-scaled tests need the
-//! exponential is good to about 10⁻¹³ of its norm.
+//! exact to below 10⁻³⁰. Each stretch is propagated in pieces that short
+//! (no squaring), the piece's exponential applied again and again, so
+//! each piece adds only its own rounding: about 10⁻¹⁴ of the state per
+//! thousand pieces for these stable systems.
 
 use railmodal_assembly::System;
 use railmodal_model::Signal;
@@ -217,7 +218,18 @@ fn propagate(
     }
     let heights: Vec<f64> = signals.iter().map(|signal| signal.value(from)).collect();
     let rates: Vec<f64> = signals.iter().map(|signal| signal.slope(from)).collect();
-    let transition = exponential(&augmented(&heights, &rates).scaled(to - from));
-    let extended: Vec<f64> = state.iter().copied().chain([0.0, 1.0]).collect();
-    transition.apply(&extended)[..2 * n].to_vec()
+    let generator = augmented(&heights, &rates);
+    // In pieces short enough that each exponential needs no squaring
+    // (‖Â‖·Δ ≤ 1/2): a stiff, heavily damped A's powers have a large hump,
+    // and squaring an approximation of e^{ÂΔ} amplifies its rounding by
+    // it, while applying the short step's exponential again and again
+    // only adds each step's rounding.
+    let duration = to - from;
+    let pieces = (generator.norm_1() * duration / 0.5).ceil().max(1.0);
+    let transition = exponential(&generator.scaled(duration / pieces));
+    let mut extended: Vec<f64> = state.iter().copied().chain([0.0, 1.0]).collect();
+    for _ in 0..pieces as usize {
+        extended = transition.apply(&extended);
+    }
+    extended[..2 * n].to_vec()
 }
