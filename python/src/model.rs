@@ -541,7 +541,22 @@ fn measured_record(
     py: Python<'_>,
     measured: &Bound<'_, PyAny>,
 ) -> PyResult<railmodal_report::MeasuredRecord> {
-    use pyo3::types::PyMapping;
+    use pyo3::types::{PyDict, PyMapping};
+    // A pandas DataFrame is not a Mapping: its columns are taken one by one,
+    // and an index named `t` (as `Response.to_pandas()` makes it) is the
+    // times. Regression: a DataFrame was refused, though the docs offered it.
+    if !measured.is_instance_of::<PyMapping>() && measured.hasattr("columns")? && measured.hasattr("index")? {
+        let columns = PyDict::new(py);
+        let index = measured.getattr("index")?;
+        if index.getattr("name")?.extract::<Option<String>>().ok().flatten().as_deref() == Some("t") {
+            columns.set_item("t", index.call_method0("to_numpy")?)?;
+        }
+        for name in measured.getattr("columns")?.try_iter()? {
+            let name = name?;
+            columns.set_item(&name, measured.get_item(&name)?.call_method0("to_numpy")?)?;
+        }
+        return measured_record(py, columns.as_any());
+    }
     if let Ok(mapping) = measured.cast::<PyMapping>() {
         let mut times = None;
         let mut channels = Vec::new();

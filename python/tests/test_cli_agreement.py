@@ -208,6 +208,15 @@ def test_compare_and_fit_are_the_command_lines(cli, tmp_path):
     same(model.compare(run, csv, contact="linear"), theirs)
     from_arrays = model.compare(run, record, contact="linear")
     assert [c["rms_error"] for c in from_arrays["channels"]] == [c["rms_error"] for c in theirs["channels"]]
+    # Regression: a pandas DataFrame, which docs/python.md offers, was
+    # refused; indexed by `t` (as Response.to_pandas() makes it) or with a
+    # `t` column.
+    import pandas
+
+    for frame in (response.to_pandas(), response.to_pandas().reset_index()):
+        from_frame = model.compare(run, frame, contact="linear")
+        assert [c["rms_error"] for c in from_frame["channels"]] == [c["rms_error"] for c in theirs["channels"]]
+    assert isinstance(response.to_pandas(), pandas.DataFrame)
     fitted = model.fit(run, csv, {"k_s": (1e5, 5e6)}, contact="linear")
     theirs = cli("fit", path, SCENARIOS / "wedges-III.ron", csv, "--contact", "linear", "--parameter", "k_s=1e5..5e6",
                  "--format", "json")

@@ -1457,3 +1457,30 @@ fn a_graded_model_is_answered_with_its_own_accuracy() {
     // The stiff mode's own rounding of ω·t alone: ε·5·10⁶·3 = 3.3·10⁻⁹.
     assert!(phase < 1e-7 && phase > 3e-9, "{phase}");
 }
+
+/// Regression (issue 26, item 12): ordinary bouncing at a steady rate that
+/// would pass the 10⁶-event limit (here an undamped wheel bouncing about 60
+/// times a second, asked for 10⁵ s) ran until the limit and was then
+/// called "chattering". The rate is judged early and the run refused with
+/// it.
+#[test]
+fn bouncing_beyond_the_event_limit_is_refused_early_with_its_rate() {
+    let model = write_temp(
+        "bouncing",
+        "Model(name: \"bouncing\", bodies: [\
+         Body(name: \"body\", dofs: [Bounce], mass: 400.0, centre_of_mass: (0.0, 0.0, 1.0)), \
+         Body(name: \"wheel\", dofs: [Bounce], mass: 40.0, centre_of_mass: (0.0, 0.0, 0.5))], links: [\
+         Link(name: \"suspension\", at: (0.0, 0.0), upper: \"body\", lower: Body(\"wheel\"), stiffness: 1e3), \
+         Link(name: \"contact\", at: (0.0, 0.0), upper: \"wheel\", lower: Rail(Left), stiffness: 1e7)])",
+    );
+    let scenario = write_temp(
+        "bouncing-bump",
+        "Scenario(name: \"bump\", speed: 1.0, start: -0.5, duration: 3.0, step: 0.001, \
+         track: (left: [Wedge(start: 0.0, length: 0.2, height: 0.01)], right: []))",
+    );
+    let (model, scenario) = (model.to_str().expect("utf-8"), scenario.to_str().expect("utf-8"));
+    let run = railmodal(["respond", model, scenario, "--at", "1e5", "--quiet"]);
+    assert_eq!(run.status, Some(2), "{}", run.stdout);
+    assert!(run.stderr.contains("the wheels lift and land about"), "{}", run.stderr);
+    assert!(!run.stderr.contains("chatters"), "{}", run.stderr);
+}

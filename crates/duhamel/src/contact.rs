@@ -826,6 +826,18 @@ impl<'a> Trajectory<'a> {
                 }
                 events.push(ContactEvent { time, wheel: w, kind, at_jump });
             }
+            // At every doubling of the count past 4096, the rate so far
+            // tells whether the whole record fits: ordinary bouncing that
+            // would pass the limit is refused early, with its rate, rather
+            // than called chattering when the limit is reached. Regression:
+            // 28 events/s over 10⁵ s ran 50 s, then said "chattering".
+            if events.len() >= 4096 && events.len().is_power_of_two() && time > 0.0 {
+                let rate = events.len() as f64 / time;
+                let projected = rate * end;
+                if projected > MAX_EVENTS as f64 {
+                    return Err(DuhamelError::TooManyEvents { rate, end, projected, limit: MAX_EVENTS });
+                }
+            }
             if events.len() > MAX_EVENTS {
                 return Err(DuhamelError::Chattering { what: "more than a million contact events", time });
             }

@@ -79,6 +79,23 @@ pub enum DuhamelError {
         /// Where.
         time: f64,
     },
+    /// The wheels lift and land at a steady rate that would take the run
+    /// past [`crate::MAX_EVENTS`] before its end: ordinary bouncing, too
+    /// many events for one record, found early.
+    #[error(
+        "the wheels lift and land about {rate:.3e} times a second, so the record to t = {end} s would have about \
+         {projected:.2e} contact events, more than the {limit} a run may hold"
+    )]
+    TooManyEvents {
+        /// Events per second so far.
+        rate: f64,
+        /// The record's end, s.
+        end: f64,
+        /// The events the whole record would have at that rate.
+        projected: f64,
+        /// The limit.
+        limit: usize,
+    },
     /// A record to be held has more values than the memory at hand.
     #[error(
         "not enough memory to hold {samples} samples × {channels} channels ({} MB of doubles)",

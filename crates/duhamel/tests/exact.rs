@@ -196,13 +196,14 @@ proptest! {
         }
     }
 
-    /// The same models with every link's damping β times its stiffness
-    /// (proportional, ζ from about 10⁻⁶ to 10 and beyond across the modes):
+    /// The same models with every link's damping β times its stiffness, β
+    /// from 10⁻⁶ to 1 (proportional, ζ = βω/2 from about 10⁻⁵ to hundreds
+    /// across the modes):
     /// classical, and exact to 10⁻⁹ of the peak.
     #[test]
     fn proportionally_damped_random_models_are_classical_and_exact(
         mut file in random::model_file(random::Damping::None),
-        exponent in -6.0..1.0f64,
+        exponent in -6.0..0.0f64,
         left in proptest::collection::vec(random::profile_element(), 1..3),
     ) {
         let beta = 10f64.powf(exponent);

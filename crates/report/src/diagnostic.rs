@@ -210,6 +210,10 @@ pub fn report_error(file: &str, text: &str, error: &ReportError) -> String {
                     "\n  = help: give the rail link's damper a spring, or compute the linear model with \
                      --contact linear"
                 }
+                DuhamelError::TooManyEvents { .. } => {
+                    "\n  = help: compute a shorter record (the events grow with its length), or the linear \
+                     model with --contact linear"
+                }
                 DuhamelError::Chattering { .. } => {
                     "\n  = help: the wheels switch faster than the response can follow; compute the linear \
                      model with --contact linear, or check the track for a wheel resting at zero force"

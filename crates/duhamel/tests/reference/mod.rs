@@ -225,7 +225,9 @@ fn propagate(
     // it, while applying the short step's exponential again and again
     // only adds each step's rounding.
     let duration = to - from;
-    let pieces = (generator.norm_1() * duration / 0.5).ceil().max(1.0);
+    // (At most 4096 pieces: a stiffer stretch squares each piece's
+    // exponential a few times instead, which bounds the cost.)
+    let pieces = (generator.norm_1() * duration / 0.5).ceil().clamp(1.0, 4096.0);
     let transition = exponential(&generator.scaled(duration / pieces));
     let mut extended: Vec<f64> = state.iter().copied().chain([0.0, 1.0]).collect();
     for _ in 0..pieces as usize {
