@@ -168,11 +168,11 @@ pub struct StateEigen {
 /// back-substitution can return a vector that is not an eigenvector at all
 /// (residual 0.3 ‖A‖ on the damped wagon). Instead each eigenvector is the
 /// null vector of `A − λ I` from an SVD (its smallest singular vector).
-/// Roots within [`NEAR`] of each other are examined as a group. Copies of
-/// one repeated root, split by rounding ([`ROUNDING_SPREAD`]), are merged:
-/// one root, the mean, whose eigenspace is the p smallest singular vectors
-/// of `A − λ̄ I`. Any other group keeps each root with its own null vector
-/// when those are well conditioned as a set ([`DISTINCT_CONDITION`]):
+/// Roots within 10⁻⁶ of the largest |λ| of each other are examined as a
+/// group. Copies of one repeated root, split by rounding (within 10⁻¹¹),
+/// are merged: one root, the mean, whose eigenspace is the p smallest
+/// singular vectors of `A − λ̄ I`. Any other group keeps each root with its
+/// own null vector when those are well conditioned as a set (κ₂ ≤ 10⁴):
 /// close but distinct roots stay distinct, exactly. A group whose own
 /// vectors are not determined is merged after all. The spread of every
 /// merged group is reported ([`StateEigen::merged_spread`]). Every pair is
