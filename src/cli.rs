@@ -222,9 +222,10 @@ pub(crate) struct RespondArgs {
     /// The scenario file (RON).
     pub(crate) scenario: PathBuf,
     /// Channels to write (comma-separated): groups `all`, `displacement`,
-    /// `velocity`, `acceleration`, `deflection`, `force`, `rise`, or
-    /// channel names (`body.bounce`, `3L:acceleration`,
-    /// `primary-11L:force`, `primary-11L:rise`, …).
+    /// `velocity`, `acceleration`, `deflection`, `force`, `rise` (one-sided
+    /// contact), `height` (the rail under each wheel), or channel names
+    /// (`body.bounce`, `3L:acceleration`, `primary-11L:force`,
+    /// `primary-11L:rise`, …).
     #[arg(long, value_delimiter = ',', default_value = "all")]
     pub(crate) outputs: Vec<String>,
     /// How the wheels meet the rails: `one-sided` (a wheel lifts when

@@ -710,7 +710,8 @@ fn plot_response(response: &Response, model: &str, scenario: &str) -> Result<Str
     plot::line_panels(&panels)
 }
 
-/// Every sample, or each bucket's minimum and maximum in time order.
+/// Every sample, or each bucket's minimum and maximum in time order, with
+/// the first and the last sample.
 fn thinned(times: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
     if values.len() <= PLOT_POINTS {
         return times.iter().copied().zip(values.iter().copied()).collect();
@@ -733,5 +734,35 @@ fn thinned(times: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
             points.push((times[i], values[i]));
         }
     }
+    // The record's first and last samples always, so that the time axis
+    // spans the whole record. Regression: a 5 s record's axis ended at the
+    // last bucket's extreme, before 5 s, and its last tick was missing.
+    let last = values.len() - 1;
+    if points.first().is_some_and(|&(t, _)| t != times[0]) {
+        points.insert(0, (times[0], values[0]));
+    }
+    if points.last().is_some_and(|&(t, _)| t != times[last]) {
+        points.push((times[last], values[last]));
+    }
     points
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression: a thinned record could end before the record did (its
+    /// last bucket's extremes earlier than its last sample), so the figure's
+    /// time axis stopped short and lost its last tick.
+    #[test]
+    fn a_thinned_record_spans_the_whole_record_in_time_order() {
+        let count = 10 * PLOT_POINTS + 7;
+        let times: Vec<f64> = (0..count).map(|s| s as f64 * 1e-3).collect();
+        let values: Vec<f64> = times.iter().map(|t| (7.0 * t).sin() * (1.0 + t)).collect();
+        let points = thinned(&times, &values);
+        assert!(points.len() <= PLOT_POINTS + 2, "{}", points.len());
+        assert_eq!(points.first(), Some(&(times[0], values[0])));
+        assert_eq!(points.last(), Some(&(times[count - 1], values[count - 1])));
+        assert!(points.windows(2).all(|pair| pair[0].0 <= pair[1].0), "in time order");
+    }
 }

@@ -656,3 +656,14 @@ fn escapes_in_arguments_and_files_are_shown_not_obeyed() {
     assert_eq!(help.status, Some(0));
     assert!(help.stdout.contains("Usage:"), "{:?}", help);
 }
+
+/// Regression (issue 26, item 20): `respond --help` listed the channel
+/// groups by hand and left out `height`. Every group the library knows is
+/// named there.
+#[test]
+fn respond_help_names_every_channel_group() {
+    let help = crate::support::railmodal(["respond", "--help"]);
+    for group in railmodal_report::GROUPS {
+        assert!(help.stdout.contains(&format!("`{group}`")), "`{group}` is not in respond --help");
+    }
+}
