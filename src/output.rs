@@ -308,6 +308,10 @@ pub(crate) fn create_exclusive(
 #[cfg(target_os = "linux")]
 fn create_unnamed(directory: &Path) -> Option<File> {
     use std::os::unix::fs::OpenOptionsExt as _;
+    #[cfg(test)]
+    if NAMED_ONLY.with(std::cell::Cell::get) {
+        return None;
+    }
     if !Path::new("/proc/self/fd").is_dir() {
         return None;
     }
@@ -323,6 +327,12 @@ fn create_unnamed(directory: &Path) -> Option<File> {
 #[cfg(not(target_os = "linux"))]
 fn create_unnamed(_: &Path) -> Option<File> {
     None
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Tests of the named route on a platform that has the unnamed one.
+    static NAMED_ONLY: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 /// Gives an unnamed file ([`create_unnamed`]) an unpredictable name in
@@ -716,6 +726,49 @@ mod tests {
         assert!(reason.contains("does not exist"), "{reason}");
         assert!(check_destination(&std::env::temp_dir()).is_err());
         assert!(check_destination(Path::new("plot.svg")).is_ok());
+    }
+
+    /// Where a temporary cannot be kept without a name, the named route
+    /// (created exclusively under an unpredictable name) replaces a file
+    /// whole, keeps a hard link's inode, leaves nothing behind on success
+    /// or on a failed run, and never writes through a link planted at the
+    /// old predictable name.
+    #[cfg(unix)]
+    #[test]
+    fn the_named_route_leaves_nothing_and_follows_no_planted_link() {
+        use std::os::unix::fs::MetadataExt;
+        NAMED_ONLY.with(|named| named.set(true));
+        let directory = std::env::temp_dir().join(format!("railmodal-named-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&directory);
+        std::fs::create_dir_all(&directory).expect("directory");
+        let victim = directory.join("victim.txt");
+        std::fs::write(&victim, "precious").expect("victim");
+        std::os::unix::fs::symlink(
+            &victim,
+            directory.join(format!(".out.csv.{}.partial", std::process::id())),
+        )
+        .expect("planted link");
+        let target = directory.join("out.csv");
+        write_atomically(&target, b"new contents").expect("write");
+        assert_eq!(std::fs::read_to_string(&target).expect("target"), "new contents");
+        assert_eq!(std::fs::read_to_string(&victim).expect("victim"), "precious");
+        let also = directory.join("also.csv");
+        std::fs::hard_link(&target, &also).expect("hard link");
+        let inode = std::fs::metadata(&target).expect("target").ino();
+        write_atomically(&target, b"newer").expect("write");
+        assert_eq!(std::fs::read_to_string(&also).expect("also"), "newer");
+        assert_eq!(std::fs::metadata(&target).expect("target").ino(), inode);
+        let staged = Staged::create(&target).expect("stage");
+        drop(staged);
+        let mut left: Vec<String> = std::fs::read_dir(&directory)
+            .expect("list")
+            .map(|entry| entry.expect("entry").file_name().to_string_lossy().into_owned())
+            .filter(|name| !name.ends_with(&format!("{}.partial", std::process::id())))
+            .collect();
+        left.sort();
+        assert_eq!(left, ["also.csv", "out.csv", "victim.txt"], "no temporary left");
+        NAMED_ONLY.with(|named| named.set(false));
+        std::fs::remove_dir_all(&directory).expect("clean up");
     }
 
     /// Regression: `--output` through a symbolic link replaced the link with
