@@ -210,19 +210,7 @@ fn clean_up_and_exit(signal: &str) -> ! {
 /// temporary beside the target.
 #[cfg(unix)]
 pub(crate) fn remove_temporaries_on_signals() {
-    let mut caught = vec![
-        libc::SIGINT,
-        libc::SIGTERM,
-        libc::SIGHUP,
-        libc::SIGQUIT,
-        libc::SIGUSR1,
-        libc::SIGUSR2,
-        libc::SIGALRM,
-        libc::SIGVTALRM,
-        libc::SIGPROF,
-        libc::SIGXCPU,
-        libc::SIGXFSZ,
-    ];
+    let mut caught: Vec<i32> = NAMED_SIGNALS.iter().map(|&(signal, _)| signal).collect();
     #[cfg(target_os = "linux")]
     {
         caught.extend([libc::SIGIO, libc::SIGPWR]);
@@ -234,31 +222,31 @@ pub(crate) fn remove_temporaries_on_signals() {
     let _ = std::thread::Builder::new().name("signals".to_owned()).stack_size(64 << 10).spawn(move || {
         for signal in signals.forever() {
             if signal != libc::SIGXFSZ {
-                clean_up_and_exit(&signal_name(signal));
+                let name = NAMED_SIGNALS.iter().find(|&&(number, _)| number == signal);
+                clean_up_and_exit(
+                    &name.map_or_else(|| format!("signal {signal}"), |(_, name)| (*name).to_owned()),
+                );
             }
         }
     });
 }
 
+/// The signals caught everywhere on Unix, with the names a message gives
+/// them (the others are given by number).
 #[cfg(unix)]
-fn signal_name(signal: i32) -> String {
-    let names = [
-        (libc::SIGINT, "SIGINT"),
-        (libc::SIGTERM, "SIGTERM"),
-        (libc::SIGHUP, "SIGHUP"),
-        (libc::SIGQUIT, "SIGQUIT"),
-        (libc::SIGUSR1, "SIGUSR1"),
-        (libc::SIGUSR2, "SIGUSR2"),
-        (libc::SIGALRM, "SIGALRM"),
-        (libc::SIGVTALRM, "SIGVTALRM"),
-        (libc::SIGPROF, "SIGPROF"),
-        (libc::SIGXCPU, "SIGXCPU"),
-    ];
-    names
-        .iter()
-        .find(|(number, _)| *number == signal)
-        .map_or_else(|| format!("signal {signal}"), |(_, name)| (*name).to_owned())
-}
+const NAMED_SIGNALS: [(i32, &str); 11] = [
+    (libc::SIGINT, "SIGINT"),
+    (libc::SIGTERM, "SIGTERM"),
+    (libc::SIGHUP, "SIGHUP"),
+    (libc::SIGQUIT, "SIGQUIT"),
+    (libc::SIGUSR1, "SIGUSR1"),
+    (libc::SIGUSR2, "SIGUSR2"),
+    (libc::SIGALRM, "SIGALRM"),
+    (libc::SIGVTALRM, "SIGVTALRM"),
+    (libc::SIGPROF, "SIGPROF"),
+    (libc::SIGXCPU, "SIGXCPU"),
+    (libc::SIGXFSZ, "SIGXFSZ"),
+];
 
 /// Ctrl-C (and the console's close) where there are no Unix signals.
 #[cfg(not(unix))]

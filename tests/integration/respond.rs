@@ -1426,6 +1426,27 @@ fn a_one_sided_record_beyond_its_phase_accuracy_is_refused() {
     assert_eq!(linear.status, Some(0), "{}", linear.stderr);
 }
 
+/// A 400 kg body on 10³ N/m above a 40 kg wheel on a contact of
+/// `contact` N/m, and a scenario running it over a 10 mm wedge for 3 s.
+fn body_on_a_wheel(stem: &str, contact: f64) -> (std::path::PathBuf, std::path::PathBuf) {
+    let model = write_temp(
+        stem,
+        &format!(
+            "Model(name: \"{stem}\", bodies: [\
+             Body(name: \"body\", dofs: [Bounce], mass: 400.0, centre_of_mass: (0.0, 0.0, 1.0)), \
+             Body(name: \"wheel\", dofs: [Bounce], mass: 40.0, centre_of_mass: (0.0, 0.0, 0.5))], links: [\
+             Link(name: \"suspension\", at: (0.0, 0.0), upper: \"body\", lower: Body(\"wheel\"), stiffness: 1e3), \
+             Link(name: \"contact\", at: (0.0, 0.0), upper: \"wheel\", lower: Rail(Left), stiffness: {contact:e})])"
+        ),
+    );
+    let scenario = write_temp(
+        &format!("{stem}-bump"),
+        "Scenario(name: \"bump\", speed: 1.0, start: -0.5, duration: 3.0, step: 0.001, \
+         track: (left: [Wedge(start: 0.0, length: 0.2, height: 0.01)], right: []))",
+    );
+    (model, scenario)
+}
+
 /// Regression (issue 25, item 3): a 10¹² stiffness ratio (a 40 kg wheel on
 /// a 10¹⁵ N/m contact under a 400 kg body on 10³ N/m) was refused by
 /// `respond` as a zero-frequency mode, though `modes` gives ω² = 2.5 to
@@ -1434,23 +1455,16 @@ fn a_one_sided_record_beyond_its_phase_accuracy_is_refused() {
 /// say otherwise: answered, with phases to about 10⁻⁸ rad over 3 s.
 #[test]
 fn a_graded_model_is_answered_with_its_own_accuracy() {
-    let model = write_temp(
-        "graded",
-        "Model(name: \"graded\", bodies: [\
-         Body(name: \"body\", dofs: [Bounce], mass: 400.0, centre_of_mass: (0.0, 0.0, 1.0)), \
-         Body(name: \"wheel\", dofs: [Bounce], mass: 40.0, centre_of_mass: (0.0, 0.0, 0.5))], links: [\
-         Link(name: \"suspension\", at: (0.0, 0.0), upper: \"body\", lower: Body(\"wheel\"), stiffness: 1e3), \
-         Link(name: \"contact\", at: (0.0, 0.0), upper: \"wheel\", lower: Rail(Left), stiffness: 1e15)])",
-    );
-    let scenario = write_temp(
-        "graded-bump",
-        "Scenario(name: \"bump\", speed: 1.0, start: -0.5, duration: 3.0, step: 0.001, \
-         track: (left: [Wedge(start: 0.0, length: 0.2, height: 0.01)], right: []))",
-    );
+    let (model, scenario) = body_on_a_wheel("graded", 1e15);
     let (model, scenario) = (model.to_str().expect("utf-8"), scenario.to_str().expect("utf-8"));
+    // det(K − λM) = m_b m_w λ² − (m_b (k_s + k_c) + m_w k_s) λ + k_s k_c:
+    // the small root as 2c / (b + √(b² − 4ac)), without cancellation.
+    let (m_b, m_w, k_s, k_c) = (400.0f64, 40.0, 1e3, 1e15);
+    let (a, b, c) = (m_b * m_w, m_b * (k_s + k_c) + m_w * k_s, k_s * k_c);
+    let exact = 2.0 * c / (b + (b * b - 4.0 * a * c).sqrt());
     let modes = json(&railmodal(["modes", model, "--format", "json"]));
     let soft = modes["modes"][0]["omega_squared"].as_f64().expect("ω²");
-    assert!((soft - 2.5).abs() < 1e-3, "{soft}");
+    assert!((soft / exact - 1.0).abs() < 1e-12, "{soft} against {exact}");
     let run = railmodal(["respond", model, scenario, "--contact", "linear", "--summary", "--format", "json"]);
     assert_eq!(run.status, Some(0), "{}", run.stderr);
     let phase = json(&run)["phase_accuracy_rad"].as_f64().expect("phase_accuracy_rad");
@@ -1465,19 +1479,7 @@ fn a_graded_model_is_answered_with_its_own_accuracy() {
 /// it.
 #[test]
 fn bouncing_beyond_the_event_limit_is_refused_early_with_its_rate() {
-    let model = write_temp(
-        "bouncing",
-        "Model(name: \"bouncing\", bodies: [\
-         Body(name: \"body\", dofs: [Bounce], mass: 400.0, centre_of_mass: (0.0, 0.0, 1.0)), \
-         Body(name: \"wheel\", dofs: [Bounce], mass: 40.0, centre_of_mass: (0.0, 0.0, 0.5))], links: [\
-         Link(name: \"suspension\", at: (0.0, 0.0), upper: \"body\", lower: Body(\"wheel\"), stiffness: 1e3), \
-         Link(name: \"contact\", at: (0.0, 0.0), upper: \"wheel\", lower: Rail(Left), stiffness: 1e7)])",
-    );
-    let scenario = write_temp(
-        "bouncing-bump",
-        "Scenario(name: \"bump\", speed: 1.0, start: -0.5, duration: 3.0, step: 0.001, \
-         track: (left: [Wedge(start: 0.0, length: 0.2, height: 0.01)], right: []))",
-    );
+    let (model, scenario) = body_on_a_wheel("bouncing", 1e7);
     let (model, scenario) = (model.to_str().expect("utf-8"), scenario.to_str().expect("utf-8"));
     let run = railmodal(["respond", model, scenario, "--at", "1e5", "--quiet"]);
     assert_eq!(run.status, Some(2), "{}", run.stdout);

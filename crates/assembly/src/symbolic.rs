@@ -47,17 +47,12 @@ impl Derived {
     pub const ALL: [Derived; 7] =
         [Derived::Mass, Derived::X, Derived::Y, Derived::Z, Derived::Jx, Derived::Jy, Derived::Dxy];
 
-    /// The name that begins its symbol: `m`, `X`, `Y`, `Z`, `Jx`, `Jy`, `Dxy`.
+    /// The name that begins its symbol: `m`, `X`, `Y`, `Z`, `Jx`, `Jy`, `Dxy`
+    /// ([`railmodal_model::DERIVED_SYMBOL_PREFIXES`], in the order of
+    /// [`Derived::ALL`]: the one list, which validation checks names
+    /// against).
     pub fn as_str(self) -> &'static str {
-        match self {
-            Derived::Mass => "m",
-            Derived::X => "X",
-            Derived::Y => "Y",
-            Derived::Z => "Z",
-            Derived::Jx => "Jx",
-            Derived::Jy => "Jy",
-            Derived::Dxy => "Dxy",
-        }
+        railmodal_model::DERIVED_SYMBOL_PREFIXES[self as usize]
     }
 
     /// The centre's coordinate along `axis` (0: x, 1: y, 2: z).

@@ -45,6 +45,7 @@ impl Modes {
     pub fn shape(&self, k: usize) -> Vec<f64> {
         (0..self.shapes.nrows()).map(|i| self.shapes[(i, k)]).collect()
     }
+
     /// A bound on each computed ω²'s distance from an exact eigenvalue of
     /// the pencil `(stiffness, mass)`, from the mode itself rather than the
     /// spectrum alone: the distance from ω² to the shape's Rayleigh

@@ -623,15 +623,39 @@ fn no_two_modes_of_a_vehicle_fixture_share_a_description() {
 /// both use `state_eigen`). Every damped mode of every damped fixture
 /// solves `(λ² M + λ B + K) v = 0` to 10⁻¹⁰ of
 /// `(|λ|² ‖M‖ + |λ| ‖B‖ + ‖K‖)‖v‖`.
+/// The classical route (B proportional to K: heavily overdamped with
+/// B = K, lightly with B = 0.002 K) is held to the same residual, and its
+/// roots are all 2n of the pencil's, a pair counted twice.
 #[test]
 fn every_damped_mode_solves_the_quadratic_eigenproblem() {
     use faer::c64;
-    for stem in catalogue::MODELS.iter().filter(|stem| stem.contains("damped") || **stem == "quarter") {
-        let system = System::new(&catalogue::model(stem));
+    let mut systems: Vec<(String, System, bool)> = catalogue::MODELS
+        .iter()
+        .filter(|stem| stem.contains("damped") || **stem == "quarter")
+        .map(|stem| ((*stem).to_owned(), System::new(&catalogue::model(stem)), false))
+        .collect();
+    let wagon = catalogue::model_text("wagon");
+    assert!(wagon.contains("\"k_s\": 1.2e6, \"k_p\": 9.0e5"), "the fixture's stiffnesses moved");
+    for beta in [1.0, 0.002] {
+        let text = wagon
+            .replace("stiffness: \"k_s\"", &format!("stiffness: \"k_s\", damping: {:e}", beta * 1.2e6))
+            .replace("stiffness: \"k_p\"", &format!("stiffness: \"k_p\", damping: {:e}", beta * 9.0e5));
+        let model = Model::from_ron("proportional", &text).expect("valid").0;
+        systems.push((format!("wagon, B = {beta} K"), System::new(&model), true));
+    }
+    for (stem, system, proportional) in &systems {
         let n = system.len();
+        if *proportional {
+            let roots: usize = damped_modes(system)
+                .expect("damped modes")
+                .iter()
+                .map(|mode| if mode.real { 1 } else { 2 })
+                .sum();
+            assert_eq!(roots, 2 * n, "{stem}: every root of the pencil");
+        }
         let norm =
             |m: &Mat<f64>| (0..n).map(|i| (0..n).map(|j| m[(i, j)].abs()).sum::<f64>()).fold(0.0, f64::max);
-        for mode in damped_modes(&system).expect("damped modes") {
+        for mode in damped_modes(system).expect("damped modes") {
             let lambda = mode.eigenvalue;
             let size = mode.shape.iter().map(|z| z.norm()).fold(0.0, f64::max);
             let scale = (lambda.norm_sqr() * norm(&system.mass)
