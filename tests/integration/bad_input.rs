@@ -597,6 +597,32 @@ fn all_problems_of_a_file_are_reported_at_once() {
     assert!(run.stderr.contains("2 problems"), "{}", run.stderr);
 }
 
+/// Regression: serde stops at the first unknown field, so `check` named only
+/// the first of two misspelt fields although it promises every problem.
+#[test]
+fn every_misspelt_field_is_reported_at_once() {
+    let text = MODEL
+        .replacen("inertia: (jx: 0.2, jy: 0.4)", "inertia: (jx: 0.2, jyy: 0.4)", 1)
+        .replacen("stiffness: 4000.0, damping: 20.0", "stiffness: 4000.0, dampnig: 20.0", 1)
+        .replacen("name: \"test bench\"", "nmae: \"test bench\"", 1);
+    let path = write_temp("three-misspelt", &text);
+    let run = railmodal(["check".as_ref(), path.as_os_str()]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    for field in ["nmae", "jyy", "dampnig"] {
+        let line = line_of(&text, &format!("{field}:"));
+        let column = 1 + text.lines().nth(line - 1).unwrap().find(&format!("{field}:")).unwrap();
+        assert!(run.stderr.contains(&format!("unknown field `{field}`")), "{field}: {}", run.stderr);
+        assert!(
+            run.stderr.contains(&format!(":{line}:{column}\n")),
+            "{field} at {line}:{column}: {}",
+            run.stderr
+        );
+    }
+    // `name` is then missing, but that is the misspelling, said once.
+    assert!(!run.stderr.contains("missing"), "{}", run.stderr);
+    assert!(run.stderr.contains("3 problems"), "{}", run.stderr);
+}
+
 #[test]
 fn a_body_that_nothing_holds_is_a_clear_error() {
     let text = MODEL.replacen(

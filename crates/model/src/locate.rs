@@ -85,6 +85,30 @@ impl SpanTree {
     }
 }
 
+/// The bytes of the struct field whose name starts at byte `start`: the
+/// name, its `:`, its value and a comma after it, or `None` if no whole
+/// field starts there. Blanking them leaves a text in which the field was
+/// never written, so a parser can go on to the next problem.
+pub(crate) fn field_extent(text: &str, start: usize) -> Option<Range<usize>> {
+    let mut parser = Parser { text: text.as_bytes(), pos: start };
+    while parser.peek().is_some_and(|c| c.is_ascii_alphanumeric() || c == b'_') {
+        parser.pos += 1;
+    }
+    if parser.pos == start {
+        return None;
+    }
+    parser.skip_trivia();
+    if parser.peek()? != b':' {
+        return None;
+    }
+    parser.pos += 1;
+    parser.skip_trivia();
+    parser.value()?;
+    let end = parser.pos;
+    parser.skip_trivia();
+    Some(start..if parser.peek() == Some(b',') { parser.pos + 1 } else { end })
+}
+
 struct Parser<'a> {
     text: &'a [u8],
     pos: usize,
@@ -348,6 +372,16 @@ Model( /* nested /* block */ comment */
             text_at(text, &[Seg::Field("links"), Seg::Index(0), Seg::Field("lower"), Seg::Index(0)]),
             "Left"
         );
+    }
+
+    #[test]
+    fn a_field_extent_covers_name_value_and_comma() {
+        let text = "Load(naem: \"a\", mass: Value(( 1, 2 )) /* c */ , size: (1, 2, 3))";
+        let at = |name: &str| field_extent(text, text.find(name).unwrap()).map(|span| &text[span]);
+        assert_eq!(at("naem"), Some("naem: \"a\","));
+        assert_eq!(at("mass"), Some("mass: Value(( 1, 2 )) /* c */ ,"));
+        assert_eq!(at("size"), Some("size: (1, 2, 3)"));
+        assert_eq!(field_extent(text, 0), None, "`Load(` is not a field");
     }
 
     #[test]

@@ -281,51 +281,106 @@ impl ModelFile {
     }
 }
 
+/// How many unknown fields one parse reports before it stops looking.
+const UNKNOWN_FIELDS_REPORTED: usize = 100;
+
 /// Parses RON into a file type, turning `ron`'s error into a located one.
+///
+/// serde stops at the first unknown field. To report every misspelt field
+/// at once (what `check` promises), each is blanked out of a copy of the
+/// text, byte for byte so that later positions stay those of the file, and
+/// the copy parsed again. A field that is then missing is the misspelt
+/// one, so that error is not reported twice; any other problem found after
+/// the unknown fields is reported with them.
 pub(crate) fn parse<T: serde::de::DeserializeOwned>(file: &str, text: &str) -> Result<T, ModelErrors> {
-    ron_options().from_str(text).map_err(|error| {
-        let mut location = Location::from_line_column(text, error.span.start.line, error.span.start.col);
+    let mut unknown: Vec<ModelError> = Vec::new();
+    let mut blanked: Option<String> = None;
+    loop {
+        let current = blanked.as_deref().unwrap_or(text);
+        let error = match ron_options().from_str::<T>(current) {
+            Ok(value) if unknown.is_empty() => return Ok(value),
+            Ok(_) => return Err(ModelErrors(unknown)),
+            Err(error) => error,
+        };
+        let location = Location::from_line_column(current, error.span.start.line, error.span.start.col);
+        // Positions are the same bytes in the copy and the file; lines and
+        // columns are worked out again in the file's own text.
+        let location = Location::from_span(text, location.span);
         if let ron::Error::NoSuchStructField { expected, found, outer } = &error.code {
             // ron points at the start of the field's name: underline all of it.
             let start = location.span.start;
-            if text[start..].starts_with(found.as_str()) {
+            let mut location = location;
+            if current[start..].starts_with(found.as_str()) {
                 location = Location::from_span(text, start..start + found.len());
             }
             let problem = Problem::UnknownField { field: found.clone(), container: outer.clone(), expected };
-            return ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }]);
+            unknown.push(ModelError { file: file.to_owned(), location, problem });
+            let extent = crate::locate::field_extent(current, start);
+            match extent {
+                Some(extent) if unknown.len() < UNKNOWN_FIELDS_REPORTED => {
+                    let mut copy = current.as_bytes().to_vec();
+                    for byte in &mut copy[extent] {
+                        if *byte != b'\n' {
+                            *byte = b' ';
+                        }
+                    }
+                    // Only whole characters were blanked (the field starts at
+                    // a name and ends after a value), so the copy is UTF-8.
+                    blanked = Some(String::from_utf8(copy).expect("blanked whole characters"));
+                    continue;
+                }
+                _ => return Err(ModelErrors(unknown)),
+            }
         }
-        // A model where a scenario goes, or the other way round: say which
-        // file is which. Regression: a bare "Expected struct `Model` but
-        // found `Scenario`" for arguments given in the wrong order.
-        if let ron::Error::ExpectedDifferentStructName { expected, found } = &error.code
-            && matches!((*expected, found.as_str()), ("Model", "Scenario") | ("Scenario", "Model"))
-        {
-            let problem = Problem::WrongFileKind { expected, found: found.clone() };
-            return ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }]);
+        if !unknown.is_empty() {
+            if !matches!(error.code, ron::Error::MissingStructField { .. }) {
+                unknown.extend(located_parse_error(file, text, current, &error, location).0);
+            }
+            return Err(ModelErrors(unknown));
         }
-        // A string where a number goes: a number in quotes, or a name where
-        // no name is allowed (gravity, a parameter's value, a scenario).
-        if matches!(error.code, ron::Error::ExpectedFloat | ron::Error::ExpectedInteger)
-            && let Some((literal, span)) = string_literal_at(text, location.span.start)
-        {
-            let problem = if literal.trim().parse::<f64>().is_ok_and(f64::is_finite) {
-                Problem::QuotedNumber { text: literal }
-            } else {
-                Problem::NameWhereNumber { name: literal, key: key_before(text, location.span.start) }
-            };
-            let location = Location::from_span(text, span);
-            return ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }]);
-        }
-        // An error where nothing but white space follows is the file ending
-        // in the middle of a value: say so rather than what token ron wanted.
-        let end = Location::from_line_column(text, error.span.end.line, error.span.end.col);
-        let problem = if end.span.start >= text.trim_end().len() {
-            Problem::Truncated { message: error.code.to_string() }
+        return Err(located_parse_error(file, text, current, &error, location));
+    }
+}
+
+/// A parse error other than an unknown field, located and explained.
+fn located_parse_error(
+    file: &str,
+    text: &str,
+    current: &str,
+    error: &ron::error::SpannedError,
+    location: Location,
+) -> ModelErrors {
+    // A model where a scenario goes, or the other way round: say which
+    // file is which. Regression: a bare "Expected struct `Model` but
+    // found `Scenario`" for arguments given in the wrong order.
+    if let ron::Error::ExpectedDifferentStructName { expected, found } = &error.code
+        && matches!((*expected, found.as_str()), ("Model", "Scenario") | ("Scenario", "Model"))
+    {
+        let problem = Problem::WrongFileKind { expected, found: found.clone() };
+        return ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }]);
+    }
+    // A string where a number goes: a number in quotes, or a name where
+    // no name is allowed (gravity, a parameter's value, a scenario).
+    if matches!(error.code, ron::Error::ExpectedFloat | ron::Error::ExpectedInteger)
+        && let Some((literal, span)) = string_literal_at(text, location.span.start)
+    {
+        let problem = if literal.trim().parse::<f64>().is_ok_and(f64::is_finite) {
+            Problem::QuotedNumber { text: literal }
         } else {
-            Problem::Syntax { message: error.code.to_string() }
+            Problem::NameWhereNumber { name: literal, key: key_before(text, location.span.start) }
         };
-        ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }])
-    })
+        let location = Location::from_span(text, span);
+        return ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }]);
+    }
+    // An error where nothing but white space follows is the file ending
+    // in the middle of a value: say so rather than what token ron wanted.
+    let end = Location::from_line_column(current, error.span.end.line, error.span.end.col);
+    let problem = if end.span.start >= text.trim_end().len() {
+        Problem::Truncated { message: error.code.to_string() }
+    } else {
+        Problem::Syntax { message: error.code.to_string() }
+    };
+    ModelErrors(vec![ModelError { file: file.to_owned(), location, problem }])
 }
 
 /// The string literal at byte `start` of `text` or after white space there
