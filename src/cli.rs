@@ -367,8 +367,11 @@ pub(crate) struct CompareArgs {
     /// Estimate the time offset τ that best aligns the model with the
     /// record (the model at t + τ, within a tenth of the record's length),
     /// and compare there.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "offset")]
     pub(crate) align: bool,
+    /// The record's clock is off by a known τ: compare the model at t + τ.
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub(crate) offset: Option<f64>,
     /// Also draw measured and modelled values of each channel against the
     /// record's time to this SVG file (written whole or not at all).
     #[arg(long, value_name = "FILE.svg")]
@@ -402,6 +405,14 @@ pub(crate) struct FitArgs {
     /// `MEASURED=CHANNEL`; repeat for several.
     #[arg(long = "map", value_name = "MEASURED=CHANNEL")]
     pub(crate) maps: Vec<String>,
+    /// Fit the record's clock offset τ too (the model at t + τ): scanned
+    /// over a tenth of the record's length either way, as `compare --align`
+    /// does, then refined with the parameters.
+    #[arg(long, conflicts_with = "offset")]
+    pub(crate) align: bool,
+    /// The record's clock is off by a known τ: fit the model at t + τ.
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub(crate) offset: Option<f64>,
     /// The most Levenberg–Marquardt iterations.
     #[arg(long, default_value_t = 50)]
     pub(crate) max_iterations: usize,

@@ -650,11 +650,15 @@ mod tests {
             10.0,
         ] {
             let clock = GridClock::new(step);
+            let instants = railmodal_model::GridInstants::new(step);
             for s in (0..400_000).step_by(3).chain([10usize.pow(9), 10usize.pow(12) + 7, 10usize.pow(15) / 3])
             {
                 let mut room = [0; NUMBER_ROOM];
                 let length = clock.write(&mut room, s);
                 assert_eq!(ascii(&room[..length]), grid_time(s as f64 * step), "{s} × {step}");
+                // The text reads back to the instant every other output holds.
+                let read: f64 = ascii(&room[..length]).parse().expect("a number");
+                assert_eq!(read.to_bits(), instants.time(s).to_bits(), "{s} × {step}");
             }
         }
         // Midpoints: 16 significant digits ending in 5.

@@ -1,6 +1,7 @@
 //! Reading model and scenario files, and the errors the CLI reports.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use railmodal_model::{Model, ModelErrors, Scenario};
 use railmodal_report::{ReportError, diagnostic};
@@ -15,7 +16,7 @@ pub(crate) enum Failure {
     Invalid { text: String, errors: ModelErrors },
     /// A scenario or the profiles it reads are not valid: each error is in
     /// the file its `file` names, `sources` holding each file's text.
-    InvalidFiles { sources: Vec<(String, String)>, errors: ModelErrors },
+    InvalidFiles { sources: Vec<(String, Arc<String>)>, errors: ModelErrors },
     /// A valid model whose equations railmodal refuses to solve, or whose
     /// response cannot be computed (the file's name and text locate the
     /// body at fault).
@@ -37,7 +38,11 @@ impl Failure {
                 format!("error: cannot read `{}`: {}\n", shown(path), io_reason(error))
             }
             Failure::Invalid { text, errors } => diagnostic::model_errors(errors, text),
-            Failure::InvalidFiles { sources, errors } => diagnostic::model_errors_in(errors, sources),
+            Failure::InvalidFiles { sources, errors } => {
+                let sources: Vec<(&str, &str)> =
+                    sources.iter().map(|(name, text)| (name.as_str(), text.as_str())).collect();
+                diagnostic::model_errors_in(errors, &sources)
+            }
             Failure::Report { file, text, error } => diagnostic::report_error(file, text, error),
             Failure::Write { path, reason } => format!(
                 "error: cannot write `{}`: {reason}\n  = help: name a file in an existing, writable directory\n",
@@ -177,18 +182,33 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
     // A `ProfileFile`'s path is relative to the scenario file's directory;
     // the texts read are kept for the diagnostics that point into them.
     let directory = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut sources: Vec<(String, String)> = vec![(file.clone(), text.clone())];
-    let mut read_profile = |relative: &str| -> Result<(String, String), String> {
+    // Each text is held once, shared with the parser; a file named twice
+    // (both rails of one measured profile) is read once. Regression: every
+    // profile was held twice per mention, and the copy's allocation, which
+    // cannot fail softly, aborted a run short of memory.
+    let mut profiles: Vec<(String, Arc<String>)> = Vec::new();
+    let mut read_profile = |relative: &str| -> Result<(String, Arc<String>), String> {
         let profile = directory.join(relative);
         let name = profile.display().to_string();
+        if let Some((_, contents)) = profiles.iter().find(|(read, _)| *read == name) {
+            return Ok((name, Arc::clone(contents)));
+        }
         crate::output::note_input(&profile, "a track profile of the scenario");
         let contents = railmodal_report::read_bounded(&profile, railmodal_model::MAX_DATA_FILE_BYTES)
             .map_err(|error| io_reason(&error))?;
-        let contents = String::from_utf8(contents).map_err(|_| "the file is not UTF-8 text".to_owned())?;
-        sources.push((name.clone(), contents.clone()));
+        let contents: Arc<String> =
+            String::from_utf8(contents).map_err(|_| "the file is not UTF-8 text".to_owned())?.into();
+        profiles.push((name.clone(), Arc::clone(&contents)));
         Ok((name, contents))
     };
     let result = Scenario::from_ron_reading(&file, &text, model, &mut read_profile);
+    // The texts shared, not copied: a refusal for want of memory must not
+    // need more to be told.
+    let sources = || {
+        std::iter::once((file.clone(), Arc::new(text.clone())))
+            .chain(profiles.iter().map(|(name, contents)| (name.clone(), Arc::clone(contents))))
+            .collect()
+    };
     match result {
         Ok((scenario, warnings)) => {
             for warning in &warnings {
@@ -196,7 +216,7 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
             }
             Ok(scenario)
         }
-        Err(errors) => Err(Failure::InvalidFiles { sources, errors }),
+        Err(errors) => Err(Failure::InvalidFiles { sources: sources(), errors }),
     }
 }
 

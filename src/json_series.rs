@@ -132,11 +132,12 @@ impl JsonColumns {
         out.write_all(b",\"t\":[")?;
         let grid = self.grid.expect("the stream writes its header before it ends");
         let mut text = Vec::with_capacity(1 << 16);
+        let instants = grid.instants();
         for s in 0..grid.count {
             if s > 0 {
                 text.push(b',');
             }
-            push_number(&mut text, s as f64 * grid.step);
+            push_number(&mut text, instants.time(s));
             if text.len() >= 1 << 16 {
                 out.write_all(&text)?;
                 text.clear();

@@ -140,10 +140,12 @@ class Model:
         contact: str = "one-sided",
         absolute: bool = False,
         align: bool = False,
+        offset: Optional[float] = None,
     ) -> dict[str, Any]:
         """The response against a measured record (a CSV path, or a mapping
         with ``"t"`` and one array per channel): the dict of ``railmodal
-        compare --format json``."""
+        compare --format json``; ``align``/``offset`` are ``--align`` and
+        ``--offset``."""
     def fit(
         self,
         scenario: "Scenario",
@@ -152,10 +154,13 @@ class Model:
         contact: str = "one-sided",
         absolute: bool = False,
         max_iterations: int = 50,
+        align: bool = False,
+        offset: Optional[float] = None,
     ) -> dict[str, Any]:
         """Least squares of the response on a measured record over the
         named parameters (optionally bounded): the dict of ``railmodal fit
-        --format json``."""
+        --format json``; ``align``/``offset`` are ``--align`` and
+        ``--offset``."""
     def verify(
         self,
         scenario: "Scenario",

@@ -121,7 +121,7 @@ pub(crate) fn set_class_defaults(py: Python<'_>) -> PyResult<()> {
 
 /// A `ModelError` for every problem of a scenario and the profiles it
 /// reads (`sources`: each file's name and text, the scenario first).
-pub(crate) fn model_errors_in(py: Python<'_>, sources: &[(String, String)], errors: &ModelErrors) -> PyErr {
+pub(crate) fn model_errors_in(py: Python<'_>, sources: &[(&str, &str)], errors: &ModelErrors) -> PyErr {
     model_error(py, railmodal_report::diagnostic::model_errors_in(errors, sources), problems_of(errors))
 }
 

@@ -415,8 +415,10 @@ impl PyModel {
     /// :meth:`respond` names them, SI units), or a mapping (a dict, a
     /// DataFrame) with ``"t"`` and one array per channel.
     /// ``align=True`` first estimates the time offset τ at which the model
-    /// (at the record's t + τ) matches best (``time_offset``).
-    #[pyo3(signature = (scenario, measured, contact = "one-sided", absolute = false, align = false))]
+    /// (at the record's t + τ) matches best (``time_offset``);
+    /// ``offset=τ`` gives a known one.
+    #[pyo3(signature = (scenario, measured, contact = "one-sided", absolute = false, align = false, offset = None))]
+    #[allow(clippy::too_many_arguments)]
     fn compare<'py>(
         &self,
         py: Python<'py>,
@@ -425,14 +427,14 @@ impl PyModel {
         contact: &str,
         absolute: bool,
         align: bool,
+        offset: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let record = measured_record(py, measured)?;
         let request = railmodal_report::CompareRequest { contact: compute::contact_mode(contact)?, absolute };
+        let clock = clock(align, offset)?;
         let (model, scenario) = (self.model.clone(), scenario.scenario.clone());
         let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
         let report = compute::interruptible(py, &stop, move || {
-            let clock =
-                if align { railmodal_report::Clock::Align } else { railmodal_report::Clock::AsRecorded };
             railmodal_report::CompareReport::with_clock(&model, &scenario, &record, &request, clock)
         })?
         .map_err(|error| compute::failure(self, error))?;
@@ -447,8 +449,13 @@ impl PyModel {
     /// ``non_identifiable``, ``rms_residual``, ``converged``).
     /// ``parameters``: names, or a dict name → ``(lo, hi)`` bounds or
     /// ``None``. ``model.with_parameters(**{p["name"]: p["value"] for p in
-    /// fit["parameters"]})`` is the fitted model.
-    #[pyo3(signature = (scenario, measured, parameters, contact = "one-sided", absolute = false, max_iterations = 50))]
+    /// fit["parameters"]})`` is the fitted model. ``align=True`` fits the
+    /// record's clock offset τ too (``time_offset`` and its
+    /// ``time_offset_standard_error``); ``offset=τ`` gives a known one.
+    /// ``channels`` holds each channel's ``rms_error`` against the record's
+    /// ``noise``: a ``residual_to_noise`` far above 1 is a fit that does not
+    /// explain the record.
+    #[pyo3(signature = (scenario, measured, parameters, contact = "one-sided", absolute = false, max_iterations = 50, align = false, offset = None))]
     #[allow(clippy::too_many_arguments)]
     fn fit<'py>(
         &self,
@@ -459,6 +466,8 @@ impl PyModel {
         contact: &str,
         absolute: bool,
         max_iterations: usize,
+        align: bool,
+        offset: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let record = measured_record(py, measured)?;
         let (names, bounds): (Vec<String>, Vec<Option<(f64, f64)>>) = match parameters.cast::<PyDict>() {
@@ -475,6 +484,7 @@ impl PyModel {
             bounds,
             run: railmodal_report::CompareRequest { contact: compute::contact_mode(contact)?, absolute },
             max_iterations,
+            clock: clock(align, offset)?,
         };
         let (model, scenario) = (self.model.clone(), scenario.scenario.clone());
         let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
@@ -487,6 +497,22 @@ impl PyModel {
 
     fn __repr__(&self) -> String {
         format!("<railmodal.Model {:?} from {:?}>", self.model.name, &*self.file)
+    }
+}
+
+/// The record's clock from ``align`` and ``offset``.
+fn clock(align: bool, offset: Option<f64>) -> PyResult<railmodal_report::Clock> {
+    use railmodal_report::Clock;
+    match (align, offset) {
+        (true, Some(_)) => Err(pyo3::exceptions::PyValueError::new_err(
+            "give align=True (τ fitted) or offset=τ (τ known), not both",
+        )),
+        (true, None) => Ok(Clock::Align),
+        (false, Some(offset)) if offset.is_finite() => Ok(Clock::Offset(offset)),
+        (false, Some(offset)) => {
+            Err(pyo3::exceptions::PyValueError::new_err(format!("offset={offset} is not a time in seconds")))
+        }
+        (false, None) => Ok(Clock::AsRecorded),
     }
 }
 

@@ -35,8 +35,10 @@ impl PyScenario {
         model: &PyModel,
         directory: &Path,
     ) -> PyResult<Self> {
-        let mut sources: Vec<(String, String)> = vec![(file.clone(), text.clone())];
-        let mut read = |relative: &str| -> Result<(String, String), String> {
+        // The profiles' texts are shared with the parser, copied only for
+        // the messages of a refusal (as the command line does).
+        let mut profiles: Vec<(String, std::sync::Arc<String>)> = Vec::new();
+        let mut read = |relative: &str| -> Result<(String, std::sync::Arc<String>), String> {
             let path = directory.join(relative);
             let name = path.display().to_string();
             let bytes = railmodal_report::read_bounded(&path, railmodal_model::MAX_DATA_FILE_BYTES).map_err(
@@ -45,8 +47,9 @@ impl PyScenario {
                     text.find(" (os error").map_or(text.clone(), |end| text[..end].to_owned())
                 },
             )?;
-            let contents = String::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned())?;
-            sources.push((name.clone(), contents.clone()));
+            let contents: std::sync::Arc<String> =
+                String::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned())?.into();
+            profiles.push((name.clone(), std::sync::Arc::clone(&contents)));
             Ok((name, contents))
         };
         let result = Scenario::from_ron_reading(&file, &text, &model.model, &mut read);
@@ -55,7 +58,12 @@ impl PyScenario {
                 errors::warn(py, &text, &warnings)?;
                 Ok(PyScenario { scenario, file: file.into() })
             }
-            Err(problems) => Err(errors::model_errors_in(py, &sources, &problems)),
+            Err(problems) => {
+                let sources: Vec<(&str, &str)> = std::iter::once((file.as_str(), text.as_str()))
+                    .chain(profiles.iter().map(|(name, contents)| (name.as_str(), contents.as_str())))
+                    .collect();
+                Err(errors::model_errors_in(py, &sources, &problems))
+            }
         }
     }
 }

@@ -223,3 +223,27 @@ def test_compare_and_fit_are_the_command_lines(cli, tmp_path):
     fitted["measured"] = theirs["measured"] = "same record"
     same(fitted, theirs)
     assert abs(fitted["parameters"][0]["value"] / 1.4e6 - 1) < 1e-9
+
+
+def test_fit_and_compare_take_the_clock_as_the_command_lines(cli, tmp_path):
+    """`align=True` / `offset=τ` are `--align` / `--offset T`, and giving
+    both is refused as the command line refuses it."""
+    path = MODELS / "wagon-damped.ron"
+    model = railmodal.Model.load(path)
+    run = railmodal.Scenario.load(SCENARIOS / "wedges-III.ron", model)
+    times = np.arange(25, 301) * 0.02
+    response = model.with_parameters(k_s=1.3e6).respond(
+        run, outputs=["body.bounce", "secondary-2R:force"], contact="linear", at=list(times), wheels=False)
+    csv = tmp_path / "late.csv"
+    rows = np.column_stack([response.t - 0.1] + [response[name] for name in response.names])
+    csv.write_text("t," + ",".join(response.names) + "\n" + "\n".join(",".join(repr(float(v)) for v in row) for row in rows) + "\n")
+    ours = model.fit(run, csv, ["k_s"], contact="linear", align=True)
+    theirs = cli("fit", path, SCENARIOS / "wedges-III.ron", csv, "--contact", "linear", "--parameter", "k_s",
+                 "--align", "--format", "json")
+    ours["measured"] = theirs["measured"] = "same record"
+    same(ours, theirs)
+    assert abs(ours["time_offset"] - 0.1) < 1e-9
+    fixed = model.compare(run, csv, contact="linear", offset=0.1)
+    assert fixed["time_offset"] == 0.1
+    with pytest.raises(ValueError, match="not both"):
+        model.fit(run, csv, ["k_s"], contact="linear", align=True, offset=0.1)

@@ -4,7 +4,9 @@
 use std::fmt::Write as _;
 
 use railmodal_report::diagnostic::visible_line;
-use railmodal_report::{Clock, CompareReport, CompareRequest, FitReport, FitRequest};
+use railmodal_report::{
+    Clock, CompareReport, CompareRequest, FitReport, FitRequest, RESIDUAL_TO_NOISE_WARNING,
+};
 
 use crate::cli::{CompareArgs, FitArgs, Format};
 use crate::commands::json_text;
@@ -26,7 +28,7 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<Outcome, Failure> {
         output::check_plot_destination(plot)?;
     }
     let request = CompareRequest { contact: args.contact.mode(), absolute: args.absolute };
-    let clock = if args.align { Clock::Align } else { Clock::AsRecorded };
+    let clock = clock(args.align, args.offset)?;
     let report = CompareReport::with_clock(&loaded.model, &scenario, &record, &request, clock)
         .map_err(|error| loaded.report_failure(error))?;
     let mut outcome = Outcome::from(match args.format {
@@ -57,7 +59,8 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<Outcome, Failure> {
                 report.samples
             );
             if let Some(offset) = report.time_offset {
-                let _ = writeln!(out, "aligned: the model at t + τ, τ = {} s", significant(offset, 6));
+                let how = if args.align { "aligned" } else { "offset" };
+                let _ = writeln!(out, "{how}: the model at t + τ, τ = {} s", significant(offset, 6));
             }
             out.push('\n');
             let mut table = Table::new([
@@ -117,6 +120,20 @@ fn comparison_plot(report: &CompareReport) -> Result<String, Failure> {
     plot::line_panels(&panels).map_err(|message| Failure::Argument { message, help: None })
 }
 
+/// The record's clock from `--align` and `--offset T` (clap keeps them
+/// apart).
+fn clock(align: bool, offset: Option<f64>) -> Result<Clock, Failure> {
+    match (align, offset) {
+        (true, _) => Ok(Clock::Align),
+        (false, Some(offset)) if offset.is_finite() => Ok(Clock::Offset(offset)),
+        (false, Some(offset)) => Err(Failure::Argument {
+            message: format!("--offset {offset} is not a time"),
+            help: Some("give the record's clock offset in seconds, e.g. --offset 0.1".to_owned()),
+        }),
+        (false, None) => Ok(Clock::AsRecorded),
+    }
+}
+
 pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
     let loaded = input::model(&args.model)?;
     let scenario = input::scenario(&args.scenario, &loaded.model)?;
@@ -136,6 +153,7 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
         bounds,
         run: CompareRequest { contact: args.contact.mode(), absolute: args.absolute },
         max_iterations: args.max_iterations,
+        clock: clock(args.align, args.offset)?,
     };
     let report = FitReport::new(&loaded.model, &scenario, &record, &request)
         .map_err(|error| loaded.report_failure(error))?;
@@ -174,6 +192,15 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
                         None => significant(p.value, 8),
                     },
                     maybe(p.standard_error, 3),
+                ]);
+            }
+            if let Some(offset) = report.time_offset {
+                let error = report.time_offset_standard_error.flatten();
+                table.row(vec![
+                    "τ (clock offset, s)".to_owned(),
+                    if args.align { "aligned".to_owned() } else { "given".to_owned() },
+                    significant(offset, 8),
+                    if args.align { maybe(error, 3) } else { "fixed".to_owned() },
                 ]);
             }
             table.render(&mut out);
@@ -222,6 +249,22 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
             "warning: the fit stopped after {} iterations without converging; the values are the best found\n",
             report.iterations
         );
+    }
+    // Regression: a record with a 0.1 s clock offset converged silently to
+    // a wrong value, its residual forty times the record's noise.
+    for channel in &report.channels {
+        if let Some(ratio) = channel.residual_to_noise.filter(|&ratio| ratio > RESIDUAL_TO_NOISE_WARNING) {
+            let _ = writeln!(
+                outcome.stderr,
+                "warning: `{}`'s rms residual {} is {}× the record's noise ({}, from its second differences): \
+                 the model does not explain the record{}",
+                visible_line(&channel.name),
+                significant(channel.rms_error, 3),
+                significant(ratio, 3),
+                significant(channel.noise.unwrap_or(0.0), 3),
+                if report.time_offset.is_none() { "; if its clock may be off, try --align" } else { "" }
+            );
+        }
     }
     if let Some(path) = &args.output {
         let values: Vec<(&str, f64)> = report.parameters.iter().map(|p| (p.name.as_str(), p.value)).collect();

@@ -610,7 +610,11 @@ fn every_misspelt_field_is_reported_at_once() {
     assert_eq!(run.status, Some(2), "{}", run.stderr);
     for field in ["nmae", "jyy", "dampnig"] {
         let line = line_of(&text, &format!("{field}:"));
-        let column = 1 + text.lines().nth(line - 1).unwrap().find(&format!("{field}:")).unwrap();
+        let column = 1 + text
+            .lines()
+            .nth(line - 1)
+            .and_then(|text| text.find(&format!("{field}:")))
+            .expect("the field is on its line");
         assert!(run.stderr.contains(&format!("unknown field `{field}`")), "{field}: {}", run.stderr);
         assert!(
             run.stderr.contains(&format!(":{line}:{column}\n")),

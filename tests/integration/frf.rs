@@ -408,3 +408,20 @@ fn frf_npz_holds_the_csv_columns_bit_for_bit() {
     assert_eq!(refused.status, Some(2));
     assert!(refused.stderr.contains("it needs --file FILE.npz"), "{}", refused.stderr);
 }
+
+/// Every other command's `--output` is a file; frf's names the channel.
+/// Regression: `frf … --output out.csv` was answered as an unknown channel
+/// only, with no word of `--file`.
+#[test]
+fn an_output_file_given_as_the_frf_channel_points_to_file() {
+    let model = model_fixture("wagon-damped");
+    let run =
+        railmodal(["frf", model.as_str(), "--track", "in-phase", "--speed", "10", "--output", "out.csv"]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("is not a DOF, sensor or link"), "{}", run.stderr);
+    assert!(run.stderr.contains("--file FILE"), "{}", run.stderr);
+    let channel =
+        railmodal(["frf", model.as_str(), "--track", "in-phase", "--speed", "10", "--output", "nothing"]);
+    assert_eq!(channel.status, Some(2), "{}", channel.stderr);
+    assert!(!channel.stderr.contains("--file"), "no file hint for a channel's name: {}", channel.stderr);
+}

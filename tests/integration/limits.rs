@@ -258,3 +258,37 @@ fn a_text_table_beyond_the_memory_at_hand_is_refused_with_what_to_do() {
     assert!(run.stderr.contains("help: write CSV, NPZ or compact JSON"), "{}", run.stderr);
     assert!(run.stdout.is_empty());
 }
+
+/// A measured profile costs about its own size, not a copy per wheel.
+/// Regression: each of a wagon's eight wheels held its own copy of the
+/// profile's knots (and the CLI a second copy of every profile's text), so
+/// a 9.5 MB profile on both rails took more than 64 MiB of address space
+/// and a 480 MiB one 5.1 GB; now a run's signals hold only the run's knots,
+/// the profile's knots are worked out once per rail, and a file named on
+/// both rails is read once: for a 16.7 MB profile `check` and a short
+/// `respond` fit in 104 MiB (they need about 88, of which the debug binary
+/// itself takes about 30; before, twice the rest).
+#[test]
+fn a_measured_profile_is_held_about_once() {
+    let directory = crate::support::fresh_directory("profile-memory");
+    let mut csv = String::with_capacity(24 * 800_001);
+    csv.push_str("s,h\n");
+    for i in 0..800_000u32 {
+        csv.push_str(&format!("{:.3},{:.6e}\n", f64::from(i) * 0.001, 1e-3 * f64::from(i % 997) / 997.0));
+    }
+    std::fs::write(directory.join("line.csv"), &csv).expect("profile written");
+    std::fs::write(
+        directory.join("measured.ron"),
+        "Scenario(name: \"measured line\", speed: 20.0, start: 0.0, duration: 0.5, step: 0.001,\n\
+         track: (left: [ProfileFile(path: \"line.csv\")], right: [ProfileFile(path: \"line.csv\")]))\n",
+    )
+    .expect("scenario written");
+    let scenario = directory.join("measured.ron");
+    let scenario = scenario.to_str().expect("utf-8");
+    let model = model_fixture("wagon");
+    let check = railmodal_within(104 * 1024, &["check", &model, scenario]);
+    assert_eq!(check.status, Some(0), "{}", check.stderr);
+    let respond = railmodal_within(104 * 1024, &["respond", &model, scenario, "--summary"]);
+    assert_eq!(respond.status, Some(0), "{}", respond.stderr);
+    assert!(respond.stdout.contains("501 samples"), "{}", respond.stdout);
+}

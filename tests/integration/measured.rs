@@ -453,3 +453,65 @@ fn compare_plots_measured_against_modelled() {
     let png = run("compare", &measured, &["--plot", "x.png"]).stderr;
     assert!(png.contains("plots are SVG"), "{png}");
 }
+
+/// `record`'s text with the times moved `offset` earlier (the recorder
+/// started `offset` late), from 0.5 s on.
+fn late_record(stem: &str, model_text: &str, offset: f64) -> String {
+    let own = std::fs::read_to_string(record(model_text, stem)).expect("record");
+    let mut lines = own.lines();
+    let header = lines.next().expect("header").to_owned();
+    let late: Vec<String> = lines
+        .filter_map(|line| {
+            let (t, rest) = line.split_once(',').expect("row");
+            let t: f64 = t.parse().expect("time");
+            (t >= 0.5).then(|| format!("{},{rest}", t - offset))
+        })
+        .collect();
+    write_temp(&format!("{stem}-late.csv"), &format!("{header}\n{}\n", late.join("\n"))).display().to_string()
+}
+
+/// Regression: `fit` had no `--align`, and on a record whose clock was off
+/// by 0.1 s it converged silently to a wrong stiffness (1.52e6 for 1.32e6).
+/// Now it warns that the residual is far above the record's noise (and
+/// suggests --align); `--align` fits τ with the parameter and recovers both;
+/// `--offset T` with the true τ recovers the stiffness with τ fixed.
+#[test]
+fn fit_aligns_a_late_clock_and_warns_of_a_residual_above_the_noise() {
+    let path = late_record("fit-late", &with_values("1.32e6", "8.0e3"), 0.1);
+    let plain = run("fit", &path, &["--parameter", "k_s"]);
+    assert_eq!(plain.status, Some(0), "{}", plain.stderr);
+    assert!(
+        plain.stderr.contains("× the record's noise") && plain.stderr.contains("try --align"),
+        "{}",
+        plain.stderr
+    );
+    let report = json(&plain);
+    assert!(report.get("time_offset").is_none());
+    let ratio = report["channels"][0]["residual_to_noise"].as_f64().expect("a ratio");
+    assert!(ratio > 10.0, "{report}");
+
+    let aligned = run("fit", &path, &["--parameter", "k_s", "--align"]);
+    assert_eq!(aligned.status, Some(0), "{}", aligned.stderr);
+    assert!(!aligned.stderr.contains("noise"), "the aligned fit explains the record: {}", aligned.stderr);
+    let report = json(&aligned);
+    let k_s = report["parameters"][0]["value"].as_f64().expect("k_s");
+    let offset = report["time_offset"].as_f64().expect("τ");
+    // The record's digits are exact and its times moved by 0.1 s to an ulp:
+    // the fit is exact to about 1e-11 (the conditioning of k_s against τ);
+    // 1e-9 leaves room. (Regression: with a coarser step in τ the fit stalled
+    // 7e-7 from the truth, at a kink of the misfit.)
+    assert!((k_s / 1.32e6 - 1.0).abs() < 1e-9, "k_s = {k_s}");
+    assert!((offset - 0.1).abs() < 1e-9, "τ = {offset}");
+    assert!(report["time_offset_standard_error"].as_f64().is_some_and(|e| e < 1e-9), "{report}");
+
+    let fixed = json(&run("fit", &path, &["--parameter", "k_s", "--offset", "0.1"]));
+    let k_s = fixed["parameters"][0]["value"].as_f64().expect("k_s");
+    assert!((k_s / 1.32e6 - 1.0).abs() < 1e-9, "k_s = {k_s}");
+    assert_eq!(fixed["time_offset"].as_f64(), Some(0.1));
+    assert!(fixed.get("time_offset_standard_error").is_none(), "{fixed}");
+
+    let both = run("fit", &path, &["--parameter", "k_s", "--offset", "0.1", "--align"]);
+    assert_eq!(both.status, Some(2), "{}", both.stderr);
+    let compared = json(&run("compare", &path, &["--offset", "0.1"]));
+    assert_eq!(compared["time_offset"].as_f64(), Some(0.1));
+}

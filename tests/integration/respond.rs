@@ -494,7 +494,9 @@ fn every_channel_of_the_wagon_is_offered() {
 
 /// The contract: one float64 array per CSV column, named as the column,
 /// `t` included, holding the CSV's values bit for bit (the CSV's shortest
-/// round-trip text reads back to the same doubles).
+/// round-trip text reads back to the same doubles). Regression: `t` was
+/// the product s·step in the archive and its 15-digit decimal in the CSV,
+/// an ulp apart in 4140 of 30 001 rows; the JSON's `t` is the same too.
 #[test]
 fn npz_holds_the_csv_columns_bit_for_bit() {
     let directory = fresh_directory("npz");
@@ -513,13 +515,16 @@ fn npz_holds_the_csv_columns_bit_for_bit() {
     for (column, (name, values)) in arrays.iter().enumerate() {
         assert_eq!(values.len(), rows.len(), "{name}");
         for (row, value) in values.iter().enumerate() {
-            // `t` is printed as the decimal multiple of the step, to 15 digits.
-            if column == 0 {
-                assert!((value - rows[row][0]).abs() <= 1e-14 * value.abs().max(1.0), "t at row {row}");
-            } else {
-                assert_eq!(value.to_bits(), rows[row][column].to_bits(), "{name} at row {row}");
-            }
+            assert_eq!(value.to_bits(), rows[row][column].to_bits(), "{name} at row {row}");
         }
+    }
+    let json = respond("wagon-B", "wedges-III", &["--format", "json", "--outputs", "body.bounce", "--quiet"]);
+    let json: serde_json::Value = serde_json::from_str(&json.stdout).expect("json");
+    let times: Vec<f64> =
+        json["t"].as_array().expect("t").iter().map(|t| t.as_f64().expect("number")).collect();
+    assert_eq!(times.len(), rows.len());
+    for (row, time) in times.iter().enumerate() {
+        assert_eq!(time.to_bits(), rows[row][0].to_bits(), "JSON t at row {row}");
     }
     assert_eq!(metadata["model"], "flat wagon, load B");
     assert_eq!(metadata["channels"][0]["unit"], "m");

@@ -14,7 +14,8 @@
 
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, Par, c64};
-use railmodal_response::{Channel, Response};
+use railmodal_model::GridInstants;
+use railmodal_response::{Channel, Measure, Response};
 
 use crate::error::DuhamelError;
 use crate::map::{Feature, OutputMap, maps};
@@ -30,7 +31,12 @@ use crate::trajectory::{
 /// wagon's displacements).
 pub const BLOCK: usize = 1024;
 
-/// A uniform time grid: `t_s = s · step`, s = 0 … count − 1.
+/// A uniform time grid: sample s = 0 … count − 1 at s·step.
+///
+/// The instant a sample is reported at is [`Grid::instants`]' (s·step
+/// rounded to 15 significant digits, the decimal a reader expects), one
+/// definition for every output; the fast path evaluates the response at
+/// s·step, which is that instant to within one unit in its last place.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
     /// The sampling step, s (> 0).
@@ -40,6 +46,11 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// The instants the samples are reported at ([`GridInstants`]).
+    pub fn instants(&self) -> GridInstants {
+        GridInstants::new(self.step)
+    }
+
     /// The last time of the grid.
     pub fn end(&self) -> f64 {
         self.count.saturating_sub(1) as f64 * self.step
@@ -90,6 +101,7 @@ impl Trajectory<'_> {
             for c in 0..channels.len() {
                 values[(row, c)] = map.combine(c, &features);
             }
+            clamp_rises(channels, values.as_mut().subrows_mut(row, 1));
         }
         Response {
             times: instants.iter().map(|instant| instant.time).collect(),
@@ -122,7 +134,8 @@ impl Trajectory<'_> {
         }
         values.resize_with(samples, columns, |_, _| 0.0);
         self.sample_into(grid, channels, values.as_mut());
-        times.extend((0..samples).map(|s| s as f64 * grid.step));
+        let instants = grid.instants();
+        times.extend((0..samples).map(|s| instants.time(s)));
         Ok(Response { times, channels: channels.to_vec(), values })
     }
 
@@ -261,11 +274,23 @@ impl Trajectory<'_> {
                         rows.as_mut().col_mut(c).iter_mut().for_each(|value| *value += constant);
                     }
                 }
+                clamp_rises(channels, rows.as_mut());
                 sink.filled(start, length)?;
                 start += length;
             }
         }
         Ok(())
+    }
+}
+
+/// A wheel's rise is never below its rail: in flight the event search keeps
+/// it positive, so a negative value there is the rounding of a difference
+/// near touchdown (−5.5·10⁻¹⁶ m was seen), and is written as the 0 it is.
+fn clamp_rises(channels: &[Channel], mut rows: MatMut<'_, f64>) {
+    for (c, channel) in channels.iter().enumerate() {
+        if channel.measure == Measure::Rise {
+            rows.as_mut().col_mut(c).iter_mut().filter(|value| **value <= 0.0).for_each(|value| *value = 0.0);
+        }
     }
 }
 
@@ -443,6 +468,8 @@ mod tests {
                     let state = trajectory.state(instant);
                     let expected = maps[state.regime].apply(&state);
                     for (c, value) in expected.into_iter().enumerate() {
+                        // The rise's rounding below the rail is written as 0.
+                        let value = if all[c].measure == Measure::Rise && value <= 0.0 { 0.0 } else { value };
                         assert_eq!(
                             response.values[(row, c)].to_bits(),
                             value.to_bits(),

@@ -405,3 +405,51 @@ fn a_stiff_wheel_that_flies_leaves_no_rounding_in_the_regime() {
     let response = trajectory.sample(grid, &case.channels);
     assert!(response.values.col_iter().all(|column| column.iter().all(|v| v.is_finite())));
 }
+
+/// A wheel's rise is never below its rail. Regression: evaluated just
+/// before its touchdown (in the flying regime, where the rise is a
+/// difference of two nearly equal heights) it came out as a rounding of
+/// −10⁻¹⁶ m; now rounding is written as the 0 it is, and the rise in flight
+/// is still the formula's.
+#[test]
+fn a_rise_just_before_touchdown_is_not_below_the_rail() {
+    for damping in [0.0, 2000.0] {
+        let case = case(plate(damping));
+        let scenario = drop_scenario(&case.model, 4.0);
+        let trajectory = Trajectory::one_sided(
+            &case.basis,
+            &case.system,
+            &case.wheels,
+            &scenario.signals(&case.model),
+            4.0,
+        )
+        .expect("one-sided run");
+        let touchdowns: Vec<f64> = trajectory
+            .events()
+            .iter()
+            .filter(|event| event.kind == ContactEventKind::Touchdown)
+            .map(|event| event.time)
+            .collect();
+        assert!(!touchdowns.is_empty(), "b = {damping}: the plate lands");
+        let rises: Vec<Channel> =
+            ["w1:rise", "w2:rise", "w3:rise", "w4:rise"].map(|name| channel(&case, name).clone()).to_vec();
+        let mut instants: Vec<Instant> = Vec::new();
+        for &time in &touchdowns {
+            for offset in [0.0, 1e-15, 1e-12, 1e-9] {
+                instants.push(Instant::before(time - offset * time));
+            }
+            instants.push(Instant::at(time));
+        }
+        let response = trajectory.evaluate(&instants, &rises);
+        for (row, instant) in instants.iter().enumerate() {
+            for (column, rise) in rises.iter().enumerate() {
+                let value = response.values[(row, column)];
+                assert!(
+                    value >= 0.0 && value.is_sign_positive(),
+                    "b = {damping}: {} at {instant:?} is {value:e}",
+                    rise.name
+                );
+            }
+        }
+    }
+}

@@ -20,6 +20,7 @@
 
 mod error;
 mod file;
+mod grid;
 mod limits;
 mod locate;
 mod mass;
@@ -34,6 +35,7 @@ pub use file::{
     BodyFile, DofKind, InertiaFile, LinkFile, LoadFile, LowerFile, ModelFile, Parameters, ProfileElement,
     Rail, ScenarioFile, SensorFile, TrackFile, to_ron,
 };
+pub use grid::GridInstants;
 pub use limits::{
     MAX_BODIES, MAX_DATA_FILE_BYTES, MAX_DOFS, MAX_FILE_BYTES, MAX_LINKS, MAX_LOADS, MAX_OUTPUT_COEFFICIENTS,
     MAX_PARAMETERS, MAX_RAIL_LINKS, MAX_SENSORS,

@@ -377,7 +377,9 @@ Model( /* nested /* block */ comment */
     #[test]
     fn a_field_extent_covers_name_value_and_comma() {
         let text = "Load(naem: \"a\", mass: Value(( 1, 2 )) /* c */ , size: (1, 2, 3))";
-        let at = |name: &str| field_extent(text, text.find(name).unwrap()).map(|span| &text[span]);
+        let at = |name: &str| {
+            field_extent(text, text.find(name).expect("the name is in the text")).map(|span| &text[span])
+        };
         assert_eq!(at("naem"), Some("naem: \"a\","));
         assert_eq!(at("mass"), Some("mass: Value(( 1, 2 )) /* c */ ,"));
         assert_eq!(at("size"), Some("size: (1, 2, 3)"));

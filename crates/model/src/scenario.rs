@@ -64,7 +64,10 @@ impl Scenario {
         sample_count(self.duration, self.step) as usize
     }
 
-    /// The output times.
+    /// The instants the grid's samples are evaluated at: s·step, as the
+    /// fast path evaluates them. (Outputs report them as [`GridInstants`](crate::GridInstants),
+    /// within an ulp: at a jump of the response the two can lie on its two
+    /// sides, so a check of computed values evaluates here.)
     pub fn times(&self) -> impl Iterator<Item = f64> + '_ {
         (0..self.sample_count()).map(|index| index as f64 * self.step)
     }
@@ -83,23 +86,47 @@ impl Scenario {
     /// instant ([`crate::signal::merge_simultaneous`]), so that every route
     /// sees the same breakpoints.
     pub fn signals(&self, model: &Model) -> Vec<Signal> {
-        let mut signals: Vec<Signal> = model
-            .rail_links()
-            .into_iter()
-            .map(|index| {
-                let link = &model.links[index];
-                let rail = link.rail().unwrap_or(Rail::Left);
-                self.profile(rail).signal(self.speed, self.start, link.at[0].value)
-            })
-            .collect();
+        self.signals_over(model, (f64::NEG_INFINITY, f64::INFINITY))
+    }
+
+    /// [`Scenario::signals`] over the record only (0 ≤ t ≤ `duration`):
+    /// the knots after its end left out, and of those before t = 0 the
+    /// last. A run over a long measured line then holds the knots it meets,
+    /// not the line's, under every wheel; the values over the record are
+    /// the whole signals'.
+    pub fn record_signals(&self, model: &Model) -> Vec<Signal> {
+        self.signals_over(model, (0.0, self.duration))
+    }
+
+    fn signals_over(&self, model: &Model, span: (f64, f64)) -> Vec<Signal> {
+        let links = model.rail_links();
+        let mut signals: Vec<Option<Signal>> = vec![None; links.len()];
+        // Per rail, its profile's knots once for all its wheels.
+        for rail in [Rail::Left, Rail::Right] {
+            let on_rail: Vec<usize> = (0..links.len())
+                .filter(|&i| model.links[links[i]].rail().unwrap_or(Rail::Left) == rail)
+                .collect();
+            if on_rail.is_empty() {
+                continue;
+            }
+            let xs: Vec<f64> = on_rail.iter().map(|&i| model.links[links[i]].at[0].value).collect();
+            let rail_signals = self.profile(rail).signals(self.speed, self.start, &xs, span);
+            for (i, signal) in on_rail.into_iter().zip(rail_signals) {
+                signals[i] = Some(signal);
+            }
+        }
+        let mut signals: Vec<Signal> =
+            signals.into_iter().map(|signal| signal.expect("every rail link stands on a rail")).collect();
         crate::signal::merge_simultaneous(&mut signals);
         signals
     }
 }
 
 /// Reads a `ProfileFile`: given the path as written, the file's name for
-/// messages and its text, or why it cannot be read.
-pub type ReadProfile<'a> = dyn FnMut(&str) -> Result<(String, String), String> + 'a;
+/// messages and its text, or why it cannot be read. The text is shared, so
+/// that a caller which keeps it for its messages (and hands out the same
+/// text for two rails of one file) holds it once.
+pub type ReadProfile<'a> = dyn FnMut(&str) -> Result<(String, std::sync::Arc<String>), String> + 'a;
 
 /// duration / step + 1, rounded down, allowing for the rounding of a
 /// duration that is a whole number of steps (30 s / 1 ms).
@@ -284,7 +311,23 @@ fn profile_point_problems(
 /// points are read in one pass (a million are no burden).
 fn profile_points(checker: &mut Checker<'_>, file: &str, text: &str) -> Vec<(f64, f64)> {
     let problem = |message: String, help: &str| Problem::Measured { message, help: help.to_owned() };
+    // One point per line at most: asked for once, not grown by doubling
+    // (which held up to twice the points' bytes), and refused with the
+    // reason where the machine cannot hold them.
+    let lines = text.bytes().filter(|&b| b == b'\n').count() + 1;
     let mut points: Vec<(f64, f64)> = Vec::new();
+    if points.try_reserve_exact(lines).is_err() {
+        checker.error_in(
+            file,
+            text,
+            0..text.len().min(1),
+            problem(
+                format!("not enough memory to hold its {lines} points"),
+                "split the profile, or run on a machine with more memory",
+            ),
+        );
+        return points;
+    }
     let mut errors = 0;
     let mut offset = if text.starts_with('\u{feff}') { '\u{feff}'.len_utf8() } else { 0 };
     let mut first = true;

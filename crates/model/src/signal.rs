@@ -222,23 +222,46 @@ impl RailProfile {
     /// moving at `speed` (> 0) whose origin is at track coordinate `start` at
     /// t = 0: `h(start + speed·t + x)`.
     pub fn signal(&self, speed: f64, start: f64, x: f64) -> Signal {
-        assert!(speed > 0.0, "speed must be positive");
-        let mut knots: Vec<Knot> = Vec::new();
-        for knot in self.knots() {
-            let at = (knot.at - start - x) / speed;
-            let knot = Knot { at, slope_after: knot.slope_after * speed, ..knot };
-            match knots.last_mut() {
-                // Two breakpoints closer than the time resolution: one knot
-                // with the value before the first and after the second.
-                Some(last) if last.at >= at => {
-                    last.after = knot.after;
-                    last.slope_after = knot.slope_after;
-                }
-                _ => knots.push(knot),
-            }
-        }
-        Signal::from_knots(knots)
+        signal_of(&self.knots(), speed, start, x, (f64::NEG_INFINITY, f64::INFINITY))
     }
+
+    /// [`RailProfile::signal`] under a wheel at each of `xs`, over
+    /// `from ≤ t ≤ end` only: the knots after `end` are left out, and of
+    /// those at or before `from` only the last (which carries the value at
+    /// `from` and on). A measured profile of a whole line under a short run
+    /// then costs the run's knots, not the line's, per wheel; the profile's
+    /// knots are worked out once for all the wheels.
+    pub fn signals(&self, speed: f64, start: f64, xs: &[f64], (from, end): (f64, f64)) -> Vec<Signal> {
+        let knots = self.knots();
+        xs.iter().map(|&x| signal_of(&knots, speed, start, x, (from, end))).collect()
+    }
+}
+
+/// The signal of profile `knots` under a wheel at `x` over `(from, end)`:
+/// knots after `end` and all but the last at or before `from` left out.
+fn signal_of(knots: &[Knot], speed: f64, start: f64, x: f64, (from, end): (f64, f64)) -> Signal {
+    assert!(speed > 0.0, "speed must be positive");
+    let time = |knot: &Knot| (knot.at - start - x) / speed;
+    // The first knot kept: the last at or before `from`, else the first.
+    let first = knots.partition_point(|knot| time(knot) <= from).saturating_sub(1);
+    let mut signal: Vec<Knot> = Vec::new();
+    for knot in &knots[first..] {
+        let at = time(knot);
+        if at > end {
+            break;
+        }
+        let knot = Knot { at, slope_after: knot.slope_after * speed, ..*knot };
+        match signal.last_mut() {
+            // Two breakpoints closer than the time resolution: one knot
+            // with the value before the first and after the second.
+            Some(last) if last.at >= at => {
+                last.after = knot.after;
+                last.slope_after = knot.slope_after;
+            }
+            _ => signal.push(knot),
+        }
+    }
+    Signal::from_knots(signal)
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -425,6 +448,41 @@ mod tests {
         assert!(close(profile.height(4.0), 0.03));
         assert!(close(profile.height_before(5.0), 0.03));
         assert!(close(profile.height(5.0), 0.02));
+    }
+
+    /// The signals of a run keep only the run's knots: none after its end,
+    /// and of those before t = 0 the last, so the values over the record
+    /// are the whole signal's, and the left limit at 0 too.
+    #[test]
+    fn a_runs_signals_hold_only_the_runs_knots() {
+        let points: Vec<(f64, f64)> =
+            (0..1000).map(|i| (f64::from(i) * 0.1, (f64::from(i) * 0.37).sin())).collect();
+        let profile = RailProfile::new(vec![ProfileElement::Profile(points)]);
+        let (speed, start, end) = (2.0, 30.0, 4.0);
+        let xs = [5.0, -5.0, 0.05];
+        let signals = profile.signals(speed, start, &xs, (0.0, end));
+        for (signal, &x) in signals.iter().zip(&xs) {
+            let whole = profile.signal(speed, start, x);
+            let knots = signal.knots();
+            assert!(knots.last().is_some_and(|knot| knot.at <= end), "x = {x}");
+            assert!(knots[0].at <= 0.0 && knots[1].at > 0.0, "x = {x}: one knot before 0");
+            assert!(
+                knots.len() < 100 && whole.knots().len() > 900,
+                "x = {x}: {} of {}",
+                knots.len(),
+                whole.knots().len()
+            );
+            for i in 0..=400 {
+                let t = f64::from(i) * end / 400.0;
+                assert_eq!(signal.value(t).to_bits(), whole.value(t).to_bits(), "x = {x}, t = {t}");
+                assert_eq!(
+                    signal.value_before(t).to_bits(),
+                    whole.value_before(t).to_bits(),
+                    "x = {x}, t = {t}"
+                );
+                assert_eq!(signal.slope(t).to_bits(), whole.slope(t).to_bits(), "x = {x}, t = {t}");
+            }
+        }
     }
 
     #[test]

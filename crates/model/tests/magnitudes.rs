@@ -34,7 +34,9 @@ fn a_profile_file_has_the_magnitude_rules_of_an_inline_profile() {
     let model = Model::from_ron("quarter.ron", &catalogue::model_text("quarter")).expect("valid").0;
     let from_file = |csv: &'static str| {
         let text = "Scenario(name: \"p\", speed: 1.0, duration: 1.0, step: 0.01,\n    track: (left: [ProfileFile(path: \"p.csv\")], right: []))\n";
-        Scenario::from_ron_reading("p.ron", text, &model, &mut |_| Ok(("p.csv".to_owned(), csv.to_owned())))
+        Scenario::from_ron_reading("p.ron", text, &model, &mut |_| {
+            Ok(("p.csv".to_owned(), std::sync::Arc::new(csv.to_owned())))
+        })
     };
     let inline = |points: &str| {
         let text = format!(

@@ -149,7 +149,7 @@ pub struct CheckScenario {
 /// The input under one rail link.
 #[derive(Clone, Debug, Serialize)]
 pub struct CheckInput {
-    /// The times of its breakpoints, s.
+    /// The times of its breakpoints in the record (0 ≤ t ≤ duration), s.
     pub breakpoints: Vec<f64>,
     /// The rail link's name.
     pub link: String,
@@ -168,7 +168,7 @@ impl CheckReport {
         let system = System::new(model);
         crate::usable(model, &system)?;
         let scenario = scenario.map(|scenario| {
-            let signals = scenario.signals(model);
+            let signals = scenario.record_signals(model);
             CheckScenario {
                 duration: scenario.duration,
                 inputs: model
@@ -179,7 +179,7 @@ impl CheckReport {
                         let link = &model.links[index];
                         let knots = signal.knots();
                         CheckInput {
-                            breakpoints: knots.iter().map(|k| k.at).collect(),
+                            breakpoints: knots.iter().map(|k| k.at).filter(|&t| t >= 0.0).collect(),
                             link: link.name.clone(),
                             rail: link.rail().map_or_else(String::new, |rail| rail.to_string()),
                             largest_height: knots

@@ -19,15 +19,17 @@ pub struct CompareRequest {
     pub absolute: bool,
 }
 
-/// How `compare` treats the record's clock.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How `compare` and `fit` treat the record's clock.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Clock {
     /// The record's t is the scenario's t.
     AsRecorded,
+    /// The record's t + τ is the scenario's t, τ known (s).
+    Offset(f64),
     /// Estimate the time offset τ that best aligns the model with the
     /// record (the model evaluated at t + τ), within a tenth of the
     /// record's length either way: a recording started at an unknown
-    /// instant.
+    /// instant. `fit` refines τ with the parameters.
     Align,
 }
 
@@ -45,8 +47,9 @@ pub struct CompareReport {
     pub samples: usize,
     /// The scenario's name.
     pub scenario: String,
-    /// With alignment: the offset τ, s, at which the model (evaluated at
-    /// the record's t + τ) matches the record best.
+    /// With `--align`: the offset τ, s, at which the model (evaluated at
+    /// the record's t + τ) matches the record best; with `--offset`, the
+    /// one given.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub time_offset: Option<f64>,
     /// The record's times, s (as recorded, before any offset).
@@ -157,7 +160,7 @@ fn correlation(a: &[f64], b: &[f64]) -> Option<f64> {
 }
 
 /// `record` with every time moved by `offset`.
-fn shifted(record: &MeasuredRecord, offset: f64) -> MeasuredRecord {
+pub(crate) fn shifted(record: &MeasuredRecord, offset: f64) -> MeasuredRecord {
     let mut moved = record.clone();
     for time in &mut moved.times {
         *time += offset;
@@ -192,41 +195,92 @@ fn misfit(
         .sum())
 }
 
-/// The offset τ minimising [`misfit`]: a scan of 201 offsets over ± a tenth
-/// of the record's length (never before t = 0), then golden-section search
-/// in the best one's bracket, to 10⁻⁹ of the record's length.
-fn best_offset(
+/// The offsets `--align` searches: ± a tenth of the record's length, never
+/// before t = 0.
+pub(crate) fn offset_reach(scenario: &Scenario, record: &MeasuredRecord) -> (f64, f64) {
+    let (first, last) = (record.times[0], record.times[record.times.len() - 1]);
+    let reach = 0.1 * (last - first).max(scenario.step);
+    ((-reach).max(-first), reach)
+}
+
+/// The most rows the scan of [`best_offset`] evaluates: a longer record is
+/// scanned on evenly spaced rows of it.
+const SCAN_ROWS: usize = 4096;
+
+/// Every k-th row of `record`, k chosen so that at most [`SCAN_ROWS`]
+/// remain (the last row kept), or `None` if it is short already.
+fn decimated(record: &MeasuredRecord) -> Option<MeasuredRecord> {
+    let rows = record.times.len();
+    if rows <= SCAN_ROWS {
+        return None;
+    }
+    let stride = rows.div_ceil(SCAN_ROWS - 1);
+    let kept: Vec<usize> =
+        (0..rows).step_by(stride).chain((!(rows - 1).is_multiple_of(stride)).then_some(rows - 1)).collect();
+    let mut thin = record.clone();
+    thin.times = kept.iter().map(|&row| record.times[row]).collect();
+    for (channel, (_, values)) in thin.channels.iter_mut().zip(&record.channels) {
+        channel.1 = kept.iter().map(|&row| values[row]).collect();
+    }
+    Some(thin)
+}
+
+/// The offset τ minimising [`misfit`]: a scan of 201 offsets over
+/// [`offset_reach`], then golden-section search in the best one's bracket,
+/// to 10⁻⁹ of the record's length. A record of more than [`SCAN_ROWS`] rows
+/// is scanned and searched on evenly spaced rows of it, and the search then
+/// finished on every row within a tenth of the scan's spacing of that
+/// optimum. Regression: a record of 10⁷ rows took over ten minutes, every
+/// one of some 250 trial offsets evaluating the whole record.
+pub(crate) fn best_offset(
     model: &Model,
     scenario: &Scenario,
     record: &MeasuredRecord,
     request: &CompareRequest,
 ) -> Result<f64, ReportError> {
     let (first, last) = (record.times[0], record.times[record.times.len() - 1]);
-    let reach = 0.1 * (last - first).max(scenario.step);
-    let (low, high) = ((-reach).max(-first), reach);
+    let tolerance = 1e-9 * (last - first).max(scenario.step);
+    let (low, high) = offset_reach(scenario, record);
     let count = 200;
+    let thin = decimated(record);
+    let scanned = thin.as_ref().unwrap_or(record);
     let offsets: Vec<f64> = (0..=count).map(|i| low + (high - low) * i as f64 / count as f64).collect();
     let mut best = (0, f64::INFINITY);
     for (index, &offset) in offsets.iter().enumerate() {
-        let value = misfit(model, scenario, record, request, offset)?;
+        let value = misfit(model, scenario, scanned, request, offset)?;
         if value < best.1 {
             best = (index, value);
         }
     }
-    let (mut a, mut b) = (offsets[best.0.saturating_sub(1)], offsets[(best.0 + 1).min(count)]);
+    let bracket = (offsets[best.0.saturating_sub(1)], offsets[(best.0 + 1).min(count)]);
+    let estimate =
+        golden_section(bracket, tolerance, |offset| misfit(model, scenario, scanned, request, offset))?;
+    if thin.is_none() {
+        return Ok(estimate);
+    }
+    let reach = 0.1 * (high - low) / count as f64;
+    let bracket = ((estimate - reach).max(low), (estimate + reach).min(high));
+    golden_section(bracket, tolerance, |offset| misfit(model, scenario, record, request, offset))
+}
+
+/// The minimum of `f` in `(a, b)` by golden-section search, to `tolerance`.
+fn golden_section(
+    (mut a, mut b): (f64, f64),
+    tolerance: f64,
+    mut f: impl FnMut(f64) -> Result<f64, ReportError>,
+) -> Result<f64, ReportError> {
     let ratio = (5f64.sqrt() - 1.0) / 2.0;
     let (mut c, mut d) = (b - ratio * (b - a), a + ratio * (b - a));
-    let (mut fc, mut fd) =
-        (misfit(model, scenario, record, request, c)?, misfit(model, scenario, record, request, d)?);
-    while b - a > 1e-9 * (last - first).max(scenario.step) {
+    let (mut fc, mut fd) = (f(c)?, f(d)?);
+    while b - a > tolerance {
         if fc < fd {
             (b, d, fd) = (d, c, fc);
             c = b - ratio * (b - a);
-            fc = misfit(model, scenario, record, request, c)?;
+            fc = f(c)?;
         } else {
             (a, c, fc) = (c, d, fd);
             d = a + ratio * (b - a);
-            fd = misfit(model, scenario, record, request, d)?;
+            fd = f(d)?;
         }
     }
     Ok(0.5 * (a + b))
@@ -254,6 +308,7 @@ impl CompareReport {
         check_record(model, record, request.contact)?;
         let time_offset = match clock {
             Clock::AsRecorded => None,
+            Clock::Offset(offset) => Some(offset),
             Clock::Align => Some(best_offset(model, scenario, record, request)?),
         };
         let evaluated = shifted(record, time_offset.unwrap_or(0.0));
@@ -291,5 +346,45 @@ impl CompareReport {
             time_offset,
             times: record.times.clone(),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(rows: usize) -> MeasuredRecord {
+        let times: Vec<f64> = (0..rows).map(|row| row as f64 * 0.001).collect();
+        let values: Vec<f64> = times.iter().map(|t| t * t).collect();
+        let mut text = String::from("t,a\n");
+        for t in &times {
+            text.push_str(&format!("{t},{}\n", t * t));
+        }
+        let record = MeasuredRecord::from_csv("r.csv", &text).expect("a record");
+        assert_eq!(record.channels[0].1, values);
+        record
+    }
+
+    /// A long record is scanned on at most SCAN_ROWS evenly spaced rows,
+    /// its first and last among them; a short one is scanned whole.
+    #[test]
+    fn a_long_record_is_scanned_on_evenly_spaced_rows() {
+        assert!(decimated(&record(SCAN_ROWS)).is_none());
+        for rows in [SCAN_ROWS + 1, 3 * SCAN_ROWS + 7, 10 * SCAN_ROWS] {
+            let full = record(rows);
+            let thin = decimated(&full).expect("decimated");
+            assert!(
+                thin.times.len() <= SCAN_ROWS && thin.times.len() > SCAN_ROWS / 2,
+                "{rows}: {}",
+                thin.times.len()
+            );
+            assert_eq!((thin.times[0], thin.times.last()), (full.times[0], full.times.last()), "{rows}");
+            for (time, value) in thin.times.iter().zip(&thin.channels[0].1) {
+                assert_eq!(*value, time * time, "{rows}: the values stay with their times");
+            }
+            let gaps: Vec<f64> = thin.times.windows(2).map(|pair| pair[1] - pair[0]).collect();
+            let widest = gaps.iter().fold(0.0f64, |most, gap| most.max(*gap));
+            assert!(widest <= (rows.div_ceil(SCAN_ROWS - 1) as f64 + 0.5) * 0.001, "{rows}: {widest}");
+        }
     }
 }

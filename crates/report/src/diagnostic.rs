@@ -131,20 +131,16 @@ pub fn warning(warning: &Warning, text: &str) -> String {
 /// profiles it reads): each located in the text `sources` holds for its
 /// file (the first source's where none matches), the count naming the
 /// first source.
-pub fn model_errors_in(errors: &ModelErrors, sources: &[(String, String)]) -> String {
+pub fn model_errors_in(errors: &ModelErrors, sources: &[(&str, &str)]) -> String {
     let text_of = |file: &str| {
-        sources
-            .iter()
-            .find(|(name, _)| name == file)
-            .or(sources.first())
-            .map_or("", |(_, text)| text.as_str())
+        sources.iter().find(|(name, _)| *name == file).or(sources.first()).map_or("", |(_, text)| *text)
     };
     let mut out = String::new();
     for error in &errors.0 {
         out.push_str(&model_error(error, text_of(&error.file)));
         out.push('\n');
     }
-    let file = visible_line(sources.first().map_or("", |(name, _)| name.as_str()));
+    let file = visible_line(sources.first().map_or("", |(name, _)| *name));
     let count = errors.0.len();
     let _ =
         writeln!(out, "error: `{file}` is not valid: {count} problem{}", if count == 1 { "" } else { "s" });
@@ -156,7 +152,7 @@ pub fn model_errors_in(errors: &ModelErrors, sources: &[(String, String)]) -> St
 /// says.
 pub fn model_errors(errors: &ModelErrors, text: &str) -> String {
     let file = errors.0.first().map_or("", |error| error.file.as_str());
-    model_errors_in(errors, &[(file.to_owned(), text.to_owned())])
+    model_errors_in(errors, &[(file, text)])
 }
 
 /// A report's refusal of a model read from `file` (its contents `text`), as

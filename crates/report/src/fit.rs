@@ -11,8 +11,8 @@ use faer::Mat;
 use railmodal_model::{Model, Scenario};
 use serde::Serialize;
 
-use crate::compare::{CompareRequest, check_record, model_at_record};
-use crate::{MeasuredRecord, ReportError};
+use crate::compare::{CompareRequest, best_offset, check_record, model_at_record, offset_reach, shifted};
+use crate::{Clock, MeasuredRecord, ReportError};
 
 /// What to fit.
 #[derive(Clone, Debug)]
@@ -28,12 +28,42 @@ pub struct FitRequest {
     pub run: CompareRequest,
     /// The most Levenberg–Marquardt iterations.
     pub max_iterations: usize,
+    /// The record's clock: as recorded, offset by a known τ, or aligned
+    /// (τ scanned as `compare --align` does, then fitted with the
+    /// parameters).
+    pub clock: Clock,
 }
+
+/// A channel's residual against the record's noise: a fit far above the
+/// noise does not explain the record (a clock offset, a wrong model).
+#[derive(Clone, Debug, Serialize)]
+pub struct FitChannel {
+    /// The channel's name.
+    pub name: String,
+    /// The measurement's noise, estimated from its second differences
+    /// (σ² = mean of (x₊ − 2x + x₋)² / 6, exact for white noise on a signal
+    /// smooth over three samples; the signal's own curvature and jumps
+    /// only raise it, in expectation), in the channel's unit; `null` below four
+    /// samples.
+    pub noise: Option<f64>,
+    /// `rms_error / noise` (`null` without a noise estimate or with a
+    /// noise of 0): far above 1 (`fit` warns above
+    /// [`RESIDUAL_TO_NOISE_WARNING`]) the model does not explain the
+    /// record to its noise.
+    pub residual_to_noise: Option<f64>,
+    /// rms of model − measured at the fit, in the channel's unit.
+    pub rms_error: f64,
+}
+
+/// The ratio of a channel's residual to its noise above which `fit` warns.
+pub const RESIDUAL_TO_NOISE_WARNING: f64 = 10.0;
 
 /// The fitted parameters. Serialised, this is `fit --format json` (fields
 /// in alphabetical order).
 #[derive(Clone, Debug, Serialize)]
 pub struct FitReport {
+    /// Each measured channel's residual against its noise.
+    pub channels: Vec<FitChannel>,
     /// Whether the iteration stopped because no step reduces the residual
     /// any more (not at the iteration limit).
     pub converged: bool,
@@ -60,6 +90,14 @@ pub struct FitReport {
     pub samples: usize,
     /// The scenario's name.
     pub scenario: String,
+    /// The clock offset τ, s (the model evaluated at the record's t + τ):
+    /// given (`--offset`) or fitted (`--align`); absent as recorded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_offset: Option<f64>,
+    /// With `--align`: τ's standard error, as the parameters' (`null` if the
+    /// record does not determine it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_offset_standard_error: Option<Option<f64>>,
     /// The model with the fitted values.
     #[serde(skip)]
     pub fitted: Model,
@@ -96,6 +134,8 @@ struct Residuals<'a> {
 }
 
 impl Residuals<'_> {
+    /// The residuals at `values`: the parameters, then τ if it is fitted
+    /// (else the fixed offset applies).
     fn at(&self, values: &[f64]) -> Result<Option<Vec<f64>>, ReportError> {
         let mut model = self.model.clone();
         for (name, &value) in self.request.parameters.iter().zip(values) {
@@ -103,7 +143,19 @@ impl Residuals<'_> {
                 return Ok(None);
             }
         }
-        let report = model_at_record(&model, self.scenario, self.record, &self.request.run)?;
+        let offset = match self.request.clock {
+            Clock::AsRecorded => 0.0,
+            Clock::Offset(offset) => offset,
+            Clock::Align => values[self.request.parameters.len()],
+        };
+        let moved;
+        let record = if offset == 0.0 {
+            self.record
+        } else {
+            moved = shifted(self.record, offset);
+            &moved
+        };
+        let report = model_at_record(&model, self.scenario, record, &self.request.run)?;
         let mut residuals = Vec::with_capacity(self.record.times.len() * self.record.channels.len());
         for (c, (_, measured)) in self.record.channels.iter().enumerate() {
             let computed = report.response.channel(c);
@@ -116,8 +168,21 @@ impl Residuals<'_> {
     /// leaves the parameter's range), N × P.
     fn jacobian(&self, values: &[f64], at: &[f64]) -> Result<Mat<f64>, ReportError> {
         let mut jacobian = Mat::zeros(at.len(), values.len());
+        let times = &self.record.times;
+        let length = (times[times.len() - 1] - times[0]).max(self.scenario.step);
         for j in 0..values.len() {
-            let step = 1e-6 * values[j].abs().max(1e-9);
+            // τ's scale is the record's length, not its value (often 0), and
+            // its step is small: the misfit has a kink wherever moving τ
+            // carries a measured instant across a breakpoint of the track
+            // (a deflection's slope jumps there), and a difference that
+            // straddles one gives the wrong slope, stalling the fit near
+            // (not at) the optimum. 10⁻⁹ of the length is far inside the
+            // spacing of such crossings and still 10⁷ ulps of the times.
+            let step = if j < self.request.parameters.len() {
+                1e-6 * values[j].abs().max(1e-9)
+            } else {
+                1e-9 * length
+            };
             let shifted = |delta: f64| {
                 let mut moved = values.to_vec();
                 moved[j] += delta;
@@ -251,10 +316,18 @@ impl FitReport {
                 ));
             }
         }
+        // Aligned, τ is one more unknown, started where the scan of
+        // `compare --align` puts it and kept within the same reach.
+        let named = request.parameters.len();
+        let mut bounds = request.bounds.clone();
+        if request.clock == Clock::Align {
+            initial.push(best_offset(model, scenario, record, &request.run)?);
+            bounds.push(Some(offset_reach(scenario, record)));
+        }
         let clamp = |values: Vec<f64>| -> Vec<f64> {
             values
                 .into_iter()
-                .zip(&request.bounds)
+                .zip(&bounds)
                 .map(|(value, bound)| bound.map_or(value, |(low, high)| value.clamp(low, high)))
                 .collect()
         };
@@ -312,7 +385,7 @@ impl FitReport {
         // "converged" with a standard error as if it were free.
         let at_bound: Vec<Option<&'static str>> = values
             .iter()
-            .zip(&request.bounds)
+            .zip(&bounds)
             .map(|(&value, bound)| match *bound {
                 Some((low, _)) if value == low => Some("lower"),
                 Some((_, high)) if value == high => Some("upper"),
@@ -340,9 +413,9 @@ impl FitReport {
                     .filter(|e| e.is_finite())
             })
             .collect();
-        let correlation = (0..p)
+        let correlation = (0..named)
             .map(|i| {
-                (0..p)
+                (0..named)
                     .map(|j| {
                         (!flat[i] && !flat[j])
                             .then(|| covariance[(i, j)] / (covariance[(i, i)] * covariance[(j, j)]).sqrt())
@@ -356,7 +429,14 @@ impl FitReport {
             // Every accepted step was a valid model.
             let _ = fitted.set_parameter(name, value);
         }
+        let (time_offset, time_offset_standard_error) = match request.clock {
+            Clock::AsRecorded => (None, None),
+            Clock::Offset(offset) => (Some(offset), None),
+            Clock::Align => (Some(values[named]), Some(standard_errors[named])),
+        };
+        let channels = fit_channels(record, &current, &residuals.scales);
         Ok(FitReport {
+            channels,
             converged,
             correlation,
             iterations,
@@ -372,7 +452,7 @@ impl FitReport {
             parameters: request
                 .parameters
                 .iter()
-                .zip(initial.iter().zip(&values).zip(standard_errors))
+                .zip(initial.iter().zip(&values).zip(standard_errors.iter().copied()))
                 .zip(&at_bound)
                 .map(|((name, ((&initial, &value), standard_error)), &at_bound)| FittedParameter {
                     at_bound,
@@ -385,7 +465,49 @@ impl FitReport {
             rms_residual: (sum / n as f64).sqrt(),
             samples: n,
             scenario: scenario.name.clone(),
+            time_offset,
+            time_offset_standard_error,
             fitted,
         })
     }
+}
+
+/// Each channel's rms error at the fit (from the weighted residuals, one
+/// block of `times` per channel) against its measurement's noise.
+fn fit_channels(record: &MeasuredRecord, residuals: &[f64], scales: &[f64]) -> Vec<FitChannel> {
+    let samples = record.times.len();
+    record
+        .channels
+        .iter()
+        .enumerate()
+        .map(|(c, (name, measured))| {
+            let weighted = &residuals[c * samples..(c + 1) * samples];
+            let rms_error = scales[c] * (squared(weighted) / samples as f64).sqrt();
+            let noise = noise(measured);
+            FitChannel {
+                name: name.clone(),
+                noise,
+                rms_error,
+                residual_to_noise: noise.filter(|&noise| noise > 0.0).map(|noise| rms_error / noise),
+            }
+        })
+        .collect()
+}
+
+/// The noise of a measured series from its second differences (see
+/// [`FitChannel::noise`]); scaled by the largest value so that squares of
+/// large data cannot overflow.
+fn noise(values: &[f64]) -> Option<f64> {
+    if values.len() < 4 {
+        return None;
+    }
+    let scale = values.iter().fold(0.0f64, |most, v| most.max(v.abs()));
+    if !(scale > 0.0 && scale.is_finite()) {
+        return Some(0.0);
+    }
+    let sum: f64 = values
+        .windows(3)
+        .map(|w| ((w[2] / scale - w[1] / scale) - (w[1] / scale - w[0] / scale)).powi(2))
+        .sum();
+    Some(scale * (sum / (6.0 * (values.len() - 2) as f64)).sqrt())
 }

@@ -152,11 +152,21 @@ fn find_output(model: &Model, label: &str, output: &str) -> Result<Channel, Repo
         let mut points = model.dof_names();
         points.extend(model.sensors.iter().map(|sensor| sensor.name.clone()));
         let links: Vec<&str> = model.links.iter().map(|link| link.name.as_str()).collect();
+        // Every other command's --output is a file; frf's names the
+        // channel (a published contract). Regression: `--output out.csv`
+        // was answered as an unknown channel only.
+        let looks_like_a_file = output.contains('/')
+            || [".csv", ".json", ".npz", ".txt", ".md", ".tex"].iter().any(|ext| output.ends_with(ext));
+        let file_hint = if looks_like_a_file {
+            "; frf's --output names the channel: to write the table to a file, give --file FILE"
+        } else {
+            ""
+        };
         ReportError::request(
             format!("--output `{output}` is not a DOF, sensor or link of `{label}`"),
             Some(format!(
                 "name a DOF or sensor ({}), optionally with :velocity or :acceleration, or a link with \
-                 :deflection or :force ({})",
+                 :deflection or :force ({}){file_hint}",
                 points.join(", "),
                 links.join(", ")
             )),

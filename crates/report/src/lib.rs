@@ -51,7 +51,7 @@ mod verify;
 pub use check::{CheckBody, CheckInput, CheckLink, CheckQuantity, CheckReport, CheckScenario, CheckSensor};
 pub use compare::{ChannelComparison, Clock, CompareReport, CompareRequest};
 pub use error::{ReportError, usable};
-pub use fit::{FitReport, FitRequest, FittedParameter};
+pub use fit::{FitChannel, FitReport, FitRequest, FittedParameter, RESIDUAL_TO_NOISE_WARNING};
 pub use frf::{FrequencyGrid, FrfReport, FrfSource, MAX_FREQUENCIES};
 pub use matrices::{MatricesReport, MatrixColumns, NamedMatrix};
 pub use measured::MeasuredRecord;

@@ -357,12 +357,12 @@ impl RespondReport {
                 } else {
                     vec![0.0; run.chosen.len()]
                 };
-                let step = run.grid.step;
+                let instants = run.grid.instants();
                 let mut times = Vec::with_capacity(railmodal_duhamel::BLOCK);
                 run.trajectory.sample_by_blocks(run.grid, &run.chosen, |start, mut values| {
                     add_offsets(values.as_mut(), &offsets);
                     times.clear();
-                    times.extend((start..start + values.nrows()).map(|s| s as f64 * step));
+                    times.extend((start..start + values.nrows()).map(|s| instants.time(s)));
                     writer.rows(start, &times, values.as_ref())
                 })?;
                 Ok(run.summary(None))
@@ -455,7 +455,7 @@ fn prepare<R>(
     // with every wheel on its rail, before any work, then, for a one-sided
     // run, over the regimes it met, each over its own spans.
     phase_within_reach(basis.phase_accuracy(end), end)?;
-    let signals = scenario.signals(model);
+    let signals = scenario.record_signals(model);
     let trajectory = match request.contact {
         ContactMode::Linear => Trajectory::new(&basis, &signals, end),
         ContactMode::OneSided => {

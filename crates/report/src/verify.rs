@@ -107,7 +107,7 @@ impl<'a> Case<'a> {
             .filter(|c| contact == ContactMode::OneSided || c.measure != Measure::Rise)
             .collect();
         let wheels = wheels(model, &statics);
-        let signals = scenario.signals(model);
+        let signals = scenario.record_signals(model);
         let times = scenario.times().collect();
         Ok(Case { scenario, system, contact, wheels, channels, signals, times })
     }

@@ -6,10 +6,10 @@
 use railmodal_catalogue::{MODELS, model, scenario};
 use railmodal_duhamel::Instant;
 use railmodal_report::{
-    CheckReport, CompareReport, CompareRequest, ConvergeReport, ConvergeRequest, FitReport, FitRequest,
-    FrequencyGrid, FrfReport, FrfSource, MatricesReport, MeasuredRecord, ModesReport, PolynomialReport,
-    RespondReport, RespondRequest, StaticReport, Stepper, SweepReport, SweepRequest, SymbolicMatricesReport,
-    SymbolicPolynomialReport, SymbolicRequest, VerifyReport, VerifyRequest,
+    CheckReport, Clock, CompareReport, CompareRequest, ConvergeReport, ConvergeRequest, FitReport,
+    FitRequest, FrequencyGrid, FrfReport, FrfSource, MatricesReport, MeasuredRecord, ModesReport,
+    PolynomialReport, RespondReport, RespondRequest, StaticReport, Stepper, SweepReport, SweepRequest,
+    SymbolicMatricesReport, SymbolicPolynomialReport, SymbolicRequest, VerifyReport, VerifyRequest,
 };
 use railmodal_response::ContactMode;
 use serde_json::Value;
@@ -51,6 +51,17 @@ fn json(report: &impl serde::Serialize) -> Value {
         "the report's own key order is not the sorted order serde_json writes"
     );
     value
+}
+
+/// A short fit of the quarter car's `k` on the record's own clock.
+fn fit_of_k(run: CompareRequest) -> FitRequest {
+    FitRequest {
+        parameters: vec!["k".to_owned()],
+        bounds: vec![None],
+        run,
+        max_iterations: 3,
+        clock: Clock::AsRecorded,
+    }
 }
 
 #[test]
@@ -106,8 +117,7 @@ fn every_report_writes_its_keys_in_the_order_the_contract_always_had() {
     .expect("a record");
     let run = CompareRequest { contact: ContactMode::Linear, absolute: false };
     assert_sorted(&json(&CompareReport::new(&quarter, &plate, &record, &run).expect("compare")), "compare");
-    let fit = FitRequest { parameters: vec!["k".to_owned()], bounds: vec![None], run, max_iterations: 3 };
-    assert_sorted(&json(&FitReport::new(&quarter, &plate, &record, &fit).expect("fit")), "fit");
+    assert_sorted(&json(&FitReport::new(&quarter, &plate, &record, &fit_of_k(run)).expect("fit")), "fit");
     for method in [Stepper::Rk45, Stepper::Newmark] {
         let converge = ConvergeRequest { method, contact: ContactMode::Linear, levels: 2, start: None };
         assert_sorted(
@@ -184,7 +194,6 @@ fn a_record_channel_the_model_lacks_is_refused() {
                 .expect("a record");
         let error = CompareReport::new(&quarter, &plate, &record, &run).expect_err("refused");
         assert!(error.to_string().contains(&format!("`{column}` is not a channel")), "{error}");
-        let fit = FitRequest { parameters: vec!["k".to_owned()], bounds: vec![None], run, max_iterations: 3 };
-        assert!(FitReport::new(&quarter, &plate, &record, &fit).is_err());
+        assert!(FitReport::new(&quarter, &plate, &record, &fit_of_k(run)).is_err());
     }
 }

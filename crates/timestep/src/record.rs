@@ -63,7 +63,9 @@ impl<'a> Recorder<'a> {
                 Some(w) if flying[w] => match channel.measure {
                     Measure::Force => 0.0,
                     Measure::Deflection => deflection[w],
-                    _ => self.wheels.list[w].rise(q, h, deflection[w]),
+                    // Never below the rail: a negative rise in flight is
+                    // the rounding of a difference near touchdown.
+                    _ => self.wheels.list[w].rise(q, h, deflection[w]).max(0.0),
                 },
                 _ => channel.row.apply(q, v, a, h, rate),
             };

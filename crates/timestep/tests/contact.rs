@@ -244,7 +244,7 @@ fn check_flight_channels(setup: &Setup, stepped: &Stepped) {
             let flying =
                 own.iter().rfind(|event| event.time <= t).is_some_and(|event| event.kind == EventKind::Lift);
             assert!(force[i] >= -1e-6, "t = {t}: force {}", force[i]);
-            assert!(rise[i] >= -1e-12, "t = {t}: rise {}", rise[i]);
+            assert!(rise[i] >= 0.0, "t = {t}: rise {} below the rail", rise[i]);
             if flying {
                 assert_eq!(force[i], 0.0, "t = {t}: flying");
                 if own.iter().all(|event| (event.time - t).abs() > 1e-6) {
