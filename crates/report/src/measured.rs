@@ -243,11 +243,16 @@ impl MeasuredRecord {
             if names.contains(name) {
                 continue;
             }
+            // Regression: the help did not say that a column named
+            // otherwise can be read as a channel.
             let help = match closest_names(name, &names) {
-                Some(close) => format!("did you mean `{close}`?"),
-                None => "name the column as `respond` names its channels (`body.bounce`, `3L:acceleration`, \
-                         `primary-11L:deflection`)"
-                    .to_owned(),
+                Some(close) => format!(
+                    "did you mean `{close}`? (or read the column as a channel: `--map {name}=CHANNEL`)"
+                ),
+                None => format!(
+                    "name the column as `respond` names its channels (`body.bounce`, `3L:acceleration`, \
+                     `primary-11L:deflection`), or read it as one: `--map {name}=CHANNEL`"
+                ),
             };
             problems.push(problem(span, format!("`{name}` is not a channel of the model"), help));
         }
