@@ -27,8 +27,36 @@ const BAD_INPUT: u8 = 2;
 /// Exit status of a check (`verify`) that ran and found a difference.
 const CHECK_FAILED: u8 = 1;
 
+/// Set by the panic hook when the panic was an allocation the machine
+/// refused, not a bug.
+static OUT_OF_MEMORY: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether a panic's message is a refused allocation: faer's matrices
+/// unwrap their `AllocError`, and a collection's size can overflow.
+/// (An allocation the standard library makes infallibly aborts the process
+/// instead, with its own message: that cannot be caught.)
+fn is_out_of_memory(message: &str) -> bool {
+    message.contains("AllocError") || message.contains("capacity overflow")
+}
+
 fn main() -> ExitCode {
     std::panic::set_hook(Box::new(|info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        // Regression: a record too large for the memory left was reported
+        // as "railmodal has a bug" (a matrix's refused allocation, status 101).
+        if is_out_of_memory(message) {
+            OUT_OF_MEMORY.store(true, std::sync::atomic::Ordering::SeqCst);
+            output::to_stderr(
+                "error: not enough memory: the machine (or its limits, `ulimit -v`) refused an allocation \
+                 the run needs\n  = help: a shorter record, fewer channels, a coarser profile, or more memory\n",
+            );
+            return;
+        }
         output::to_stderr(&format!(
             "internal error: railmodal has a bug, please report it with the input that caused it: {info}\n"
         ));
@@ -51,6 +79,18 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
     };
+    // A refused allocation deep in a computation unwinds to here: its
+    // staged files are dropped (removed) on the way, and it is bad input
+    // for this machine, status 2; any other panic is a bug (status 101).
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(&cli))) {
+        Ok(status) => status,
+        Err(_) if OUT_OF_MEMORY.load(std::sync::atomic::Ordering::SeqCst) => ExitCode::from(BAD_INPUT),
+        Err(_) => ExitCode::from(101),
+    }
+}
+
+/// Runs the command line's command and prints its outcome.
+fn run(cli: &Cli) -> ExitCode {
     let result = match &cli.command {
         Command::Check(args) => commands::check::run(args).map(Outcome::from),
         Command::Template(args) => Ok(Outcome::from(commands::template::run(args))),
@@ -94,5 +134,19 @@ fn main() -> ExitCode {
             output::to_stderr(&failure.render());
             ExitCode::from(BAD_INPUT)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_refused_matrix_allocation_is_out_of_memory_and_a_bug_is_not() {
+        assert!(is_out_of_memory(
+            "called `Result::unwrap()` on an `Err` value: AllocError { layout: Layout { size: 13600000, align: 64 (1 << 6) } }"
+        ));
+        assert!(is_out_of_memory("capacity overflow"));
+        assert!(!is_out_of_memory("index out of bounds: the len is 3 but the index is 7"));
     }
 }
