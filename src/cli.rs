@@ -628,3 +628,33 @@ pub(crate) enum CheckFormat {
     /// JSON on standard output, SI units.
     Json,
 }
+
+/// A request's field as this command line's flag: the one place the
+/// library's fields meet the flags (`--steps`).
+pub(crate) fn flag(field: railmodal_report::Field) -> String {
+    use railmodal_report::Field;
+    let flag = match field {
+        Field::Outputs => "--outputs",
+        Field::PlotChannels => "--plot-channels",
+        Field::Parameter => "--parameter",
+        Field::From => "--from",
+        Field::To => "--to",
+        Field::Steps => "--steps",
+        Field::Points => "--points",
+        Field::Log => "--log",
+        Field::Speed => "--speed",
+        Field::Output => "--output",
+        Field::File => "--file",
+        Field::Input => "--input",
+        Field::Symbols => "--symbols",
+        Field::Budget => "--budget",
+        Field::Symbolic => "--symbolic",
+        Field::Tolerance => "--tolerance",
+        Field::Levels => "--levels",
+        Field::Start => "--start",
+        Field::Map => "--map",
+        Field::LinearContact => "--contact linear",
+        _ => return format!("--{}", field.name().replace(' ', "-")),
+    };
+    flag.to_owned()
+}

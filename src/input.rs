@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use railmodal_model::{Model, ModelErrors, Scenario};
-use railmodal_report::{ReportError, diagnostic};
+use railmodal_report::{ReportError, Wording, diagnostic};
 
 /// Why a command failed. Every variant is the user's input at fault and
 /// exits with status 2.
@@ -43,7 +43,9 @@ impl Failure {
                     sources.iter().map(|(name, text)| (name.as_str(), text.as_str())).collect();
                 diagnostic::model_errors_in(errors, &sources)
             }
-            Failure::Report { file, text, error } => diagnostic::report_error(file, text, error),
+            Failure::Report { file, text, error } => {
+                diagnostic::report_error(file, text, error, &crate::cli::flag)
+            }
             Failure::Write { path, reason } => format!(
                 "error: cannot write `{}`: {reason}\n  = help: name a file in an existing, writable directory\n",
                 shown(path)
@@ -67,8 +69,17 @@ pub(crate) fn shown(path: &Path) -> String {
 /// [`ReportError::Request`] can be).
 pub(crate) fn request_failure(error: ReportError) -> Failure {
     match error {
-        ReportError::Request { message, help } => Failure::Argument { message, help },
+        ReportError::Request { message, help } => request_argument(&message, help.as_ref()),
         error => Failure::Argument { message: error.to_string(), help: None },
+    }
+}
+
+/// A request's refusal with its fields written as this command line's
+/// flags.
+fn request_argument(message: &Wording, help: Option<&Wording>) -> Failure {
+    Failure::Argument {
+        message: message.render(crate::cli::flag),
+        help: help.map(|help| help.render(crate::cli::flag)),
     }
 }
 
@@ -92,7 +103,7 @@ impl LoadedModel {
     /// A report's failure on this model, as the diagnostic it calls for.
     pub(crate) fn report_failure(&self, error: ReportError) -> Failure {
         match error {
-            ReportError::Request { message, help } => Failure::Argument { message, help },
+            ReportError::Request { message, help } => request_argument(&message, help.as_ref()),
             error => Failure::Report { file: self.file.clone(), text: self.text.clone(), error },
         }
     }

@@ -100,12 +100,27 @@ pub(crate) fn interruptible<T: Send + 'static>(
 /// each with the command line's text.
 pub(crate) fn failure(model: &PyModel, error: ReportError) -> PyErr {
     match error {
-        ReportError::Request { message, help } => errors::request_error(&message, help.as_deref()),
+        ReportError::Request { message, help } => {
+            errors::request_error(&message.render(keyword), help.map(|help| help.render(keyword)).as_deref())
+        }
         error => errors::numerical_error(&railmodal_report::diagnostic::report_error(
             &model.file,
             &model.text,
             &error,
+            &keyword,
         )),
+    }
+}
+
+/// A request's field as this module's keyword is called (`outputs`,
+/// `speed`); fields with no keyword in Python by their own names.
+fn keyword(field: railmodal_report::Field) -> String {
+    use railmodal_report::Field;
+    match field {
+        Field::Symbolic => "symbolic=True".to_owned(),
+        Field::LinearContact => "contact=\"linear\"".to_owned(),
+        Field::Parameter => "parameters".to_owned(),
+        field => field.name().to_owned(),
     }
 }
 
@@ -147,10 +162,9 @@ pub(crate) fn respond<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let model: Model = wrapper.model.clone();
     let stop = Arc::new(AtomicBool::new(false));
-    let report = interruptible(py, &stop, move || {
-        railmodal_report::RespondReport::with_names(&model, &scenario, &request, ["outputs", "plot channels"])
-    })?
-    .map_err(|error| failure(wrapper, error))?;
+    let report =
+        interruptible(py, &stop, move || railmodal_report::RespondReport::new(&model, &scenario, &request))?
+            .map_err(|error| failure(wrapper, error))?;
     let response = &report.response;
     let (rows, columns) = (response.times.len(), response.channels.len());
     let values = PyArray2::<f64>::zeros(py, [rows, columns], true);

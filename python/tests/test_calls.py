@@ -55,7 +55,8 @@ def test_bad_arguments_are_refused_before_any_work(wagon, wedges):
         wagon.respond(wedges, contact="sideways")
     with pytest.raises(railmodal.RequestError, match="not a time"):
         wagon.respond(wedges, at=[-1.0])
-    with pytest.raises(railmodal.RequestError, match="--speed -3 is not a speed"):
+    # Regression: Python users read the command line's `--speed -3`.
+    with pytest.raises(railmodal.RequestError, match="^speed -3 is not a speed"):
         wagon.frf("body.bounce", [1.0], track="left", speed=-3.0)
     with pytest.raises(TypeError, match="either input=LINK, or track=KIND and speed=V"):
         wagon.frf("body.bounce", [1.0])

@@ -334,7 +334,11 @@ fn compare_aligns_a_late_clock_and_maps_column_names() {
     let unmapped = run("compare", &path, &[]);
     assert_eq!(unmapped.status, Some(2));
     assert!(unmapped.stderr.contains("`LVDT-1` is not a channel of the model"), "{}", unmapped.stderr);
-    assert!(unmapped.stderr.contains("--map LVDT-1=CHANNEL"), "the help names --map: {}", unmapped.stderr);
+    assert!(
+        unmapped.stderr.contains("map it to one: `LVDT-1=CHANNEL`"),
+        "the help names the map: {}",
+        unmapped.stderr
+    );
     let plain = json(&run("compare", &path, &["--map", "LVDT-1=body.bounce"]));
     assert!(plain.get("time_offset").is_none());
     assert!(plain["channels"][0]["normalised_rms_error"].as_f64().expect("n") > 0.05, "the clocks disagree");

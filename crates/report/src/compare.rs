@@ -94,7 +94,7 @@ pub(crate) fn check_record(
     match record.channels.iter().find(|(name, _)| !known.iter().any(|c| &c.name == name)) {
         Some((name, _)) => Err(ReportError::request(
             format!("the measured channel `{name}` is not a channel of the model"),
-            Some("name the column as `respond` names its channels".to_owned()),
+            Some("name the column as `respond` names its channels".into()),
         )),
         None => Ok(()),
     }

@@ -14,6 +14,7 @@ use railmodal_modal::SweepError;
 use railmodal_model::{Location, ModelError, ModelErrors, Warning};
 
 use crate::ReportError;
+use crate::request::{Field, wording};
 
 /// The most characters of a line a diagnostic shows: a longer line is cut
 /// to this many around the column, starting [`SHOWN_BEFORE`] before it.
@@ -157,8 +158,10 @@ pub fn model_errors(errors: &ModelErrors, text: &str) -> String {
 
 /// A report's refusal of a model read from `file` (its contents `text`), as
 /// the command line prints it: an assembly failure about one body is
-/// located at that body; each kind of refusal says what would help.
-pub fn report_error(file: &str, text: &str, error: &ReportError) -> String {
+/// located at that body; each kind of refusal says what would help, naming
+/// a request's fields as `name` writes them (a front end's flags or
+/// keywords).
+pub fn report_error(file: &str, text: &str, error: &ReportError, name: &dyn Fn(Field) -> String) -> String {
     let file = &*visible_line(file);
     match error {
         ReportError::Assembly(error) => {
@@ -191,30 +194,32 @@ pub fn report_error(file: &str, text: &str, error: &ReportError) -> String {
         }
         ReportError::Modal(error) => format!("error: {file}: {error}\n"),
         ReportError::Response(error) => {
+            let linear = name(Field::LinearContact);
             let help = match error {
                 DuhamelError::ZeroFrequency { .. } => {
-                    "\n  = help: hold every motion with a spring (see `railmodal static`)"
+                    "\n  = help: hold every motion with a spring (see `railmodal static`)".to_owned()
                 }
                 DuhamelError::Defective { .. } => {
-                    "\n  = help: move the damping away from critical, or integrate numerically"
+                    "\n  = help: move the damping away from critical, or integrate numerically".to_owned()
                 }
-                DuhamelError::TensileStart { .. } => {
+                DuhamelError::TensileStart { .. } => format!(
                     "\n  = help: start the run (the scenario's `start`) where the track under the vehicle lets \
-                     every wheel carry load, or compute the linear model with --contact linear"
-                }
+                     every wheel carry load, or compute the linear model with {linear}"
+                ),
                 DuhamelError::DampedRigidMotion { .. } => {
-                    "\n  = help: give the rail link's damper a spring, or compute the linear model with \
-                     --contact linear"
+                    format!(
+                        "\n  = help: give the rail link's damper a spring, or compute the linear model with {linear}"
+                    )
                 }
-                DuhamelError::TooManyEvents { .. } => {
+                DuhamelError::TooManyEvents { .. } => format!(
                     "\n  = help: compute a shorter record (the events grow with its length), or the linear \
-                     model with --contact linear"
-                }
-                DuhamelError::Chattering { .. } => {
+                     model with {linear}"
+                ),
+                DuhamelError::Chattering { .. } => format!(
                     "\n  = help: the wheels switch faster than the response can follow; compute the linear \
-                     model with --contact linear, or check the track for a wheel resting at zero force"
-                }
-                _ => "",
+                     model with {linear}, or check the track for a wheel resting at zero force"
+                ),
+                _ => String::new(),
             };
             // A wheel in tension is located at its link: the model's
             // loads, or the track under it at the start, put it there.
@@ -231,19 +236,30 @@ pub fn report_error(file: &str, text: &str, error: &ReportError) -> String {
             let (parameter, help) = match &**error {
                 SweepError::Invalid { parameter, .. } => (
                     parameter,
-                    Some("choose --from and --to so that every value of the sweep leaves the model valid"),
+                    Some(
+                        wording![
+                            "choose ",
+                            Field::From,
+                            " and ",
+                            Field::To,
+                            " so that every value of the sweep leaves the model valid"
+                        ]
+                        .render(name),
+                    ),
                 ),
                 SweepError::Modal { parameter, .. } => (parameter, None),
                 SweepError::Stopped { .. } => return format!("error: {file}: {error}\n"),
             };
             match railmodal_model::locate_parameter(text, parameter) {
-                Some(location) => located("error", &error.to_string(), file, &location, text, help),
+                Some(location) => {
+                    located("error", &error.to_string(), file, &location, text, help.as_deref())
+                }
                 None => format!("error: {file}: {error}\n"),
             }
         }
         ReportError::Request { message, help } => match help {
-            Some(help) => format!("error: {message}\n  = help: {help}\n"),
-            None => format!("error: {message}\n"),
+            Some(help) => format!("error: {}\n  = help: {}\n", message.render(name), help.render(name)),
+            None => format!("error: {}\n", message.render(name)),
         },
     }
 }

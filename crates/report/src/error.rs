@@ -33,12 +33,14 @@ pub enum ReportError {
     Sweep(Box<railmodal_modal::SweepError>),
     /// The request itself is at fault: it names a channel, link or
     /// parameter the model does not have, or a value out of range.
+    /// Its fields are typed ([`crate::Field`]): a front end writes them
+    /// as its flags or keywords ([`crate::Wording::render`]).
     #[error("{message}")]
     Request {
         /// What is wrong, naming the offending value.
-        message: String,
+        message: crate::Wording,
         /// What would be right, when there is something to say.
-        help: Option<String>,
+        help: Option<crate::Wording>,
     },
 }
 
@@ -62,7 +64,7 @@ impl From<railmodal_modal::SweepError> for ReportError {
 
 impl ReportError {
     /// A [`ReportError::Request`].
-    pub fn request(message: impl Into<String>, help: Option<String>) -> Self {
+    pub fn request(message: impl Into<crate::Wording>, help: Option<crate::Wording>) -> Self {
         ReportError::Request { message: message.into(), help }
     }
 }

@@ -12,6 +12,7 @@ use railmodal_model::{Model, Scenario};
 use serde::Serialize;
 
 use crate::compare::{CompareRequest, best_offset, check_record, model_at_record, offset_reach, shifted};
+use crate::request::{Field, wording};
 use crate::{Clock, MeasuredRecord, ReportError};
 
 /// What to fit.
@@ -284,14 +285,17 @@ impl FitReport {
         let mut initial = Vec::new();
         for (index, name) in request.parameters.iter().enumerate() {
             if request.parameters[..index].contains(name) {
-                return Err(ReportError::request(format!("--parameter `{name}` is given twice"), None));
+                return Err(ReportError::request(
+                    wording![Field::Parameter, format!(" `{name}` is given twice")],
+                    None,
+                ));
             }
             match model.parameter(name) {
                 Some(value) => initial.push(value),
                 None => {
                     return Err(ReportError::request(
-                        format!("--parameter `{name}` is not a parameter of the model"),
-                        Some(format!("the parameters are: {}", known.join(", "))),
+                        wording![Field::Parameter, format!(" `{name}` is not a parameter of the model")],
+                        Some(format!("the parameters are: {}", known.join(", ")).into()),
                     ));
                 }
             }
@@ -312,7 +316,7 @@ impl FitReport {
                     format!(
                         "the bounds {low}..{high} of `{name}` do not hold its value {value} with lo < hi"
                     ),
-                    Some("write NAME=lo..hi around the model file's value".to_owned()),
+                    Some("write NAME=lo..hi around the model file's value".into()),
                 ));
             }
         }

@@ -8,6 +8,7 @@ use railmodal_response::{Channel, Measure, Subject, dynamic_channels};
 use serde::Serialize;
 
 use crate::ReportError;
+use crate::request::{Field, Wording, wording};
 
 /// The most frequencies one call computes.
 pub const MAX_FREQUENCIES: usize = 1_000_000;
@@ -28,23 +29,29 @@ pub struct FrequencyGrid {
 impl FrequencyGrid {
     /// The frequencies, Hz, or why the grid is not one.
     pub fn frequencies(&self) -> Result<Vec<f64>, ReportError> {
-        let bad = |message: String, help: &str| ReportError::request(message, Some(help.to_owned()));
+        let bad = |message: Wording, help: Wording| ReportError::request(message, Some(help));
         if !(self.from.is_finite() && self.to.is_finite()) || self.from < 0.0 || self.to <= self.from {
             return Err(bad(
-                format!("the frequency range --from {} --to {} is empty or negative", self.from, self.to),
-                "give 0 ≤ --from < --to, in Hz",
+                wording![
+                    "the frequency range ",
+                    Field::From,
+                    format!(" {} ", self.from),
+                    Field::To,
+                    format!(" {} is empty or negative", self.to)
+                ],
+                wording!["give 0 ≤ ", Field::From, " < ", Field::To, ", in Hz"],
             ));
         }
         if self.points < 2 || self.points > MAX_FREQUENCIES {
             return Err(bad(
-                format!("--points {} is out of range", self.points),
-                "give 2 to 1000000 frequencies",
+                wording![Field::Points, format!(" {} is out of range", self.points)],
+                "give 2 to 1000000 frequencies".into(),
             ));
         }
         if self.log && self.from <= 0.0 {
             return Err(bad(
-                "--log needs --from > 0".to_owned(),
-                "give the lowest frequency, e.g. --from 0.1",
+                wording![Field::Log, " needs ", Field::From, " > 0"],
+                wording!["give the lowest frequency, e.g. ", Field::From, " 0.1"],
             ));
         }
         let last = (self.points - 1) as f64;
@@ -83,8 +90,8 @@ impl FrfSource {
         match *self {
             FrfSource::Track { speed, .. } if !(speed.is_finite() && speed > 0.0) => {
                 Err(ReportError::request(
-                    format!("--speed {speed} is not a speed the vehicle can run at"),
-                    Some("give the speed over the track in m/s, > 0, e.g. --speed 20".to_owned()),
+                    wording![Field::Speed, format!(" {speed} is not a speed the vehicle can run at")],
+                    Some(wording!["give the speed over the track in m/s, > 0, e.g. ", Field::Speed, " 20"]),
                 ))
             }
             _ => Ok(()),
@@ -152,24 +159,32 @@ fn find_output(model: &Model, label: &str, output: &str) -> Result<Channel, Repo
         let mut points = model.dof_names();
         points.extend(model.sensors.iter().map(|sensor| sensor.name.clone()));
         let links: Vec<&str> = model.links.iter().map(|link| link.name.as_str()).collect();
-        // Every other command's --output is a file; frf's names the
-        // channel (a published contract). Regression: `--output out.csv`
-        // was answered as an unknown channel only.
+        // A front end's other outputs may be files, while frf's output is
+        // the channel (a published contract). Regression: an output named
+        // `out.csv` was answered as an unknown channel only.
         let looks_like_a_file = output.contains('/')
             || [".csv", ".json", ".npz", ".txt", ".md", ".tex"].iter().any(|ext| output.ends_with(ext));
-        let file_hint = if looks_like_a_file {
-            "; frf's --output names the channel: to write the table to a file, give --file FILE"
-        } else {
-            ""
-        };
+        let mut help = wording![format!(
+            "name a DOF or sensor ({}), optionally with :velocity or :acceleration, or a link with \
+             :deflection or :force ({})",
+            points.join(", "),
+            links.join(", ")
+        )];
+        if looks_like_a_file {
+            help.0.extend(
+                wording![
+                    "; frf's ",
+                    Field::Output,
+                    " names the channel: to write the table to a file, give ",
+                    Field::File,
+                    " FILE"
+                ]
+                .0,
+            );
+        }
         ReportError::request(
-            format!("--output `{output}` is not a DOF, sensor or link of `{label}`"),
-            Some(format!(
-                "name a DOF or sensor ({}), optionally with :velocity or :acceleration, or a link with \
-                 :deflection or :force ({}){file_hint}",
-                points.join(", "),
-                links.join(", ")
-            )),
+            wording![Field::Output, format!(" `{output}` is not a DOF, sensor or link of `{label}`")],
+            Some(help),
         )
     })
 }
@@ -210,8 +225,8 @@ impl FrfReport {
             FrfSource::Link(link) => {
                 let Some(column) = system.inputs.iter().position(|name| name == link) else {
                     return Err(ReportError::request(
-                        format!("--input `{link}` is not a rail link of `{label}`"),
-                        Some(format!("the rail links are: {}", system.inputs.join(", "))),
+                        wording![Field::Input, format!(" `{link}` is not a rail link of `{label}`")],
+                        Some(format!("the rail links are: {}", system.inputs.join(", ")).into()),
                     ));
                 };
                 let weight = unit_weight(&system, column);

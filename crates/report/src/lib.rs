@@ -42,6 +42,7 @@ mod measured;
 mod modes;
 mod polynomial;
 mod read;
+mod request;
 mod respond;
 mod statics;
 mod sweep;
@@ -58,6 +59,7 @@ pub use measured::MeasuredRecord;
 pub use modes::{DampedModeEntry, DominantDof, ModeEntry, ModesReport, NodalLineEntry};
 pub use polynomial::{PolynomialReport, ResidueEntry, ResiduesReport};
 pub use read::read_bounded;
+pub use request::{Field, Piece, Wording};
 pub use respond::{
     ChannelExtremes, Flight, GROUPS, MAX_VALUES, RespondReport, RespondRequest, RowWriter, RunSummary,
     StreamError, WheelSummary, default_plot_channels, example_channels, limit_name, run_channels, select,

@@ -197,14 +197,14 @@ impl MeasuredRecord {
             if renames[..index].iter().any(|(other, _)| other == column) {
                 return Err(crate::ReportError::request(
                     format!("the column `{column}` is renamed twice"),
-                    Some("rename each measured column once".to_owned()),
+                    Some("rename each measured column once".into()),
                 ));
             }
             if !self.channels.iter().any(|(name, _)| name == column) {
                 let columns: Vec<&str> = self.channels.iter().map(|(name, _)| name.as_str()).collect();
                 return Err(crate::ReportError::request(
                     format!("the record has no column `{column}`"),
-                    Some(format!("its columns are: {}", columns.join(", "))),
+                    Some(format!("its columns are: {}", columns.join(", ")).into()),
                 ));
             }
         }
@@ -244,14 +244,14 @@ impl MeasuredRecord {
                 continue;
             }
             // Regression: the help did not say that a column named
-            // otherwise can be read as a channel.
+            // otherwise can be read as a channel (the command line's map).
             let help = match closest_names(name, &names) {
-                Some(close) => format!(
-                    "did you mean `{close}`? (or read the column as a channel: `--map {name}=CHANNEL`)"
-                ),
+                Some(close) => {
+                    format!("did you mean `{close}`? (or map the column to a channel: `{name}=CHANNEL`)")
+                }
                 None => format!(
                     "name the column as `respond` names its channels (`body.bounce`, `3L:acceleration`, \
-                     `primary-11L:deflection`), or read it as one: `--map {name}=CHANNEL`"
+                     `primary-11L:deflection`), or map it to one: `{name}=CHANNEL`"
                 ),
             };
             problems.push(problem(span, format!("`{name}` is not a channel of the model"), help));

@@ -13,6 +13,7 @@ use serde::ser::{SerializeMap, SerializeStruct};
 use serde::{Serialize, Serializer};
 
 use crate::ReportError;
+use crate::request::{Field, wording};
 
 /// The most values (samples × channels) one run holds in memory: 5·10⁷
 /// doubles are 400 MB (and their CSV text about 1 GB).
@@ -238,35 +239,27 @@ pub fn default_plot_channels(chosen: &[Channel]) -> Vec<Channel> {
     if displacements.is_empty() { chosen.iter().take(4).cloned().collect() } else { displacements }
 }
 
-fn unknown_channel(all: &[Channel], name: String, list: &str) -> ReportError {
+fn unknown_channel(all: &[Channel], name: String, list: Field) -> ReportError {
     ReportError::request(
-        format!("{list} `{name}` is neither a channel group nor a channel"),
-        Some(format!(
-            "groups: {}; channels are named like {}",
-            GROUPS.join(", "),
-            example_channels(all).join(", ")
-        )),
+        wording![list, format!(" `{name}` is neither a channel group nor a channel")],
+        Some(
+            format!(
+                "groups: {}; channels are named like {}",
+                GROUPS.join(", "),
+                example_channels(all).join(", ")
+            )
+            .into(),
+        ),
     )
 }
 
 impl RespondReport {
     /// The response of `model` to `scenario`.
-    pub fn new(model: &Model, scenario: &Scenario, request: &RespondRequest) -> Result<Self, ReportError> {
-        Self::with_names(model, scenario, request, ["--outputs", "--plot-channels"])
-    }
-
-    /// [`RespondReport::new`], naming the request's two channel lists as
-    /// the front end calls them in messages (`--outputs`, `outputs=`).
     ///
     /// The whole record is held: at most [`MAX_VALUES`] values
     /// ([`RespondReport::stream`] has no such limit).
-    pub fn with_names(
-        model: &Model,
-        scenario: &Scenario,
-        request: &RespondRequest,
-        names: [&str; 2],
-    ) -> Result<Self, ReportError> {
-        prepare(model, scenario, request, names, |run| {
+    pub fn new(model: &Model, scenario: &Scenario, request: &RespondRequest) -> Result<Self, ReportError> {
+        prepare(model, scenario, request, |run| {
             let rows = request.at.as_ref().map_or(run.grid.count, Vec::len);
             if rows.saturating_mul(run.chosen.len()) > MAX_VALUES {
                 return Err(ReportError::request(
@@ -276,16 +269,17 @@ impl RespondReport {
                         run.chosen.len(),
                         rows.saturating_mul(run.chosen.len())
                     ),
-                    Some(format!(
+                    Some(wording![
                         "write CSV to a file or to standard output (it streams, with no limit), or choose fewer \
-                         channels with {}, or a larger `step` in the scenario",
-                        names[0]
-                    )),
+                         channels with ",
+                        Field::Outputs,
+                        ", or a larger `step` in the scenario"
+                    ]),
                 ));
             }
             let grid = run.grid;
             let trajectory = &run.trajectory;
-            let held = |channels: &[Channel]| held_samples(trajectory, grid, channels, names[0]);
+            let held = |channels: &[Channel]| held_samples(trajectory, grid, channels);
             let mut response = match &request.at {
                 Some(instants) => trajectory.evaluate(instants, &run.chosen),
                 None => held(&run.chosen)?,
@@ -324,9 +318,7 @@ impl RespondReport {
         request: &RespondRequest,
     ) -> Result<RunSummary, ReportError> {
         assert!(request.plot.is_none(), "a plot needs the whole record");
-        prepare(model, scenario, request, ["--outputs", "--plot-channels"], |run| {
-            Ok(run.summary_with_extremes())
-        })
+        prepare(model, scenario, request, |run| Ok(run.summary_with_extremes()))
     }
 
     /// The response on the scenario's grid, block by block, for output
@@ -349,7 +341,7 @@ impl RespondReport {
             request.at.is_none() && !request.extremes && request.plot.is_none(),
             "instants, extremes and plots need the whole record"
         );
-        prepare(model, scenario, request, ["--outputs", "--plot-channels"], |run| {
+        prepare(model, scenario, request, |run| {
             Ok((|| {
                 writer.header(&run.chosen, run.grid)?;
                 let offsets = if request.absolute {
@@ -417,24 +409,23 @@ fn prepare<R>(
     model: &Model,
     scenario: &Scenario,
     request: &RespondRequest,
-    [outputs_name, plot_name]: [&str; 2],
     body: impl FnOnce(Run<'_>) -> Result<R, ReportError>,
 ) -> Result<R, ReportError> {
     let system = System::new(model);
     let statics = static_equilibrium(model, &system)?;
     let all = run_channels(model, request.contact)?;
-    let chosen = select(&all, &request.outputs).map_err(|name| unknown_channel(&all, name, outputs_name))?;
+    let chosen =
+        select(&all, &request.outputs).map_err(|name| unknown_channel(&all, name, Field::Outputs))?;
     if chosen.is_empty() {
         let asks_rise = request.outputs.iter().any(|name| name == "rise" || name.ends_with(":rise"));
         return Err(ReportError::request(
-            format!("{outputs_name} selects no channel"),
+            wording![Field::Outputs, " selects no channel"],
             Some(if asks_rise && request.contact == ContactMode::Linear {
                 // Regression: said "no sensors or links of the kind asked
                 // for", though the model has wheels.
-                "a wheel's rise exists only with one-sided contact, where a wheel can leave its rail"
-                    .to_owned()
+                "a wheel's rise exists only with one-sided contact, where a wheel can leave its rail".into()
             } else {
-                "this model has no sensors or links of the kind asked for".to_owned()
+                "this model has no sensors or links of the kind asked for".into()
             }),
         ));
     }
@@ -442,7 +433,7 @@ fn prepare<R>(
         None => None,
         Some(None) => Some(default_plot_channels(&chosen)),
         Some(Some(names)) => {
-            Some(select(&all, names).map_err(|name| unknown_channel(&all, name, plot_name))?)
+            Some(select(&all, names).map_err(|name| unknown_channel(&all, name, Field::PlotChannels))?)
         }
     };
     let grid = Grid { step: scenario.step, count: scenario.sample_count() };
@@ -561,10 +552,13 @@ fn phase_within_reach(phase: f64, end: f64) -> Result<(), ReportError> {
             "t = {end:e} s is beyond what the closed form keeps: its phases are known to only about \
              {phase:.1e} rad there"
         ),
-        Some(format!(
-            "evaluate at times up to about {:.3e} s ({PHASE_LIMIT:e} rad of phase)",
-            end * PHASE_LIMIT / phase
-        )),
+        Some(
+            format!(
+                "evaluate at times up to about {:.3e} s ({PHASE_LIMIT:e} rad of phase)",
+                end * PHASE_LIMIT / phase
+            )
+            .into(),
+        ),
     ))
 }
 
@@ -728,15 +722,16 @@ fn held_samples(
     trajectory: &Trajectory<'_>,
     grid: Grid,
     channels: &[Channel],
-    outputs: &str,
 ) -> Result<Response, ReportError> {
     trajectory.try_sample(grid, channels).map_err(|error| {
         ReportError::request(
             error.to_string(),
-            Some(format!(
+            Some(wording![
                 "without a plot or instants, CSV, NPZ and compact JSON stream in bounded memory; or choose fewer \
-                 channels with {outputs}, or a larger `step` in the scenario"
-            )),
+                 channels with ",
+                Field::Outputs,
+                ", or a larger `step` in the scenario"
+            ]),
         )
     })
 }

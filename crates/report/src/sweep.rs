@@ -7,6 +7,7 @@ use railmodal_modal::{SweepError, sweep_each, sweep_value};
 use railmodal_model::Model;
 use serde::Serialize;
 
+use crate::request::{Field, wording};
 use crate::{MAX_VALUES, ReportError, StreamError};
 
 /// The most steps one sweep may have (each row is a few hundred bytes).
@@ -200,12 +201,11 @@ fn sweepable(model: &Model, label: &str, parameter: &str) -> Result<(), ReportEr
         if model.parameter(parameter).is_none() {
             let known: Vec<&str> = model.parameters.iter().map(|p| p.name.as_str()).collect();
             return Err(ReportError::request(
-                format!("--parameter `{parameter}` is not a parameter of `{label}`"),
+                wording![Field::Parameter, format!(" `{parameter}` is not a parameter of `{label}`")],
                 Some(if known.is_empty() {
-                    "the model defines no parameters: name the number to sweep in `parameters: { … }`"
-                        .to_owned()
+                    "the model defines no parameters: name the number to sweep in `parameters: { … }`".into()
                 } else {
-                    format!("the parameters are: {}", known.join(", "))
+                    format!("the parameters are: {}", known.join(", ")).into()
                 }),
             ));
         }
@@ -228,7 +228,7 @@ fn held_values(steps: usize, model: &Model) -> Result<(), ReportError> {
             ),
             Some(
                 "write CSV to a file or to standard output (it streams, with no limit), or sweep fewer steps"
-                    .to_owned(),
+                    .into(),
             ),
         ));
     }
@@ -241,18 +241,37 @@ impl SweepRequest<'_> {
     pub fn check(&self) -> Result<(), ReportError> {
         let SweepRequest { from, to, steps, .. } = *self;
         if !(from.is_finite() && to.is_finite()) {
-            return Err(ReportError::request("--from and --to must be finite numbers", None));
+            return Err(ReportError::request(
+                wording![Field::From, " and ", Field::To, " must be finite numbers"],
+                None,
+            ));
         }
         if steps == 0 || steps > MAX_STEPS {
             return Err(ReportError::request(
-                format!("--steps {steps} is out of range"),
-                Some(format!("give 1 to {MAX_STEPS} values")),
+                wording![Field::Steps, format!(" {steps} is out of range")],
+                Some(format!("give 1 to {MAX_STEPS} values").into()),
             ));
         }
         if steps == 1 && from != to {
             return Err(ReportError::request(
-                format!("--steps 1 gives one value, but --from {from} and --to {to} differ"),
-                Some("give 2 or more steps to sweep from --from to --to, or --to equal to --from".to_owned()),
+                wording![
+                    Field::Steps,
+                    " 1 gives one value, but ",
+                    Field::From,
+                    format!(" {from} and "),
+                    Field::To,
+                    format!(" {to} differ")
+                ],
+                Some(wording![
+                    "give 2 or more steps to sweep from ",
+                    Field::From,
+                    " to ",
+                    Field::To,
+                    ", or ",
+                    Field::To,
+                    " equal to ",
+                    Field::From
+                ]),
             ));
         }
         Ok(())

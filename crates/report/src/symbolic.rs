@@ -10,6 +10,7 @@ use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
 use crate::ReportError;
+use crate::request::{Field, Wording, wording};
 
 /// What to keep symbolic, and how far to expand.
 #[derive(Clone, Debug)]
@@ -43,26 +44,39 @@ fn refusal(model: &Model, label: &str, error: AssemblyError) -> ReportError {
         return ReportError::Assembly(error);
     }
     let parameters: Vec<&str> = model.parameters.iter().map(|p| p.name.as_str()).collect();
-    let help = match &error {
-        AssemblyError::UnknownSymbol { known, .. } => Some(format!("the symbols are: {}", known.join(", "))),
+    let help: Option<Wording> = match &error {
+        AssemblyError::UnknownSymbol { known, .. } => {
+            Some(format!("the symbols are: {}", known.join(", ")).into())
+        }
         AssemblyError::SymbolClash { .. } => {
-            Some("rename the parameter or the body so that the names differ".to_owned())
+            Some("rename the parameter or the body so that the names differ".into())
         }
         AssemblyError::TooManyDofs { .. } => {
-            Some("`matrices --symbolic` still gives every entry as a formula".to_owned())
+            Some(wording!["`matrices ", Field::Symbolic, "` still gives every entry as a formula"])
         }
-        AssemblyError::BudgetTooLarge { limit, .. } => Some(format!(
-            "give a budget of at most {limit}, and keep fewer quantities symbolic (--symbols) if that is not enough"
-        )),
+        AssemblyError::BudgetTooLarge { limit, .. } => Some(wording![
+            format!("give a budget of at most {limit}, and keep fewer quantities symbolic ("),
+            Field::Symbols,
+            ") if that is not enough"
+        ]),
         AssemblyError::OverBudget { .. } => Some(if parameters.is_empty() {
-            "keep only some quantities symbolic with --symbols NAME,… (the derived body quantities), or raise --budget"
-                .to_owned()
+            wording![
+                "keep only some quantities symbolic with ",
+                Field::Symbols,
+                " NAME,… (the derived body quantities), or raise ",
+                Field::Budget
+            ]
         } else {
-            format!(
-                "keep only some quantities symbolic, e.g. --symbols {} (the parameters are: {}), or raise --budget",
-                parameters.iter().take(2).copied().collect::<Vec<_>>().join(","),
-                parameters.join(", ")
-            )
+            wording![
+                "keep only some quantities symbolic, e.g. ",
+                Field::Symbols,
+                format!(
+                    " {} (the parameters are: {}), or raise ",
+                    parameters.iter().take(2).copied().collect::<Vec<_>>().join(","),
+                    parameters.join(", ")
+                ),
+                Field::Budget
+            ]
         }),
         _ => None,
     };

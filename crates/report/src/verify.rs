@@ -11,6 +11,7 @@ use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
 use crate::ReportError;
+use crate::request::{Field, wording};
 
 /// The most samples a `verify` or `converge` run integrates (each stepper
 /// run holds every channel at every sample).
@@ -93,10 +94,7 @@ impl<'a> Case<'a> {
                     "the scenario has {} samples; verify integrates at most {MAX_SAMPLES}",
                     scenario.sample_count()
                 ),
-                Some(
-                    "verify on a shorter or coarser scenario: the check does not need every sample"
-                        .to_owned(),
-                ),
+                Some("verify on a shorter or coarser scenario: the check does not need every sample".into()),
             ));
         }
         let system = System::new(model);
@@ -292,10 +290,10 @@ impl VerifyReport {
     pub fn new(model: &Model, scenario: &Scenario, request: &VerifyRequest) -> Result<Self, ReportError> {
         if !(request.tolerance > 0.0 && request.tolerance.is_finite()) {
             return Err(ReportError::request(
-                format!("--tolerance {} must be a positive number", request.tolerance),
+                wording![Field::Tolerance, format!(" {} must be a positive number", request.tolerance)],
                 Some(
                     "give the largest difference to accept, relative to each channel's peak, e.g. 1e-6"
-                        .to_owned(),
+                        .into(),
                 ),
             ));
         }
@@ -414,8 +412,8 @@ impl ConvergeReport {
     pub fn new(model: &Model, scenario: &Scenario, request: &ConvergeRequest) -> Result<Self, ReportError> {
         if !(2..=12).contains(&request.levels) {
             return Err(ReportError::request(
-                format!("--levels {} is out of range", request.levels),
-                Some("give 2 to 12 refinement levels".to_owned()),
+                wording![Field::Levels, format!(" {} is out of range", request.levels)],
+                Some("give 2 to 12 refinement levels".into()),
             ));
         }
         if request.method == Stepper::Newmark {
@@ -426,12 +424,16 @@ impl ConvergeReport {
                 (0..request.levels).map(|level| scenario.duration / first * 2f64.powi(level as i32)).sum();
             if steps.is_nan() || steps > MAX_NEWMARK_STEPS {
                 return Err(ReportError::request(
-                    format!(
-                        "--levels {} from a step of {first:e} s would take {steps:.2e} Newmark steps over the {} s \
-                         record, more than {MAX_NEWMARK_STEPS:e} (about half a microsecond each for the 9-DOF wagon)",
-                        request.levels, scenario.duration
-                    ),
-                    Some("give fewer --levels or a larger --start step".to_owned()),
+                    wording![
+                        Field::Levels,
+                        format!(
+                            " {} from a step of {first:e} s would take {steps:.2e} Newmark steps over the {} s \
+                             record, more than {MAX_NEWMARK_STEPS:e} (about half a microsecond each for the 9-DOF \
+                             wagon)",
+                            request.levels, scenario.duration
+                        )
+                    ],
+                    Some(wording!["give fewer ", Field::Levels, " or a larger ", Field::Start, " step"]),
                 ));
             }
         }

@@ -6,10 +6,11 @@
 use railmodal_catalogue::{MODELS, model, scenario};
 use railmodal_duhamel::Instant;
 use railmodal_report::{
-    CheckReport, Clock, CompareReport, CompareRequest, ConvergeReport, ConvergeRequest, FitReport,
+    CheckReport, Clock, CompareReport, CompareRequest, ConvergeReport, ConvergeRequest, Field, FitReport,
     FitRequest, FrequencyGrid, FrfReport, FrfSource, MatricesReport, MeasuredRecord, ModesReport,
-    PolynomialReport, RespondReport, RespondRequest, StaticReport, Stepper, SweepReport, SweepRequest,
-    SymbolicMatricesReport, SymbolicPolynomialReport, SymbolicRequest, VerifyReport, VerifyRequest,
+    PolynomialReport, ReportError, RespondReport, RespondRequest, StaticReport, Stepper, SweepReport,
+    SweepRequest, SymbolicMatricesReport, SymbolicPolynomialReport, SymbolicRequest, VerifyReport,
+    VerifyRequest,
 };
 use railmodal_response::ContactMode;
 use serde_json::Value;
@@ -176,9 +177,13 @@ fn a_respond_request_for_an_unknown_channel_names_the_list_it_came_from() {
         wheel_contact: false,
         plot: None,
     };
-    let error =
-        RespondReport::with_names(&wagon, &wedges, &request, ["outputs=", "plot="]).expect_err("refused");
-    assert!(error.to_string().starts_with("outputs= `body.bounc` is neither"), "{error}");
+    let error = RespondReport::new(&wagon, &wedges, &request).expect_err("refused");
+    let ReportError::Request { message, .. } = &error else { panic!("a request error: {error}") };
+    assert!(message.names(Field::Outputs), "the field is typed: {message:?}");
+    assert!(
+        message.render(|field| format!("{}=", field.name())).starts_with("outputs= `body.bounc` is neither")
+    );
+    assert!(error.to_string().starts_with("outputs `body.bounc` is neither"), "{error}");
 }
 
 /// A record column named as a channel group (`force`) or as nothing the
