@@ -542,7 +542,12 @@ fn summary_text(summary: &RunSummary) -> String {
     let mut out = String::new();
     let one_sided = summary.contact == ContactMode::OneSided.as_str();
     let contact = if one_sided {
-        format!("one-sided contact ({} lift-offs and touchdowns)", summary.contact_events)
+        format!(
+            "one-sided contact ({} lift-offs and touchdowns, {} contact regime{})",
+            summary.contact_events,
+            summary.contact_regimes,
+            if summary.contact_regimes == 1 { "" } else { "s" }
+        )
     } else {
         "linear contact (every wheel bonded)".to_owned()
     };

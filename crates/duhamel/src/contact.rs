@@ -45,6 +45,7 @@ use railmodal_model::Signal;
 use railmodal_response::{ChannelRow, Measure, Wheel};
 
 use crate::basis::{Equations, ModalBasis};
+use crate::cache::{self, RegimeCache};
 use crate::error::DuhamelError;
 use crate::map::{Feature, OutputMap, RegimeRow};
 use crate::trajectory::{
@@ -155,6 +156,16 @@ struct EventRow {
 }
 
 impl EventRow {
+    /// The bytes the row holds.
+    fn bytes(&self) -> usize {
+        16 * self.modal.len()
+            + 8 * (self.modal_norm.len()
+                + self.rigid.len()
+                + self.rigid_rate.len()
+                + self.heights.len()
+                + self.rates.len())
+    }
+
     fn new(map: &OutputMap, column: usize, basis: &ModalBasis) -> Self {
         let (m, p, r) = (basis.len(), basis.rigid_len(), basis.inputs());
         let mut row = EventRow {
@@ -564,18 +575,37 @@ fn locate(value: impl Fn(f64) -> f64, mut low: f64, mut high: f64) -> f64 {
     high
 }
 
-/// The regimes met so far, by flying set, with their event rows.
+/// The regimes met so far, by flying set, with their event rows (rebuilt
+/// for a regime the record returns to once they have left the bounded
+/// cache: a record meeting a thousand regimes held a thousand sets).
 struct Regimes<'a, 's> {
     system: &'s System,
     wheels: &'s [Wheel],
     /// B without the rail links' dampers is zero: only wheels damp.
     only_wheels_damp: bool,
     list: Vec<Regime<'a>>,
-    rows: Vec<Vec<EventRow>>,
+    rows: RegimeCache<Vec<EventRow>>,
     index: HashMap<Vec<bool>, usize>,
 }
 
 impl<'a, 's> Regimes<'a, 's> {
+    /// [`march`] in `regime`, with its event rows from the cache.
+    fn march(
+        &mut self,
+        regime: usize,
+        anchor: &Anchor,
+        until: f64,
+        fresh: &[usize],
+    ) -> Result<Option<(f64, Vec<usize>)>, DuhamelError> {
+        let (list, wheels) = (&self.list, self.wheels);
+        let rows = self.rows.get_or_insert_with(
+            regime,
+            || event_rows(&list[regime], wheels),
+            |rows| rows.iter().map(EventRow::bytes).sum(),
+        );
+        march(&list[regime].basis, rows, anchor, until, fresh)
+    }
+
     fn new(basis: &'a ModalBasis, system: &'s System, wheels: &'s [Wheel]) -> Self {
         let n = system.len();
         let largest = (0..n)
@@ -588,7 +618,6 @@ impl<'a, 's> Regimes<'a, 's> {
             .map(|(i, j)| bodies[(i, j)].abs())
             .fold(0.0, f64::max);
         let bonded = Regime::bonded(basis, wheels.len());
-        let rows = event_rows(&bonded, wheels);
         let mut index = HashMap::new();
         index.insert(bonded.flying.clone(), 0);
         Regimes {
@@ -596,7 +625,7 @@ impl<'a, 's> Regimes<'a, 's> {
             wheels,
             only_wheels_damp: rest <= 1e-12 * largest,
             list: vec![bonded],
-            rows: vec![rows],
+            rows: RegimeCache::new(cache::budget()),
             index,
         }
     }
@@ -630,7 +659,6 @@ impl<'a, 's> Regimes<'a, 's> {
         let vehicle = ModalBasis::for_equations(system, &equations)?;
         let (basis, relaxation) = with_relaxations(vehicle, self.wheels, flying);
         let regime = Regime { flying: flying.to_vec(), basis: Cow::Owned(basis), relaxation };
-        self.rows.push(event_rows(&regime, self.wheels));
         self.list.push(regime);
         self.index.insert(flying.to_vec(), self.list.len() - 1);
         Ok(self.list.len() - 1)
@@ -753,7 +781,7 @@ impl<'a> Trajectory<'a> {
             let anchor = anchors.last().unwrap_or_else(|| unreachable!("the first anchor is pushed above"));
             let until = times.get(next).copied().unwrap_or(end);
             let regime = anchor.regime;
-            let found = march(&regimes.list[regime].basis, &regimes.rows[regime], anchor, until, &fresh)?;
+            let found = regimes.march(regime, anchor, until, &fresh)?;
             let (time, flying, mut physical, switched, at_jump, heights, rates) = match found {
                 Some((time, ref switching)) => {
                     let physical = Physical::at(&regimes.list[regime], anchor, time);

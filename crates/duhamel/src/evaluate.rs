@@ -17,8 +17,9 @@ use faer::{Accum, Mat, MatMut, Par, c64};
 use railmodal_model::GridInstants;
 use railmodal_response::{Channel, Measure, Response};
 
+use crate::cache::{self, RegimeCache};
 use crate::error::DuhamelError;
-use crate::map::{Feature, OutputMap, maps};
+use crate::map::{Feature, OutputMap};
 use crate::phi::exp_phi;
 use crate::trajectory::{
     Instant, Trajectory, propagate, propagate_mode, propagate_rigid, propagate_rigid_one,
@@ -75,17 +76,27 @@ impl Trajectory<'_> {
     /// # Panics
     /// If an instant lies outside the run.
     pub fn evaluate(&self, instants: &[Instant], channels: &[Channel]) -> Response {
-        let maps = maps(&self.regimes, &self.wheels, channels);
-        // Per regime, the modes some channel reads: only their exponentials
-        // are evaluated (a channel of a symmetric vehicle may read few).
-        let modes: Vec<Vec<usize>> = maps.iter().map(OutputMap::modes).collect();
+        // Per regime met, its map and the modes some channel reads (only
+        // their exponentials are evaluated: a channel of a symmetric vehicle
+        // may read few), built when the instants first enter it and held
+        // in a bounded cache.
+        let mut maps = RegimeCache::new(cache::budget());
         let mut values = Mat::<f64>::zeros(instants.len(), channels.len());
         let (mut modal, mut features) = (Vec::new(), Vec::new());
         for (row, &instant) in instants.iter().enumerate() {
             let anchor = self.anchor_of(instant);
-            let (basis, tau, map) = (self.basis_of(anchor), instant.time - anchor.time, &maps[anchor.regime]);
+            let (map, modes) = &*maps.get_or_insert_with(
+                anchor.regime,
+                || {
+                    let map = OutputMap::new(&self.regimes[anchor.regime], &self.wheels, channels);
+                    let modes = map.modes();
+                    (map, modes)
+                },
+                |(map, modes)| map.bytes() + 8 * modes.len(),
+            );
+            let (basis, tau) = (self.basis_of(anchor), instant.time - anchor.time);
             modal.resize(basis.len(), c64::new(0.0, 0.0));
-            for &k in &modes[anchor.regime] {
+            for &k in modes {
                 modal[k] = propagate_mode(basis, anchor, tau, k);
             }
             // The values `Trajectory::state` gives, feature by feature.
@@ -185,7 +196,7 @@ impl Trajectory<'_> {
         );
         // Each regime's map, mode tables and block buffer, built when the
         // run first enters it.
-        let mut prepared: Vec<Option<Prepared>> = (0..self.regimes.len()).map(|_| None).collect();
+        let mut prepared = RegimeCache::new(cache::budget());
         let powers = PowerTable::new(grid.step);
         let mut block = Mat::<f64>::zeros(BLOCK, 0);
         let ranges: Vec<(usize, usize)> = (0..self.anchors.len())
@@ -210,16 +221,23 @@ impl Trajectory<'_> {
             }
             let regime = &self.regimes[anchor.regime];
             let basis = &regime.basis;
-            let Prepared { map, tables } = prepared[anchor.regime].get_or_insert_with(|| {
-                let map = OutputMap::new(regime, &self.wheels, channels);
-                let length = longest[anchor.regime];
-                let tables = basis
-                    .eigenvalues
-                    .iter()
-                    .map(|&lambda| ModeTable::new(lambda, grid.step, length))
-                    .collect();
-                Prepared { map, tables }
-            });
+            let Prepared { map, tables } = prepared.get_or_insert_with(
+                anchor.regime,
+                || {
+                    let map = OutputMap::new(regime, &self.wheels, channels);
+                    let length = longest[anchor.regime];
+                    let tables = basis
+                        .eigenvalues
+                        .iter()
+                        .map(|&lambda| ModeTable::new(lambda, grid.step, length))
+                        .collect();
+                    Prepared { map, tables }
+                },
+                |prepared| {
+                    prepared.map.bytes()
+                        + prepared.tables.iter().map(|table| 48 * table.exp[0].len()).sum::<usize>()
+                },
+            );
             // One block buffer for every regime, as wide as the widest.
             if block.ncols() < map.features.len() {
                 block = Mat::<f64>::zeros(BLOCK, map.features.len());
@@ -429,6 +447,46 @@ mod tests {
 
     use super::*;
     use crate::basis::ModalBasis;
+    use crate::map::maps;
+
+    /// The per-regime caches change nothing but memory: with a budget so
+    /// small that every change of regime evicts (and a return rebuilds),
+    /// the one-sided wagon's events, its record and its values at the
+    /// events' limits are the same bits as with the default budget.
+    #[test]
+    fn an_evicted_regime_rebuilt_gives_the_same_bits() {
+        let case = crate::test_case::Case::new("wagon-B", "wedges-III");
+        let all = &case.channels;
+        let end = 10.0;
+        let one_sided = || {
+            Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &case.signals(), end)
+                .expect("one-sided")
+        };
+        let trajectory = one_sided();
+        assert!(trajectory.regimes.len() > 3, "the wagon's wheels fly in several sets");
+        let instants: Vec<Instant> = trajectory
+            .anchors
+            .iter()
+            .flat_map(|anchor| [Instant::before(anchor.time.max(1e-9)), Instant::at(anchor.time)])
+            .collect();
+        let grid = Grid { step: 0.001, count: 10_001 };
+        let run = || (trajectory.sample(grid, all).values, trajectory.evaluate(&instants, all).values);
+        let (sampled, evaluated) = run();
+        cache::TEST_BUDGET.with(|budget| budget.set(Some(1)));
+        let (sampled_evicting, evaluated_evicting) = run();
+        // The event search's rows are cached the same way.
+        let evicting = one_sided();
+        cache::TEST_BUDGET.with(|budget| budget.set(None));
+        assert_eq!(evicting.events(), trajectory.events(), "the same events, bit for bit");
+        for (a, b) in [(&sampled, &sampled_evicting), (&evaluated, &evaluated_evicting)] {
+            assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()));
+            for i in 0..a.nrows() {
+                for j in 0..a.ncols() {
+                    assert_eq!(a[(i, j)].to_bits(), b[(i, j)].to_bits(), "{} at row {i}", all[j].name);
+                }
+            }
+        }
+    }
 
     /// `evaluate`, which propagates only the features its channels read,
     /// gives bit for bit what the whole state and its map give, at random

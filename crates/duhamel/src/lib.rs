@@ -49,15 +49,19 @@
 #![deny(missing_docs)]
 
 mod basis;
+mod cache;
 mod contact;
 mod error;
 mod evaluate;
 mod map;
 mod phi;
 mod summary;
+#[cfg(test)]
+mod test_case;
 mod trajectory;
 
 pub use basis::{BasisKind, CONDITION_LIMIT, Equations, ModalBasis};
+pub use cache::REGIME_CACHE_BYTES;
 pub use contact::{ContactEvent, ContactEventKind, MAX_EVENTS, PROBE, Regime};
 pub use error::DuhamelError;
 pub use evaluate::{BLOCK, Grid};

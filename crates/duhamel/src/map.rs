@@ -159,6 +159,13 @@ impl OutputMap {
     }
 
     /// The modes whose Re z or Im z some channel uses, ascending.
+    /// The bytes the map holds (its coefficients, features and constants).
+    pub(crate) fn bytes(&self) -> usize {
+        8 * self.coefficients.nrows() * self.coefficients.ncols()
+            + std::mem::size_of::<Feature>() * self.features.len()
+            + 8 * self.constants.len()
+    }
+
     pub(crate) fn modes(&self) -> Vec<usize> {
         let mut modes: Vec<usize> = self
             .features

@@ -1224,12 +1224,8 @@ mod tests {
     /// one-sided.
     #[test]
     fn extremes_and_contact_in_one_pass_are_those_of_two() {
-        let model = catalogue::model("wagon-B");
-        let scenario = catalogue::scenario("wedges-III", &model);
-        let system = System::new(&model);
-        let statics = static_equilibrium(&model, &system).expect("statics");
-        let basis = ModalBasis::new(&system).expect("basis");
-        let all = channels(&model, &statics);
+        let case = crate::test_case::Case::new("wagon-B", "wedges-III");
+        let (model, system, basis, all) = (&case.model, &case.system, &case.basis, &case.channels);
         let forces: Vec<Channel> = all
             .iter()
             .filter(|c| {
@@ -1240,14 +1236,13 @@ mod tests {
             .collect();
         let displacements: Vec<Channel> =
             all.iter().filter(|c| c.measure == Measure::Displacement).cloned().collect();
-        let signals = scenario.signals(&model);
+        let signals = case.signals();
         let grid = Grid { step: 0.002, count: 6001 };
-        let linear = Trajectory::new(&basis, &signals, grid.end());
+        let linear = Trajectory::new(basis, &signals, grid.end());
         let one_sided =
-            Trajectory::one_sided(&basis, &system, &wheels(&model, &statics), &signals, grid.end())
-                .expect("one-sided");
+            Trajectory::one_sided(basis, system, &case.wheels, &signals, grid.end()).expect("one-sided");
         for trajectory in [&linear, &one_sided] {
-            for chosen in [&displacements, &all] {
+            for chosen in [&displacements, all] {
                 let (peaks, contact) = extremes_and_contact(trajectory, grid, chosen, &forces);
                 assert_eq!(peaks, extremes(trajectory, grid, chosen));
                 assert_eq!(contact, wheel_contact(trajectory, grid, &forces));

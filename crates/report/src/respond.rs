@@ -74,6 +74,10 @@ pub struct RunSummary {
     pub contact: &'static str,
     /// Lift-offs and touchdowns within the grid.
     pub contact_events: usize,
+    /// The contact regimes (sets of flying wheels, all on the rails
+    /// included) the record met, each with its own modal basis: what a
+    /// record's memory and time grow with.
+    pub contact_regimes: usize,
     /// Each chosen channel's extremes over the grid, when asked for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub extremes: Option<Vec<ChannelExtremes>>,
@@ -529,6 +533,7 @@ impl Run<'_> {
             grid: self.grid,
             basis: self.basis,
             events: trajectory.events().iter().filter(|event| event.time <= end).count(),
+            regimes: trajectory.regimes().len(),
             breakpoints: trajectory.breakpoints().filter(|&t| t <= end).count(),
             phase_accuracy: trajectory.phase_accuracy(end),
             contact: &contact,
@@ -570,6 +575,7 @@ struct RunFacts<'a> {
     grid: Grid,
     basis: &'a ModalBasis,
     events: usize,
+    regimes: usize,
     breakpoints: usize,
     /// The largest [`ModalBasis::phase_accuracy`] at the grid's end over
     /// the run's bases (each contact regime has its own).
@@ -627,6 +633,7 @@ impl RunSummary {
             breakpoints: facts.breakpoints,
             contact: facts.contact_mode.as_str(),
             contact_events: facts.events,
+            contact_regimes: facts.regimes,
             extremes: facts.peaks.map(|(chosen, peaks)| {
                 chosen
                     .iter()
