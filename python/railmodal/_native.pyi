@@ -141,11 +141,12 @@ class Model:
         absolute: bool = False,
         align: bool = False,
         offset: Optional[float] = None,
+        map: Optional[Mapping[str, str]] = None,
     ) -> dict[str, Any]:
         """The response against a measured record (a CSV path, or a mapping
         with ``"t"`` and one array per channel): the dict of ``railmodal
         compare --format json``; ``align``/``offset`` are ``--align`` and
-        ``--offset``."""
+        ``--offset``, ``map={"LVDT-1": "body.bounce"}`` is ``--map``."""
     def fit(
         self,
         scenario: "Scenario",
@@ -156,11 +157,12 @@ class Model:
         max_iterations: int = 50,
         align: bool = False,
         offset: Optional[float] = None,
+        map: Optional[Mapping[str, str]] = None,
     ) -> dict[str, Any]:
         """Least squares of the response on a measured record over the
         named parameters (optionally bounded): the dict of ``railmodal fit
         --format json``; ``align``/``offset`` are ``--align`` and
-        ``--offset``."""
+        ``--offset``, ``map`` is ``--map``."""
     def verify(
         self,
         scenario: "Scenario",

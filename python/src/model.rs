@@ -417,7 +417,7 @@ impl PyModel {
     /// ``align=True`` first estimates the time offset τ at which the model
     /// (at the record's t + τ) matches best (``time_offset``);
     /// ``offset=τ`` gives a known one.
-    #[pyo3(signature = (scenario, measured, contact = "one-sided", absolute = false, align = false, offset = None))]
+    #[pyo3(signature = (scenario, measured, contact = "one-sided", absolute = false, align = false, offset = None, map = None))]
     #[allow(clippy::too_many_arguments)]
     fn compare<'py>(
         &self,
@@ -428,8 +428,9 @@ impl PyModel {
         absolute: bool,
         align: bool,
         offset: Option<f64>,
+        map: Option<Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let record = measured_record(py, measured)?;
+        let record = mapped(measured_record(py, measured)?, map, self)?;
         let request = railmodal_report::CompareRequest { contact: compute::contact_mode(contact)?, absolute };
         let clock = clock(align, offset)?;
         let (model, scenario) = (self.model.clone(), scenario.scenario.clone());
@@ -455,7 +456,7 @@ impl PyModel {
     /// ``channels`` holds each channel's ``rms_error`` against the record's
     /// ``noise``: a ``residual_to_noise`` far above 1 is a fit that does not
     /// explain the record.
-    #[pyo3(signature = (scenario, measured, parameters, contact = "one-sided", absolute = false, max_iterations = 50, align = false, offset = None))]
+    #[pyo3(signature = (scenario, measured, parameters, contact = "one-sided", absolute = false, max_iterations = 50, align = false, offset = None, map = None))]
     #[allow(clippy::too_many_arguments)]
     fn fit<'py>(
         &self,
@@ -468,8 +469,9 @@ impl PyModel {
         max_iterations: usize,
         align: bool,
         offset: Option<f64>,
+        map: Option<Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let record = measured_record(py, measured)?;
+        let record = mapped(measured_record(py, measured)?, map, self)?;
         let (names, bounds): (Vec<String>, Vec<Option<(f64, f64)>>) = match parameters.cast::<PyDict>() {
             Ok(dict) => dict
                 .iter()
@@ -498,6 +500,24 @@ impl PyModel {
     fn __repr__(&self) -> String {
         format!("<railmodal.Model {:?} from {:?}>", self.model.name, &*self.file)
     }
+}
+
+/// `record` with its columns renamed by `map` (measured name → channel),
+/// all at once as `--map` renames them.
+fn mapped(
+    mut record: railmodal_report::MeasuredRecord,
+    map: Option<Bound<'_, PyDict>>,
+    model: &PyModel,
+) -> PyResult<railmodal_report::MeasuredRecord> {
+    let map: Vec<(String, String)> = match map {
+        Some(map) => {
+            map.iter().map(|(from, to)| Ok((from.extract()?, to.extract()?))).collect::<PyResult<_>>()?
+        }
+        None => Vec::new(),
+    };
+    let renames: Vec<(&str, &str)> = map.iter().map(|(from, to)| (from.as_str(), to.as_str())).collect();
+    record.rename_columns(&renames).map_err(|error| compute::failure(model, error))?;
+    Ok(record)
 }
 
 /// The record's clock from ``align`` and ``offset``.

@@ -247,3 +247,23 @@ def test_fit_and_compare_take_the_clock_as_the_command_lines(cli, tmp_path):
     assert fixed["time_offset"] == 0.1
     with pytest.raises(ValueError, match="not both"):
         model.fit(run, csv, ["k_s"], contact="linear", align=True, offset=0.1)
+
+
+def test_a_map_reads_columns_as_channels_as_the_command_line_does(cli, tmp_path):
+    """`map={"A": "B"}` is `--map A=B`: all at once, so a swap is a swap."""
+    path = MODELS / "wagon-damped.ron"
+    model = railmodal.Model.load(path)
+    run = railmodal.Scenario.load(SCENARIOS / "wedges-III.ron", model)
+    times = np.arange(0, 101) * 0.05
+    response = model.respond(run, outputs=["body.bounce", "body.roll"], contact="linear", at=list(times), wheels=False)
+    csv = tmp_path / "swapped.csv"
+    rows = np.column_stack([response.t, response["body.roll"], response["body.bounce"]])
+    csv.write_text("t,body.bounce,body.roll\n" + "\n".join(",".join(repr(float(v)) for v in row) for row in rows) + "\n")
+    swap = {"body.bounce": "body.roll", "body.roll": "body.bounce"}
+    ours = model.compare(run, csv, contact="linear", map=swap)
+    theirs = cli("compare", path, SCENARIOS / "wedges-III.ron", csv, "--contact", "linear", "--map",
+                 "body.bounce=body.roll", "--map", "body.roll=body.bounce", "--format", "json")
+    same(ours, theirs)
+    assert all(channel["rms_error"] == 0.0 for channel in ours["channels"])
+    with pytest.raises(railmodal.RequestError, match="no column `nothing`"):
+        model.compare(run, csv, contact="linear", map={"nothing": "body.bounce"})

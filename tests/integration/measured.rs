@@ -335,8 +335,8 @@ fn compare_aligns_a_late_clock_and_maps_column_names() {
     assert_eq!(unmapped.status, Some(2));
     assert!(unmapped.stderr.contains("`LVDT-1` is not a channel of the model"), "{}", unmapped.stderr);
     assert!(
-        unmapped.stderr.contains("map it to one: `LVDT-1=CHANNEL`"),
-        "the help names the map: {}",
+        unmapped.stderr.contains("with --map COLUMN=CHANNEL"),
+        "the help names --map: {}",
         unmapped.stderr
     );
     let plain = json(&run("compare", &path, &["--map", "LVDT-1=body.bounce"]));

@@ -243,16 +243,11 @@ impl MeasuredRecord {
             if names.contains(name) {
                 continue;
             }
-            // Regression: the help did not say that a column named
-            // otherwise can be read as a channel (the command line's map).
             let help = match closest_names(name, &names) {
-                Some(close) => {
-                    format!("did you mean `{close}`? (or map the column to a channel: `{name}=CHANNEL`)")
-                }
-                None => format!(
-                    "name the column as `respond` names its channels (`body.bounce`, `3L:acceleration`, \
-                     `primary-11L:deflection`), or map it to one: `{name}=CHANNEL`"
-                ),
+                Some(close) => format!("did you mean `{close}`?"),
+                None => "name the column as `respond` names its channels (`body.bounce`, `3L:acceleration`, \
+                         `primary-11L:deflection`)"
+                    .to_owned(),
             };
             problems.push(problem(span, format!("`{name}` is not a channel of the model"), help));
         }
