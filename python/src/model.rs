@@ -6,7 +6,7 @@ use std::sync::Arc;
 use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyDict};
 
-use railmodal_duhamel::{Instant, Side};
+use railmodal_duhamel::Instant;
 use railmodal_model::{Model, Problem};
 use railmodal_report::{
     CheckReport, FrfReport, FrfSource, MatricesReport, ModesReport, PolynomialReport, RespondRequest,
@@ -552,33 +552,21 @@ fn track_kind(text: &str) -> PyResult<railmodal_modal::Track> {
 /// A time to evaluate at: a number (the value at T, after any jump) or a
 /// string ``"T"`` / ``"T-"`` (just before T).
 fn instant(value: &Bound<'_, PyAny>) -> PyResult<Instant> {
-    let (time, side) = match value.extract::<f64>() {
-        Ok(time) => (time, Side::After),
+    let help = Some("give times like 11.7, or \"11.7-\" for the value just before 11.7 s");
+    let time = match value.extract::<f64>() {
+        Ok(time) => time,
+        // A string is read by the command line's rule (`T` or `T-`).
         Err(_) => {
             let text: String = value.extract()?;
-            let text = text.trim();
-            match text.strip_suffix('-') {
-                Some(number) => (parse_time(number)?, Side::Before),
-                None => (parse_time(text)?, Side::After),
-            }
+            return text
+                .parse::<Instant>()
+                .map_err(|error| errors::request_error(&format!("at={error}"), help));
         }
     };
     if !(time.is_finite() && time >= 0.0) {
-        return Err(errors::request_error(
-            &format!("at={time}: not a time ≥ 0 in seconds"),
-            Some("give times like 11.7, or \"11.7-\" for the value just before 11.7 s"),
-        ));
+        return Err(errors::request_error(&format!("at={time}: not a time ≥ 0 in seconds"), help));
     }
-    Ok(Instant { time, side })
-}
-
-fn parse_time(text: &str) -> PyResult<f64> {
-    text.trim().parse::<f64>().map_err(|_| {
-        errors::request_error(
-            &format!("at={text:?}: not a time in seconds"),
-            Some("give times like 11.7, or \"11.7-\" for the value just before 11.7 s"),
-        )
-    })
+    Ok(Instant::at(time))
 }
 
 /// A measured record from Python: a CSV path, or a mapping with `"t"` and

@@ -25,18 +25,10 @@ const PLOT_POINTS: usize = 4000;
 
 /// `T` (the value at T, after a jump) or `T-` (just before T).
 fn parse_instant(text: &str) -> Result<Instant, Failure> {
-    let text = text.trim();
-    let (number, side) = match text.strip_suffix('-') {
-        Some(number) => (number, Side::Before),
-        None => (text, Side::After),
-    };
-    match number.parse::<f64>() {
-        Ok(time) if time.is_finite() && time >= 0.0 => Ok(Instant { time, side }),
-        _ => Err(Failure::Argument {
-            message: format!("--at `{text}` is not a time ≥ 0 in seconds"),
-            help: Some("write times like 11.7, or 11.7- for the value just before 11.7 s".to_owned()),
-        }),
-    }
+    text.parse::<Instant>().map_err(|error| Failure::Argument {
+        message: format!("--at {error}"),
+        help: Some("write times like 11.7, or 11.7- for the value just before 11.7 s".to_owned()),
+    })
 }
 
 pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {

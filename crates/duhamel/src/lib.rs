@@ -66,4 +66,4 @@ pub use contact::{ContactEvent, ContactEventKind, MAX_EVENTS, PROBE, Regime};
 pub use error::DuhamelError;
 pub use evaluate::{BLOCK, Grid};
 pub use summary::{ContactLoss, Extremes, WheelContact, extremes, extremes_and_contact, wheel_contact};
-pub use trajectory::{Instant, Side, State, Trajectory};
+pub use trajectory::{Instant, NotAnInstant, Side, State, Trajectory};

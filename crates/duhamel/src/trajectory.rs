@@ -49,6 +49,33 @@ impl Instant {
     }
 }
 
+/// Text that is not an [`Instant`].
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("`{text}` is not a time ≥ 0 in seconds")]
+pub struct NotAnInstant {
+    /// The text, trimmed.
+    pub text: String,
+}
+
+/// `T` (the value at T, after any jump) or `T-` (just before T), T a finite
+/// number ≥ 0 of seconds, white space around it ignored: the one rule of
+/// every front end.
+impl std::str::FromStr for Instant {
+    type Err = NotAnInstant;
+
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        let text = text.trim();
+        let (number, side) = match text.strip_suffix('-') {
+            Some(number) => (number.trim_end(), Side::Before),
+            None => (text, Side::After),
+        };
+        match number.parse::<f64>() {
+            Ok(time) if time.is_finite() && time >= 0.0 => Ok(Instant { time, side }),
+            _ => Err(NotAnInstant { text: text.to_owned() }),
+        }
+    }
+}
+
 /// The modal state of one interval's start.
 #[derive(Clone, Debug)]
 pub(crate) struct Anchor {
@@ -375,4 +402,19 @@ pub(crate) fn propagate_rigid_one(anchor: &Anchor, tau: f64, j: usize) -> (f64, 
     let (p, rate, f0, f1) =
         (anchor.rigid[j], anchor.rigid_rate[j], anchor.rigid_forcing[j], anchor.rigid_forcing_slope[j]);
     (p + rate * tau + f0 * half + f1 * sixth, rate + f0 * tau + f1 * half)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn instants_read_as_every_front_end_writes_them() {
+        assert_eq!("11.7".parse(), Ok(Instant::at(11.7)));
+        assert_eq!(" 11.7- ".parse(), Ok(Instant::before(11.7)));
+        assert_eq!("0".parse(), Ok(Instant::at(0.0)));
+        for bad in ["-1", "1e400", "NaN", "inf", "", "-", "t", "1--"] {
+            assert_eq!(bad.parse::<Instant>(), Err(NotAnInstant { text: bad.trim().to_owned() }), "{bad:?}");
+        }
+    }
 }
