@@ -520,3 +520,15 @@ fn fit_aligns_a_late_clock_and_warns_of_a_residual_above_the_noise() {
     let compared = json(&run("compare", &path, &["--offset", "0.1"]));
     assert_eq!(compared["time_offset"].as_f64(), Some(0.1));
 }
+
+/// One "did you mean" rule for every name: a measured column is matched by
+/// edit distance, as fields and names are. Regression: columns were
+/// matched by their longest common prefix, so a slip in the first letters
+/// (`obdy.bounce`) got no suggestion.
+#[test]
+fn a_misspelt_column_is_suggested_by_the_rule_names_have() {
+    let path = write_temp("slip.csv", "t,obdy.bounce\n0,0\n1,0\n").display().to_string();
+    let run = run("compare", &path, &[]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("did you mean `body.bounce`?"), "{}", run.stderr);
+}

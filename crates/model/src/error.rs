@@ -563,8 +563,9 @@ fn derived_symbol_suggestion(body: &str) -> String {
 }
 
 /// The known name closest to `name`, if one is close enough to be what was
-/// meant: at most a third of its characters (at least one) edited.
-fn closest<'a, S: AsRef<str>>(name: &str, known: &'a [S]) -> Option<&'a str> {
+/// meant: at most a third of its characters (at least one) edited. The one
+/// "did you mean" rule of every message (fields, names, measured columns).
+pub fn closest_name<'a, S: AsRef<str>>(name: &str, known: &'a [S]) -> Option<&'a str> {
     known
         .iter()
         .map(|candidate| (edit_distance(name, candidate.as_ref()), candidate.as_ref()))
@@ -575,7 +576,7 @@ fn closest<'a, S: AsRef<str>>(name: &str, known: &'a [S]) -> Option<&'a str> {
 
 /// "did you mean `x`?", or the list of the known names.
 fn suggestion<S: AsRef<str>>(name: &str, known: &[S], plural: &str) -> String {
-    match closest(name, known) {
+    match closest_name(name, known) {
         Some(candidate) => format!("did you mean `{candidate}`?"),
         None => format!(
             "the {plural} are: {}",
@@ -587,7 +588,7 @@ fn suggestion<S: AsRef<str>>(name: &str, known: &[S], plural: &str) -> String {
 /// The end of an unknown field's message: the suggestion where one is close,
 /// else where the field was written.
 fn unknown_field_tail(field: &str, container: Option<&str>, expected: &[&str]) -> String {
-    match (closest(field, expected), container) {
+    match (closest_name(field, expected), container) {
         (Some(candidate), _) => format!(", did you mean `{candidate}`?"),
         (None, Some(container)) => format!(" in `{container}`"),
         (None, None) => String::new(),

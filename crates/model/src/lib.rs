@@ -30,7 +30,9 @@ mod scenario;
 mod signal;
 mod sweep;
 
-pub use error::{Location, ModelError, ModelErrors, NameKind, Problem, Warning, is_hidden_control};
+pub use error::{
+    Location, ModelError, ModelErrors, NameKind, Problem, Warning, closest_name, is_hidden_control,
+};
 pub use file::{
     BodyFile, DofKind, InertiaFile, LinkFile, LoadFile, LowerFile, ModelFile, Parameters, ProfileElement,
     Rail, ScenarioFile, SensorFile, TrackFile, to_ron,

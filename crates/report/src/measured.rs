@@ -243,7 +243,7 @@ impl MeasuredRecord {
             if names.contains(name) {
                 continue;
             }
-            let help = match closest_names(name, &names) {
+            let help = match railmodal_model::closest_name(name, &names) {
                 Some(close) => format!("did you mean `{close}`?"),
                 None => "name the column as `respond` names its channels (`body.bounce`, `3L:acceleration`, \
                          `primary-11L:deflection`)"
@@ -253,18 +253,6 @@ impl MeasuredRecord {
         }
         if problems.is_empty() { Ok(()) } else { Err(ModelErrors(problems)) }
     }
-}
-
-/// The known name sharing the longest prefix with `name`, if it shares at
-/// least half of it.
-fn closest_names<'a>(name: &str, known: &'a [String]) -> Option<&'a str> {
-    let common = |a: &str, b: &str| a.chars().zip(b.chars()).take_while(|(x, y)| x == y).count();
-    known
-        .iter()
-        .map(|candidate| (common(name, candidate), candidate.as_str()))
-        .filter(|(shared, _)| 2 * shared >= name.chars().count().max(2))
-        .max_by_key(|(shared, _)| *shared)
-        .map(|(_, candidate)| candidate)
 }
 
 #[cfg(test)]
