@@ -450,8 +450,9 @@ pub(crate) fn section() -> String {
          of them; each statement below is judged by the criterion in its row, on the\n\
          undamped wagon (the source's, \"without damping (shock absorbers)\") and on the\n\
          damped variant. Where they differ the model is not tuned to agree: its masses,\n\
-         stiffnesses and the wedges' height are chosen, and its wheelsets are rigid on the\n\
-         rails (as in the source's model).\n\n\
+         stiffnesses and the wedges' height are chosen, and its wheelsets are massless:\n\
+         the primary springs stand on the rails, and under one-sided contact a wheel\n\
+         leaves its rail where its spring would pull it down.\n\n\
          | case | the source | criterion | undamped | verdict | damped | verdict |\n|---|---|---|---|---|---|---|\n",
     );
     let statements = statements(&find);
