@@ -515,3 +515,34 @@ fn noise(values: &[f64]) -> Option<f64> {
         .sum();
     Some(scale * (sum / (6.0 * (values.len() - 2) as f64)).sqrt())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The noise estimate against noise of known size: σ = 10⁻³ of
+    /// uniform white noise (σ = w/√3 for half-width w) on a slow sine
+    /// sampled finely, from a fixed sequence. 20 000 samples give the
+    /// estimate to about 1 % (its relative spread is about 1/√n times a
+    /// few); 5 % leaves room. A straight line has no noise at all, and a
+    /// record too short for a second difference has no estimate.
+    #[test]
+    fn the_noise_is_the_white_noise_on_a_smooth_signal() {
+        let sigma = 1e-3;
+        let half_width = sigma * 3f64.sqrt();
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let values: Vec<f64> =
+            (0..20_000).map(|i| (f64::from(i) * 1e-3).sin() + half_width * uniform()).collect();
+        let estimate = noise(&values).expect("an estimate");
+        assert!((estimate / sigma - 1.0).abs() < 0.05, "{estimate:e} for σ = {sigma:e}");
+        let line: Vec<f64> = (0..100).map(|i| 2.0 + 0.5 * f64::from(i)).collect();
+        assert!(noise(&line).expect("an estimate") < 1e-12);
+        assert_eq!(noise(&[1.0, 2.0, 3.0]), None);
+    }
+}
