@@ -35,7 +35,7 @@ fn text(file: &str, report: &CheckReport) -> String {
         railmodal_report::diagnostic::visible_line(file),
         report.model
     );
-    let _ = writeln!(out, "\n{} DOFs: {}", report.dofs.len(), report.dofs.join(", "));
+    let _ = writeln!(out, "\n{}: {}", counted(report.dofs.len(), "DOF", "DOFs"), report.dofs.join(", "));
 
     let _ = writeln!(out, "\nBodies, with their loads combined (centre of mass and inertia about it):");
     let mut bodies = Table::new([
@@ -69,7 +69,11 @@ fn text(file: &str, report: &CheckReport) -> String {
 
     let springs = report.links.iter().filter(|link| link.stiffness.value() > 0.0).count();
     let dampers = report.links.iter().filter(|link| link.damping.value() > 0.0).count();
-    let _ = writeln!(out, "\n{} links ({springs} with springs, {dampers} with dampers):", report.links.len());
+    let _ = writeln!(
+        out,
+        "\n{} ({springs} with springs, {dampers} with dampers):",
+        counted(report.links.len(), "link", "links")
+    );
     let mut links = Table::new(["link", "x [m]", "y [m]", "upper", "lower", "k [N/m]", "b [N·s/m]"])
         .align(3, Align::Left)
         .align(4, Align::Left);
@@ -88,8 +92,8 @@ fn text(file: &str, report: &CheckReport) -> String {
 
     let _ = writeln!(
         out,
-        "\n{} inputs (rail links, the columns of Ke and Be): {}",
-        report.inputs.len(),
+        "\n{} (rail links, the columns of Ke and Be): {}",
+        counted(report.inputs.len(), "input", "inputs"),
         if report.inputs.is_empty() { "none".to_owned() } else { report.inputs.join(", ") }
     );
     if !report.sensors.is_empty() {
@@ -153,4 +157,9 @@ fn text(file: &str, report: &CheckReport) -> String {
         }
     }
     out
+}
+
+/// "1 input", "4 inputs".
+fn counted(count: usize, one: &str, many: &str) -> String {
+    format!("{count} {}", if count == 1 { one } else { many })
 }

@@ -2,7 +2,7 @@
 
 use std::fmt::Write as _;
 
-use railmodal_report::{ModeEntry, ModesReport};
+use railmodal_report::{DampedModeEntry, ModeEntry, ModesReport};
 
 use crate::cli::{ModesArgs, TableFormat};
 use crate::commands::json_text;
@@ -65,6 +65,13 @@ fn shape_plot(report: &ModesReport) -> Result<String, String> {
 }
 
 /// The accuracy estimate as the text under the tables.
+/// A damped root's error bound relative to |λ|.
+fn relative_error(mode: &DampedModeEntry) -> f64 {
+    let [re, im] = mode.eigenvalue;
+    let size = re.hypot(im);
+    if size > 0.0 { mode.eigenvalue_error / size } else { mode.eigenvalue_error }
+}
+
 fn accuracy_text(report: &ModesReport) -> String {
     // The mode with the largest finite value, and the value (0 if none).
     let worst = |values: &mut dyn Iterator<Item = Option<f64>>| {
@@ -175,6 +182,14 @@ fn text(report: &ModesReport) -> String {
             ]);
         }
         table.render(&mut out);
+        if let Some(worst) = damped.iter().max_by(|a, b| relative_error(a).total_cmp(&relative_error(b))) {
+            let _ = writeln!(
+                out,
+                "Accuracy: λ to about {} relative (worst: mode {}; a posteriori, per root, on the quadratic eigenproblem)",
+                significant(relative_error(worst), 2),
+                worst.mode
+            );
+        }
         // What the closed form will make of the damped modes: the response
         // loses about log₁₀ κ digits, or it refuses them.
         match (report.damped_eigenvector_condition, &report.closed_form_refusal) {

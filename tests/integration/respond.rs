@@ -1391,44 +1391,69 @@ fn a_wheel_with_no_static_load_is_not_tension() {
     assert_eq!(run.status, Some(0), "{}", run.stderr);
 }
 
-/// Regression (issue 25, item 4): a one-sided record whose contact
-/// regimes cannot keep its phases was printed "with phases to 0.32 rad by
-/// the end", with rail forces of −0.5 N, while the linear route held the
-/// 10⁻⁶ rad rule. One rule now: the regimes' bases over their own spans,
-/// refused with the reason and when the phases would still hold.
+/// Regression (issue 25, item 4): the stiff plate's one-sided record (10¹⁵
+/// N/m corners, ζ ≈ 10⁻⁷) was printed "with phases to 0.32 rad by the end"
+/// with rail forces of −0.5 N, and then refused: a flying damped wheel's
+/// relaxing deflection decays at −k/b = −6.7·10¹³/s, and its rounding was
+/// charged for the whole record although the term it multiplies is gone
+/// within picoseconds. Each mode's phase error now counts only while its
+/// term lasts, every damped root has its own a posteriori bound, and a
+/// lifting wheel's force is never written below zero.
 #[test]
-fn a_one_sided_record_beyond_its_phase_accuracy_is_refused() {
-    let corner = |name: &str, x: f64, y: f64, rail: &str| {
-        format!(
-            "Link(name: \"{name}\", at: ({x}, {y}), upper: \"plate\", lower: Rail({rail}), stiffness: 1e15, damping: 15.0)"
-        )
-    };
-    let model = write_temp(
-        "stiff-plate.ron",
-        &format!(
-            "Model(name: \"stiff plate\", bodies: [Body(name: \"plate\", dofs: [Bounce, Roll, Pitch], mass: 20.0, \
-             centre_of_mass: (0.02, -0.01, 0.1), inertia: (jx: 0.417, jy: 1.067))], links: [{}, {}, {}, {}])",
-            corner("k1", 0.35, 0.2, "Left"),
-            corner("k2", -0.35, 0.2, "Left"),
-            corner("k3", -0.35, -0.2, "Right"),
-            corner("k4", 0.35, -0.2, "Right"),
-        ),
-    );
+fn a_stiff_plates_one_sided_record_keeps_its_phases_and_no_force_below_zero() {
+    let model = catalogue::model_path("graded/stiff-plate");
     let scenario = write_temp(
         "stiff-plate-bump.ron",
         "Scenario(name: \"bump\", speed: 1.0, start: -0.5, duration: 3.0, step: 0.001, \
          track: (left: [Wedge(start: 0.0, length: 0.2, height: 0.01)], right: []))",
     );
     let (model, scenario) = (model.to_str().expect("utf-8"), scenario.to_str().expect("utf-8"));
-    let one_sided = railmodal(["respond", model, scenario, "--summary"]);
-    assert_eq!(one_sided.status, Some(2), "{}", one_sided.stdout);
-    assert!(one_sided.stderr.contains("is beyond what the closed form keeps"), "{}", one_sided.stderr);
-    assert!(one_sided.stderr.contains("help: evaluate at times up to about"), "{}", one_sided.stderr);
+    let summary = railmodal(["respond", model, scenario, "--summary", "--format", "json"]);
+    assert_eq!(summary.status, Some(0), "{}", summary.stderr);
+    let summary: serde_json::Value = serde_json::from_str(&summary.stdout).expect("JSON");
+    let phases = summary["phase_accuracy_rad"].as_f64().expect("phase accuracy");
+    assert!(phases < 1e-7, "phases to {phases:e} rad");
+    assert!(summary["contact_events"].as_u64().expect("events") > 100, "the plate bounces");
+    let csv = railmodal(["respond", model, scenario, "--outputs", "force", "--quiet"]);
+    assert_eq!(csv.status, Some(0), "{}", csv.stderr);
+    let negative = csv
+        .stdout
+        .lines()
+        .skip(1)
+        .flat_map(|line| line.split(',').skip(1))
+        .filter(|value| value.starts_with('-'))
+        .count();
+    assert_eq!(negative, 0, "no rail force below zero");
     let at = railmodal(["respond", model, scenario, "--at", "2.5", "--quiet"]);
-    assert_eq!(at.status, Some(2), "--at 2.5: {}", at.stdout);
-    // Bonded, the plate is classically damped and its phases hold.
-    let linear = railmodal(["respond", model, scenario, "--summary", "--contact", "linear"]);
-    assert_eq!(linear.status, Some(0), "{}", linear.stderr);
+    assert_eq!(at.status, Some(0), "--at 2.5: {}", at.stderr);
+}
+
+/// The one phase rule of both contact modes: an undamped stiff plate's
+/// phases drift by ε·ω·t, past 10⁻⁶ rad after about 200 s; a 400 s record
+/// is refused, linear or one-sided, before any work, with the reason and
+/// the time up to which the phases would hold.
+#[test]
+fn a_record_beyond_its_phase_accuracy_is_refused_in_either_contact_mode() {
+    let mut undamped = catalogue::model_text("graded/stiff-plate");
+    for damping in ["15.0", "14.0", "16.0"] {
+        undamped = undamped.replace(&format!(", damping: {damping}"), "");
+    }
+    assert!(!undamped.contains("damping:"), "every damper removed");
+    let model = write_temp("stiff-plate-undamped.ron", &undamped);
+    let scenario = write_temp(
+        "stiff-plate-long.ron",
+        "Scenario(name: \"long\", speed: 1.0, start: -0.5, duration: 400.0, step: 0.001, \
+         track: (left: [Wedge(start: 0.0, length: 0.2, height: 0.01)], right: []))",
+    );
+    let (model, scenario) = (model.to_str().expect("utf-8"), scenario.to_str().expect("utf-8"));
+    for contact in ["one-sided", "linear"] {
+        let run = railmodal(["respond", model, scenario, "--summary", "--contact", contact]);
+        assert_eq!(run.status, Some(2), "{contact}: {}", run.stdout);
+        assert!(run.stderr.contains("is beyond what the closed form keeps"), "{contact}: {}", run.stderr);
+        assert!(run.stderr.contains("help: evaluate at times up to about"), "{contact}: {}", run.stderr);
+        let at = railmodal(["respond", model, scenario, "--at", "300", "--quiet", "--contact", contact]);
+        assert_eq!(at.status, Some(2), "{contact} --at 300: {}", at.stdout);
+    }
 }
 
 /// A 400 kg body on 10³ N/m above a 40 kg wheel on a contact of

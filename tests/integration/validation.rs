@@ -217,6 +217,28 @@ fn report() -> String {
         );
     }
     out.push_str(
+        "\n## Damped roots of the graded fixtures against 60-digit roots\n\n\
+         The fixtures in `fixtures/models/graded/` (contacts of 10¹³ and 10¹⁵ N/m, ζ down to\n\
+         10⁻⁷, a stiffness ratio of 10¹²) against every root of the first-order form of the same\n\
+         doubles in 60-digit arithmetic (`fixtures/reference/damped_roots.py`, mpmath): the largest\n\
+         error of λ relative to |λ|, of the decay rate Re λ relative to itself, and the largest\n\
+         a posteriori bound `railmodal modes` states for a root (relative to |λ|). The goal is\n\
+         10⁻⁹; the raw state matrix the damped table used before was 0.8 % off on the 10¹⁵ plate.\n\n\
+         | fixture | λ (rel. to abs λ) | Re λ (rel.) | stated bound (rel. to abs λ) |\n|---|---:|---:|---:|\n",
+    );
+    for stem in catalogue::GRADED {
+        let damped =
+            railmodal_modal::damped_modes(&System::new(&catalogue::model(stem))).expect("damped modes");
+        let (mut error, mut decay, mut stated) = (0.0f64, 0.0f64, 0.0f64);
+        for (mode, (re, im)) in damped.iter().zip(catalogue::damped_roots(stem)) {
+            let exact = faer::c64::new(re, im);
+            error = error.max((mode.eigenvalue - exact).norm() / exact.norm());
+            decay = decay.max((mode.eigenvalue.re - re).abs() / re.abs());
+            stated = stated.max(mode.eigenvalue_error / exact.norm());
+        }
+        let _ = writeln!(out, "| `{stem}` | {} | {} | {} |", bound(error), bound(decay), bound(stated));
+    }
+    out.push_str(
         "\n## Closed form against the numeric stepper\n\n\
          Largest difference over every channel (DOF and sensor motions, link deflections,\n\
          forces and wheel rises) and every sample, relative to the channel's peak, between the\n\

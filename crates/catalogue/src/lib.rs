@@ -34,7 +34,31 @@ pub const MODELS: &[&str] = &[
     "wagon-D-damped",
     "published/barton-fieldhouse-quarter-car",
     "published/edwards-penney-two-axle-car",
+    "graded/stiff-plate",
+    "graded/stiff-plate-1e13",
+    "graded/wheel-on-contact",
 ];
+
+/// The graded models (`models/graded/`), whose damped roots are known to
+/// 25 digits (`reference/damped-roots.json`).
+pub const GRADED: &[&str] = &["graded/stiff-plate", "graded/stiff-plate-1e13", "graded/wheel-on-contact"];
+
+/// The high-precision damped roots of a [`GRADED`] model, Im λ ≥ 0,
+/// ascending by |λ|: `(re, im)` in 1/s, to about 25 digits
+/// (`fixtures/reference/damped_roots.py`).
+///
+/// # Panics
+/// If the reference file or the model's entry is missing.
+pub fn damped_roots(stem: &str) -> Vec<(f64, f64)> {
+    let path = fixtures_dir().join("reference/damped-roots.json");
+    let text = read(&path);
+    let value: serde_json::Value = serde_json::from_str(&text).expect("valid reference JSON");
+    let roots = value[stem].as_array().unwrap_or_else(|| panic!("no reference roots for {stem}"));
+    let number = |root: &serde_json::Value, key: &str| -> f64 {
+        root[key].as_str().and_then(|text| text.parse().ok()).expect("a decimal string")
+    };
+    roots.iter().map(|root| (number(root, "re"), number(root, "im"))).collect()
+}
 
 /// The wagon's load variants (`wagon-<variant>.ron`).
 pub const WAGON_LOADS: &[&str] = &["A", "B", "C", "D"];

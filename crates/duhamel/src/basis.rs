@@ -31,10 +31,7 @@
 use faer::linalg::solvers::{DenseSolveCore, Llt, Solve};
 use faer::{Mat, Side, c64};
 use railmodal_assembly::System;
-use railmodal_modal::{
-    ModalError, Modes, StateEigen, classical_modal_damping, classical_state_eigen, state_eigen,
-    undamped_modes,
-};
+use railmodal_modal::{ModalError, ModalQuadratic, Modes, StateEigen, undamped_modes};
 
 use crate::error::DuhamelError;
 
@@ -150,22 +147,27 @@ pub struct ModalBasis {
 }
 
 impl ModalBasis {
-    /// How far, in radians, the phase of the closed form's e^{λt} can be
-    /// from the exact response's at time `t`, largest over the modes: the
-    /// error bound of λ ([`ModalBasis::eigenvalue_errors`]) times t, plus
-    /// the rounding of λ·t itself (ε|λ|t). An undamped mode's bound is its
-    /// own (a posteriori, from its residual: a graded model's soft mode
-    /// keeps its relative accuracy, where n·ε·ω²_max/(2ω) would lose it); a
-    /// damped basis's λ is known to about κ·m·ε·|λ|_max (its eigenvector
-    /// condition κ, Bauer–Fike), and a root merged into a repeated one by
-    /// up to [`ModalBasis::merged_spread`]. Values over a
-    /// record stay the response's while this is small; it grows linearly
-    /// with t.
+    /// How far, relative to a mode's own size, the closed form's e^{λτ}
+    /// can be from the exact response's over a stretch of length `t`
+    /// (radians of phase for an undamped mode), largest over the modes.
+    /// An error δ in λ puts `e^{λτ}(e^{δτ} − 1) ≈ δτ e^{Re λ τ}` into every
+    /// term that has run for τ, so the bound is δ times
+    /// `max_{τ ≤ t} τ e^{Re λ τ}`: t for an undamped mode, at most
+    /// 1/(e |Re λ|) for a decaying one (a flying damped wheel's relaxing
+    /// deflection, λ = −k/b = −6.7·10¹³/s, has forgotten its phase error
+    /// long before it could matter). δ is the bound on λ's error
+    /// ([`ModalBasis::eigenvalue_errors`]: a posteriori per mode, undamped
+    /// from the mode's residual, damped from the quadratic's), plus the
+    /// rounding of λτ itself (ε|λ|) and, for a root merged into a repeated
+    /// one, [`ModalBasis::merged_spread`]. It grows linearly with t until a
+    /// mode's decay takes over.
     pub fn phase_accuracy(&self, t: f64) -> f64 {
         self.eigenvalues
             .iter()
             .zip(&self.eigenvalue_errors)
-            .map(|(lambda, error)| (error + f64::EPSILON * lambda.norm() + self.merged_spread) * t.abs())
+            .map(|(lambda, error)| {
+                (error + f64::EPSILON * lambda.norm() + self.merged_spread) * exposure(lambda.re, t.abs())
+            })
             .fold(0.0, f64::max)
     }
 
@@ -280,6 +282,16 @@ impl ModalBasis {
             }
         }
         (q, velocity)
+    }
+}
+
+/// `max_{0 ≤ τ ≤ t} τ e^{rate·τ}` for a mode of decay rate `rate` (Re λ):
+/// how long an error in λ has to act on a term that has not yet decayed.
+fn exposure(rate: f64, t: f64) -> f64 {
+    if rate >= 0.0 || -rate * t <= 1.0 {
+        t * (rate * t).exp().min(1.0)
+    } else {
+        1.0 / (std::f64::consts::E * -rate)
     }
 }
 
@@ -483,17 +495,21 @@ fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
             1.0,
         ));
     }
-    let omega = &parts.modes.omega[p..];
-    let reference = (omega[0] * omega[ne - 1]).sqrt();
-    // Classical damping: the modes stay uncoupled, and each one's roots and
-    // eigenvectors are written out; no eigen solver to cluster close roots
-    // of different modes (B = K crowds every slow root near −1).
-    let classical = classical_modal_damping(modal_damping.submatrix(p, p, ne, ne));
-    let eigen = match &classical {
-        Some(damping) => classical_state_eigen(omega, damping, reference),
-        None => general_state_eigen(omega, &modal_damping, p, reference)?,
-    };
-    let StateEigen { kept, columns, kept_columns, merged_spread } = eigen;
+    // The one damped route (railmodal_modal::ModalQuadratic): classical
+    // damping in closed form per mode (no eigen solver to cluster close roots
+    // of different modes: B = K crowds every slow root near −1), any other
+    // through checked eigenvectors; every root refined and bounded.
+    let quadratic = ModalQuadratic::new(
+        parts.modes,
+        &parts.equations.stiffness,
+        &parts.equations.mass,
+        &parts.equations.damping,
+        p,
+    );
+    let reference = quadratic.reference();
+    let classical = quadratic.classical().is_some();
+    let eigen = quadratic.eigen().map_err(defective)?;
+    let StateEigen { kept, columns, kept_columns, merged_spread, errors, .. } = eigen;
     let full = Mat::from_fn(2 * ne, 2 * ne, |i, j| columns[j][i]);
     let singular = full
         .singular_values()
@@ -547,42 +563,15 @@ fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
         projection,
         condition,
     );
-    basis.classical = classical.is_some();
+    basis.classical = classical;
     basis.merged_spread = merged_spread;
-    let largest = basis.eigenvalues.iter().map(|lambda| lambda.norm()).fold(0.0, f64::max);
-    basis.eigenvalue_errors = vec![condition * m as f64 * f64::EPSILON * largest; m];
+    basis.eigenvalue_errors = errors;
     Ok(basis)
 }
 
-/// The eigen decomposition of the elastic first-order form for damping
-/// that couples the modes: faer's eigenvalues, checked eigenvectors
-/// ([`state_eigen`]).
-fn general_state_eigen(
-    omega: &[f64],
-    modal_damping: &Mat<f64>,
-    p: usize,
-    reference: f64,
-) -> Result<StateEigen, DuhamelError> {
-    let ne = omega.len();
-    let state = Mat::from_fn(2 * ne, 2 * ne, |i, j| match (i < ne, j < ne) {
-        (true, true) => 0.0,
-        (true, false) => {
-            if j - ne == i {
-                reference
-            } else {
-                0.0
-            }
-        }
-        (false, true) => {
-            if i - ne == j {
-                -omega[j] * omega[j] / reference
-            } else {
-                0.0
-            }
-        }
-        (false, false) => -modal_damping[(p + i - ne, p + j - ne)],
-    });
-    state_eigen(&state).map_err(|error| match error {
+/// A defective root as the closed form refuses it.
+fn defective(error: ModalError) -> DuhamelError {
+    match error {
         ModalError::DefectiveEigenvalue { eigenvalue, multiplicity, residual } => DuhamelError::Defective {
             condition: f64::INFINITY,
             limit: CONDITION_LIMIT,
@@ -594,7 +583,7 @@ fn general_state_eigen(
             ),
         },
         other => DuhamelError::Modal(other),
-    })
+    }
 }
 
 /// The two kept eigenvalues closest to each other, for the error message.

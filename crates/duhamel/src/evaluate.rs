@@ -15,7 +15,7 @@
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, Par, c64};
 use railmodal_model::GridInstants;
-use railmodal_response::{Channel, Measure, Response};
+use railmodal_response::{Channel, Measure, Response, Subject, Wheel};
 
 use crate::cache::{self, RegimeCache};
 use crate::error::DuhamelError;
@@ -81,6 +81,7 @@ impl Trajectory<'_> {
         // may read few), built when the instants first enter it and held
         // in a bounded cache.
         let mut maps = RegimeCache::new(cache::budget());
+        let floors = never_negative(channels, &self.wheels);
         let mut values = Mat::<f64>::zeros(instants.len(), channels.len());
         let (mut modal, mut features) = (Vec::new(), Vec::new());
         for (row, &instant) in instants.iter().enumerate() {
@@ -112,7 +113,7 @@ impl Trajectory<'_> {
             for c in 0..channels.len() {
                 values[(row, c)] = map.combine(c, &features);
             }
-            clamp_rises(channels, values.as_mut().subrows_mut(row, 1));
+            clamp_at_zero(&floors, values.as_mut().subrows_mut(row, 1));
         }
         Response {
             times: instants.iter().map(|instant| instant.time).collect(),
@@ -197,6 +198,7 @@ impl Trajectory<'_> {
         // Each regime's map, mode tables and block buffer, built when the
         // run first enters it.
         let mut prepared = RegimeCache::new(cache::budget());
+        let floors = never_negative(channels, &self.wheels);
         let powers = PowerTable::new(grid.step);
         let mut block = Mat::<f64>::zeros(BLOCK, 0);
         let ranges: Vec<(usize, usize)> = (0..self.anchors.len())
@@ -292,7 +294,7 @@ impl Trajectory<'_> {
                         rows.as_mut().col_mut(c).iter_mut().for_each(|value| *value += constant);
                     }
                 }
-                clamp_rises(channels, rows.as_mut());
+                clamp_at_zero(&floors, rows.as_mut());
                 sink.filled(start, length)?;
                 start += length;
             }
@@ -301,14 +303,28 @@ impl Trajectory<'_> {
     }
 }
 
-/// A wheel's rise is never below its rail: in flight the event search keeps
-/// it positive, so a negative value there is the rounding of a difference
-/// near touchdown (−5.5·10⁻¹⁶ m was seen), and is written as the 0 it is.
-fn clamp_rises(channels: &[Channel], mut rows: MatMut<'_, f64>) {
-    for (c, channel) in channels.iter().enumerate() {
-        if channel.measure == Measure::Rise {
-            rows.as_mut().col_mut(c).iter_mut().filter(|value| **value <= 0.0).for_each(|value| *value = 0.0);
-        }
+/// The columns of `channels` that are never below zero in a run with
+/// `wheels` (one-sided contact; none for the linear model): every wheel's
+/// rise, and the force of every rail link that can lift. In flight the
+/// event search keeps a rise positive, in contact a force; a negative value
+/// there is rounding at an event, of a difference near touchdown
+/// (−5.5·10⁻¹⁶ m was seen) or of the event's instant itself (an ulp of
+/// t = 2.76 s times the 2.8·10¹⁴ N/s at which a 10¹⁵ N/m contact unloads:
+/// −0.24 N), and is written as the 0 it is.
+pub(crate) fn never_negative(channels: &[Channel], wheels: &[Wheel]) -> Vec<usize> {
+    (0..channels.len())
+        .filter(|&c| match (channels[c].measure, channels[c].subject) {
+            (Measure::Rise, _) => true,
+            (Measure::Force, Subject::Link(link)) => wheels.iter().any(|wheel| wheel.link == link),
+            _ => false,
+        })
+        .collect()
+}
+
+/// Writes the rounding below zero of the `columns` ([`never_negative`]) as 0.
+fn clamp_at_zero(columns: &[usize], mut rows: MatMut<'_, f64>) {
+    for &c in columns {
+        rows.as_mut().col_mut(c).iter_mut().filter(|value| **value <= 0.0).for_each(|value| *value = 0.0);
     }
 }
 
@@ -522,12 +538,14 @@ mod tests {
                 }
                 let response = trajectory.evaluate(&instants, &all);
                 let maps = maps(&trajectory.regimes, &trajectory.wheels, &all);
+                let floors = never_negative(&all, &trajectory.wheels);
                 for (row, &instant) in instants.iter().enumerate() {
                     let state = trajectory.state(instant);
                     let expected = maps[state.regime].apply(&state);
                     for (c, value) in expected.into_iter().enumerate() {
-                        // The rise's rounding below the rail is written as 0.
-                        let value = if all[c].measure == Measure::Rise && value <= 0.0 { 0.0 } else { value };
+                        // The rounding below zero of a rise or a lifting
+                        // wheel's force is written as 0.
+                        let value = if floors.contains(&c) && value <= 0.0 { 0.0 } else { value };
                         assert_eq!(
                             response.values[(row, c)].to_bits(),
                             value.to_bits(),

@@ -81,7 +81,8 @@ pub fn classical_state_eigen(omega: &[f64], damping: &[f64], reference: f64) -> 
             columns.push(column(mode, second));
         }
     }
-    StateEigen { kept, columns, kept_columns, merged_spread: 0.0 }
+    let merged = vec![false; kept.len()];
+    StateEigen { kept, columns, kept_columns, merged_spread: 0.0, merged, errors: Vec::new() }
 }
 
 #[cfg(test)]

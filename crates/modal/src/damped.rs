@@ -3,11 +3,11 @@
 //! `A = [[0, I], [−M⁻¹K, −M⁻¹B]]`, whose eigenvalues are the roots λ of
 //! `det(M λ² + B λ + K) = 0`.
 
-use faer::{Mat, Side, c64};
+use faer::{Mat, c64};
 use railmodal_assembly::System;
 
-use crate::classical::{classical_modal_damping, modal_roots};
 use crate::error::ModalError;
+use crate::quadratic::ModalQuadratic;
 
 /// One damped mode: a complex-conjugate pair (reported once, Im λ > 0) or
 /// a real root (overdamped, or a rigid-body motion).
@@ -26,96 +26,55 @@ pub struct DampedMode {
     /// The DOF part of the eigenvector, scaled so that its largest-magnitude
     /// component is 1 (real, positive).
     pub shape: Vec<c64>,
+    /// An a posteriori bound on the error of λ, 1/s ([`ModalQuadratic`]).
+    pub eigenvalue_error: f64,
 }
 
 /// Imaginary parts below this fraction of |λ| are rounding: the root is
 /// real. The one rule for `modes` and the closed form.
 pub const REAL_TOLERANCE: f64 = 1e-10;
 
-/// The damped modes, ascending by natural frequency |λ|. Where the damping
-/// is classical (the undamped shapes diagonalise it: proportional or
-/// Rayleigh damping), each mode's roots come in closed form from its ω and
-/// modal damping, with the undamped shape ([`classical_modal_damping`]);
-/// otherwise from the eigenvalues of the first-order form.
+/// The damped modes, ascending by natural frequency |λ|, through the one
+/// damped route ([`ModalQuadratic`]): the undamped modal coordinates, each
+/// root refined on the quadratic and bounded
+/// ([`DampedMode::eigenvalue_error`]). Where the damping is classical (the
+/// undamped shapes diagonalise it: proportional or Rayleigh damping), each
+/// mode's roots come in closed form from its ω and modal damping, with the
+/// undamped shape.
 pub fn damped_modes(system: &System) -> Result<Vec<DampedMode>, ModalError> {
-    if let Some(modes) = classical_damped_modes(system)? {
-        return Ok(modes);
-    }
-    let n = system.len();
-    let factor = system.mass.llt(Side::Lower).map_err(|_| ModalError::MassNotPositiveDefinite)?;
-    let solve = |matrix: &Mat<f64>| faer::linalg::solvers::Solve::solve(&factor, matrix);
-    let m_k = solve(&system.stiffness);
-    let m_b = solve(&system.damping);
-    let state = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-        (true, true) => 0.0,
-        (true, false) => f64::from(u8::from(j - n == i)),
-        (false, true) => -m_k[(i - n, j)],
-        (false, false) => -m_b[(i - n, j - n)],
-    });
-    // The checked eigenvectors (the closed form uses the same routine):
-    // faer's own can be wrong for a repeated complex pair.
-    let eigen = state_eigen(&state)?;
-    let mut modes = Vec::new();
-    for (&(lambda, weight), &column) in eigen.kept.iter().zip(&eigen.kept_columns) {
+    let modes = crate::undamped_modes(system)?;
+    let n = modes.len();
+    let quadratic = ModalQuadratic::new(&modes, &system.stiffness, &system.mass, &system.damping, 0);
+    let eigen = quadratic.eigen()?;
+    let mut damped = Vec::with_capacity(eigen.kept.len());
+    for (slot, (&(lambda, weight), &column)) in eigen.kept.iter().zip(&eigen.kept_columns).enumerate() {
         let real = weight == 1.0;
         let magnitude = lambda.norm();
-        let mut shape: Vec<c64> = eigen.columns[column][..n].to_vec();
+        // q = Φ u, u the modal part of the state vector.
+        let modal = &eigen.columns[column][..n];
+        let mut shape: Vec<c64> = (0..n)
+            .map(|i| (0..n).fold(c64::new(0.0, 0.0), |sum, k| sum + modal[k] * modes.shapes[(i, k)]))
+            .collect();
         let peak_index = (0..n)
             .fold(0, |best, i| if shape[i].norm() > shape[best].norm() * (1.0 + 1e-9) { i } else { best });
         let peak = shape[peak_index];
         if peak.norm() > 0.0 {
             shape.iter_mut().for_each(|z| *z /= peak);
         }
-        modes.push(DampedMode {
+        damped.push(DampedMode {
             eigenvalue: lambda,
             real,
             natural_omega: magnitude,
             damped_omega: if real { 0.0 } else { lambda.im },
             damping_ratio: if magnitude > 0.0 { -lambda.re / magnitude } else { 0.0 },
             shape,
+            eigenvalue_error: eigen.errors[slot],
         });
-    }
-    modes.sort_by(|a, b| {
-        a.natural_omega.total_cmp(&b.natural_omega).then(a.eigenvalue.re.total_cmp(&b.eigenvalue.re))
-    });
-    Ok(modes)
-}
-
-/// [`damped_modes`] of a classically damped system with no zero frequency;
-/// `None` for any other.
-fn classical_damped_modes(system: &System) -> Result<Option<Vec<DampedMode>>, ModalError> {
-    let modes = crate::undamped_modes(system)?;
-    let n = modes.len();
-    let largest = modes.omega_squared.iter().fold(0.0f64, |most, &value| most.max(value));
-    let floor = railmodal_assembly::eigen_noise_floor(n, largest);
-    if modes.omega_squared.iter().any(|&value| value <= floor) {
-        return Ok(None);
-    }
-    let modal_damping = modes.shapes.transpose() * &system.damping * &modes.shapes;
-    let Some(damping) = classical_modal_damping(modal_damping.as_ref()) else { return Ok(None) };
-    let mut damped = Vec::with_capacity(2 * n);
-    for k in 0..n {
-        let mut shape: Vec<c64> = (0..n).map(|i| c64::new(modes.shapes[(i, k)], 0.0)).collect();
-        let peak = shape.iter().fold(0.0f64, |most, z| if z.norm() > most.abs() { z.re } else { most });
-        shape.iter_mut().for_each(|z| *z /= peak);
-        let (first, second, pair) = modal_roots(modes.omega[k], damping[k]);
-        let roots = if pair { vec![first] } else { vec![first, second] };
-        for lambda in roots {
-            let magnitude = lambda.norm();
-            damped.push(DampedMode {
-                eigenvalue: lambda,
-                real: !pair,
-                natural_omega: magnitude,
-                damped_omega: if pair { lambda.im } else { 0.0 },
-                damping_ratio: if magnitude > 0.0 { -lambda.re / magnitude } else { 0.0 },
-                shape: shape.clone(),
-            });
-        }
     }
     damped.sort_by(|a, b| {
         a.natural_omega.total_cmp(&b.natural_omega).then(a.eigenvalue.re.total_cmp(&b.eigenvalue.re))
     });
-    Ok(Some(damped))
+    Ok(damped)
 }
 
 /// Roots closer than this fraction of the largest |λ| are examined
@@ -158,6 +117,12 @@ pub struct StateEigen {
     /// into (0 when no roots were merged): every phase e^{λt} of a merged
     /// root may be off by this times t.
     pub merged_spread: f64,
+    /// Per kept root: whether it is a merged repeated root (its eigenspace
+    /// taken whole at the group's mean).
+    pub merged: Vec<bool>,
+    /// Per kept root: an a posteriori bound on |λ − λ*|, 1/s, filled by
+    /// [`crate::ModalQuadratic::eigen`] (empty from the bare solvers).
+    pub errors: Vec<f64>,
 }
 
 /// The eigenvalues and checked eigenvectors of a real (state) matrix: a pair's
@@ -178,7 +143,7 @@ pub struct StateEigen {
 /// merged group is reported ([`StateEigen::merged_spread`]). Every pair is
 /// checked by its residual; a group whose eigenspace is too small (a
 /// defective eigenvalue) is refused.
-pub fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
+pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
     let size = state.nrows();
     let eigen = state.eigen().map_err(|_| ModalError::NoConvergence { what: "state matrix" })?;
     let values: Vec<c64> = (0..size).map(|i| eigen.S()[i]).collect();
@@ -196,8 +161,14 @@ pub fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
         })
         .collect();
     let mut assigned = vec![false; upper.len()];
-    let mut decomposition =
-        StateEigen { kept: Vec::new(), columns: Vec::new(), kept_columns: Vec::new(), merged_spread: 0.0 };
+    let mut decomposition = StateEigen {
+        kept: Vec::new(),
+        columns: Vec::new(),
+        kept_columns: Vec::new(),
+        merged_spread: 0.0,
+        merged: Vec::new(),
+        errors: Vec::new(),
+    };
     for first in 0..upper.len() {
         if assigned[first] {
             continue;
@@ -267,6 +238,7 @@ pub fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
                 });
             }
             decomposition.kept_columns.push(decomposition.columns.len());
+            decomposition.merged.push(merging);
             if real {
                 decomposition.kept.push((lambda, 1.0));
                 decomposition.columns.push(column);

@@ -33,13 +33,14 @@ mod frf;
 mod jacobi;
 mod matching;
 mod polynomial;
+mod quadratic;
 mod residues;
 mod sweep;
 mod undamped;
 
 pub use analysis::{ModeSummary, NodalLine, summarise};
 pub use classical::{classical_modal_damping, classical_state_eigen, modal_roots};
-pub use damped::{DampedMode, REAL_TOLERANCE, StateEigen, damped_modes, state_eigen};
+pub use damped::{DampedMode, REAL_TOLERANCE, StateEigen, damped_modes};
 pub use error::ModalError;
 pub use frf::{
     Track, frequency_response, track_frequency_response, track_weights, unit_weight,
@@ -47,6 +48,7 @@ pub use frf::{
 };
 pub use matching::greedy_match;
 pub use polynomial::{FrequencyPolynomial, aberth_roots, elementary_symmetric, frequency_polynomial};
+pub use quadratic::ModalQuadratic;
 pub use residues::{ModeResidue, residues};
 pub use sweep::{BLOCK, SweepError, SweepRow, sweep, sweep_each, sweep_until, sweep_value, sweep_values};
 pub use undamped::{ModeAccuracy, Modes, undamped_modes};

@@ -704,3 +704,44 @@ fn the_accuracy_estimate_names_repeated_frequencies_and_scales_with_the_gap() {
         }
     }
 }
+
+/// Issue 25: the damped roots of the graded fixtures (contacts of 10¹³ and
+/// 10¹⁵ N/m, ζ down to 10⁻⁷, a stiffness ratio of 10¹²) to 10⁻⁹ relative
+/// against 60-digit roots of the very same doubles (mpmath:
+/// `fixtures/reference/damped_roots.py`), and each within its own stated
+/// a posteriori bound, which is itself no wider than 10⁻¹² relative. The
+/// raw state matrix the damped table used before was 0.8 % off on the
+/// 10¹⁵ plate (2·10⁻⁴ at 10¹³).
+#[test]
+fn graded_damped_roots_match_high_precision_roots_within_their_bounds() {
+    for &stem in catalogue::GRADED {
+        let system = System::new(&catalogue::model(stem));
+        let damped = damped_modes(&system).unwrap_or_else(|e| panic!("{stem}: {e}"));
+        let reference = catalogue::damped_roots(stem);
+        assert_eq!(damped.len(), reference.len(), "{stem}");
+        for (mode, &(re, im)) in damped.iter().zip(&reference) {
+            let exact = faer::c64::new(re, im);
+            let error = (mode.eigenvalue - exact).norm();
+            assert!(error <= 1e-9 * exact.norm(), "{stem}: λ {} against {exact}", mode.eigenvalue);
+            // The reference's own rounding to 25 digits and to a double is
+            // far below ε|λ|: the bound must cover the whole difference.
+            assert!(
+                error <= mode.eigenvalue_error,
+                "{stem}: λ {} is {error:e} from {exact}, outside its bound {:e}",
+                mode.eigenvalue,
+                mode.eigenvalue_error
+            );
+            assert!(
+                mode.eigenvalue_error <= 1e-12 * exact.norm(),
+                "{stem}: bound {:e}",
+                mode.eigenvalue_error
+            );
+            // The decay rate too, relative to its own size: ζ is right.
+            assert!(
+                (mode.eigenvalue.re - re).abs() <= 1e-9 * re.abs(),
+                "{stem}: Re λ {} against {re}",
+                mode.eigenvalue.re
+            );
+        }
+    }
+}

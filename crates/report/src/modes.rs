@@ -122,6 +122,10 @@ pub struct DampedModeEntry {
     pub damping_ratio: f64,
     /// λ as `[re, im]`, 1/s.
     pub eigenvalue: [f64; 2],
+    /// An a posteriori bound on |λ − λ*|, 1/s (first order, on the
+    /// quadratic eigenproblem in undamped modal coordinates: see
+    /// `railmodal_modal::ModalQuadratic`).
+    pub eigenvalue_error: f64,
     /// 1-based number.
     pub mode: usize,
     /// |λ| / 2π, Hz.
@@ -222,6 +226,7 @@ fn damped_entry((index, mode): (usize, &DampedMode)) -> DampedModeEntry {
         damped_frequency_hz: mode.damped_omega / std::f64::consts::TAU,
         damping_ratio: mode.damping_ratio,
         eigenvalue: [mode.eigenvalue.re, mode.eigenvalue.im],
+        eigenvalue_error: mode.eigenvalue_error,
         mode: index + 1,
         natural_frequency_hz: mode.natural_omega / std::f64::consts::TAU,
         real: mode.real,
