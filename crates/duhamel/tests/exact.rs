@@ -225,3 +225,129 @@ proptest! {
         }
     }
 }
+
+/// Bodies bouncing on their own rail links at x = 0, −0.7, −1.4, …, body i
+/// with mass `m·(1 + δᵢ)`, stiffness `kᵢ` and damping ratio ζᵢ, and, when
+/// `coupling` is not zero, a damped link of that stiffness (and of damping
+/// `coupling` / 100 s) between the first two: the roots are chosen by
+/// construction, each uncoupled body's the two of `mᵢλ² + bᵢλ + kᵢ = 0`.
+fn bodies_by_construction(bodies: &[(f64, f64, f64)], coupling: f64) -> Model {
+    let mut parts = Vec::new();
+    let mut links = Vec::new();
+    for (i, &(mass, stiffness, zeta)) in bodies.iter().enumerate() {
+        let x = -0.7 * i as f64;
+        let damping = 2.0 * zeta * (stiffness * mass).sqrt();
+        parts.push(format!(
+            "Body(name: \"b{i}\", dofs: [Bounce], mass: {mass:e}, centre_of_mass: ({x}, 0.0, 0.5))"
+        ));
+        links.push(format!(
+            "Link(name: \"w{i}\", at: ({x}, 0.0), upper: \"b{i}\", lower: Rail(Left), stiffness: {stiffness:e}, damping: {damping:e})"
+        ));
+    }
+    if coupling > 0.0 {
+        links.push(format!(
+            "Link(name: \"c\", at: (-0.35, 0.0), upper: \"b1\", lower: Body(\"b0\"), stiffness: {coupling:e}, damping: {:e})",
+            coupling / 100.0
+        ));
+    }
+    let text = format!(
+        "Model(name: \"constructed\", bodies: [{}], links: [{}])",
+        parts.join(", "),
+        links.join(", ")
+    );
+    Model::from_ron("constructed.ron", &text).unwrap_or_else(|errors| panic!("{errors}\n{text}")).0
+}
+
+/// A body's two roots of `m λ² + b λ + k`, written out: a pair (Im > 0
+/// kept) or two real roots, the larger first and the smaller as their
+/// product over it (no cancellation).
+fn body_roots(mass: f64, stiffness: f64, zeta: f64) -> Vec<faer::c64> {
+    let omega = (stiffness / mass).sqrt();
+    if zeta < 1.0 {
+        vec![faer::c64::new(-zeta * omega, omega * (1.0 - zeta * zeta).sqrt())]
+    } else {
+        let fast = -omega * (zeta + (zeta * zeta - 1.0).sqrt());
+        vec![faer::c64::new(fast, 0.0), faer::c64::new(omega * omega / fast, 0.0)]
+    }
+}
+
+proptest! {
+    #![proptest_config(random::config(48))]
+
+    /// Issue 25, item 6: roots chosen by construction — bodies whose masses
+    /// differ by 10⁻¹² to 10⁻³ (clustered and repeated roots, real and
+    /// complex), ζ from 10⁻⁷ to 10³ (not within 10⁻³ of critical, where the
+    /// double root's single eigenvector is the documented refusal), and
+    /// stiffnesses 10³ to 10¹⁵ N/m (ratios to 10¹²): every damped root of
+    /// `modes` is its body's, written out, within its stated bound and to
+    /// 10⁻⁹ relative (its decay rate too).
+    #[test]
+    fn roots_chosen_by_construction_are_found_within_their_bounds(
+        count in 2usize..5,
+        spread in -12.0..-3.0f64,
+        zeta_exponent in proptest::collection::vec(-7.0..3.0f64, 4),
+        stiffness_exponent in proptest::collection::vec(3.0..15.0f64, 4),
+        repeated in proptest::bool::ANY,
+    ) {
+        let bodies: Vec<(f64, f64, f64)> = (0..count)
+            .map(|i| {
+                // Repeated: one body copied; else each a spread apart.
+                let (zeta, stiffness) = if repeated {
+                    (10f64.powf(zeta_exponent[0]), 10f64.powf(stiffness_exponent[0]))
+                } else {
+                    (10f64.powf(zeta_exponent[i]), 10f64.powf(stiffness_exponent[i]))
+                };
+                (10.0 * (1.0 + i as f64 * 10f64.powf(spread)), stiffness, zeta)
+            })
+            .collect();
+        prop_assume!(bodies.iter().all(|&(_, _, zeta)| (zeta - 1.0).abs() > 1e-3));
+        let model = bodies_by_construction(&bodies, 0.0);
+        let damped = railmodal_modal::damped_modes(&System::new(&model)).expect("damped modes");
+        let mut expected: Vec<faer::c64> =
+            bodies.iter().flat_map(|&(mass, stiffness, zeta)| body_roots(mass, stiffness, zeta)).collect();
+        prop_assert_eq!(damped.len(), expected.len());
+        for mode in &damped {
+            let (index, error) = expected
+                .iter()
+                .enumerate()
+                .map(|(index, root)| (index, (mode.eigenvalue - root).norm()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .expect("a root left");
+            let root = expected.remove(index);
+            // The written-out root is itself a few roundings from exact.
+            let own = 8.0 * f64::EPSILON * root.norm();
+            prop_assert!(error <= 1e-9 * root.norm(), "λ {} for {root}", mode.eigenvalue);
+            prop_assert!(error <= mode.eigenvalue_error + own, "λ {} for {root}: {error:e} > bound {:e}", mode.eigenvalue, mode.eigenvalue_error);
+            prop_assert!((mode.eigenvalue.re - root.re).abs() <= 1e-9 * root.re.abs() + own, "Re λ {} for {root}", mode.eigenvalue.re);
+        }
+    }
+
+    /// The same construction with the first two bodies coupled by a damped
+    /// link (non-classical damping, the clustered roots no longer written
+    /// out), every body on one stiffness, so that only the masses' spread
+    /// and the coupling part their roots (10³ to 10⁵ N/m, where the
+    /// independent exponential can follow them): the closed form agrees
+    /// with it to 10⁻⁹ of the motion's peak, or the basis is refused with
+    /// its reason.
+    #[test]
+    fn coupled_clustered_roots_are_exact_or_refused(
+        count in 2usize..4,
+        spread in -12.0..-3.0f64,
+        zeta_exponent in -4.0..1.5f64,
+        stiffness_exponent in 3.0..5.0f64,
+        coupling_exponent in -9.0..0.0f64,
+        left in proptest::collection::vec(random::profile_element(), 1..3),
+    ) {
+        let zeta = 10f64.powf(zeta_exponent);
+        prop_assume!((zeta - 1.0).abs() > 1e-3);
+        let bodies: Vec<(f64, f64, f64)> = (0..count)
+            .map(|i| (10.0 * (1.0 + i as f64 * 10f64.powf(spread)), 10f64.powf(stiffness_exponent), zeta))
+            .collect();
+        let model = bodies_by_construction(&bodies, bodies[0].1 * 10f64.powf(coupling_exponent));
+        let scenario = random_scenario(left, Vec::new());
+        match try_worst_difference(&model, &scenario, 101) {
+            Ok((worst, _)) => prop_assert!(worst <= 1e-9, "{worst:e} of the peak"),
+            Err(error) => prop_assert!(matches!(error, DuhamelError::Defective { .. }), "{error}"),
+        }
+    }
+}

@@ -83,7 +83,7 @@ pub fn damped_modes(system: &System) -> Result<Vec<DampedMode>, ModalError> {
 /// roots of an overdamped plate, 10⁻⁷ apart).
 const NEAR: f64 = 1e-6;
 
-/// Close roots this near each other (relative to the largest |λ|) are one
+/// Close roots this near each other (relative to their own |λ|) are one
 /// repeated root that the solver's rounding split: faer returns an exact
 /// double root about 10⁻¹³ apart. They are merged first, their eigenspace
 /// taken whole (orthonormal, so the basis stays as well conditioned as
@@ -134,7 +134,8 @@ pub struct StateEigen {
 /// (residual 0.3 ‖A‖ on the damped wagon). Instead each eigenvector is the
 /// null vector of `A − λ I` from an SVD (its smallest singular vector).
 /// Roots within 10⁻⁶ of the largest |λ| of each other are examined as a
-/// group. Copies of one repeated root, split by rounding (within 10⁻¹¹),
+/// group. Copies of one repeated root, split by rounding (within 10⁻¹¹ of
+/// their own size),
 /// are merged: one root, the mean, whose eigenspace is the p smallest
 /// singular vectors of `A − λ̄ I`. Any other group keeps each root with its
 /// own null vector when those are well conditioned as a set (κ₂ ≤ 10⁴):
@@ -204,8 +205,15 @@ pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
                 .collect())
         };
         // A repeated root as faer returns it (its copies a rounding apart):
-        // one root, its eigenspace orthonormal.
-        let rounding_apart = members.len() > 1 && spread <= ROUNDING_SPREAD * scale;
+        // one root, its eigenspace orthonormal. A rounding of the root's
+        // own size, not of the largest root's: two heavily damped bodies
+        // 10⁻¹⁰ apart in mass have slow roots 2.8·10⁻⁸ apart, which is
+        // 10⁻¹¹ of their fast roots, and merging them put 2·10⁻⁹ of the
+        // peak into the response. A repeated small root that faer splits by
+        // more (its error is absolute) is merged below when its own vectors
+        // are not determined, or kept as two copies that refinement makes
+        // one value again.
+        let rounding_apart = members.len() > 1 && spread <= ROUNDING_SPREAD * mean.norm();
         let mut pairs = if rounding_apart { merged()? } else { Vec::new() };
         let mut merging = rounding_apart && accepted(&pairs);
         if !merging {
