@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyDict};
 
 use railmodal_duhamel::Instant;
-use railmodal_model::{Model, Problem};
+use railmodal_model::Model;
 use railmodal_report::{
     CheckReport, FrfReport, FrfSource, MatricesReport, ModesReport, PolynomialReport, RespondRequest,
     StaticReport, Stepper, SymbolicMatricesReport, SymbolicPolynomialReport, SymbolicRequest, VerifyReport,
@@ -130,14 +130,11 @@ impl PyModel {
                 changes.push((name.extract::<String>()?, value.extract::<f64>()?));
             }
         }
-        let known: Vec<String> = self.model.parameters.iter().map(|p| p.name.clone()).collect();
+        // Every unknown name at once, before any value is judged.
         let unknown: Vec<(String, Option<String>)> = changes
             .iter()
-            .filter(|(name, _)| self.model.parameter(name).is_none())
-            .map(|(name, _)| {
-                let problem = Problem::UnknownParameter { name: name.clone(), known: known.clone() };
-                (problem.to_string(), problem.help())
-            })
+            .filter_map(|(name, _)| self.model.known_parameter(name).err())
+            .map(|problem| (problem.to_string(), problem.help()))
             .collect();
         if !unknown.is_empty() {
             return Err(errors::unlocated_errors(py, &self.file, &unknown));

@@ -200,6 +200,18 @@ def test_with_parameters_changes_a_copy_and_leaves_the_original():
     assert model.with_parameters().parameters == WAGON_PARAMETERS
 
 
+def test_with_parameters_names_every_unknown_name_with_the_one_did_you_mean():
+    model = wagon()
+    with pytest.raises(railmodal.ModelError) as raised:
+        model.with_parameters(k_z=1.5e6, stiffness=2.0, k_s=1.4e6)
+    messages = [(problem.message, problem.help) for problem in raised.value.errors]
+    assert messages[0] == ("unknown parameter `k_z`", "did you mean `k_s`?")
+    assert messages[1][0] == "unknown parameter `stiffness`"
+    assert messages[1][1].startswith("the parameters are: ")
+    assert len(messages) == 2
+    assert model.parameters == WAGON_PARAMETERS
+
+
 def test_a_broken_model_raises_model_error_with_the_cli_text():
     with pytest.raises(railmodal.ModelError) as raised:
         railmodal.Model.from_ron(BROKEN, name="bad.ron")

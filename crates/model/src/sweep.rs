@@ -10,6 +10,17 @@ impl Model {
         self.parameters.iter().find(|p| p.name == name).map(|p| p.value)
     }
 
+    /// The value of parameter `name`, or the one error for a name the
+    /// model does not define ([`Problem::UnknownParameter`], whose help is
+    /// the "did you mean" of every unknown name): the rule `sweep`, `fit`,
+    /// [`Model::set_parameter`] and Python's `with_parameters` share.
+    pub fn known_parameter(&self, name: &str) -> Result<f64, Problem> {
+        self.parameter(name).ok_or_else(|| Problem::UnknownParameter {
+            name: name.to_owned(),
+            known: self.parameters.iter().map(|p| p.name.clone()).collect(),
+        })
+    }
+
     /// Sets parameter `name` to `value` everywhere it is used, recomputes the
     /// bodies' combined mass properties, and checks again what validation
     /// checks of numbers (positive masses and needed inertias, positive
@@ -18,13 +29,13 @@ impl Model {
     /// the caller, not from the file.
     ///
     /// On an error the model is left with the new value and must not be
-    /// used; callers sweep a copy.
-    ///
-    /// # Panics
-    /// If the model has no parameter `name` (check with [`Model::parameter`]).
+    /// used; callers sweep a copy. A name the model does not define is
+    /// [`Problem::UnknownParameter`] ([`Model::known_parameter`]), and the
+    /// model is then unchanged.
     pub fn set_parameter(&mut self, name: &str, value: f64) -> Result<(), Problem> {
+        self.known_parameter(name)?;
         let parameter = self.parameters.iter_mut().find(|p| p.name == name);
-        let parameter = parameter.unwrap_or_else(|| panic!("no parameter `{name}`"));
+        let parameter = parameter.unwrap_or_else(|| unreachable!("`{name}` is known"));
         if !value.is_finite() {
             return Err(Problem::NonFinite { what: format!("parameter `{name}`"), value });
         }
@@ -176,6 +187,26 @@ mod tests {
             Link(name: "s3", at: (0.0, -1.0), upper: "plate", lower: Rail(Right), stiffness: 100.0),
         ],
     )"#;
+
+    /// Regression (issue 28, item 3): `set_parameter` panicked on a name
+    /// the model does not define, so every caller checked first, each with
+    /// its own message. It is the one error now, with the one "did you
+    /// mean", and the model is left as it was.
+    #[test]
+    fn an_unknown_parameter_is_an_error_that_leaves_the_model_unchanged() {
+        let (model, _) = Model::from_ron("t", TEXT).expect("valid");
+        let mut changed = model.clone();
+        let problem = changed.set_parameter("kk", 1.0).expect_err("not a parameter");
+        assert_eq!(
+            problem,
+            Problem::UnknownParameter { name: "kk".into(), known: vec!["m".into(), "x".into(), "k".into()] }
+        );
+        assert_eq!(problem.help().as_deref(), Some("did you mean `k`?"));
+        assert_eq!(changed, model);
+        assert_eq!(model.known_parameter("x"), Ok(0.5));
+        let far = model.known_parameter("stiffness").expect_err("not a parameter");
+        assert_eq!(far.help().as_deref(), Some("the parameters are: `m`, `x`, `k`"));
+    }
 
     fn refused(text: &str, name: &str, value: f64) -> Problem {
         let (mut model, _) = Model::from_ron("t", text).expect("valid");

@@ -281,7 +281,6 @@ impl FitReport {
             return Err(ReportError::request("fit needs at least one parameter to fit", None));
         }
         assert_eq!(request.bounds.len(), request.parameters.len(), "one bound (or none) per parameter");
-        let known: Vec<&str> = model.parameters.iter().map(|p| p.name.as_str()).collect();
         let mut initial = Vec::new();
         for (index, name) in request.parameters.iter().enumerate() {
             if request.parameters[..index].contains(name) {
@@ -290,12 +289,12 @@ impl FitReport {
                     None,
                 ));
             }
-            match model.parameter(name) {
-                Some(value) => initial.push(value),
-                None => {
+            match model.known_parameter(name) {
+                Ok(value) => initial.push(value),
+                Err(problem) => {
                     return Err(ReportError::request(
                         wording![Field::Parameter, format!(" `{name}` is not a parameter of the model")],
-                        Some(format!("the parameters are: {}", known.join(", ")).into()),
+                        problem.help().map(Into::into),
                     ));
                 }
             }

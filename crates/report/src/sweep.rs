@@ -198,14 +198,13 @@ pub trait SweepWriter {
 /// model that is a vehicle as written.
 fn sweepable(model: &Model, label: &str, parameter: &str) -> Result<(), ReportError> {
     {
-        if model.parameter(parameter).is_none() {
-            let known: Vec<&str> = model.parameters.iter().map(|p| p.name.as_str()).collect();
+        if let Err(problem) = model.known_parameter(parameter) {
             return Err(ReportError::request(
                 wording![Field::Parameter, format!(" `{parameter}` is not a parameter of `{label}`")],
-                Some(if known.is_empty() {
+                Some(if model.parameters.is_empty() {
                     "the model defines no parameters: name the number to sweep in `parameters: { … }`".into()
                 } else {
-                    format!("the parameters are: {}", known.join(", ")).into()
+                    problem.help().unwrap_or_default().into()
                 }),
             ));
         }
