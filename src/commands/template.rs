@@ -62,6 +62,10 @@ const SCENARIO: &str = r#"// A railmodal scenario (docs/format.md): a run at con
 // h(start + speed·t + x); the vehicle starts at rest in static equilibrium.
 Scenario(
     name: "my run",
+    // Named numbers: any number below may be written as one of these names
+    // in double quotes, so that a family of runs differs in one place (an
+    // unused name is a warning).
+    parameters: { "h_w": 0.02 },
     speed: 10.0,     // m/s, > 0
     start: -10.0,    // track position of the vehicle origin at t = 0, m
     duration: 4.0,   // s
@@ -70,7 +74,7 @@ Scenario(
         // Each rail's elements add up; heights in m, positions along the
         // track in m.
         left: [
-            Wedge(start: 0.0, length: 0.5, height: 0.02),   // rises over `length`, then drops back
+            Wedge(start: 0.0, length: 0.5, height: "h_w"),  // rises over `length`, then drops back
             Ramp(start: 10.0, length: 2.0, height: -0.01), // rises (here falls) and stays
         ],
         right: [

@@ -386,7 +386,8 @@ impl Case {
 }
 
 const SCENARIO_CASES: &[Case] = &[
-    case("a name for a speed", "speed: 0.5", "speed: \"v\"", "`speed` takes a number, not the name `v`"),
+    case("an undefined name for a speed", "speed: 0.5", "speed: \"v\"", "unknown parameter `v`")
+        .help("the file defines no parameters: add it to `parameters: { … }` or write a number"),
     case("zero speed", "speed: 0.5", "speed: 0.0", "`speed` must be positive, found 0 m/s"),
     case("negative speed", "speed: 0.5", "speed: -1", "`speed` must be positive, found -1 m/s"),
     case("zero step", "step: 0.001", "step: 0.0", "`step` must be positive, found 0 s"),
@@ -436,7 +437,9 @@ const SCENARIO_CASES: &[Case] = &[
         "step: 0.001, speed_unit: \"km/h\",",
         "unknown field `speed_unit` in `Scenario`",
     )
-    .help("`Scenario` takes the fields `name`, `speed`, `start`, `duration`, `step` and `track`"),
+    .help(
+        "`Scenario` takes the fields `name`, `parameters`, `speed`, `start`, `duration`, `step` and `track`",
+    ),
     case(
         "misspelt scenario field",
         "duration: 4.0",

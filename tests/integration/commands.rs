@@ -532,7 +532,7 @@ fn the_templates_are_valid_files_that_run() {
     for kind in ["Load(", "Body(\"bogie\")", "Rail(Left)", "Point(", "Relative("] {
         assert!(model.stdout.contains(kind), "the model template lacks {kind}");
     }
-    for kind in ["Wedge(", "Ramp(", "Step(", "Profile(", "ProfileFile("] {
+    for kind in ["parameters: {", "height: \"h_w\"", "Wedge(", "Ramp(", "Step(", "Profile(", "ProfileFile("] {
         assert!(scenario.stdout.contains(kind), "the scenario template lacks {kind}");
     }
     let model_path = crate::support::write_temp("template-model.ron", &model.stdout);

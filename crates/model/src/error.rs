@@ -497,7 +497,7 @@ impl Problem {
             Problem::UnknownBody { name, known, .. } => suggestion(name, known, "bodies"),
             Problem::UnknownParameter { name, known } => {
                 if known.is_empty() {
-                    "the model defines no parameters: add it to `parameters: { … }` or write a number".to_owned()
+                    "the file defines no parameters: add it to `parameters: { … }` or write a number".to_owned()
                 } else {
                     suggestion(name, known, "parameters")
                 }

@@ -44,6 +44,13 @@ pub struct ModelFile {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Parameters(pub Vec<(String, f64)>);
 
+impl Parameters {
+    /// Whether the map has no entries.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
+
 impl Serialize for Parameters {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         let mut map = serializer.serialize_map(Some(self.0.len()))?;
@@ -252,21 +259,26 @@ pub enum SensorFile {
     },
 }
 
-/// A scenario file: `Scenario(name: …, speed: …, duration: …, step: …, track: (…))`.
+/// A scenario file: `Scenario(name: …, parameters: { … }, speed: …,
+/// duration: …, step: …, track: (…))`. Every number may name one of the
+/// scenario's own `parameters`, as a model's may name the model's.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename = "Scenario", deny_unknown_fields)]
 pub struct ScenarioFile {
     /// Free-text name.
     pub name: String,
+    /// Named numbers that the fields below may use by name, in file order.
+    #[serde(default, skip_serializing_if = "Parameters::is_empty")]
+    pub parameters: Parameters,
     /// Constant forward speed, m/s.
-    pub speed: f64,
+    pub speed: Num,
     /// Track coordinate of the vehicle-frame origin at t = 0, m.
     #[serde(default)]
-    pub start: f64,
+    pub start: Num,
     /// Length of the record, s.
-    pub duration: f64,
+    pub duration: Num,
     /// Output sampling step, s.
-    pub step: f64,
+    pub step: Num,
     /// The height profiles of the two rails.
     #[serde(default)]
     pub track: TrackFile,
@@ -278,45 +290,47 @@ pub struct ScenarioFile {
 pub struct TrackFile {
     /// Elements of the left rail's profile; they add up.
     #[serde(default)]
-    pub left: Vec<ProfileElement>,
+    pub left: Vec<ProfileElement<Num>>,
     /// Elements of the right rail's profile; they add up.
     #[serde(default)]
-    pub right: Vec<ProfileElement>,
+    pub right: Vec<ProfileElement<Num>>,
 }
 
-/// One element of a rail's height profile h(s), s the track coordinate.
+/// One element of a rail's height profile h(s), s the track coordinate:
+/// with numbers `N` as written in a file ([`Num`]: a number or a
+/// parameter's name) or as resolved (`f64`, the default).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub enum ProfileElement {
+pub enum ProfileElement<N = f64> {
     /// Rises linearly from 0 at `start` to `height` at `start + length`, then
     /// drops to 0 at once.
     Wedge {
         /// Track coordinate where the rise begins, m.
-        start: f64,
+        start: N,
         /// Length of the rise, m.
-        length: f64,
+        length: N,
         /// Height at the top, m.
-        height: f64,
+        height: N,
     },
     /// Rises linearly from 0 at `start` to `height` at `start + length` and stays.
     Ramp {
         /// Track coordinate where the rise begins, m.
-        start: f64,
+        start: N,
         /// Length of the rise, m.
-        length: f64,
+        length: N,
         /// Height reached, m.
-        height: f64,
+        height: N,
     },
     /// Jumps by `height` at `at` and stays.
     Step {
         /// Track coordinate of the jump, m.
-        at: f64,
+        at: N,
         /// Size of the jump, m.
-        height: f64,
+        height: N,
     },
     /// Piecewise linear through the points (s, h); 0 before the first point,
     /// the last value after the last; a repeated s is a jump.
-    Profile(Vec<(f64, f64)>),
+    Profile(Vec<(N, N)>),
     /// A measured profile read from a CSV file of distance s (m) and height
     /// h (m), an optional header row, s non-decreasing (a repeated s a
     /// jump); the path is relative to the scenario file. Read, it is the
@@ -327,7 +341,7 @@ pub enum ProfileElement {
     },
 }
 
-impl ProfileElement {
+impl<N> ProfileElement<N> {
     /// The element's variant name, as written in the file.
     pub fn kind(&self) -> &'static str {
         match self {

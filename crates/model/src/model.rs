@@ -4,7 +4,9 @@
 use std::collections::{HashMap, HashSet};
 
 use crate::error::{Location, ModelError, ModelErrors, NameKind, Problem, Warning};
-use crate::file::{BodyFile, DofKind, LinkFile, LowerFile, ModelFile, Rail, SensorFile, ron_options};
+use crate::file::{
+    BodyFile, DofKind, LinkFile, LowerFile, ModelFile, Parameters, Rail, SensorFile, ron_options,
+};
 use crate::locate::{Path, Seg, SpanTree};
 use crate::mass::MassProperties;
 use crate::number::Num;
@@ -574,6 +576,49 @@ impl<'a> Checker<'a> {
         }
     }
 
+    /// A file's `parameters: { … }` (a model's or a scenario's): each name
+    /// valid and unique, each value finite; the first of a repeated name is
+    /// the one used.
+    pub(crate) fn read_parameters(&mut self, raw: &Parameters) {
+        let mut seen = HashSet::new();
+        for (index, (name, value)) in raw.0.iter().enumerate() {
+            let key_path = [Seg::Field("parameters"), Seg::Key(index)];
+            self.name(&key_path, NameKind::Parameter, name, &mut seen);
+            let value_path = [Seg::Field("parameters"), Seg::Value(index)];
+            let value = self.finite(&value_path, *value, || format!("parameter `{name}`"));
+            if !self.parameters.iter().any(|p| &p.name == name) {
+                self.parameters.push(Parameter { name: name.clone(), value });
+            }
+        }
+    }
+
+    /// A warning at every parameter no number used.
+    pub(crate) fn warn_unused_parameters(&mut self, raw: &Parameters) {
+        for (index, (name, _)) in raw.0.iter().enumerate() {
+            if !self.used_parameters.contains(name) {
+                self.warn(
+                    &[Seg::Field("parameters"), Seg::Key(index)],
+                    format!("parameter `{name}` is defined but never used"),
+                );
+            }
+        }
+    }
+
+    /// A number as written, or the value of the parameter it names; `None`
+    /// after an unknown name (reported). The caller checks the value.
+    pub(crate) fn named(&mut self, path: &[Seg], num: &Num) -> Option<f64> {
+        match num {
+            Num::Value(value) => Some(*value),
+            Num::Parameter(_) => Some(self.quantity(path, num, String::new).value).filter(|v| !v.is_nan()),
+        }
+    }
+
+    /// The value of a number field, written or named
+    /// ([`Checker::quantity`]); NaN after an error.
+    pub(crate) fn number(&mut self, path: &[Seg], num: &Num, what: impl FnOnce() -> String) -> f64 {
+        self.quantity(path, num, what).value
+    }
+
     fn quantity(&mut self, path: &[Seg], num: &Num, what: impl FnOnce() -> String) -> Quantity {
         match num {
             Num::Value(value) => Quantity::literal(self.finite(path, *value, what)),
@@ -676,16 +721,7 @@ impl<'a> Checker<'a> {
             " m/s²",
         );
 
-        let mut seen = HashSet::new();
-        for (index, (name, value)) in raw.parameters.0.iter().enumerate() {
-            let key_path = [Seg::Field("parameters"), Seg::Key(index)];
-            self.name(&key_path, NameKind::Parameter, name, &mut seen);
-            let value_path = [Seg::Field("parameters"), Seg::Value(index)];
-            let value = self.finite(&value_path, *value, || format!("parameter `{name}`"));
-            if !self.parameters.iter().any(|p| &p.name == name) {
-                self.parameters.push(Parameter { name: name.clone(), value });
-            }
-        }
+        self.read_parameters(&raw.parameters);
 
         let mut seen = HashSet::new();
         for (index, body) in raw.bodies.iter().enumerate() {
@@ -725,14 +761,7 @@ impl<'a> Checker<'a> {
             .map(|(index, sensor)| self.sensor(index, sensor, &body_names, &links, &mut seen))
             .collect();
 
-        for (index, (name, _)) in raw.parameters.0.iter().enumerate() {
-            if !self.used_parameters.contains(name) {
-                self.warn(
-                    &[Seg::Field("parameters"), Seg::Key(index)],
-                    format!("parameter `{name}` is defined but never used"),
-                );
-            }
-        }
+        self.warn_unused_parameters(&raw.parameters);
 
         let dofs = bodies
             .iter()

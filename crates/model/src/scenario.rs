@@ -6,6 +6,7 @@ use crate::error::{ModelErrors, Problem, Warning};
 use crate::file::{ProfileElement, Rail, ScenarioFile};
 use crate::locate::Seg;
 use crate::model::{Checker, Model, parse};
+use crate::number::Num;
 use crate::signal::{RailProfile, Signal};
 
 /// The most output samples a scenario may ask for: 10⁸ samples of one f64
@@ -142,18 +143,19 @@ fn scenario(
 ) -> Scenario {
     let field = |name: &'static str| [Seg::Field(name)];
     checker.free_text(&field("name"), "the scenario's name", &raw.name);
-    let number = |checker: &mut Checker<'_>, name: &'static str, value: f64, positive: bool| {
-        let value = checker.finite(&field(name), value, || format!("`{name}`"));
+    checker.read_parameters(&raw.parameters);
+    let number = |checker: &mut Checker<'_>, name: &'static str, value: &Num, positive: bool| {
+        let value = checker.number(&field(name), value, || format!("`{name}`"));
         if positive {
             let unit = if name == "speed" { " m/s" } else { " s" };
             checker.positive(&field(name), value, || format!("`{name}`"), unit);
         }
         value
     };
-    let speed = number(checker, "speed", raw.speed, true);
-    let start = number(checker, "start", raw.start, false);
-    let duration = number(checker, "duration", raw.duration, true);
-    let step = number(checker, "step", raw.step, true);
+    let speed = number(checker, "speed", &raw.speed, true);
+    let start = number(checker, "start", &raw.start, false);
+    let duration = number(checker, "duration", &raw.duration, true);
+    let step = number(checker, "step", &raw.step, true);
     if duration > 0.0 && step > 0.0 {
         let samples = sample_count(duration, step);
         if samples > MAX_SAMPLES as f64 {
@@ -161,7 +163,7 @@ fn scenario(
         }
     }
 
-    let mut rail = |checker: &mut Checker<'_>, rail: Rail, elements: &[ProfileElement]| {
+    let mut rail = |checker: &mut Checker<'_>, rail: Rail, elements: &[ProfileElement<Num>]| {
         let path = [Seg::Field("track"), Seg::Field(rail.as_str())];
         let mut resolved = Vec::with_capacity(elements.len());
         for (index, element) in elements.iter().enumerate() {
@@ -186,8 +188,12 @@ fn scenario(
                     resolved.push(ProfileElement::Profile(points));
                 }
                 element => {
-                    self::element(checker, &here, element, rail, index);
-                    resolved.push(element.clone());
+                    // An element with an unknown name is left out: the
+                    // error at the name makes the scenario invalid.
+                    if let Some(element) = resolve(checker, &here, element, rail, index) {
+                        self::element(checker, &here, &element, rail, index);
+                        resolved.push(element);
+                    }
                 }
             }
         }
@@ -202,7 +208,64 @@ fn scenario(
     };
     let left = rail(checker, Rail::Left, &raw.track.left);
     let right = rail(checker, Rail::Right, &raw.track.right);
+    checker.warn_unused_parameters(&raw.parameters);
     Scenario { name: raw.name.clone(), speed, start, duration, step, left, right }
+}
+
+/// A track element with each number as written or named resolved to its
+/// value; `None` where a `Profile` point names an unknown parameter
+/// (reported at the name). A field's errors leave it NaN, which the checks
+/// that follow skip.
+fn resolve(
+    checker: &mut Checker<'_>,
+    path: &[Seg],
+    element: &ProfileElement<Num>,
+    rail: Rail,
+    index: usize,
+) -> Option<ProfileElement> {
+    let kind = element.kind();
+    let number = |checker: &mut Checker<'_>, field: &'static str, num: &Num| {
+        let mut here = path.to_vec();
+        here.push(Seg::Field(field));
+        checker.number(&here, num, || format!("`{field}` of {kind} {index} on the {rail} rail"))
+    };
+    Some(match element {
+        ProfileElement::Wedge { start, length, height } => ProfileElement::Wedge {
+            start: number(checker, "start", start),
+            length: number(checker, "length", length),
+            height: number(checker, "height", height),
+        },
+        ProfileElement::Ramp { start, length, height } => ProfileElement::Ramp {
+            start: number(checker, "start", start),
+            length: number(checker, "length", length),
+            height: number(checker, "height", height),
+        },
+        ProfileElement::Step { at, height } => {
+            ProfileElement::Step { at: number(checker, "at", at), height: number(checker, "height", height) }
+        }
+        // A point's numbers are checked with the point (`element`), as a
+        // `ProfileFile`'s are: here only a name is resolved.
+        ProfileElement::Profile(points) => {
+            let mut resolved = Vec::with_capacity(points.len());
+            let mut known = true;
+            for (point, (s, h)) in points.iter().enumerate() {
+                let mut at = |coordinate: usize, num: &Num| {
+                    let mut here = path.to_vec();
+                    here.extend([Seg::Index(0), Seg::Index(point), Seg::Index(coordinate)]);
+                    checker.named(&here, num)
+                };
+                match (at(0, s), at(1, h)) {
+                    (Some(s), Some(h)) => resolved.push((s, h)),
+                    _ => known = false,
+                }
+            }
+            if !known {
+                return None;
+            }
+            ProfileElement::Profile(resolved)
+        }
+        ProfileElement::ProfileFile { path } => ProfileElement::ProfileFile { path: path.clone() },
+    })
 }
 
 fn element(checker: &mut Checker<'_>, path: &[Seg], element: &ProfileElement, rail: Rail, index: usize) {
@@ -214,16 +277,12 @@ fn element(checker: &mut Checker<'_>, path: &[Seg], element: &ProfileElement, ra
         path
     };
     match element {
-        ProfileElement::Wedge { start, length, height } | ProfileElement::Ramp { start, length, height } => {
-            checker.finite(&at("start"), *start, || what("start"));
-            checker.finite(&at("height"), *height, || what("height"));
-            let length = checker.finite(&at("length"), *length, || what("length"));
-            checker.non_negative(&at("length"), length, || what("length"), " m");
+        // Each number is finite and in range already (`resolve`), or NaN
+        // after its error.
+        ProfileElement::Wedge { length, .. } | ProfileElement::Ramp { length, .. } => {
+            checker.non_negative(&at("length"), *length, || what("length"), " m");
         }
-        ProfileElement::Step { at: s, height } => {
-            checker.finite(&at("at"), *s, || what("at"));
-            checker.finite(&at("height"), *height, || what("height"));
-        }
+        ProfileElement::Step { .. } => {}
         // Read and checked by `profile_points` where the file is read.
         ProfileElement::ProfileFile { .. } => {}
         ProfileElement::Profile(points) => {

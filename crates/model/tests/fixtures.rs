@@ -90,12 +90,25 @@ fn every_scenario_fixture_validates_for_its_models_and_reads_back_what_it_writes
             let (scenario, warnings) = Scenario::from_ron(stem, &text, &model)
                 .unwrap_or_else(|errors| panic!("{stem} for {model_stem}:\n{errors}"));
             assert!(warnings.is_empty(), "{stem} for {model_stem}: {warnings:?}");
-            assert_eq!((scenario.speed, scenario.start), (file.speed, file.start), "{stem}");
-            assert_eq!((scenario.duration, scenario.step), (file.duration, file.step), "{stem}");
+            // The fixtures write their numbers out.
+            let value = |num: &Num| match num {
+                Num::Value(value) => *value,
+                Num::Parameter(name) => panic!("{stem}: a parameter `{name}`"),
+            };
+            assert_eq!((scenario.speed, scenario.start), (value(&file.speed), value(&file.start)), "{stem}");
+            assert_eq!(
+                (scenario.duration, scenario.step),
+                (value(&file.duration), value(&file.step)),
+                "{stem}"
+            );
             // One signal per rail link, each starting from a level rail.
             let signals = scenario.signals(&model);
             assert_eq!(signals.len(), model.rail_links().len(), "{stem} for {model_stem}");
-            assert_eq!(scenario.sample_count(), (file.duration / file.step).round() as usize + 1, "{stem}");
+            assert_eq!(
+                scenario.sample_count(),
+                (value(&file.duration) / value(&file.step)).round() as usize + 1,
+                "{stem}"
+            );
         }
     }
 }

@@ -107,7 +107,7 @@ const CASES: &[Case] = &[
         replace: "durration:",
         field: "durration",
         container: "Scenario",
-        expected: &["name", "speed", "start", "duration", "step", "track"],
+        expected: &["name", "parameters", "speed", "start", "duration", "step", "track"],
         message: "unknown field `durration`, did you mean `duration`?",
     },
     Case {
