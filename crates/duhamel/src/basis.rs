@@ -227,7 +227,33 @@ impl ModalBasis {
 
     /// The number of rail inputs r.
     pub fn inputs(&self) -> usize {
-        self.input.ncols()
+        self.mass_input.ncols()
+    }
+
+    /// Takes out what only entering the basis reads ([`EntryParts`]: the
+    /// projection of a physical state and the inputs' modal forcing),
+    /// leaving empty matrices.
+    pub(crate) fn take_entry_parts(&mut self) -> EntryParts {
+        let take = |matrix: &mut Mat<c64>| std::mem::replace(matrix, Mat::zeros(0, 0));
+        let take_real = |matrix: &mut Mat<f64>| std::mem::replace(matrix, Mat::zeros(0, 0));
+        EntryParts {
+            projection: take(&mut self.projection),
+            input: take(&mut self.input),
+            input_rate: take(&mut self.input_rate),
+            rigid_projection: take_real(&mut self.rigid_projection),
+            rigid_input: take_real(&mut self.rigid_input),
+            rigid_input_rate: take_real(&mut self.rigid_input_rate),
+        }
+    }
+
+    /// Puts back what [`ModalBasis::take_entry_parts`] took.
+    pub(crate) fn restore_entry_parts(&mut self, parts: EntryParts) {
+        self.projection = parts.projection;
+        self.input = parts.input;
+        self.input_rate = parts.input_rate;
+        self.rigid_projection = parts.rigid_projection;
+        self.rigid_input = parts.rigid_input;
+        self.rigid_input_rate = parts.rigid_input_rate;
     }
 
     /// The number of rigid coordinates p.
@@ -282,6 +308,36 @@ impl ModalBasis {
             }
         }
         (q, velocity)
+    }
+}
+
+/// What a basis needs only while a trajectory enters it and carries a
+/// state across its breakpoints (the projection `z = P (q; q')` and the
+/// inputs' forcing U, U′ and their rigid parts), not to evaluate one:
+/// about half of a basis of n DOFs on r ≈ n rail links (16·m·(2n + 2r)
+/// bytes of complex numbers). A one-sided run keeps it only for the
+/// regimes it may re-enter soon, in a bounded cache ([`crate::contact`]).
+#[derive(Clone, Debug)]
+pub(crate) struct EntryParts {
+    projection: Mat<c64>,
+    input: Mat<c64>,
+    input_rate: Mat<c64>,
+    rigid_projection: Mat<f64>,
+    rigid_input: Mat<f64>,
+    rigid_input_rate: Mat<f64>,
+}
+
+impl EntryParts {
+    /// The bytes it holds.
+    pub(crate) fn bytes(&self) -> usize {
+        let complex = |matrix: &Mat<c64>| 16 * matrix.nrows() * matrix.ncols();
+        let real = |matrix: &Mat<f64>| 8 * matrix.nrows() * matrix.ncols();
+        complex(&self.projection)
+            + complex(&self.input)
+            + complex(&self.input_rate)
+            + real(&self.rigid_projection)
+            + real(&self.rigid_input)
+            + real(&self.rigid_input_rate)
     }
 }
 

@@ -63,6 +63,25 @@ impl<T> RegimeCache<T> {
         &mut self.entries[index].1
     }
 
+    /// Takes the entry of `key` out, if it is held.
+    pub(crate) fn take(&mut self, key: usize) -> Option<T> {
+        let index = self.entries.iter().position(|entry| entry.0 == key)?;
+        self.last = None;
+        let (_, entry, size, _) = self.entries.swap_remove(index);
+        self.held -= size;
+        Some(entry)
+    }
+
+    /// Holds `entry` for `key` (which must not be held), evicting the least
+    /// recently used past the budget.
+    pub(crate) fn insert(&mut self, key: usize, entry: T, bytes: impl Fn(&T) -> usize) {
+        debug_assert!(self.entries.iter().all(|held| held.0 != key), "key {key} is held already");
+        self.clock += 1;
+        let index = self.find_or_insert(key, || entry, bytes);
+        self.entries[index].3 = self.clock;
+        self.last = Some(index);
+    }
+
     fn find_or_insert(&mut self, key: usize, make: impl FnOnce() -> T, bytes: impl Fn(&T) -> usize) -> usize {
         match self.entries.iter().position(|entry| entry.0 == key) {
             Some(index) => index,

@@ -44,7 +44,7 @@ use railmodal_assembly::System;
 use railmodal_model::Signal;
 use railmodal_response::{ChannelRow, Measure, Wheel};
 
-use crate::basis::{Equations, ModalBasis};
+use crate::basis::{EntryParts, Equations, ModalBasis};
 use crate::cache::{self, RegimeCache};
 use crate::error::DuhamelError;
 use crate::map::{Feature, OutputMap, RegimeRow};
@@ -585,6 +585,11 @@ struct Regimes<'a, 's> {
     only_wheels_damp: bool,
     list: Vec<Regime<'a>>,
     rows: RegimeCache<Vec<EventRow>>,
+    /// The entry parts of regimes left (rebuilt for one the run re-enters
+    /// once they have left this cache; the bonded basis keeps its own).
+    entry_parts: RegimeCache<EntryParts>,
+    /// Per regime: whether its basis holds its entry parts now.
+    entered: Vec<bool>,
     index: HashMap<Vec<bool>, usize>,
 }
 
@@ -626,14 +631,64 @@ impl<'a, 's> Regimes<'a, 's> {
             only_wheels_damp: rest <= 1e-12 * largest,
             list: vec![bonded],
             rows: RegimeCache::new(cache::budget()),
+            entry_parts: RegimeCache::new(cache::budget()),
+            entered: vec![true],
             index,
         }
+    }
+
+    /// Makes regime `index`'s basis whole again for entering it: its entry
+    /// parts from the cache, or from the basis built afresh (the same
+    /// arithmetic on the same equations: the same bits).
+    fn enter(&mut self, index: usize) -> Result<(), DuhamelError> {
+        if self.entered[index] {
+            return Ok(());
+        }
+        let parts = match self.entry_parts.take(index) {
+            Some(parts) => parts,
+            None => self.build(&self.list[index].flying.clone())?.0.take_entry_parts(),
+        };
+        self.list[index].basis.to_mut().restore_entry_parts(parts);
+        self.entered[index] = true;
+        Ok(())
+    }
+
+    /// Regime `index` is left: its entry parts go to the bounded cache.
+    fn leave(&mut self, index: usize) {
+        if index == 0 || !self.entered[index] {
+            return;
+        }
+        let parts = self.list[index].basis.to_mut().take_entry_parts();
+        self.entry_parts.insert(index, parts, EntryParts::bytes);
+        self.entered[index] = false;
+    }
+
+    /// The regimes as a finished run keeps them: every basis but the bonded
+    /// one without its entry parts.
+    fn finish(mut self) -> Vec<Regime<'a>> {
+        for index in 1..self.list.len() {
+            if self.entered[index] {
+                drop(self.list[index].basis.to_mut().take_entry_parts());
+            }
+        }
+        self.list
     }
 
     fn get(&mut self, flying: &[bool]) -> Result<usize, DuhamelError> {
         if let Some(&found) = self.index.get(flying) {
             return Ok(found);
         }
+        let (basis, relaxation) = self.build(flying)?;
+        let regime = Regime { flying: flying.to_vec(), basis: Cow::Owned(basis), relaxation };
+        self.list.push(regime);
+        self.entered.push(true);
+        self.index.insert(flying.to_vec(), self.list.len() - 1);
+        Ok(self.list.len() - 1)
+    }
+
+    /// The basis of the regime with these wheels flying, and where its
+    /// relaxing coordinates are.
+    fn build(&self, flying: &[bool]) -> Result<(ModalBasis, Vec<Option<usize>>), DuhamelError> {
         let system = self.system;
         let mut equations = Equations::of(system);
         // The links between bodies plus the wheels still on the rail: built
@@ -657,11 +712,7 @@ impl<'a, 's> Regimes<'a, 's> {
             equations.damping = Mat::zeros(system.len(), system.len());
         }
         let vehicle = ModalBasis::for_equations(system, &equations)?;
-        let (basis, relaxation) = with_relaxations(vehicle, self.wheels, flying);
-        let regime = Regime { flying: flying.to_vec(), basis: Cow::Owned(basis), relaxation };
-        self.list.push(regime);
-        self.index.insert(flying.to_vec(), self.list.len() - 1);
-        Ok(self.list.len() - 1)
+        Ok(with_relaxations(vehicle, self.wheels, flying))
     }
 }
 
@@ -870,6 +921,7 @@ impl<'a> Trajectory<'a> {
                 return Err(DuhamelError::Chattering { what: "more than a million contact events", time });
             }
             let index = regimes.get(&flying)?;
+            regimes.enter(index)?;
             let target = &regimes.list[index];
             let (modal, rigid) = if index == regime {
                 // The same regime across a breakpoint: carried as the linear
@@ -905,8 +957,11 @@ impl<'a> Trajectory<'a> {
                 fresh = Vec::new();
             }
             anchors.push(anchor);
+            if index != regime {
+                regimes.leave(regime);
+            }
         }
-        let list = regimes.list;
+        let list = regimes.finish();
         Ok(Trajectory::from_parts(list, anchors, wheels.to_vec(), events, end))
     }
 }

@@ -490,11 +490,41 @@ mod tests {
         let (sampled, evaluated) = run();
         cache::TEST_BUDGET.with(|budget| budget.set(Some(1)));
         let (sampled_evicting, evaluated_evicting) = run();
-        // The event search's rows are cached the same way.
+        // The event search's rows and the regimes' entry parts are cached
+        // the same way: a regime the run re-enters has its basis rebuilt.
         let evicting = one_sided();
+        let sampled_rebuilt = evicting.sample(grid, all).values;
         cache::TEST_BUDGET.with(|budget| budget.set(None));
         assert_eq!(evicting.events(), trajectory.events(), "the same events, bit for bit");
-        for (a, b) in [(&sampled, &sampled_evicting), (&evaluated, &evaluated_evicting)] {
+        let reentered = (1..trajectory.anchors.len())
+            .filter(|&a| {
+                let regime = trajectory.anchors[a].regime;
+                regime != trajectory.anchors[a - 1].regime
+                    && trajectory.anchors[..a - 1].iter().any(|earlier| earlier.regime == regime)
+            })
+            .count();
+        assert!(reentered > 0, "the run re-enters a regime");
+        assert_eq!(evicting.anchors.len(), trajectory.anchors.len());
+        for (a, b) in evicting.anchors.iter().zip(&trajectory.anchors) {
+            assert_eq!((a.time.to_bits(), a.regime), (b.time.to_bits(), b.regime));
+            let bits = |anchor: &crate::trajectory::Anchor| -> Vec<(u64, u64)> {
+                anchor
+                    .state
+                    .iter()
+                    .chain(&anchor.forcing)
+                    .chain(&anchor.forcing_slope)
+                    .map(|z| (z.re.to_bits(), z.im.to_bits()))
+                    .collect()
+            };
+            assert_eq!(bits(a), bits(b), "the state at {}", a.time);
+        }
+        // A finished run keeps no entry parts but the bonded basis's.
+        for regime in &trajectory.regimes[1..] {
+            assert_eq!(regime.basis.projection.nrows(), 0, "regime {:?}", regime.flying);
+        }
+        for (a, b) in
+            [(&sampled, &sampled_evicting), (&evaluated, &evaluated_evicting), (&sampled, &sampled_rebuilt)]
+        {
             assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()));
             for i in 0..a.nrows() {
                 for j in 0..a.ncols() {
