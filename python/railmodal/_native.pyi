@@ -199,6 +199,10 @@ class Scenario:
     def name(self) -> str:
         """The scenario's free-text name (its ``name:`` field)."""
     @property
+    def parameters(self) -> dict[str, float]:
+        """The scenario's named parameters (its ``parameters:`` block), name
+        → value in SI units (a new dict, in file order)."""
+    @property
     def file(self) -> str:
         """The file name used in messages."""
 

@@ -103,6 +103,17 @@ impl PyScenario {
         &self.scenario.name
     }
 
+    /// The scenario's named parameters (its ``parameters:`` block), name →
+    /// value in SI units (a new dict, in file order).
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let dict = pyo3::types::PyDict::new(py);
+        for parameter in &self.scenario.parameters {
+            dict.set_item(&parameter.name, parameter.value)?;
+        }
+        Ok(dict)
+    }
+
     /// The name of the file the scenario was read from, as used in
     /// messages (the path given to :meth:`load`, or the ``name`` given to
     /// :meth:`from_ron`).

@@ -349,6 +349,23 @@ def test_a_broken_scenario_raises_model_error():
     assert str(error).endswith("error: `run.ron` is not valid: 1 problem\n")
 
 
+def test_a_scenario_names_its_numbers_as_the_command_line_reads_them():
+    model = railmodal.Model.load(MODELS / "quarter.ron")
+    written = (SCENARIOS / "plate-wedge.ron").read_text(encoding="utf-8")
+    named = written.replace("speed: 0.5,", 'parameters: { "v": 0.5 },\n    speed: "v",')
+    scenario = railmodal.Scenario.from_ron(named, model, name="named.ron")
+    assert scenario.parameters == {"v": 0.5}
+    assert railmodal.Scenario.from_ron(written, model).parameters == {}
+    # The same response as the scenario with the number written out.
+    same = model.respond(scenario, at=[0.7, 1.0])
+    other = model.respond(railmodal.Scenario.from_ron(written, model), at=[0.7, 1.0])
+    assert same.values.tolist() == other.values.tolist()
+    with pytest.raises(railmodal.ModelError) as raised:
+        railmodal.Scenario.from_ron(named.replace('speed: "v"', 'speed: "vv"'), model, name="named.ron")
+    assert raised.value.errors[0].message == "unknown parameter `vv`"
+    assert raised.value.errors[0].help == "did you mean `v`?"
+
+
 def test_a_scenario_over_a_rail_no_link_stands_on_warns():
     model = railmodal.Model.from_ron(UNUSED.replace(', "spare": 1.0', ""), name="left-only.ron")
     text = (SCENARIOS / "plate-wedge.ron").read_text(encoding="utf-8").replace("left:", "right:")

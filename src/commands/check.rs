@@ -127,6 +127,14 @@ fn text(file: &str, report: &CheckReport) -> String {
             "\nScenario `{}` is valid: {} m/s from s = {} m, {} s sampled every {} s ({} samples).",
             scenario.name, scenario.speed, scenario.start, scenario.duration, scenario.step, scenario.samples
         );
+        if !scenario.parameters.is_empty() {
+            let names: Vec<String> = scenario
+                .parameters
+                .iter()
+                .map(|(name, value)| format!("{name} = {}", significant(*value, 6)))
+                .collect();
+            let _ = writeln!(out, "Parameters of the scenario: {}", names.join(", "));
+        }
         let mut inputs =
             Table::new(["input", "rail", "breakpoints", "first [s]", "last [s]", "largest |h| [mm]"])
                 .align(1, Align::Left);

@@ -544,6 +544,16 @@ fn the_templates_are_valid_files_that_run() {
     ]);
     assert_eq!(check.status, Some(0), "{}", check.stderr);
     assert!(check.stderr.is_empty(), "no warnings: {}", check.stderr);
+    assert!(check.stdout.contains("Parameters of the scenario: h_w = 0.02"), "{}", check.stdout);
+    let json = crate::support::railmodal([
+        "check",
+        model_path.to_str().expect("utf-8"),
+        scenario_path.to_str().expect("utf-8"),
+        "--format",
+        "json",
+    ]);
+    let json: serde_json::Value = serde_json::from_str(&json.stdout).expect("JSON");
+    assert_eq!(json["scenario"]["parameters"], serde_json::json!([["h_w", 0.02]]));
     let respond = crate::support::railmodal([
         "respond",
         model_path.to_str().expect("utf-8"),

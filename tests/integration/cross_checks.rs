@@ -43,6 +43,7 @@ fn scenario_at(model: &Model, left: Vec<ProfileElement>, right: Vec<ProfileEleme
         step: duration / 200.0,
         left: RailProfile::new(left),
         right: RailProfile::new(right),
+        parameters: Vec::new(),
     }
 }
 

@@ -98,6 +98,7 @@ fn sinusoidal_run(
         step: period / 100.0,
         left: RailProfile::new(points(left)),
         right: RailProfile::new(points(right)),
+        parameters: Vec::new(),
     };
     let trajectory = Trajectory::new(&basis, &scenario.signals(&model), to);
     // The fundamental (2/T)∫ y e^{−iωt} dt over whole periods, by Gauss–

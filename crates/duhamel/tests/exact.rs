@@ -173,6 +173,7 @@ fn random_scenario(left: Vec<ProfileElement>, right: Vec<ProfileElement>) -> Sce
         step: 0.01,
         left: RailProfile::new(left),
         right: RailProfile::new(right),
+        parameters: Vec::new(),
     }
 }
 

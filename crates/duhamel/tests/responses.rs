@@ -127,6 +127,7 @@ fn scenario_from(
         step: 0.01,
         left: RailProfile::new(left),
         right: RailProfile::new(right),
+        parameters: Vec::new(),
     }
 }
 

@@ -49,7 +49,7 @@ pub fn modal_roots(omega: f64, damping: f64) -> (c64, c64, bool) {
 
 /// The eigen decomposition of the first-order form of uncoupled modes,
 /// `s = (η, η'/ω_ref)`, `A = [[0, ω_ref I], [−Ω²/ω_ref, −diag(c)]]`, as
-/// [`crate::state_eigen`] gives it for any A: mode i's eigenvectors are
+/// the checked eigen solver (`state_eigen`) gives it for any A: mode i's eigenvectors are
 /// `(ω_ref, λ)` at rows i and m + i, unit length; a pair is kept once
 /// (weight 2, its partner the exact conjugate), each real root with weight 1.
 /// A critically damped mode has one eigenvector for its double root: its

@@ -153,7 +153,7 @@ impl ModalQuadratic {
     /// The eigen decomposition of [`ModalQuadratic::state_matrix`], each
     /// root refined and bounded on the quadratic (module docs): classical
     /// damping in closed form per mode ([`classical_state_eigen`]), any
-    /// other through [`state_eigen`]. A merged repeated root keeps its
+    /// other through `state_eigen` (checked eigenvectors). A merged repeated root keeps its
     /// eigenspace as found (inverse iteration would pull its vectors
     /// together); its spread is in [`StateEigen::merged_spread`].
     pub fn eigen(&self) -> Result<StateEigen, ModalError> {

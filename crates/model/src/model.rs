@@ -592,6 +592,11 @@ impl<'a> Checker<'a> {
         }
     }
 
+    /// The parameters read so far ([`Checker::read_parameters`]).
+    pub(crate) fn parameters(&self) -> &[Parameter] {
+        &self.parameters
+    }
+
     /// A warning at every parameter no number used.
     pub(crate) fn warn_unused_parameters(&mut self, raw: &Parameters) {
         for (index, (name, _)) in raw.0.iter().enumerate() {

@@ -5,7 +5,7 @@ use std::ops::Range;
 use crate::error::{ModelErrors, Problem, Warning};
 use crate::file::{ProfileElement, Rail, ScenarioFile};
 use crate::locate::Seg;
-use crate::model::{Checker, Model, parse};
+use crate::model::{Checker, Model, Parameter, parse};
 use crate::number::Num;
 use crate::signal::{RailProfile, Signal};
 
@@ -30,6 +30,9 @@ pub struct Scenario {
     pub left: RailProfile,
     /// The right rail's profile.
     pub right: RailProfile,
+    /// The named numbers of the file (`parameters: { … }`), in its order,
+    /// with their values; the fields above hold the values already.
+    pub parameters: Vec<Parameter>,
 }
 
 impl Scenario {
@@ -209,7 +212,8 @@ fn scenario(
     let left = rail(checker, Rail::Left, &raw.track.left);
     let right = rail(checker, Rail::Right, &raw.track.right);
     checker.warn_unused_parameters(&raw.parameters);
-    Scenario { name: raw.name.clone(), speed, start, duration, step, left, right }
+    let parameters = checker.parameters().to_vec();
+    Scenario { name: raw.name.clone(), speed, start, duration, step, left, right, parameters }
 }
 
 /// A track element with each number as written or named resolved to its

@@ -44,7 +44,10 @@ fn a_scenario_with_named_numbers_is_the_scenario_written_with_their_values() {
     let (named, warnings) = Scenario::from_ron("named.ron", NAMED, &model).expect("valid");
     assert!(warnings.is_empty(), "{warnings:?}");
     let (written, _) = Scenario::from_ron("written.ron", WRITTEN, &model).expect("valid");
-    assert_eq!(named, written);
+    let names: Vec<(&str, f64)> = named.parameters.iter().map(|p| (p.name.as_str(), p.value)).collect();
+    assert_eq!(names, [("v", 1.5), ("x0", -0.5), ("T", 2.0), ("dt", 0.01), ("h_w", 0.03), ("s_w", 0.4)]);
+    assert!(written.parameters.is_empty());
+    assert_eq!(Scenario { parameters: Vec::new(), ..named.clone() }, written);
     assert_eq!(named.signals(&model), written.signals(&model));
 }
 

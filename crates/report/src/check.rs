@@ -136,6 +136,8 @@ pub struct CheckScenario {
     pub inputs: Vec<CheckInput>,
     /// The scenario's name.
     pub name: String,
+    /// Its named numbers and their values, in the file's order.
+    pub parameters: Vec<(String, f64)>,
     /// Samples of the grid.
     pub samples: usize,
     /// The speed, m/s.
@@ -170,6 +172,7 @@ impl CheckReport {
         let scenario = scenario.map(|scenario| {
             let signals = scenario.record_signals(model);
             CheckScenario {
+                parameters: scenario.parameters.iter().map(|p| (p.name.clone(), p.value)).collect(),
                 duration: scenario.duration,
                 inputs: model
                     .rail_links()
