@@ -108,12 +108,7 @@ fn text(file: &str, report: &CheckReport) -> String {
         let _ = writeln!(out, "{} sensors: {}", report.sensors.len(), names.join("; "));
     }
     if !report.parameters.is_empty() {
-        let names: Vec<String> = report
-            .parameters
-            .iter()
-            .map(|(name, value)| format!("{name} = {}", significant(*value, 6)))
-            .collect();
-        let _ = writeln!(out, "Parameters: {}", names.join(", "));
+        let _ = writeln!(out, "Parameters: {}", parameter_list(&report.parameters));
     }
     let _ = writeln!(
         out,
@@ -128,12 +123,7 @@ fn text(file: &str, report: &CheckReport) -> String {
             scenario.name, scenario.speed, scenario.start, scenario.duration, scenario.step, scenario.samples
         );
         if !scenario.parameters.is_empty() {
-            let names: Vec<String> = scenario
-                .parameters
-                .iter()
-                .map(|(name, value)| format!("{name} = {}", significant(*value, 6)))
-                .collect();
-            let _ = writeln!(out, "Parameters of the scenario: {}", names.join(", "));
+            let _ = writeln!(out, "Parameters of the scenario: {}", parameter_list(&scenario.parameters));
         }
         let mut inputs =
             Table::new(["input", "rail", "breakpoints", "first [s]", "last [s]", "largest |h| [mm]"])
@@ -165,6 +155,13 @@ fn text(file: &str, report: &CheckReport) -> String {
         }
     }
     out
+}
+
+/// "k_s = 1.2e6, m_b = 9000": a file's parameters and their values.
+fn parameter_list(parameters: &[(String, f64)]) -> String {
+    let names: Vec<String> =
+        parameters.iter().map(|(name, value)| format!("{name} = {}", significant(*value, 6))).collect();
+    names.join(", ")
 }
 
 /// "1 input", "4 inputs".

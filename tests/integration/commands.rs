@@ -544,7 +544,7 @@ fn the_templates_are_valid_files_that_run() {
     ]);
     assert_eq!(check.status, Some(0), "{}", check.stderr);
     assert!(check.stderr.is_empty(), "no warnings: {}", check.stderr);
-    assert!(check.stdout.contains("Parameters of the scenario: h_w = 0.02"), "{}", check.stdout);
+    assert!(check.stdout.contains("Parameters of the scenario: h_w = 0.0200000"), "{}", check.stdout);
     let json = crate::support::railmodal([
         "check",
         model_path.to_str().expect("utf-8"),
