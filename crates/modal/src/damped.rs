@@ -129,7 +129,8 @@ pub struct StateEigen {
 /// partner as the exact conjugate, a real root's vector real, unit length.
 ///
 /// faer's eigenvalues are used, but not its eigenvectors: for a repeated
-/// complex pair (the two identical bogies of a symmetric wagon pitching) its
+/// complex pair (the wagon's two identical bogies pitching, in every load
+/// variant) its
 /// back-substitution can return a vector that is not an eigenvector at all
 /// (residual 0.3 ‖A‖ on the damped wagon). Instead each eigenvector is the
 /// null vector of `A − λ I` from an SVD (its smallest singular vector).
