@@ -1,5 +1,5 @@
 //! The source's measurement campaign (Klimenda et al. 2022, §3.2–3.3) run on
-//! the fixtures: every load (A–D) over every wedge case (I–IV), without and
+//! the fixtures: four loads (A–D) over four wedge cases (I–IV), without and
 //! with dampers, and the source's qualitative statements set beside what the
 //! model gives. `fixtures/campaign/README.md` says what each case is and
 //! which choices are ours; [`section`] is the part of `docs/validation.md`
@@ -40,7 +40,7 @@ struct Run {
     wheels: Vec<WheelSummary>,
     /// The leading wheels' drop instants (left, right), s.
     drops: [Vec<f64>; 2],
-    /// When 1L stays within 5 % of its peak, s after the last wheel has
+    /// When 1L stays below 5 % of its peak, s after the last wheel has
     /// left the last wedge (negative: before; None: not within the record).
     settles_after: Option<f64>,
     end: f64,
@@ -182,7 +182,7 @@ fn table(out: &mut String, damped: bool, runs: &[(&str, &str, &Run)]) {
     let _ = writeln!(
         out,
         "\n### {}\n\n\
-         | case | 1L / 1R [mm] | 2L / 2R [mm] | 2L − 2R static [mm] | smallest wheel force [kN] | flights left / right | 3L / 3R [m/s²] | 1L within 5 % |\n\
+         | case | 1L / 1R [mm] | 2L / 2R [mm] | 2L − 2R static [mm] | smallest wheel force [kN] | flights left / right | 3L / 3R [m/s²] | 1L below 5 % |\n\
          |---|---:|---:|---:|---:|---:|---:|---:|",
         if damped {
             "With the dampers of `wagon-damped` (5 kN·s/m per primary spring, 8 kN·s/m per secondary group)"
@@ -327,7 +327,7 @@ fn statements<'r>(find: &dyn Fn(&str, &str, bool) -> &'r Run) -> Vec<Statement> 
     push(
         "D-IV",
         "\"The decay to an acceptable value occurs relatively quickly, in about 20 s.\"",
-        "1L within 5 % of its peak 10–30 s after the last wedge",
+        "1L below 5 % of its peak from 10–30 s after the last wedge",
         both(&|r| (r.settles(), r.settles_after.is_some_and(|t| (10.0..=30.0).contains(&t))), "D", "IV"),
     );
     push(
@@ -428,16 +428,18 @@ pub(crate) fn section() -> String {
     };
     let mut out = String::from(
         "\n## The source's campaign\n\n\
-         Every load of the source's wagon (A–D) over every wedge case (I–IV), as\n\
+         Four loads of the source's wagon (A–D) over four wedge cases (I–IV), as\n\
          `fixtures/campaign/README.md` defines them from the source's text (what the text\n\
          leaves open — wedge height and length, positions, speed — is chosen and marked so\n\
-         there), with one-sided contact. 1L/1R are the leading wheelset's primary springs\n\
+         there), with one-sided contact. The source measured 30 combinations (its Figure 8)\n\
+         and discusses A-I, A-IV, D-I, D-IV and B-III; its text never names load C or case II,\n\
+         which complete railmodal's grid. 1L/1R are the leading wheelset's primary springs\n\
          (frame to wheelset, the spring's length while the wheel flies), 2L/2R and 3L/3R the\n\
          fixtures' sensors; displacements are from static equilibrium, their largest\n\
          magnitude over the 30 s record; \"2L − 2R static\" is the seating the source's traces\n\
          include (`respond --absolute` at t = 0). Flights are lift-off to touchdown, every\n\
-         wheel; \"1L within 5 %\" is how long after the last wheel leaves the last wedge 1L stays\n\
-         within 5 % of its peak. `just campaign` prints these tables.\n",
+         wheel; \"1L below 5 %\" is how long after the last wheel leaves the last wedge 1L stays\n\
+         below 5 % of its peak. `just campaign` prints these tables.\n",
     );
     for damped in [false, true] {
         let selected: Vec<(&str, &str, &Run)> =
@@ -452,7 +454,11 @@ pub(crate) fn section() -> String {
          damped variant. Where they differ the model is not tuned to agree: its masses,\n\
          stiffnesses and the wedges' height are chosen, and its wheelsets are massless:\n\
          the primary springs stand on the rails, and under one-sided contact a wheel\n\
-         leaves its rail where its spring would pull it down.\n\n\
+         leaves its rail where its spring would pull it down. Zeros: 1L/1R, 2L/2R and the\n\
+         wheel forces are judged from static equilibrium, except where a row says static (the\n\
+         seating from the unloaded geometry). The B-III seating's agreement with the source's\n\
+         \"about 35 mm\" is set by two chosen numbers, the load's lateral offset and the\n\
+         secondary stiffness k_s: it shows the model can seat so, not that it predicts it.\n\n\
          | case | the source | criterion | undamped | verdict | damped | verdict |\n|---|---|---|---|---|---|---|\n",
     );
     let statements = statements(&find);
