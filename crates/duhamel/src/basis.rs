@@ -344,11 +344,9 @@ impl EntryParts {
 /// `max_{0 ≤ τ ≤ t} τ e^{rate·τ}` for a mode of decay rate `rate` (Re λ):
 /// how long an error in λ has to act on a term that has not yet decayed.
 fn exposure(rate: f64, t: f64) -> f64 {
-    if rate >= 0.0 || -rate * t <= 1.0 {
-        t * (rate * t).exp().min(1.0)
-    } else {
-        1.0 / (std::f64::consts::E * -rate)
-    }
+    // The maximum is at the end unless the term decays past τ = 1/|rate|
+    // first (a rate a rounding above zero grows, and is charged for it).
+    if -rate * t <= 1.0 { t * (rate * t).exp() } else { 1.0 / (std::f64::consts::E * -rate) }
 }
 
 /// How many of the lowest modes have zero frequency.
@@ -669,5 +667,26 @@ fn closest_pair(kept: &[(c64, f64)]) -> String {
             -b.re / b.norm()
         ),
         None => String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::exposure;
+
+    /// `max_{τ ≤ t} τ e^{rate·τ}`, written out: t for an undamped mode,
+    /// the end value while the decay is slower than the record, 1/(e|rate|)
+    /// once it is faster, and a rounding-positive rate charged its growth.
+    #[test]
+    fn the_exposure_is_the_largest_time_an_error_acts_on_a_live_term() {
+        assert_eq!(exposure(0.0, 30.0), 30.0);
+        let slow = exposure(-0.05, 10.0);
+        assert!((slow - 10.0 * (-0.5f64).exp()).abs() <= 1e-15 * slow, "{slow}");
+        let fast = exposure(-6.7e13, 3.0);
+        assert!((fast - 1.0 / (std::f64::consts::E * 6.7e13)).abs() <= 1e-15 * fast, "{fast}");
+        // Continuous where the two forms meet, at τ = 1/|rate|.
+        let meet = exposure(-2.0, 0.5);
+        assert!((meet - 0.5 / std::f64::consts::E).abs() <= 1e-16, "{meet}");
+        assert!(exposure(1e-3, 100.0) > 100.0, "a growing term is charged its growth");
     }
 }

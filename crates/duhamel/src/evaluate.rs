@@ -457,12 +457,7 @@ impl ModeTable {
 
 #[cfg(test)]
 mod tests {
-    use railmodal_assembly::{System, static_equilibrium};
-    use railmodal_catalogue as catalogue;
-    use railmodal_response::{channels, wheels};
-
     use super::*;
-    use crate::basis::ModalBasis;
     use crate::map::maps;
 
     /// The per-regime caches change nothing but memory: with a budget so
@@ -545,17 +540,13 @@ mod tests {
         for (stem, scenario) in
             [("wagon-B", "wedges-III"), ("wagon-B-damped", "wedges-III"), ("planar", "plate-wedge")]
         {
-            let model = catalogue::model(stem);
-            let scenario = catalogue::scenario(scenario, &model);
-            let system = System::new(&model);
-            let statics = static_equilibrium(&model, &system).expect("statics");
-            let basis = ModalBasis::new(&system).expect("basis");
-            let all = channels(&model, &statics);
-            let signals = scenario.signals(&model);
-            let end = scenario.duration.min(8.0);
-            let linear = Trajectory::new(&basis, &signals, end);
-            let one_sided = Trajectory::one_sided(&basis, &system, &wheels(&model, &statics), &signals, end)
-                .expect("one-sided");
+            let case = crate::test_case::Case::new(stem, scenario);
+            let (basis, all) = (&case.basis, &case.channels);
+            let signals = case.signals();
+            let end = case.scenario.duration.min(8.0);
+            let linear = Trajectory::new(basis, &signals, end);
+            let one_sided =
+                Trajectory::one_sided(basis, &case.system, &case.wheels, &signals, end).expect("one-sided");
             for trajectory in [&linear, &one_sided] {
                 free_motions +=
                     trajectory.regimes.iter().filter(|regime| regime.basis.rigid_len() > 0).count();
@@ -566,9 +557,9 @@ mod tests {
                 {
                     instants.extend([Instant::before(time), Instant::at(time)]);
                 }
-                let response = trajectory.evaluate(&instants, &all);
-                let maps = maps(&trajectory.regimes, &trajectory.wheels, &all);
-                let floors = never_negative(&all, &trajectory.wheels);
+                let response = trajectory.evaluate(&instants, all);
+                let maps = maps(&trajectory.regimes, &trajectory.wheels, all);
+                let floors = never_negative(all, &trajectory.wheels);
                 for (row, &instant) in instants.iter().enumerate() {
                     let state = trajectory.state(instant);
                     let expected = maps[state.regime].apply(&state);

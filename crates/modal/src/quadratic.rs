@@ -115,11 +115,6 @@ impl ModalQuadratic {
         self.reference
     }
 
-    /// C = Φᵀ B Φ (m × m).
-    pub fn damping(&self) -> MatRef<'_, f64> {
-        self.damping.as_ref()
-    }
-
     /// The modal damping's diagonal when the damping is classical
     /// ([`classical_modal_damping`]).
     pub fn classical(&self) -> Option<Vec<f64>> {
