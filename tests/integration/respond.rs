@@ -1323,7 +1323,9 @@ fn an_output_onto_an_input_is_refused_and_the_input_kept() {
 /// end: for one undamped oscillator of ω = 100 rad/s, the a posteriori
 /// bound on ω² is the rounding of its Rayleigh quotient, (n + 2)·ε·ω² (the
 /// residual is exactly zero, and no other mode is near), so ω's is
-/// 3·ε·ω/2; with the rounding of ω·t, (3/2 + 1)·ε·ω·t, linear in t.
+/// 3·ε·ω/2; with the rounding of ω·t, δ = (3/2 + 1)·ε·ω, over t: δ·t, and
+/// the quasi-static terms' relative error δ/ω beside it, once (the record
+/// enters its one basis once, however often it re-anchors).
 #[test]
 fn the_summary_states_the_phase_accuracy_of_the_record() {
     let model = write_temp(
@@ -1344,7 +1346,8 @@ fn the_summary_states_the_phase_accuracy_of_the_record() {
         let run =
             railmodal(["respond", model, scenario, "--contact", "linear", "--summary", "--format", "json"]);
         let summary = json(&run);
-        let expected = 2.5 * f64::EPSILON * 100.0 * duration;
+        let drift = 2.5 * f64::EPSILON * 100.0;
+        let expected = drift * duration + drift / 100.0;
         let stated = summary["phase_accuracy_rad"].as_f64().expect("phase_accuracy_rad");
         assert!((stated - expected).abs() <= 1e-9 * expected, "{stated} against {expected}");
         let text = railmodal(["respond", model, scenario, "--contact", "linear", "--summary"]);

@@ -160,15 +160,37 @@ impl ModalBasis {
     /// from the mode's residual, damped from the quadratic's), plus the
     /// rounding of λτ itself (ε|λ|) and, for a root merged into a repeated
     /// one, [`ModalBasis::merged_spread`]. It grows linearly with t until a
-    /// mode's decay takes over.
+    /// mode's decay takes over ([`ModalBasis::phase_drift`]). To it is
+    /// added δ/|λ|, the relative error of the mode's quasi-static terms g/λ
+    /// ([`ModalBasis::amplitude_accuracy`]).
     pub fn phase_accuracy(&self, t: f64) -> f64 {
+        self.phase_drift(t) + self.amplitude_accuracy()
+    }
+
+    /// The phase part of [`ModalBasis::phase_accuracy`]: per mode, the
+    /// drift rate of λ times `max_{τ ≤ t} τ e^{Re λ τ}`, largest over the
+    /// modes.
+    pub fn phase_drift(&self, t: f64) -> f64 {
+        self.drift_rates().map(|(lambda, drift)| drift * exposure(lambda.re, t.abs())).fold(0.0, f64::max)
+    }
+
+    /// The amplitude part of [`ModalBasis::phase_accuracy`]: the
+    /// quasi-static terms g/λ carry λ's relative error δ/|λ|, largest over
+    /// the modes. Only a slow real root makes it count: one merged with its
+    /// neighbour (−0.008/s beside −1.3·10⁴/s) was known to 4·10⁻⁹ of itself
+    /// and put that into the response, while its phase drifted by 10⁻¹⁰.
+    /// It is charged once per entry into the basis (a projection of the
+    /// state), not per stretch.
+    pub fn amplitude_accuracy(&self) -> f64 {
+        self.drift_rates().map(|(lambda, drift)| drift / lambda.norm()).fold(0.0, f64::max)
+    }
+
+    /// Per mode, λ and the bound on its error's rate of phase drift, 1/s.
+    fn drift_rates(&self) -> impl Iterator<Item = (c64, f64)> + '_ {
         self.eigenvalues
             .iter()
             .zip(&self.eigenvalue_errors)
-            .map(|(lambda, error)| {
-                (error + f64::EPSILON * lambda.norm() + self.merged_spread) * exposure(lambda.re, t.abs())
-            })
-            .fold(0.0, f64::max)
+            .map(|(&lambda, error)| (lambda, error + f64::EPSILON * lambda.norm() + self.merged_spread))
     }
 
     /// The basis of `system`: the undamped route when it has no dampers,

@@ -331,7 +331,13 @@ impl<'a> Trajectory<'a> {
                 break;
             }
             let next = self.anchors.get(index + 1).map_or(until, |next| next.time.min(until));
-            total += self.basis_of(anchor).phase_accuracy(next - anchor.time);
+            let basis = self.basis_of(anchor);
+            total += basis.phase_drift(next - anchor.time);
+            // The state is projected into a basis only on entering its
+            // regime (re-anchoring within one evaluates exactly).
+            if index == 0 || self.anchors[index - 1].regime != anchor.regime {
+                total += basis.amplitude_accuracy();
+            }
         }
         total
     }

@@ -82,7 +82,8 @@ pub fn classical_state_eigen(omega: &[f64], damping: &[f64], reference: f64) -> 
         }
     }
     let merged = vec![false; kept.len()];
-    StateEigen { kept, columns, kept_columns, merged_spread: 0.0, merged, errors: Vec::new() }
+    let clustered = merged.clone();
+    StateEigen { kept, columns, kept_columns, merged_spread: 0.0, merged, clustered, errors: Vec::new() }
 }
 
 #[cfg(test)]

@@ -83,13 +83,6 @@ pub fn damped_modes(system: &System) -> Result<Vec<DampedMode>, ModalError> {
 /// roots of an overdamped plate, 10⁻⁷ apart).
 const NEAR: f64 = 1e-6;
 
-/// Close roots this near each other (relative to their own |λ|) are one
-/// repeated root that the solver's rounding split: faer returns an exact
-/// double root about 10⁻¹³ apart. They are merged first, their eigenspace
-/// taken whole (orthonormal, so the basis stays as well conditioned as
-/// the problem); the spread they are merged across is stated.
-const ROUNDING_SPREAD: f64 = 1e-11;
-
 /// Close roots keep their own eigenvalues and eigenvectors when those
 /// vectors are this well conditioned as a set (κ₂ of the unit columns):
 /// they are then distinct eigenvectors, and merging the roots would put an
@@ -120,6 +113,11 @@ pub struct StateEigen {
     /// Per kept root: whether it is a merged repeated root (its eigenspace
     /// taken whole at the group's mean).
     pub merged: Vec<bool>,
+    /// Per kept root: whether it is one of a group of roots too close for
+    /// one null vector each, separated by Rayleigh–Ritz on their invariant
+    /// subspace (its vector is not refined alone: inverse iteration would
+    /// pull the group's vectors together).
+    pub clustered: Vec<bool>,
     /// Per kept root: an a posteriori bound on |λ − λ*|, 1/s, filled by
     /// [`crate::ModalQuadratic::eigen`] (empty from the bare solvers).
     pub errors: Vec<f64>,
@@ -135,14 +133,13 @@ pub struct StateEigen {
 /// (residual 0.3 ‖A‖ on the damped wagon). Instead each eigenvector is the
 /// null vector of `A − λ I` from an SVD (its smallest singular vector).
 /// Roots within 10⁻⁶ of the largest |λ| of each other are examined as a
-/// group. Copies of one repeated root, split by rounding (within 10⁻¹¹ of
-/// their own size),
-/// are merged: one root, the mean, whose eigenspace is the p smallest
-/// singular vectors of `A − λ̄ I`. Any other group keeps each root with its
-/// own null vector when those are well conditioned as a set (κ₂ ≤ 10⁴):
-/// close but distinct roots stay distinct, exactly. A group whose own
-/// vectors are not determined is merged after all. The spread of every
-/// merged group is reported ([`StateEigen::merged_spread`]). Every pair is
+/// group. A group keeps each root with its own null vector when those are
+/// well conditioned as a set (κ₂ ≤ 10⁴): close but distinct roots stay
+/// distinct, exactly. Otherwise Rayleigh–Ritz on the group's invariant
+/// subspace separates its roots ([`StateEigen::clustered`]) where the Ritz
+/// vectors are well conditioned; only a nearly defective group is merged:
+/// one root, the mean, whose eigenspace is the p smallest singular vectors
+/// of `A − λ̄ I`, its spread reported ([`StateEigen::merged_spread`]). Every pair is
 /// checked by its residual; a group whose eigenspace is too small (a
 /// defective eigenvalue) is refused.
 pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
@@ -169,6 +166,7 @@ pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
         kept_columns: Vec::new(),
         merged_spread: 0.0,
         merged: Vec::new(),
+        clustered: Vec::new(),
         errors: Vec::new(),
     };
     for first in 0..upper.len() {
@@ -205,38 +203,59 @@ pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
                 .map(|column| (mean, column))
                 .collect())
         };
-        // A repeated root as faer returns it (its copies a rounding apart):
-        // one root, its eigenspace orthonormal. A rounding of the root's
-        // own size, not of the largest root's: two heavily damped bodies
-        // 10⁻¹⁰ apart in mass have slow roots 2.8·10⁻⁸ apart, which is
-        // 10⁻¹¹ of their fast roots, and merging them put 2·10⁻⁹ of the
-        // peak into the response. A repeated small root that faer splits by
-        // more (its error is absolute) is merged below when its own vectors
-        // are not determined, or kept as two copies that refinement makes
-        // one value again.
-        let rounding_apart = members.len() > 1 && spread <= ROUNDING_SPREAD * mean.norm();
-        let mut pairs = if rounding_apart { merged()? } else { Vec::new() };
-        let mut merging = rounding_apart && accepted(&pairs);
-        if !merging {
-            // Otherwise each root with its own vector, where those are
-            // determined: close but distinct roots stay distinct, exactly.
-            pairs = members
+        let own_vectors = || -> Result<Vec<(c64, Vec<c64>)>, ModalError> {
+            members
                 .iter()
                 .map(|&m| Ok((upper[m].0, null_space(state, upper[m].0, 1, real)?.remove(0))))
-                .collect::<Result<_, ModalError>>()?;
-            let distinct = members.len() == 1
-                || (accepted(&pairs)
-                    && set_condition(pairs.iter().map(|(_, column)| column))? <= DISTINCT_CONDITION);
-            if !distinct {
-                // A repeated root whose copies came out further apart: one
-                // root at the mean (checked below like any other).
-                pairs = merged()?;
-                merging = true;
+                .collect()
+        };
+        let mut merging = false;
+        let mut clustered = false;
+        let pairs = if members.len() == 1 {
+            own_vectors()?
+        } else {
+            // A group is judged on its invariant subspace, which is well
+            // determined however close its roots are: the p smallest
+            // singular vectors of A − λ̄I, sharpened, and Rayleigh–Ritz
+            // on it. Deciding by the roots' own null vectors first let a
+            // repeated root (the wagon's two bogies pitching, split by
+            // 10⁻¹³) keep two vectors that rounding chose (κ 12.8 instead
+            // of 2.9); merging close roots by a gap put their spread times
+            // t into every phase (three bodies 6·10⁻¹² apart in mass:
+            // 2.5·10⁻⁹ of the peak over 2 s).
+            match ritz_pairs(state, mean, members.len(), real, norm)? {
+                // Distinct roots, exactly.
+                Ritz::Separated(ritz) if accepted(&ritz) => {
+                    clustered = true;
+                    ritz
+                }
+                // A repeated root (T scalar to rounding): one root, its
+                // eigenspace orthonormal, so the basis stays as well
+                // conditioned as the problem.
+                Ritz::Repeated { pairs, spread: rounding } => {
+                    merging = true;
+                    decomposition.merged_spread = decomposition.merged_spread.max(rounding);
+                    pairs
+                }
+                // Ritz vectors ill conditioned: the roots' own null
+                // vectors where those are (close distinct roots), else a
+                // nearly defective group: one root at the mean, its
+                // eigenspace whole, the spread stated (each vector checked
+                // below like any other).
+                _ => {
+                    let own = own_vectors()?;
+                    if accepted(&own)
+                        && set_condition(own.iter().map(|(_, column)| column))? <= DISTINCT_CONDITION
+                    {
+                        own
+                    } else {
+                        merging = true;
+                        decomposition.merged_spread = decomposition.merged_spread.max(spread);
+                        merged()?
+                    }
+                }
             }
-        }
-        if merging {
-            decomposition.merged_spread = decomposition.merged_spread.max(spread);
-        }
+        };
         for (lambda, column) in pairs {
             let residual = residual(state, &column, lambda);
             if residual > RESIDUAL * norm {
@@ -248,6 +267,7 @@ pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
             }
             decomposition.kept_columns.push(decomposition.columns.len());
             decomposition.merged.push(merging);
+            decomposition.clustered.push(clustered);
             if real {
                 decomposition.kept.push((lambda, 1.0));
                 decomposition.columns.push(column);
@@ -281,18 +301,120 @@ fn null_space(state: &Mat<f64>, lambda: c64, count: usize, real: bool) -> Result
             let index = size - 1 - slot;
             let mut column: Vec<c64> = (0..size).map(|i| right[(i, index)]).collect();
             if real {
-                let peak = column
-                    .iter()
-                    .copied()
-                    .fold(c64::new(0.0, 0.0), |best, z| if z.norm() > best.norm() { z } else { best });
-                let phase = peak.conj() / peak.norm();
-                column.iter_mut().for_each(|z| *z = c64::new((*z * phase).re, 0.0));
+                make_real(&mut column);
             }
             let length = column.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
             column.iter_mut().for_each(|z| *z /= length);
             column
         })
         .collect())
+}
+
+/// What Rayleigh–Ritz makes of a close group ([`ritz_pairs`]).
+enum Ritz {
+    /// Distinct roots, each with its Ritz vector.
+    Separated(Vec<(c64, Vec<c64>)>),
+    /// One repeated root: `T` is scalar to rounding. The mean of the Ritz
+    /// values with the subspace's orthonormal columns, and how far `T` is
+    /// from scalar (‖T − μ̄I‖_F, which bounds every e^{λτ}'s drift rate).
+    Repeated { pairs: Vec<(c64, Vec<c64>)>, spread: f64 },
+    /// Ill-conditioned Ritz vectors (a nearly defective group), or Ritz
+    /// values of a real group that are not real.
+    Defective,
+}
+
+/// `T` within this many roundings of ‖A‖ per row of the state of a scalar
+/// matrix is one repeated root: forming `QᴴAQ` alone rounds by about
+/// size·ε‖A‖.
+const SCALAR_ROUNDING: f64 = 64.0;
+
+/// Rayleigh–Ritz on the invariant subspace of a group of `count` roots
+/// around `mean`: the subspace from the smallest singular vectors of
+/// `A − λ̄ I`, sharpened by two steps of subspace inverse iteration (each
+/// shrinks what it holds of the other roots' vectors by the group's spread
+/// over their distance), then `T = Qᴴ A Q` (count × count): scalar to
+/// rounding (a repeated root), or diagonalised where its eigenvectors are
+/// well conditioned (κ₂ ≤ [`DISTINCT_CONDITION`]). `norm` is ‖A‖₂.
+fn ritz_pairs(state: &Mat<f64>, mean: c64, count: usize, real: bool, norm: f64) -> Result<Ritz, ModalError> {
+    let size = state.nrows();
+    let mut basis = if real {
+        // A real group's subspace from the real SVD: taking each complex
+        // singular vector's phase out one by one need not keep a cluster
+        // of nearly equal singular values' span.
+        let shifted = Mat::from_fn(size, size, |i, j| state[(i, j)] - if i == j { mean.re } else { 0.0 });
+        let svd = shifted.svd().map_err(|_| ModalError::NoConvergence { what: "null space of A − λI" })?;
+        Mat::from_fn(size, count, |i, j| c64::new(svd.V()[(i, size - count + j)], 0.0))
+    } else {
+        let start = null_space(state, mean, count, real)?;
+        Mat::from_fn(size, count, |i, j| start[j][i])
+    };
+    let shifted = Mat::from_fn(size, size, |i, j| {
+        c64::new(state[(i, j)], 0.0) - if i == j { mean } else { c64::new(0.0, 0.0) }
+    });
+    let factor = shifted.partial_piv_lu();
+    for _ in 0..2 {
+        let next = faer::linalg::solvers::Solve::solve(&factor, &basis);
+        // A shift exact to the last bit makes the solve overflow: the
+        // subspace is then as good as it gets.
+        if !next.as_ref().is_all_finite() {
+            break;
+        }
+        let next = if real { Mat::from_fn(size, count, |i, j| c64::new(next[(i, j)].re, 0.0)) } else { next };
+        basis = next.qr().compute_thin_Q();
+    }
+    let image = Mat::from_fn(size, count, |i, j| {
+        (0..size).fold(c64::new(0.0, 0.0), |sum, k| sum + basis[(k, j)] * state[(i, k)])
+    });
+    let projected = basis.adjoint() * &image;
+    let trace = (0..count).fold(c64::new(0.0, 0.0), |sum, i| sum + projected[(i, i)]);
+    let centre = trace / count as f64;
+    let centre = if real { c64::new(centre.re, 0.0) } else { centre };
+    let off_scalar = (0..count)
+        .flat_map(|i| (0..count).map(move |j| (i, j)))
+        .map(|(i, j)| (projected[(i, j)] - if i == j { centre } else { c64::new(0.0, 0.0) }).norm_sqr())
+        .sum::<f64>()
+        .sqrt();
+    let column = |j: usize| -> Vec<c64> { (0..size).map(|i| basis[(i, j)]).collect() };
+    if off_scalar <= SCALAR_ROUNDING * size as f64 * f64::EPSILON * norm {
+        let pairs = (0..count).map(|j| (centre, column(j))).collect();
+        return Ok(Ritz::Repeated { pairs, spread: off_scalar });
+    }
+    let eigen =
+        projected.eigen().map_err(|_| ModalError::NoConvergence { what: "Ritz values of a close group" })?;
+    let mut pairs = Vec::with_capacity(count);
+    for slot in 0..count {
+        let mut lambda = eigen.S()[slot];
+        if real {
+            if lambda.im.abs() > REAL_TOLERANCE * lambda.norm() {
+                return Ok(Ritz::Defective);
+            }
+            lambda = c64::new(lambda.re, 0.0);
+        }
+        let mut column: Vec<c64> = (0..size)
+            .map(|i| (0..count).fold(c64::new(0.0, 0.0), |sum, k| sum + basis[(i, k)] * eigen.U()[(k, slot)]))
+            .collect();
+        if real {
+            make_real(&mut column);
+        }
+        let length = column.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        column.iter_mut().for_each(|z| *z /= length);
+        pairs.push((lambda, column));
+    }
+    let condition = set_condition(pairs.iter().map(|(_, column)| column))?;
+    Ok(if condition <= DISTINCT_CONDITION { Ritz::Separated(pairs) } else { Ritz::Defective })
+}
+
+/// Removes the phase of a real vector's largest entry, keeping the real
+/// parts.
+fn make_real(column: &mut [c64]) {
+    let peak = column
+        .iter()
+        .copied()
+        .fold(c64::new(0.0, 0.0), |best, z| if z.norm() > best.norm() { z } else { best });
+    if peak.norm() > 0.0 {
+        let phase = peak.conj() / peak.norm();
+        column.iter_mut().for_each(|z| *z = c64::new((*z * phase).re, 0.0));
+    }
 }
 
 /// ‖A w − λ w‖.

@@ -148,9 +148,11 @@ impl ModalQuadratic {
     /// The eigen decomposition of [`ModalQuadratic::state_matrix`], each
     /// root refined and bounded on the quadratic (module docs): classical
     /// damping in closed form per mode ([`classical_state_eigen`]), any
-    /// other through `state_eigen` (checked eigenvectors). A merged repeated root keeps its
-    /// eigenspace as found (inverse iteration would pull its vectors
-    /// together); its spread is in [`StateEigen::merged_spread`].
+    /// other through `state_eigen` (checked eigenvectors). A merged repeated
+    /// root keeps its value and eigenspace as found (its spread is in
+    /// [`StateEigen::merged_spread`]); a Ritz-separated close group's roots
+    /// take the Newton step but keep their vectors (inverse iteration would
+    /// pull them together).
     pub fn eigen(&self) -> Result<StateEigen, ModalError> {
         let (mut eigen, refine) = match self.classical() {
             Some(damping) => (classical_state_eigen(&self.omega, &damping, self.reference), false),
@@ -163,14 +165,22 @@ impl ModalQuadratic {
             let column = eigen.kept_columns[slot];
             let real = weight == 1.0;
             let vector: Vec<c64> = eigen.columns[column][..m].to_vec();
-            let (lambda, vector, error) = if refine && !eigen.merged[slot] {
-                self.refined(lambda, vector, real)
+            // A root with its own eigenvector takes the Newton step; only a
+            // lone root's vector is refined by inverse iteration, which
+            // would pull a group's vectors together. A merged root's
+            // vectors span its group's eigenspace but are not eigenvectors
+            // one by one, so the functional of each is no root: it keeps
+            // the state matrix's mean (to about ε‖A‖, which the closed
+            // form's accuracy rule charges a slow root as δ/|λ|).
+            let refine = refine && !eigen.merged[slot];
+            let (lambda, vector, error) = if refine {
+                self.refined(lambda, vector, real, !eigen.clustered[slot])
             } else {
                 let error = self.error_bound(lambda, &vector);
                 (lambda, vector, error)
             };
             eigen.errors.push(error);
-            if refine && !eigen.merged[slot] {
+            if refine {
                 eigen.kept[slot].0 = lambda;
                 let state = self.state_vector(lambda, &vector);
                 if !real {
@@ -191,9 +201,10 @@ impl ModalQuadratic {
         state
     }
 
-    /// The root after a Rayleigh-functional step, and inverse iteration
-    /// while that narrows its bound; the best pair seen and its bound.
-    fn refined(&self, lambda: c64, vector: Vec<c64>, real: bool) -> (c64, Vec<c64>, f64) {
+    /// The root after a Rayleigh-functional step, and (when `iterate`)
+    /// inverse iteration while that narrows its bound; the best pair seen
+    /// and its bound.
+    fn refined(&self, lambda: c64, vector: Vec<c64>, real: bool, iterate: bool) -> (c64, Vec<c64>, f64) {
         let newton = |lambda: c64, vector: &[c64]| {
             let (value, slope) = self.functional(lambda, vector);
             let step = value / slope;
@@ -203,7 +214,7 @@ impl ModalQuadratic {
         let mut best_lambda = newton(lambda, &vector);
         let mut best_error = self.error_bound(best_lambda, &vector);
         let mut best_vector = vector;
-        for _ in 0..REFINE_STEPS {
+        for _ in 0..if iterate { REFINE_STEPS } else { 0 } {
             if best_error <= REFINE_ABOVE * f64::EPSILON * best_lambda.norm() {
                 break;
             }

@@ -2,44 +2,131 @@
 //! `x' = A x + F h + G h'`, `x = (q, q')`, propagated from breakpoint to
 //! breakpoint by the exponential of an augmented matrix (Van Loan's
 //! construction for a piecewise-linear input), the exponential by scaling
-//! and squaring of a Taylor series. Plain `Vec<f64>` arithmetic: it shares
-//! no code with railmodal's modal route (no eigenvectors, no faer), so an
+//! and squaring of a Taylor series, all in double-double arithmetic
+//! ([`Double`], about 32 digits). It shares no code with railmodal's modal
+//! route (no eigenvectors, no faer, no f64 rounding of its own), so an
 //! agreement is evidence, not a tautology.
 //!
-//! Accuracy: the Taylor series of `e^{X}` for ‖X‖₁ ≤ 1/2, to degree 24, is
-//! exact to below 10⁻³⁰. Each stretch is propagated in pieces that short
-//! (no squaring), the piece's exponential applied again and again, so
-//! each piece adds only its own rounding: about 10⁻¹⁴ of the state per
-//! thousand pieces for these stable systems.
+//! Why double-double: the inputs are the very doubles railmodal reads, but
+//! an f64 propagation of a stiff, heavily damped system (B = 0.7 K on a
+//! 1 kg body on 10⁶ N/m: roots at −7·10⁵/s beside slow ones near −1.4/s)
+//! loses digits to the exponential's hump, to M⁻¹K's rounding and to the
+//! velocity a damper's jump leaves: such a reference was up to 10⁻⁸ of the
+//! peak off where a 45-digit mpmath `expm` of the same matrices put the
+//! closed form within 4·10⁻¹⁵. In double-double those losses (κ·10⁻³²)
+//! stay far below what is checked (10⁻⁹ of the peak).
+//!
+//! Accuracy: the Taylor series of `e^{X}` for ‖X‖₁ ≤ 1/2, to degree 22, is
+//! exact to about 10⁻²⁸; each squaring adds a few double-double roundings
+//! times the hump; the result is rounded to f64 at the end.
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use railmodal_assembly::System;
 use railmodal_model::Signal;
 
+/// A double-double number `hi + lo`, |lo| ≤ ulp(hi)/2 (Dekker; Hida, Li
+/// and Bailey's QD algorithms, the products exact through `mul_add`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Double {
+    hi: f64,
+    lo: f64,
+}
+
+impl Double {
+    const ZERO: Double = Double { hi: 0.0, lo: 0.0 };
+    const ONE: Double = Double { hi: 1.0, lo: 0.0 };
+
+    fn from(value: f64) -> Self {
+        Double { hi: value, lo: 0.0 }
+    }
+
+    fn abs(self) -> f64 {
+        self.hi.abs()
+    }
+
+    /// `a + b` exactly as `s + e` for |a| ≥ |b|.
+    fn quick_two_sum(a: f64, b: f64) -> Self {
+        let s = a + b;
+        Double { hi: s, lo: b - (s - a) }
+    }
+
+    /// `a + b` exactly as `s + e`.
+    fn two_sum(a: f64, b: f64) -> (f64, f64) {
+        let s = a + b;
+        let v = s - a;
+        (s, (a - (s - v)) + (b - v))
+    }
+}
+
+impl Add for Double {
+    type Output = Double;
+    fn add(self, other: Double) -> Double {
+        let (s, e) = Double::two_sum(self.hi, other.hi);
+        let (t, f) = Double::two_sum(self.lo, other.lo);
+        let sum = Double::quick_two_sum(s, e + t);
+        Double::quick_two_sum(sum.hi, sum.lo + f)
+    }
+}
+
+impl Neg for Double {
+    type Output = Double;
+    fn neg(self) -> Double {
+        Double { hi: -self.hi, lo: -self.lo }
+    }
+}
+
+impl Sub for Double {
+    type Output = Double;
+    fn sub(self, other: Double) -> Double {
+        self + -other
+    }
+}
+
+impl Mul for Double {
+    type Output = Double;
+    fn mul(self, other: Double) -> Double {
+        let product = self.hi * other.hi;
+        let error = self.hi.mul_add(other.hi, -product);
+        Double::quick_two_sum(product, error + (self.hi * other.lo + self.lo * other.hi))
+    }
+}
+
+impl Div for Double {
+    type Output = Double;
+    fn div(self, other: Double) -> Double {
+        // Two corrections of the f64 quotient by the exact remainder.
+        let first = self.hi / other.hi;
+        let remainder = self - other * Double::from(first);
+        let second = remainder.hi / other.hi;
+        let remainder = remainder - other * Double::from(second);
+        let third = remainder.hi / other.hi;
+        let quotient = Double::quick_two_sum(first, second);
+        quotient + Double::from(third)
+    }
+}
+
 /// A dense square matrix, row-major.
 #[derive(Clone, Debug)]
-pub(crate) struct Dense {
-    pub(crate) size: usize,
-    pub(crate) values: Vec<f64>,
+struct Dense {
+    size: usize,
+    values: Vec<Double>,
 }
 
 impl Dense {
-    pub(crate) fn zeros(size: usize) -> Self {
-        Dense { size, values: vec![0.0; size * size] }
+    fn zeros(size: usize) -> Self {
+        Dense { size, values: vec![Double::ZERO; size * size] }
     }
 
-    pub(crate) fn identity(size: usize) -> Self {
+    fn identity(size: usize) -> Self {
         let mut identity = Dense::zeros(size);
         for i in 0..size {
-            identity.values[i * size + i] = 1.0;
+            identity.values[i * size + i] = Double::ONE;
         }
         identity
     }
 
-    fn at(&self, i: usize, j: usize) -> f64 {
-        self.values[i * self.size + j]
-    }
-
-    fn set(&mut self, i: usize, j: usize, value: f64) {
+    fn set(&mut self, i: usize, j: usize, value: Double) {
         self.values[i * self.size + j] = value;
     }
 
@@ -48,10 +135,10 @@ impl Dense {
         let mut product = Dense::zeros(n);
         for i in 0..n {
             for k in 0..n {
-                let a = self.at(i, k);
-                if a != 0.0 {
+                let a = self.values[i * n + k];
+                if a.hi != 0.0 {
                     for j in 0..n {
-                        product.values[i * n + j] += a * other.values[k * n + j];
+                        product.values[i * n + j] = product.values[i * n + j] + a * other.values[k * n + j];
                     }
                 }
             }
@@ -59,30 +146,35 @@ impl Dense {
         product
     }
 
-    fn scaled(&self, factor: f64) -> Dense {
-        Dense { size: self.size, values: self.values.iter().map(|v| v * factor).collect() }
+    fn scaled(&self, factor: Double) -> Dense {
+        Dense { size: self.size, values: self.values.iter().map(|&v| v * factor).collect() }
     }
 
     fn norm_1(&self) -> f64 {
-        (0..self.size).map(|j| (0..self.size).map(|i| self.at(i, j).abs()).sum::<f64>()).fold(0.0, f64::max)
+        (0..self.size)
+            .map(|j| (0..self.size).map(|i| self.values[i * self.size + j].abs()).sum::<f64>())
+            .fold(0.0, f64::max)
     }
 
-    fn apply(&self, x: &[f64]) -> Vec<f64> {
-        (0..self.size).map(|i| (0..self.size).map(|j| self.at(i, j) * x[j]).sum()).collect()
+    fn apply(&self, x: &[Double]) -> Vec<Double> {
+        (0..self.size)
+            .map(|i| (0..self.size).fold(Double::ZERO, |sum, j| sum + self.values[i * self.size + j] * x[j]))
+            .collect()
     }
 }
 
-/// e^X by scaling and squaring of its Taylor series.
-pub(crate) fn exponential(x: &Dense) -> Dense {
+/// e^X by scaling and squaring of its Taylor series (no hump worth a
+/// digit at 32 of them: one exponential per stretch).
+fn exponential(x: &Dense) -> Dense {
     let norm = x.norm_1();
     let squarings = if norm > 0.5 { (norm / 0.5).log2().ceil() as i32 } else { 0 };
-    let scaled = x.scaled(0.5f64.powi(squarings));
+    let scaled = x.scaled(Double::from(0.5f64.powi(squarings)));
     let mut sum = Dense::identity(x.size);
     let mut term = Dense::identity(x.size);
-    for k in 1..=24 {
-        term = term.times(&scaled).scaled(1.0 / f64::from(k));
-        for (s, t) in sum.values.iter_mut().zip(&term.values) {
-            *s += t;
+    for k in 1..=22 {
+        term = term.times(&scaled).scaled(Double::ONE / Double::from(f64::from(k)));
+        for (s, &t) in sum.values.iter_mut().zip(&term.values) {
+            *s = *s + t;
         }
     }
     for _ in 0..squarings {
@@ -93,7 +185,7 @@ pub(crate) fn exponential(x: &Dense) -> Dense {
 
 /// Solves `a x = b` for many right-hand sides (columns of `b`, n × r,
 /// row-major) by Gaussian elimination with partial pivoting.
-fn solve(a: &[f64], n: usize, b: &[f64], r: usize) -> Vec<f64> {
+fn solve(a: &[Double], n: usize, b: &[Double], r: usize) -> Vec<Double> {
     let mut a = a.to_vec();
     let mut b = b.to_vec();
     for column in 0..n {
@@ -108,19 +200,19 @@ fn solve(a: &[f64], n: usize, b: &[f64], r: usize) -> Vec<f64> {
         for row in column + 1..n {
             let factor = a[row * n + column] / a[column * n + column];
             for j in column..n {
-                a[row * n + j] -= factor * a[column * n + j];
+                a[row * n + j] = a[row * n + j] - factor * a[column * n + j];
             }
             for j in 0..r {
-                b[row * r + j] -= factor * b[column * r + j];
+                b[row * r + j] = b[row * r + j] - factor * b[column * r + j];
             }
         }
     }
-    let mut x = vec![0.0; n * r];
+    let mut x = vec![Double::ZERO; n * r];
     for row in (0..n).rev() {
         for j in 0..r {
             let mut value = b[row * r + j];
             for k in row + 1..n {
-                value -= a[row * n + k] * x[k * r + j];
+                value = value - a[row * n + k] * x[k * r + j];
             }
             x[row * r + j] = value / a[row * n + row];
         }
@@ -128,8 +220,41 @@ fn solve(a: &[f64], n: usize, b: &[f64], r: usize) -> Vec<f64> {
     x
 }
 
-fn row_major(matrix: &faer::Mat<f64>) -> Vec<f64> {
-    (0..matrix.nrows()).flat_map(|i| (0..matrix.ncols()).map(move |j| matrix[(i, j)])).collect()
+fn row_major(matrix: &faer::Mat<f64>) -> Vec<Double> {
+    (0..matrix.nrows()).flat_map(|i| (0..matrix.ncols()).map(move |j| Double::from(matrix[(i, j)]))).collect()
+}
+
+/// A rail signal's value, left limit and slope, from its knots in
+/// double-double (`after + slope·(t − at)` rounded once in f64 would be a
+/// different input from the one railmodal rounds its own way).
+struct Rail<'a>(&'a Signal);
+
+impl Rail<'_> {
+    fn segment(&self, t: f64) -> Option<usize> {
+        self.0.knots().partition_point(|k| k.at <= t).checked_sub(1)
+    }
+
+    fn along(&self, index: usize, t: f64) -> Double {
+        let knot = &self.0.knots()[index];
+        Double::from(knot.after) + Double::from(knot.slope_after) * (Double::from(t) - Double::from(knot.at))
+    }
+
+    fn value(&self, t: f64) -> Double {
+        self.segment(t).map_or(Double::ZERO, |index| self.along(index, t))
+    }
+
+    fn value_before(&self, t: f64) -> Double {
+        let knots = self.0.knots();
+        let count = knots.partition_point(|k| k.at < t);
+        if let Some(knot) = knots.get(count).filter(|knot| knot.at == t) {
+            return Double::from(knot.before);
+        }
+        count.checked_sub(1).map_or(Double::ZERO, |index| self.along(index, t))
+    }
+
+    fn slope(&self, t: f64) -> Double {
+        self.segment(t).map_or(Double::ZERO, |index| Double::from(self.0.knots()[index].slope_after))
+    }
 }
 
 /// The linear response of `system` to the rail `signals`, from rest in
@@ -140,36 +265,48 @@ fn row_major(matrix: &faer::Mat<f64>) -> Vec<f64> {
 pub(crate) fn displacements(system: &System, signals: &[Signal], times: &[f64]) -> Vec<Vec<f64>> {
     let n = system.mass.nrows();
     let r = signals.len();
+    let rails: Vec<Rail<'_>> = signals.iter().map(Rail).collect();
     let mass = row_major(&system.mass);
     let m_k = solve(&mass, n, &row_major(&system.stiffness), n);
     let m_b = solve(&mass, n, &row_major(&system.damping), n);
     let m_ke = solve(&mass, n, &row_major(&system.input_stiffness), r);
     let m_be = solve(&mass, n, &row_major(&system.input_damping), r);
-    let stiffness = row_major(&system.stiffness);
     // x = (q, q'), augmented by (τ, 1).
     let size = 2 * n + 2;
-    let augmented = |heights: &[f64], rates: &[f64]| {
+    let augmented = |heights: &[Double], rates: &[Double]| {
         let mut a = Dense::zeros(size);
         for i in 0..n {
-            a.set(i, n + i, 1.0);
+            a.set(i, n + i, Double::ONE);
             for j in 0..n {
                 a.set(n + i, j, -m_k[i * n + j]);
                 a.set(n + i, n + j, -m_b[i * n + j]);
             }
-            let slope: f64 = (0..r).map(|k| m_ke[i * r + k] * rates[k]).sum();
-            let constant: f64 =
-                (0..r).map(|k| m_ke[i * r + k] * heights[k] + m_be[i * r + k] * rates[k]).sum();
+            let slope = (0..r).fold(Double::ZERO, |sum, k| sum + m_ke[i * r + k] * rates[k]);
+            let constant = (0..r)
+                .fold(Double::ZERO, |sum, k| sum + m_ke[i * r + k] * heights[k] + m_be[i * r + k] * rates[k]);
             a.set(n + i, 2 * n, slope);
             a.set(n + i, 2 * n + 1, constant);
         }
-        a.set(2 * n, 2 * n + 1, 1.0);
+        a.set(2 * n, 2 * n + 1, Double::ONE);
         a
     };
-    let start: Vec<f64> = signals.iter().map(|signal| signal.value(0.0)).collect();
-    let ke_start: Vec<f64> =
-        (0..n).map(|i| (0..r).map(|k| system.input_stiffness[(i, k)] * start[k]).sum()).collect();
-    let rest = solve(&stiffness, n, &ke_start, 1);
-    let mut state: Vec<f64> = rest.iter().copied().chain(std::iter::repeat_n(0.0, n)).collect();
+    let propagate = |state: &[Double], from: f64, to: f64| -> Vec<Double> {
+        if to == from {
+            return state.to_vec();
+        }
+        let heights: Vec<Double> = rails.iter().map(|rail| rail.value(from)).collect();
+        let rates: Vec<Double> = rails.iter().map(|rail| rail.slope(from)).collect();
+        let duration = Double::from(to) - Double::from(from);
+        let transition = exponential(&augmented(&heights, &rates).scaled(duration));
+        let extended: Vec<Double> = state.iter().copied().chain([Double::ZERO, Double::ONE]).collect();
+        transition.apply(&extended)[..2 * n].to_vec()
+    };
+    let start: Vec<Double> = rails.iter().map(|rail| rail.value(0.0)).collect();
+    let ke = row_major(&system.input_stiffness);
+    let ke_start: Vec<Double> =
+        (0..n).map(|i| (0..r).fold(Double::ZERO, |sum, k| sum + ke[i * r + k] * start[k])).collect();
+    let rest = solve(&row_major(&system.stiffness), n, &ke_start, 1);
+    let mut state: Vec<Double> = rest.iter().copied().chain(std::iter::repeat_n(Double::ZERO, n)).collect();
     let mut breaks: Vec<f64> = signals
         .iter()
         .flat_map(|signal| signal.knots().iter().map(|knot| knot.at))
@@ -184,54 +321,38 @@ pub(crate) fn displacements(system: &System, signals: &[Signal], times: &[f64]) 
         // Cross every breakpoint before `time`, jumps and all.
         while next_break < breaks.len() && breaks[next_break] <= time {
             let at = breaks[next_break];
-            state = propagate(&state, &augmented, signals, now, at, n);
-            for (k, signal) in signals.iter().enumerate() {
-                let jump = signal.value(at) - signal.value_before(at);
-                if jump != 0.0 {
+            state = propagate(&state, now, at);
+            for (k, rail) in rails.iter().enumerate() {
+                let jump = rail.value(at) - rail.value_before(at);
+                if jump.hi != 0.0 {
                     for i in 0..n {
-                        state[n + i] += m_be[i * r + k] * jump;
+                        state[n + i] = state[n + i] + m_be[i * r + k] * jump;
                     }
                 }
             }
             now = at;
             next_break += 1;
         }
-        // Carried from sample to sample: each step's exponential needs few
-        // squarings, and the steps' roundings add up linearly.
-        state = propagate(&state, &augmented, signals, now, time, n);
+        state = propagate(&state, now, time);
         now = time;
-        rows.push(state[..n].to_vec());
+        rows.push(state[..n].iter().map(|value| value.hi + value.lo).collect());
     }
     rows
 }
 
-fn propagate(
-    state: &[f64],
-    augmented: &impl Fn(&[f64], &[f64]) -> Dense,
-    signals: &[Signal],
-    from: f64,
-    to: f64,
-    n: usize,
-) -> Vec<f64> {
-    if to == from {
-        return state.to_vec();
+#[cfg(test)]
+mod tests {
+    use super::Double;
+
+    /// Double-double carries what f64 drops: (1 + 2⁻⁶⁰)·3 − 3 = 3·2⁻⁶⁰,
+    /// and 1/3·3 is 1 to 10⁻³².
+    #[test]
+    fn double_double_keeps_the_digits_f64_drops() {
+        let tiny = 2f64.powi(-60);
+        let x = (Double::ONE + Double::from(tiny)) * Double::from(3.0) - Double::from(3.0);
+        assert_eq!(x.hi + x.lo, 3.0 * tiny);
+        let third = Double::ONE / Double::from(3.0);
+        let one = third * Double::from(3.0) - Double::ONE;
+        assert!((one.hi + one.lo).abs() <= 1e-31, "{one:?}");
     }
-    let heights: Vec<f64> = signals.iter().map(|signal| signal.value(from)).collect();
-    let rates: Vec<f64> = signals.iter().map(|signal| signal.slope(from)).collect();
-    let generator = augmented(&heights, &rates);
-    // In pieces short enough that each exponential needs no squaring
-    // (‖Â‖·Δ ≤ 1/2): a stiff, heavily damped A's powers have a large hump,
-    // and squaring an approximation of e^{ÂΔ} amplifies its rounding by
-    // it, while applying the short step's exponential again and again
-    // only adds each step's rounding.
-    let duration = to - from;
-    // (At most 4096 pieces: a stiffer stretch squares each piece's
-    // exponential a few times instead, which bounds the cost.)
-    let pieces = (generator.norm_1() * duration / 0.5).ceil().clamp(1.0, 4096.0);
-    let transition = exponential(&generator.scaled(duration / pieces));
-    let mut extended: Vec<f64> = state.iter().copied().chain([0.0, 1.0]).collect();
-    for _ in 0..pieces as usize {
-        extended = transition.apply(&extended);
-    }
-    extended[..2 * n].to_vec()
 }
