@@ -1,5 +1,5 @@
 //! The command line (the commands and their contract keys are listed in the
-//! README's command table).
+//! command reference, docs/commands.md).
 
 use std::path::PathBuf;
 

@@ -1,4 +1,4 @@
-//! The commands' outputs on fixtures: the contract keys of the README's command table, and
+//! The commands' outputs on fixtures: the contract keys of docs/commands.md, and
 //! the printed numbers against the library's.
 
 use railmodal_assembly::{System, static_equilibrium};
