@@ -10,7 +10,7 @@
 //! closed form within 4·10⁻¹⁵, and the proportional-damping property test
 //! failed on such draws by chance.)
 
-mod reference;
+use crate::reference;
 
 use proptest::prelude::*;
 use railmodal_assembly::{System, static_equilibrium};
