@@ -278,6 +278,22 @@ impl ModalBasis {
         self.rigid_input_rate = parts.rigid_input_rate;
     }
 
+    /// The bytes a one-sided record keeps of the basis for the whole
+    /// record: everything but its entry parts ([`EntryParts`], which are
+    /// cached apart).
+    pub fn kept_bytes(&self) -> usize {
+        let real = |matrix: &Mat<f64>| 8 * matrix.nrows() * matrix.ncols();
+        16 * self.shapes.nrows() * self.shapes.ncols()
+            + real(&self.mass_input)
+            + real(&self.mass_input_rate)
+            + real(&self.rigid)
+            + 16 * (self.eigenvalues.len() + self.load.len())
+            + 8 * (self.weights.len()
+                + self.mass_load.len()
+                + self.rigid_load.len()
+                + self.eigenvalue_errors.len())
+    }
+
     /// The number of rigid coordinates p.
     pub fn rigid_len(&self) -> usize {
         self.rigid.ncols()

@@ -10,6 +10,13 @@
 /// The bytes the evaluators' per-regime caches hold at most, each.
 pub const REGIME_CACHE_BYTES: usize = 64 << 20;
 
+/// The bytes a one-sided record's contact-regime bases may hold together
+/// (each regime's basis without its entry parts, which are cached apart): a
+/// record that would need more is refused as soon as it does, or as soon as
+/// the rate it meets new regimes at says it will, rather than ending in an
+/// allocation failure ([`crate::DuhamelError::TooManyRegimes`]).
+pub const REGIME_BASES_BYTES: usize = 4 << 30;
+
 /// The budget the evaluators give their caches: [`REGIME_CACHE_BYTES`]
 /// (a unit test may shrink it to make every regime change evict).
 pub(crate) fn budget() -> usize {
@@ -20,10 +27,22 @@ pub(crate) fn budget() -> usize {
     REGIME_CACHE_BYTES
 }
 
+/// The budget of a one-sided record's regime bases: [`REGIME_BASES_BYTES`]
+/// (a unit test may shrink it).
+pub(crate) fn bases_budget() -> usize {
+    #[cfg(test)]
+    if let Some(budget) = TEST_BASES_BUDGET.with(std::cell::Cell::get) {
+        return budget;
+    }
+    REGIME_BASES_BYTES
+}
+
 #[cfg(test)]
 thread_local! {
     /// A unit test's budget for this thread's caches.
     pub(crate) static TEST_BUDGET: std::cell::Cell<Option<usize>> = const { std::cell::Cell::new(None) };
+    /// A unit test's budget for this thread's regime bases.
+    pub(crate) static TEST_BASES_BUDGET: std::cell::Cell<Option<usize>> = const { std::cell::Cell::new(None) };
 }
 
 /// Entries by key, evicted least recently used past a budget of bytes (the

@@ -591,6 +591,10 @@ struct Regimes<'a, 's> {
     /// Per regime: whether its basis holds its entry parts now.
     entered: Vec<bool>,
     index: HashMap<Vec<bool>, usize>,
+    /// The bytes the regimes' bases keep for the whole record (without
+    /// their entry parts), and the budget for them.
+    held: usize,
+    budget: usize,
 }
 
 impl<'a, 's> Regimes<'a, 's> {
@@ -634,6 +638,8 @@ impl<'a, 's> Regimes<'a, 's> {
             entry_parts: RegimeCache::new(cache::budget()),
             entered: vec![true],
             index,
+            held: 0,
+            budget: cache::bases_budget(),
         }
     }
 
@@ -674,11 +680,34 @@ impl<'a, 's> Regimes<'a, 's> {
         self.list
     }
 
-    fn get(&mut self, flying: &[bool]) -> Result<usize, DuhamelError> {
+    /// The regime with these wheels flying, built when first met at `time`
+    /// of a record to `end`. A record whose regimes would hold more than
+    /// the budget is refused: when they do, or, at every doubling of their
+    /// count past 64, when the rate they came at says the whole record
+    /// would (a record meets most of its regimes early, so this is an
+    /// overestimate only for one that revisits them later).
+    fn get(&mut self, flying: &[bool], time: f64, end: f64) -> Result<usize, DuhamelError> {
         if let Some(&found) = self.index.get(flying) {
             return Ok(found);
         }
         let (basis, relaxation) = self.build(flying)?;
+        self.held += basis.kept_bytes();
+        let regimes = self.list.len() + 1;
+        let projected = if regimes >= 64 && regimes.is_power_of_two() && time > 0.0 {
+            self.held as f64 * (end / time).max(1.0)
+        } else {
+            self.held as f64
+        };
+        if projected > self.budget as f64 {
+            return Err(DuhamelError::TooManyRegimes {
+                regimes,
+                time,
+                end,
+                bytes_each: self.held / regimes,
+                projected,
+                limit: self.budget,
+            });
+        }
         let regime = Regime { flying: flying.to_vec(), basis: Cow::Owned(basis), relaxation };
         self.list.push(regime);
         self.entered.push(true);
@@ -920,7 +949,7 @@ impl<'a> Trajectory<'a> {
             if events.len() > MAX_EVENTS {
                 return Err(DuhamelError::Chattering { what: "more than a million contact events", time });
             }
-            let index = regimes.get(&flying)?;
+            let index = regimes.get(&flying, time, end)?;
             regimes.enter(index)?;
             let target = &regimes.list[index];
             let (modal, rigid) = if index == regime {
@@ -1018,6 +1047,45 @@ impl Physical {
     fn impulse(&mut self, basis: &ModalBasis, w: usize, amount: f64) {
         for i in 0..self.velocity.len() {
             self.velocity[i] += basis.mass_input_rate[(i, w)] * amount;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::cache::TEST_BASES_BUDGET;
+    use crate::error::DuhamelError;
+    use crate::test_case::Case;
+    use crate::trajectory::Trajectory;
+
+    /// A record whose regime bases would pass the budget is refused with
+    /// how many it met and how much the record would hold, at the regime
+    /// that crossed it, long before the record's end: the undamped wagon
+    /// over B-III meets 27 regimes in 30 s, its second within 1.6 s.
+    #[test]
+    fn a_record_whose_regimes_cannot_be_afforded_is_refused_early() {
+        let case = Case::new("wagon-B", "wedges-III");
+        let end = case.scenario.duration;
+        let run = || Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &case.signals(), end);
+        let whole = run().expect("the record fits the budget");
+        assert_eq!(whole.regimes().len(), 27);
+        let one = whole.regimes()[1].basis.kept_bytes();
+        // Room for a few regimes' bases, not for 26.
+        TEST_BASES_BUDGET.with(|budget| budget.set(Some(3 * one)));
+        let refused = run();
+        TEST_BASES_BUDGET.with(|budget| budget.set(None));
+        match refused {
+            Err(DuhamelError::TooManyRegimes { regimes, time, projected, limit, .. }) => {
+                assert_eq!(
+                    regimes, 5,
+                    "the fourth built regime (the bonded one is the run's own) crosses 3 bases"
+                );
+                assert!(time < 0.25 * end, "refused at t = {time} of {end} s");
+                assert!(projected > limit as f64);
+            }
+            other => {
+                panic!("expected a refusal, got {:?}", other.map(|trajectory| trajectory.regimes().len()))
+            }
         }
     }
 }

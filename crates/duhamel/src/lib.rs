@@ -61,7 +61,7 @@ mod test_case;
 mod trajectory;
 
 pub use basis::{BasisKind, CONDITION_LIMIT, Equations, ModalBasis};
-pub use cache::REGIME_CACHE_BYTES;
+pub use cache::{REGIME_BASES_BYTES, REGIME_CACHE_BYTES};
 pub use contact::{ContactEvent, ContactEventKind, MAX_EVENTS, PROBE, Regime};
 pub use error::DuhamelError;
 pub use evaluate::{BLOCK, Grid};
