@@ -37,10 +37,16 @@ pip=("$python" -m pip --quiet --disable-pip-version-check)
 # Already-satisfied requirements are not fetched again.
 "${pip[@]}" install 'maturin>=1.9.4,<2.0' pytest numpy hypothesis scipy pandas matplotlib mypy
 
-# Build the wheel (maturin, release profile, target directory python/target,
-# incremental) and install it over any earlier build. No build isolation:
-# the venv's maturin builds it, so nothing is fetched per run.
-"${pip[@]}" install --no-build-isolation --no-deps --force-reinstall "$here"
+# Build the wheel in the Rust tests' target directory and dev profile, whose
+# dependencies are optimised (python/Cargo.toml, as the root's): faer and the
+# rest are then compiled once for both test suites, not a second time in
+# release for Python (on a fresh clone that second build took as long as the
+# Rust tests' own). Then install it over any earlier build.
+wheels="$root/target/python-wheel"
+rm -rf "$wheels"
+"$venv/bin/maturin" build --quiet --profile dev --target-dir "$root/target" --out "$wheels" \
+    --manifest-path "$here/Cargo.toml"
+"${pip[@]}" install --no-deps --force-reinstall "$wheels"/*.whl
 
 # From the repository root, so that `import railmodal` finds the installed
 # package rather than python/railmodal (which lacks the compiled module).

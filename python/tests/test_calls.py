@@ -4,6 +4,7 @@ on Ctrl-C, and results do not copy their arrays more than once."""
 
 import _thread
 import pathlib
+import signal
 import threading
 import time
 
@@ -104,12 +105,20 @@ def test_a_long_call_lets_other_threads_run(wagon, wedges):
 def test_ctrl_c_stops_a_long_sweep_at_once(wagon):
     values = np.linspace(2e5, 3e6, 2_000_000)  # about a minute of work
     timer = threading.Timer(0.3, _thread.interrupt_main)
-    start = time.perf_counter()
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        wagon.sweep("k_s", values)
-    elapsed = time.perf_counter() - start
-    timer.join()
+    # A process started in the background by a non-interactive shell
+    # (`./test &`) inherits SIGINT ignored, and then Python installs no
+    # handler and interrupt_main does nothing: the sweep ran to its end.
+    # Regression: a fresh clone's suite run that way hung here.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        start = time.perf_counter()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            wagon.sweep("k_s", values)
+        elapsed = time.perf_counter() - start
+        timer.join()
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert elapsed < 2.0, f"the interrupt took {elapsed:.2f} s to arrive"
 
 
