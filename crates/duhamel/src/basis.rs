@@ -279,8 +279,8 @@ impl ModalBasis {
     }
 
     /// The bytes a one-sided record keeps of the basis for the whole
-    /// record: everything but its entry parts ([`EntryParts`], which are
-    /// cached apart).
+    /// record: everything but its entry parts (the projection and the
+    /// inputs' forcing, which are cached apart).
     pub fn kept_bytes(&self) -> usize {
         let real = |matrix: &Mat<f64>| 8 * matrix.nrows() * matrix.ncols();
         16 * self.shapes.nrows() * self.shapes.ncols()
