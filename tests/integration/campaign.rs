@@ -34,6 +34,8 @@ struct Run {
     /// Largest |3L:acceleration|, |3R:acceleration| (m/s²) and when 3L's is.
     three: [f64; 2],
     three_left_time: f64,
+    /// When |1R| (the loaded side of load B) is largest, s.
+    one_right_time: f64,
     /// Largest |bogie-1.roll| and |bogie-1.pitch|, rad.
     bogie_roll: f64,
     bogie_pitch: f64,
@@ -97,6 +99,10 @@ fn run(load: &str, case: &str, damped: bool) -> Run {
     let last_large =
         (0..times.len()).rev().find(|&i| one_left[i].abs() > 0.05 * one_peak).map_or(0.0, |i| times[i]);
     let end = *times.last().expect("samples");
+    let one_right = column(ONE_R);
+    let one_right_index = (0..one_right.len())
+        .max_by(|&a, &b| one_right[a].abs().total_cmp(&one_right[b].abs()))
+        .expect("samples");
     let three_left = column("3L:acceleration");
     let three_left_index = (0..three_left.len())
         .max_by(|&a, &b| three_left[a].abs().total_cmp(&three_left[b].abs()))
@@ -124,6 +130,7 @@ fn run(load: &str, case: &str, damped: bool) -> Run {
             .unwrap_or(0.0),
         three: [three_left[three_left_index].abs(), peak("3R:acceleration")],
         three_left_time: times[three_left_index],
+        one_right_time: times[one_right_index],
         bogie_roll: peak("bogie-1.roll"),
         bogie_pitch: peak("bogie-1.pitch"),
         wheels: report.summary.wheels,
@@ -336,6 +343,19 @@ fn statements<'r>(find: &dyn Fn(&str, &str, bool) -> &'r Run) -> Vec<Statement> 
         "largest |1L| above the largest |1R|",
         both(
             &|r| (format!("1L {} mm, 1R {} mm", mm(r.one[0]), mm(r.one[1])), r.one[0] > r.one[1]),
+            "B",
+            "III",
+        ),
+    );
+    push(
+        "B-III",
+        "\"After the last wedge jump on the loaded side the displacement is maximum.\"",
+        "|1R| largest after the leading right wheel's last drop off a wedge",
+        both(
+            &|r| {
+                let last = r.drops[1].last().copied().unwrap_or(f64::INFINITY);
+                (format!("at {:.2} s (last drop {last:.2} s)", r.one_right_time), r.one_right_time >= last)
+            },
             "B",
             "III",
         ),
