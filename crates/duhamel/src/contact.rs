@@ -693,11 +693,7 @@ impl<'a, 's> Regimes<'a, 's> {
         let (basis, relaxation) = self.build(flying)?;
         self.held += basis.kept_bytes();
         let regimes = self.list.len() + 1;
-        let projected = if regimes >= 64 && regimes.is_power_of_two() && time > 0.0 {
-            self.held as f64 * (end / time).max(1.0)
-        } else {
-            self.held as f64
-        };
+        let projected = projected_bytes(self.held, regimes, time, end);
         if projected > self.budget as f64 {
             return Err(DuhamelError::TooManyRegimes {
                 regimes,
@@ -743,6 +739,14 @@ impl<'a, 's> Regimes<'a, 's> {
         let vehicle = ModalBasis::for_equations(system, &equations)?;
         Ok(with_relaxations(vehicle, self.wheels, flying))
     }
+}
+
+/// The bytes `regimes` regime bases holding `held` at `time` project to by
+/// `end`: `held` itself, but at every doubling of the count past 64, `held`
+/// scaled by the time still to come (the rate so far held to the end).
+fn projected_bytes(held: usize, regimes: usize, time: f64, end: f64) -> f64 {
+    let held = held as f64;
+    if regimes >= 64 && regimes.is_power_of_two() && time > 0.0 { held * (end / time).max(1.0) } else { held }
 }
 
 /// X −= s a aᵀ.
@@ -1053,6 +1057,7 @@ impl Physical {
 
 #[cfg(test)]
 mod tests {
+    use super::projected_bytes;
     use crate::cache::TEST_BASES_BUDGET;
     use crate::error::DuhamelError;
     use crate::test_case::Case;
@@ -1075,7 +1080,8 @@ mod tests {
         let refused = run();
         TEST_BASES_BUDGET.with(|budget| budget.set(None));
         match refused {
-            Err(DuhamelError::TooManyRegimes { regimes, time, projected, limit, .. }) => {
+            Err(error @ DuhamelError::TooManyRegimes { regimes, time, projected, limit, .. }) => {
+                assert!(error.to_string().contains(&format!("has met {regimes} contact regimes")), "{error}");
                 assert_eq!(
                     regimes, 5,
                     "the fourth built regime (the bonded one is the run's own) crosses 3 bases"
@@ -1087,5 +1093,17 @@ mod tests {
                 panic!("expected a refusal, got {:?}", other.map(|trajectory| trajectory.regimes().len()))
             }
         }
+    }
+
+    /// The projection written out: only at a doubling of the count past 64,
+    /// and then the bytes so far times end / time (never below them).
+    #[test]
+    fn regime_bytes_are_projected_at_doublings_past_sixty_four() {
+        assert_eq!(projected_bytes(1000, 64, 1.0, 30.0), 30_000.0);
+        assert_eq!(projected_bytes(1000, 128, 10.0, 30.0), 3000.0);
+        assert_eq!(projected_bytes(1000, 65, 1.0, 30.0), 1000.0);
+        assert_eq!(projected_bytes(1000, 32, 1.0, 30.0), 1000.0);
+        assert_eq!(projected_bytes(1000, 64, 0.0, 30.0), 1000.0);
+        assert_eq!(projected_bytes(1000, 64, 40.0, 30.0), 1000.0);
     }
 }

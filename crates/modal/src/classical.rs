@@ -81,8 +81,8 @@ pub fn classical_state_eigen(omega: &[f64], damping: &[f64], reference: f64) -> 
             columns.push(column(mode, second));
         }
     }
-    let merged = vec![false; kept.len()];
-    let clustered = merged.clone();
+    // Each mode's roots in closed form: none merged, none from a group.
+    let (merged, clustered) = (vec![false; kept.len()], vec![false; kept.len()]);
     StateEigen { kept, columns, kept_columns, merged_spread: 0.0, merged, clustered, errors: Vec::new() }
 }
 

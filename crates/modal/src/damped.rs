@@ -113,10 +113,10 @@ pub struct StateEigen {
     /// Per kept root: whether it is a merged repeated root (its eigenspace
     /// taken whole at the group's mean).
     pub merged: Vec<bool>,
-    /// Per kept root: whether it is one of a group of roots too close for
-    /// one null vector each, separated by Rayleigh–Ritz on their invariant
-    /// subspace (its vector is not refined alone: inverse iteration would
-    /// pull the group's vectors together).
+    /// Per kept root: whether it is one of a group of close roots separated
+    /// by Rayleigh–Ritz on their invariant subspace (its vector is not
+    /// refined alone: inverse iteration would pull the group's vectors
+    /// together).
     pub clustered: Vec<bool>,
     /// Per kept root: an a posteriori bound on |λ − λ*|, 1/s, filled by
     /// [`crate::ModalQuadratic::eigen`] (empty from the bare solvers).
@@ -133,13 +133,14 @@ pub struct StateEigen {
 /// (residual 0.3 ‖A‖ on the damped wagon). Instead each eigenvector is the
 /// null vector of `A − λ I` from an SVD (its smallest singular vector).
 /// Roots within 10⁻⁶ of the largest |λ| of each other are examined as a
-/// group. A group keeps each root with its own null vector when those are
-/// well conditioned as a set (κ₂ ≤ 10⁴): close but distinct roots stay
-/// distinct, exactly. Otherwise Rayleigh–Ritz on the group's invariant
-/// subspace separates its roots ([`StateEigen::clustered`]) where the Ritz
-/// vectors are well conditioned; only a nearly defective group is merged:
-/// one root, the mean, whose eigenspace is the p smallest singular vectors
-/// of `A − λ̄ I`, its spread reported ([`StateEigen::merged_spread`]). Every pair is
+/// group, judged by Rayleigh–Ritz on its invariant subspace: a `T` scalar
+/// to rounding is one repeated root, its eigenspace orthonormal; a `T`
+/// with well-conditioned eigenvectors (κ₂ ≤ 10⁴) gives distinct roots,
+/// exactly, however close ([`StateEigen::clustered`]). Otherwise the
+/// roots' own null vectors where those are well conditioned as a set, and
+/// only a nearly defective group is merged: one root, the mean, whose
+/// eigenspace is the p smallest singular vectors of `A − λ̄ I`. A merged
+/// group's spread is reported ([`StateEigen::merged_spread`]). Every pair is
 /// checked by its residual; a group whose eigenspace is too small (a
 /// defective eigenvalue) is refused.
 pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
