@@ -479,12 +479,12 @@ fn sweep_writes_its_table_to_a_file() {
     };
     let printed = crate::support::railmodal(args(&[]));
     assert_eq!(printed.status, Some(0), "{}", printed.stderr);
-    let path = std::env::temp_dir().join(format!("railmodal-sweep-{}.csv", std::process::id()));
+    let directory = crate::support::fresh_directory("sweep-output");
+    let path = directory.join("sweep.csv");
     let written = crate::support::railmodal(args(&["--output", path.to_str().expect("utf-8")]));
     assert_eq!(written.status, Some(0), "{}", written.stderr);
     assert!(written.stdout.is_empty());
     assert_eq!(std::fs::read_to_string(&path).expect("written"), printed.stdout);
-    let _ = std::fs::remove_file(&path);
     let missing = std::env::temp_dir().join("railmodal-no-such-directory-815").join("s.csv");
     let refused = crate::support::railmodal(args(&["--output", missing.to_str().expect("utf-8")]));
     assert_eq!(refused.status, Some(2));
@@ -635,7 +635,8 @@ fn a_sweep_that_breaks_half_way_prints_no_row() {
     assert_eq!(run.status, Some(2), "{}", run.stderr);
     assert_eq!(run.stdout, "", "no row before the error");
     assert!(run.stderr.contains("at step 2 (k_s = 0)"), "{}", run.stderr);
-    let path = fresh_directory("sweep-breaks").join("table.csv");
+    let directory = fresh_directory("sweep-breaks");
+    let path = directory.join("table.csv");
     std::fs::write(&path, "an earlier table").expect("seed");
     let mut with_file: Vec<&str> = args.to_vec();
     with_file.extend(["--output", path.to_str().expect("utf-8")]);

@@ -319,10 +319,7 @@ fn converge_shows_newmarks_order() {
 /// writes one CSV row per channel.
 #[test]
 fn converge_csv_and_plot_and_verify_csv() {
-    let directory = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("converge-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&directory);
-    std::fs::create_dir_all(&directory).expect("directory");
+    let directory = crate::support::fresh_directory("converge-verify");
     let plot = directory.join("order.svg");
     let run = railmodal([
         "converge",

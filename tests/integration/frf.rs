@@ -380,7 +380,8 @@ fn frf_track_argument_errors_exit_2_with_help() {
 /// unit; without `--file` it is refused.
 #[test]
 fn frf_npz_holds_the_csv_columns_bit_for_bit() {
-    let path = fresh_directory("frf-npz").join("frf.npz");
+    let directory = fresh_directory("frf-npz");
+    let path = directory.join("frf.npz");
     let base =
         ["frf".to_owned(), model_fixture("wagon-damped"), "--track".to_owned(), "antiphase".to_owned()];
     let mut args: Vec<String> = base.to_vec();

@@ -132,7 +132,8 @@ fn an_npz_streams_with_bounded_memory() {
         "Scenario(name: \"long\", speed: 0.5, start: -0.5, duration: 2.5, step: 0.000001, \
          track: (left: [Wedge(start: 0.0, length: 0.2, height: 0.01)]))",
     );
-    let path = crate::support::fresh_directory("long-npz").join("long.npz");
+    let directory = crate::support::fresh_directory("long-npz");
+    let path = directory.join("long.npz");
     let run = railmodal_within(
         SMALL,
         &[
@@ -163,7 +164,8 @@ fn an_npz_streams_with_bounded_memory() {
 /// archive (24 MB) exceeded. Regression: it held both and aborted.
 #[test]
 fn a_sweep_npz_streams_with_bounded_memory() {
-    let path = crate::support::fresh_directory("long-sweep-npz").join("sweep.npz");
+    let directory = crate::support::fresh_directory("long-sweep-npz");
+    let path = directory.join("sweep.npz");
     let run = railmodal_within(
         40 * 1024,
         &[

@@ -85,8 +85,8 @@ fn compare_measures_the_difference_channel_by_channel() {
 #[test]
 fn fit_recovers_the_parameters_that_made_the_record() {
     let measured = record(&with_values("1.5e6", "1.1e4"), "fit-true");
-    let fitted = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("fitted-{}.ron", std::process::id()));
+    let directory = crate::support::fresh_directory("fit-output");
+    let fitted = directory.join("fitted.ron");
     let run = run(
         "fit",
         &measured,
@@ -446,8 +446,8 @@ fn column_maps_are_one_renaming_and_clashes_are_refused() {
 #[test]
 fn compare_plots_measured_against_modelled() {
     let measured = record(&with_values("1.35e6", "9.0e3"), "compare-plot");
-    let plot = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("compare-{}.svg", std::process::id()));
+    let directory = crate::support::fresh_directory("compare-plot");
+    let plot = directory.join("compare.svg");
     let drawn = run("compare", &measured, &["--plot", plot.to_str().expect("utf-8")]);
     assert_eq!(drawn.status, Some(0), "{}", drawn.stderr);
     let svg = std::fs::read_to_string(&plot).expect("the plot is written");

@@ -2,17 +2,9 @@
 //! figures are checked on their SVG text: tick labels, legends, the curves'
 //! coordinates, colours and dashes (`src/plot.rs` states the rules).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use crate::support::{model_fixture, railmodal, scenario_fixture, write_temp};
-
-/// A fresh, empty directory for one test's files.
-fn fresh_directory(name: &str) -> PathBuf {
-    let directory = Path::new(env!("CARGO_TARGET_TMPDIR")).join("railmodal-plots").join(name);
-    let _ = std::fs::remove_dir_all(&directory);
-    std::fs::create_dir_all(&directory).expect("directory");
-    directory
-}
+use crate::support::{fresh_directory, model_fixture, railmodal, scenario_fixture, write_temp};
 
 fn entries(directory: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(directory)

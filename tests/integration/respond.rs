@@ -9,7 +9,8 @@ use railmodal_response::{Measure, Subject, channels, wheels};
 #[cfg(unix)]
 use crate::support::railmodal_within;
 use crate::support::{
-    csv_table, fresh_directory, json, model_fixture, railmodal, read_npz, scenario_fixture, write_temp,
+    KilledOnDrop, csv_table, fresh_directory, json, model_fixture, railmodal, read_npz, scenario_fixture,
+    write_temp,
 };
 
 fn respond(model: &str, scenario: &str, extra: &[&str]) -> crate::support::Run {
@@ -718,7 +719,8 @@ fn output_to_an_open_deleted_file_is_refused() {
 #[cfg(unix)]
 #[test]
 fn an_npz_into_a_pipe_is_refused_with_the_reason() {
-    let fifo = fresh_directory("npz-fifo").join("pipe.npz");
+    let directory = fresh_directory("npz-fifo");
+    let fifo = directory.join("pipe.npz");
     if !std::process::Command::new("mkfifo").arg(&fifo).status().is_ok_and(|status| status.success()) {
         return; // no mkfifo here: nothing to check the rule against
     }
@@ -744,7 +746,8 @@ fn an_npz_into_a_pipe_is_refused_with_the_reason() {
 fn an_npz_of_a_name_too_long_for_a_zip_member_is_refused() {
     let text = std::fs::read_to_string(model_fixture("quarter")).expect("fixture");
     let model = write_temp("long-name", &text.replace("\"plate\"", &format!("\"{}\"", "p".repeat(70_000))));
-    let path = fresh_directory("npz-long-name").join("long.npz");
+    let directory = fresh_directory("npz-long-name");
+    let path = directory.join("long.npz");
     let run = railmodal([
         "respond",
         model.to_str().expect("utf-8"),
@@ -1160,33 +1163,46 @@ fn a_run_stopped_by_a_signal_leaves_no_temporary_and_the_target_as_it_was() {
     for signal in ["INT", "TERM", "HUP", "USR1", "ALRM"] {
         let target = directory.join("out.csv");
         std::fs::write(&target, "an earlier result").expect("seed");
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_railmodal"))
-            .args([
-                "respond",
-                &model_fixture("wagon"),
-                scenario.to_str().expect("utf-8"),
-                "--quiet",
-                "--output",
-            ])
-            .arg(&target)
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .expect("railmodal starts");
+        let mut child = KilledOnDrop(
+            std::process::Command::new(env!("CARGO_BIN_EXE_railmodal"))
+                .args([
+                    "respond",
+                    &model_fixture("wagon"),
+                    scenario.to_str().expect("utf-8"),
+                    "--quiet",
+                    "--output",
+                ])
+                .arg(&target)
+                .stderr(std::process::Stdio::piped())
+                .spawn()
+                .expect("railmodal starts"),
+        );
         let started = std::time::Instant::now();
-        while !writing_into(child.id(), &directory) {
+        while !writing_into(child.0.id(), &directory) {
             assert!(started.elapsed().as_secs() < 60, "no temporary was opened");
-            assert!(child.try_wait().expect("poll").is_none(), "the run ended before it could be stopped");
+            assert!(child.0.try_wait().expect("poll").is_none(), "the run ended before it could be stopped");
             std::thread::sleep(std::time::Duration::from_millis(20));
         }
         std::thread::sleep(std::time::Duration::from_millis(100));
         let sent = std::process::Command::new("kill")
-            .args([format!("-{signal}"), child.id().to_string()])
+            .args([format!("-{signal}"), child.0.id().to_string()])
             .status()
             .expect("kill runs");
         assert!(sent.success());
-        let output = child.wait_with_output().expect("railmodal ends");
-        let stderr = String::from_utf8_lossy(&output.stderr);
-        assert_eq!(output.status.code(), Some(130), "SIG{signal}: {stderr}");
+        // A run that does not stop is killed (by the guard) rather than
+        // left writing its 2 000 s record.
+        let signalled = std::time::Instant::now();
+        let status = loop {
+            if let Some(status) = child.0.try_wait().expect("poll") {
+                break status;
+            }
+            assert!(signalled.elapsed().as_secs() < 30, "SIG{signal}: the run went on");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        let mut stderr = String::new();
+        std::io::Read::read_to_string(&mut child.0.stderr.take().expect("piped"), &mut stderr)
+            .expect("stderr");
+        assert_eq!(status.code(), Some(130), "SIG{signal}: {stderr}");
         assert!(stderr.contains(&format!("stopped by SIG{signal}")), "SIG{signal}: {stderr}");
         assert_eq!(listing(&directory), ["long.ron", "out.csv"], "SIG{signal}: a temporary was left behind");
         assert_eq!(std::fs::read_to_string(&target).expect("target"), "an earlier result", "SIG{signal}");

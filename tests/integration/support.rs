@@ -82,13 +82,57 @@ pub(crate) fn json(run: &Run) -> serde_json::Value {
     serde_json::from_str(&run.stdout).unwrap_or_else(|error| panic!("not JSON ({error}): {}", run.stdout))
 }
 
-/// A fresh, empty directory for one test's files.
-pub(crate) fn fresh_directory(name: &str) -> PathBuf {
+/// A fresh, empty directory for one test's files, removed with everything
+/// in it when the test ends (passed or panicked): the suite's outputs run
+/// to gigabytes, and left behind they filled the disk CI links on.
+pub(crate) struct TestDirectory(PathBuf);
+
+impl std::ops::Deref for TestDirectory {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<Path> for TestDirectory {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<std::ffi::OsStr> for TestDirectory {
+    fn as_ref(&self) -> &std::ffi::OsStr {
+        self.0.as_os_str()
+    }
+}
+
+impl Drop for TestDirectory {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Makes a [`TestDirectory`] named after `name` (and the process, so that two
+/// runs of the suite do not share one).
+pub(crate) fn fresh_directory(name: &str) -> TestDirectory {
     let directory =
-        PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("respond-{name}-{}", std::process::id()));
+        PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("test-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&directory);
     std::fs::create_dir_all(&directory).expect("test directory");
-    directory
+    TestDirectory(directory)
+}
+
+/// A child process killed when the test lets go of it, so that a failed
+/// assertion does not leave a run writing on to the end of its record (one
+/// such run left 28 GB).
+#[cfg_attr(not(target_os = "linux"), allow(dead_code))]
+pub(crate) struct KilledOnDrop(pub(crate) std::process::Child);
+
+impl Drop for KilledOnDrop {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
 }
 
 /// Reads an `.npz` written by `respond`, `sweep` or `frf`: every `.npy` member as
