@@ -152,7 +152,8 @@ proptest! {
 
     /// The response to two profiles added is the sum of the responses, to
     /// 10⁻¹¹·κ of the channel's peak (κ: the modal basis's condition number,
-    /// which multiplies the rounding of the modal state).
+    /// which multiplies the rounding of the modal state), and 10⁻¹² of its
+    /// row applied to the motion's scale (for channels zero but for rounding).
     #[test]
     fn responses_superpose(
         model in random::model(random::Damping::Either),
@@ -173,6 +174,16 @@ proptest! {
         let respond = |scenario: &Scenario| Trajectory::new(&basis, &scenario.signals(&model), grid.end()).sample(grid, &chosen);
         let (sum, a, b) = (respond(&both), respond(&one), respond(&other));
         let peak_of = |c: usize| largest(sum.channel(c)).max(largest(a.channel(c))).max(largest(b.channel(c)));
+        let heights = [&both, &one, &other]
+            .iter()
+            .flat_map(|scenario| scenario.signals(&model))
+            .flat_map(|signal| signal.knots().iter().flat_map(|k| [k.before.abs(), k.after.abs()]).collect::<Vec<_>>())
+            .fold(0.0f64, f64::max);
+        let motion = (0..chosen.len())
+            .filter(|&c| chosen[c].measure == Measure::Displacement && matches!(chosen[c].subject, Subject::Dof(_)))
+            .map(peak_of)
+            .fold(heights, f64::max);
+        let fastest = basis.eigenvalues.iter().map(|l| l.norm()).fold(0.0f64, f64::max);
         for c in 0..chosen.len() {
             // A channel far smaller than the others of its measure (or zero
             // by the model's structure) holds rounding of the whole
@@ -186,10 +197,27 @@ proptest! {
             let peak = peak_of(c)
                 .max(railmodal_response::PEAK_FLOOR * family(true))
                 .max(railmodal_response::MEASURE_FLOOR * family(false));
+            // Besides: the rounding a channel holds when it is zero by
+            // structure or by the run (a vehicle left at rest on a step it
+            // met before t = 0 has velocities of pure rounding), 10⁻¹² of
+            // its row applied to the motion's scale S (the largest DOF
+            // displacement or rail height) and rates ωS, ω²S (ω the fastest
+            // root); a modal expansion rounds to about 10⁻¹⁴ of that.
+            // Regressions: a roll of 4·10⁻¹⁷ rad beside rolls of 5·10⁻⁴ rad
+            // differed by 2·10⁻¹⁷, and a bounce velocity of 2·10⁻¹⁶ m/s by
+            // 3·10⁻¹⁷, both far over 10⁻¹¹ of their floors.
+            let row = &chosen[c].row;
+            let weight = |coefficients: &[f64], scale: f64| coefficients.iter().map(|a| a.abs()).sum::<f64>() * scale;
+            let rounding = 1e-12
+                * (weight(&row.displacement, motion)
+                    + weight(&row.velocity, fastest * motion)
+                    + weight(&row.acceleration, fastest * fastest * motion)
+                    + weight(&row.input, motion)
+                    + weight(&row.input_rate, fastest * motion));
             for s in 0..grid.count {
                 let difference = sum.channel(c)[s] - a.channel(c)[s] - b.channel(c)[s];
                 prop_assert!(
-                    difference.abs() <= 1e-11 * basis.condition.max(1.0) * peak,
+                    difference.abs() <= 1e-11 * basis.condition.max(1.0) * peak + rounding,
                     "{} at t = {}: difference {difference:e}, peak {peak:e} (own {:e}, κ {})", chosen[c].name, sum.times[s], peak_of(c), basis.condition
                 );
             }
