@@ -35,6 +35,12 @@ pub(crate) enum Command {
     /// Natural frequencies against one named parameter, modes tracked by
     /// shape across steps. CSV columns: NAME, mode1_hz … modeN_hz.
     Sweep(SweepArgs),
+    /// Many runs at once: one row per configuration of a study file's
+    /// factors (model and scenario parameters on a grid or drawn at
+    /// random), with every wheel's smallest force, unloading and flights,
+    /// every sensor's extremes, and the exact scale of the track at which
+    /// the first wheel lifts (`critical_scale`).
+    Study(StudyArgs),
     /// The closed-form time response to the scenario's track: displacements,
     /// velocities and accelerations of every DOF and sensor, deflections and
     /// total forces of every link, exact at every jump; CSV columns `t`,
@@ -214,6 +220,49 @@ pub(crate) struct SweepArgs {
     pub(crate) pretty: bool,
 }
 
+/// The arguments of `railmodal study`.
+#[derive(Debug, Args)]
+pub(crate) struct StudyArgs {
+    /// The study file (RON): the model, the scenario, the factors and the
+    /// design (`railmodal template study`).
+    pub(crate) study: PathBuf,
+    /// Output format: CSV, or JSON lines (one object per row, the same
+    /// keys).
+    #[arg(long, value_enum, default_value_t = StudyFormat::Csv)]
+    pub(crate) format: StudyFormat,
+    /// Write the table to this file instead of standard output. Whole or
+    /// not at all, but for an interrupt (SIGINT, SIGTERM): that leaves the
+    /// rows finished so far, and --resume completes them.
+    #[arg(long, value_name = "FILE")]
+    pub(crate) output: Option<PathBuf>,
+    /// Runs at once (default: the machine's cores); the table is the same
+    /// bytes for every number.
+    #[arg(long, value_name = "N")]
+    pub(crate) jobs: Option<usize>,
+    /// Compute only slice K of N equal slices of the configurations
+    /// (1-based, `K/N`); the slices' outputs, concatenated in order, are
+    /// the whole table (the CSV header is on the first).
+    #[arg(long, value_parser = parse_shard)]
+    pub(crate) shard: Option<Shard>,
+    /// Continue the table an interrupted run left in --output: its whole
+    /// rows are kept and the rest computed, to the same bytes as a run
+    /// that was not interrupted.
+    #[arg(long, requires = "output")]
+    pub(crate) resume: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+}
+
+/// Output formats of `study`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum StudyFormat {
+    /// CSV: a header, then one row per configuration.
+    Csv,
+    /// JSON lines: one object per configuration.
+    Json,
+}
+
 /// The arguments of `railmodal respond`.
 #[derive(Debug, Args)]
 pub(crate) struct RespondArgs {
@@ -341,6 +390,8 @@ pub(crate) enum TemplateKind {
     Model,
     /// A scenario file.
     Scenario,
+    /// A study file (many runs of a model and a scenario).
+    Study,
 }
 
 /// The arguments of `railmodal compare`.

@@ -188,6 +188,29 @@ pub(crate) fn measured(
 /// Reads and validates a scenario file for `model`; warnings go to
 /// standard error.
 pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> {
+    scenario_with_source(path, model).map(|(scenario, _)| scenario)
+}
+
+/// Reads a study file.
+pub(crate) fn study(path: &Path) -> Result<(railmodal_model::Study, String), Failure> {
+    let text = read(path, railmodal_model::MAX_FILE_BYTES, "the study file")?;
+    match railmodal_model::Study::from_ron(&path.display().to_string(), &text) {
+        Ok((study, warnings)) => {
+            for warning in &warnings {
+                crate::output::to_stderr(&diagnostic::warning(warning, &text));
+            }
+            Ok((study, text))
+        }
+        Err(errors) => Err(Failure::Invalid { text, errors }),
+    }
+}
+
+/// [`scenario`], with the texts it was read from (a study parses it again
+/// for each configuration).
+pub(crate) fn scenario_with_source(
+    path: &Path,
+    model: &Model,
+) -> Result<(Scenario, railmodal_report::ScenarioSource), Failure> {
     let text = read(path, railmodal_model::MAX_FILE_BYTES, "the scenario file")?;
     let file = path.display().to_string();
     // A `ProfileFile`'s path is relative to the scenario file's directory;
@@ -198,10 +221,14 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
     // profile was held twice per mention, and the copy's allocation, which
     // cannot fail softly, aborted a run short of memory.
     let mut profiles: Vec<(String, Arc<String>)> = Vec::new();
+    let mut as_written: Vec<(String, String, Arc<String>)> = Vec::new();
     let mut read_profile = |relative: &str| -> Result<(String, Arc<String>), String> {
         let profile = directory.join(relative);
         let name = profile.display().to_string();
         if let Some((_, contents)) = profiles.iter().find(|(read, _)| *read == name) {
+            if !as_written.iter().any(|(written, _, _)| written == relative) {
+                as_written.push((relative.to_owned(), name.clone(), Arc::clone(contents)));
+            }
             return Ok((name, Arc::clone(contents)));
         }
         crate::output::note_input(&profile, "a track profile of the scenario");
@@ -210,6 +237,7 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
         let contents: Arc<String> =
             String::from_utf8(contents).map_err(|_| "the file is not UTF-8 text".to_owned())?.into();
         profiles.push((name.clone(), Arc::clone(&contents)));
+        as_written.push((relative.to_owned(), name.clone(), Arc::clone(&contents)));
         Ok((name, contents))
     };
     let result = Scenario::from_ron_reading(&file, &text, model, &mut read_profile);
@@ -225,7 +253,7 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
             for warning in &warnings {
                 crate::output::to_stderr(&diagnostic::warning(warning, &text));
             }
-            Ok(scenario)
+            Ok((scenario, railmodal_report::ScenarioSource { file, text, profiles: as_written }))
         }
         Err(errors) => Err(Failure::InvalidFiles { sources: sources(), errors }),
     }

@@ -107,6 +107,7 @@ fn run(cli: &Cli) -> ExitCode {
         Command::Fit(args) => commands::compare::fit(args),
         Command::Static(args) => commands::statics::run(args).map(Outcome::from),
         Command::Sweep(args) => commands::sweep::run(args),
+        Command::Study(args) => commands::study::run(args),
         Command::Matrices(args) => commands::matrices::run(args).map(Outcome::from),
     };
     // Files first: a run whose file cannot be written prints no table that
@@ -117,7 +118,13 @@ fn run(cli: &Cli) -> ExitCode {
     });
     match result {
         Ok(outcome) => {
-            let status = if outcome.check_failed { ExitCode::from(CHECK_FAILED) } else { ExitCode::SUCCESS };
+            let status = if outcome.interrupted {
+                ExitCode::from(output::INTERRUPTED)
+            } else if outcome.check_failed {
+                ExitCode::from(CHECK_FAILED)
+            } else {
+                ExitCode::SUCCESS
+            };
             output::to_stderr(&outcome.stderr);
             let mut stdout = std::io::stdout().lock();
             match stdout.write_all(outcome.stdout.as_bytes()).and_then(|()| stdout.flush()) {

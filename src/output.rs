@@ -28,6 +28,9 @@ pub(crate) struct Outcome {
     pub(crate) written: Vec<Ready>,
     /// A check ran and failed (`verify` over its tolerance): exit status 1.
     pub(crate) check_failed: bool,
+    /// A signal stopped the run, which kept what it had finished (`study`):
+    /// exit status 130.
+    pub(crate) interrupted: bool,
 }
 
 impl From<String> for Outcome {
@@ -185,7 +188,38 @@ pub(crate) fn unregister(temporary: &Path) {
 
 /// The exit status of a run ended by a signal: the shell's status for an
 /// interrupt, whichever signal it was.
-const INTERRUPTED: i32 = 130;
+pub(crate) const INTERRUPTED: u8 = 130;
+
+/// Whether a run has asked to finish what it is doing when a signal comes
+/// ([`defer_signals`]), and the first such signal's name once one has.
+static DEFERRING: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+static DEFERRED: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
+
+/// From now on the first ending signal only asks the run to stop
+/// ([`stop_requested`]): a study finishes its rows in hand and leaves them
+/// as a whole table. A second signal ends the process as usual.
+pub(crate) fn defer_signals() {
+    DEFERRING.store(true, std::sync::atomic::Ordering::SeqCst);
+}
+
+/// The signal that asked a deferring run to stop, if one has.
+pub(crate) fn stop_requested() -> Option<String> {
+    DEFERRED.lock().ok().and_then(|signal| signal.clone())
+}
+
+/// A signal for a deferring run: noted, if it is the first.
+fn defer(signal: &str) -> bool {
+    if !DEFERRING.load(std::sync::atomic::Ordering::SeqCst) {
+        return false;
+    }
+    match DEFERRED.lock() {
+        Ok(mut deferred) if deferred.is_none() => {
+            *deferred = Some(signal.to_owned());
+            true
+        }
+        _ => false,
+    }
+}
 
 fn clean_up_and_exit(signal: &str) -> ! {
     if let Ok(list) = TEMPORARIES.lock() {
@@ -194,7 +228,7 @@ fn clean_up_and_exit(signal: &str) -> ! {
         }
     }
     to_stderr(&format!("railmodal: stopped by {signal}; no output file was changed\n"));
-    std::process::exit(INTERRUPTED);
+    std::process::exit(i32::from(INTERRUPTED));
 }
 
 /// On every signal whose default action ends the process and that a
@@ -223,9 +257,10 @@ pub(crate) fn remove_temporaries_on_signals() {
         for signal in signals.forever() {
             if signal != libc::SIGXFSZ {
                 let name = NAMED_SIGNALS.iter().find(|&&(number, _)| number == signal);
-                clean_up_and_exit(
-                    &name.map_or_else(|| format!("signal {signal}"), |(_, name)| (*name).to_owned()),
-                );
+                let name = name.map_or_else(|| format!("signal {signal}"), |(_, name)| (*name).to_owned());
+                if !defer(&name) {
+                    clean_up_and_exit(&name);
+                }
             }
         }
     });
@@ -251,7 +286,11 @@ const NAMED_SIGNALS: [(i32, &str); 11] = [
 /// Ctrl-C (and the console's close) where there are no Unix signals.
 #[cfg(not(unix))]
 pub(crate) fn remove_temporaries_on_signals() {
-    let _ = ctrlc::set_handler(|| clean_up_and_exit("an interrupt"));
+    let _ = ctrlc::set_handler(|| {
+        if !defer("an interrupt") {
+            clean_up_and_exit("an interrupt")
+        }
+    });
 }
 
 /// `{prefix}{16 hex digits}{suffix}`, the digits from a hash keyed by the

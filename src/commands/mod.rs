@@ -8,6 +8,7 @@ pub(crate) mod modes;
 pub(crate) mod polynomial;
 pub(crate) mod respond;
 pub(crate) mod statics;
+pub(crate) mod study;
 pub(crate) mod sweep;
 pub(crate) mod symbolic;
 pub(crate) mod template;

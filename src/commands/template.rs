@@ -1,5 +1,6 @@
-//! `railmodal template model|scenario`: a commented starting file that
-//! passes `check` (docs/format.md describes every field).
+//! `railmodal template model|scenario|study`: a commented starting file
+//! that passes `check` (a study: that `study` runs; docs/format.md
+//! describes every field).
 
 use crate::cli::{TemplateArgs, TemplateKind};
 
@@ -86,9 +87,37 @@ Scenario(
 )
 "#;
 
+/// A study over the two templates above (saved as `my-vehicle.ron` and
+/// `my-run.ron` beside it), every kind of field once, each commented.
+const STUDY: &str = r#"// A railmodal study (docs/format.md): many runs of one model over one
+// scenario, each configuration setting some of their `parameters`.
+// `railmodal study FILE` writes one row per configuration.
+Study(
+    name: "my study",
+    model: "my-vehicle.ron",   // relative to this file
+    scenario: "my-run.ron",
+    contact: OneSided,         // wheels lift (or `Linear`: bonded to the rails)
+    // Each factor is a parameter of the model or of the scenario.
+    factors: [
+        Factor(name: "k_s", values: Log(from: 5.0e5, to: 2.0e6, steps: 3)),
+        Factor(name: "h_w", values: List([0.01, 0.02, 0.03])),
+        // Linear(from: …, to: …, steps: …) spaces values evenly.
+    ],
+    // Grid: every combination, the last factor fastest. Or draw jointly:
+    // Random(samples: 1000, seed: 1, method: LatinHypercube) (or Uniform,
+    // Sobol), each factor then given as Range(from: …, to: …).
+    design: Grid,
+    // Optional pass/fail columns: the largest unloading ΔQ/Q₀ of any wheel,
+    // a wheel's largest rise (m, e.g. the flange height), and the largest
+    // magnitude of any sensor's acceleration (m/s²).
+    limits: (unloading: 0.6, rise: 0.03, acceleration: 5.0),
+)
+"#;
+
 pub(crate) fn run(args: &TemplateArgs) -> String {
     match args.kind {
         TemplateKind::Model => MODEL.to_owned(),
         TemplateKind::Scenario => SCENARIO.to_owned(),
+        TemplateKind::Study => STUDY.to_owned(),
     }
 }

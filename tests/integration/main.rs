@@ -14,6 +14,7 @@ mod plots;
 mod properties;
 mod respond;
 mod robustness;
+mod study;
 mod support;
 mod symbolic;
 mod validation;

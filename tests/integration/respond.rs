@@ -1191,17 +1191,7 @@ fn a_run_stopped_by_a_signal_leaves_no_temporary_and_the_target_as_it_was() {
         assert!(sent.success());
         // A run that does not stop is killed (by the guard) rather than
         // left writing its 2 000 s record.
-        let signalled = std::time::Instant::now();
-        let status = loop {
-            if let Some(status) = child.0.try_wait().expect("poll") {
-                break status;
-            }
-            assert!(signalled.elapsed().as_secs() < 30, "SIG{signal}: the run went on");
-            std::thread::sleep(std::time::Duration::from_millis(20));
-        };
-        let mut stderr = String::new();
-        std::io::Read::read_to_string(&mut child.0.stderr.take().expect("piped"), &mut stderr)
-            .expect("stderr");
+        let (status, stderr) = child.end_within(30, &format!("SIG{signal}"));
         assert_eq!(status.code(), Some(130), "SIG{signal}: {stderr}");
         assert!(stderr.contains(&format!("stopped by SIG{signal}")), "SIG{signal}: {stderr}");
         assert_eq!(listing(&directory), ["long.ron", "out.csv"], "SIG{signal}: a temporary was left behind");

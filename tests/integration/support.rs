@@ -128,6 +128,26 @@ pub(crate) fn fresh_directory(name: &str) -> TestDirectory {
 #[cfg_attr(not(target_os = "linux"), allow(dead_code))]
 pub(crate) struct KilledOnDrop(pub(crate) std::process::Child);
 
+impl KilledOnDrop {
+    /// Waits at most `seconds` for the child to end (failing the test if it
+    /// does not) and returns its status and standard error (piped).
+    pub(crate) fn end_within(&mut self, seconds: u64, what: &str) -> (std::process::ExitStatus, String) {
+        let started = std::time::Instant::now();
+        let status = loop {
+            if let Some(status) = self.0.try_wait().expect("poll") {
+                break status;
+            }
+            assert!(started.elapsed().as_secs() < seconds, "{what}: the run went on");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        let mut stderr = String::new();
+        if let Some(mut pipe) = self.0.stderr.take() {
+            std::io::Read::read_to_string(&mut pipe, &mut stderr).expect("stderr");
+        }
+        (status, stderr)
+    }
+}
+
 impl Drop for KilledOnDrop {
     fn drop(&mut self) {
         let _ = self.0.kill();

@@ -422,6 +422,14 @@ pub enum Problem {
         /// What would be right.
         help: String,
     },
+    /// A study's factors or design cannot be run as written.
+    #[error("{message}")]
+    Design {
+        /// What is wrong.
+        message: String,
+        /// What would be right.
+        help: String,
+    },
     /// More than two profile points share one s: a jump has one value on each side.
     #[error("profile points {first}–{last} all have s = {s} m; a jump takes exactly two points")]
     AmbiguousJump {
@@ -548,7 +556,7 @@ impl Problem {
             Problem::SteepProfile { .. } => {
                 "write a jump as two points at the same s (the value before, then the value after)".to_owned()
             }
-            Problem::Measured { help, .. } => help.clone(),
+            Problem::Measured { help, .. } | Problem::Design { help, .. } => help.clone(),
             Problem::AmbiguousJump { .. } => {
                 "keep only the value just before and the value just after the jump".to_owned()
             }

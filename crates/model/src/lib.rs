@@ -28,6 +28,7 @@ mod model;
 mod number;
 mod scenario;
 mod signal;
+mod study;
 mod sweep;
 
 pub use error::{
@@ -50,6 +51,10 @@ pub use model::{
 pub use number::Num;
 pub use scenario::{MAX_SAMPLES, ReadProfile, Scenario};
 pub use signal::{Knot, RailProfile, SIMULTANEOUS, Signal, merge_simultaneous};
+pub use study::{
+    Design, Factor, FactorFile, Limits, MAX_CONFIGURATIONS, MAX_LATIN_HYPERCUBE_SAMPLES, MAX_SOBOL_FACTORS,
+    Sampler, Sampling, Study, StudyContact, StudyFile, Target, Values,
+};
 
 /// `text` without a leading UTF-8 byte-order mark, which some editors write
 /// and RON does not read: front ends strip it as they read a file, so that

@@ -486,6 +486,10 @@ impl<'a> Checker<'a> {
         }
     }
 
+    pub(crate) fn file(&self) -> &str {
+        self.file
+    }
+
     pub(crate) fn location(&self, path: &[Seg]) -> Location {
         Location::from_span(self.text, self.tree.span(path))
     }

@@ -76,6 +76,38 @@ impl Scenario {
         (0..self.sample_count()).map(|index| index as f64 * self.step)
     }
 
+    /// The same run over a track whose every height is `factor` times this
+    /// one's (positions unchanged): before any wheel lifts, the response
+    /// scales with it (a study's `critical_scale` is such a factor).
+    pub fn with_heights_scaled(&self, factor: f64) -> Scenario {
+        let scaled = |profile: &RailProfile| {
+            RailProfile::new(
+                profile
+                    .elements()
+                    .iter()
+                    .map(|element| match element.clone() {
+                        ProfileElement::Wedge { start, length, height } => {
+                            ProfileElement::Wedge { start, length, height: height * factor }
+                        }
+                        ProfileElement::Ramp { start, length, height } => {
+                            ProfileElement::Ramp { start, length, height: height * factor }
+                        }
+                        ProfileElement::Step { at, height } => {
+                            ProfileElement::Step { at, height: height * factor }
+                        }
+                        ProfileElement::Profile(points) => ProfileElement::Profile(
+                            points.into_iter().map(|(s, h)| (s, h * factor)).collect(),
+                        ),
+                        ProfileElement::ProfileFile { .. } => {
+                            unreachable!("read into a Profile by validation")
+                        }
+                    })
+                    .collect(),
+            )
+        };
+        Scenario { left: scaled(&self.left), right: scaled(&self.right), ..self.clone() }
+    }
+
     /// The profile of one rail.
     pub fn profile(&self, rail: Rail) -> &RailProfile {
         match rail {

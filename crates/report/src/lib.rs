@@ -9,6 +9,8 @@
 //! - [`StaticReport`]: static equilibrium (`static`);
 //! - [`FrfReport`]: the frequency response to a rail or a track (`frf`);
 //! - [`SweepReport`]: natural frequencies against a parameter (`sweep`);
+//! - [`StudyPlan`]: one row per configuration of a study of many runs, with
+//!   the exact lift-off threshold [`critical_scale`] (`study`);
 //! - [`MatricesReport`]: the equations of motion as numbers (`matrices`);
 //! - [`ModesReport`]: the natural-frequency table (`modes`);
 //! - [`PolynomialReport`]: the frequency polynomial (`polynomial`);
@@ -45,6 +47,7 @@ mod read;
 mod request;
 mod respond;
 mod statics;
+mod study;
 mod sweep;
 mod symbolic;
 mod verify;
@@ -65,6 +68,10 @@ pub use respond::{
     StreamError, WheelSummary, default_plot_channels, example_channels, limit_name, run_channels, select,
 };
 pub use statics::{StaticLink, StaticReport, StaticUnits, lower_name};
+pub use study::{
+    Cell, Column, ColumnKind, CriticalCause, CriticalScale, ScenarioSource, StudyError, StudyPlan,
+    critical_scale,
+};
 pub use sweep::{MAX_STEPS, SweepReport, SweepRequest, SweepWriter};
 pub use symbolic::{
     SymbolicMatricesReport, SymbolicMatrix, SymbolicPolynomialReport, SymbolicRequest, plain_all,

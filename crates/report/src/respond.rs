@@ -325,6 +325,39 @@ impl RespondReport {
         prepare(model, scenario, request, |run| Ok(run.summary_with_extremes()))
     }
 
+    /// [`RespondReport::summary`], and from the same modal basis each
+    /// wheel's contact in the linear model (every wheel bonded), in the
+    /// order of the summary's wheels: before the first lift-off the
+    /// one-sided response is the linear one, which is linear in the track's
+    /// heights, so its smallest forces give the scale of the track at which
+    /// a wheel first lifts (a study's `critical_scale`). For a linear
+    /// request the two are one run.
+    ///
+    /// # Panics
+    /// If the request asks for a plot or leaves out the wheel contact.
+    pub fn summary_and_linear_contact(
+        model: &Model,
+        scenario: &Scenario,
+        request: &RespondRequest,
+    ) -> Result<(RunSummary, Vec<WheelContact>), ReportError> {
+        assert!(
+            request.plot.is_none() && request.wheel_contact,
+            "a study's runs: no plot, the wheels' contact"
+        );
+        prepare(model, scenario, request, |run| {
+            let summary = run.summary_with_extremes();
+            let linear = match request.contact {
+                ContactMode::Linear => wheel_contact(&run.trajectory, run.grid, &run.wheel_forces()),
+                ContactMode::OneSided => {
+                    let signals = scenario.record_signals(model);
+                    let trajectory = Trajectory::new(run.basis, &signals, run.grid.end());
+                    wheel_contact(&trajectory, run.grid, &run.wheel_forces())
+                }
+            };
+            Ok((summary, linear))
+        })
+    }
+
     /// The response on the scenario's grid, block by block, for output
     /// that streams: `writer` gets the chosen channels, then each block's
     /// times and values (at most [`railmodal_duhamel::BLOCK`] rows, in

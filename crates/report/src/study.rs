@@ -1,0 +1,444 @@
+//! What `study` reports: one row per configuration of a [`Study`] — the
+//! factors' values, each wheel's smallest force, unloading and flights,
+//! each sensor's extremes, and the scale of the track at which the first
+//! wheel lifts — computed one configuration at a time, in any order and on
+//! any thread, each row the same whatever else is computed.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use railmodal_duhamel::WheelContact;
+use railmodal_model::{Model, ModelErrors, Sampler, Scenario, Study, StudyContact, Target};
+use railmodal_response::{ContactMode, Measure, Subject};
+
+use crate::respond::{RespondReport, RespondRequest, RunSummary, run_channels};
+use crate::{ReportError, usable};
+
+/// What a column holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColumnKind {
+    /// A count or an index (`run`, `flights`).
+    Integer,
+    /// A real number in the column's unit.
+    Number,
+    /// Text (`status`, a wheel's name).
+    Text,
+    /// `true` or `false` (a limit met).
+    Flag,
+}
+
+/// A column of a study's table.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Column {
+    /// Its header.
+    pub name: String,
+    /// What it holds.
+    pub kind: ColumnKind,
+    /// Its SI unit (empty for none).
+    pub unit: &'static str,
+}
+
+/// One value of a row.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cell {
+    /// A count or index.
+    Integer(u64),
+    /// A real number.
+    Number(f64),
+    /// Text.
+    Text(String),
+    /// A limit met (`true`) or not.
+    Flag(bool),
+    /// No value: none exists (no lift-off, no rise), or the configuration
+    /// failed.
+    Empty,
+}
+
+/// What a configuration's run is judged by, in the table's terms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CriticalCause {
+    /// A wheel's force in the linear model falls to zero at this scale.
+    Unloading,
+    /// A drop of the rail under a damped rail link: its massless wheel
+    /// leaves the rail at any height (the linear model pulls it down with
+    /// an impulse), so the scale is 0.
+    DampedDrop,
+}
+
+impl CriticalCause {
+    /// The word in the `critical_cause` column.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CriticalCause::Unloading => "unloading",
+            CriticalCause::DampedDrop => "damped-drop",
+        }
+    }
+}
+
+/// The smallest common scale of every track height at which a wheel lifts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CriticalScale {
+    /// The scale (0 for a [`CriticalCause::DampedDrop`]).
+    pub scale: f64,
+    /// The rail link whose wheel lifts first.
+    pub wheel: String,
+    /// When, s.
+    pub time: f64,
+    /// Why.
+    pub cause: CriticalCause,
+}
+
+/// The first wheel to lift as the track's heights are scaled up, from the
+/// linear model's contact (`linear`, one per rail link) of a run at scale 1:
+/// before any lift-off the response is linear in the heights, so wheel j
+/// lifts at the scale Q₀ⱼ / (Q₀ⱼ − min Fⱼ), where its smallest force min Fⱼ
+/// (exact over continuous time) is below Q₀ⱼ. A drop of the rail under a
+/// damped link comes first (scale 0). Ties go to the earlier instant, then
+/// the first wheel. `None` if no wheel is ever unloaded.
+pub fn critical_scale(model: &Model, scenario: &Scenario, linear: &[WheelContact]) -> Option<CriticalScale> {
+    let rail_links = model.rail_links();
+    let signals = scenario.record_signals(model);
+    let mut best: Option<CriticalScale> = None;
+    let mut offer = |candidate: CriticalScale| {
+        let better =
+            best.as_ref().is_none_or(|best| (candidate.scale, candidate.time) < (best.scale, best.time));
+        if better {
+            best = Some(candidate);
+        }
+    };
+    for (column, &link) in rail_links.iter().enumerate() {
+        let link_name = &model.links[link].name;
+        if model.links[link].damping.value > 0.0
+            && let Some(knot) = signals[column]
+                .knots()
+                .iter()
+                .find(|k| k.at >= 0.0 && k.at <= scenario.duration && k.jump() < 0.0)
+        {
+            offer(CriticalScale {
+                scale: 0.0,
+                wheel: link_name.clone(),
+                time: knot.at,
+                cause: CriticalCause::DampedDrop,
+            });
+        }
+        let Some(wheel) = linear.iter().find(|wheel| wheel.link == link) else { continue };
+        let unloading = wheel.static_force - wheel.minimum_force;
+        if wheel.static_force > 0.0 && unloading > 0.0 {
+            offer(CriticalScale {
+                scale: wheel.static_force / unloading,
+                wheel: link_name.clone(),
+                time: wheel.time_of_minimum,
+                cause: CriticalCause::Unloading,
+            });
+        }
+    }
+    best
+}
+
+/// A study ready to run: its model and scenario read, its factors matched
+/// to their parameters, its columns laid out.
+#[derive(Debug)]
+pub struct StudyPlan {
+    study: Study,
+    model: Model,
+    scenario: Scenario,
+    scenario_file: String,
+    scenario_text: String,
+    /// Every `ProfileFile` of the scenario, by its path as written: a
+    /// configuration's scenario is parsed again from these.
+    profiles: HashMap<String, (String, Arc<String>)>,
+    targets: Vec<Target>,
+    rail_links: Vec<String>,
+    sensors: Vec<(String, String, String)>,
+    columns: Vec<Column>,
+}
+
+/// The scenario file a study reads its configurations from.
+#[derive(Clone, Debug)]
+pub struct ScenarioSource {
+    /// Its name, for messages.
+    pub file: String,
+    /// Its text.
+    pub text: String,
+    /// Each `ProfileFile` it reads: the path as written, the file's name for
+    /// messages, and its text.
+    pub profiles: Vec<(String, String, Arc<String>)>,
+}
+
+impl StudyPlan {
+    /// A study over `model` and the scenario `source` parsed as `scenario`
+    /// (for `model`). A factor that names neither file's parameter is an
+    /// error located in the study file.
+    pub fn new(
+        study: Study,
+        model: Model,
+        scenario: Scenario,
+        source: ScenarioSource,
+    ) -> Result<Self, StudyError> {
+        let targets = study.targets(&model, &scenario).map_err(StudyError::File)?;
+        let system = railmodal_assembly::System::new(&model);
+        usable(&model, &system).map_err(StudyError::Report)?;
+        let contact = contact_mode(study.contact);
+        let all = run_channels(&model, contact).map_err(StudyError::Report)?;
+        let sensors: Vec<(String, String, String)> = (0..model.sensors.len())
+            .map(|index| {
+                let of = |measure| {
+                    all.iter()
+                        .find(|c| c.subject == Subject::Sensor(index) && c.measure == measure)
+                        .map(|c| c.name.clone())
+                        .expect("every sensor has its displacement and acceleration")
+                };
+                (model.sensors[index].name.clone(), of(Measure::Displacement), of(Measure::Acceleration))
+            })
+            .collect();
+        let rail_links: Vec<String> =
+            model.rail_links().iter().map(|&l| model.links[l].name.clone()).collect();
+        let columns = layout(&study, &rail_links, &sensors);
+        Ok(StudyPlan {
+            study,
+            model,
+            scenario,
+            scenario_file: source.file,
+            scenario_text: source.text,
+            profiles: source.profiles.into_iter().map(|(path, name, text)| (path, (name, text))).collect(),
+            targets,
+            rail_links,
+            sensors,
+            columns,
+        })
+    }
+
+    /// The study.
+    pub fn study(&self) -> &Study {
+        &self.study
+    }
+
+    /// The table's columns, in order.
+    pub fn columns(&self) -> &[Column] {
+        &self.columns
+    }
+
+    /// The number of configurations (rows).
+    pub fn count(&self) -> u64 {
+        self.study.count()
+    }
+
+    /// The row of configuration `index`, its factors' values drawn by
+    /// `sampler` (this study's). A configuration that cannot be run (a
+    /// value that makes the model non-physical, a wheel in tension at the
+    /// start) is a row with its reason in `status` and no results.
+    pub fn row(&self, sampler: &Sampler<'_>, index: u64) -> Vec<Cell> {
+        let values = sampler.values(index);
+        let mut row = Vec::with_capacity(self.columns.len());
+        row.push(Cell::Integer(index));
+        row.extend(values.iter().map(|&value| Cell::Number(value)));
+        match self.results(&values) {
+            Ok(results) => {
+                row.push(Cell::Text("ok".to_owned()));
+                row.extend(results);
+            }
+            Err(reason) => {
+                row.push(Cell::Text(reason));
+                row.resize(self.columns.len(), Cell::Empty);
+            }
+        }
+        debug_assert_eq!(row.len(), self.columns.len());
+        row
+    }
+
+    /// Everything after `status`, or why the configuration cannot be run.
+    fn results(&self, values: &[f64]) -> Result<Vec<Cell>, String> {
+        let mut model = self.model.clone();
+        let mut scenario_values = Vec::new();
+        for ((factor, target), &value) in self.study.factors.iter().zip(&self.targets).zip(values) {
+            if target.model {
+                model
+                    .set_parameter(&factor.name, value)
+                    .map_err(|problem| format!("{} = {value}: {problem}", factor.name))?;
+            }
+            if target.scenario {
+                scenario_values.push((factor.name.as_str(), value));
+            }
+        }
+        let changed;
+        let scenario = if scenario_values.is_empty() {
+            &self.scenario
+        } else {
+            let text = railmodal_model::with_parameter_values(&self.scenario_text, &scenario_values)
+                .expect("a scenario factor is a key of the scenario's parameters");
+            let mut read = |path: &str| {
+                self.profiles
+                    .get(path)
+                    .cloned()
+                    .ok_or_else(|| format!("`{path}` was not read with the study"))
+            };
+            changed = Scenario::from_ron_reading(&self.scenario_file, &text, &model, &mut read)
+                .map_err(|errors| first_problem(&errors))?
+                .0;
+            &changed
+        };
+        // Without sensors no channel needs extremes, but a run needs a
+        // channel: the forces (the wheels' are among them) stand in.
+        let outputs = if self.sensors.is_empty() {
+            vec!["force".to_owned()]
+        } else {
+            self.sensors.iter().flat_map(|(_, d, a)| [d.clone(), a.clone()]).collect()
+        };
+        let request = RespondRequest {
+            outputs,
+            contact: contact_mode(self.study.contact),
+            at: None,
+            extremes: !self.sensors.is_empty(),
+            absolute: false,
+            wheel_contact: true,
+            plot: None,
+        };
+        let (summary, linear) = RespondReport::summary_and_linear_contact(&model, scenario, &request)
+            .map_err(|error| error.to_string())?;
+        Ok(self.cells(&model, scenario, &summary, &linear))
+    }
+
+    fn cells(
+        &self,
+        model: &Model,
+        scenario: &Scenario,
+        summary: &RunSummary,
+        linear: &[WheelContact],
+    ) -> Vec<Cell> {
+        let number = |value: Option<f64>| value.map_or(Cell::Empty, Cell::Number);
+        let mut cells = Vec::new();
+        let one_sided = self.study.contact == StudyContact::OneSided;
+        let mut worst: Option<(f64, &str)> = None;
+        let mut largest_rise: f64 = 0.0;
+        for name in &self.rail_links {
+            let wheel = summary.wheels.iter().find(|w| &w.link == name).expect("a summary row per rail link");
+            let lost = wheel.contact_lost.iter().fold(0.0, |sum, flight| sum + (flight.end - flight.start));
+            cells.extend([
+                Cell::Number(wheel.static_force),
+                Cell::Number(wheel.minimum_force),
+                Cell::Number(wheel.time_of_minimum),
+                number(wheel.unloading_ratio),
+                Cell::Integer(wheel.contact_lost.len() as u64),
+                Cell::Number(lost),
+                number(wheel.contact_lost.first().map(|flight| flight.start)),
+                if one_sided { Cell::Number(wheel.largest_rise.unwrap_or(0.0)) } else { Cell::Empty },
+            ]);
+            if let Some(ratio) = wheel.unloading_ratio
+                && worst.is_none_or(|(top, _)| ratio > top)
+            {
+                worst = Some((ratio, name));
+            }
+            largest_rise = largest_rise.max(wheel.largest_rise.unwrap_or(0.0));
+        }
+        let mut largest_acceleration: f64 = 0.0;
+        let extremes = summary.extremes.as_deref().unwrap_or_default();
+        for (_, displacement, acceleration) in &self.sensors {
+            let of = |channel: &str| extremes.iter().find(|e| e.name == channel).expect("a chosen channel");
+            let (d, a) = (of(displacement), of(acceleration));
+            cells.extend([
+                Cell::Number(d.minimum),
+                Cell::Number(d.maximum),
+                Cell::Number(a.minimum),
+                Cell::Number(a.maximum),
+            ]);
+            largest_acceleration = largest_acceleration.max(a.minimum.abs()).max(a.maximum.abs());
+        }
+        match critical_scale(model, scenario, linear) {
+            Some(critical) => cells.extend([
+                Cell::Number(critical.scale),
+                Cell::Text(critical.wheel),
+                Cell::Number(critical.time),
+                Cell::Text(critical.cause.as_str().to_owned()),
+            ]),
+            None => cells.extend([Cell::Empty, Cell::Empty, Cell::Empty, Cell::Empty]),
+        }
+        match worst {
+            Some((ratio, name)) => cells.extend([Cell::Text(name.to_owned()), Cell::Number(ratio)]),
+            None => cells.extend([Cell::Empty, Cell::Empty]),
+        }
+        let limits = self.study.limits;
+        if let Some(limit) = limits.unloading {
+            cells.push(Cell::Flag(worst.is_none_or(|(ratio, _)| ratio <= limit)));
+        }
+        if let Some(limit) = limits.rise {
+            cells.push(if one_sided { Cell::Flag(largest_rise <= limit) } else { Cell::Empty });
+        }
+        if let Some(limit) = limits.acceleration {
+            cells.push(Cell::Flag(largest_acceleration <= limit));
+        }
+        cells
+    }
+}
+
+/// Why a study cannot start.
+#[derive(Debug, thiserror::Error)]
+pub enum StudyError {
+    /// The study file is at fault (located in it).
+    #[error("{0}")]
+    File(ModelErrors),
+    /// The model cannot be run.
+    #[error(transparent)]
+    Report(ReportError),
+}
+
+fn contact_mode(contact: StudyContact) -> ContactMode {
+    match contact {
+        StudyContact::OneSided => ContactMode::OneSided,
+        StudyContact::Linear => ContactMode::Linear,
+    }
+}
+
+/// The first problem of a configuration's scenario, as its `status`.
+fn first_problem(errors: &ModelErrors) -> String {
+    errors.0.first().map_or_else(|| "the scenario is invalid".to_owned(), |error| error.problem.to_string())
+}
+
+/// The columns of `study`'s table.
+fn layout(study: &Study, rail_links: &[String], sensors: &[(String, String, String)]) -> Vec<Column> {
+    let column = |name: String, kind, unit| Column { name, kind, unit };
+    let mut columns = vec![column("run".to_owned(), ColumnKind::Integer, "")];
+    for factor in &study.factors {
+        columns.push(column(factor.name.clone(), ColumnKind::Number, ""));
+    }
+    columns.push(column("status".to_owned(), ColumnKind::Text, ""));
+    for link in rail_links {
+        for (suffix, kind, unit) in [
+            ("static_force", ColumnKind::Number, "N"),
+            ("min_force", ColumnKind::Number, "N"),
+            ("min_force_t", ColumnKind::Number, "s"),
+            ("unloading", ColumnKind::Number, ""),
+            ("flights", ColumnKind::Integer, ""),
+            ("time_in_air", ColumnKind::Number, "s"),
+            ("first_lift_off", ColumnKind::Number, "s"),
+            ("max_rise", ColumnKind::Number, "m"),
+        ] {
+            columns.push(column(format!("{link}:{suffix}"), kind, unit));
+        }
+    }
+    for (sensor, _, _) in sensors {
+        for (suffix, unit) in
+            [("min", "m"), ("max", "m"), ("acceleration_min", "m/s²"), ("acceleration_max", "m/s²")]
+        {
+            columns.push(column(format!("{sensor}:{suffix}"), ColumnKind::Number, unit));
+        }
+    }
+    columns.extend([
+        column("critical_scale".to_owned(), ColumnKind::Number, ""),
+        column("critical_wheel".to_owned(), ColumnKind::Text, ""),
+        column("critical_time".to_owned(), ColumnKind::Number, "s"),
+        column("critical_cause".to_owned(), ColumnKind::Text, ""),
+        column("worst_wheel".to_owned(), ColumnKind::Text, ""),
+        column("worst_unloading".to_owned(), ColumnKind::Number, ""),
+    ]);
+    let limits = study.limits;
+    for (limit, name) in [
+        (limits.unloading, "unloading_ok"),
+        (limits.rise, "rise_ok"),
+        (limits.acceleration, "acceleration_ok"),
+    ] {
+        if limit.is_some() {
+            columns.push(column(name.to_owned(), ColumnKind::Flag, ""));
+        }
+    }
+    columns
+}

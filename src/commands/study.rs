@@ -1,0 +1,370 @@
+//! `railmodal study STUDY.ron`: one row per configuration of a study,
+//! computed on a pool of threads and written in the design's order.
+
+use std::io::{IsTerminal as _, Read as _, Seek as _, Write as _};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use railmodal_report::{Cell, Column, StudyError, StudyPlan};
+use rayon::prelude::*;
+
+use crate::cli::{Shard, StudyArgs, StudyFormat};
+use crate::format::{csv_field, push_exact};
+use crate::input::{self, Failure, io_reason};
+use crate::output::{self, Outcome};
+
+/// A progress bar appears when a study has run this long.
+const PROGRESS_AFTER: Duration = Duration::from_secs(1);
+
+/// Configurations computed between two writes, per job: enough to keep
+/// every thread busy, few enough that an interrupt is answered within a
+/// few runs.
+const ROWS_PER_JOB: u64 = 4;
+
+pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
+    let (study, study_text) = input::study(&args.study)?;
+    let directory = args.study.parent().map(Path::to_path_buf).unwrap_or_default();
+    let loaded = input::model(&directory.join(&study.model))?;
+    let (scenario, source) = input::scenario_with_source(&directory.join(&study.scenario), &loaded.model)?;
+    let plan =
+        StudyPlan::new(study, loaded.model.clone(), scenario, source).map_err(|error| match error {
+            StudyError::File(errors) => Failure::Invalid { text: study_text.clone(), errors },
+            StudyError::Report(error) => loaded.report_failure(error),
+        })?;
+    let count = plan.count();
+    let shard = args.shard.unwrap_or(Shard { index: 1, count: 1 });
+    let slice = shard_range(count, shard);
+    if slice.is_empty() {
+        return Err(Failure::Argument {
+            message: format!(
+                "--shard {}/{} of a study of {count} configurations holds none of them",
+                shard.index, shard.count
+            ),
+            help: Some(format!("split it into at most {count} shards")),
+        });
+    }
+    let jobs = match args.jobs {
+        Some(0) => {
+            return Err(Failure::Argument {
+                message: "--jobs 0 runs nothing".to_owned(),
+                help: Some("give at least 1 (the default is the machine's cores)".to_owned()),
+            });
+        }
+        Some(jobs) => jobs,
+        None => std::thread::available_parallelism().map_or(1, usize::from),
+    };
+    if let Some(path) = &args.output {
+        output::check_destination(path)?;
+    }
+    let table = Table { columns: plan.columns(), format: args.format, header: shard.index == 1 };
+    let mut sink = match (&args.output, args.resume) {
+        (None, _) => Sink::Stdout(std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock())),
+        (Some(path), true) if path.exists() => Sink::Resumed(resume(path, &table, slice.clone())?),
+        (Some(path), _) => Sink::Staged(output::Staged::create(path)?),
+    };
+    let (mut next, has_header) = match &sink {
+        Sink::Resumed(resumed) => (resumed.next, resumed.has_header),
+        _ => (slice.start, false),
+    };
+    if table.header && table.format == StudyFormat::Csv && !has_header {
+        let mut text = String::new();
+        table.header(&mut text);
+        sink.write(text.as_bytes())?;
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .thread_name(|index| format!("study-{index}"))
+        .build()
+        .map_err(|error| Failure::Argument {
+            message: format!("cannot start {jobs} threads: {error}"),
+            help: None,
+        })?;
+    let sampler = plan.study().sampler();
+    let started = Instant::now();
+    let interactive = !args.quiet && std::io::stderr().is_terminal();
+    let mut bar: Option<indicatif::ProgressBar> = None;
+    // An interrupt now finishes the rows in hand and keeps them.
+    output::defer_signals();
+    let mut stopped_by = None;
+    let mut text = String::new();
+    while next < slice.end {
+        if let Some(signal) = output::stop_requested() {
+            stopped_by = Some(signal);
+            break;
+        }
+        let end = slice.end.min(next + ROWS_PER_JOB * jobs as u64);
+        let rows: Vec<Vec<Cell>> =
+            pool.install(|| (next..end).into_par_iter().map(|i| plan.row(&sampler, i)).collect());
+        text.clear();
+        for row in &rows {
+            table.row(&mut text, row);
+        }
+        if !sink.write(text.as_bytes())? {
+            // A closed pipe: the reader has what it wanted.
+            break;
+        }
+        next = end;
+        if interactive {
+            if bar.is_none() && started.elapsed() > PROGRESS_AFTER {
+                let style = indicatif::ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} runs, {per_sec}, {eta} left",
+                )
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+                bar = Some(indicatif::ProgressBar::new(slice.end - slice.start).with_style(style));
+            }
+            if let Some(bar) = &bar {
+                bar.set_position(next - slice.start);
+            }
+        }
+    }
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let mut outcome = Outcome::default();
+    match sink {
+        Sink::Stdout(mut stdout) => {
+            if let Err(error) = stdout.flush()
+                && let Some(failure) = output::stdout_failure(&error)
+            {
+                return Err(failure);
+            }
+        }
+        Sink::Staged(staged) => outcome.written.push(staged.finish()?),
+        Sink::Resumed(resumed) => resumed.finish()?,
+    }
+    if let Some(signal) = stopped_by {
+        let done = next - slice.start;
+        let total = slice.end - slice.start;
+        outcome.interrupted = true;
+        outcome.stderr = match &args.output {
+            Some(path) => format!(
+                "railmodal: stopped by {signal} after {done} of {total} configurations; `{}` holds their rows, \
+                 and `--resume` computes the rest\n",
+                input::shown(path)
+            ),
+            None => format!("railmodal: stopped by {signal} after {done} of {total} configurations\n"),
+        };
+    }
+    Ok(outcome)
+}
+
+/// Slice K of N equal slices of `count` configurations.
+fn shard_range(count: u64, shard: Shard) -> std::ops::Range<u64> {
+    let at = |k: usize| (u128::from(count) * k as u128 / shard.count as u128) as u64;
+    at(shard.index - 1)..at(shard.index)
+}
+
+/// How rows become text.
+struct Table<'a> {
+    columns: &'a [Column],
+    format: StudyFormat,
+    /// Whether this output starts with the CSV header (the first shard's).
+    header: bool,
+}
+
+impl Table<'_> {
+    fn header(&self, out: &mut String) {
+        for (index, column) in self.columns.iter().enumerate() {
+            if index > 0 {
+                out.push(',');
+            }
+            out.push_str(&csv_field(&column.name));
+        }
+        out.push('\n');
+    }
+
+    fn row(&self, out: &mut String, row: &[Cell]) {
+        match self.format {
+            StudyFormat::Csv => {
+                for (index, cell) in row.iter().enumerate() {
+                    if index > 0 {
+                        out.push(',');
+                    }
+                    match cell {
+                        Cell::Integer(value) => out.push_str(&value.to_string()),
+                        Cell::Number(value) if value.is_finite() => push_exact(out, *value),
+                        Cell::Number(_) | Cell::Empty => {}
+                        Cell::Text(text) => out.push_str(&csv_field(text)),
+                        Cell::Flag(flag) => out.push_str(if *flag { "true" } else { "false" }),
+                    }
+                }
+            }
+            StudyFormat::Json => {
+                out.push('{');
+                for (index, (cell, column)) in row.iter().zip(self.columns).enumerate() {
+                    if index > 0 {
+                        out.push(',');
+                    }
+                    out.push_str(&json_string(&column.name));
+                    out.push(':');
+                    match cell {
+                        Cell::Integer(value) => out.push_str(&value.to_string()),
+                        Cell::Number(value) if value.is_finite() => push_exact(out, *value),
+                        Cell::Number(_) | Cell::Empty => out.push_str("null"),
+                        Cell::Text(text) => out.push_str(&json_string(text)),
+                        Cell::Flag(flag) => out.push_str(if *flag { "true" } else { "false" }),
+                    }
+                }
+                out.push('}');
+            }
+        }
+        out.push('\n');
+    }
+}
+
+fn json_string(text: &str) -> String {
+    serde_json::to_string(text).unwrap_or_else(|_| unreachable!("a string serialises"))
+}
+
+/// Where the rows go.
+enum Sink {
+    Stdout(std::io::BufWriter<std::io::StdoutLock<'static>>),
+    Staged(output::Staged),
+    Resumed(Resumed),
+}
+
+impl Sink {
+    /// Writes `bytes`; `false` if standard output's reader has gone.
+    fn write(&mut self, bytes: &[u8]) -> Result<bool, Failure> {
+        match self {
+            Sink::Stdout(stdout) => match stdout.write_all(bytes) {
+                Ok(()) => Ok(true),
+                Err(error) => output::stdout_failure(&error).map_or(Ok(false), Err),
+            },
+            Sink::Staged(staged) => staged.write_all(bytes).map(|()| true),
+            Sink::Resumed(resumed) => resumed.write(bytes).map(|()| true),
+        }
+    }
+}
+
+/// An interrupted table, continued in place.
+struct Resumed {
+    path: PathBuf,
+    file: std::io::BufWriter<std::fs::File>,
+    /// The first configuration not in the file.
+    next: u64,
+    /// Whether the file has its header already.
+    has_header: bool,
+}
+
+impl Resumed {
+    fn write(&mut self, bytes: &[u8]) -> Result<(), Failure> {
+        self.file.write_all(bytes).map_err(|error| self.failure(&error))
+    }
+
+    fn finish(mut self) -> Result<(), Failure> {
+        self.file.flush().and_then(|()| self.file.get_ref().sync_all()).map_err(|error| self.failure(&error))
+    }
+
+    fn failure(&self, error: &std::io::Error) -> Failure {
+        Failure::Write { path: self.path.clone(), reason: io_reason(error) }
+    }
+}
+
+/// Opens the table an interrupted run left at `path` to continue it: its
+/// header (if this output has one) must be this study's, and its rows the
+/// slice's first configurations in order; a last row cut short is dropped.
+fn resume(path: &Path, table: &Table<'_>, slice: std::ops::Range<u64>) -> Result<Resumed, Failure> {
+    let failure = |reason: String| Failure::Argument {
+        message: format!("--resume: `{}` {reason}", input::shown(path)),
+        help: Some(
+            "resume the same study with the same --format and --shard, or leave out --resume to start again"
+                .to_owned(),
+        ),
+    };
+    let write_failure =
+        |error: std::io::Error| Failure::Write { path: path.to_owned(), reason: io_reason(&error) };
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(path)
+        .map_err(|error| Failure::Read { path: path.to_owned(), error })?;
+    let mut bytes = Vec::new();
+    file.read_to_end(&mut bytes).map_err(|error| Failure::Read { path: path.to_owned(), error })?;
+    let mut records = whole_records(&bytes, table.format).into_iter();
+    let (mut kept, mut has_header) = (0, false);
+    if table.header && table.format == StudyFormat::Csv {
+        let mut expected = String::new();
+        table.header(&mut expected);
+        match records.next() {
+            Some(range) if bytes[range.clone()] == *expected.as_bytes() => {
+                (kept, has_header) = (range.end, true)
+            }
+            Some(_) => {
+                return Err(failure(
+                    "has another study's header (other factors, wheels or limits)".to_owned(),
+                ));
+            }
+            // Nothing, or a header cut short: it is written again.
+            None => {}
+        }
+    }
+    let mut next = slice.start;
+    for range in records {
+        let text = String::from_utf8_lossy(&bytes[range.clone()]);
+        let run = match table.format {
+            StudyFormat::Csv => text.split(',').next().and_then(|field| field.trim().parse::<u64>().ok()),
+            StudyFormat::Json => serde_json::from_str::<serde_json::Value>(&text)
+                .ok()
+                .and_then(|row| row.get("run").and_then(serde_json::Value::as_u64)),
+        };
+        if run != Some(next) || next >= slice.end {
+            return Err(failure(format!(
+                "is not this study's table: where run {next} should be, it has `{}`",
+                text.trim_end().chars().take(60).collect::<String>()
+            )));
+        }
+        next += 1;
+        kept = range.end;
+    }
+    file.set_len(kept as u64).and_then(|()| file.seek(std::io::SeekFrom::End(0))).map_err(write_failure)?;
+    Ok(Resumed {
+        path: path.to_owned(),
+        file: std::io::BufWriter::with_capacity(1 << 16, file),
+        next,
+        has_header,
+    })
+}
+
+/// The byte ranges of `bytes`' whole records, each with its line break:
+/// CSV records may hold line breaks inside quotes; JSON lines never do.
+fn whole_records(bytes: &[u8], format: StudyFormat) -> Vec<std::ops::Range<usize>> {
+    let mut records = Vec::new();
+    let (mut start, mut quoted) = (0, false);
+    for (index, &byte) in bytes.iter().enumerate() {
+        match byte {
+            b'"' if format == StudyFormat::Csv => quoted = !quoted,
+            b'\n' if !quoted => {
+                records.push(start..index + 1);
+                start = index + 1;
+            }
+            _ => {}
+        }
+    }
+    records
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_cover_the_configurations_once_in_order() {
+        for count in [1u64, 7, 100, 101] {
+            for n in 1..=9 {
+                let mut covered = Vec::new();
+                for k in 1..=n {
+                    covered.extend(shard_range(count, Shard { index: k, count: n }));
+                }
+                assert_eq!(covered, (0..count).collect::<Vec<_>>(), "{count} in {n}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_record_ends_at_a_line_break_outside_quotes() {
+        let text = b"run,status\n0,\"two\nlines\"\n1,ok\n2,o";
+        assert_eq!(whole_records(text, StudyFormat::Csv), [0..11, 11..25, 25..30]);
+        assert_eq!(whole_records(b"{\"a\":\"\\\"\"}\n{", StudyFormat::Json), vec![(0..11)]);
+    }
+}

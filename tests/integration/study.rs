@@ -1,0 +1,213 @@
+//! `railmodal study`: the table's columns, the same bytes for every
+//! `--jobs` and shard split, JSON lines beside CSV, an interrupted table
+//! resumed to the bytes of one that was not, and located refusals.
+
+use std::path::Path;
+
+use crate::support::{KilledOnDrop, fresh_directory, model_fixture, railmodal, scenario_fixture};
+
+/// A study of the quarter car over the plate wedge: `samples` Sobol draws
+/// of its stiffness.
+fn quarter_study(directory: &Path, samples: u64) -> String {
+    let path = directory.join("quarter-study.ron");
+    std::fs::write(
+        &path,
+        format!(
+            "Study(name: \"q\", model: {:?}, scenario: {:?},\n  factors: [Factor(name: \"k\", values: Range(from: 1000.0, \
+             to: 3000.0))],\n  design: Random(samples: {samples}, seed: 1, method: Sobol),\n  limits: (unloading: 0.5))\n",
+            model_fixture("quarter"),
+            scenario_fixture("plate-wedge"),
+        ),
+    )
+    .expect("study file");
+    path.display().to_string()
+}
+
+fn study(args: &[&str]) -> crate::support::Run {
+    railmodal(std::iter::once("study").chain(args.iter().copied()))
+}
+
+/// The templates of a model, a scenario and a study, saved side by side,
+/// run: the header is the contract's columns in its order, and every row
+/// is `ok`.
+#[test]
+fn the_templates_make_a_study_with_the_contracts_columns() {
+    let directory = fresh_directory("study-template");
+    for (kind, name) in [("model", "my-vehicle.ron"), ("scenario", "my-run.ron"), ("study", "study.ron")] {
+        let run = railmodal(["template", kind]);
+        assert_eq!(run.status, Some(0), "{}", run.stderr);
+        std::fs::write(directory.join(name), run.stdout).expect("template");
+    }
+    let run = study(&[directory.join("study.ron").to_str().expect("utf-8")]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let mut lines = run.stdout.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    assert_eq!(header[..4], ["run", "k_s", "h_w", "status"]);
+    let wheel = [
+        "static_force",
+        "min_force",
+        "min_force_t",
+        "unloading",
+        "flights",
+        "time_in_air",
+        "first_lift_off",
+        "max_rise",
+    ];
+    assert_eq!(header[4..12], wheel.map(|suffix| format!("front-stay:{suffix}")));
+    for sensor_column in ["cab:min", "cab:max", "cab:acceleration_min", "cab:acceleration_max"] {
+        assert!(header.contains(&sensor_column), "{sensor_column}");
+    }
+    let tail = [
+        "critical_scale",
+        "critical_wheel",
+        "critical_time",
+        "critical_cause",
+        "worst_wheel",
+        "worst_unloading",
+    ];
+    let end = header.len();
+    assert_eq!(header[end - 9..end - 3], tail);
+    assert_eq!(header[end - 3..], ["unloading_ok", "rise_ok", "acceleration_ok"]);
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 9, "3 × 3 configurations");
+    for (index, row) in rows.iter().enumerate() {
+        let fields: Vec<&str> = row.split(',').collect();
+        assert_eq!(fields.len(), header.len());
+        assert_eq!((fields[0], fields[3]), (index.to_string().as_str(), "ok"), "{row}");
+        // No `-0`: an empty sum is zero.
+        assert!(!fields.contains(&"-0"), "{row}");
+    }
+    // The last factor runs fastest.
+    assert!(rows[0].starts_with("0,500000,0.01,") && rows[1].starts_with("1,500000,0.02,"), "{}", rows[1]);
+}
+
+/// The table is the same bytes for one job and for two, and its shards
+/// concatenated are the whole table; JSON lines carry the same values
+/// under the CSV's column names.
+#[test]
+fn jobs_and_shards_change_no_byte_and_json_lines_are_the_csv() {
+    let directory = fresh_directory("study-jobs");
+    let file = quarter_study(&directory, 40);
+    let one = study(&[&file, "--jobs", "1"]);
+    let two = study(&[&file, "--jobs", "2"]);
+    assert_eq!((one.status, two.status), (Some(0), Some(0)), "{}{}", one.stderr, two.stderr);
+    assert_eq!(one.stdout, two.stdout);
+    assert_eq!(one.stdout.lines().count(), 41);
+    let shards: String =
+        (1..=3).map(|k| study(&[&file, "--shard", &format!("{k}/3"), "--jobs", "2"]).stdout).collect();
+    assert_eq!(shards, one.stdout);
+    let json = study(&[&file, "--format", "json"]);
+    assert_eq!(json.status, Some(0), "{}", json.stderr);
+    let header: Vec<&str> = one.stdout.lines().next().expect("header").split(',').collect();
+    for (line, row) in json.stdout.lines().zip(one.stdout.lines().skip(1)) {
+        let object: serde_json::Value = serde_json::from_str(line).expect("a JSON line");
+        let keys: Vec<&str> = object.as_object().expect("an object").keys().map(String::as_str).collect();
+        let mut sorted = header.clone();
+        sorted.sort_unstable();
+        assert_eq!(keys, sorted, "the same keys");
+        for (name, field) in header.iter().zip(row.split(',')) {
+            let value = &object[*name];
+            match value {
+                serde_json::Value::Null => assert_eq!(field, "", "{name}"),
+                serde_json::Value::String(text) => assert_eq!(text, field, "{name}"),
+                serde_json::Value::Bool(flag) => assert_eq!(flag.to_string(), field, "{name}"),
+                number => {
+                    let parsed: f64 = field.parse().expect("a number");
+                    assert_eq!(number.as_f64(), Some(parsed), "{name}");
+                }
+            }
+        }
+    }
+}
+
+/// SIGINT during a study into a file leaves the rows finished so far, as a
+/// whole table, with exit status 130 and what to do; `--resume` completes
+/// it to the bytes of a run that was not stopped. A table cut inside a
+/// row (a machine that lost power) resumes from its last whole row.
+#[cfg(target_os = "linux")]
+#[test]
+fn an_interrupted_study_resumes_to_the_same_bytes() {
+    let directory = fresh_directory("study-resume");
+    let file = quarter_study(&directory, 3000);
+    let whole = study(&[&file, "--jobs", "2"]);
+    assert_eq!(whole.status, Some(0), "{}", whole.stderr);
+    let target = directory.join("table.csv");
+    let mut child = KilledOnDrop(
+        std::process::Command::new(env!("CARGO_BIN_EXE_railmodal"))
+            .args(["study", &file, "--jobs", "2", "--output"])
+            .arg(&target)
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("railmodal starts"),
+    );
+    std::thread::sleep(std::time::Duration::from_millis(400));
+    let sent = std::process::Command::new("kill").args(["-INT", &child.0.id().to_string()]).status();
+    assert!(sent.expect("kill runs").success());
+    let (status, stderr) = child.end_within(30, "SIGINT");
+    assert_eq!(status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("stopped by SIGINT after") && stderr.contains("--resume"), "{stderr}");
+    let partial = std::fs::read_to_string(&target).expect("the rows so far");
+    assert!(
+        partial.len() < whole.stdout.len() && whole.stdout.starts_with(&partial),
+        "whole rows of the table"
+    );
+    let resumed = study(&[&file, "--jobs", "2", "--output", target.to_str().expect("utf-8"), "--resume"]);
+    assert_eq!(resumed.status, Some(0), "{}", resumed.stderr);
+    assert_eq!(std::fs::read_to_string(&target).expect("table"), whole.stdout);
+    // Cut inside a row: the row is dropped and computed again.
+    let cut = whole.stdout.len() / 3;
+    std::fs::write(&target, &whole.stdout[..cut]).expect("cut");
+    let resumed = study(&[&file, "--output", target.to_str().expect("utf-8"), "--resume"]);
+    assert_eq!(resumed.status, Some(0), "{}", resumed.stderr);
+    assert_eq!(std::fs::read_to_string(&target).expect("table"), whole.stdout);
+    // Another study's table is not continued.
+    std::fs::write(&target, "run,x,status\n0,1,ok\n").expect("another table");
+    let refused = study(&[&file, "--output", target.to_str().expect("utf-8"), "--resume"]);
+    assert_eq!(refused.status, Some(2));
+    assert!(refused.stderr.contains("another study's header"), "{}", refused.stderr);
+    assert_eq!(std::fs::read_to_string(&target).expect("kept"), "run,x,status\n0,1,ok\n");
+}
+
+/// Bad studies are refused before any run, with status 2 and where.
+#[test]
+fn bad_studies_are_refused_with_where_and_why() {
+    let directory = fresh_directory("study-bad");
+    let file = quarter_study(&directory, 10);
+    let text = std::fs::read_to_string(&file).expect("study");
+    let write = |name: &str, text: String| {
+        let path = directory.join(name);
+        std::fs::write(&path, text).expect("write");
+        path.display().to_string()
+    };
+    let unknown = write("unknown.ron", text.replace("name: \"k\"", "name: \"kk\""));
+    let run = study(&[&unknown]);
+    assert_eq!(run.status, Some(2));
+    assert!(
+        run.stderr.contains("unknown parameter `kk`") && run.stderr.contains("unknown.ron:2:"),
+        "{}",
+        run.stderr
+    );
+    assert!(run.stderr.contains("did you mean `k`"), "{}", run.stderr);
+    let grid = write(
+        "grid.ron",
+        text.replace("design: Random(samples: 10, seed: 1, method: Sobol)", "design: Grid"),
+    );
+    let run = study(&[&grid]);
+    assert_eq!(run.status, Some(2));
+    assert!(run.stderr.contains("only a random design draws from"), "{}", run.stderr);
+    let missing = write("missing.ron", text.replace("quarter.ron", "no-such-model.ron"));
+    let run = study(&[&missing]);
+    assert_eq!(run.status, Some(2));
+    assert!(run.stderr.contains("cannot read") && run.stderr.contains("no-such-model.ron"), "{}", run.stderr);
+    let run = study(&[&file, "--shard", "1/12"]);
+    assert_eq!(run.status, Some(2));
+    assert!(run.stderr.contains("holds none of them"), "{}", run.stderr);
+    let run = study(&[&file, "--jobs", "0"]);
+    assert_eq!(run.status, Some(2));
+    let run = study(&[&model_fixture("quarter")]);
+    assert_eq!(run.status, Some(2));
+    assert!(run.stderr.contains("Study"), "{}", run.stderr);
+    for run in [study(&[&unknown]), study(&[&grid])] {
+        assert!(!run.stderr.contains("panicked") && run.stdout.is_empty());
+    }
+}
