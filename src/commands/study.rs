@@ -2,11 +2,11 @@
 //! computed on a pool of threads and written in the design's order.
 
 use std::io::{IsTerminal as _, Read as _, Seek as _, Write as _};
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use railmodal_report::{Cell, Column, StudyError, StudyPlan};
-use rayon::prelude::*;
 
 use crate::cli::{Shard, StudyArgs, StudyFormat};
 use crate::format::{csv_field, push_exact};
@@ -15,11 +15,6 @@ use crate::output::{self, Outcome};
 
 /// A progress bar appears when a study has run this long.
 const PROGRESS_AFTER: Duration = Duration::from_secs(1);
-
-/// Configurations computed between two writes, per job: enough to keep
-/// every thread busy, few enough that an interrupt is answered within a
-/// few runs.
-const ROWS_PER_JOB: u64 = 4;
 
 pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
     let (study, study_text) = input::study(&args.study)?;
@@ -30,6 +25,7 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
         StudyPlan::new(study, loaded.model.clone(), scenario, source).map_err(|error| match error {
             StudyError::File(errors) => Failure::Invalid { text: study_text.clone(), errors },
             StudyError::Report(error) => loaded.report_failure(error),
+            error @ StudyError::Threads(_) => Failure::Argument { message: error.to_string(), help: None },
         })?;
     let count = plan.count();
     let shard = args.shard.unwrap_or(Shard { index: 1, count: 1 });
@@ -62,7 +58,7 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
         (Some(path), true) if path.exists() => Sink::Resumed(resume(path, &table, slice.clone())?),
         (Some(path), _) => Sink::Staged(output::Staged::create(path)?),
     };
-    let (mut next, has_header) = match &sink {
+    let (next, has_header) = match &sink {
         Sink::Resumed(resumed) => (resumed.next, resumed.has_header),
         _ => (slice.start, false),
     };
@@ -71,39 +67,30 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
         table.header(&mut text);
         sink.write(text.as_bytes())?;
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .thread_name(|index| format!("study-{index}"))
-        .build()
-        .map_err(|error| Failure::Argument {
-            message: format!("cannot start {jobs} threads: {error}"),
-            help: None,
-        })?;
-    let sampler = plan.study().sampler();
     let started = Instant::now();
     let interactive = !args.quiet && std::io::stderr().is_terminal();
     let mut bar: Option<indicatif::ProgressBar> = None;
     // An interrupt now finishes the rows in hand and keeps them.
     output::defer_signals();
     let mut stopped_by = None;
+    let mut failure = None;
     let mut text = String::new();
-    while next < slice.end {
-        if let Some(signal) = output::stop_requested() {
-            stopped_by = Some(signal);
-            break;
-        }
-        let end = slice.end.min(next + ROWS_PER_JOB * jobs as u64);
-        let rows: Vec<Vec<Cell>> =
-            pool.install(|| (next..end).into_par_iter().map(|i| plan.row(&sampler, i)).collect());
+    let mut done = next;
+    plan.rows(next..slice.end, jobs, |first, rows| {
         text.clear();
         for row in &rows {
             table.row(&mut text, row);
         }
-        if !sink.write(text.as_bytes())? {
+        match sink.write(text.as_bytes()) {
+            Ok(true) => {}
             // A closed pipe: the reader has what it wanted.
-            break;
+            Ok(false) => return ControlFlow::Break(()),
+            Err(error) => {
+                failure = Some(error);
+                return ControlFlow::Break(());
+            }
         }
-        next = end;
+        done = first + rows.len() as u64;
         if interactive {
             if bar.is_none() && started.elapsed() > PROGRESS_AFTER {
                 let style = indicatif::ProgressStyle::with_template(
@@ -113,10 +100,22 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
                 bar = Some(indicatif::ProgressBar::new(slice.end - slice.start).with_style(style));
             }
             if let Some(bar) = &bar {
-                bar.set_position(next - slice.start);
+                bar.set_position(done - slice.start);
             }
         }
+        match output::stop_requested() {
+            Some(signal) => {
+                stopped_by = Some(signal);
+                ControlFlow::Break(())
+            }
+            None => ControlFlow::Continue(()),
+        }
+    })
+    .map_err(|error| Failure::Argument { message: error.to_string(), help: None })?;
+    if let Some(failure) = failure {
+        return Err(failure);
     }
+    let next = done;
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }

@@ -5,11 +5,13 @@
 //! any thread, each row the same whatever else is computed.
 
 use std::collections::HashMap;
+use std::ops::ControlFlow;
 use std::sync::Arc;
 
 use railmodal_duhamel::WheelContact;
 use railmodal_model::{Model, ModelErrors, Sampler, Scenario, Study, StudyContact, Target};
 use railmodal_response::{ContactMode, Measure, Subject};
+use rayon::prelude::*;
 
 use crate::respond::{RespondReport, RespondRequest, RunSummary, run_channels};
 use crate::{ReportError, usable};
@@ -246,6 +248,37 @@ impl StudyPlan {
         row
     }
 
+    /// The rows of configurations `range`, computed `jobs` at a time on a
+    /// pool of that many threads and handed to `each` in order, a few per
+    /// job at a time (the first's index and the rows), until `each`
+    /// breaks. Memory holds only the rows in hand; the rows are the same
+    /// for every `jobs`.
+    pub fn rows(
+        &self,
+        range: std::ops::Range<u64>,
+        jobs: usize,
+        mut each: impl FnMut(u64, Vec<Vec<Cell>>) -> ControlFlow<()>,
+    ) -> Result<(), StudyError> {
+        assert!(jobs >= 1 && range.end <= self.count(), "rows {range:?} on {jobs} threads");
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs)
+            .thread_name(|index| format!("study-{index}"))
+            .build()
+            .map_err(|error| StudyError::Threads(error.to_string()))?;
+        let sampler = self.study.sampler();
+        let mut next = range.start;
+        while next < range.end {
+            let end = range.end.min(next + ROWS_PER_JOB * jobs as u64);
+            let rows =
+                pool.install(|| (next..end).into_par_iter().map(|index| self.row(&sampler, index)).collect());
+            if each(next, rows).is_break() {
+                break;
+            }
+            next = end;
+        }
+        Ok(())
+    }
+
     /// Everything after `status`, or why the configuration cannot be run.
     fn results(&self, values: &[f64]) -> Result<Vec<Cell>, String> {
         let mut model = self.model.clone();
@@ -379,7 +412,15 @@ pub enum StudyError {
     /// The model cannot be run.
     #[error(transparent)]
     Report(ReportError),
+    /// The threads to run on cannot be started.
+    #[error("cannot start the threads to run on: {0}")]
+    Threads(String),
 }
+
+/// Configurations computed at a time, per job: enough to keep every thread
+/// busy, few enough that a caller that stops is answered within a few
+/// runs.
+const ROWS_PER_JOB: u64 = 4;
 
 fn contact_mode(contact: StudyContact) -> ContactMode {
     match contact {
