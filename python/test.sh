@@ -5,8 +5,9 @@
 #
 # Needs the Rust toolchain and python3 (>= 3.9) with its venv module, and
 # network access to PyPI the first time (maturin, pytest, numpy, hypothesis,
-# scipy). Without a usable python3 it says why in one line and exits 0: the
-# Rust tests never need Python.
+# scipy, pandas, matplotlib, mypy, dask, distributed). Without a usable
+# python3 it says why in one line and exits 0: the Rust tests never need
+# Python.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -35,7 +36,7 @@ export PATH="$venv/bin:$PATH"
 pip=("$python" -m pip --quiet --disable-pip-version-check)
 
 # Already-satisfied requirements are not fetched again.
-"${pip[@]}" install 'maturin>=1.9.4,<2.0' pytest numpy hypothesis scipy pandas matplotlib mypy
+"${pip[@]}" install 'maturin>=1.9.4,<2.0' pytest numpy hypothesis scipy pandas matplotlib mypy 'dask[dataframe]' distributed
 
 # Build the wheel in the Rust tests' target directory and dev profile, whose
 # dependencies are optimised (python/Cargo.toml, as the root's): faer and the

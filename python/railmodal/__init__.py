@@ -29,6 +29,7 @@ from ._native import (
     Problem,
     RequestError,
     Scenario,
+    Study,
     __version__,
 )
 from ._results import FrequencyResponse, Modes, Response, Sweep
@@ -44,6 +45,7 @@ __all__ = [
     "RequestError",
     "Response",
     "Scenario",
+    "Study",
     "Sweep",
     "__version__",
 ]

@@ -21,6 +21,7 @@ __all__ = [
     "Problem",
     "RequestError",
     "Scenario",
+    "Study",
     "__version__",
 ]
 
@@ -205,6 +206,51 @@ class Scenario:
     @property
     def file(self) -> str:
         """The file name used in messages."""
+
+@final
+class Study:
+    """A study: a model, a scenario and the factors varied over them (a
+    study file, ``railmodal template study``), with one row per
+    configuration.
+
+    Made by :meth:`load` or :meth:`from_ron`. Immutable and picklable: a
+    pickle carries the texts of the study, model, scenario and profile
+    files, so a worker that unpickles it reads no file.
+    """
+
+    @staticmethod
+    def load(path: _Path) -> "Study":
+        """Reads the study file at ``path``, its model and scenario
+        (relative to it) and their profiles."""
+    @staticmethod
+    def from_ron(text: str, name: str = "<string>", directory: Optional[_Path] = None) -> "Study":
+        """The study file text ``text``, its model and scenario paths
+        relative to ``directory`` (default: the current directory)."""
+    @staticmethod
+    def _from_texts(
+        study: tuple[str, str],
+        model: tuple[str, str],
+        scenario: tuple[str, str],
+        profiles: Sequence[tuple[str, str, str]],
+    ) -> "Study":
+        """Rebuilds a pickled study from its texts."""
+    def __reduce__(self) -> tuple[Any, ...]: ...
+    @property
+    def name(self) -> str:
+        """The study's free-text name."""
+    @property
+    def columns(self) -> list[str]:
+        """The table's column names, in order (those of ``railmodal study``)."""
+    def __len__(self) -> int:
+        """The number of configurations."""
+    def partitions(self, n: int) -> list[tuple[int, int]]:
+        """``n`` slices ``(start, end)`` of the configurations, in order, as
+        ``railmodal study --shard K/n`` cuts them (empty ones left out)."""
+    def run(self, jobs: Optional[int] = None, start: int = 0, end: Optional[int] = None) -> Any:
+        """The rows of configurations ``start`` to ``end`` (default: all) as
+        a pandas DataFrame with ``railmodal study``'s columns and values,
+        computed ``jobs`` at a time (default: the machine's cores) with the
+        interpreter released."""
 
 @final
 class Problem:

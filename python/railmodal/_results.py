@@ -260,3 +260,23 @@ class Sweep:
         pandas = _pandas()
         columns = [f"mode{k + 1}_hz" for k in range(self.frequencies_hz.shape[1])]
         return pandas.DataFrame(self.frequencies_hz, index=pandas.Index(self.values, name=self.parameter), columns=columns)
+
+
+def study_table(columns: Sequence[Tuple[str, str, List[Any]]]) -> Any:
+    """A study's rows (:meth:`Study.run`) as a pandas DataFrame: each
+    column ``(name, kind, values)`` with its dtype — ``integer`` int64,
+    ``number`` float64 (NaN where ``railmodal study`` leaves the cell
+    empty), ``text`` object (None where empty), ``flag`` bool (object with
+    None where empty)."""
+    pandas = _pandas()
+    data: Dict[str, Any] = {}
+    for name, kind, values in columns:
+        if kind == "integer":
+            data[name] = np.asarray(values, dtype=np.int64)
+        elif kind == "number":
+            data[name] = np.asarray(values, dtype=float)
+        elif kind == "flag" and all(value is not None for value in values):
+            data[name] = np.asarray(values, dtype=bool)
+        else:
+            data[name] = pandas.Series(values, dtype=object)
+    return pandas.DataFrame(data, columns=[name for name, _, _ in columns])

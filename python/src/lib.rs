@@ -19,6 +19,7 @@ mod errors;
 mod model;
 mod read;
 mod scenario;
+mod study;
 
 /// railmodal's compiled core (import `railmodal`, not this module).
 #[pyo3::pymodule]
@@ -33,6 +34,8 @@ mod _native {
     use crate::model::PyModel;
     #[pymodule_export]
     use crate::scenario::PyScenario;
+    #[pymodule_export]
+    use crate::study::PyStudy;
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

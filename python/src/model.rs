@@ -35,6 +35,11 @@ pub struct PyModel {
 }
 
 impl PyModel {
+    /// A model already validated from `text`, named `file` in messages.
+    pub(crate) fn from_parts(model: Model, text: &str, file: &str) -> Self {
+        PyModel { model, text: text.into(), file: file.into() }
+    }
+
     /// Validates `text`, named `file` in messages; warnings go to Python's
     /// `warnings` as `ModelWarning`s.
     fn parse(py: Python<'_>, text: String, file: String) -> PyResult<Self> {

@@ -7,11 +7,8 @@ The command line is ``$RAILMODAL_BIN``, or the workspace's debug build
 (built here with ``cargo build`` if it is missing).
 """
 
-import json
 import math
-import os
 import pathlib
-import subprocess
 
 import numpy as np
 import pytest
@@ -22,23 +19,6 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 MODELS = ROOT / "fixtures" / "models"
 SCENARIOS = ROOT / "fixtures" / "scenarios"
 MODEL_STEMS = sorted(path.stem for path in MODELS.glob("*.ron"))
-
-
-@pytest.fixture(scope="session")
-def cli():
-    binary = os.environ.get("RAILMODAL_BIN")
-    if binary is None:
-        binary = str(ROOT / "target" / "debug" / "railmodal")
-        if not pathlib.Path(binary).exists():
-            subprocess.run(["cargo", "build", "--quiet", "--bin", "railmodal"], cwd=ROOT, check=True)
-    assert pathlib.Path(binary).exists(), f"no railmodal binary at {binary}"
-
-    def run(*arguments, expect_json=True):
-        done = subprocess.run([binary, *map(str, arguments)], cwd=ROOT, capture_output=True, text=True)
-        assert done.returncode in (0, 1), done.stderr
-        return json.loads(done.stdout) if expect_json else done.stdout
-
-    return run
 
 
 def same(ours, theirs, path="report"):
