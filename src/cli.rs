@@ -249,6 +249,14 @@ pub(crate) struct StudyArgs {
     /// that was not interrupted.
     #[arg(long, requires = "output")]
     pub(crate) resume: bool,
+    /// Also draw the table to this SVG file: for one factor, --plot-column
+    /// against it; for two on a grid, a map of it with the lift-off
+    /// boundary (where `critical_scale` is 1) drawn over it.
+    #[arg(long, value_name = "FILE.svg")]
+    pub(crate) plot: Option<PathBuf>,
+    /// The column --plot draws.
+    #[arg(long, value_name = "COLUMN", default_value = "critical_scale")]
+    pub(crate) plot_column: String,
     /// No progress bar.
     #[arg(long)]
     pub(crate) quiet: bool,

@@ -790,8 +790,276 @@ fn bar_panel(area: &Area, panel: &BarPanel, value: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// A filled map of one value over two factors: a grid's cells, each
+/// coloured by its value (viridis), with a colour bar, and contour
+/// segments drawn over them (a lift-off boundary).
+pub(crate) struct MapPanel {
+    pub(crate) title: String,
+    pub(crate) x: Axis,
+    pub(crate) y: Axis,
+    /// The colour bar's label.
+    pub(crate) value: Axis,
+    /// The grid's coordinates along x and along y, ascending.
+    pub(crate) xs: Vec<f64>,
+    pub(crate) ys: Vec<f64>,
+    /// `values[i][j]` at (xs[i], ys[j]); NaN is a cell left white (no value).
+    pub(crate) values: Vec<Vec<f64>>,
+    /// Contour segments in data coordinates, and what they are.
+    pub(crate) contour: Vec<((f64, f64), (f64, f64))>,
+    pub(crate) contour_name: String,
+}
+
+/// Viridis at nine stops: perceptually uniform and legible in grey and to
+/// colour-blind readers.
+const VIRIDIS: [(u8, u8, u8); 9] = [
+    (0x44, 0x01, 0x54),
+    (0x47, 0x2d, 0x7b),
+    (0x3b, 0x52, 0x8b),
+    (0x2c, 0x72, 0x8e),
+    (0x21, 0x91, 0x8c),
+    (0x28, 0xae, 0x80),
+    (0x5e, 0xc9, 0x62),
+    (0xad, 0xdc, 0x30),
+    (0xfd, 0xe7, 0x25),
+];
+
+/// The colour of `fraction` ∈ [0, 1] of the colour bar.
+fn viridis(fraction: f64) -> String {
+    let position = fraction.clamp(0.0, 1.0) * (VIRIDIS.len() - 1) as f64;
+    let low = (position.floor() as usize).min(VIRIDIS.len() - 2);
+    let t = position - low as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + t * (f64::from(b) - f64::from(a))).round() as u8;
+    let (a, b) = (VIRIDIS[low], VIRIDIS[low + 1]);
+    format!("#{:02X}{:02X}{:02X}", mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// The edges of the cells around grid coordinates `centres`: midway
+/// between neighbours (geometrically on a log axis), half a spacing
+/// beyond the ends.
+fn cell_edges(centres: &[f64], log: bool) -> Vec<f64> {
+    let to = |v: f64| if log { v.ln() } else { v };
+    let from = |v: f64| if log { v.exp() } else { v };
+    let c: Vec<f64> = centres.iter().map(|&v| to(v)).collect();
+    if c.len() == 1 {
+        let half = if c[0] == 0.0 { 0.5 } else { 0.05 * c[0].abs() };
+        return vec![from(c[0] - half), from(c[0] + half)];
+    }
+    let mut edges = vec![from(c[0] - (c[1] - c[0]) / 2.0)];
+    edges.extend(c.windows(2).map(|w| from((w[0] + w[1]) / 2.0)));
+    edges.push(from(c[c.len() - 1] + (c[c.len() - 1] - c[c.len() - 2]) / 2.0));
+    edges
+}
+
+/// The segments where the grid's `values` cross `level` (marching
+/// squares, linear along each edge); squares with a NaN corner have none.
+pub(crate) fn contour(
+    xs: &[f64],
+    ys: &[f64],
+    values: &[Vec<f64>],
+    level: f64,
+) -> Vec<((f64, f64), (f64, f64))> {
+    let mut segments = Vec::new();
+    for i in 0..xs.len().saturating_sub(1) {
+        for j in 0..ys.len().saturating_sub(1) {
+            // Corners counter-clockwise from (i, j).
+            let corners = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+            let v: Vec<f64> = corners.iter().map(|&(a, b)| values[a][b]).collect();
+            if v.iter().any(|value| !value.is_finite()) {
+                continue;
+            }
+            let mut crossings = Vec::new();
+            for edge in 0..4 {
+                let (p, q) = (edge, (edge + 1) % 4);
+                if (v[p] < level) != (v[q] < level) {
+                    let t = (level - v[p]) / (v[q] - v[p]);
+                    let (a, b) = (corners[p], corners[q]);
+                    crossings.push((xs[a.0] + t * (xs[b.0] - xs[a.0]), ys[a.1] + t * (ys[b.1] - ys[a.1])));
+                }
+            }
+            // Two crossings: one segment; four (a saddle): two, paired by
+            // the side of the square's mean.
+            match crossings.as_slice() {
+                [a, b] => segments.push((*a, *b)),
+                [a, b, c, d] => {
+                    let mean = v.iter().sum::<f64>() / 4.0;
+                    if (mean < level) == (v[0] < level) {
+                        segments.extend([(*a, *d), (*b, *c)]);
+                    } else {
+                        segments.extend([(*a, *b), (*c, *d)]);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    segments
+}
+
+/// One map panel as an SVG document.
+pub(crate) fn map_panel(panel: &MapPanel) -> Result<String, String> {
+    const BAR: f64 = 18.0;
+    let finite: Vec<f64> = panel.values.iter().flatten().copied().filter(|v| v.is_finite()).collect();
+    let (low, high) =
+        finite.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let (low, high) = if finite.is_empty() {
+        (0.0, 1.0)
+    } else if low == high {
+        (low - 0.5, high + 0.5)
+    } else {
+        (low, high)
+    };
+    let x_edges = cell_edges(&panel.xs, panel.x.log);
+    let y_edges = cell_edges(&panel.ys, panel.y.log);
+    let x = Scale::new(x_edges[0]..x_edges[x_edges.len() - 1], &panel.x, X_TICKS);
+    let y = Scale::new(y_edges[0]..y_edges[y_edges.len() - 1], &panel.y, Y_TICKS);
+    let bar_scale = Scale::new(low..high, &panel.value, Y_TICKS);
+    let mut svg = String::new();
+    let mut data = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 640)).into_drawing_area();
+        root.fill(&WHITE).map_err(failed)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(&panel.title, ("sans-serif", 20))
+            .margin(12)
+            .margin_right(170)
+            .x_label_area_size(48)
+            .y_label_area_size(68)
+            .build_cartesian_2d(x.clone(), y.clone())
+            .map_err(failed)?;
+        chart
+            .configure_mesh()
+            .x_desc(x.description(&panel.x))
+            .y_desc(y.description(&panel.y))
+            .label_style(("sans-serif", 14))
+            .disable_mesh()
+            .draw()
+            .map_err(failed)?;
+        let (columns, rows) = chart.plotting_area().get_pixel_range();
+        let limits = ((columns.start, columns.end - 1), (rows.end - 1, rows.start));
+        let px = |value: f64| x.position(value, limits.0);
+        let py = |value: f64| y.position(value, limits.1);
+        data.push_str("<g class=\"cells\">");
+        for (i, column) in panel.values.iter().enumerate() {
+            for (j, &value) in column.iter().enumerate() {
+                if !value.is_finite() {
+                    continue;
+                }
+                let (left, right) = (px(x_edges[i]), px(x_edges[i + 1]));
+                let (top, bottom) = (py(y_edges[j + 1]), py(y_edges[j]));
+                let _ = write!(
+                    data,
+                    "\n<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\"><title>{}</title></rect>",
+                    pixel(left),
+                    pixel(top),
+                    pixel(right - left + 0.3),
+                    pixel(bottom - top + 0.3),
+                    viridis((value - low) / (high - low)),
+                    value
+                );
+            }
+        }
+        data.push_str("\n</g>\n");
+        if !panel.contour.is_empty() {
+            let _ = write!(data, "<g class=\"contour\"><title>{}</title>", escape(&panel.contour_name));
+            for &((x0, y0), (x1, y1)) in &panel.contour {
+                let _ = write!(
+                    data,
+                    "\n<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#FFFFFF\" stroke-width=\"4\" stroke-linecap=\"round\"/>\
+                     <line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#000000\" stroke-width=\"2\" stroke-linecap=\"round\"/>",
+                    pixel(px(x0)),
+                    pixel(py(y0)),
+                    pixel(px(x1)),
+                    pixel(py(y1)),
+                    pixel(px(x0)),
+                    pixel(py(y0)),
+                    pixel(px(x1)),
+                    pixel(py(y1))
+                );
+            }
+            data.push_str("\n</g>\n");
+        }
+        // The colour bar beside the plot area, its ticks on the bar's scale.
+        let left = f64::from(limits.0.1) + 28.0;
+        let (bottom, top) = (f64::from(limits.1.0), f64::from(limits.1.1));
+        data.push_str("<g class=\"colour-bar\">");
+        let steps = 64;
+        for step in 0..steps {
+            let (a, b) = (step as f64 / steps as f64, (step + 1) as f64 / steps as f64);
+            let _ = write!(
+                data,
+                "\n<rect x=\"{}\" y=\"{}\" width=\"{BAR}\" height=\"{}\" fill=\"{}\"/>",
+                pixel(left),
+                pixel(bottom - b * (bottom - top)),
+                pixel((b - a) * (bottom - top) + 0.3),
+                viridis((a + b) / 2.0)
+            );
+        }
+        for tick in &bar_scale.major {
+            let at = bottom - bar_scale.fraction(tick.value) * (bottom - top);
+            let _ = write!(
+                data,
+                "\n<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#000000\" stroke-width=\"1\"/>\
+                 <text x=\"{}\" y=\"{}\" dy=\"0.35em\" font-family=\"sans-serif\" font-size=\"13\" fill=\"#000000\">{}</text>",
+                pixel(left + BAR),
+                pixel(at),
+                pixel(left + BAR + 4.0),
+                pixel(at),
+                pixel(left + BAR + 7.0),
+                pixel(at),
+                escape(&tick.label)
+            );
+        }
+        let _ = write!(
+            data,
+            "\n<text x=\"{}\" y=\"{}\" font-family=\"sans-serif\" font-size=\"14\" fill=\"#000000\" transform=\"rotate(-90 {} {})\" text-anchor=\"middle\">{}</text>",
+            pixel(left + BAR + 62.0),
+            pixel((top + bottom) / 2.0),
+            pixel(left + BAR + 62.0),
+            pixel((top + bottom) / 2.0),
+            escape(&bar_scale.description(&panel.value))
+        );
+        if !panel.contour.is_empty() {
+            let _ = write!(
+                data,
+                "\n<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#000000\" stroke-width=\"2\"/>\
+                 <text x=\"{}\" y=\"{}\" dy=\"0.35em\" font-family=\"sans-serif\" font-size=\"12\" fill=\"#000000\">{}</text>",
+                pixel(left - 4.0),
+                pixel(top - 16.0),
+                pixel(left + 22.0),
+                pixel(top - 16.0),
+                pixel(left + 28.0),
+                pixel(top - 16.0),
+                escape(&panel.contour_name)
+            );
+        }
+        data.push_str("\n</g>\n");
+        root.present().map_err(failed)?;
+    }
+    Ok(with_data(svg, &data))
+}
+
 #[cfg(test)]
 mod tests {
+
+    /// Marching squares on f = x + 2y crossing 1: every segment's ends lie
+    /// on the line (f is linear, so its interpolation is exact), each
+    /// square the line passes holds one segment, and a square with a NaN
+    /// corner none.
+    #[test]
+    fn contours_follow_a_linear_field_exactly() {
+        let xs = [0.0, 0.25, 0.5, 0.75, 1.0];
+        let ys = [0.0, 0.5, 1.0];
+        let mut values: Vec<Vec<f64>> = xs.iter().map(|x| ys.iter().map(|y| x + 2.0 * y).collect()).collect();
+        let segments = contour(&xs, &ys, &values, 1.0);
+        assert_eq!(segments.len(), 4, "the four squares of the lower row");
+        for ((x0, y0), (x1, y1)) in &segments {
+            assert!((x0 + 2.0 * y0 - 1.0).abs() < 1e-15 && (x1 + 2.0 * y1 - 1.0).abs() < 1e-15);
+        }
+        values[0][0] = f64::NAN;
+        assert_eq!(contour(&xs, &ys, &values, 1.0).len(), 3);
+        assert_eq!(cell_edges(&[1.0, 2.0, 4.0], false), [0.5, 1.5, 3.0, 5.0]);
+    }
+
     use super::*;
 
     fn labels(scale: &Scale) -> Vec<&str> {

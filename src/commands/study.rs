@@ -6,12 +6,13 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use railmodal_report::{Cell, Column, StudyError, StudyPlan};
+use railmodal_report::{Cell, Column, ColumnKind, StudyError, StudyPlan};
 
 use crate::cli::{Shard, StudyArgs, StudyFormat};
 use crate::format::{csv_field, push_exact};
 use crate::input::{self, Failure, io_reason};
 use crate::output::{self, Outcome};
+use crate::plot;
 
 /// A progress bar appears when a study has run this long.
 const PROGRESS_AFTER: Duration = Duration::from_secs(1);
@@ -52,6 +53,21 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
     if let Some(path) = &args.output {
         output::check_destination(path)?;
     }
+    let mut drawing = match &args.plot {
+        Some(path) => {
+            output::check_plot_destination(path)?;
+            if args.resume {
+                return Err(Failure::Argument {
+                    message: "--plot with --resume would draw only the rows this run computes".to_owned(),
+                    help: Some(
+                        "resume without --plot, then draw the whole study in a run of its own".to_owned(),
+                    ),
+                });
+            }
+            Some(Drawing::new(&plan, &args.plot_column)?)
+        }
+        None => None,
+    };
     let table = Table { columns: plan.columns(), format: args.format, header: shard.index == 1 };
     let mut sink = match (&args.output, args.resume) {
         (None, _) => Sink::Stdout(std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock())),
@@ -80,6 +96,9 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
         text.clear();
         for row in &rows {
             table.row(&mut text, row);
+            if let Some(drawing) = &mut drawing {
+                drawing.add(row);
+            }
         }
         match sink.write(text.as_bytes()) {
             Ok(true) => {}
@@ -120,6 +139,9 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
         bar.finish_and_clear();
     }
     let mut outcome = Outcome::default();
+    if let (Some(drawing), Some(path)) = (drawing, &args.plot) {
+        outcome.files.push((path.clone(), drawing.svg(&plan, &loaded.model)?.into_bytes()));
+    }
     match sink {
         Sink::Stdout(mut stdout) => {
             if let Err(error) = stdout.flush()
@@ -341,6 +363,143 @@ fn whole_records(bytes: &[u8], format: StudyFormat) -> Vec<std::ops::Range<usize
         }
     }
     records
+}
+
+/// The rows `--plot` draws: each configuration's index, factor values,
+/// the drawn column's value and its `critical_scale`.
+struct Drawing {
+    factors: usize,
+    column: usize,
+    critical: usize,
+    points: Vec<(usize, Vec<f64>, f64, f64)>,
+}
+
+/// The most rows `--plot` holds (three doubles and the factors each).
+const MAX_DRAWN_ROWS: u64 = 10_000_000;
+
+impl Drawing {
+    fn new(plan: &StudyPlan, name: &str) -> Result<Self, Failure> {
+        let study = plan.study();
+        let factors = study.factors.len();
+        let refuse = |message: String, help: &str| Failure::Argument { message, help: Some(help.to_owned()) };
+        if factors > 2 {
+            return Err(refuse(
+                format!("--plot draws a study of one or two factors; this one has {factors}"),
+                "make a study of the one or two factors to draw",
+            ));
+        }
+        if factors == 2 && study.design != railmodal_model::Design::Grid {
+            return Err(refuse(
+                "--plot draws a map of two factors on a grid; this study draws them at random".to_owned(),
+                "use `design: Grid` for a map",
+            ));
+        }
+        if plan.count() > MAX_DRAWN_ROWS {
+            return Err(refuse(
+                format!("--plot holds every row: {} is more than {MAX_DRAWN_ROWS}", plan.count()),
+                "draw a smaller study",
+            ));
+        }
+        let columns = plan.columns();
+        let column = columns.iter().position(|c| c.name == name).ok_or_else(|| {
+            refuse(
+                format!("--plot-column `{name}` is not a column of this study"),
+                "name a numeric column, such as critical_scale, worst_unloading or <wheel>:min_force",
+            )
+        })?;
+        if !matches!(columns[column].kind, ColumnKind::Number | ColumnKind::Integer) {
+            return Err(refuse(
+                format!("--plot-column `{name}` holds text, which a plot cannot draw"),
+                "name a numeric column, such as critical_scale or worst_unloading",
+            ));
+        }
+        let critical = columns.iter().position(|c| c.name == "critical_scale").expect("every study has it");
+        Ok(Drawing { factors, column, critical, points: Vec::new() })
+    }
+
+    fn add(&mut self, row: &[Cell]) {
+        let number = |cell: &Cell| match cell {
+            Cell::Number(value) => *value,
+            Cell::Integer(value) => *value as f64,
+            _ => f64::NAN,
+        };
+        let run = match row[0] {
+            Cell::Integer(run) => run as usize,
+            _ => unreachable!("a row starts with its index"),
+        };
+        let values = row[1..=self.factors].iter().map(number).collect();
+        self.points.push((run, values, number(&row[self.column]), number(&row[self.critical])));
+    }
+
+    fn svg(&self, plan: &StudyPlan, model: &railmodal_model::Model) -> Result<String, Failure> {
+        let study = plan.study();
+        let column = &plan.columns()[self.column];
+        let axis_of = |index: usize| {
+            let factor = &study.factors[index];
+            let base = if model.parameter(&factor.name).is_some() {
+                plot::parameter_axis(model, &factor.name)
+            } else {
+                plot::Axis::linear(format!("value of {}", factor.name), "")
+            };
+            let log = matches!(factor.values, railmodal_model::Values::Log { .. });
+            plot::Axis::new(base.quantity.clone(), base.unit.clone(), log)
+        };
+        let value_axis = plot::Axis::linear(column.name.clone(), column.unit);
+        let failure = |message: String| Failure::Argument { message, help: None };
+        if study.factors.len() == 1 {
+            let mut points: Vec<(f64, f64)> =
+                self.points.iter().map(|(_, x, value, _)| (x[0], *value)).collect();
+            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut series = vec![plot::Series::line(column.name.clone(), points)];
+            if column.name == "critical_scale"
+                && let (Some(first), Some(last)) = (self.points.first(), self.points.last())
+            {
+                let (low, high) = (first.1[0].min(last.1[0]), first.1[0].max(last.1[0]));
+                series.push(plot::Series::reference(
+                    "the track as given (scale 1)",
+                    vec![(low, 1.0), (high, 1.0)],
+                ));
+            }
+            let panel = plot::LinePanel { title: study.name.clone(), x: axis_of(0), y: value_axis, series };
+            return plot::line_panels(&[panel]).map_err(failure);
+        }
+        let count = |index: usize| study.factors[index].values.count().expect("a grid") as usize;
+        let (nx, ny) = (count(0), count(1));
+        let mut values = vec![vec![f64::NAN; ny]; nx];
+        let mut critical = vec![vec![f64::NAN; ny]; nx];
+        for &(run, _, value, scale) in &self.points {
+            let (i, j) = (run / ny, run % ny);
+            values[i][j] = value;
+            critical[i][j] = scale;
+        }
+        let grid = |index: usize, n: usize| -> Vec<f64> {
+            (0..n as u64).map(|k| study.factors[index].values.value(k)).collect()
+        };
+        let (mut xs, mut ys) = (grid(0, nx), grid(1, ny));
+        // Ascending coordinates: a descending factor's rows turned round.
+        if xs.first() > xs.last() {
+            xs.reverse();
+            values.reverse();
+            critical.reverse();
+        }
+        if ys.first() > ys.last() {
+            ys.reverse();
+            values.iter_mut().chain(critical.iter_mut()).for_each(|column| column.reverse());
+        }
+        let contour = plot::contour(&xs, &ys, &critical, 1.0);
+        let panel = plot::MapPanel {
+            title: study.name.clone(),
+            x: axis_of(0),
+            y: axis_of(1),
+            value: value_axis,
+            xs,
+            ys,
+            values,
+            contour,
+            contour_name: "critical_scale = 1".to_owned(),
+        };
+        plot::map_panel(&panel).map_err(failure)
+    }
 }
 
 #[cfg(test)]

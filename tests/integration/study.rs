@@ -23,6 +23,11 @@ fn quarter_study(directory: &Path, samples: u64) -> String {
     path.display().to_string()
 }
 
+/// A file of `fixtures/studies/`.
+fn studies_fixture(name: &str) -> String {
+    railmodal_catalogue::fixtures_dir().join("studies").join(name).display().to_string()
+}
+
 fn study(args: &[&str]) -> crate::support::Run {
     railmodal(std::iter::once("study").chain(args.iter().copied()))
 }
@@ -210,4 +215,76 @@ fn bad_studies_are_refused_with_where_and_why() {
     for run in [study(&[&unknown]), study(&[&grid])] {
         assert!(!run.stderr.contains("panicked") && run.stdout.is_empty());
     }
+}
+
+/// Before the first lift-off the response is linear in the track's
+/// heights, so the critical wedge height `critical_scale · h_w` of a load
+/// does not depend on the height the run was computed at: the same to a
+/// few ulps for three heights, on loads A and B.
+#[test]
+fn the_critical_height_is_one_number_per_load_whatever_the_wedges_height() {
+    let path = studies_fixture("loads-A-B.ron");
+    let run = study(&[&path]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let mut lines = run.stdout.lines();
+    let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
+    let column = |name: &str| header.iter().position(|c| *c == name).unwrap_or_else(|| panic!("{name}"));
+    let (load, height, scale) = (column("y_load"), column("h_w"), column("critical_scale"));
+    let rows: Vec<Vec<f64>> =
+        lines.map(|line| line.split(',').map(|cell| cell.parse().unwrap_or(f64::NAN)).collect()).collect();
+    assert_eq!(rows.len(), 6);
+    for rows in rows.chunks(3) {
+        let heights: Vec<f64> = rows.iter().map(|row| row[scale] * row[height]).collect();
+        assert!(rows.iter().all(|row| row[load] == rows[0][load]));
+        for h in &heights {
+            // Each scale is Q₀/(Q₀ − Q_min) of a response computed to ~10⁻¹⁵.
+            assert!((h - heights[0]).abs() <= 1e-14 * heights[0], "{heights:?}");
+        }
+    }
+}
+
+/// `--plot` draws one factor as a curve and two on a grid as a map: a cell
+/// per configuration, a colour bar, and the lift-off boundary where
+/// `critical_scale` crosses 1; a study of three factors is refused before
+/// it runs.
+#[test]
+fn plots_draw_a_curve_for_one_factor_and_a_map_for_two() {
+    let directory = fresh_directory("study-plot");
+    let (model, scenario) = (studies_fixture("wagon-load.ron"), studies_fixture("wedges-III-h.ron"));
+    let write = |name: &str, factors: &str| {
+        let path = directory.join(name);
+        let text =
+            format!("Study(name: \"p\", model: {model:?}, scenario: {scenario:?}, factors: [{factors}])");
+        std::fs::write(&path, text).expect("study");
+        path.display().to_string()
+    };
+    let one = write("one.ron", "Factor(name: \"y_load\", values: Linear(from: -0.9, to: 0.9, steps: 3))");
+    let plot = directory.join("one.svg");
+    let run = study(&[&one, "--plot", plot.to_str().expect("utf-8")]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let svg = std::fs::read_to_string(&plot).expect("drawn");
+    assert!(svg.contains("<polyline") && svg.contains("critical_scale"), "a curve");
+    let two = write(
+        "two.ron",
+        "Factor(name: \"y_load\", values: Linear(from: -0.9, to: 0.9, steps: 3)), \
+         Factor(name: \"m_unit\", values: List([1000.0, 8000.0]))",
+    );
+    let map = directory.join("two.svg");
+    let run = study(&[&two, "--plot", map.to_str().expect("utf-8"), "--plot-column", "worst_unloading"]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let svg = std::fs::read_to_string(&map).expect("drawn");
+    let cells = svg.split("<g class=\"cells\">").nth(1).expect("cells").split("</g>").next().expect("end");
+    assert_eq!(cells.matches("<rect").count(), 6, "one cell per configuration");
+    assert!(svg.contains("class=\"colour-bar\"") && svg.contains("worst_unloading"));
+    let three = write(
+        "three.ron",
+        "Factor(name: \"y_load\", values: List([0.0])), Factor(name: \"m_unit\", values: List([1000.0])), \
+         Factor(name: \"h_w\", values: List([0.01]))",
+    );
+    let refused = study(&[&three, "--plot", directory.join("three.svg").to_str().expect("utf-8")]);
+    assert_eq!(refused.status, Some(2));
+    assert!(refused.stderr.contains("one or two factors") && refused.stdout.is_empty(), "{}", refused.stderr);
+    let column = study(&[&one, "--plot", plot.to_str().expect("utf-8"), "--plot-column", "critical_wheel"]);
+    assert_eq!(column.status, Some(2));
+    assert!(column.stderr.contains("holds text"), "{}", column.stderr);
 }
