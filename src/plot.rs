@@ -590,25 +590,7 @@ fn line_panel(area: &Area, panel: &LinePanel, beside: u32, legend: f64) -> Resul
     let x_pad = if markers { 0.03 } else { 0.0 };
     let x = Scale::new(padded_range(points().map(|p| p.0), panel.x.log, x_pad), &panel.x, X_TICKS);
     let y = Scale::new(padded_range(points().map(|p| p.1), panel.y.log, 0.05), &panel.y, Y_TICKS);
-    let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, ("sans-serif", 20))
-        .margin(12)
-        .margin_right(beside)
-        .x_label_area_size(48)
-        .y_label_area_size(68)
-        .build_cartesian_2d(x.clone(), y.clone())
-        .map_err(failed)?;
-    chart
-        .configure_mesh()
-        .x_desc(x.description(&panel.x))
-        .y_desc(y.description(&panel.y))
-        .label_style(("sans-serif", 14))
-        .bold_line_style(BLACK.mix(0.16))
-        .light_line_style(BLACK.mix(0.06))
-        .draw()
-        .map_err(failed)?;
-    let (columns, rows) = chart.plotting_area().get_pixel_range();
-    let limits = ((columns.start, columns.end - 1), (rows.end - 1, rows.start));
+    let limits = frame(area, &panel.title, (&x, &panel.x), (&y, &panel.y), beside, true)?;
     let at = |p: &(f64, f64)| (x.position(p.0, limits.0), y.position(p.1, limits.1));
 
     let strokes = strokes(&panel.series);
@@ -660,6 +642,40 @@ fn line_panel(area: &Area, panel: &LinePanel, beside: u32, legend: f64) -> Resul
         ));
     }
     Ok(out)
+}
+
+/// A plot area's pixel limits: (left, right) and (bottom, top).
+type PixelLimits = ((i32, i32), (i32, i32));
+
+/// Draws a panel's frame on `area` — caption, axes with their ticks and
+/// labels, and (with `grid`) the grid lines — leaving `right` pixels beside
+/// it; returns the plot area's pixel limits ((left, right), (bottom, top)).
+fn frame(
+    area: &Area,
+    title: &str,
+    (x, x_axis): (&Scale, &Axis),
+    (y, y_axis): (&Scale, &Axis),
+    right: u32,
+    grid: bool,
+) -> Result<PixelLimits, String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .margin_right(right)
+        .x_label_area_size(48)
+        .y_label_area_size(68)
+        .build_cartesian_2d(x.clone(), y.clone())
+        .map_err(failed)?;
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x.description(x_axis)).y_desc(y.description(y_axis)).label_style(("sans-serif", 14));
+    if grid {
+        mesh.bold_line_style(BLACK.mix(0.16)).light_line_style(BLACK.mix(0.06));
+    } else {
+        mesh.disable_mesh();
+    }
+    mesh.draw().map_err(failed)?;
+    let (columns, rows) = chart.plotting_area().get_pixel_range();
+    Ok(((columns.start, columns.end - 1), (rows.end - 1, rows.start)))
 }
 
 fn marker(x: f64, y: f64, colour: &str) -> String {
@@ -918,24 +934,7 @@ pub(crate) fn map_panel(panel: &MapPanel) -> Result<String, String> {
     {
         let root = SVGBackend::with_string(&mut svg, (900, 640)).into_drawing_area();
         root.fill(&WHITE).map_err(failed)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(&panel.title, ("sans-serif", 20))
-            .margin(12)
-            .margin_right(170)
-            .x_label_area_size(48)
-            .y_label_area_size(68)
-            .build_cartesian_2d(x.clone(), y.clone())
-            .map_err(failed)?;
-        chart
-            .configure_mesh()
-            .x_desc(x.description(&panel.x))
-            .y_desc(y.description(&panel.y))
-            .label_style(("sans-serif", 14))
-            .disable_mesh()
-            .draw()
-            .map_err(failed)?;
-        let (columns, rows) = chart.plotting_area().get_pixel_range();
-        let limits = ((columns.start, columns.end - 1), (rows.end - 1, rows.start));
+        let limits = frame(&root, &panel.title, (&x, &panel.x), (&y, &panel.y), 170, false)?;
         let px = |value: f64| x.position(value, limits.0);
         let py = |value: f64| y.position(value, limits.1);
         data.push_str("<g class=\"cells\">");
