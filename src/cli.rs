@@ -226,8 +226,8 @@ pub(crate) struct StudyArgs {
     /// The study file (RON): the model, the scenario, the factors and the
     /// design (`railmodal template study`).
     pub(crate) study: PathBuf,
-    /// Output format: CSV, or JSON lines (one object per row, the same
-    /// keys).
+    /// Output format: CSV, JSON lines (one object per row, the same keys),
+    /// or NPZ (needs --output).
     #[arg(long, value_enum, default_value_t = StudyFormat::Csv)]
     pub(crate) format: StudyFormat,
     /// Write the table to this file instead of standard output. Whole or
@@ -269,6 +269,9 @@ pub(crate) enum StudyFormat {
     Csv,
     /// JSON lines: one object per configuration.
     Json,
+    /// A NumPy archive (needs --output): one float64 array per column, text
+    /// as codes into the categories of metadata.json.
+    Npz,
 }
 
 /// The arguments of `railmodal respond`.

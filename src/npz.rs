@@ -132,6 +132,11 @@ impl<W: Write + Seek> NpzWriter<W> {
         Ok(writer)
     }
 
+    /// The number of rows the archive is laid out for.
+    pub(crate) fn rows_laid_out(&self) -> usize {
+        self.rows as usize
+    }
+
     /// The next `count` rows of every column: `column(c)` is column c's
     /// values in this block.
     ///

@@ -1,7 +1,7 @@
 //! `railmodal study STUDY.ron`: one row per configuration of a study,
 //! computed on a pool of threads and written in the design's order.
 
-use std::io::{IsTerminal as _, Read as _, Seek as _, Write as _};
+use std::io::{IsTerminal as _, Read as _, Seek, Write};
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -70,6 +70,29 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
     };
     let table = Table { columns: plan.columns(), format: args.format, header: shard.index == 1 };
     let mut sink = match (&args.output, args.resume) {
+        (_, _) if args.format == StudyFormat::Npz => {
+            let Some(path) = &args.output else {
+                return Err(Failure::Argument {
+                    message: "--format npz writes a binary archive: it needs --output FILE.npz".to_owned(),
+                    help: Some(
+                        "add --output FILE.npz, or choose --format csv or json for standard output"
+                            .to_owned(),
+                    ),
+                });
+            };
+            if args.resume {
+                return Err(Failure::Argument {
+                    message: "--resume continues a CSV or JSON-lines table; an NPZ archive is laid out for all its rows at once".to_owned(),
+                    help: Some("run the study into CSV or JSON lines to resume it".to_owned()),
+                });
+            }
+            let staged = OwnedStaged(output::Staged::create(path)?);
+            let rows = (slice.end - slice.start) as usize;
+            let names = plan.columns().iter().map(|column| column.name.as_str());
+            let archive = crate::npz::NpzWriter::new(staged, names, rows)
+                .map_err(|error| crate::npz::failure(path, &error))?;
+            Sink::Npz(Box::new(StudyNpz::new(archive, plan.columns(), path)))
+        }
         (None, _) => Sink::Stdout(std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock())),
         (Some(path), true) if path.exists() => Sink::Resumed(resume(path, &table, slice.clone())?),
         (Some(path), _) => Sink::Staged(output::Staged::create(path)?),
@@ -95,12 +118,20 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
     plan.rows(next..slice.end, jobs, |first, rows| {
         text.clear();
         for row in &rows {
-            table.row(&mut text, row);
             if let Some(drawing) = &mut drawing {
                 drawing.add(row);
             }
         }
-        match sink.write(text.as_bytes()) {
+        let written = match &mut sink {
+            Sink::Npz(npz) => npz.rows(&rows).map(|()| true),
+            sink => {
+                for row in &rows {
+                    table.row(&mut text, row);
+                }
+                sink.write(text.as_bytes())
+            }
+        };
+        match written {
             Ok(true) => {}
             // A closed pipe: the reader has what it wanted.
             Ok(false) => return ControlFlow::Break(()),
@@ -152,12 +183,22 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
         }
         Sink::Staged(staged) => outcome.written.push(staged.finish()?),
         Sink::Resumed(resumed) => resumed.finish()?,
+        Sink::Npz(npz) => {
+            let metadata = npz_metadata(&plan, [shard.index, shard.count], next - slice.start);
+            outcome.written.push(npz.finish(&metadata)?.finish()?);
+        }
     }
     if let Some(signal) = stopped_by {
         let done = next - slice.start;
         let total = slice.end - slice.start;
         outcome.interrupted = true;
         outcome.stderr = match &args.output {
+            Some(path) if args.format == StudyFormat::Npz => format!(
+                "railmodal: stopped by {signal} after {done} of {total} configurations; `{}` holds their rows \
+                 (the rest NaN; `rows_computed` in its metadata), and an archive cannot be resumed: \
+                 run into CSV or JSON lines for --resume\n",
+                input::shown(path)
+            ),
             Some(path) => format!(
                 "railmodal: stopped by {signal} after {done} of {total} configurations; `{}` holds their rows, \
                  and `--resume` computes the rest\n",
@@ -196,6 +237,7 @@ impl Table<'_> {
 
     fn row(&self, out: &mut String, row: &[Cell]) {
         match self.format {
+            StudyFormat::Npz => unreachable!("an archive takes cells, not text"),
             StudyFormat::Csv => {
                 for (index, cell) in row.iter().enumerate() {
                     if index > 0 {
@@ -242,6 +284,151 @@ enum Sink {
     Stdout(std::io::BufWriter<std::io::StdoutLock<'static>>),
     Staged(output::Staged),
     Resumed(Resumed),
+    Npz(Box<StudyNpz>),
+}
+
+/// A staged output owned by the archive written into it.
+struct OwnedStaged(output::Staged);
+
+impl Write for OwnedStaged {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
+        self.0.writer().write(bytes)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.0.writer().flush()
+    }
+}
+
+impl Seek for OwnedStaged {
+    fn seek(&mut self, position: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.0.writer().seek(position)
+    }
+}
+
+/// A study's `.npz`: one float64 array per column — integers as they are,
+/// a flag 1 or 0, a text column as codes into its categories (listed in
+/// `metadata.json`), NaN where the CSV cell is empty — laid out for the
+/// slice's rows and written a block at a time.
+struct StudyNpz {
+    archive: crate::npz::NpzWriter<OwnedStaged>,
+    path: PathBuf,
+    kinds: Vec<ColumnKind>,
+    /// This block's values, a column each.
+    block: Vec<Vec<f64>>,
+    /// Each text column's distinct values, in order of first appearance.
+    categories: Vec<Vec<String>>,
+    rows: usize,
+    written: usize,
+}
+
+impl StudyNpz {
+    const BLOCK: usize = 1024;
+
+    fn new(archive: crate::npz::NpzWriter<OwnedStaged>, columns: &[Column], path: &Path) -> Self {
+        let rows = archive.rows_laid_out();
+        StudyNpz {
+            archive,
+            path: path.to_owned(),
+            kinds: columns.iter().map(|column| column.kind).collect(),
+            block: vec![Vec::with_capacity(Self::BLOCK); columns.len()],
+            categories: vec![Vec::new(); columns.len()],
+            rows,
+            written: 0,
+        }
+    }
+
+    fn rows(&mut self, rows: &[Vec<Cell>]) -> Result<(), Failure> {
+        for row in rows {
+            for (c, cell) in row.iter().enumerate() {
+                let value = match cell {
+                    Cell::Integer(value) => *value as f64,
+                    Cell::Number(value) => *value,
+                    Cell::Flag(flag) => f64::from(u8::from(*flag)),
+                    Cell::Text(text) => {
+                        let categories = &mut self.categories[c];
+                        let code = categories.iter().position(|known| known == text).unwrap_or_else(|| {
+                            categories.push(text.clone());
+                            categories.len() - 1
+                        });
+                        code as f64
+                    }
+                    Cell::Empty => f64::NAN,
+                };
+                self.block[c].push(value);
+            }
+            if self.block[0].len() == Self::BLOCK {
+                self.flush()?;
+            }
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<(), Failure> {
+        let count = self.block[0].len();
+        if count > 0 {
+            let block = &self.block;
+            self.archive
+                .rows(count, |c| &block[c])
+                .map_err(|error| crate::npz::failure(&self.path, &error))?;
+            self.written += count;
+            self.block.iter_mut().for_each(Vec::clear);
+        }
+        Ok(())
+    }
+
+    /// The rows not computed (an interrupted run's) as NaN, then the
+    /// metadata; the staged file.
+    fn finish(
+        mut self,
+        metadata: &impl Fn(&[Vec<String>], &[ColumnKind]) -> String,
+    ) -> Result<output::Staged, Failure> {
+        self.flush()?;
+        while self.written < self.rows {
+            let count = (self.rows - self.written).min(Self::BLOCK);
+            self.block.iter_mut().for_each(|column| column.resize(count, f64::NAN));
+            self.flush()?;
+        }
+        let text = metadata(&self.categories, &self.kinds);
+        let staged = self.archive.finish(&text).map_err(|error| crate::npz::failure(&self.path, &error))?;
+        Ok(staged.0)
+    }
+}
+
+/// The `metadata.json` of a study's archive.
+fn npz_metadata(
+    plan: &StudyPlan,
+    shard: [usize; 2],
+    computed: u64,
+) -> impl Fn(&[Vec<String>], &[ColumnKind]) -> String + '_ {
+    move |categories, kinds| {
+        let columns: Vec<serde_json::Value> = plan
+            .columns()
+            .iter()
+            .zip(kinds)
+            .zip(categories)
+            .map(|((column, kind), categories)| {
+                let kind = match kind {
+                    ColumnKind::Integer => "integer",
+                    ColumnKind::Number => "number",
+                    ColumnKind::Text => "text",
+                    ColumnKind::Flag => "flag",
+                };
+                let mut entry = serde_json::json!({ "name": column.name, "kind": kind, "unit": column.unit });
+                if kind == "text" {
+                    entry["categories"] = serde_json::json!(categories);
+                }
+                entry
+            })
+            .collect();
+        serde_json::json!({
+            "columns": columns,
+            "rows_computed": computed,
+            "shard": shard,
+            "study": plan.study().name,
+        })
+        .to_string()
+    }
 }
 
 impl Sink {
@@ -254,6 +441,7 @@ impl Sink {
             },
             Sink::Staged(staged) => staged.write_all(bytes).map(|()| true),
             Sink::Resumed(resumed) => resumed.write(bytes).map(|()| true),
+            Sink::Npz(_) => unreachable!("an archive takes rows, not text"),
         }
     }
 }
@@ -325,6 +513,7 @@ fn resume(path: &Path, table: &Table<'_>, slice: std::ops::Range<u64>) -> Result
         let text = String::from_utf8_lossy(&bytes[range.clone()]);
         let run = match table.format {
             StudyFormat::Csv => text.split(',').next().and_then(|field| field.trim().parse::<u64>().ok()),
+            StudyFormat::Npz => unreachable!("an archive is not resumed"),
             StudyFormat::Json => serde_json::from_str::<serde_json::Value>(&text)
                 .ok()
                 .and_then(|row| row.get("run").and_then(serde_json::Value::as_u64)),

@@ -288,3 +288,45 @@ fn plots_draw_a_curve_for_one_factor_and_a_map_for_two() {
     assert_eq!(column.status, Some(2));
     assert!(column.stderr.contains("holds text"), "{}", column.stderr);
 }
+
+/// `--format npz`: a float64 array per CSV column, the same values (an
+/// integer as itself, a flag 1 or 0, text as a code into the categories of
+/// `metadata.json`, NaN for an empty cell); it needs `--output` and cannot
+/// be resumed.
+#[test]
+fn an_npz_holds_the_csvs_values_with_text_as_codes() {
+    let directory = fresh_directory("study-npz");
+    let file = quarter_study(&directory, 12);
+    let path = directory.join("table.npz");
+    let run = study(&[&file, "--format", "npz", "--output", path.to_str().expect("utf-8")]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let csv = study(&[&file]);
+    let (arrays, metadata) = crate::support::read_npz(&path);
+    let mut lines = csv.stdout.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let names: Vec<&str> = arrays.iter().map(|(name, _)| name.trim_end_matches(".npy")).collect();
+    assert_eq!(names, header);
+    assert_eq!(metadata["rows_computed"], 12);
+    let rows: Vec<Vec<&str>> = lines.map(|line| line.split(',').collect()).collect();
+    for (c, (name, values)) in arrays.iter().enumerate() {
+        let kind = metadata["columns"][c]["kind"].as_str().expect("a kind");
+        for (row, value) in rows.iter().zip(values) {
+            let cell = row[c];
+            match kind {
+                "text" => {
+                    let categories = &metadata["columns"][c]["categories"];
+                    assert_eq!(categories[*value as usize].as_str(), Some(cell), "{name}");
+                }
+                "flag" => assert_eq!(*value, if cell == "true" { 1.0 } else { 0.0 }, "{name}"),
+                _ if cell.is_empty() => assert!(value.is_nan(), "{name}"),
+                _ => assert_eq!(*value, cell.parse::<f64>().expect("a number"), "{name}"),
+            }
+        }
+    }
+    let piped = study(&[&file, "--format", "npz"]);
+    assert_eq!(piped.status, Some(2));
+    assert!(piped.stderr.contains("needs --output"), "{}", piped.stderr);
+    let resumed = study(&[&file, "--format", "npz", "--output", path.to_str().expect("utf-8"), "--resume"]);
+    assert_eq!(resumed.status, Some(2));
+    assert!(resumed.stderr.contains("CSV or JSON-lines"), "{}", resumed.stderr);
+}
