@@ -110,5 +110,34 @@ fn analyses(c: &mut Criterion) {
     let _ = std::fs::remove_dir_all(&directory);
 }
 
-criterion_group!(benches, respond, analyses);
+/// `study` as a user runs it: 40 configurations (the secondary stiffness
+/// on a grid) of the damped and the undamped wagon B over case III, 30 s
+/// each with one-sided contact and every column, on one job and on two.
+/// Divide by 40 for the CPU per configuration (the issue's goals: 5 and 20
+/// ms); the ratio of the two job counts is the pool's speed-up.
+fn study(c: &mut Criterion) {
+    let directory = work_directory();
+    let mut group = c.benchmark_group("command study, 40 configurations of B-III");
+    group.sample_size(10).measurement_time(Duration::from_secs(20));
+    for stem in ["wagon-B-damped", "wagon-B"] {
+        let path = directory.join(format!("{stem}.ron"));
+        let text = format!(
+            "Study(name: \"bench\", model: {:?}, scenario: {:?}, factors: [Factor(name: \"k_s\", values: \
+             Linear(from: 1.0e6, to: 1.4e6, steps: 40))])",
+            fixture("models", stem),
+            fixture("scenarios", "wedges-III")
+        );
+        std::fs::write(&path, text).expect("the study");
+        let study = path.display().to_string();
+        for jobs in ["1", "2"] {
+            group.bench_function(format!("{stem}, --jobs {jobs}"), |b| {
+                b.iter(|| run(&["study", &study, "--jobs", jobs]))
+            });
+        }
+    }
+    group.finish();
+    let _ = std::fs::remove_dir_all(&directory);
+}
+
+criterion_group!(benches, respond, analyses, study);
 criterion_main!(benches);

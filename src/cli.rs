@@ -249,6 +249,12 @@ pub(crate) struct StudyArgs {
     /// that was not interrupted.
     #[arg(long, requires = "output")]
     pub(crate) resume: bool,
+    /// Instead of one row per configuration: for each configuration of the
+    /// other factors, the value of this factor at which the track as given
+    /// first lifts a wheel (critical_scale crossing 1), bracketed on its
+    /// values and bisected between them.
+    #[arg(long, value_name = "FACTOR")]
+    pub(crate) boundary: Option<String>,
     /// Also draw the table to this SVG file: for one factor, --plot-column
     /// against it; for two on a grid, a map of it with the lift-off
     /// boundary (where `critical_scale` is 1) drawn over it.

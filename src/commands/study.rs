@@ -6,7 +6,7 @@ use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use railmodal_report::{Cell, Column, ColumnKind, StudyError, StudyPlan};
+use railmodal_report::{BoundaryPlan, Cell, Column, ColumnKind, StudyError, StudyPlan};
 
 use crate::cli::{Shard, StudyArgs, StudyFormat};
 use crate::format::{csv_field, push_exact};
@@ -28,7 +28,24 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
             StudyError::Report(error) => loaded.report_failure(error),
             error @ StudyError::Threads(_) => Failure::Argument { message: error.to_string(), help: None },
         })?;
-    let count = plan.count();
+    let rows = match &args.boundary {
+        None => Rows::Study(&plan),
+        Some(name) => {
+            let refuse = |message: String| Failure::Argument {
+                message: format!("--boundary {name}: {message}"),
+                help: Some("name a factor with at least two grid values".to_owned()),
+            };
+            if args.plot.is_some() || args.format == StudyFormat::Npz {
+                return Err(Failure::Argument {
+                    message: "--boundary writes its own table, in CSV or JSON lines, and draws none"
+                        .to_owned(),
+                    help: Some("leave out --plot and --format npz".to_owned()),
+                });
+            }
+            Rows::Boundary(Box::new(BoundaryPlan::new(&plan, name).map_err(refuse)?))
+        }
+    };
+    let count = rows.count();
     let shard = args.shard.unwrap_or(Shard { index: 1, count: 1 });
     let slice = shard_range(count, shard);
     if slice.is_empty() {
@@ -68,7 +85,7 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
         }
         None => None,
     };
-    let table = Table { columns: plan.columns(), format: args.format, header: shard.index == 1 };
+    let table = Table { columns: rows.columns(), format: args.format, header: shard.index == 1 };
     let mut sink = match (&args.output, args.resume) {
         (_, _) if args.format == StudyFormat::Npz => {
             let Some(path) = &args.output else {
@@ -115,7 +132,7 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
     let mut failure = None;
     let mut text = String::new();
     let mut done = next;
-    plan.rows(next..slice.end, jobs, |first, rows| {
+    rows.rows(next..slice.end, jobs, |first, rows| {
         text.clear();
         for row in &rows {
             if let Some(drawing) = &mut drawing {
@@ -208,6 +225,41 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
         };
     }
     Ok(outcome)
+}
+
+/// What the table's rows are: the study's configurations, or a boundary
+/// per configuration of the other factors.
+enum Rows<'a> {
+    Study(&'a StudyPlan),
+    Boundary(Box<BoundaryPlan<'a>>),
+}
+
+impl Rows<'_> {
+    fn count(&self) -> u64 {
+        match self {
+            Rows::Study(plan) => plan.count(),
+            Rows::Boundary(boundary) => boundary.count(),
+        }
+    }
+
+    fn columns(&self) -> &[Column] {
+        match self {
+            Rows::Study(plan) => plan.columns(),
+            Rows::Boundary(boundary) => boundary.columns(),
+        }
+    }
+
+    fn rows(
+        &self,
+        range: std::ops::Range<u64>,
+        jobs: usize,
+        each: impl FnMut(u64, Vec<Vec<Cell>>) -> ControlFlow<()>,
+    ) -> Result<(), StudyError> {
+        match self {
+            Rows::Study(plan) => plan.rows(range, jobs, each),
+            Rows::Boundary(boundary) => boundary.rows(range, jobs, each),
+        }
+    }
 }
 
 /// Slice K of N equal slices of `count` configurations.

@@ -330,3 +330,57 @@ fn an_npz_holds_the_csvs_values_with_text_as_codes() {
     assert_eq!(resumed.status, Some(2));
     assert!(resumed.stderr.contains("CSV or JSON-lines"), "{}", resumed.stderr);
 }
+
+/// `--boundary y_load`: for each unit mass the lateral offset at which the
+/// wedges as built first lift a wheel. One-sided runs a hair either side
+/// of it (10⁻⁸ relative, far above the bisection's 10⁻¹⁰) differ: on the
+/// lifting side a wheel flies, on the other none does.
+#[test]
+fn a_boundary_separates_runs_that_lift_a_wheel_from_runs_that_do_not() {
+    let directory = fresh_directory("study-boundary");
+    let (model, scenario) = (studies_fixture("wagon-load.ron"), studies_fixture("wedges-III-h.ron"));
+    let write = |name: &str, factors: &str| {
+        let path = directory.join(name);
+        let text =
+            format!("Study(name: \"b\", model: {model:?}, scenario: {scenario:?}, factors: [{factors}])");
+        std::fs::write(&path, text).expect("study");
+        path.display().to_string()
+    };
+    let search = write(
+        "search.ron",
+        "Factor(name: \"y_load\", values: Linear(from: -0.9, to: 0.9, steps: 13)), \
+         Factor(name: \"m_unit\", values: List([2000.0, 7000.0]))",
+    );
+    let run = study(&[&search, "--boundary", "y_load"]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    assert_eq!(lines[0], "run,m_unit,status,y_load:boundary,lifts,crossings,critical_wheel,critical_time");
+    assert!(lines[1].starts_with("0,2000,ok,,everywhere,0,,"), "{}", lines[1]);
+    let fields: Vec<&str> = lines[2].split(',').collect();
+    assert_eq!((fields[1], fields[2], fields[4]), ("7000", "ok", "below"), "{}", lines[2]);
+    let boundary: f64 = fields[3].parse().expect("a boundary");
+    let delta = 1e-8 * boundary.abs();
+    let check = write(
+        "check.ron",
+        &format!(
+            "Factor(name: \"y_load\", values: List([{:?}, {:?}])), Factor(name: \"m_unit\", values: List([7000.0]))",
+            boundary - delta,
+            boundary + delta
+        ),
+    );
+    let run = study(&[&check]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let mut lines = run.stdout.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let flights: Vec<usize> = (0..header.len()).filter(|&c| header[c].ends_with(":flights")).collect();
+    let flown = |line: &str| {
+        let fields: Vec<&str> = line.split(',').collect();
+        flights.iter().map(|&c| fields[c].parse::<u64>().expect("a count")).sum::<u64>()
+    };
+    let (below, above) = (lines.next().expect("below"), lines.next().expect("above"));
+    assert!(flown(below) > 0, "a wheel lifts just below the boundary: {below}");
+    assert_eq!(flown(above), 0, "none just above it: {above}");
+    let refused = study(&[&search, "--boundary", "k_s"]);
+    assert_eq!(refused.status, Some(2));
+    assert!(refused.stderr.contains("not a factor of this study"), "{}", refused.stderr);
+}

@@ -287,6 +287,19 @@ impl Study {
         if errors.is_empty() { Ok(targets) } else { Err(ModelErrors(errors)) }
     }
 
+    /// The study of every factor but factor `index` (a `--boundary`
+    /// search's outer configurations): its grid of the others.
+    ///
+    /// # Panics
+    /// If the study is not a grid or has no factor `index`.
+    pub fn without_factor(&self, index: usize) -> Study {
+        assert!(self.design == Design::Grid && index < self.factors.len(), "factor {index} of a grid");
+        let mut study = self.clone();
+        study.factors.remove(index);
+        study.name_locations.remove(index);
+        study
+    }
+
     /// What draws this study's configurations (the permutations of a Latin
     /// hypercube are made here, once).
     pub fn sampler(&self) -> Sampler<'_> {

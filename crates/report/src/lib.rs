@@ -33,6 +33,7 @@
 
 #![deny(missing_docs)]
 
+mod boundary;
 mod check;
 mod compare;
 pub mod diagnostic;
@@ -52,6 +53,7 @@ mod sweep;
 mod symbolic;
 mod verify;
 
+pub use boundary::{BOUNDARY_TOLERANCE, BoundaryPlan};
 pub use check::{CheckBody, CheckInput, CheckLink, CheckQuantity, CheckReport, CheckScenario, CheckSensor};
 pub use compare::{ChannelComparison, Clock, CompareReport, CompareRequest};
 pub use error::{ReportError, usable};

@@ -257,30 +257,16 @@ impl StudyPlan {
         &self,
         range: std::ops::Range<u64>,
         jobs: usize,
-        mut each: impl FnMut(u64, Vec<Vec<Cell>>) -> ControlFlow<()>,
+        each: impl FnMut(u64, Vec<Vec<Cell>>) -> ControlFlow<()>,
     ) -> Result<(), StudyError> {
-        assert!(jobs >= 1 && range.end <= self.count(), "rows {range:?} on {jobs} threads");
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(jobs)
-            .thread_name(|index| format!("study-{index}"))
-            .build()
-            .map_err(|error| StudyError::Threads(error.to_string()))?;
+        assert!(range.end <= self.count(), "rows {range:?} of {}", self.count());
         let sampler = self.study.sampler();
-        let mut next = range.start;
-        while next < range.end {
-            let end = range.end.min(next + ROWS_PER_JOB * jobs as u64);
-            let rows =
-                pool.install(|| (next..end).into_par_iter().map(|index| self.row(&sampler, index)).collect());
-            if each(next, rows).is_break() {
-                break;
-            }
-            next = end;
-        }
-        Ok(())
+        on_pool(range, jobs, |index| self.row(&sampler, index), each)
     }
 
-    /// Everything after `status`, or why the configuration cannot be run.
-    fn results(&self, values: &[f64]) -> Result<Vec<Cell>, String> {
+    /// The model and scenario of a configuration whose factors take
+    /// `values`, or why it cannot be run.
+    fn configure(&self, values: &[f64]) -> Result<(Model, Option<Scenario>), String> {
         let mut model = self.model.clone();
         let mut scenario_values = Vec::new();
         for ((factor, target), &value) in self.study.factors.iter().zip(&self.targets).zip(values) {
@@ -293,23 +279,24 @@ impl StudyPlan {
                 scenario_values.push((factor.name.as_str(), value));
             }
         }
-        let changed;
-        let scenario = if scenario_values.is_empty() {
-            &self.scenario
-        } else {
-            let text = railmodal_model::with_parameter_values(&self.scenario_text, &scenario_values)
-                .expect("a scenario factor is a key of the scenario's parameters");
-            let mut read = |path: &str| {
-                self.profiles
-                    .get(path)
-                    .cloned()
-                    .ok_or_else(|| format!("`{path}` was not read with the study"))
-            };
-            changed = Scenario::from_ron_reading(&self.scenario_file, &text, &model, &mut read)
-                .map_err(|errors| first_problem(&errors))?
-                .0;
-            &changed
+        if scenario_values.is_empty() {
+            return Ok((model, None));
+        }
+        let text = railmodal_model::with_parameter_values(&self.scenario_text, &scenario_values)
+            .expect("a scenario factor is a key of the scenario's parameters");
+        let mut read = |path: &str| {
+            self.profiles.get(path).cloned().ok_or_else(|| format!("`{path}` was not read with the study"))
         };
+        let scenario = Scenario::from_ron_reading(&self.scenario_file, &text, &model, &mut read)
+            .map_err(|errors| first_problem(&errors))?
+            .0;
+        Ok((model, Some(scenario)))
+    }
+
+    /// Everything after `status`, or why the configuration cannot be run.
+    fn results(&self, values: &[f64]) -> Result<Vec<Cell>, String> {
+        let (model, changed) = self.configure(values)?;
+        let scenario = changed.as_ref().unwrap_or(&self.scenario);
         // Without sensors no channel needs extremes, but a run needs a
         // channel: the forces (the wheels' are among them) stand in.
         let outputs = if self.sensors.is_empty() {
@@ -329,6 +316,25 @@ impl StudyPlan {
         let (summary, linear) = RespondReport::summary_and_linear_contact(&model, scenario, &request)
             .map_err(|error| error.to_string())?;
         Ok(self.cells(&model, scenario, &summary, &linear))
+    }
+
+    /// The lift-off threshold of the configuration whose factors take
+    /// `values`, from its linear run alone (no one-sided run, no extremes).
+    pub fn critical(&self, values: &[f64]) -> Result<Option<CriticalScale>, String> {
+        let (model, changed) = self.configure(values)?;
+        let scenario = changed.as_ref().unwrap_or(&self.scenario);
+        let request = RespondRequest {
+            outputs: vec!["force".to_owned()],
+            contact: ContactMode::Linear,
+            at: None,
+            extremes: false,
+            absolute: false,
+            wheel_contact: true,
+            plot: None,
+        };
+        let (_, linear) = RespondReport::summary_and_linear_contact(&model, scenario, &request)
+            .map_err(|error| error.to_string())?;
+        Ok(critical_scale(&model, scenario, &linear))
     }
 
     fn cells(
@@ -401,6 +407,33 @@ impl StudyPlan {
         }
         cells
     }
+}
+
+/// Rows `range` made by `row`, `jobs` at a time on a pool of that many
+/// threads, handed to `each` in order a few per job at a time until it
+/// breaks.
+pub(crate) fn on_pool(
+    range: std::ops::Range<u64>,
+    jobs: usize,
+    row: impl Fn(u64) -> Vec<Cell> + Sync,
+    mut each: impl FnMut(u64, Vec<Vec<Cell>>) -> ControlFlow<()>,
+) -> Result<(), StudyError> {
+    assert!(jobs >= 1, "rows on {jobs} threads");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .thread_name(|index| format!("study-{index}"))
+        .build()
+        .map_err(|error| StudyError::Threads(error.to_string()))?;
+    let mut next = range.start;
+    while next < range.end {
+        let end = range.end.min(next + ROWS_PER_JOB * jobs as u64);
+        let rows = pool.install(|| (next..end).into_par_iter().map(&row).collect());
+        if each(next, rows).is_break() {
+            break;
+        }
+        next = end;
+    }
+    Ok(())
 }
 
 /// Why a study cannot start.
