@@ -46,14 +46,35 @@ struct Run {
     /// left the last wedge (negative: before; None: not within the record).
     settles_after: Option<f64>,
     end: f64,
+    /// Whether the wheels are wheelsets on contacts (their rail links
+    /// `contact-…`).
+    wheelsets: bool,
 }
 
-fn stem(load: &str, damped: bool) -> String {
-    format!("wagon-{load}{}", if damped { "-damped" } else { "" })
+/// The four fixtures of each load: without and with dampers, with
+/// massless wheels and with wheelsets (`catalogue::WHEELSETS`).
+const VARIANTS: [(bool, bool); 4] = [(false, false), (true, false), (false, true), (true, true)];
+
+fn stem(load: &str, (damped, wheelsets): (bool, bool)) -> String {
+    format!(
+        "wagon-{load}{}{}",
+        if damped { "-damped" } else { "" },
+        if wheelsets { "-wheelsets" } else { "" }
+    )
 }
 
-fn run(load: &str, case: &str, damped: bool) -> Run {
-    let model = catalogue::model(&stem(load, damped));
+/// A wheel's rail link: the primary spring of a massless wheel, the
+/// contact of a wheelset's (`primary-11L` → `contact-11L`).
+fn rail_link(wheel: &str, wheelsets: bool) -> String {
+    match wheel.strip_prefix("primary-") {
+        Some(rest) if wheelsets => format!("contact-{rest}"),
+        _ => wheel.to_owned(),
+    }
+}
+
+fn run(load: &str, case: &str, variant: (bool, bool)) -> Run {
+    let wheelsets = variant.1;
+    let model = catalogue::model(&stem(load, variant));
     let scenario = catalogue::scenario(&format!("wedges-{case}"), &model);
     let names = [
         ONE_L,
@@ -68,8 +89,15 @@ fn run(load: &str, case: &str, damped: bool) -> Run {
         "primary-11R:height",
         "height",
     ];
+    let names: Vec<String> = names
+        .iter()
+        .map(|name| match name.split_once(':') {
+            Some((wheel, "height")) => format!("{}:height", rail_link(wheel, wheelsets)),
+            _ => (*name).to_owned(),
+        })
+        .collect();
     let request = RespondRequest {
-        outputs: names.iter().map(|name| (*name).to_owned()).collect(),
+        outputs: names.clone(),
         contact: ContactMode::OneSided,
         at: None,
         extremes: false,
@@ -134,7 +162,11 @@ fn run(load: &str, case: &str, damped: bool) -> Run {
         bogie_roll: peak("bogie-1.roll"),
         bogie_pitch: peak("bogie-1.pitch"),
         wheels: report.summary.wheels,
-        drops: [drops_of("primary-11L:height"), drops_of("primary-11R:height")],
+        drops: [
+            drops_of(&format!("{}:height", rail_link("primary-11L", wheelsets))),
+            drops_of(&format!("{}:height", rail_link("primary-11R", wheelsets))),
+        ],
+        wheelsets,
         settles_after: (last_large < end - 1.0).then_some(last_large - last_feature),
         end,
     }
@@ -158,7 +190,9 @@ impl Run {
         [side('L'), side('R')]
     }
 
+    /// A wheel by its massless name (`primary-11L`: a wheelset's contact).
     fn wheel(&self, link: &str) -> &WheelSummary {
+        let link = rail_link(link, self.wheelsets);
         self.wheels.iter().find(|w| w.link == link).expect("a wagon wheel")
     }
 
@@ -185,17 +219,20 @@ impl Run {
     }
 }
 
-fn table(out: &mut String, damped: bool, runs: &[(&str, &str, &Run)]) {
+fn table(out: &mut String, (damped, wheelsets): (bool, bool), runs: &[(&str, &str, &Run)]) {
+    let heading = match (damped, wheelsets) {
+        (false, false) => "Without dampers, as the source's wagon (`wagon-<load>`)",
+        (true, false) => {
+            "With the dampers of `wagon-damped` (5 kN·s/m per primary spring, 8 kN·s/m per secondary group)"
+        }
+        (false, true) => "Without dampers, with wheelsets (`wagon-<load>-wheelsets`)",
+        (true, true) => "With dampers and wheelsets (`wagon-<load>-damped-wheelsets`)",
+    };
     let _ = writeln!(
         out,
-        "\n### {}\n\n\
+        "\n### {heading}\n\n\
          | case | 1L / 1R [mm] | 2L / 2R [mm] | 2L − 2R static [mm] | smallest wheel force [kN] | flights left / right | 3L / 3R [m/s²] | 1L below 5 % |\n\
-         |---|---:|---:|---:|---:|---:|---:|---:|",
-        if damped {
-            "With the dampers of `wagon-damped` (5 kN·s/m per primary spring, 8 kN·s/m per secondary group)"
-        } else {
-            "Without dampers, as the source's wagon (`wagon-<load>`)"
-        }
+         |---|---:|---:|---:|---:|---:|---:|---:|"
     );
     for (load, case, run) in runs {
         let weakest = run.weakest_wheel();
@@ -225,21 +262,22 @@ struct Statement {
     case: &'static str,
     source: &'static str,
     criterion: &'static str,
-    model: [String; 2],
-    agrees: [bool; 2],
+    model: [String; 4],
+    agrees: [bool; 4],
 }
 
 fn verdict(agrees: bool) -> &'static str {
     if agrees { "agrees" } else { "**differs**" }
 }
 
-fn statements<'r>(find: &dyn Fn(&str, &str, bool) -> &'r Run) -> Vec<Statement> {
-    let both = |f: &dyn Fn(&Run) -> (String, bool), load: &str, case: &str| {
-        let (a, b) = (f(find(load, case, false)), f(find(load, case, true)));
-        ([a.0, b.0], [a.1, b.1])
+fn statements<'r>(find: &dyn Fn(&str, &str, (bool, bool)) -> &'r Run) -> Vec<Statement> {
+    let each = |f: &dyn Fn((bool, bool)) -> (String, bool)| {
+        let results = VARIANTS.map(f);
+        (results.clone().map(|r| r.0), results.map(|r| r.1))
     };
+    let both = |f: &dyn Fn(&Run) -> (String, bool), load: &str, case: &str| each(&|v| f(find(load, case, v)));
     let mut list = Vec::new();
-    let mut push = |case, source, criterion, (model, agrees): ([String; 2], [bool; 2])| {
+    let mut push = |case, source, criterion, (model, agrees): ([String; 4], [bool; 4])| {
         list.push(Statement { case, source, criterion, model, agrees });
     };
     push(
@@ -292,15 +330,11 @@ fn statements<'r>(find: &dyn Fn(&str, &str, bool) -> &'r Run) -> Vec<Statement> 
         "D-I",
         "\"The maximum displacement [1L/1R] is less than that of variant A-IV.\"",
         "largest |1L|, |1R| of D-I below A-IV's",
-        {
-            let f = |damped| {
-                let (d, a) = (find("D", "I", damped), find("A", "IV", damped));
-                let (d, a) = (d.one[0].max(d.one[1]), a.one[0].max(a.one[1]));
-                (format!("{} against {} mm", mm(d), mm(a)), d < a)
-            };
-            let (a, b) = (f(false), f(true));
-            ([a.0, b.0], [a.1, b.1])
-        },
+        each(&|variant| {
+            let (d, a) = (find("D", "I", variant), find("A", "IV", variant));
+            let (d, a) = (d.one[0].max(d.one[1]), a.one[0].max(a.one[1]));
+            (format!("{} against {} mm", mm(d), mm(a)), d < a)
+        }),
     );
     push(
         "D-I",
@@ -435,16 +469,43 @@ fn statements<'r>(find: &dyn Fn(&str, &str, bool) -> &'r Run) -> Vec<Statement> 
 
 /// The campaign's part of `docs/validation.md`.
 pub(crate) fn section() -> String {
-    let mut runs: Vec<(&str, &str, bool, Run)> = Vec::new();
-    for damped in [false, true] {
+    let mut runs: Vec<(&str, &str, (bool, bool), Run)> = Vec::new();
+    let mut work: Vec<(&str, &str, (bool, bool))> = Vec::new();
+    for variant in VARIANTS {
         for load in catalogue::WAGON_LOADS {
             for case in CASES {
-                runs.push((load, case, damped, run(load, case, damped)));
+                work.push((load, case, variant));
             }
         }
     }
-    let find = |load: &str, case: &str, damped: bool| -> &Run {
-        &runs.iter().find(|(l, c, d, _)| *l == load && *c == case && *d == damped).expect("every case runs").3
+    // 64 independent runs (the chattering wheelsets' take seconds each in a
+    // debug build): on every core, each thread taking the next in turn.
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::Mutex::new(Vec::new());
+    let threads = std::thread::available_parallelism().map_or(1, usize::from).min(work.len());
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| {
+                loop {
+                    let index = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    let Some(&(load, case, variant)) = work.get(index) else { break };
+                    let result = run(load, case, variant);
+                    done.lock().expect("no thread panicked").push((index, result));
+                }
+            });
+        }
+    });
+    let mut done = done.into_inner().expect("no thread panicked");
+    done.sort_by_key(|(index, _)| *index);
+    for ((load, case, variant), (_, result)) in work.into_iter().zip(done) {
+        runs.push((load, case, variant, result));
+    }
+    let find = |load: &str, case: &str, variant: (bool, bool)| -> &Run {
+        &runs
+            .iter()
+            .find(|(l, c, v, _)| *l == load && *c == case && *v == variant)
+            .expect("every case runs")
+            .3
     };
     let mut out = String::from(
         "\n## The source's campaign\n\n\
@@ -461,47 +522,62 @@ pub(crate) fn section() -> String {
          wheel; \"1L below 5 %\" is how long after the last wheel leaves the last wedge 1L stays\n\
          below 5 % of its peak. `just campaign` prints these tables.\n",
     );
-    for damped in [false, true] {
+    for variant in VARIANTS {
         let selected: Vec<(&str, &str, &Run)> =
-            runs.iter().filter(|(_, _, d, _)| *d == damped).map(|(l, c, _, r)| (*l, *c, r)).collect();
-        table(&mut out, damped, &selected);
+            runs.iter().filter(|(_, _, v, _)| *v == variant).map(|(l, c, _, r)| (*l, *c, r)).collect();
+        table(&mut out, variant, &selected);
     }
     out.push_str(
         "\n### The source's statements beside the model\n\n\
          The source reports its measurements in words and figures without numbers for most\n\
          of them; each statement below is judged by the criterion in its row, on the\n\
          undamped wagon (the source's, \"without damping (shock absorbers)\") and on the\n\
-         damped variant. Where they differ the model is not tuned to agree: its masses,\n\
-         stiffnesses and the wedges' height are chosen, and its wheelsets are massless:\n\
-         the primary springs stand on the rails, and under one-sided contact a wheel\n\
-         leaves its rail where its spring would pull it down. Zeros: 1L/1R, 2L/2R and the\n\
+         damped variant, each with massless wheels and with wheelsets. Where they differ the\n\
+         model is not tuned to agree: its masses, stiffnesses and the wedges' height are\n\
+         chosen. With massless wheels the primary springs stand on the rails, and under\n\
+         one-sided contact a wheel leaves its rail where its spring would pull it down; with\n\
+         wheelsets (1.4 t each, on Hertzian contacts of 9.94·10⁸ N/m, `fixtures/README.md`)\n\
+         the wheelset falls after a drop under gravity and its springs, flies and lands\n\
+         through the stiff contact, and 1L/1R are the frame against the wheelset. Zeros: 1L/1R, 2L/2R and the\n\
          wheel forces are judged from static equilibrium, except where a row says static (the\n\
          seating from the unloaded geometry). The B-III seating's agreement with the source's\n\
          \"about 35 mm\" is set by two chosen numbers, the load's lateral offset and the\n\
          secondary stiffness k_s: it shows the model can seat so, not that it predicts it.\n\n\
-         | case | the source | criterion | undamped | verdict | damped | verdict |\n|---|---|---|---|---|---|---|\n",
+         | case | the source | criterion | undamped | verdict | damped | verdict | undamped, wheelsets | verdict | damped, wheelsets | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     let statements = statements(&find);
     for statement in &statements {
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {} | {} | {} | {} |",
-            statement.case,
-            statement.source,
-            statement.criterion,
-            statement.model[0],
-            verdict(statement.agrees[0]),
-            statement.model[1],
-            verdict(statement.agrees[1]),
-        );
+        let _ = write!(out, "| {} | {} | {} |", statement.case, statement.source, statement.criterion);
+        for (model, agrees) in statement.model.iter().zip(statement.agrees) {
+            let _ = write!(out, " {model} | {} |", verdict(agrees));
+        }
+        out.push('\n');
     }
     let agreeing = |i: usize| statements.iter().filter(|s| s.agrees[i]).count();
     let _ = writeln!(
         out,
-        "\nOf {} statements, {} agree with the undamped wagon and {} with the damped one.",
+        "\nOf {} statements, {} agree with the undamped wagon and {} with the damped one; with \
+         wheelsets, {} and {}.",
         statements.len(),
         agreeing(0),
-        agreeing(1)
+        agreeing(1),
+        agreeing(2),
+        agreeing(3)
+    );
+    out.push_str(
+        "\nWhat the unsprung mass changes. A massless wheel under an undamped spring follows\n\
+         a drop at once, its spring's extension clipped at N₀/k (the 1L extension of A-I,\n\
+         +29.2 mm), and under a damped one it leaves with rise = the drop and floats down;\n\
+         a wheelset instead falls ballistically and lands with an impact through the\n\
+         contact, so the clipping is gone (A-I's extension grows beyond N₀/k) and the\n\
+         flights are many short bounces, counted one by one in the tables. The contacts\n\
+         have no damping of their own: without the suspension's dampers nothing dissipates\n\
+         the wheelsets' bouncing, which then pumps the whole wagon for the rest of the\n\
+         record (1L and 2L of 40–140 mm, 1L never below 5 % within 30 s) — an idealisation\n\
+         of the undamped model, which a real contact's small damping would end. With the\n\
+         dampers the wheelset wagon behaves much as the massless one does (1L of 14–26 mm,\n\
+         settling within 2 s), its wheels bouncing a few hundred times at each drop instead\n\
+         of floating down.\n",
     );
     out
 }

@@ -660,3 +660,31 @@ fn verify_of_a_vehicle_at_rest_on_a_cant_agrees() {
     ]);
     assert_eq!(run.status, Some(0), "{}{}", run.stdout, run.stderr);
 }
+
+/// The wheelset wagons over the first drops of case III (1.6 s: the
+/// leading wheelset lands and leaves its rails dozens of times through the
+/// stiff contact): the closed form and the independent stepper agree, both
+/// with and without dampers. (Over the whole 30 s the chattering contacts
+/// are chaotic, thousands of events, and `verify` says the stepper's error
+/// then carries from impact to impact.)
+#[test]
+fn closed_form_and_stepper_agree_on_the_wheelsets_first_impacts() {
+    let directory = crate::support::fresh_directory("wheelset-verify");
+    let text = std::fs::read_to_string(railmodal_catalogue::scenario_path("wedges-III")).expect("scenario");
+    let scenario = directory.join("first-drops.ron");
+    std::fs::write(&scenario, text.replace("duration: 30.0,", "duration: 1.6,")).expect("write");
+    for &stem in railmodal_catalogue::WHEELSETS {
+        // At RK45's default 10⁻¹⁰ the undamped wheelsets' 168 impacts carry
+        // the stepper's error to 2.6·10⁻⁶ of a velocity's peak; at 10⁻¹² the
+        // two agree to 5·10⁻⁸ (the closed form's error does not fall so).
+        let run = railmodal([
+            "verify",
+            &model_fixture(stem),
+            scenario.to_str().expect("utf-8"),
+            "--rk45-tolerance",
+            "1e-12",
+        ]);
+        assert_eq!(run.status, Some(0), "{stem}: {}{}", run.stdout, run.stderr);
+        assert!(run.stdout.contains("the two routes agree"), "{stem}: {}", run.stdout);
+    }
+}

@@ -117,3 +117,63 @@ fn the_wedge_scenarios_reach_the_wheels_when_the_readme_says() {
     let scenario = catalogue::scenario("wedges-II", &model);
     assert!(scenario.signals(&model)[1].is_zero());
 }
+
+/// The wheelset wagons' contact stiffness is Hertz's at the mean static
+/// wheel load, worked out here from its inputs: two steel bodies (E = 210
+/// GPa, ν = 0.3: E* = E/(2(1 − ν²))) of radii 0.46 m (the wheel) and 0.30 m
+/// (the rail head) crossed, taken as a circular contact of the equivalent
+/// radius √(R₁R₂) (Johnson, Contact Mechanics, §4.2), so that
+/// δ₀ = (9Q₀²/(16E*²Rₑ))^(1/3) and k_h = dQ/dδ = 3Q₀/(2δ₀), at Q₀ the
+/// loaded wagon's weight over its eight wheels. The file writes four digits.
+#[test]
+fn the_wheelset_wagons_contact_stiffness_is_hertzs_at_the_static_wheel_load() {
+    for &stem in catalogue::WHEELSETS {
+        let model = catalogue::model(stem);
+        let weight = model.total_mass() * model.gravity;
+        assert!(
+            (model.total_mass() - 27_000.0).abs() < 1e-9,
+            "{stem}: 9 t body, 8 t load, 2.2 t bogies, 1.4 t wheelsets"
+        );
+        let (young, poisson, wheel, rail) = (210e9, 0.3, 0.46, 0.30);
+        let contact_modulus = young / (2.0 * (1.0 - poisson * poisson));
+        let radius = f64::sqrt(wheel * rail);
+        let load = weight / 8.0;
+        let approach = (9.0 * load * load / (16.0 * contact_modulus * contact_modulus * radius)).cbrt();
+        let stiffness = 1.5 * load / approach;
+        let written = model.parameter("k_h").expect("k_h");
+        assert!(
+            (written - stiffness).abs() <= 5e-4 * stiffness,
+            "{stem}: k_h {written} against Hertz's {stiffness}"
+        );
+        assert!((approach - 5.0e-5).abs() < 1e-6, "about 50 µm of approach: {approach}");
+        let sensor = model.sensors.iter().find(|s| s.name == "1L").expect("1L");
+        let wheelset = model.body_index("wheelset-11").expect("a wheelset");
+        assert_eq!(
+            sensor.lower,
+            Some(railmodal_model::LinkEnd::Body(wheelset)),
+            "{stem}: 1L is frame to wheelset"
+        );
+    }
+}
+
+/// With a stiff contact and a light wheelset the wheelset wagon is wagon B:
+/// its nine lowest frequencies are wagon B's to the order of the primary
+/// against the contact stiffness (10⁻⁵ at 10¹¹ N/m) and of the wheelsets'
+/// frequencies against the wagon's. (Stiffer and lighter still, the
+/// eigensolver's ε·ω²_max would swamp the soft modes' relative accuracy:
+/// at 10¹³ N/m on 10 g it is 10⁻³.)
+#[test]
+fn with_stiff_contacts_and_light_wheelsets_the_wheelset_wagon_is_wagon_b() {
+    use railmodal_assembly::System;
+    use railmodal_modal::undamped_modes;
+    let mut model = catalogue::model("wagon-B-wheelsets");
+    for (name, value) in [("k_h", 1e11), ("m_ws", 1.0), ("jx_ws", 0.5)] {
+        model.set_parameter(name, value).expect("valid");
+    }
+    let reduced = undamped_modes(&System::new(&model)).expect("modes");
+    let wagon = undamped_modes(&System::new(&catalogue::model("wagon-B"))).expect("modes");
+    for k in 0..9 {
+        let (a, b) = (reduced.omega[k], wagon.omega[k]);
+        assert!((a - b).abs() <= 3e-5 * b, "mode {k}: {a} against wagon B's {b}");
+    }
+}

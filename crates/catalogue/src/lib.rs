@@ -39,6 +39,12 @@ pub const MODELS: &[&str] = &[
     "graded/wheel-on-contact",
 ];
 
+/// The wagon with its wheelsets as bodies on Hertzian contacts
+/// (`models/wagon-B*-wheelsets.ron`): 17 DOFs with 190 Hz wheelset modes,
+/// kept out of [`MODELS`], whose every fixture also takes the closed-form
+/// polynomial (at most 16 DOFs) and the validation report's runs.
+pub const WHEELSETS: &[&str] = &["wagon-B-wheelsets", "wagon-B-damped-wheelsets"];
+
 /// The graded models (`models/graded/`), whose damped roots are known to
 /// 25 digits (`reference/damped-roots.json`).
 pub const GRADED: &[&str] = &["graded/stiff-plate", "graded/stiff-plate-1e13", "graded/wheel-on-contact"];
