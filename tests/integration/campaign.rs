@@ -53,9 +53,12 @@ struct Run {
 
 /// The four fixtures of each load: without and with dampers, with
 /// massless wheels and with wheelsets (`catalogue::WHEELSETS`).
-const VARIANTS: [(bool, bool); 4] = [(false, false), (true, false), (false, true), (true, true)];
+const VARIANTS: [Variant; 4] = [(false, false), (true, false), (false, true), (true, true)];
 
-fn stem(load: &str, (damped, wheelsets): (bool, bool)) -> String {
+/// Whether a fixture has dampers, and whether it has wheelsets.
+type Variant = (bool, bool);
+
+fn stem(load: &str, (damped, wheelsets): Variant) -> String {
     format!(
         "wagon-{load}{}{}",
         if damped { "-damped" } else { "" },
@@ -72,7 +75,7 @@ fn rail_link(wheel: &str, wheelsets: bool) -> String {
     }
 }
 
-fn run(load: &str, case: &str, variant: (bool, bool)) -> Run {
+fn run(load: &str, case: &str, variant: Variant) -> Run {
     let wheelsets = variant.1;
     let model = catalogue::model(&stem(load, variant));
     let scenario = catalogue::scenario(&format!("wedges-{case}"), &model);
@@ -219,7 +222,7 @@ impl Run {
     }
 }
 
-fn table(out: &mut String, (damped, wheelsets): (bool, bool), runs: &[(&str, &str, &Run)]) {
+fn table(out: &mut String, (damped, wheelsets): Variant, runs: &[(&str, &str, &Run)]) {
     let heading = match (damped, wheelsets) {
         (false, false) => "Without dampers, as the source's wagon (`wagon-<load>`)",
         (true, false) => {
@@ -270,8 +273,8 @@ fn verdict(agrees: bool) -> &'static str {
     if agrees { "agrees" } else { "**differs**" }
 }
 
-fn statements<'r>(find: &dyn Fn(&str, &str, (bool, bool)) -> &'r Run) -> Vec<Statement> {
-    let each = |f: &dyn Fn((bool, bool)) -> (String, bool)| {
+fn statements<'r>(find: &dyn Fn(&str, &str, Variant) -> &'r Run) -> Vec<Statement> {
+    let each = |f: &dyn Fn(Variant) -> (String, bool)| {
         let results = VARIANTS.map(f);
         (results.clone().map(|r| r.0), results.map(|r| r.1))
     };
@@ -469,8 +472,8 @@ fn statements<'r>(find: &dyn Fn(&str, &str, (bool, bool)) -> &'r Run) -> Vec<Sta
 
 /// The campaign's part of `docs/validation.md`.
 pub(crate) fn section() -> String {
-    let mut runs: Vec<(&str, &str, (bool, bool), Run)> = Vec::new();
-    let mut work: Vec<(&str, &str, (bool, bool))> = Vec::new();
+    let mut runs: Vec<(&str, &str, Variant, Run)> = Vec::new();
+    let mut work: Vec<(&str, &str, Variant)> = Vec::new();
     for variant in VARIANTS {
         for load in catalogue::WAGON_LOADS {
             for case in CASES {
@@ -500,7 +503,7 @@ pub(crate) fn section() -> String {
     for ((load, case, variant), (_, result)) in work.into_iter().zip(done) {
         runs.push((load, case, variant, result));
     }
-    let find = |load: &str, case: &str, variant: (bool, bool)| -> &Run {
+    let find = |load: &str, case: &str, variant: Variant| -> &Run {
         &runs
             .iter()
             .find(|(l, c, v, _)| *l == load && *c == case && *v == variant)
