@@ -322,6 +322,15 @@ pub(crate) struct RespondArgs {
     /// DOF displacements among --outputs).
     #[arg(long, value_delimiter = ',', requires = "plot")]
     pub(crate) plot_channels: Option<Vec<String>>,
+    /// With --plot: also run this second model over the same scenario and
+    /// draw its channels beside the first's (a variant against the
+    /// original: wheelsets against massless wheels, say).
+    #[arg(long, value_name = "MODEL", requires = "plot")]
+    pub(crate) against: Option<PathBuf>,
+    /// With --against: the second model's channels, in the order of
+    /// --plot-channels (default: the same names).
+    #[arg(long, value_delimiter = ',', requires = "against")]
+    pub(crate) against_channels: Option<Vec<String>>,
     /// Write the samples (or the summary) to this file instead of
     /// standard output: whole or not at all.
     #[arg(long, value_name = "FILE")]

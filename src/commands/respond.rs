@@ -102,7 +102,11 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
 
     let mut files = Vec::new();
     if let (Some(path), Some(plotted)) = (&request.plot, &report.plotted) {
-        let svg = plot_response(plotted, &loaded.model.name, &scenario.name)
+        let against = match &request.against {
+            Some(other) => Some(against_run(request, other, plotted)?),
+            None => None,
+        };
+        let svg = plot_response(plotted, &loaded.model.name, &scenario.name, against.as_ref())
             .map_err(|message| Failure::Argument { message, help: None })?;
         files.push((path.clone(), svg.into_bytes()));
     }
@@ -674,20 +678,89 @@ fn quantity(measure: Measure, unit: &str) -> &'static str {
     }
 }
 
-/// One panel per measure and unit, channels against time.
-fn plot_response(response: &Response, model: &str, scenario: &str) -> Result<String, String> {
+/// The second model of `--against` over the same scenario, contact and
+/// reference, its channels (`--against-channels`, or the first's names) one
+/// for one with the first's: its name and its plotted response.
+fn against_run(
+    request: &RespondArgs,
+    path: &std::path::Path,
+    first: &Response,
+) -> Result<(String, Response), Failure> {
+    let loaded = input::model(path)?;
+    let scenario = input::scenario(&request.scenario, &loaded.model)?;
+    let names: Vec<String> = match &request.against_channels {
+        Some(names) => names.clone(),
+        None => first.channels.iter().map(|c| c.name.clone()).collect(),
+    };
+    if names.len() != first.channels.len() {
+        return Err(Failure::Argument {
+            message: format!(
+                "--against-channels names {} channels for the {} drawn of the first model",
+                names.len(),
+                first.channels.len()
+            ),
+            help: Some(
+                "name one channel of the second model for each of --plot-channels, in order".to_owned(),
+            ),
+        });
+    }
+    let computation = RespondRequest {
+        outputs: names.clone(),
+        contact: request.contact.mode(),
+        at: None,
+        extremes: false,
+        absolute: request.absolute,
+        wheel_contact: false,
+        plot: Some(Some(names)),
+    };
+    let report = RespondReport::new(&loaded.model, &scenario, &computation)
+        .map_err(|error| loaded.report_failure(error))?;
+    let plotted = report.plotted.expect("a plot was asked for");
+    for (a, b) in first.channels.iter().zip(&plotted.channels) {
+        if (a.measure, a.unit) != (b.measure, b.unit) {
+            return Err(Failure::Argument {
+                message: format!(
+                    "--against-channels: `{}` is a {} in {}, and `{}` beside it a {} in {}",
+                    b.name,
+                    b.measure.as_str(),
+                    b.unit,
+                    a.name,
+                    a.measure.as_str(),
+                    a.unit
+                ),
+                help: Some("pair channels of one measure and unit".to_owned()),
+            });
+        }
+    }
+    Ok((loaded.model.name.clone(), plotted))
+}
+
+/// One panel per measure and unit, channels against time; with a second
+/// model's response (`--against`), each channel beside its counterpart,
+/// both named by their model.
+fn plot_response(
+    response: &Response,
+    model: &str,
+    scenario: &str,
+    against: Option<&(String, Response)>,
+) -> Result<String, String> {
     let mut keys: Vec<(Measure, &str)> = Vec::new();
     for channel in &response.channels {
         if !keys.contains(&(channel.measure, channel.unit)) {
             keys.push((channel.measure, channel.unit));
         }
     }
+    // With two models the legends name them; the title names the run.
+    let title = match against {
+        Some(_) => scenario.to_owned(),
+        None => format!("{model} over {scenario}"),
+    };
     let panels: Vec<plot::LinePanel> = keys
         .iter()
         .enumerate()
         .map(|(index, &(measure, unit))| plot::LinePanel {
             title: if index == 0 {
-                format!("{model} over {scenario}: {}", quantity(measure, unit))
+                format!("{title}: {}", quantity(measure, unit))
             } else {
                 quantity(measure, unit).to_owned()
             },
@@ -695,11 +768,23 @@ fn plot_response(response: &Response, model: &str, scenario: &str) -> Result<Str
             y: plot::Axis::linear(quantity(measure, unit), unit),
             series: (0..response.channels.len())
                 .filter(|&c| response.channels[c].measure == measure && response.channels[c].unit == unit)
-                .map(|c| {
-                    plot::Series::line(
-                        &response.channels[c].name,
-                        thinned(&response.times, response.channel(c)),
-                    )
+                .flat_map(|c| {
+                    let first = &response.channels[c].name;
+                    match against {
+                        None => {
+                            vec![plot::Series::line(first, thinned(&response.times, response.channel(c)))]
+                        }
+                        Some((other, second)) => vec![
+                            plot::Series::line(
+                                format!("{first} ({model})"),
+                                thinned(&response.times, response.channel(c)),
+                            ),
+                            plot::Series::line(
+                                format!("{} ({other})", second.channels[c].name),
+                                thinned(&second.times, second.channel(c)),
+                            ),
+                        ],
+                    }
                 })
                 .collect(),
         })

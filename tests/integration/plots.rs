@@ -674,3 +674,49 @@ fn the_guide_shows_each_kind_of_figure_as_its_commands_draw_it_now() {
         }
     }
 }
+
+/// `--against`: a second model's channels beside the first's in each
+/// panel, both named by their model; channels of different measures are
+/// refused, and so is a count that does not match `--plot-channels`.
+#[test]
+fn against_draws_a_second_models_channels_beside_the_first() {
+    let directory = fresh_directory("against");
+    let path = directory.join("drop.svg");
+    let (first, second) = (model_fixture("wagon-B-damped"), model_fixture("wagon-B-damped-wheelsets"));
+    let scenario = scenario_fixture("wedge-drop");
+    let run = |channels: &str| {
+        railmodal([
+            "respond",
+            &first,
+            &scenario,
+            "--quiet",
+            "--outputs",
+            "force",
+            "--plot",
+            path.to_str().expect("utf-8"),
+            "--plot-channels",
+            "primary-11L:force",
+            "--against",
+            &second,
+            "--against-channels",
+            channels,
+        ])
+    };
+    let drawn = run("contact-11L:force");
+    assert_eq!(drawn.status, Some(0), "{}", drawn.stderr);
+    let svg = svg(&path);
+    for name in [
+        "primary-11L:force (flat wagon, load B, damped)",
+        "contact-11L:force (flat wagon, load B, with wheelsets, damped)",
+    ] {
+        assert!(svg.contains(name), "{name}");
+    }
+    let _ = std::fs::remove_file(&path);
+    let mismatched = run("contact-11L:rise");
+    assert_eq!(mismatched.status, Some(2));
+    assert!(mismatched.stderr.contains("pair channels of one measure and unit"), "{}", mismatched.stderr);
+    let counted = run("contact-11L:force,contact-11R:force");
+    assert_eq!(counted.status, Some(2));
+    assert!(counted.stderr.contains("for the 1 drawn"), "{}", counted.stderr);
+    assert!(!path.exists(), "no plot from a refused run");
+}

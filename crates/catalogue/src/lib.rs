@@ -77,6 +77,7 @@ pub const SCENARIOS: &[(&str, &[&str])] = &[
     ("wedges-III", &["wagon", "wagon-A", "wagon-B", "wagon-C", "wagon-D"]),
     ("wedges-IV", &["wagon", "wagon-A", "wagon-B", "wagon-C", "wagon-D"]),
     ("plate-wedge", &["quarter", "planar", "spatial"]),
+    ("wedge-drop", &["wagon-B-damped", "wagon-B-damped-wheelsets"]),
 ];
 
 /// The path of model fixture `stem`.
