@@ -28,6 +28,7 @@ SCENARIO_MODELS = {
     "wedges-III": ["wagon", "wagon-A", "wagon-B", "wagon-C", "wagon-D"],
     "wedges-IV": ["wagon", "wagon-A", "wagon-B", "wagon-C", "wagon-D"],
     "plate-wedge": ["quarter", "planar", "spatial"],
+    "wedge-drop": ["wagon-B-damped", "wagon-B-damped-wheelsets"],
 }
 
 # `railmodal check fixtures/models/wagon.ron --format json`: "parameters".
@@ -150,7 +151,9 @@ def test_every_model_fixture_loads_without_warnings(path):
 
 
 def test_the_fixture_list_is_complete():
-    assert len(MODEL_FILES) == 15
+    # The plates (3), the wagon and its loads, undamped and damped (10), the
+    # same with wheelsets (8), and the published models (2).
+    assert len(MODEL_FILES) == 23
 
 
 @pytest.mark.parametrize(

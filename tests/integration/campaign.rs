@@ -567,6 +567,29 @@ pub(crate) fn section() -> String {
         agreeing(2),
         agreeing(3)
     );
+    // Plainly, each statement whose verdict the wheelsets turn round.
+    let turned = |undamped: bool| -> Vec<String> {
+        let (massless, wheelsets) = if undamped { (0, 2) } else { (1, 3) };
+        statements
+            .iter()
+            .filter(|s| s.agrees[massless] != s.agrees[wheelsets])
+            .map(|s| {
+                let now = if s.agrees[wheelsets] { "agrees" } else { "differs" };
+                format!("{} ({}): {now} with wheelsets", s.case, s.criterion)
+            })
+            .collect()
+    };
+    for (undamped, words) in [(true, "Undamped"), (false, "Damped")] {
+        let list = turned(undamped);
+        let _ = writeln!(
+            out,
+            "\n{words}, the wheelsets turn {} verdict{} round{}{}",
+            list.len(),
+            if list.len() == 1 { "" } else { "s" },
+            if list.is_empty() { "." } else { ": " },
+            list.join("; ")
+        );
+    }
     out.push_str(
         "\nWhat the unsprung mass changes. A massless wheel under an undamped spring follows\n\
          a drop at once, its spring's extension clipped at N₀/k (the 1L extension of A-I,\n\
