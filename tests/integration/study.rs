@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use crate::support::{KilledOnDrop, fresh_directory, model_fixture, railmodal, scenario_fixture};
+use crate::support::{KilledOnDrop, fresh_directory, json, model_fixture, railmodal, scenario_fixture};
 
 /// A study of the quarter car over the plate wedge: `samples` Sobol draws
 /// of its stiffness.
@@ -383,4 +383,66 @@ fn a_boundary_separates_runs_that_lift_a_wheel_from_runs_that_do_not() {
     let refused = study(&[&search, "--boundary", "k_s"]);
     assert_eq!(refused.status, Some(2));
     assert!(refused.stderr.contains("not a factor of this study"), "{}", refused.stderr);
+}
+
+/// A factor of the scenario re-reads the scenario for each configuration,
+/// its measured profiles from the texts read once: a row is `respond`'s
+/// summary of the scenario file written with that value, bit for bit, a
+/// `ProfileFile` beside it included.
+#[test]
+fn a_scenario_factor_gives_the_run_of_the_scenario_written_with_its_value() {
+    let directory = fresh_directory("study-scenario-factor");
+    std::fs::write(directory.join("track.csv"), "s,h\n2.0,0.0\n2.5,0.004\n3.0,0.0\n").expect("profile");
+    let scenario = |height: &str| {
+        format!(
+            "Scenario(name: \"p\", parameters: {{ \"h_w\": {height} }}, speed: 0.5, start: -1.0, duration: 8.0, step: 0.001, \
+             track: (left: [Wedge(start: 0.0, length: 0.2, height: \"h_w\"), ProfileFile(path: \"track.csv\")], right: []))"
+        )
+    };
+    std::fs::write(directory.join("scenario.ron"), scenario("0.01")).expect("scenario");
+    let study = directory.join("study.ron");
+    std::fs::write(
+        &study,
+        format!(
+            "Study(name: \"s\", model: {:?}, scenario: \"scenario.ron\", factors: [Factor(name: \"h_w\", values: List([0.004, 0.012]))])",
+            model_fixture("planar")
+        ),
+    )
+    .expect("study");
+    let run = crate::support::railmodal(["study", study.to_str().expect("utf-8")]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let mut lines = run.stdout.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let rows: Vec<&str> = lines.collect();
+    let rise = header.iter().position(|c| *c == "k1:max_rise").expect("k1");
+    let at = |row: &str| row.split(',').nth(rise).expect("a cell").to_owned();
+    assert_ne!(at(rows[0]), at(rows[1]), "the wedge's height reaches the runs");
+    for (line, height) in rows.into_iter().zip(["0.004", "0.012"]) {
+        let row: Vec<&str> = line.split(',').collect();
+        assert_eq!(row[2], "ok", "{line}");
+        std::fs::write(directory.join("scenario.ron"), scenario(height)).expect("scenario");
+        let summary = json(&crate::support::railmodal([
+            "respond",
+            &model_fixture("planar"),
+            directory.join("scenario.ron").to_str().expect("utf-8"),
+            "--summary",
+            "--outputs",
+            "force",
+            "--format",
+            "json",
+        ]));
+        let wheels = summary["wheels"].as_array().expect("wheels");
+        assert_eq!(wheels.len(), 4, "the planar plate's four links on the rails");
+        for wheel in wheels {
+            let link = wheel["link"].as_str().expect("a name");
+            for (suffix, key) in [("min_force", "minimum_force"), ("max_rise", "largest_rise")] {
+                let column = header.iter().position(|c| *c == format!("{link}:{suffix}")).expect("a column");
+                assert_eq!(
+                    row[column].parse::<f64>().ok(),
+                    wheel[key].as_f64(),
+                    "{link} {key} at h_w = {height}"
+                );
+            }
+        }
+    }
 }
