@@ -95,8 +95,9 @@ pub struct CriticalScale {
 /// before any lift-off the response is linear in the heights, so wheel j
 /// lifts at the scale Q₀ⱼ / (Q₀ⱼ − min Fⱼ), where its smallest force min Fⱼ
 /// (exact over continuous time) is below Q₀ⱼ. A drop of the rail under a
-/// damped link comes first (scale 0). Ties go to the earlier instant, then
-/// the first wheel. `None` if no wheel is ever unloaded.
+/// damped link comes first (scale 0) — after t = 0: a jump at t = 0 is in
+/// the static start the run begins from. Ties go to the earlier instant,
+/// then the first wheel. `None` if no wheel is ever unloaded.
 pub fn critical_scale(model: &Model, scenario: &Scenario, linear: &[WheelContact]) -> Option<CriticalScale> {
     let rail_links = model.rail_links();
     let signals = scenario.record_signals(model);
@@ -114,7 +115,7 @@ pub fn critical_scale(model: &Model, scenario: &Scenario, linear: &[WheelContact
             && let Some(knot) = signals[column]
                 .knots()
                 .iter()
-                .find(|k| k.at >= 0.0 && k.at <= scenario.duration && k.jump() < 0.0)
+                .find(|k| k.at > 0.0 && k.at <= scenario.duration && k.jump() < 0.0)
         {
             offer(CriticalScale {
                 scale: 0.0,
