@@ -37,6 +37,8 @@ class Model:
     :meth:`with_parameters` returns a new model.
     """
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        """A pickle: the model's text with its current parameter values."""
     @staticmethod
     def load(path: _Path) -> "Model":
         """Reads and validates the model file at ``path``.
@@ -184,6 +186,11 @@ class Scenario:
     Immutable. Units are SI (m, s, m/s).
     """
 
+    @staticmethod
+    def _from_texts(text: str, file: str, model: Model, profiles: Sequence[tuple[str, str, str]]) -> "Scenario":
+        """Rebuilds a pickled scenario from its texts and model."""
+    def __reduce__(self) -> tuple[Any, ...]:
+        """A pickle: the scenario's text, its model and its profiles."""
     @staticmethod
     def load(path: _Path, model: Model) -> "Scenario":
         """Reads and validates the scenario file at ``path`` for ``model``.

@@ -78,6 +78,19 @@ impl PyModel {
         Self::parse(py, text, name.to_owned())
     }
 
+    /// A pickle carries the model's text with its current parameter
+    /// values (those of :meth:`with_parameters` included) and its name in
+    /// messages, so a worker rebuilds the same model without reading a file.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+        let values: Vec<(&str, f64)> =
+            self.model.parameters.iter().map(|p| (p.name.as_str(), p.value)).collect();
+        let text = railmodal_model::with_parameter_values(&self.text, &values)
+            .unwrap_or_else(|| self.text.to_string());
+        let rebuild = py.get_type::<PyModel>().getattr("from_ron")?;
+        let arguments = (text, self.file.to_string()).into_pyobject(py)?;
+        pyo3::types::PyTuple::new(py, [rebuild.into_any(), arguments.into_any()])
+    }
+
     /// The model's free-text name (its ``name:`` field).
     #[getter]
     fn name(&self) -> &str {

@@ -22,6 +22,12 @@ pub struct PyScenario {
     pub(crate) scenario: Scenario,
     /// The file's name in messages.
     pub(crate) file: Arc<str>,
+    /// What a pickle carries to rebuild it without reading a file: the
+    /// text, the model it was validated for, and each `ProfileFile` it read
+    /// (the path as written, the name in messages, the text).
+    text: Arc<str>,
+    model: PyModel,
+    profiles: Vec<(String, String, Arc<String>)>,
 }
 
 impl PyScenario {
@@ -35,10 +41,7 @@ impl PyScenario {
         model: &PyModel,
         directory: &Path,
     ) -> PyResult<Self> {
-        // The profiles' texts are shared with the parser, copied only for
-        // the messages of a refusal (as the command line does).
-        let mut profiles: Vec<(String, std::sync::Arc<String>)> = Vec::new();
-        let mut read = |relative: &str| -> Result<(String, std::sync::Arc<String>), String> {
+        Self::parse_reading(py, text, file, model, &mut |relative| {
             let path = directory.join(relative);
             let name = path.display().to_string();
             let bytes = railmodal_report::read_bounded(&path, railmodal_model::MAX_DATA_FILE_BYTES).map_err(
@@ -47,20 +50,44 @@ impl PyScenario {
                     text.find(" (os error").map_or(text.clone(), |end| text[..end].to_owned())
                 },
             )?;
-            let contents: std::sync::Arc<String> =
+            let contents: Arc<String> =
                 String::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned())?.into();
-            profiles.push((name.clone(), std::sync::Arc::clone(&contents)));
+            Ok((name, contents))
+        })
+    }
+
+    /// [`PyScenario::parse`] with each `ProfileFile` read by `source`
+    /// (given the path as written: the name in messages and the text).
+    fn parse_reading(
+        py: Python<'_>,
+        text: String,
+        file: String,
+        model: &PyModel,
+        source: &mut railmodal_model::ReadProfile<'_>,
+    ) -> PyResult<Self> {
+        // The profiles' texts are shared with the parser, copied only for
+        // the messages of a refusal (as the command line does).
+        let mut profiles: Vec<(String, String, Arc<String>)> = Vec::new();
+        let mut read = |relative: &str| -> Result<(String, Arc<String>), String> {
+            let (name, contents) = source(relative)?;
+            profiles.push((relative.to_owned(), name.clone(), Arc::clone(&contents)));
             Ok((name, contents))
         };
         let result = Scenario::from_ron_reading(&file, &text, &model.model, &mut read);
         match result {
             Ok((scenario, warnings)) => {
                 errors::warn(py, &text, &warnings)?;
-                Ok(PyScenario { scenario, file: file.into() })
+                Ok(PyScenario {
+                    scenario,
+                    file: file.into(),
+                    text: text.into(),
+                    model: model.clone(),
+                    profiles,
+                })
             }
             Err(problems) => {
                 let sources: Vec<(&str, &str)> = std::iter::once((file.as_str(), text.as_str()))
-                    .chain(profiles.iter().map(|(name, contents)| (name.as_str(), contents.as_str())))
+                    .chain(profiles.iter().map(|(_, name, contents)| (name.as_str(), contents.as_str())))
                     .collect();
                 Err(errors::model_errors_in(py, &sources, &problems))
             }
@@ -95,6 +122,41 @@ impl PyScenario {
     #[pyo3(signature = (text, model, name = "<string>"))]
     fn from_ron(py: Python<'_>, text: String, model: PyRef<'_, PyModel>, name: &str) -> PyResult<Self> {
         Self::parse(py, text, name.to_owned(), &model, Path::new("."))
+    }
+
+    /// Rebuilds a pickled scenario from its texts and model (no file is
+    /// read).
+    #[staticmethod]
+    fn _from_texts(
+        py: Python<'_>,
+        text: String,
+        file: String,
+        model: PyRef<'_, PyModel>,
+        profiles: Vec<(String, String, String)>,
+    ) -> PyResult<Self> {
+        let profiles: Vec<(String, String, Arc<String>)> =
+            profiles.into_iter().map(|(path, name, text)| (path, name, Arc::new(text))).collect();
+        Self::parse_reading(py, text, file, &model, &mut |relative| {
+            profiles
+                .iter()
+                .find(|(written, _, _)| written == relative)
+                .map(|(_, name, text)| (name.clone(), Arc::clone(text)))
+                .ok_or_else(|| format!("`{relative}` was not pickled with the scenario"))
+        })
+    }
+
+    /// A pickle carries the scenario's text, its model and the profiles it
+    /// read, so a worker rebuilds it without reading a file.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+        let rebuild = py.get_type::<PyScenario>().getattr("_from_texts")?;
+        let profiles: Vec<(String, String, String)> = self
+            .profiles
+            .iter()
+            .map(|(path, name, text)| (path.clone(), name.clone(), (**text).clone()))
+            .collect();
+        let model = Bound::new(py, self.model.clone())?;
+        let arguments = (self.text.to_string(), self.file.to_string(), model, profiles).into_pyobject(py)?;
+        pyo3::types::PyTuple::new(py, [rebuild.into_any(), arguments.into_any()])
     }
 
     /// The scenario's free-text name (its ``name:`` field).

@@ -105,3 +105,25 @@ def test_bad_slices_and_jobs_are_value_errors(study_file):
         study.run(jobs=0)
     with pytest.raises(ValueError):
         study.partitions(0)
+
+
+def test_a_model_and_a_scenario_pickle_with_their_texts(tmp_path):
+    """Model and Scenario travel to workers too: a pickle carries the model's
+    text with its current parameter values, and the scenario's text, model
+    and profiles; the rebuilt pair gives the same response, bit for bit."""
+    model = railmodal.Model.load(ROOT / "fixtures" / "models" / "planar.ron").with_parameters(k_front=2500.0)
+    (tmp_path / "track.csv").write_text("s,h\n0.0,0.0\n0.5,0.004\n1.0,0.0\n")
+    scenario_path = tmp_path / "s.ron"
+    scenario_path.write_text(
+        'Scenario(name: "p", speed: 0.5, start: -1.0, duration: 4.0, step: 0.01, '
+        'track: (left: [ProfileFile(path: "track.csv")], right: []))'
+    )
+    scenario = railmodal.Scenario.load(scenario_path, model)
+    model_again = pickle.loads(pickle.dumps(model))
+    assert model_again.parameters == model.parameters and model_again.file == model.file
+    (tmp_path / "track.csv").unlink()  # the pickle reads no file
+    scenario_again = pickle.loads(pickle.dumps(scenario))
+    assert scenario_again.file == scenario.file and scenario_again.name == scenario.name
+    first, second = model.respond(scenario), model_again.respond(scenario_again)
+    assert first.names == second.names
+    assert np.array_equal(first.values, second.values)
