@@ -818,7 +818,7 @@ pub(crate) struct MapPanel {
     /// The grid's coordinates along x and along y, ascending.
     pub(crate) xs: Vec<f64>,
     pub(crate) ys: Vec<f64>,
-    /// `values[i][j]` at (xs[i], ys[j]); NaN is a cell left white (no value).
+    /// `values[i][j]` at (`xs[i]`, `ys[j]`); NaN is a cell left white (no value).
     pub(crate) values: Vec<Vec<f64>>,
     /// Contour segments in data coordinates, and what they are.
     pub(crate) contour: Vec<((f64, f64), (f64, f64))>,

@@ -10,7 +10,7 @@ use railmodal_model::{Design, Study};
 use crate::study::{Cell, Column, ColumnKind, CriticalScale, StudyError, StudyPlan, on_pool};
 
 /// Bisection stops when the bracket is this small relative to its ends (or
-/// after [`MAX_BISECTIONS`]): far below what a factor is known to, and each
+/// after `MAX_BISECTIONS`, 80): far below what a factor is known to, and each
 /// step costs one linear run.
 pub const BOUNDARY_TOLERANCE: f64 = 1e-10;
 
