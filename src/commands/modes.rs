@@ -178,10 +178,25 @@ fn text(report: &ModesReport) -> String {
                 significant(mode.natural_frequency_hz, 5),
                 significant(mode.damped_frequency_hz, 5),
                 format!("{:.4}", mode.damping_ratio),
-                if mode.real { "overdamped (real root)" } else { "oscillatory" }.to_owned(),
+                match (mode.nearly_defective, mode.real) {
+                    (true, _) => "nearly defective (Schur block)",
+                    (false, true) => "overdamped (real root)",
+                    (false, false) => "oscillatory",
+                }
+                .to_owned(),
             ]);
         }
         table.render(&mut out);
+        let defective: Vec<String> =
+            damped.iter().filter(|mode| mode.nearly_defective).map(|mode| mode.mode.to_string()).collect();
+        if !defective.is_empty() {
+            let _ = writeln!(
+                out,
+                "Modes {} are nearly defective (at or near critical damping: no separate eigenvectors); their shapes \
+                 are Schur vectors, and the time response keeps them whole as a block",
+                defective.join(", ")
+            );
+        }
         if let Some(worst) = damped.iter().max_by(|a, b| relative_error(a).total_cmp(&relative_error(b))) {
             let _ = writeln!(
                 out,

@@ -98,22 +98,23 @@ fn oscillator(damping: f64) -> String {
     )
 }
 
-/// A millionth above critical damping the state matrix is nearly defective
-/// (κ ≈ 10³): answered, and right to 10⁻⁷. At critical damping exactly it is
-/// defective: `respond` refuses with the reason and exit status 2.
+/// At critical damping the state matrix is defective (one double root, one
+/// eigenvector), a millionth above it nearly so: both are answered (the
+/// pair is kept whole as a Schur block), agree with the numeric stepper to
+/// 10⁻⁷, and `respond` writes the record. Regression: critical damping was
+/// refused as "nearly defective" with exit status 2.
 #[test]
-fn near_critical_damping_is_answered_and_critical_damping_refused() {
+fn critical_damping_is_answered() {
     let critical = 2.0 * (8000.0f64 * 20.0).sqrt();
     let scenario = "Scenario(name: \"step\", speed: 1.0, start: -0.1, duration: 1.0, step: 0.001,
         track: (left: [Step(at: 0.0, height: 0.01)], right: []))";
     assert_agrees("near critical", &verify(&oscillator(critical * (1.0 + 1e-6)), scenario, &[]), 1e-7);
+    assert_agrees("critical", &verify(&oscillator(critical), scenario, &[]), 1e-7);
     let model = write_temp("critical", &oscillator(critical));
     let scenario = write_temp("critical-scenario", scenario);
-    let run = railmodal(["respond".as_ref(), model.as_os_str(), scenario.as_os_str()]);
-    assert_eq!(run.status, Some(2), "{}", run.stderr);
-    assert!(run.stderr.contains("nearly defective"), "{}", run.stderr);
-    assert!(run.stderr.contains("help:"), "{}", run.stderr);
-    assert!(run.stdout.is_empty(), "no half answer: {}", run.stdout);
+    let run = railmodal(["respond".as_ref(), model.as_os_str(), scenario.as_os_str(), "--summary".as_ref()]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    assert!(run.stdout.contains("mass"), "{}", run.stdout);
 }
 
 /// Ten plates of three DOFs each in a chain (30 DOFs, beyond the small-matrix

@@ -142,8 +142,122 @@ pub struct ModalBasis {
     pub merged_spread: f64,
     /// Per mode, a bound on the error of λ_k, 1/s: undamped, from the
     /// mode's own residual (`railmodal_modal::Modes::eigenvalue_bounds`);
-    /// damped, κ·m·ε·|λ|_max (Bauer–Fike).
+    /// damped, κ·m·ε·|λ|_max (Bauer–Fike). For the coordinates of a
+    /// [`ModeBlock`], the block's drift rate instead
+    /// ([`ModeBlock::drift_rate`]).
     pub eigenvalue_errors: Vec<f64>,
+    /// The nearly defective groups of coordinates kept whole (a critically
+    /// damped mode, say): `z' = R z + g` on each block's coordinates.
+    /// Empty for nearly every model, whose coordinates are uncoupled.
+    pub blocks: Vec<ModeBlock>,
+}
+
+/// A nearly defective group of modal coordinates, kept whole in its Schur
+/// form (`railmodal_modal::StateBlock`): the coordinates
+/// `first .. first + len` obey `z' = R z + g` with R upper triangular, its
+/// diagonal their eigenvalues ([`ModalBasis::eigenvalues`]). A defective
+/// root (critical damping) has no eigenvector basis, and a nearly
+/// defective one only an ill-conditioned one; its Schur vectors are
+/// orthonormal, and the block's response `e^{Rs} z₀ + s φ₁(Rs) g₀ +
+/// s² φ₂(Rs) g₁` is exact however close its roots are.
+#[derive(Clone, Debug)]
+pub struct ModeBlock {
+    /// The first coordinate.
+    pub first: usize,
+    /// R (len × len), row-major.
+    pub triangular: Vec<c64>,
+    /// ‖A Q − Q R‖_F in the scaled state: how far the block's subspace is
+    /// from invariant, the backward error of its dynamics.
+    pub residual: f64,
+}
+
+impl ModeBlock {
+    /// The number of coordinates.
+    pub fn len(&self) -> usize {
+        (self.triangular.len() as f64).sqrt().round() as usize
+    }
+
+    /// Whether it has none (never, for a basis's block).
+    pub fn is_empty(&self) -> bool {
+        self.triangular.is_empty()
+    }
+
+    /// R's entry (i, j).
+    pub(crate) fn entry(&self, i: usize, j: usize) -> c64 {
+        self.triangular[i * self.len() + j]
+    }
+
+    /// The coordinates it holds.
+    pub(crate) fn range(&self) -> std::ops::Range<usize> {
+        self.first..self.first + self.len()
+    }
+
+    /// R x for the block's part x of a coordinate vector.
+    pub(crate) fn apply(&self, x: &[c64]) -> Vec<c64> {
+        let p = self.len();
+        (0..p).map(|i| (i..p).fold(c64::new(0.0, 0.0), |sum, j| sum + self.entry(i, j) * x[j])).collect()
+    }
+
+    /// ‖R‖_F: a bound on the rate at which the block's z'' changes
+    /// (z''' = R z'').
+    pub(crate) fn norm(&self) -> f64 {
+        self.triangular.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt()
+    }
+
+    /// A bound on `sup_{0 ≤ s ≤ span} ‖e^{Rs}‖₂` (Van Loan:
+    /// `‖e^{Rs}‖ ≤ e^{αs} Σ_{k<p} (‖N‖s)^k/k!`, α the largest Re of R's
+    /// diagonal, N its strictly upper part, each term bounded at its own
+    /// maximum on the span); infinite for an unbounded span unless α < 0.
+    /// The hump a defective block's coordinates make before they decay
+    /// (1 + ν/(e|α|) for a 2 × 2 block).
+    pub(crate) fn growth(&self, span: f64) -> f64 {
+        let p = self.len();
+        let alpha = (0..p).map(|i| self.entry(i, i).re).fold(f64::NEG_INFINITY, f64::max);
+        let nilpotent = (0..p)
+            .flat_map(|i| (i + 1..p).map(move |j| (i, j)))
+            .map(|(i, j)| self.entry(i, j).norm_sqr())
+            .sum::<f64>()
+            .sqrt();
+        let mut factorial = 1.0;
+        (0..p)
+            .map(|k| {
+                if k > 0 {
+                    factorial *= k as f64;
+                }
+                // e^{αs} s^k peaks at s = k/|α| when α < 0.
+                let at = if alpha < 0.0 { span.min(k as f64 / -alpha) } else { span };
+                if !at.is_finite() {
+                    return f64::INFINITY;
+                }
+                (alpha * at).exp() * (nilpotent * at).powi(k as i32) / factorial
+            })
+            .sum()
+    }
+
+    /// The bound on how fast the block's computed exponential drifts from
+    /// the exact one, 1/s: a backward error E (‖E‖ ≤ r, the residual) moves
+    /// `e^{Rt}` by at most `r t sup‖e^{Rs}‖²` to first order, plus the
+    /// rounding of Rs (ε‖R‖).
+    pub fn drift_rate(&self) -> f64 {
+        let hump = self.growth(f64::INFINITY);
+        (self.residual + f64::EPSILON * self.norm()) * hump * hump
+    }
+
+    /// The block's coordinates τ after an anchor:
+    /// `e^{Rτ} z₀ + τ φ₁(Rτ) g₀ + τ² φ₂(Rτ) g₁`.
+    pub(crate) fn propagate(&self, state: &[c64], forcing: &[c64], slope: &[c64], tau: f64) -> Vec<c64> {
+        let p = self.len();
+        let [exp, first, second] = crate::phi::block_phi(&self.triangular, p, tau);
+        let range = self.range();
+        let (z, g, g1) = (&state[range.clone()], &forcing[range.clone()], &slope[range]);
+        (0..p)
+            .map(|i| {
+                (0..p).fold(c64::new(0.0, 0.0), |sum, j| {
+                    sum + exp[i * p + j] * z[j] + first[i * p + j] * g[j] + second[i * p + j] * g1[j]
+                })
+            })
+            .collect()
+    }
 }
 
 impl ModalBasis {
@@ -292,6 +406,23 @@ impl ModalBasis {
                 + self.mass_load.len()
                 + self.rigid_load.len()
                 + self.eigenvalue_errors.len())
+            + self.blocks.iter().map(|block| 16 * block.triangular.len()).sum::<usize>()
+    }
+
+    /// The block coordinate k belongs to, and its place in it.
+    pub(crate) fn block_of(&self, k: usize) -> Option<(&ModeBlock, usize)> {
+        self.blocks.iter().find(|block| block.range().contains(&k)).map(|block| (block, k - block.first))
+    }
+
+    /// `Λ z`, or `R z` on a block's coordinates: the modal dynamics
+    /// applied to a coordinate vector (z' = Λ z + g).
+    pub(crate) fn dynamics(&self, z: &[c64]) -> Vec<c64> {
+        let mut out: Vec<c64> = self.eigenvalues.iter().zip(z).map(|(&lambda, &z)| lambda * z).collect();
+        for block in &self.blocks {
+            let range = block.range();
+            out[range.clone()].copy_from_slice(&block.apply(&z[range]));
+        }
+        out
     }
 
     /// The number of rigid coordinates p.
@@ -303,7 +434,19 @@ impl ModalBasis {
     /// rail heights `h`: `z = −Λ⁻¹ U h` (the fixed point of
     /// `z' = Λ z + U h`, which is `q = K⁻¹ Ke h`, `q' = 0`).
     pub fn rest(&self, heights: &[f64]) -> Vec<c64> {
-        (0..self.len()).map(|k| -self.project(&self.input, k, heights) / self.eigenvalues[k]).collect()
+        let mut rest: Vec<c64> =
+            (0..self.len()).map(|k| -self.project(&self.input, k, heights) / self.eigenvalues[k]).collect();
+        // A block's fixed point solves R z = −U h: back substitution.
+        for block in &self.blocks {
+            let p = block.len();
+            for i in (0..p).rev() {
+                let k = block.first + i;
+                let coupled = (i + 1..p)
+                    .fold(c64::new(0.0, 0.0), |sum, j| sum + block.entry(i, j) * rest[block.first + j]);
+                rest[k] = (-self.project(&self.input, k, heights) - coupled) / block.entry(i, i);
+            }
+        }
+        rest
     }
 
     /// Row k of `matrix` (m × r) times the real vector `values`.
@@ -334,11 +477,16 @@ impl ModalBasis {
         let n = self.dofs();
         let mut q = vec![0.0; n];
         let mut velocity = vec![0.0; n];
+        let rates = if self.blocks.is_empty() { Vec::new() } else { self.dynamics(modal) };
         for i in 0..n {
             for k in 0..self.len() {
                 let term = self.shapes[(i, k)] * modal[k] * self.weights[k];
                 q[i] += term.re;
-                velocity[i] += (term * self.eigenvalues[k]).re;
+                velocity[i] += if rates.is_empty() {
+                    (term * self.eigenvalues[k]).re
+                } else {
+                    (self.shapes[(i, k)] * rates[k] * self.weights[k]).re
+                };
             }
             for j in 0..self.rigid_len() {
                 q[i] += self.rigid[(i, j)] * rigid[j];
@@ -510,6 +658,7 @@ impl<'a> Parts<'a> {
             classical: false,
             merged_spread: 0.0,
             eigenvalue_errors: Vec::new(),
+            blocks: Vec::new(),
         };
         self.fill_rigid(&mut basis);
         basis
@@ -601,7 +750,25 @@ fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
     let reference = quadratic.reference();
     let classical = quadratic.classical().is_some();
     let eigen = quadratic.eigen().map_err(defective)?;
-    let StateEigen { kept, columns, kept_columns, merged_spread, errors, .. } = eigen;
+    let StateEigen { kept, columns, kept_columns, merged_spread, mut errors, blocks, .. } = eigen;
+    let blocks: Vec<ModeBlock> = blocks
+        .into_iter()
+        .map(|block| {
+            let p = block.len();
+            ModeBlock {
+                first: block.first,
+                triangular: (0..p * p).map(|e| block.triangular[(e / p, e % p)]).collect(),
+                residual: block.residual,
+            }
+        })
+        .collect();
+    // A block's coordinates drift by the block's exponential's bound, not
+    // by its roots' (a defective root is known only to about r^{1/p}, but
+    // e^{Rt} to about r·t).
+    for block in &blocks {
+        let drift = block.drift_rate();
+        errors[block.range()].iter_mut().for_each(|error| *error = drift);
+    }
     let full = Mat::from_fn(2 * ne, 2 * ne, |i, j| columns[j][i]);
     let singular = full
         .singular_values()
@@ -658,6 +825,7 @@ fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
     basis.classical = classical;
     basis.merged_spread = merged_spread;
     basis.eigenvalue_errors = errors;
+    basis.blocks = blocks;
     Ok(basis)
 }
 

@@ -250,15 +250,36 @@ struct Derivatives {
 
 fn derivatives(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> Derivatives {
     let z = propagate(basis, anchor, tau);
-    let z1: Vec<c64> = (0..basis.len())
+    let mut z1: Vec<c64> = (0..basis.len())
         .map(|k| basis.eigenvalues[k] * z[k] + anchor.forcing[k] + anchor.forcing_slope[k] * tau)
         .collect();
-    let z2: Vec<c64> =
+    // A block's rates couple its coordinates: R z in place of Λ z.
+    for block in &basis.blocks {
+        let range = block.range();
+        for (k, rate) in range.clone().zip(block.apply(&z[range.clone()])) {
+            z1[k] = rate + anchor.forcing[k] + anchor.forcing_slope[k] * tau;
+        }
+    }
+    let mut z2: Vec<c64> =
         (0..basis.len()).map(|k| basis.eigenvalues[k] * z1[k] + anchor.forcing_slope[k]).collect();
+    for block in &basis.blocks {
+        let range = block.range();
+        for (k, rate) in range.clone().zip(block.apply(&z1[range.clone()])) {
+            z2[k] = rate + anchor.forcing_slope[k];
+        }
+    }
     let (p, p1) = propagate_rigid(anchor, tau);
     let p2 = (0..p.len()).map(|j| anchor.rigid_forcing[j] + anchor.rigid_forcing_slope[j] * tau).collect();
-    let z2_norm = z2.iter().map(|z| z.norm()).collect();
-    let lambda_norm = basis.eigenvalues.iter().map(|lambda| lambda.norm()).collect();
+    let mut z2_norm: Vec<f64> = z2.iter().map(|z| z.norm()).collect();
+    let mut lambda_norm: Vec<f64> = basis.eigenvalues.iter().map(|lambda| lambda.norm()).collect();
+    // A block's z'' evolves as e^{Rs} z''(τ): each coordinate is bounded
+    // by the block's norm of it (times the growth), and z''' = R z''.
+    for block in &basis.blocks {
+        let range = block.range();
+        let norm = z2[range.clone()].iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        z2_norm[range.clone()].iter_mut().for_each(|value| *value = norm);
+        lambda_norm[range].iter_mut().for_each(|value| *value = block.norm());
+    }
     let heights = anchor.heights_at(tau);
     Derivatives { z, z1, z2, z2_norm, growth: Vec::new(), lambda_norm, p, p1, p2, heights }
 }
@@ -275,6 +296,10 @@ impl Derivatives {
                 if rate == 0.0 { 1.0 } else { (rate * remaining).exp() }
             })
             .collect();
+        for block in &basis.blocks {
+            let growth = block.growth(remaining);
+            self.growth[block.range()].iter_mut().for_each(|value| *value = growth);
+        }
         self
     }
 }

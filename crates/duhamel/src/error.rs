@@ -24,10 +24,11 @@ pub enum DuhamelError {
         /// The largest ω².
         largest: f64,
     },
-    /// The damped eigenvector matrix is (nearly) singular: the state matrix
-    /// is close to defective (a mode near critical damping, or two nearly
-    /// equal eigenvalues with nearly parallel vectors), so that expanding the
-    /// state in modes would lose about log₁₀ κ digits.
+    /// The damped eigenvector matrix is (nearly) singular although nearly
+    /// dependent vectors were kept as Schur blocks ([`crate::ModeBlock`]): a
+    /// cluster of more nearly defective roots than a block may hold, or
+    /// one whose invariant subspace could not be found to rounding, so that
+    /// expanding the state in modes would lose about log₁₀ κ digits.
     #[error(
         "the damped modes are nearly defective: their eigenvector matrix has condition number {condition:.3e} \
          (limit {limit:.0e}), so the modal expansion would lose {digits:.0} of 16 digits{detail}"

@@ -17,10 +17,11 @@ use faer::{Accum, Mat, MatMut, Par, c64};
 use railmodal_model::GridInstants;
 use railmodal_response::{Channel, Measure, Response, Subject, Wheel};
 
+use crate::basis::ModeBlock;
 use crate::cache::{self, RegimeCache};
 use crate::error::DuhamelError;
 use crate::map::{Feature, OutputMap};
-use crate::phi::exp_phi;
+use crate::phi::{block_phi, exp_phi};
 use crate::trajectory::{
     Instant, Trajectory, propagate, propagate_mode, propagate_rigid, propagate_rigid_one,
 };
@@ -223,7 +224,7 @@ impl Trajectory<'_> {
             }
             let regime = &self.regimes[anchor.regime];
             let basis = &regime.basis;
-            let Prepared { map, tables } = prepared.get_or_insert_with(
+            let Prepared { map, tables, block_tables } = prepared.get_or_insert_with(
                 anchor.regime,
                 || {
                     let map = OutputMap::new(regime, &self.wheels, channels);
@@ -233,11 +234,14 @@ impl Trajectory<'_> {
                         .iter()
                         .map(|&lambda| ModeTable::new(lambda, grid.step, length))
                         .collect();
-                    Prepared { map, tables }
+                    let block_tables =
+                        basis.blocks.iter().map(|block| BlockTable::new(block, grid.step, length)).collect();
+                    Prepared { map, tables, block_tables }
                 },
                 |prepared| {
                     prepared.map.bytes()
                         + prepared.tables.iter().map(|table| 48 * table.exp[0].len()).sum::<usize>()
+                        + prepared.block_tables.iter().map(BlockTable::bytes).sum::<usize>()
                 },
             );
             // One block buffer for every regime, as wide as the widest.
@@ -258,8 +262,26 @@ impl Trajectory<'_> {
                         .as_slice_mut()[..length];
                     match *feature {
                         Feature::Real(k) | Feature::Imaginary(k) => {
-                            let forcing = anchor.forcing[k] + anchor.forcing_slope[k] * tau;
                             let real = matches!(feature, Feature::Real(_));
+                            if let Some(index) =
+                                basis.blocks.iter().position(|block| block.range().contains(&k))
+                            {
+                                let range = basis.blocks[index].range();
+                                let forcing: Vec<c64> = range
+                                    .clone()
+                                    .map(|k| anchor.forcing[k] + anchor.forcing_slope[k] * tau)
+                                    .collect();
+                                block_tables[index].fill(
+                                    target,
+                                    real,
+                                    k - range.start,
+                                    &state[range.clone()],
+                                    &forcing,
+                                    &anchor.forcing_slope[range],
+                                );
+                                continue;
+                            }
+                            let forcing = anchor.forcing[k] + anchor.forcing_slope[k] * tau;
                             tables[k].fill(target, real, state[k], forcing, anchor.forcing_slope[k]);
                         }
                         Feature::Rigid(j) => {
@@ -369,6 +391,45 @@ impl<E, F: FnMut(usize, MatMut<'_, f64>) -> Result<(), E>> BlockSink<E> for Thro
 struct Prepared {
     map: OutputMap,
     tables: Vec<ModeTable>,
+    block_tables: Vec<BlockTable>,
+}
+
+/// A [`ModeBlock`]'s `e^{Rs}, s φ₁(Rs), s² φ₂(Rs)` for s = jΔ, j = 0 … length − 1
+/// ([`crate::phi::block_phi`]), p × p each, row-major, one after another.
+struct BlockTable {
+    size: usize,
+    matrices: [Vec<c64>; 3],
+}
+
+impl BlockTable {
+    fn new(block: &ModeBlock, step: f64, length: usize) -> Self {
+        let size = block.len();
+        let mut matrices = [Vec::new(), Vec::new(), Vec::new()];
+        for j in 0..length {
+            for (table, part) in matrices.iter_mut().zip(block_phi(&block.triangular, size, j as f64 * step))
+            {
+                table.extend(part);
+            }
+        }
+        BlockTable { size, matrices }
+    }
+
+    fn bytes(&self) -> usize {
+        self.matrices.iter().map(|table| 16 * table.len()).sum()
+    }
+
+    /// `Re` (or `Im`) of row `row` of `E_j z + P_j g + Q_j g₁` into `target`.
+    fn fill(&self, target: &mut [f64], real: bool, row: usize, z: &[c64], g: &[c64], g1: &[c64]) {
+        let p = self.size;
+        let [exp, first, second] = &self.matrices;
+        for (j, value) in target.iter_mut().enumerate() {
+            let at = j * p * p + row * p;
+            let sum = (0..p).fold(c64::new(0.0, 0.0), |sum, l| {
+                sum + exp[at + l] * z[l] + first[at + l] * g[l] + second[at + l] * g1[l]
+            });
+            *value = if real { sum.re } else { sum.im };
+        }
+    }
 }
 
 /// `s, s²/2, s³/6` for s = jΔ, j = 0 … BLOCK − 1: the rigid coordinates'

@@ -8,9 +8,12 @@
 //! 1. [`ModalBasis::new`] writes the equations of motion as uncoupled
 //!    first-order modal coordinates `z_k' = λ_k z_k + g_k(t)` (real
 //!    mass-normalised modes for an undamped model, complex state-space
-//!    modes for a damped one), refusing a free rigid-body motion
-//!    ([`DuhamelError::ZeroFrequency`]) and a nearly defective damped
-//!    system ([`DuhamelError::Defective`]) instead of returning garbage.
+//!    modes for a damped one; a nearly defective group of roots, such as
+//!    a critically damped mode, as a small coupled block
+//!    `z' = R z + g`, [`ModeBlock`]), refusing a free rigid-body motion
+//!    ([`DuhamelError::ZeroFrequency`]) and a damped system whose basis
+//!    is still ill-conditioned ([`DuhamelError::Defective`]) instead of
+//!    returning garbage.
 //! 2. [`Trajectory::new`] carries the modal state from one breakpoint of
 //!    the inputs to the next by the exact solution of a mode under a linear
 //!    input, `z(τ) = e^{λτ} z₀ + τ φ₁(λτ) g₀ + τ² φ₂(λτ) g₁`, adding the
@@ -60,7 +63,7 @@ mod summary;
 mod test_case;
 mod trajectory;
 
-pub use basis::{BasisKind, CONDITION_LIMIT, Equations, ModalBasis};
+pub use basis::{BasisKind, CONDITION_LIMIT, Equations, ModalBasis, ModeBlock};
 pub use cache::{REGIME_BASES_BYTES, REGIME_CACHE_BYTES};
 pub use contact::{ContactEvent, ContactEventKind, MAX_EVENTS, PROBE, Regime};
 pub use error::DuhamelError;

@@ -104,6 +104,34 @@ impl OutputMap {
                 dense[(k, c)] = coefficient.re;
                 dense[(m + k, c)] = -coefficient.im;
             }
+            // A block's velocity is V R z and its acceleration V R² z (plus
+            // the direct terms): the coefficient of z_k takes column k of
+            // R and R².
+            for block in &basis.blocks {
+                let p = block.len();
+                let along = |values: &[f64], i: usize| {
+                    (0..n).fold(c64::new(0.0, 0.0), |sum, j| {
+                        sum + basis.shapes[(j, block.first + i)] * values[j]
+                    })
+                };
+                let position: Vec<c64> = (0..p).map(|i| along(&row.displacement, i)).collect();
+                let rate: Vec<c64> = (0..p).map(|i| along(&row.velocity, i)).collect();
+                let acceleration: Vec<c64> = (0..p).map(|i| along(&row.acceleration, i)).collect();
+                // (velocity shapes)·R, then ·R again for R².
+                let times_r = |left: &[c64]| -> Vec<c64> {
+                    (0..p)
+                        .map(|k| (0..p).fold(c64::new(0.0, 0.0), |sum, i| sum + left[i] * block.entry(i, k)))
+                        .collect()
+                };
+                let rate = times_r(&rate);
+                let acceleration = times_r(&times_r(&acceleration));
+                for i in 0..p {
+                    let k = block.first + i;
+                    let coefficient = (position[i] + rate[i] + acceleration[i]) * basis.weights[k];
+                    dense[(k, c)] = coefficient.re;
+                    dense[(m + k, c)] = -coefficient.im;
+                }
+            }
             for &(k, coefficient) in &regime_row.relaxation {
                 dense[(k, c)] += coefficient;
             }

@@ -70,6 +70,85 @@ pub(crate) fn exp_phi(x: c64) -> (c64, c64, c64) {
     }
 }
 
+/// `[e^{Rs}, s φ₁(Rs), s² φ₂(Rs)]` of a small square matrix R (a nearly
+/// defective block of modes: `railmodal_modal::StateBlock`), each p × p,
+/// row-major: the block's coordinates under a linear input are
+/// `z(s) = e^{Rs} z₀ + s φ₁(Rs) g₀ + s² φ₂(Rs) g₁`, the matrix form of
+/// [`exp_phi`].
+///
+/// They are the first block row of the exponential of the augmented
+/// `s·[[R, I, 0], [0, 0, I], [0, 0, 0]]` (3p × 3p: Al-Mohy and Higham's
+/// form), computed by scaling and squaring of its Taylor series: scaled to
+/// a 1-norm of at most 1/8, the series' first omitted term is below
+/// 8⁻¹⁹/19! ≈ 10⁻³⁵ of the sum, and each squaring doubles the relative
+/// rounding it inherits, so the result is within about ε‖Rs‖ of the
+/// exponential's scale (4·10⁻¹⁴ at ‖Rs‖ = 35: the scalar route's [`exp_phi`]
+/// is a few ulps; no cancellation of e^{Rs} − I either way, the φ's are
+/// entries of the exponential, not differences).
+pub(crate) fn block_phi(triangular: &[c64], p: usize, s: f64) -> [Vec<c64>; 3] {
+    assert_eq!(triangular.len(), p * p, "a p × p matrix");
+    let n = 3 * p;
+    let zero = c64::new(0.0, 0.0);
+    let mut augmented = vec![zero; n * n];
+    for i in 0..p {
+        for j in 0..p {
+            augmented[i * n + j] = triangular[i * p + j] * s;
+        }
+        augmented[i * n + p + i] = c64::new(s, 0.0);
+        augmented[(p + i) * n + 2 * p + i] = c64::new(s, 0.0);
+    }
+    let exponential = small_exp(augmented, n);
+    let part = |offset: usize| -> Vec<c64> {
+        (0..p)
+            .flat_map(|i| (0..p).map(move |j| (i, j)))
+            .map(|(i, j)| exponential[i * n + offset + j])
+            .collect()
+    };
+    [part(0), part(p), part(2 * p)]
+}
+
+/// e^X of a small n × n complex matrix (row-major), by scaling and squaring
+/// of its Taylor series ([`block_phi`]).
+fn small_exp(mut matrix: Vec<c64>, n: usize) -> Vec<c64> {
+    let zero = c64::new(0.0, 0.0);
+    let norm = (0..n).map(|j| (0..n).map(|i| matrix[i * n + j].norm()).sum::<f64>()).fold(0.0, f64::max);
+    let squarings = if norm > 0.125 { (norm / 0.125).log2().ceil() as i32 } else { 0 };
+    let scale = 0.5f64.powi(squarings);
+    matrix.iter_mut().for_each(|entry| *entry *= scale);
+    let product = |a: &[c64], b: &[c64]| -> Vec<c64> {
+        let mut out = vec![zero; n * n];
+        for i in 0..n {
+            for k in 0..n {
+                let left = a[i * n + k];
+                if left == zero {
+                    continue;
+                }
+                for j in 0..n {
+                    out[i * n + j] += left * b[k * n + j];
+                }
+            }
+        }
+        out
+    };
+    let mut sum: Vec<c64> =
+        (0..n * n).map(|e| if e / n == e % n { c64::new(1.0, 0.0) } else { zero }).collect();
+    let mut term = sum.clone();
+    for k in 1..=18 {
+        term = product(&term, &matrix);
+        let reciprocal = 1.0 / k as f64;
+        term.iter_mut().for_each(|entry| *entry *= reciprocal);
+        let size = term.iter().map(|entry| entry.norm()).fold(0.0, f64::max);
+        sum.iter_mut().zip(&term).for_each(|(entry, add)| *entry += add);
+        if size <= 1e-18 {
+            break;
+        }
+    }
+    for _ in 0..squarings {
+        sum = product(&sum, &sum);
+    }
+    sum
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -122,5 +201,46 @@ mod tests {
         // φ₁(−800) = (1 − e⁻⁸⁰⁰)/800, φ₂(−800) = (800 − 1 + e⁻⁸⁰⁰)/800².
         assert!((decayed1.re - 1.0 / 800.0).abs() <= f64::EPSILON / 800.0);
         assert!((decayed2.re - 799.0 / 640_000.0).abs() <= f64::EPSILON / 800.0);
+    }
+
+    /// A 1 × 1 block is the scalar functions, and a 2 × 2 Jordan block
+    /// `[[μ, ν], [0, μ]]` has, written out, `e^{Rs} = e^{μs} [[1, νs], [0, 1]]`
+    /// and off-diagonal φ's the derivatives of the scalar ones:
+    /// `(sφ₁)' = ν s² φ₁'(μs)`, with `φ₁'(x) = (x eˣ − eˣ + 1)/x²`;
+    /// both to 16ε‖Rs‖ over arguments from 10⁻³ to 40.
+    #[test]
+    fn block_functions_are_the_scalar_ones_and_their_derivatives() {
+        for &(re, im, s) in &[(-3.0, 2.0, 0.4), (-0.5, 0.0, 1e-3), (-40.0, 0.0, 1.0), (0.0, -7.0, 5.0)] {
+            let mu = c64::new(re, im);
+            let [e, p, q] = block_phi(&[mu], 1, s);
+            let (exp, phi1, phi2) = exp_phi(mu * s);
+            // Squaring doubles the rounding each time: about ε‖Rs‖ in all.
+            let tolerance = 16.0 * f64::EPSILON * (mu.norm() * s).max(1.0);
+            let close = |a: c64, b: c64| (a - b).norm() <= tolerance * b.norm().max(1.0);
+            assert!(
+                close(e[0], exp) && close(p[0], phi1 * s) && close(q[0], phi2 * (s * s)),
+                "{mu} {s}: {:e} {:e} {:e}",
+                (e[0] - exp).norm(),
+                (p[0] - phi1 * s).norm(),
+                (q[0] - phi2 * (s * s)).norm()
+            );
+            let nu = 3.5;
+            let [e, p, _] = block_phi(&[mu, c64::new(nu, 0.0), c64::new(0.0, 0.0), mu], 2, s);
+            let x = mu * s;
+            assert!(close(e[0], exp) && close(e[3], exp) && e[2].norm() == 0.0, "{mu} {s}");
+            assert!(close(e[1], exp * (nu * s)), "e^Rs off-diagonal {} vs {}", e[1], exp * (nu * s));
+            // sφ₁(Rs) off-diagonal: d/dμ [sφ₁(μs)]·ν = ν s² φ₁'(μs).
+            let derivative = if x.norm() < 1e-2 {
+                c64::new(0.5, 0.0) + x / 3.0 + x * x / 8.0
+            } else {
+                (x * x.exp() - x.exp() + 1.0) / (x * x)
+            };
+            assert!(
+                close(p[1], derivative * (nu * s * s)),
+                "φ₁ off-diagonal {} vs {}",
+                p[1],
+                derivative * (nu * s * s)
+            );
+        }
     }
 }

@@ -700,6 +700,10 @@ fn curvature_bounds(trajectory: &Trajectory<'_>, channel_maps: &[OutputMap]) -> 
                     let coefficient = map.coefficients[(f, 0)].abs();
                     coefficient
                         * match *feature {
+                            Feature::Real(k) | Feature::Imaginary(k) if basis.block_of(k).is_some() => {
+                                let (block, _) = basis.block_of(k).unwrap_or_else(|| unreachable!());
+                                block_curvature(block, anchor) * block.growth(span)
+                            }
                             Feature::Real(k) | Feature::Imaginary(k) => {
                                 let lambda = basis.eigenvalues[k];
                                 let growth = (lambda.re * span).exp().max(1.0);
@@ -719,6 +723,16 @@ fn curvature_bounds(trajectory: &Trajectory<'_>, channel_maps: &[OutputMap]) -> 
                 .sum()
         })
         .collect()
+}
+
+/// ‖z''(0)‖ of a block's coordinates at an anchor, `R (R z₀ + g₀) + g₁`:
+/// its z'' at any later time of the interval is `e^{Rs}` times it.
+fn block_curvature(block: &crate::ModeBlock, anchor: &Anchor) -> f64 {
+    let range = block.range();
+    let rate = block.apply(&anchor.state[range.clone()]);
+    let rate: Vec<c64> = rate.iter().zip(&anchor.forcing[range.clone()]).map(|(a, b)| a + b).collect();
+    let curvature = block.apply(&rate);
+    curvature.iter().zip(&anchor.forcing_slope[range]).map(|(a, b)| (a + b).norm_sqr()).sum::<f64>().sqrt()
 }
 
 /// One channel of a trajectory, exactly, at any time: its [`Formula`] in
@@ -779,7 +793,38 @@ impl Formula {
     /// z = e^{λτ} z₀ + τφ₁ g₀ + τ²φ₂ g₁, z' = λz + g₀ + g₁τ, z'' = λz' + g₁.
     fn at(&self, basis: &ModalBasis, anchor: &Anchor, tau: f64) -> [f64; 3] {
         let mut out = [self.constant, 0.0, 0.0];
+        // A block's coordinates and their derivatives, all of them at once:
+        // z' = R z + g₀ + g₁τ, z'' = R z' + g₁.
+        let blocks: Vec<[Vec<c64>; 3]> = basis
+            .blocks
+            .iter()
+            .map(|block| {
+                let range = block.range();
+                let z = block.propagate(&anchor.state, &anchor.forcing, &anchor.forcing_slope, tau);
+                let rate: Vec<c64> = block
+                    .apply(&z)
+                    .into_iter()
+                    .zip(range.clone())
+                    .map(|(value, k)| value + anchor.forcing[k] + anchor.forcing_slope[k] * tau)
+                    .collect();
+                let curvature: Vec<c64> = block
+                    .apply(&rate)
+                    .into_iter()
+                    .zip(range)
+                    .map(|(value, k)| value + anchor.forcing_slope[k])
+                    .collect();
+                [z, rate, curvature]
+            })
+            .collect();
         for &(k, c) in &self.modes {
+            if let Some(index) = basis.blocks.iter().position(|block| block.range().contains(&k)) {
+                let row = k - basis.blocks[index].first;
+                let [z, rate, curvature] = &blocks[index];
+                out[0] += (c * z[row]).re;
+                out[1] += (c * rate[row]).re;
+                out[2] += (c * curvature[row]).re;
+                continue;
+            }
             let lambda = basis.eigenvalues[k];
             let (exp, phi1, phi2) = exp_phi(lambda * tau);
             let (g0, g1) = (anchor.forcing[k], anchor.forcing_slope[k]);

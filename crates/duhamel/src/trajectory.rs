@@ -386,11 +386,27 @@ pub(crate) fn state_at(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> State {
 
 /// z at τ after an anchor, by the exact formula.
 pub(crate) fn propagate(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> Vec<c64> {
-    (0..basis.len()).map(|k| propagate_mode(basis, anchor, tau, k)).collect()
+    let mut z: Vec<c64> = (0..basis.len()).map(|k| propagate_uncoupled(basis, anchor, tau, k)).collect();
+    for block in &basis.blocks {
+        let values = block.propagate(&anchor.state, &anchor.forcing, &anchor.forcing_slope, tau);
+        z[block.range()].copy_from_slice(&values);
+    }
+    z
 }
 
-/// z_k at τ after an anchor: `e^{λτ} z₀ + τφ₁(λτ) g₀ + τ²φ₂(λτ) g₁`.
+/// z_k at τ after an anchor: `e^{λτ} z₀ + τφ₁(λτ) g₀ + τ²φ₂(λτ) g₁`, or
+/// its block's matrix form ([`crate::ModeBlock::propagate`]).
 pub(crate) fn propagate_mode(basis: &ModalBasis, anchor: &Anchor, tau: f64, k: usize) -> c64 {
+    match basis.block_of(k) {
+        Some((block, row)) => {
+            block.propagate(&anchor.state, &anchor.forcing, &anchor.forcing_slope, tau)[row]
+        }
+        None => propagate_uncoupled(basis, anchor, tau, k),
+    }
+}
+
+/// z_k at τ after an anchor as an uncoupled coordinate.
+fn propagate_uncoupled(basis: &ModalBasis, anchor: &Anchor, tau: f64, k: usize) -> c64 {
     let x = basis.eigenvalues[k] * tau;
     let (exp, phi1, phi2) = exp_phi(x);
     exp * anchor.state[k] + anchor.forcing[k] * (phi1 * tau) + anchor.forcing_slope[k] * (phi2 * (tau * tau))

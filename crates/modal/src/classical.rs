@@ -6,9 +6,10 @@
 //! roots, however close the roots of different modes come (the slow roots
 //! of `B = K` all crowd near −1), and however many modes share a frequency.
 
-use faer::{MatRef, c64};
+use faer::{Mat, MatRef, c64};
 
-use crate::damped::StateEigen;
+use crate::damped::{SET_CONDITION, StateBlock, StateEigen};
+use crate::schur::small_schur;
 
 /// The diagonal of a modal damping matrix `C = Φᵀ B Φ` (mass-normalised
 /// shapes), when every off-diagonal entry is rounding: at most
@@ -52,8 +53,10 @@ pub fn modal_roots(omega: f64, damping: f64) -> (c64, c64, bool) {
 /// the checked eigen solver (`state_eigen`) gives it for any A: mode i's eigenvectors are
 /// `(ω_ref, λ)` at rows i and m + i, unit length; a pair is kept once
 /// (weight 2, its partner the exact conjugate), each real root with weight 1.
-/// A critically damped mode has one eigenvector for its double root: its
-/// two columns coincide, which the caller's condition check refuses.
+/// A critically damped mode has one eigenvector for its double root, and a
+/// nearly critical one two nearly parallel ones: where the two columns'
+/// condition (in the mode's own scale) passes 10³, the mode is kept as a
+/// 2 × 2 block of its Schur form instead ([`StateEigen::blocks`]).
 pub fn classical_state_eigen(omega: &[f64], damping: &[f64], reference: f64) -> StateEigen {
     let m = omega.len();
     assert_eq!(m, damping.len(), "one damping per mode");
@@ -67,8 +70,44 @@ pub fn classical_state_eigen(omega: &[f64], damping: &[f64], reference: f64) -> 
     let mut kept = Vec::with_capacity(2 * m);
     let mut columns = Vec::with_capacity(2 * m);
     let mut kept_columns = Vec::with_capacity(2 * m);
+    let mut blocks = Vec::new();
     for mode in 0..m {
         let (first, second, pair) = modal_roots(omega[mode], damping[mode]);
+        // κ₂ of the mode's two eigenvectors in its own scale, (ω, λ) (the
+        // shared ω_ref would make a soft mode's pair look parallel: a 1.6
+        // rad/s mode under ω_ref = 2800): unit columns a, b have
+        // κ₂ = √((1 + |aᴴb|)/(1 − |aᴴb|)).
+        let own = |lambda: c64| {
+            let length = (omega[mode] * omega[mode] + lambda.norm_sqr()).sqrt();
+            [c64::new(omega[mode] / length, 0.0), lambda / length]
+        };
+        let (a, b) = (own(first), own(second));
+        let overlap = (a[0].conj() * b[0] + a[1].conj() * b[1]).norm();
+        let condition = ((1.0 + overlap) / (1.0 - overlap)).sqrt();
+        if condition.is_nan() || condition > SET_CONDITION {
+            // Critical damping, or within about a part in 10⁶ of it: the
+            // two roots' vectors are (nearly) one, and an expansion on them
+            // would lose κ²ε (10⁻⁹ of the peak at ζ = 1 − 4·10⁻⁸, κ ≈ 7000). The mode's 2 × 2 state block
+            // in its Schur form instead (`StateBlock`).
+            let state = Mat::from_fn(2, 2, |i, j| match (i, j) {
+                (0, 0) => c64::new(0.0, 0.0),
+                (0, 1) => c64::new(reference, 0.0),
+                (1, 0) => c64::new(-omega[mode] * omega[mode] / reference, 0.0),
+                _ => c64::new(-damping[mode], 0.0),
+            });
+            let (unitary, triangular) = small_schur(&state).expect("a 2 × 2 Schur form converges");
+            let residual = (&state * &unitary - &unitary * &triangular).norm_l2();
+            blocks.push(StateBlock { first: kept.len(), triangular: triangular.clone(), residual });
+            for j in 0..2 {
+                let mut vector = vec![c64::new(0.0, 0.0); 2 * m];
+                vector[mode] = unitary[(0, j)];
+                vector[m + mode] = unitary[(1, j)];
+                kept_columns.push(columns.len());
+                kept.push((triangular[(j, j)], 1.0));
+                columns.push(vector);
+            }
+            continue;
+        }
         kept_columns.push(columns.len());
         columns.push(column(mode, first));
         if pair {
@@ -83,7 +122,16 @@ pub fn classical_state_eigen(omega: &[f64], damping: &[f64], reference: f64) -> 
     }
     // Each mode's roots in closed form: none merged, none from a group.
     let (merged, clustered) = (vec![false; kept.len()], vec![false; kept.len()]);
-    StateEigen { kept, columns, kept_columns, merged_spread: 0.0, merged, clustered, errors: Vec::new() }
+    StateEigen {
+        kept,
+        columns,
+        kept_columns,
+        merged_spread: 0.0,
+        merged,
+        clustered,
+        errors: Vec::new(),
+        blocks,
+    }
 }
 
 #[cfg(test)]
@@ -114,7 +162,9 @@ mod tests {
         assert!((slow.re + 3e-9).abs() <= 1e-24, "{slow}");
     }
 
-    /// A(v) = λ v for every column, the matrix written out.
+    /// A(v) = λ v for every column, the matrix written out; the critically
+    /// damped mode (ω = 5, c = 10) is one 2 × 2 block whose columns are
+    /// its Schur vectors, `A Q = Q R`.
     #[test]
     fn the_columns_are_eigenvectors_of_the_modal_state_matrix() {
         let (omega, damping, reference) = ([2.0, 2.0, 5.0, 7.0], [0.4, 9.0, 10.0, 1e-7], 4.0);
@@ -132,7 +182,26 @@ mod tests {
                 })
                 .collect()
         };
-        for (&(lambda, weight), &index) in eigen.kept.iter().zip(&eigen.kept_columns) {
+        assert_eq!(eigen.blocks.len(), 1, "the critically damped mode");
+        let block = &eigen.blocks[0];
+        assert_eq!(block.len(), 2);
+        for j in 0..2 {
+            let image = apply(&eigen.columns[eigen.kept_columns[block.first + j]]);
+            for (i, value) in image.iter().enumerate() {
+                let expected = (0..2).fold(c64::new(0.0, 0.0), |sum, l| {
+                    sum + eigen.columns[eigen.kept_columns[block.first + l]][i] * block.triangular[(l, j)]
+                });
+                assert!(
+                    (value - expected).norm() <= 1e-13,
+                    "Schur column {j}, row {i}: {value} vs {expected}"
+                );
+            }
+            assert!((block.triangular[(j, j)] + 5.0).norm() <= 1e-7, "the double root −5");
+        }
+        for (slot, (&(lambda, weight), &index)) in eigen.kept.iter().zip(&eigen.kept_columns).enumerate() {
+            if eigen.block_of(slot).is_some() {
+                continue;
+            }
             let mut pairs = vec![(lambda, index)];
             if weight == 2.0 {
                 pairs.push((lambda.conj(), index + 1));

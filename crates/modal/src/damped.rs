@@ -26,8 +26,13 @@ pub struct DampedMode {
     /// The DOF part of the eigenvector, scaled so that its largest-magnitude
     /// component is 1 (real, positive).
     pub shape: Vec<c64>,
-    /// An a posteriori bound on the error of λ, 1/s ([`ModalQuadratic`]).
+    /// An a posteriori bound on the error of λ, 1/s ([`ModalQuadratic`];
+    /// for a nearly defective root, [`StateBlock::root_error`]).
     pub eigenvalue_error: f64,
+    /// Whether λ belongs to a nearly defective group ([`StateBlock`]: a
+    /// critically damped mode, say), whose roots have no separate
+    /// eigenvectors: the shape is then a Schur vector of the group.
+    pub nearly_defective: bool,
 }
 
 /// Imaginary parts below this fraction of |λ| are rounding: the root is
@@ -69,6 +74,7 @@ pub fn damped_modes(system: &System) -> Result<Vec<DampedMode>, ModalError> {
             damping_ratio: if magnitude > 0.0 { -lambda.re / magnitude } else { 0.0 },
             shape,
             eigenvalue_error: eigen.errors[slot],
+            nearly_defective: eigen.block_of(slot).is_some(),
         });
     }
     damped.sort_by(|a, b| {
@@ -121,6 +127,73 @@ pub struct StateEigen {
     /// Per kept root: an a posteriori bound on |λ − λ*|, 1/s, filled by
     /// [`crate::ModalQuadratic::eigen`] (empty from the bare solvers).
     pub errors: Vec<f64>,
+    /// The nearly defective groups, kept whole as blocks of their Schur
+    /// form (empty where every root has its own eigenvector).
+    pub blocks: Vec<StateBlock>,
+}
+
+/// A group of roots whose eigenvectors are not determined one by one (a
+/// defective or nearly defective root: critical damping, the exceptional
+/// point where a complex pair becomes two real roots), kept whole: its
+/// columns are orthonormal Schur vectors Q of its invariant subspace, and
+/// the group's coordinates obey `z' = R z + g` with R upper triangular
+/// (`A Q = Q R` to [`StateBlock::residual`]). R's diagonal is the group's
+/// roots, in the order of the kept roots `first .. first + len`.
+///
+/// A real group's Schur vectors are complex; its coordinates then are too,
+/// but the physical motion `Q z` they make is real (the subspace is), so
+/// such a root keeps weight 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateBlock {
+    /// The first of the group's kept roots.
+    pub first: usize,
+    /// R (len × len), upper triangular.
+    pub triangular: Mat<c64>,
+    /// ‖A Q − Q R‖_F: Q is an exact invariant subspace of a matrix this
+    /// close to A, and R the exact restriction of that matrix to it.
+    pub residual: f64,
+}
+
+impl StateEigen {
+    /// The block a kept root belongs to, if any.
+    pub fn block_of(&self, slot: usize) -> Option<&StateBlock> {
+        self.blocks.iter().find(|block| (block.first..block.first + block.len()).contains(&slot))
+    }
+}
+
+impl StateBlock {
+    /// The number of roots in the group.
+    pub fn len(&self) -> usize {
+        self.triangular.nrows()
+    }
+
+    /// Whether it has none (never, for a block of a decomposition).
+    pub fn is_empty(&self) -> bool {
+        self.triangular.nrows() == 0
+    }
+
+    /// ‖N‖_F, N the strictly upper part of R: how far the group is from
+    /// having its own eigenvectors (0 for a diagonalisable R).
+    pub fn nilpotent_norm(&self) -> f64 {
+        let size = self.len();
+        (0..size)
+            .flat_map(|i| (i + 1..size).map(move |j| (i, j)))
+            .map(|(i, j)| self.triangular[(i, j)].norm_sqr())
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    /// A bound on the distance of each exact root of the group from R's
+    /// diagonal: Henrici's theorem with the backward error r,
+    /// `max(θ, θ^{1/p})`, `θ = r Σ_{k<p} ‖N‖^k`. A defective root is
+    /// determined only to about r^{1/p}; the block's response is not
+    /// affected by that (it is the exponential of R, which r perturbs by
+    /// about r, not r^{1/p}).
+    pub fn root_error(&self) -> f64 {
+        let nilpotent = self.nilpotent_norm();
+        let theta = self.residual * (0..self.len()).map(|k| nilpotent.powi(k as i32)).sum::<f64>();
+        theta.max(theta.powf(1.0 / self.len() as f64))
+    }
 }
 
 /// The eigenvalues and checked eigenvectors of a real (state) matrix: a pair's
@@ -138,25 +211,35 @@ pub struct StateEigen {
 /// with well-conditioned eigenvectors (κ₂ ≤ 10⁴) gives distinct roots,
 /// exactly, however close ([`StateEigen::clustered`]). Otherwise the
 /// roots' own null vectors where those are well conditioned as a set, and
-/// only a nearly defective group is merged: one root, the mean, whose
-/// eigenspace is the p smallest singular vectors of `A − λ̄ I`. A merged
-/// group's spread is reported ([`StateEigen::merged_spread`]). Every pair is
-/// checked by its residual; a group whose eigenspace is too small (a
-/// defective eigenvalue) is refused.
-pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
+/// a nearly defective group is kept whole as a Schur block
+/// ([`StateBlock`]). A second pass joins into blocks the roots whose
+/// vectors, each in its own scale, are nearly dependent as a set, however
+/// far apart the roots are (`join_ill_conditioned`). Every pair is checked
+/// by its residual and every block by its invariance; what cannot be made
+/// to pass (a cluster beyond 12 roots) is refused.
+pub(crate) fn state_eigen(state: &Mat<f64>, reference: f64) -> Result<StateEigen, ModalError> {
     let size = state.nrows();
     let eigen = state.eigen().map_err(|_| ModalError::NoConvergence { what: "state matrix" })?;
     let values: Vec<c64> = (0..size).map(|i| eigen.S()[i]).collect();
     let scale = values.iter().map(|v| v.norm()).fold(1.0, f64::max);
     let norm = state.norm_l2();
-    // The roots with Im ≥ 0 (a real root has its imaginary rounding dropped).
-    let upper: Vec<(c64, bool)> = values
+    // The roots with Im ≥ 0 (a real root has its imaginary rounding
+    // dropped), each with whether it belongs to a real group and how many
+    // roots it stands for: a complex root so close to its own conjugate
+    // that their vectors' condition passes DISTINCT_CONDITION (about
+    // |λ|/Im λ) stands for both, in a real group (a nearly defective real
+    // double root that rounding split into a pair, or a pair within 10⁻⁸
+    // of critical damping: only the pair's invariant subspace is
+    // determined).
+    let upper: Vec<(c64, bool, usize)> = values
         .iter()
         .filter_map(|&lambda| {
             if lambda.im.abs() <= REAL_TOLERANCE * lambda.norm() {
-                Some((c64::new(lambda.re, 0.0), true))
+                Some((c64::new(lambda.re, 0.0), true, 1))
+            } else if lambda.im > 0.0 && lambda.im * DISTINCT_CONDITION <= lambda.norm() {
+                Some((lambda, true, 2))
             } else {
-                (lambda.im > 0.0).then_some((lambda, false))
+                (lambda.im > 0.0).then_some((lambda, false, 1))
             }
         })
         .collect();
@@ -169,7 +252,9 @@ pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
         merged: Vec::new(),
         clustered: Vec::new(),
         errors: Vec::new(),
+        blocks: Vec::new(),
     };
+    let mut units = Vec::new();
     for first in 0..upper.len() {
         if assigned[first] {
             continue;
@@ -193,16 +278,16 @@ pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
                 }
             }
         }
-        let mean = members.iter().fold(c64::new(0.0, 0.0), |sum, &m| sum + upper[m].0) / members.len() as f64;
-        let spread = members.iter().map(|&m| (upper[m].0 - mean).norm()).fold(0.0, f64::max);
+        // The group's dimension, and its mean root (a straddling pair's
+        // two roots average to its real part).
+        let count: usize = members.iter().map(|&m| upper[m].2).sum();
+        let straddling = members.iter().any(|&m| upper[m].2 == 2);
+        let mean = members.iter().fold(c64::new(0.0, 0.0), |sum, &m| {
+            let (lambda, _, roots) = upper[m];
+            sum + if roots == 2 { c64::new(2.0 * lambda.re, 0.0) } else { lambda }
+        }) / count as f64;
         let accepted = |pairs: &[(c64, Vec<c64>)]| {
             pairs.iter().all(|(lambda, column)| residual(state, column, *lambda) <= RESIDUAL * norm)
-        };
-        let merged = || -> Result<Vec<(c64, Vec<c64>)>, ModalError> {
-            Ok(null_space(state, mean, members.len(), real)?
-                .into_iter()
-                .map(|column| (mean, column))
-                .collect())
         };
         let own_vectors = || -> Result<Vec<(c64, Vec<c64>)>, ModalError> {
             members
@@ -212,8 +297,8 @@ pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
         };
         let mut merging = false;
         let mut clustered = false;
-        let pairs = if members.len() == 1 {
-            own_vectors()?
+        let outcome = if count == 1 {
+            Group::Pairs(own_vectors()?)
         } else {
             // A group is judged on its invariant subspace, which is well
             // determined however close its roots are: the p smallest
@@ -224,37 +309,84 @@ pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
             // of 2.9); merging close roots by a gap put their spread times
             // t into every phase (three bodies 6·10⁻¹² apart in mass:
             // 2.5·10⁻⁹ of the peak over 2 s).
-            match ritz_pairs(state, mean, members.len(), real, norm)? {
+            match ritz_pairs(state, mean, count, real, norm)? {
                 // Distinct roots, exactly.
-                Ritz::Separated(ritz) if accepted(&ritz) => {
+                (Ritz::Separated(ritz), _) if accepted(&ritz) => {
                     clustered = true;
-                    ritz
+                    Group::Pairs(ritz)
                 }
                 // A repeated root (T scalar to rounding): one root, its
                 // eigenspace orthonormal, so the basis stays as well
                 // conditioned as the problem.
-                Ritz::Repeated { pairs, spread: rounding } => {
+                (Ritz::Repeated { pairs, spread: rounding }, _) => {
                     merging = true;
                     decomposition.merged_spread = decomposition.merged_spread.max(rounding);
-                    pairs
+                    Group::Pairs(pairs)
                 }
                 // Ritz vectors ill conditioned: the roots' own null
-                // vectors where those are (close distinct roots), else a
-                // nearly defective group: one root at the mean, its
-                // eigenspace whole, the spread stated (each vector checked
-                // below like any other).
-                _ => {
-                    let own = own_vectors()?;
-                    if accepted(&own)
-                        && set_condition(own.iter().map(|(_, column)| column))? <= DISTINCT_CONDITION
-                    {
-                        own
-                    } else {
-                        merging = true;
-                        decomposition.merged_spread = decomposition.merged_spread.max(spread);
-                        merged()?
+                // vectors where those are well conditioned as a set (close
+                // distinct roots), else a nearly defective group, kept
+                // whole in its Schur form (exact however defective).
+                // A group whose subspace is not invariant alone (part of
+                // a wider cluster) waits for the second pass to join it
+                // to the rest.
+                (_, subspace) => {
+                    let own = if straddling { None } else { Some(own_vectors()?) };
+                    match own {
+                        Some(own)
+                            if accepted(&own)
+                                && set_condition(own.iter().map(|(_, column)| column))?
+                                    <= DISTINCT_CONDITION =>
+                        {
+                            Group::Pairs(own)
+                        }
+                        _ => match schur_block(state, subspace, mean, real, norm) {
+                            Ok(block) => Group::Block(block),
+                            Err(error) => {
+                                let vectors = members
+                                    .iter()
+                                    .map(|&m| {
+                                        let lambda = upper[m].0;
+                                        Ok((
+                                            lambda,
+                                            null_space(state, lambda, 1, lambda.im == 0.0)?.remove(0),
+                                        ))
+                                    })
+                                    .collect::<Result<_, ModalError>>()?;
+                                Group::Pending(vectors, error)
+                            }
+                        },
                     }
                 }
+            }
+        };
+        units.push(Unit { real, outcome, merging, clustered, multiplicity: members.len() });
+    }
+    let units = join_ill_conditioned(state, units, reference, norm)?;
+    for unit in units {
+        let Unit { real, outcome, merging, clustered, multiplicity } = unit;
+        let pairs = match outcome {
+            Group::Pairs(pairs) => pairs,
+            Group::Pending(_, error) => return Err(error),
+            Group::Block((columns, triangular, residual)) => {
+                let first = decomposition.kept.len();
+                for (i, column) in columns.into_iter().enumerate() {
+                    decomposition.kept_columns.push(decomposition.columns.len());
+                    decomposition.merged.push(false);
+                    decomposition.clustered.push(true);
+                    let lambda = triangular[(i, i)];
+                    if real {
+                        decomposition.kept.push((lambda, 1.0));
+                        decomposition.columns.push(column);
+                    } else {
+                        decomposition.kept.push((lambda, 2.0));
+                        let conjugate = column.iter().map(|z| z.conj()).collect();
+                        decomposition.columns.push(column);
+                        decomposition.columns.push(conjugate);
+                    }
+                }
+                decomposition.blocks.push(StateBlock { first, triangular, residual });
+                continue;
             }
         };
         for (lambda, column) in pairs {
@@ -262,7 +394,7 @@ pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
             if residual > RESIDUAL * norm {
                 return Err(ModalError::DefectiveEigenvalue {
                     eigenvalue: lambda,
-                    multiplicity: members.len(),
+                    multiplicity,
                     residual: residual / norm,
                 });
             }
@@ -284,6 +416,360 @@ pub(crate) fn state_eigen(state: &Mat<f64>) -> Result<StateEigen, ModalError> {
         return Err(ModalError::NoConvergence { what: "state matrix (unpaired roots)" });
     }
     Ok(decomposition)
+}
+
+/// One group of close roots as first judged, before
+/// [`join_ill_conditioned`].
+struct Unit {
+    real: bool,
+    outcome: Group,
+    merging: bool,
+    clustered: bool,
+    /// The number of kept roots it was formed from, for a refusal's message.
+    multiplicity: usize,
+}
+
+/// The roots' eigenvectors, each in its own scale, are taken as
+/// independent while their condition as a set (κ₂ of the unit columns) is
+/// at most this: an expansion on nearly dependent vectors loses about κ²ε
+/// to their cancelling coefficients. Above it the most nearly dependent
+/// set of roots (the large entries of the smallest singular vector) is
+/// one nearly defective group, however far apart its roots are. Two
+/// bodies 4·10⁻¹¹ apart in mass, each 3·10⁻⁹ above critical damping and
+/// weakly coupled, have four roots within 1.7·10⁻⁴ of each other (far
+/// outside the 10⁻⁶ of [`NEAR`]) with vectors of κ ≈ 2.6·10⁴, and were
+/// 2.9·10⁻⁹ of the peak off with a stated accuracy of 8·10⁻¹¹.
+pub(crate) const SET_CONDITION: f64 = 1e3;
+
+/// A root takes part in the most nearly dependent set when its entry in
+/// the smallest singular vector is at least this fraction of the largest.
+const PARTICIPATION: f64 = 0.1;
+
+/// A state column `(u, λu/ω_ref)` rescaled to `(u, λu/|λ|)` and to unit
+/// length: roots are compared in their own scales, not ω_ref's (a soft
+/// mode's pair (u, ±small) would look parallel under a large ω_ref, which
+/// costs the expansion nothing).
+fn own_scale(column: &[c64], reference: f64, lambda: c64) -> Vec<c64> {
+    let half = column.len() / 2;
+    let own = lambda.norm();
+    let factor = if own > 0.0 { reference / own } else { 1.0 };
+    let mut scaled: Vec<c64> =
+        column[..half].iter().copied().chain(column[half..].iter().map(|z| z * factor)).collect();
+    let length = scaled.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+    scaled.iter_mut().for_each(|z| *z /= length);
+    scaled
+}
+
+/// The second pass over the groups: while the roots' vectors, each in its
+/// own scale, are nearly dependent as a set ([`SET_CONDITION`]), the
+/// groups of the most nearly dependent roots are joined into one Schur
+/// block — a complex root nearly parallel to its own conjugate (a pair
+/// just short of critical damping) on its own, as a real group of two. A
+/// block with any real member is real, its complex members' conjugates
+/// joining it. Repeated roots (an orthonormal eigenspace) and blocks
+/// already formed are left as they are.
+fn join_ill_conditioned(
+    state: &Mat<f64>,
+    mut units: Vec<Unit>,
+    reference: f64,
+    norm: f64,
+) -> Result<Vec<Unit>, ModalError> {
+    let size = state.nrows();
+    for _ in 0..units.len() {
+        // Every column of the basis in its own scale: (unit, conjugate?).
+        let mut owners: Vec<(usize, bool)> = Vec::new();
+        let mut columns: Vec<Vec<c64>> = Vec::new();
+        for (index, unit) in units.iter().enumerate() {
+            // (root, column, whether its conjugate is a column too)
+            let roots: Vec<(c64, &Vec<c64>, bool)> = match &unit.outcome {
+                Group::Pairs(pairs) | Group::Pending(pairs, _) => {
+                    pairs.iter().map(|(lambda, column)| (*lambda, column, lambda.im != 0.0)).collect()
+                }
+                Group::Block((vectors, triangular, _)) => vectors
+                    .iter()
+                    .enumerate()
+                    .map(|(i, column)| (triangular[(i, i)], column, !unit.real))
+                    .collect(),
+            };
+            for (lambda, column, with_conjugate) in roots {
+                owners.push((index, false));
+                columns.push(own_scale(column, reference, lambda));
+                if with_conjugate {
+                    let conjugate: Vec<c64> = column.iter().map(|z| z.conj()).collect();
+                    owners.push((index, true));
+                    columns.push(own_scale(&conjugate, reference, lambda.conj()));
+                }
+            }
+        }
+        if columns.len() < 2 {
+            break;
+        }
+        let matrix = Mat::from_fn(size, columns.len(), |i, j| columns[j][i]);
+        let svd = matrix
+            .svd()
+            .map_err(|_| ModalError::NoConvergence { what: "singular values of the eigenvectors" })?;
+        let last = columns.len() - 1;
+        let (largest, smallest) = (svd.S()[0].re, svd.S()[last].re);
+        if smallest > 0.0 && largest / smallest <= SET_CONDITION {
+            break;
+        }
+        let weakest = svd.V().col(last);
+        let peak = (0..columns.len()).map(|j| weakest[j].norm()).fold(0.0, f64::max);
+        let mut involved: Vec<usize> = (0..columns.len())
+            .filter(|&j| weakest[j].norm() >= PARTICIPATION * peak)
+            .map(|j| owners[j].0)
+            .filter(|&index| !units[index].merging)
+            .collect();
+        involved.sort_unstable();
+        involved.dedup();
+        // A set touching only repeated roots, one block or one real root
+        // is as good as it gets here (the closed form's condition check
+        // has the last word); one complex root alone becomes a block with
+        // its own conjugate; a pending group alone (its own subspace was
+        // not invariant) is joined to its nearest neighbours below.
+        let settled = |index: usize| match &units[index].outcome {
+            Group::Pending(..) => false,
+            Group::Pairs(pairs) => pairs.len() == 1 && pairs[0].0.im == 0.0,
+            Group::Block(_) => true,
+        };
+        if involved.is_empty() || (involved.len() == 1 && settled(involved[0])) {
+            break;
+        }
+        let conjugate_too = involved.iter().any(|&index| {
+            owners
+                .iter()
+                .zip(weakest.iter())
+                .filter(|((owner, _), _)| *owner == index)
+                .any(|((_, conjugate), v)| *conjugate && v.norm() >= PARTICIPATION * peak)
+        });
+        // Join, and where the joined subspace is still not invariant (a
+        // cluster whose nilpotent part is large beside its distance to the
+        // next roots), take in the nearest group and try again.
+        let joined = loop {
+            let real = conjugate_too || involved.iter().any(|&index| units[index].real);
+            match join(state, &units, &involved, real, norm) {
+                Ok(unit) => break unit,
+                Err(error) => match nearest(&units, &involved) {
+                    Some(next)
+                        if involved.iter().map(|&index| dimension(&units[index])).sum::<usize>()
+                            < MAX_BLOCK =>
+                    {
+                        involved.push(next)
+                    }
+                    _ => return Err(error),
+                },
+            }
+        };
+        involved.sort_unstable();
+        let first = involved[0];
+        for &index in involved.iter().rev() {
+            units.remove(index);
+        }
+        units.insert(first, joined);
+    }
+    Ok(units)
+}
+
+/// The roots a group stands for (a complex root and its conjugate
+/// counted once: the block's size if it joins a complex block).
+fn dimension(unit: &Unit) -> usize {
+    unit_roots(unit).len()
+}
+
+/// The roots of a group, each as often as it is a root of A (a complex
+/// group's conjugates are not listed).
+fn unit_roots(unit: &Unit) -> Vec<c64> {
+    match &unit.outcome {
+        Group::Pairs(pairs) | Group::Pending(pairs, _) => pairs.iter().map(|(lambda, _)| *lambda).collect(),
+        Group::Block((_, triangular, _)) => (0..triangular.nrows()).map(|i| triangular[(i, i)]).collect(),
+    }
+}
+
+/// The group (not a repeated root, not yet in `involved`) with a root
+/// nearest to one of `involved`'s.
+fn nearest(units: &[Unit], involved: &[usize]) -> Option<usize> {
+    let inside: Vec<c64> = involved
+        .iter()
+        .flat_map(|&index| unit_roots(&units[index]))
+        .flat_map(|lambda| [lambda, lambda.conj()])
+        .collect();
+    (0..units.len())
+        .filter(|index| !involved.contains(index) && !units[*index].merging)
+        .map(|index| {
+            let distance = unit_roots(&units[index])
+                .iter()
+                .flat_map(|lambda| inside.iter().map(move |other| (lambda - other).norm()))
+                .fold(f64::INFINITY, f64::min);
+            (index, distance)
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(index, _)| index)
+}
+
+/// The groups `involved` joined into one Schur block (real or complex):
+/// its subspace from their vectors (a complex root's real and imaginary
+/// parts in a real block; a real block's Schur vectors, which are complex,
+/// by a real orthonormal basis of their span), orthonormalised and
+/// sharpened by [`schur_block`].
+fn join(
+    state: &Mat<f64>,
+    units: &[Unit],
+    involved: &[usize],
+    real: bool,
+    norm: f64,
+) -> Result<Unit, ModalError> {
+    let size = state.nrows();
+    let real_part = |column: &[c64]| -> Vec<c64> { column.iter().map(|z| c64::new(z.re, 0.0)).collect() };
+    let imaginary_part =
+        |column: &[c64]| -> Vec<c64> { column.iter().map(|z| c64::new(z.im, 0.0)).collect() };
+    let mut vectors: Vec<Vec<c64>> = Vec::new();
+    let mut total = c64::new(0.0, 0.0);
+    let mut multiplicity = 0;
+    for &index in involved {
+        let unit = &units[index];
+        multiplicity += unit.multiplicity;
+        match &unit.outcome {
+            Group::Pairs(pairs) | Group::Pending(pairs, _) => {
+                for (lambda, column) in pairs {
+                    if real && lambda.im != 0.0 {
+                        vectors.push(real_part(column));
+                        vectors.push(imaginary_part(column));
+                        total += c64::new(2.0 * lambda.re, 0.0);
+                    } else {
+                        vectors.push(column.clone());
+                        total += *lambda;
+                    }
+                }
+            }
+            Group::Block((columns, triangular, _)) => {
+                let p = columns.len();
+                let trace = (0..p).fold(c64::new(0.0, 0.0), |sum, i| sum + triangular[(i, i)]);
+                if !real {
+                    vectors.extend(columns.iter().cloned());
+                    total += trace;
+                } else if !unit.real {
+                    for column in columns {
+                        vectors.push(real_part(column));
+                        vectors.push(imaginary_part(column));
+                    }
+                    total += c64::new(2.0 * trace.re, 0.0);
+                } else {
+                    // A real subspace: its span's real basis, the p leading
+                    // left singular vectors of [Re Q, Im Q].
+                    let parts = Mat::from_fn(size, 2 * p, |i, j| {
+                        if j < p { columns[j][i].re } else { columns[j - p][i].im }
+                    });
+                    let svd = parts
+                        .thin_svd()
+                        .map_err(|_| ModalError::NoConvergence { what: "a real basis of a block" })?;
+                    for j in 0..p {
+                        vectors.push((0..size).map(|i| c64::new(svd.U()[(i, j)], 0.0)).collect());
+                    }
+                    total += c64::new(trace.re, 0.0);
+                }
+            }
+        }
+    }
+    let count = vectors.len();
+    let start = Mat::from_fn(size, count, |i, j| vectors[j][i]);
+    let subspace = start.qr().compute_thin_Q();
+    let block = schur_block(state, subspace, total / count as f64, real, norm)?;
+    Ok(Unit { real, outcome: Group::Block(block), merging: false, clustered: true, multiplicity })
+}
+
+/// A nearly defective group's Schur vectors, R and ‖A Q − Q R‖_F.
+type SchurGroup = (Vec<Vec<c64>>, Mat<c64>, f64);
+
+/// What a group of close roots becomes.
+enum Group {
+    /// Each root with its own eigenvector, or a repeated root with an
+    /// orthonormal basis of its eigenspace.
+    Pairs(Vec<(c64, Vec<c64>)>),
+    /// A nearly defective group kept whole ([`StateBlock`]): its Schur
+    /// vectors, R, and ‖A Q − Q R‖_F.
+    Block(SchurGroup),
+    /// A nearly defective group whose own subspace was not invariant (it
+    /// is part of a wider cluster): its roots' own vectors, for the second
+    /// pass to join, and the refusal if nothing joins it.
+    Pending(Vec<(c64, Vec<c64>)>, ModalError),
+}
+
+/// A block is accepted when its subspace is invariant to this many
+/// roundings of ‖A‖ per state dimension: a subspace off by more (a
+/// neighbouring group's part left in it, 2·10⁻⁹ of ‖A‖ next to a block
+/// 1.8·10⁻⁵ away) carries that error into the response when the state is
+/// projected on it, which no phase rule sees (2·10⁻⁹ of the peak). Such a
+/// group is joined to its nearest neighbours instead.
+const BLOCK_RESIDUAL: f64 = 64.0;
+
+/// The largest block the joining of groups builds (each sample of a
+/// block costs the exponential of a 3p × 3p matrix): a cluster that
+/// needs a larger one is refused with its reason.
+const MAX_BLOCK: usize = 12;
+
+/// Subspace inverse-iteration steps at most that sharpen a nearly
+/// defective group's invariant subspace (each shrinks the other roots'
+/// part by the shift's distance to the group over theirs, at least 10³).
+const BLOCK_STEPS: usize = 12;
+
+/// A nearly defective group's Schur block: its invariant subspace (from
+/// Rayleigh–Ritz, `subspace`, sharpened by inverse iteration at a shift
+/// 10⁻⁹‖A‖ off the group's mean, where the LU of a defective root's
+/// `A − λ̄I` is not singular to the last bit), `T = QᴴAQ` and its Schur
+/// form `T = U R Uᴴ`, the columns `Q U`. Refused as defective where the
+/// subspace is not invariant to [`BLOCK_RESIDUAL`] roundings of ‖A‖ per state dimension.
+fn schur_block(
+    state: &Mat<f64>,
+    subspace: Mat<c64>,
+    mean: c64,
+    real: bool,
+    norm: f64,
+) -> Result<SchurGroup, ModalError> {
+    let size = state.nrows();
+    let count = subspace.ncols();
+    let complex = Mat::from_fn(size, size, |i, j| c64::new(state[(i, j)], 0.0));
+    let invariance = |basis: &Mat<c64>| {
+        let image = &complex * basis;
+        let projected = basis.adjoint() * &image;
+        let residual = (&image - basis * &projected).norm_l2();
+        (projected, residual)
+    };
+    let mut basis = subspace;
+    let (mut projected, mut residual) = invariance(&basis);
+    let shift = mean + c64::new(1e-9 * norm, 0.0);
+    let shifted =
+        Mat::from_fn(size, size, |i, j| complex[(i, j)] - if i == j { shift } else { c64::new(0.0, 0.0) });
+    let factor = shifted.partial_piv_lu();
+    for _ in 0..BLOCK_STEPS {
+        if residual <= 4.0 * size as f64 * f64::EPSILON * norm {
+            break;
+        }
+        let next = faer::linalg::solvers::Solve::solve(&factor, &basis);
+        if !next.as_ref().is_all_finite() {
+            break;
+        }
+        let next = if real { Mat::from_fn(size, count, |i, j| c64::new(next[(i, j)].re, 0.0)) } else { next };
+        let next = next.qr().compute_thin_Q();
+        let (next_projected, next_residual) = invariance(&next);
+        if next_residual >= residual {
+            break;
+        }
+        (basis, projected, residual) = (next, next_projected, next_residual);
+    }
+    let (unitary, triangular) = crate::schur::small_schur(&projected)
+        .ok_or(ModalError::NoConvergence { what: "Schur form of a nearly defective group" })?;
+    let basis = &basis * &unitary;
+    let residual = (&complex * &basis - &basis * &triangular).norm_l2();
+    if residual > BLOCK_RESIDUAL * size as f64 * f64::EPSILON * norm {
+        let lambda = (0..count).fold(c64::new(0.0, 0.0), |sum, i| sum + triangular[(i, i)]) / count as f64;
+        return Err(ModalError::DefectiveEigenvalue {
+            eigenvalue: lambda,
+            multiplicity: count,
+            residual: residual / norm,
+        });
+    }
+    let columns = (0..count).map(|j| (0..size).map(|i| basis[(i, j)]).collect()).collect();
+    Ok((columns, triangular, residual))
 }
 
 /// The `count` smallest right singular vectors of `A − λ I`, unit length;
@@ -336,7 +822,13 @@ const SCALAR_ROUNDING: f64 = 64.0;
 /// over their distance), then `T = Qᴴ A Q` (count × count): scalar to
 /// rounding (a repeated root), or diagonalised where its eigenvectors are
 /// well conditioned (κ₂ ≤ [`DISTINCT_CONDITION`]). `norm` is ‖A‖₂.
-fn ritz_pairs(state: &Mat<f64>, mean: c64, count: usize, real: bool, norm: f64) -> Result<Ritz, ModalError> {
+fn ritz_pairs(
+    state: &Mat<f64>,
+    mean: c64,
+    count: usize,
+    real: bool,
+    norm: f64,
+) -> Result<(Ritz, Mat<c64>), ModalError> {
     let size = state.nrows();
     let mut basis = if real {
         // A real group's subspace from the real SVD: taking each complex
@@ -378,7 +870,7 @@ fn ritz_pairs(state: &Mat<f64>, mean: c64, count: usize, real: bool, norm: f64) 
     let column = |j: usize| -> Vec<c64> { (0..size).map(|i| basis[(i, j)]).collect() };
     if off_scalar <= SCALAR_ROUNDING * size as f64 * f64::EPSILON * norm {
         let pairs = (0..count).map(|j| (centre, column(j))).collect();
-        return Ok(Ritz::Repeated { pairs, spread: off_scalar });
+        return Ok((Ritz::Repeated { pairs, spread: off_scalar }, basis));
     }
     let eigen =
         projected.eigen().map_err(|_| ModalError::NoConvergence { what: "Ritz values of a close group" })?;
@@ -387,7 +879,7 @@ fn ritz_pairs(state: &Mat<f64>, mean: c64, count: usize, real: bool, norm: f64) 
         let mut lambda = eigen.S()[slot];
         if real {
             if lambda.im.abs() > REAL_TOLERANCE * lambda.norm() {
-                return Ok(Ritz::Defective);
+                return Ok((Ritz::Defective, basis));
             }
             lambda = c64::new(lambda.re, 0.0);
         }
@@ -402,7 +894,7 @@ fn ritz_pairs(state: &Mat<f64>, mean: c64, count: usize, real: bool, norm: f64) 
         pairs.push((lambda, column));
     }
     let condition = set_condition(pairs.iter().map(|(_, column)| column))?;
-    Ok(if condition <= DISTINCT_CONDITION { Ritz::Separated(pairs) } else { Ritz::Defective })
+    Ok((if condition <= DISTINCT_CONDITION { Ritz::Separated(pairs) } else { Ritz::Defective }, basis))
 }
 
 /// Removes the phase of a real vector's largest entry, keeping the real

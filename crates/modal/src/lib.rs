@@ -35,12 +35,13 @@ mod matching;
 mod polynomial;
 mod quadratic;
 mod residues;
+mod schur;
 mod sweep;
 mod undamped;
 
 pub use analysis::{ModeSummary, NodalLine, summarise};
 pub use classical::{classical_modal_damping, classical_state_eigen, modal_roots};
-pub use damped::{DampedMode, REAL_TOLERANCE, StateEigen, damped_modes};
+pub use damped::{DampedMode, REAL_TOLERANCE, StateBlock, StateEigen, damped_modes};
 pub use error::ModalError;
 pub use frf::{
     Track, frequency_response, track_frequency_response, track_weights, unit_weight,

@@ -156,7 +156,7 @@ impl ModalQuadratic {
     pub fn eigen(&self) -> Result<StateEigen, ModalError> {
         let (mut eigen, refine) = match self.classical() {
             Some(damping) => (classical_state_eigen(&self.omega, &damping, self.reference), false),
-            None => (state_eigen(&self.state_matrix())?, true),
+            None => (state_eigen(&self.state_matrix(), self.reference)?, true),
         };
         let m = self.len();
         eigen.errors = Vec::with_capacity(eigen.kept.len());
@@ -172,6 +172,14 @@ impl ModalQuadratic {
             // one by one, so the functional of each is no root: it keeps
             // the state matrix's mean (to about ε‖A‖, which the closed
             // form's accuracy rule charges a slow root as δ/|λ|).
+            // A block's roots are R's diagonal, and its columns Schur
+            // vectors, not eigenvectors: neither is refined, and the
+            // roots' bound is the block's (`StateBlock::root_error`).
+            if let Some(block) = eigen.block_of(slot) {
+                let error = block.root_error() + f64::EPSILON * lambda.norm();
+                eigen.errors.push(error);
+                continue;
+            }
             let refine = refine && !eigen.merged[slot];
             let (lambda, vector, error) = if refine {
                 self.refined(lambda, vector, real, !eigen.clustered[slot])

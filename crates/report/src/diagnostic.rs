@@ -200,7 +200,9 @@ pub fn report_error(file: &str, text: &str, error: &ReportError, name: &dyn Fn(F
                     "\n  = help: hold every motion with a spring (see `railmodal static`)".to_owned()
                 }
                 DuhamelError::Defective { .. } => {
-                    "\n  = help: move the damping away from critical, or integrate numerically".to_owned()
+                    "\n  = help: the nearly defective roots form too large a cluster for the closed form; \
+                     make the damping less uniform across the coupled bodies, or integrate numerically (`railmodal verify`)"
+                        .to_owned()
                 }
                 DuhamelError::TensileStart { .. } => format!(
                     "\n  = help: start the run (the scenario's `start`) where the track under the vehicle lets \

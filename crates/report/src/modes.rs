@@ -130,6 +130,10 @@ pub struct DampedModeEntry {
     pub mode: usize,
     /// |λ| / 2π, Hz.
     pub natural_frequency_hz: f64,
+    /// Whether the root belongs to a nearly defective group (critical
+    /// damping): its shape is then a Schur vector of the group, not an
+    /// eigenvector, and the closed form keeps the group whole.
+    pub nearly_defective: bool,
     /// Whether λ is real (overdamped).
     pub real: bool,
     /// Imaginary parts of the DOF part of the eigenvector (largest
@@ -229,6 +233,7 @@ fn damped_entry((index, mode): (usize, &DampedMode)) -> DampedModeEntry {
         eigenvalue_error: mode.eigenvalue_error,
         mode: index + 1,
         natural_frequency_hz: mode.natural_omega / std::f64::consts::TAU,
+        nearly_defective: mode.nearly_defective,
         real: mode.real,
         shape_im: mode.shape.iter().map(|z| z.im).collect(),
         shape_re: mode.shape.iter().map(|z| z.re).collect(),

@@ -263,6 +263,20 @@ fn bodies_by_construction(bodies: &[(f64, f64, f64)], coupling: f64) -> Model {
     Model::from_ron("constructed.ron", &text).unwrap_or_else(|errors| panic!("{errors}\n{text}")).0
 }
 
+/// The closed form agrees with the reference to 10⁻⁹ of the motion's peak
+/// or no worse than the accuracy the record states, or the basis is
+/// refused with its reason: never a wrong number.
+fn exact_within_stated_or_refused(model: &Model, scenario: &Scenario) -> Result<(), TestCaseError> {
+    match try_worst_difference(model, scenario, 101) {
+        Ok((worst, basis)) => {
+            let stated = basis.phase_accuracy(scenario.duration);
+            prop_assert!(worst <= stated.max(1e-9), "{worst:e} of the peak, phases to {stated:e}");
+        }
+        Err(error) => prop_assert!(matches!(error, DuhamelError::Defective { .. }), "{error}"),
+    }
+    Ok(())
+}
+
 /// A body's two roots of `m λ² + b λ + k`, written out: a pair (Im > 0
 /// kept) or two real roots, the larger first and the smaller as their
 /// product over it (no cancellation).
@@ -350,17 +364,135 @@ proptest! {
             .collect();
         let model = bodies_by_construction(&bodies, bodies[0].1 * 10f64.powf(coupling_exponent));
         let scenario = random_scenario(left, Vec::new());
-        match try_worst_difference(&model, &scenario, 101) {
-            // Exact, or no worse than the phase accuracy the record states
-            // (a coupling damper of 7·10¹² N·s/m between two 10 kg bodies
-            // leaves the in-phase mode's modal damping known only to the
-            // rounding of ΦᵀBΦ, 10⁻³/s: "phases to 1.9·10⁻⁴ rad", which
-            // `respond` refuses past its 10⁻⁶).
-            Ok((worst, basis)) => {
-                let stated = basis.phase_accuracy(scenario.duration);
-                prop_assert!(worst <= stated.max(1e-9), "{worst:e} of the peak, phases to {stated:e}");
+        // (A coupling damper of 7·10¹² N·s/m between two 10 kg bodies
+        // leaves the in-phase mode's modal damping known only to the
+        // rounding of ΦᵀBΦ, 10⁻³/s: "phases to 1.9·10⁻⁴ rad", which
+        // `respond` refuses past its 10⁻⁶.)
+        exact_within_stated_or_refused(&model, &scenario)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(random::config(48))]
+
+    /// Issue 25, items 1 and 6: defective and nearly defective roots by
+    /// construction — bodies at critical damping exactly (ζ = 1, a double
+    /// root with one eigenvector) or a part in 10⁴ to 10¹⁶ either side of
+    /// it, their masses repeated or 10⁻¹² to 10⁻³ apart (so that several
+    /// such blocks share one root), on 10³ to 10¹² N/m: never refused, and
+    /// exact to 10⁻⁹ of the motion's peak against the independent
+    /// exponential. Before the Schur blocks these were refused as
+    /// "defective" (within 10⁻³ of critical the property tests above
+    /// exclude them).
+    #[test]
+    fn critically_damped_bodies_are_exact(
+        count in 1usize..4,
+        spread in -12.0..-3.0f64,
+        repeated in proptest::bool::ANY,
+        offset_exponent in -16.0..-4.0f64,
+        offset_sign in -1i32..2,
+        stiffness_exponent in 3.0..12.0f64,
+        left in proptest::collection::vec(random::profile_element(), 1..3),
+    ) {
+        let zeta = 1.0 + offset_sign as f64 * 10f64.powf(offset_exponent);
+        let stiffness = 10f64.powf(stiffness_exponent);
+        let bodies: Vec<(f64, f64, f64)> = (0..count)
+            .map(|i| {
+                let mass = if repeated { 10.0 } else { 10.0 * (1.0 + i as f64 * 10f64.powf(spread)) };
+                (mass, stiffness, zeta)
+            })
+            .collect();
+        let model = bodies_by_construction(&bodies, 0.0);
+        let scenario = random_scenario(left, Vec::new());
+        let (worst, basis) = try_worst_difference(&model, &scenario, 101)
+            .map_err(|error| TestCaseError::fail(format!("ζ = 1 {offset_sign:+} 1e{offset_exponent:.1}: refused: {error}")))?;
+        prop_assert!(worst <= 1e-9, "ζ − 1 = {:e}: {worst:e} of the peak", zeta - 1.0);
+        prop_assert!(basis.phase_accuracy(scenario.duration) <= 1e-6, "the record's bound");
+    }
+
+    /// The same bodies with the first two coupled by a damped link
+    /// (non-classical: the general route's Schur blocks): exact to 10⁻⁹ of
+    /// the peak or no worse than the record's stated accuracy, or refused
+    /// with the reason.
+    #[test]
+    fn coupled_critically_damped_bodies_are_exact_or_refused(
+        count in 2usize..4,
+        spread in -12.0..-3.0f64,
+        offset_exponent in -16.0..-4.0f64,
+        offset_sign in -1i32..2,
+        stiffness_exponent in 3.0..12.0f64,
+        coupling_exponent in -9.0..-3.0f64,
+        left in proptest::collection::vec(random::profile_element(), 1..3),
+    ) {
+        let zeta = 1.0 + offset_sign as f64 * 10f64.powf(offset_exponent);
+        let stiffness = 10f64.powf(stiffness_exponent);
+        let bodies: Vec<(f64, f64, f64)> = (0..count)
+            .map(|i| (10.0 * (1.0 + i as f64 * 10f64.powf(spread)), stiffness, zeta))
+            .collect();
+        let model = bodies_by_construction(&bodies, stiffness * 10f64.powf(coupling_exponent));
+        let scenario = random_scenario(left, Vec::new());
+        exact_within_stated_or_refused(&model, &scenario)?;
+    }
+}
+
+/// The model of `file` with every damper scaled by `scale`.
+fn with_damping_scaled(file: &railmodal_model::ModelFile, scale: f64) -> Model {
+    let mut file = file.clone();
+    for link in &mut file.links {
+        if let railmodal_model::Num::Value(damping) = link.damping {
+            link.damping = railmodal_model::Num::Value(scale * damping);
+        }
+    }
+    Model::from_ron("scaled", &railmodal_model::to_ron(&file)).expect("valid").0
+}
+
+/// How many damped roots of the model are real.
+fn real_roots(model: &Model) -> Option<usize> {
+    let modes = railmodal_modal::damped_modes(&System::new(model)).ok()?;
+    Some(modes.iter().filter(|mode| mode.real).count())
+}
+
+proptest! {
+    #![proptest_config(random::config(12))]
+
+    /// Random asymmetric, non-proportionally damped models taken to an
+    /// exceptional point by construction: the damping scaled up until
+    /// some mode's complex pair turns into two real roots, and the scale
+    /// bisected to a part in 10¹⁵ — there the pair is a nearly defective
+    /// double root, its two eigenvectors parallel to about 10⁻⁸. Both
+    /// sides of the transition are exact to 10⁻⁹ of the motion's peak (a
+    /// Schur block) or refused with the reason.
+    #[test]
+    fn random_models_at_an_exceptional_point_are_exact_or_refused(
+        file in random::model_file(random::Damping::All),
+        left in proptest::collection::vec(random::profile_element(), 1..3),
+    ) {
+        let first = real_roots(&with_damping_scaled(&file, 1.0)).ok_or_else(|| TestCaseError::reject("no damped modes"))?;
+        // Up by factors of 4 until a pair has turned real.
+        let (mut low, mut high) = (1.0, 1.0);
+        loop {
+            high *= 4.0;
+            prop_assume!(high < 1e12);
+            match real_roots(&with_damping_scaled(&file, high)) {
+                Some(count) if count > first => break,
+                Some(_) => low = high,
+                None => return Err(TestCaseError::reject("no damped modes")),
             }
-            Err(error) => prop_assert!(matches!(error, DuhamelError::Defective { .. }), "{error}"),
+        }
+        while high - low > 1e-15 * high {
+            let middle = 0.5 * (low + high);
+            if middle <= low || middle >= high {
+                break;
+            }
+            match real_roots(&with_damping_scaled(&file, middle)) {
+                Some(count) if count > first => high = middle,
+                Some(_) => low = middle,
+                None => return Err(TestCaseError::reject("no damped modes")),
+            }
+        }
+        let scenario = random_scenario(left, Vec::new());
+        for scale in [low, high] {
+            exact_within_stated_or_refused(&with_damping_scaled(&file, scale), &scenario)?;
         }
     }
 }

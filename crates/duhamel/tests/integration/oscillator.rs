@@ -227,48 +227,60 @@ fn the_drop_of_a_wedge_jumps_the_velocity_through_the_damper() {
     }
 }
 
-/// Critical damping makes the state matrix defective (one double root with
-/// one eigenvector): the basis refuses it and says why, rather than return
-/// a response with half its digits lost. A part in 10¹² above critical the
-/// roots split by √(2·10⁻¹²) ≈ 1.4·10⁻⁶ relative, κ ≈ 10⁶, and the answer
-/// keeps about κ·ε ≈ 10⁻¹⁰: accepted, and its step response is the
-/// critically damped one, `x = 1 − e^{−ωτ}(1 − ωτ)` (with the damper's
-/// velocity jump 2ω), to 10⁻⁹.
+/// Critical damping makes the state matrix defective: one double root
+/// −ω with one eigenvector, which no eigenvector basis can represent. The
+/// basis keeps the pair whole as a 2 × 2 Schur block (`ModeBlock`), and
+/// the step response is the critically damped one written out,
+/// `x = h (1 − e^{−ωτ}(1 − ωτ))` (the damper's velocity jump 2ωh at the
+/// step), to 10⁻¹²; so it is (to what the 10⁻¹² change of b moves) a part
+/// in 10¹² above critical (where the roots
+/// split by 1.4·10⁻⁶ relative and their eigenvectors are nearly parallel,
+/// κ ≈ 10⁶: a block again) and just below it (a pair with Im λ ≈ 10⁻⁶ ω).
+/// Well away from critical, each root keeps its own eigenvector.
 #[test]
-fn a_critically_damped_oscillator_is_refused_as_defective() {
+fn a_critically_damped_oscillator_is_exact() {
     let critical = 2.0 * (STIFFNESS * MASS).sqrt();
-    match ModalBasis::new(&System::new(&oscillator(critical))) {
-        Err(railmodal_duhamel::DuhamelError::Defective { condition, limit, ref detail, .. }) => {
-            assert!(condition > limit, "κ = {condition}");
-            // Either the double root is found with one eigenvector, or its
-            // two computed roots get nearly parallel vectors: both refusals
-            // name the roots.
-            assert!(
-                detail.contains("fewer independent eigenvectors") || detail.contains("damping ratios"),
-                "{detail}"
-            );
-        }
-        other => panic!("critical damping: expected a refusal, got {other:?}"),
-    }
-    let model = oscillator(critical * (1.0 + 1e-12));
-    let system = System::new(&model);
-    let basis = ModalBasis::new(&system).expect("just above critical is accepted");
-    assert!((1e5..1e8).contains(&basis.condition), "κ = {}", basis.condition);
-    let step = Signal::from_knots(vec![Knot { at: 0.1, before: 0.0, after: 1.0, slope_after: 0.0 }]);
-    let trajectory = Trajectory::new(&basis, std::slice::from_ref(&step), 1.0);
-    let response =
-        trajectory.sample(Grid { step: 0.001, count: 1001 }, &motion_channels(&model, &system)[..1]);
     let omega = (STIFFNESS / MASS).sqrt();
-    for (s, &t) in response.times.iter().enumerate() {
-        let tau = t - 0.1;
-        let expected = if tau < 0.0 { 0.0 } else { 1.0 - (-omega * tau).exp() * (1.0 - omega * tau) };
-        assert!(
-            (response.channel(0)[s] - expected).abs() <= 1e-9,
-            "t = {t}: {} vs {expected}",
-            response.channel(0)[s]
-        );
+    let step = Signal::from_knots(vec![Knot { at: 0.1, before: 0.0, after: 1.0, slope_after: 0.0 }]);
+    for factor in [1.0, 1.0 + 1e-12, 1.0 - 1e-12] {
+        let model = oscillator(critical * factor);
+        let system = System::new(&model);
+        let basis = ModalBasis::new(&system).expect("critical damping is answered");
+        assert_eq!(basis.blocks.len(), 1, "factor {factor}: one block");
+        assert!(basis.condition < 10.0, "Schur vectors are orthonormal: κ = {}", basis.condition);
+        let trajectory = Trajectory::new(&basis, std::slice::from_ref(&step), 1.0);
+        let accuracy = trajectory.phase_accuracy(1.0);
+        assert!(accuracy < 1e-10, "the block's bound {accuracy:e}");
+        let channels = motion_channels(&model, &system);
+        let response = trajectory.sample(Grid { step: 0.001, count: 1001 }, &channels[..2]);
+        let instants: Vec<Instant> = response.times.iter().map(|&t| Instant::at(t)).collect();
+        let evaluated = trajectory.evaluate(&instants, &channels[..2]);
+        for (s, &t) in response.times.iter().enumerate() {
+            let tau = t - 0.1;
+            let (expected, rate) = if tau < 0.0 {
+                (0.0, 0.0)
+            } else {
+                let decay = (-omega * tau).exp();
+                (1.0 - decay * (1.0 - omega * tau), omega * decay * (2.0 - omega * tau))
+            };
+            for (value, truth, scale) in [
+                (response.channel(0)[s], expected, 1.0),
+                (evaluated.values[(s, 0)], expected, 1.0),
+                (response.channel(1)[s], rate, 2.0 * omega),
+                (evaluated.values[(s, 1)], rate, 2.0 * omega),
+            ] {
+                // Off critical by 10⁻¹², the truth differs from the
+                // critical formula by about that much of the scale.
+                let tolerance = if factor == 1.0 { 1e-12 } else { 4e-12 };
+                assert!(
+                    (value - truth).abs() <= tolerance * scale,
+                    "factor {factor}, t = {t}: {value} vs {truth}"
+                );
+            }
+        }
     }
     let basis = ModalBasis::new(&System::new(&oscillator(critical * 1.1))).expect("overdamped is fine");
+    assert!(basis.blocks.is_empty(), "distinct roots keep their eigenvectors");
     assert!(basis.condition < 100.0, "κ = {}", basis.condition);
     assert!(basis.eigenvalues.iter().all(|lambda| lambda.im == 0.0 && lambda.re < 0.0));
 }
