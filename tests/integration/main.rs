@@ -1,5 +1,6 @@
 //! End-to-end and cross-crate tests: one test binary, one module per concern.
 
+mod architecture;
 mod bad_input;
 mod campaign;
 mod commands;

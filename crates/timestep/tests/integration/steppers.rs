@@ -155,24 +155,3 @@ fn bad_parameters_are_errors_not_panics() {
         assert!(run(method).is_ok(), "{method:?}");
     }
 }
-
-/// docs/ARCHITECTURE.md (`crates/timestep`): the stepper shares nothing with the modal route. Its
-/// manifest may not name the modal or closed-form crates, and the
-/// closed-form crate may not name the stepper.
-#[test]
-fn the_stepper_does_not_depend_on_the_modal_route() {
-    let manifest =
-        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml")).expect("manifest");
-    for forbidden in ["railmodal-modal", "railmodal-duhamel"] {
-        let named =
-            manifest.lines().any(|line| !line.trim_start().starts_with('#') && line.contains(forbidden));
-        assert!(!named, "crates/timestep/Cargo.toml names {forbidden}");
-    }
-    let duhamel = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../duhamel/Cargo.toml"))
-        .expect("manifest");
-    assert!(
-        !duhamel
-            .lines()
-            .any(|line| !line.trim_start().starts_with('#') && line.contains("railmodal-timestep"))
-    );
-}

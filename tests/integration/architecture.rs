@@ -1,0 +1,106 @@
+//! The architecture invariants of docs/ARCHITECTURE.md that the manifests
+//! decide, read from `cargo metadata` — the workspace as cargo resolves
+//! it, not as a test parses TOML by hand (three such parsers backed these
+//! checks before): which library crate may depend on which, that the two
+//! response paths never meet, that the reports are the top of the library
+//! stack, and that no library crate depends on a front end.
+
+use std::collections::BTreeMap;
+
+/// Every workspace package's normal (not dev, not build) dependencies.
+fn dependencies() -> BTreeMap<String, Vec<String>> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
+    let output = std::process::Command::new(cargo)
+        .args(["metadata", "--format-version", "1", "--no-deps", "--offline"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("cargo metadata runs");
+    assert!(output.status.success(), "cargo metadata: {}", String::from_utf8_lossy(&output.stderr));
+    let metadata: serde_json::Value = serde_json::from_slice(&output.stdout).expect("cargo metadata's JSON");
+    metadata["packages"]
+        .as_array()
+        .expect("packages")
+        .iter()
+        .map(|package| {
+            let mut names: Vec<String> = package["dependencies"]
+                .as_array()
+                .expect("dependencies")
+                .iter()
+                .filter(|dependency| dependency["kind"].is_null())
+                .map(|dependency| dependency["name"].as_str().expect("a name").to_owned())
+                .collect();
+            names.sort();
+            (package["name"].as_str().expect("a name").to_owned(), names)
+        })
+        .collect()
+}
+
+/// The library crates and the railmodal crates each may depend on: exactly
+/// these, as ARCHITECTURE.md's invariants state them.
+const LAYERS: [(&str, &[&str]); 8] = [
+    ("railmodal-model", &[]),
+    ("railmodal-catalogue", &["railmodal-model"]),
+    ("railmodal-assembly", &["railmodal-model"]),
+    ("railmodal-response", &["railmodal-assembly", "railmodal-model"]),
+    ("railmodal-modal", &["railmodal-assembly", "railmodal-model", "railmodal-response"]),
+    (
+        "railmodal-duhamel",
+        &["railmodal-assembly", "railmodal-modal", "railmodal-model", "railmodal-response"],
+    ),
+    ("railmodal-timestep", &["railmodal-assembly", "railmodal-model", "railmodal-response"]),
+    (
+        "railmodal-report",
+        &[
+            "railmodal-assembly",
+            "railmodal-duhamel",
+            "railmodal-modal",
+            "railmodal-model",
+            "railmodal-response",
+            "railmodal-timestep",
+        ],
+    ),
+];
+
+/// What only a front end may use: argument parsing, progress bars, plots,
+/// diagnostics rendering, Python.
+const FRONT_END: [&str; 6] = ["clap", "indicatif", "plotters", "miette", "pyo3", "numpy"];
+
+#[test]
+fn each_library_crate_depends_on_the_layers_below_it_only() {
+    let all = dependencies();
+    for (library, allowed) in LAYERS {
+        let ours: Vec<&str> = all
+            .get(library)
+            .unwrap_or_else(|| panic!("{library} is a workspace member"))
+            .iter()
+            .map(String::as_str)
+            .filter(|name| name.starts_with("railmodal"))
+            .collect();
+        assert_eq!(ours, allowed, "{library}'s railmodal dependencies");
+        let front_ends: Vec<&String> =
+            all[library].iter().filter(|name| FRONT_END.contains(&name.as_str())).collect();
+        assert!(front_ends.is_empty(), "{library} depends on front-end crates {front_ends:?}");
+    }
+    // The two response paths share nothing but the contract below them.
+    assert!(!all["railmodal-duhamel"].iter().any(|name| name == "railmodal-timestep"));
+    assert!(
+        !all["railmodal-timestep"]
+            .iter()
+            .any(|name| name == "railmodal-duhamel" || name == "railmodal-modal")
+    );
+    // Nothing but the binary sits on the reports, and only tests, benches
+    // and docs on the catalogue.
+    for (package, names) in &all {
+        if package != "railmodal" {
+            assert!(!names.iter().any(|name| name == "railmodal-report"), "{package} depends on the reports");
+        }
+        assert!(!names.iter().any(|name| name == "railmodal-catalogue"), "{package} ships the catalogue");
+    }
+    // Every workspace member is in the table or is the binary.
+    for package in all.keys() {
+        assert!(
+            package == "railmodal" || LAYERS.iter().any(|(library, _)| library == package),
+            "{package} has no place in the layers"
+        );
+    }
+}
