@@ -18,6 +18,7 @@
 
 #![deny(missing_docs)]
 
+mod csv;
 mod error;
 mod file;
 mod grid;
@@ -31,6 +32,7 @@ mod signal;
 mod study;
 mod sweep;
 
+pub use csv::{CsvRow, CsvRows, csv_rows};
 pub use error::{
     Location, ModelError, ModelErrors, NameKind, Problem, Warning, closest_name, is_hidden_control,
 };

@@ -1,7 +1,5 @@
 //! The validated scenario: a run at constant speed over two rail profiles.
 
-use std::ops::Range;
-
 use crate::error::{ModelErrors, Problem, Warning};
 use crate::file::{ProfileElement, Rail, ScenarioFile};
 use crate::locate::Seg;
@@ -424,25 +422,9 @@ fn profile_points(checker: &mut Checker<'_>, file: &str, text: &str) -> Vec<(f64
         return points;
     }
     let mut errors = 0;
-    let mut offset = if text.starts_with('\u{feff}') { '\u{feff}'.len_utf8() } else { 0 };
     let mut first = true;
-    for line in text[offset..].split_inclusive('\n') {
-        let start = offset;
-        offset += line.len();
-        let content = line.trim_end_matches(['\n', '\r']);
-        if content.trim().is_empty() {
-            continue;
-        }
-        let cells: Vec<(&str, Range<usize>)> = {
-            let mut cells = Vec::new();
-            let mut at = start;
-            for piece in content.split(',') {
-                let begin = at + (piece.len() - piece.trim_start().len());
-                cells.push((piece.trim(), begin..begin + piece.trim().len()));
-                at += piece.len() + 1;
-            }
-            cells
-        };
+    for row in crate::csv::csv_rows(text) {
+        let cells = row.cells;
         let header = first && cells.iter().any(|(cell, _)| cell.parse::<f64>().is_err());
         first = false;
         if header {
@@ -455,7 +437,7 @@ fn profile_points(checker: &mut Checker<'_>, file: &str, text: &str) -> Vec<(f64
             checker.error_in(
                 file,
                 text,
-                start..start + content.len(),
+                row.span.clone(),
                 problem(
                     format!("this row has {} cells; a profile has two, s and h", cells.len()),
                     "write `s,h` in m on every row",

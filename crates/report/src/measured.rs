@@ -5,7 +5,7 @@
 
 use std::ops::Range;
 
-use railmodal_model::{Location, ModelError, ModelErrors, Problem};
+use railmodal_model::{CsvRow, Location, ModelError, ModelErrors, Problem, csv_rows};
 use railmodal_response::Channel;
 
 /// A measured record.
@@ -21,21 +21,6 @@ pub struct MeasuredRecord {
     header: Vec<Range<usize>>,
 }
 
-/// The cells of a line starting at byte `offset` of the text, each trimmed,
-/// with its byte range.
-fn cells(line: &str, offset: usize) -> Vec<(&str, Range<usize>)> {
-    let mut out = Vec::new();
-    let mut start = 0;
-    for piece in line.split(',') {
-        let leading = piece.len() - piece.trim_start().len();
-        let cell = piece.trim();
-        let begin = offset + start + leading;
-        out.push((cell, begin..begin + cell.len()));
-        start += piece.len() + 1;
-    }
-    out
-}
-
 impl MeasuredRecord {
     /// Reads `text` (the file `file`): every problem located.
     pub fn from_csv(file: &str, text: &str) -> Result<Self, ModelErrors> {
@@ -45,18 +30,8 @@ impl MeasuredRecord {
             location: Location::from_span(text, span),
             problem: Problem::Measured { message, help: help.to_owned() },
         };
-        // A UTF-8 byte-order mark is not part of the first name.
-        let body_start = if text.starts_with('\u{feff}') { '\u{feff}'.len_utf8() } else { 0 };
-        let mut lines = Vec::new();
-        let mut offset = body_start;
-        for line in text[body_start..].split_inclusive('\n') {
-            let content = line.trim_end_matches(['\n', '\r']);
-            if !content.trim().is_empty() {
-                lines.push((content, offset));
-            }
-            offset += line.len();
-        }
-        let Some(&(header_line, header_offset)) = lines.first() else {
+        let rows: Vec<CsvRow<'_>> = csv_rows(text).collect();
+        let Some(header_row) = rows.first() else {
             let span = 0..text.len().min(1);
             return Err(ModelErrors(vec![problem(
                 span,
@@ -64,7 +39,7 @@ impl MeasuredRecord {
                 "write a header `t,<channel>,…` and one row per instant",
             )]));
         };
-        let header = cells(header_line, header_offset);
+        let header = &header_row.cells;
         if header[0].0 != "t" {
             problems.push(problem(
                 header[0].1.clone(),
@@ -96,11 +71,11 @@ impl MeasuredRecord {
         }
         let mut times = Vec::new();
         let mut values: Vec<Vec<f64>> = vec![Vec::new(); header.len().saturating_sub(1)];
-        for &(line, line_offset) in &lines[1..] {
-            let row = cells(line, line_offset);
+        for line in &rows[1..] {
+            let row = &line.cells;
             if row.len() != header.len() {
                 problems.push(problem(
-                    line_offset..line_offset + line.len(),
+                    line.span.clone(),
                     format!("this row has {} cells, the header {}", row.len(), header.len()),
                     "give every row a value for `t` and for each channel",
                 ));
@@ -133,7 +108,7 @@ impl MeasuredRecord {
                 break;
             }
         }
-        if lines.len() < 2 {
+        if rows.len() < 2 {
             problems.push(problem(
                 header[0].1.clone(),
                 "the record has a header but no rows".to_owned(),
@@ -146,7 +121,7 @@ impl MeasuredRecord {
         Ok(MeasuredRecord {
             file: file.to_owned(),
             times,
-            channels: header.iter().skip(1).map(|(name, _)| (*name).to_owned()).zip(values).collect(),
+            channels: header.iter().skip(1).map(|(name, _)| name.to_string()).zip(values).collect(),
             header: header.iter().skip(1).map(|(_, span)| span.clone()).collect(),
         })
     }
@@ -258,6 +233,22 @@ impl MeasuredRecord {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A spreadsheet's export: quoted names and values, CRLF, a quoted
+    /// cell holding a comma; the same record as written plainly, and a
+    /// problem in a quoted cell is located at its quote.
+    #[test]
+    fn quoted_cells_read_as_plain_ones() {
+        let plain = MeasuredRecord::from_csv("m.csv", "t,body.bounce\n0,1e-3\n0.5,-2\n").expect("valid");
+        let quoted =
+            MeasuredRecord::from_csv("m.csv", "\"t\",\"body.bounce\"\r\n\"0\",1e-3\r\n0.5,\"-2\"\r\n")
+                .expect("valid");
+        assert_eq!((quoted.times, quoted.channels), (plain.times, plain.channels));
+        let errors = MeasuredRecord::from_csv("m.csv", "t,a\n0,\"1,5\"\n").expect_err("not a number");
+        assert_eq!(errors.0.len(), 1, "{errors}");
+        assert_eq!((errors.0[0].location.line, errors.0[0].location.column), (2, 3), "{errors}");
+        assert!(errors.to_string().contains("`1,5` is not a finite number"), "{errors}");
+    }
 
     #[test]
     fn a_record_reads_its_columns_and_locates_every_problem() {
