@@ -105,7 +105,8 @@ Study(
     ],
     // Grid: every combination, the last factor fastest. Or draw jointly:
     // Random(samples: 1000, seed: 1, method: LatinHypercube) (or Uniform,
-    // Sobol), each factor then given as Range(from: …, to: …).
+    // Sobol), each factor then given as Range(from: …, to: …) or
+    // Normal(mean: …, sd: …).
     design: Grid,
     // Optional pass/fail columns: the largest unloading ΔQ/Q₀ of any wheel,
     // a wheel's largest rise (m, e.g. the flange height), and the largest

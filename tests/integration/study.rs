@@ -446,3 +446,46 @@ fn a_scenario_factor_gives_the_run_of_the_scenario_written_with_its_value() {
         }
     }
 }
+
+/// A normally distributed factor: a Latin hypercube of the quarter car's
+/// stiffness around 2000 N/m, every row run, the drawn values spread about
+/// their mean; a draw the model cannot take (a negative stiffness, 20 σ
+/// out) is a row whose status says why, not a refusal of the study.
+#[test]
+fn normal_factors_are_drawn_and_an_impossible_draw_is_a_status() {
+    let directory = fresh_directory("study-normal");
+    let write = |sd: f64| {
+        let path = directory.join(format!("normal-{sd}.ron"));
+        std::fs::write(
+            &path,
+            format!(
+                "Study(name: \"n\", model: {:?}, scenario: {:?}, contact: Linear,\n  factors: [Factor(name: \"k\", \
+                 values: Normal(mean: 2000.0, sd: {sd:?}))],\n  design: Random(samples: 16, seed: 4, method: LatinHypercube))\n",
+                model_fixture("quarter"),
+                scenario_fixture("plate-wedge"),
+            ),
+        )
+        .expect("study file");
+        path.display().to_string()
+    };
+    let run = study(&[&write(200.0)]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    let stiffness: Vec<f64> = run
+        .stdout
+        .lines()
+        .skip(1)
+        .map(|line| line.split(',').nth(1).expect("k").parse().expect("a number"))
+        .collect();
+    assert_eq!(stiffness.len(), 16);
+    assert!(run.stdout.lines().skip(1).all(|line| line.split(',').nth(2) == Some("ok")), "{}", run.stdout);
+    let mean = stiffness.iter().sum::<f64>() / 16.0;
+    assert!((mean - 2000.0).abs() < 100.0, "mean {mean}");
+    assert!(stiffness.iter().any(|&k| k < 1900.0) && stiffness.iter().any(|&k| k > 2100.0), "{stiffness:?}");
+    let run = study(&[&write(1e6)]);
+    assert_eq!(run.status, Some(0), "{}", run.stderr);
+    assert!(
+        run.stdout.lines().skip(1).any(|line| line.split(',').nth(2).is_some_and(|status| status != "ok")),
+        "some draw is negative: {}",
+        run.stdout
+    );
+}

@@ -96,6 +96,15 @@ pub enum Values {
         /// Upper end.
         to: f64,
     },
+    /// Normally distributed, mean `mean` and standard deviation `sd`
+    /// (random designs: a Latin hypercube or Sobol point is mapped through
+    /// the normal quantile, so its strata hold equal probability).
+    Normal {
+        /// The mean.
+        mean: f64,
+        /// The standard deviation (> 0).
+        sd: f64,
+    },
 }
 
 /// How a study's factors combine into configurations.
@@ -105,7 +114,7 @@ pub enum Design {
     /// fastest.
     #[default]
     Grid,
-    /// `samples` joint draws of every factor (each a `Range`).
+    /// `samples` joint draws of every factor (each a `Range` or a `Normal`).
     Random {
         /// Number of configurations.
         samples: u64,
@@ -189,12 +198,12 @@ pub struct Target {
 }
 
 impl Values {
-    /// The number of values of a grid factor (`None` for a `Range`).
+    /// The number of values of a grid factor (`None` for a random one).
     pub fn count(&self) -> Option<u64> {
         match self {
             Values::List(values) => Some(values.len() as u64),
             Values::Linear { steps, .. } | Values::Log { steps, .. } => Some(*steps),
-            Values::Range { .. } => None,
+            Values::Range { .. } | Values::Normal { .. } => None,
         }
     }
 
@@ -202,7 +211,7 @@ impl Values {
     /// ends are exact.
     ///
     /// # Panics
-    /// For a `Range`, or an index past the end.
+    /// For a `Range` or a `Normal`, or an index past the end.
     pub fn value(&self, index: u64) -> f64 {
         match *self {
             Values::List(ref values) => values[index as usize],
@@ -216,14 +225,18 @@ impl Values {
                     spaced(from.ln(), to.ln(), steps, index).exp().clamp(from.min(to), from.max(to))
                 }
             }
-            Values::Range { .. } => panic!("a Range has no grid values"),
+            Values::Range { .. } | Values::Normal { .. } => panic!("a random factor has no grid values"),
         }
     }
 
-    /// The value at `u` ∈ [0, 1) of a `Range`.
+    /// The value at `u` ∈ [0, 1) of a `Range` or a `Normal` (its quantile
+    /// at the middle of u's 2⁻⁵³ cell, so that u = 0 is no infinity).
     fn at(&self, u: f64) -> f64 {
-        let Values::Range { from, to } = *self else { panic!("only a Range is drawn from") };
-        (from + u * (to - from)).clamp(from, to)
+        match *self {
+            Values::Range { from, to } => (from + u * (to - from)).clamp(from, to),
+            Values::Normal { mean, sd } => mean + sd * normal_quantile(u + 0.5 / (1u64 << 53) as f64),
+            _ => panic!("only a Range or a Normal is drawn from"),
+        }
     }
 }
 
@@ -495,10 +508,10 @@ fn study(checker: &mut Checker<'_>, raw: StudyFile) -> Study {
 fn check_values(checker: &mut Checker<'_>, path: &[Seg], name: &str, values: &Values, random: bool) {
     let what = |end: &str| format!("factor `{name}`'s {end}");
     match values {
-        Values::Range { .. } if !random => checker.error(
+        Values::Range { .. } | Values::Normal { .. } if !random => checker.error(
             path,
             design_problem(
-                format!("factor `{name}` gives a `Range`, which only a random design draws from"),
+                format!("factor `{name}` gives a random distribution, which only a random design draws from"),
                 "give a grid `List([…])`, `Linear(from:, to:, steps:)` or `Log(…)`, or draw `design: Random(samples: …)`",
             ),
         ),
@@ -506,7 +519,7 @@ fn check_values(checker: &mut Checker<'_>, path: &[Seg], name: &str, values: &Va
             path,
             design_problem(
                 format!("factor `{name}` gives grid values, and a random design draws each factor from a range"),
-                "write `Range(from: …, to: …)`, or use `design: Grid`",
+                "write `Range(from: …, to: …)` or `Normal(mean: …, sd: …)`, or use `design: Grid`",
             ),
         ),
         Values::List(list) => {
@@ -535,6 +548,16 @@ fn check_values(checker: &mut Checker<'_>, path: &[Seg], name: &str, values: &Va
                 checker.error(&at, design_problem(format!("factor `{name}` has 0 steps"), "give at least 1"));
             }
         }
+        &Values::Normal { mean, sd } => {
+            for (field, value) in [("mean", mean), ("sd", sd)] {
+                let mut at = path.to_vec();
+                at.push(Seg::Field(field));
+                let value = checker.finite(&at, value, || what(field));
+                if field == "sd" {
+                    checker.positive(&at, value, || what("standard deviation"), "");
+                }
+            }
+        }
         &Values::Range { from, to } => {
             for (field, value) in [("from", from), ("to", to)] {
                 let mut at = path.to_vec();
@@ -556,6 +579,91 @@ fn check_values(checker: &mut Checker<'_>, path: &[Seg], name: &str, values: &Va
 
 fn design_problem(message: impl Into<String>, help: &str) -> Problem {
     Problem::Design { message: message.into(), help: help.to_owned() }
+}
+
+/// The standard normal quantile Φ⁻¹(p), 0 < p < 1: Wichura's AS 241
+/// (PPND16), rational approximations good to about 10⁻¹⁶ relative.
+fn normal_quantile(p: f64) -> f64 {
+    let q = p - 0.5;
+    if q.abs() <= 0.425 {
+        let r = 0.180625 - q * q;
+        let a = [
+            3.387_132_872_796_366_5,
+            1.331_416_678_917_843_8e2,
+            1.971_590_950_306_551_3e3,
+            1.373_169_376_550_946e4,
+            4.592_195_393_154_987e4,
+            6.726_577_092_700_87e4,
+            3.343_057_558_358_813e4,
+            2.509_080_928_730_122_7e3,
+        ];
+        let b = [
+            1.0,
+            4.231_333_070_160_091e1,
+            6.871_870_074_920_579e2,
+            5.394_196_021_424_751e3,
+            2.121_379_430_158_659_7e4,
+            3.930_789_580_009_271e4,
+            2.872_908_573_572_194_3e4,
+            5.226_495_278_852_545e3,
+        ];
+        return q * polynomial(&a, r) / polynomial(&b, r);
+    }
+    let tail = if q < 0.0 { p } else { 1.0 - p };
+    let r = (-tail.ln()).sqrt();
+    let value = if r <= 5.0 {
+        let r = r - 1.6;
+        let c = [
+            1.423_437_110_749_683_5,
+            4.630_337_846_156_546,
+            5.769_497_221_460_691,
+            3.647_848_324_763_204_5,
+            1.270_458_252_452_368_4,
+            2.417_807_251_774_506e-1,
+            2.272_384_498_926_918_4e-2,
+            7.745_450_142_783_414e-4,
+        ];
+        let d = [
+            1.0,
+            2.053_191_626_637_759,
+            1.676_384_830_183_803_8,
+            6.897_673_349_851e-1,
+            1.481_039_764_274_800_8e-1,
+            1.519_866_656_361_645_7e-2,
+            5.475_938_084_995_345e-4,
+            1.050_750_071_644_416_9e-9,
+        ];
+        polynomial(&c, r) / polynomial(&d, r)
+    } else {
+        let r = r - 5.0;
+        let e = [
+            6.657_904_643_501_103,
+            5.463_784_911_164_114,
+            1.784_826_539_917_291_3,
+            2.965_605_718_285_048_7e-1,
+            2.653_218_952_657_612_4e-2,
+            1.242_660_947_388_078_4e-3,
+            2.711_555_568_743_487_6e-5,
+            2.010_334_399_292_288_1e-7,
+        ];
+        let f = [
+            1.0,
+            5.998_322_065_558_88e-1,
+            1.369_298_809_227_358e-1,
+            1.487_536_129_085_061_5e-2,
+            7.868_691_311_456_133e-4,
+            1.846_318_317_510_054_8e-5,
+            1.421_511_758_316_446e-7,
+            2.044_263_103_389_939_7e-15,
+        ];
+        polynomial(&e, r) / polynomial(&f, r)
+    };
+    if q < 0.0 { -value } else { value }
+}
+
+/// Σ coefficients[k] xᵏ (Horner).
+fn polynomial(coefficients: &[f64], x: f64) -> f64 {
+    coefficients.iter().rev().fold(0.0, |sum, &c| sum * x + c)
 }
 
 /// SplitMix64's finaliser of `seed` and `stream`: independent streams for
@@ -804,6 +912,66 @@ mod tests {
             strata.sort_unstable();
             assert_eq!(strata, (0..97).collect::<Vec<_>>(), "factor {factor}");
         }
+    }
+
+    /// Φ⁻¹ at points whose quantiles are known (reference: bisection on
+    /// `erfc`, itself good to an ulp there), to 2·10⁻¹⁵ relative in the
+    /// centre and the lower tail (10⁻³⁰⁰ included), and to what p's own
+    /// rounding allows near 1 (1 − p has 11 digits at p = 0.999999).
+    #[test]
+    fn the_normal_quantile_is_right_to_rounding() {
+        for (p, expected, tolerance) in [
+            (0.5, 0.0, 0.0),
+            (0.975, 1.959_963_984_540_053_2, 2e-15),
+            (0.3, -0.524_400_512_708_040_9, 2e-15),
+            (0.022_750_131_948_179_21, -2.0, 2e-15),
+            (1e-10, -6.361_340_902_404_057_5, 2e-15),
+            (1e-300, -37.047_096_299_361_2, 2e-15),
+            (0.999_999, 4.753_424_308_805_870_5, 1e-10),
+        ] {
+            let got = normal_quantile(p);
+            assert!((got - expected).abs() <= tolerance * expected.abs(), "Φ⁻¹({p}) = {got}, not {expected}");
+        }
+        // Symmetric, to the rounding of 1 − 0.8 (0.19999999999999996).
+        assert!((normal_quantile(0.2) + normal_quantile(0.8)).abs() <= 4.0 * f64::EPSILON);
+    }
+
+    /// A `Normal` factor of a Latin hypercube has one draw in each of the
+    /// `samples` strata of equal probability (between the quantiles k/N and
+    /// (k+1)/N), so its sample mean and deviation are close to the given
+    /// ones; a grid design refuses it.
+    #[test]
+    fn normal_draws_fill_strata_of_equal_probability() {
+        let s = study(&format!(
+            "{HEAD} factors: [Factor(name: \"a\", values: Normal(mean: 2.0, sd: 0.5))], \
+             design: Random(samples: 1000, seed: 9, method: LatinHypercube))"
+        ));
+        let sampler = s.sampler();
+        let mut values: Vec<f64> = (0..1000).map(|i| sampler.values(i)[0]).collect();
+        values.sort_by(f64::total_cmp);
+        for (k, &value) in values.iter().enumerate() {
+            let quantile = |p: f64| {
+                if p <= 0.0 {
+                    f64::NEG_INFINITY
+                } else if p >= 1.0 {
+                    f64::INFINITY
+                } else {
+                    2.0 + 0.5 * normal_quantile(p)
+                }
+            };
+            let (low, high) = (quantile(k as f64 / 1000.0), quantile((k + 1) as f64 / 1000.0));
+            assert!(low <= value && value <= high, "draw {k}: {value} outside [{low}, {high}]");
+        }
+        let mean = values.iter().sum::<f64>() / 1000.0;
+        let sd = (values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / 999.0).sqrt();
+        assert!((mean - 2.0).abs() < 0.01 && (sd - 0.5).abs() < 0.01, "mean {mean}, sd {sd}");
+        let message =
+            errors(&format!("{HEAD} factors: [Factor(name: \"a\", values: Normal(mean: 2.0, sd: 0.5))])"));
+        assert!(message.contains("only a random design draws from"), "{message}");
+        let message = errors(&format!(
+            "{HEAD} factors: [Factor(name: \"a\", values: Normal(mean: 2.0, sd: 0.0))], design: Random(samples: 5))"
+        ));
+        assert!(message.contains("standard deviation"), "{message}");
     }
 
     /// The first 2ᵐ points of a (scrambled) Sobol sequence put one point in
