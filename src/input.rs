@@ -191,17 +191,37 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
     scenario_with_source(path, model).map(|(scenario, _)| scenario)
 }
 
-/// Reads a study file.
-pub(crate) fn study(path: &Path) -> Result<(railmodal_model::Study, String), Failure> {
+/// Files read, by name, with their texts (for errors located in any).
+pub(crate) type Sources = Vec<(String, Arc<String>)>;
+
+/// Reads a study file (and a `Table` design's CSV, relative to it), with
+/// the texts read (for a later error located in either).
+pub(crate) fn study(path: &Path) -> Result<(railmodal_model::Study, Sources), Failure> {
     let text = read(path, railmodal_model::MAX_FILE_BYTES, "the study file")?;
-    match railmodal_model::Study::from_ron(&path.display().to_string(), &text) {
-        Ok((study, warnings)) => {
-            for warning in &warnings {
-                crate::output::to_stderr(&diagnostic::warning(warning, &text));
-            }
-            Ok((study, text))
+    let file = path.display().to_string();
+    let directory = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut tables: Vec<(String, Arc<String>)> = Vec::new();
+    let mut read_table = |relative: &str| -> Result<(String, Arc<String>), String> {
+        let table = directory.join(relative);
+        let name = table.display().to_string();
+        crate::output::note_input(&table, "the study's table of configurations");
+        let contents = railmodal_report::read_bounded(&table, railmodal_model::MAX_DATA_FILE_BYTES)
+            .map_err(|error| io_reason(&error))?;
+        let contents: Arc<String> =
+            String::from_utf8(contents).map_err(|_| "the file is not UTF-8 text".to_owned())?.into();
+        tables.push((name.clone(), Arc::clone(&contents)));
+        Ok((name, contents))
+    };
+    let result = railmodal_model::Study::from_ron_reading(&file, &text, &mut read_table);
+    if let Ok((_, warnings)) = &result {
+        for warning in warnings {
+            crate::output::to_stderr(&diagnostic::warning(warning, &text));
         }
-        Err(errors) => Err(Failure::Invalid { text, errors }),
+    }
+    let sources = std::iter::once((file, Arc::new(text))).chain(tables).collect();
+    match result {
+        Ok((study, _)) => Ok((study, sources)),
+        Err(errors) => Err(Failure::InvalidFiles { sources, errors }),
     }
 }
 

@@ -239,6 +239,7 @@ class Study:
         model: tuple[str, str],
         scenario: tuple[str, str],
         profiles: Sequence[tuple[str, str, str]],
+        tables: Sequence[tuple[str, str, str]] = ...,
     ) -> "Study":
         """Rebuilds a pickled study from its texts."""
     def __reduce__(self) -> tuple[Any, ...]: ...

@@ -27,6 +27,22 @@ struct Sources {
     /// Each `ProfileFile` of the scenario: the path as written, the file's
     /// name in messages, and its text.
     profiles: Vec<(String, String, String)>,
+    /// A `Table` design's CSV, the same way (none for the other designs).
+    tables: Vec<(String, String, String)>,
+}
+
+/// A reader of the files a study has already read: `(path as written,
+/// name, text)` each.
+fn reader(
+    files: &[(String, String, String)],
+) -> impl FnMut(&str) -> Result<(String, Arc<String>), String> + '_ {
+    move |path: &str| {
+        files
+            .iter()
+            .find(|(written, _, _)| written == path)
+            .map(|(_, name, text)| (name.clone(), Arc::new(text.clone())))
+            .ok_or_else(|| format!("`{path}` was not read with the study"))
+    }
 }
 
 /// A study: a model, a scenario and the factors varied over them (a study
@@ -45,12 +61,16 @@ pub struct PyStudy {
 impl PyStudy {
     fn build(py: Python<'_>, sources: Sources) -> PyResult<Self> {
         let (study_file, study_text) = &sources.study;
-        let study = match Study::from_ron(study_file, study_text) {
+        // The study file's text and its table's, for errors located in either.
+        let study_texts: Vec<(&str, &str)> = std::iter::once((study_file.as_str(), study_text.as_str()))
+            .chain(sources.tables.iter().map(|(_, name, text)| (name.as_str(), text.as_str())))
+            .collect();
+        let study = match Study::from_ron_reading(study_file, study_text, &mut reader(&sources.tables)) {
             Ok((study, warnings)) => {
                 errors::warn(py, study_text, &warnings)?;
                 study
             }
-            Err(problems) => return Err(errors::model_errors(py, study_text, &problems)),
+            Err(problems) => return Err(errors::model_errors_in(py, &study_texts, &problems)),
         };
         let (model_file, model_text) = &sources.model;
         let model = match Model::from_ron(model_file, model_text) {
@@ -89,7 +109,7 @@ impl PyStudy {
         let source = ScenarioSource { file: scenario_file.clone(), text: scenario_text.clone(), profiles };
         let wrapper = PyModel::from_parts(model.clone(), model_text, model_file);
         let plan = StudyPlan::new(study, model, scenario, source).map_err(|error| match error {
-            StudyError::File(problems) => errors::model_errors(py, study_text, &problems),
+            StudyError::File(problems) => errors::model_errors_in(py, &study_texts, &problems),
             StudyError::Report(error) => compute::failure(&wrapper, error),
             error => pyo3::exceptions::PyRuntimeError::new_err(error.to_string()),
         })?;
@@ -100,8 +120,26 @@ impl PyStudy {
     /// its model and scenario paths relative to `directory`, and every
     /// profile the scenario reads relative to the scenario's.
     fn read_all(py: Python<'_>, file: String, text: String, directory: &Path) -> PyResult<Self> {
-        let study =
-            Study::from_ron(&file, &text).map_err(|problems| errors::model_errors(py, &text, &problems))?.0;
+        // A `Table` design's CSV, read relative to the study file.
+        let mut tables: Vec<(String, String, String)> = Vec::new();
+        let mut read_table = |relative: &str| -> Result<(String, Arc<String>), String> {
+            let path = directory.join(relative);
+            let name = path.display().to_string();
+            let bytes = railmodal_report::read_bounded(&path, railmodal_model::MAX_DATA_FILE_BYTES)
+                .map_err(|error| error.to_string())?;
+            let contents = String::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned())?;
+            tables.push((relative.to_owned(), name.clone(), contents.clone()));
+            Ok((name, Arc::new(contents)))
+        };
+        let study = match Study::from_ron_reading(&file, &text, &mut read_table) {
+            Ok((study, _)) => study,
+            Err(problems) => {
+                let texts: Vec<(&str, &str)> = std::iter::once((file.as_str(), text.as_str()))
+                    .chain(tables.iter().map(|(_, name, text)| (name.as_str(), text.as_str())))
+                    .collect();
+                return Err(errors::model_errors_in(py, &texts, &problems));
+            }
+        };
         let limit = railmodal_model::MAX_FILE_BYTES;
         let model = crate::read::read(py, &directory.join(&study.model), limit)?;
         let scenario_path = directory.join(&study.scenario);
@@ -133,6 +171,7 @@ impl PyStudy {
                 model: (model.1, model.0),
                 scenario: (scenario_file, scenario_text),
                 profiles,
+                tables,
             },
         )
     }
@@ -165,20 +204,23 @@ impl PyStudy {
     /// Rebuilds a pickled study from its texts (no file is read).
     #[staticmethod]
     #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (study, model, scenario, profiles, tables = Vec::new()))]
     fn _from_texts(
         py: Python<'_>,
         study: (String, String),
         model: (String, String),
         scenario: (String, String),
         profiles: Vec<(String, String, String)>,
+        tables: Vec<(String, String, String)>,
     ) -> PyResult<Self> {
-        Self::build(py, Sources { study, model, scenario, profiles })
+        Self::build(py, Sources { study, model, scenario, profiles, tables })
     }
 
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let rebuild = py.get_type::<PyStudy>().getattr("_from_texts")?;
         let s = &self.sources;
-        let arguments = (s.study.clone(), s.model.clone(), s.scenario.clone(), s.profiles.clone());
+        let arguments =
+            (s.study.clone(), s.model.clone(), s.scenario.clone(), s.profiles.clone(), s.tables.clone());
         PyTuple::new(py, [rebuild.into_any(), arguments.into_pyobject(py)?.into_any()])
     }
 

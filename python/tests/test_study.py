@@ -127,3 +127,30 @@ def test_a_model_and_a_scenario_pickle_with_their_texts(tmp_path):
     first, second = model.respond(scenario), model_again.respond(scenario_again)
     assert first.names == second.names
     assert np.array_equal(first.values, second.values)
+
+
+def test_a_table_design_travels_with_its_csv(tmp_path, cli):
+    """A ``Table`` design: the CSV is read relative to the study file and
+    carried by a pickle (a worker reads no file); the rows are the CLI's;
+    a problem in the CSV is located there."""
+    model = ROOT / "fixtures" / "models" / "quarter.ron"
+    scenario = ROOT / "fixtures" / "scenarios" / "plate-wedge.ron"
+    (tmp_path / "configs.csv").write_text('k,"b"\n1500,15\n2500,20\n3000,0\n')
+    path = tmp_path / "table.ron"
+    path.write_text(
+        f'Study(name: "t", model: "{model}", scenario: "{scenario}", contact: Linear,\n'
+        '  design: Table(path: "configs.csv"))\n'
+    )
+    study = railmodal.Study.load(path)
+    assert len(study) == 3
+    frame = study.run(jobs=1)
+    assert list(frame["k"]) == [1500.0, 2500.0, 3000.0] and list(frame["b"]) == [15.0, 20.0, 0.0]
+    printed = cli("study", path, expect_json=False)
+    assert_same_table(frame, pandas.read_csv(io.StringIO(printed), keep_default_na=False, na_values=[""]))
+    (tmp_path / "configs.csv").unlink()
+    again = pickle.loads(pickle.dumps(study))
+    assert_same_table(again.run(jobs=1), frame)
+    (tmp_path / "bad.csv").write_text("k\n1500\nfast\n")
+    path.write_text(path.read_text().replace("configs.csv", "bad.csv"))
+    with pytest.raises(railmodal.ModelError, match="bad.csv:3:1"):
+        railmodal.Study.load(path)

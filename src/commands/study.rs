@@ -18,13 +18,13 @@ use crate::plot;
 const PROGRESS_AFTER: Duration = Duration::from_secs(1);
 
 pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
-    let (study, study_text) = input::study(&args.study)?;
+    let (study, study_sources) = input::study(&args.study)?;
     let directory = args.study.parent().map(Path::to_path_buf).unwrap_or_default();
     let loaded = input::model(&directory.join(&study.model))?;
     let (scenario, source) = input::scenario_with_source(&directory.join(&study.scenario), &loaded.model)?;
     let plan =
         StudyPlan::new(study, loaded.model.clone(), scenario, source).map_err(|error| match error {
-            StudyError::File(errors) => Failure::Invalid { text: study_text.clone(), errors },
+            StudyError::File(errors) => Failure::InvalidFiles { sources: study_sources.clone(), errors },
             StudyError::Report(error) => loaded.report_failure(error),
             error @ StudyError::Threads(_) => Failure::Argument { message: error.to_string(), help: None },
         })?;

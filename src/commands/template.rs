@@ -106,7 +106,8 @@ Study(
     // Grid: every combination, the last factor fastest. Or draw jointly:
     // Random(samples: 1000, seed: 1, method: LatinHypercube) (or Uniform,
     // Sobol), each factor then given as Range(from: …, to: …) or
-    // Normal(mean: …, sd: …).
+    // Normal(mean: …, sd: …). Or run the rows of a CSV whose header names
+    // the factors: Table(path: "configurations.csv"), `factors` left out.
     design: Grid,
     // Optional pass/fail columns: the largest unloading ΔQ/Q₀ of any wheel,
     // a wheel's largest rise (m, e.g. the flange height), and the largest

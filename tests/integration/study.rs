@@ -489,3 +489,71 @@ fn normal_factors_are_drawn_and_an_impossible_draw_is_a_status() {
         run.stdout
     );
 }
+
+/// A `Table` design: the configurations of a CSV (quoted cells allowed),
+/// in its order, give the bytes a grid of the same values gives; its
+/// problems are located in the CSV, a factor naming nothing at its header
+/// cell, an unreadable table at the design.
+#[test]
+fn a_table_of_configurations_runs_as_the_grid_of_its_values() {
+    let directory = fresh_directory("study-table");
+    let head = format!(
+        "Study(name: \"t\", model: {:?}, scenario: {:?}, contact: Linear,\n",
+        model_fixture("quarter"),
+        scenario_fixture("plate-wedge")
+    );
+    let write = |name: &str, text: &str| {
+        let path = directory.join(name);
+        std::fs::write(&path, text).expect("a file");
+        path.display().to_string()
+    };
+    write("configs.csv", "k,\"b\"\r\n1500,15\r\n\"2500\",20\r\n");
+    let table = write("table.ron", &format!("{head}  design: Table(path: \"configs.csv\"))\n"));
+    let grid = write(
+        "grid.ron",
+        &format!(
+            "{head}  factors: [Factor(name: \"k\", values: List([1500.0, 2500.0])), \
+             Factor(name: \"b\", values: List([15.0, 20.0]))])\n"
+        ),
+    );
+    let (from_table, from_grid) = (study(&[&table]), study(&[&grid]));
+    assert_eq!(from_table.status, Some(0), "{}", from_table.stderr);
+    let grid_rows: Vec<&str> = from_grid.stdout.lines().collect();
+    let table_rows: Vec<&str> = from_table.stdout.lines().collect();
+    assert_eq!(table_rows.len(), 3, "{}", from_table.stdout);
+    // The table's rows are the grid's (1500, 15) and (2500, 20), renumbered.
+    let body = |line: &str| line.split_once(',').map(|(_, rest)| rest.to_owned()).expect("a row");
+    assert_eq!(table_rows[0], grid_rows[0]);
+    assert_eq!(body(table_rows[1]), body(grid_rows[1]));
+    assert_eq!(body(table_rows[2]), body(grid_rows[4]));
+    write("bad.csv", "k,q\n1500,1\n2500\n");
+    let bad = write("bad.ron", &format!("{head}  design: Table(path: \"bad.csv\"))\n"));
+    let run = study(&[&bad]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("bad.csv:3:1") && run.stderr.contains("this row has 1 cells"),
+        "{}",
+        run.stderr
+    );
+    write("unknown.csv", "k,q\n1500,1\n");
+    let unknown = write("unknown.ron", &format!("{head}  design: Table(path: \"unknown.csv\"))\n"));
+    let run = study(&[&unknown]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(
+        run.stderr.contains("unknown.csv:1:3") && run.stderr.contains("unknown parameter `q`"),
+        "{}",
+        run.stderr
+    );
+    let missing = write("missing.ron", &format!("{head}  design: Table(path: \"nowhere.csv\"))\n"));
+    let run = study(&[&missing]);
+    assert_eq!(run.status, Some(2), "{}", run.stderr);
+    assert!(run.stderr.contains("cannot read the table `nowhere.csv`"), "{}", run.stderr);
+    let both = write(
+        "both.ron",
+        &format!(
+            "{head}  factors: [Factor(name: \"k\", values: List([1.0]))], design: Table(path: \"configs.csv\"))\n"
+        ),
+    );
+    let run = study(&[&both]);
+    assert!(run.stderr.contains("names its factors in its header row"), "{}", run.stderr);
+}

@@ -36,7 +36,9 @@ pub struct StudyFile {
     /// Whether wheels can lift (default `OneSided`).
     #[serde(default)]
     pub contact: StudyContact,
-    /// The parameters varied, each with its values.
+    /// The parameters varied, each with its values (none with a `Table`,
+    /// whose header names them).
+    #[serde(default)]
     pub factors: Vec<FactorFile>,
     /// How the factors' values combine (default `Grid`).
     #[serde(default)]
@@ -108,7 +110,7 @@ pub enum Values {
 }
 
 /// How a study's factors combine into configurations.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Deserialize)]
 pub enum Design {
     /// Every combination of the factors' values, the last factor varying
     /// fastest.
@@ -124,6 +126,12 @@ pub enum Design {
         /// How the draws fill the unit cube (default `Uniform`).
         #[serde(default)]
         method: Sampling,
+    },
+    /// The configurations of a CSV table: its header names the factors, and
+    /// each row is one configuration's values, in the table's order.
+    Table {
+        /// The CSV, relative to the study file.
+        path: String,
     },
 }
 
@@ -173,9 +181,11 @@ pub struct Study {
     pub design: Design,
     /// The pass/fail limits.
     pub limits: Limits,
-    /// Where each factor's name is written, for errors found against the
-    /// model and scenario.
-    name_locations: Vec<crate::Location>,
+    /// Where each factor's name is written (the file and the place), for
+    /// errors found against the model and scenario.
+    name_locations: Vec<(String, crate::Location)>,
+    /// A `Table` design's rows of values (empty for the others).
+    table: Vec<Vec<f64>>,
     file: String,
 }
 
@@ -256,10 +266,27 @@ fn spaced(from: f64, to: f64, steps: u64, index: u64) -> f64 {
 impl Study {
     /// Parses and validates a study file. Its factors' names are checked
     /// against the model and scenario by [`Study::targets`].
+    ///
+    /// A `Table` design cannot be read this way (an error at it says so):
+    /// use [`Study::from_ron_reading`].
     pub fn from_ron(file: &str, text: &str) -> Result<(Study, Vec<Warning>), ModelErrors> {
+        Study::from_ron_reading(file, text, &mut |_| {
+            Err("this caller reads no other files: read the study with its directory".to_owned())
+        })
+    }
+
+    /// [`Study::from_ron`], reading a `Table` design's CSV with `read`
+    /// (given the path as written, the file's name for messages and its
+    /// text, or why it cannot be read). Problems in the table are located
+    /// in it.
+    pub fn from_ron_reading(
+        file: &str,
+        text: &str,
+        read: &mut crate::ReadProfile<'_>,
+    ) -> Result<(Study, Vec<Warning>), ModelErrors> {
         let raw: StudyFile = parse(file, text)?;
         let mut checker = Checker::new(file, text);
-        let study = study(&mut checker, raw);
+        let study = study(&mut checker, raw, read);
         checker.finish(study)
     }
 
@@ -273,6 +300,7 @@ impl Study {
         match self.design {
             Design::Grid => self.factors.iter().map(|f| f.values.count().unwrap_or(0)).product(),
             Design::Random { samples, .. } => samples,
+            Design::Table { .. } => self.table.len() as u64,
         }
     }
 
@@ -282,7 +310,7 @@ impl Study {
     pub fn targets(&self, model: &Model, scenario: &Scenario) -> Result<Vec<Target>, ModelErrors> {
         let mut errors = Vec::new();
         let mut targets = Vec::new();
-        for (factor, location) in self.factors.iter().zip(&self.name_locations) {
+        for (factor, (file, location)) in self.factors.iter().zip(&self.name_locations) {
             let target = Target {
                 model: model.parameter(&factor.name).is_some(),
                 scenario: scenario.parameters.iter().any(|p| p.name == factor.name),
@@ -290,7 +318,7 @@ impl Study {
             if !target.model && !target.scenario {
                 let known = model.parameters.iter().chain(&scenario.parameters).map(|p| p.name.clone());
                 errors.push(crate::ModelError {
-                    file: self.file.clone(),
+                    file: file.clone(),
                     location: location.clone(),
                     problem: Problem::UnknownParameter { name: factor.name.clone(), known: known.collect() },
                 });
@@ -365,6 +393,7 @@ impl Sampler<'_> {
                 }
                 values
             }
+            Design::Table { .. } => study.table[index as usize].clone(),
             Design::Random { samples, seed, method } => {
                 let mut random = Xoshiro::new(mix(seed, index));
                 study
@@ -388,7 +417,7 @@ impl Sampler<'_> {
     }
 }
 
-fn study(checker: &mut Checker<'_>, raw: StudyFile) -> Study {
+fn study(checker: &mut Checker<'_>, raw: StudyFile, read: &mut crate::ReadProfile<'_>) -> Study {
     checker.free_text(&[Seg::Field("name")], "the study's name", &raw.name);
     for (field, path) in [("model", &raw.model), ("scenario", &raw.scenario)] {
         if path.trim().is_empty() {
@@ -401,7 +430,17 @@ fn study(checker: &mut Checker<'_>, raw: StudyFile) -> Study {
             );
         }
     }
-    if raw.factors.is_empty() {
+    let tabled = matches!(raw.design, Design::Table { .. });
+    if tabled && !raw.factors.is_empty() {
+        checker.error(
+            &[Seg::Field("factors")],
+            design_problem(
+                "a `Table` design names its factors in its header row",
+                "leave `factors` out, or draw the configurations by a `Grid` or `Random` design",
+            ),
+        );
+    }
+    if raw.factors.is_empty() && !tabled {
         checker.error(
             &[Seg::Field("factors")],
             design_problem(
@@ -415,7 +454,7 @@ fn study(checker: &mut Checker<'_>, raw: StudyFile) -> Study {
     let mut name_locations = Vec::new();
     for (index, factor) in raw.factors.iter().enumerate() {
         let at = |field| [Seg::Field("factors"), Seg::Index(index), Seg::Field(field)];
-        name_locations.push(checker.location(&at("name")));
+        name_locations.push((checker.file().to_owned(), checker.location(&at("name"))));
         if let Some(reason) = crate::NameKind::Parameter.invalid_reason(&factor.name) {
             checker.error(
                 &at("name"),
@@ -453,7 +492,7 @@ fn study(checker: &mut Checker<'_>, raw: StudyFile) -> Study {
                 );
             }
         }
-        Design::Grid => {}
+        Design::Grid | Design::Table { .. } => {}
         Design::Random { samples, method, .. } => {
             let most = match method {
                 Sampling::LatinHypercube => MAX_LATIN_HYPERCUBE_SAMPLES,
@@ -492,17 +531,151 @@ fn study(checker: &mut Checker<'_>, raw: StudyFile) -> Study {
             checker.positive(&path, value, || format!("the {field} limit"), "");
         }
     }
+    let mut factors: Vec<Factor> =
+        raw.factors.into_iter().map(|f| Factor { name: f.name, values: f.values }).collect();
+    let mut rows = Vec::new();
+    if let Design::Table { path } = &raw.design {
+        let table = table(checker, path, read);
+        // Each factor's values: its column, as a list (the plots' axes).
+        factors = table
+            .names
+            .iter()
+            .enumerate()
+            .map(|(column, name)| Factor {
+                name: name.clone(),
+                values: Values::List(table.rows.iter().map(|row| row[column]).collect()),
+            })
+            .collect();
+        name_locations = table.locations;
+        rows = table.rows;
+    }
     Study {
         name: raw.name,
         model: raw.model,
         scenario: raw.scenario,
         contact: raw.contact,
-        factors: raw.factors.into_iter().map(|f| Factor { name: f.name, values: f.values }).collect(),
+        factors,
         design: raw.design,
         limits,
         name_locations,
+        table: rows,
         file: checker.file().to_owned(),
     }
+}
+
+/// A `Table` design's CSV as read.
+struct Table {
+    names: Vec<String>,
+    locations: Vec<(String, crate::Location)>,
+    rows: Vec<Vec<f64>>,
+}
+
+/// Reads a `Table` design's CSV at `path` (relative to the study file):
+/// a header of factor names (parameter names, each once), then one row of
+/// finite values per configuration. Every problem is located in the CSV,
+/// at most 20.
+fn table(checker: &mut Checker<'_>, path: &str, read: &mut crate::ReadProfile<'_>) -> Table {
+    let mut table = Table { names: Vec::new(), locations: Vec::new(), rows: Vec::new() };
+    let here = [Seg::Field("design")];
+    let (file, text) = match read(path) {
+        Ok(read) => read,
+        Err(reason) => {
+            checker.error(
+                &here,
+                design_problem(
+                    format!("cannot read the table `{path}`: {reason}"),
+                    "give the CSV's path relative to the study file",
+                ),
+            );
+            return table;
+        }
+    };
+    let mut rows = crate::csv::csv_rows(&text);
+    let Some(header) = rows.next() else {
+        checker.error_in(
+            &file,
+            &text,
+            0..text.len().min(1),
+            design_problem(
+                "the table is empty",
+                "write a header of factor names, then one row per configuration",
+            ),
+        );
+        return table;
+    };
+    let mut errors = 0;
+    for (name, span) in &header.cells {
+        if let Some(reason) = crate::NameKind::Parameter.invalid_reason(name) {
+            checker.error_in(
+                &file,
+                &text,
+                span.clone(),
+                Problem::InvalidName { kind: crate::NameKind::Parameter, name: name.to_string(), reason },
+            );
+            errors += 1;
+        } else if table.names.iter().any(|other| other == name) {
+            checker.error_in(
+                &file,
+                &text,
+                span.clone(),
+                design_problem(
+                    format!("the factor `{name}` is named twice"),
+                    "give each parameter one column",
+                ),
+            );
+            errors += 1;
+        }
+        table.names.push(name.to_string());
+        table.locations.push((file.clone(), crate::Location::from_span(&text, span.clone())));
+    }
+    for row in rows {
+        if errors >= 20 {
+            break;
+        }
+        if row.cells.len() != table.names.len() {
+            checker.error_in(
+                &file,
+                &text,
+                row.span.clone(),
+                design_problem(
+                    format!("this row has {} cells, the header {}", row.cells.len(), table.names.len()),
+                    "give every configuration a value for each factor",
+                ),
+            );
+            errors += 1;
+            continue;
+        }
+        let mut values = Vec::with_capacity(row.cells.len());
+        for (cell, span) in &row.cells {
+            match cell.parse::<f64>() {
+                Ok(value) if value.is_finite() => values.push(value),
+                _ => {
+                    checker.error_in(
+                        &file,
+                        &text,
+                        span.clone(),
+                        design_problem(
+                            format!("`{cell}` is not a finite number"),
+                            "write every value as a number",
+                        ),
+                    );
+                    errors += 1;
+                }
+            }
+        }
+        if values.len() == table.names.len() {
+            table.rows.push(values);
+        }
+    }
+    if table.rows.is_empty() && errors == 0 {
+        checker.error_in(
+            &file,
+            &text,
+            header.span.clone(),
+            design_problem("the table has a header but no configurations", "add one row per configuration"),
+        );
+    }
+    table
 }
 
 fn check_values(checker: &mut Checker<'_>, path: &[Seg], name: &str, values: &Values, random: bool) {
