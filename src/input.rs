@@ -191,6 +191,15 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
     scenario_with_source(path, model).map(|(scenario, _)| scenario)
 }
 
+/// A CSV another file names, as UTF-8 text of bounded size, noted as an
+/// input (`role`) so that no output replaces it; or why it cannot be read.
+fn data_file(path: &Path, role: &'static str) -> Result<Arc<String>, String> {
+    crate::output::note_input(path, role);
+    let contents = railmodal_report::read_bounded(path, railmodal_model::MAX_DATA_FILE_BYTES)
+        .map_err(|error| io_reason(&error))?;
+    Ok(String::from_utf8(contents).map_err(|_| "the file is not UTF-8 text".to_owned())?.into())
+}
+
 /// Files read, by name, with their texts (for errors located in any).
 pub(crate) type Sources = Vec<(String, Arc<String>)>;
 
@@ -204,11 +213,7 @@ pub(crate) fn study(path: &Path) -> Result<(railmodal_model::Study, Sources), Fa
     let mut read_table = |relative: &str| -> Result<(String, Arc<String>), String> {
         let table = directory.join(relative);
         let name = table.display().to_string();
-        crate::output::note_input(&table, "the study's table of configurations");
-        let contents = railmodal_report::read_bounded(&table, railmodal_model::MAX_DATA_FILE_BYTES)
-            .map_err(|error| io_reason(&error))?;
-        let contents: Arc<String> =
-            String::from_utf8(contents).map_err(|_| "the file is not UTF-8 text".to_owned())?.into();
+        let contents = data_file(&table, "the study's table of configurations")?;
         tables.push((name.clone(), Arc::clone(&contents)));
         Ok((name, contents))
     };
@@ -251,11 +256,7 @@ pub(crate) fn scenario_with_source(
             }
             return Ok((name, Arc::clone(contents)));
         }
-        crate::output::note_input(&profile, "a track profile of the scenario");
-        let contents = railmodal_report::read_bounded(&profile, railmodal_model::MAX_DATA_FILE_BYTES)
-            .map_err(|error| io_reason(&error))?;
-        let contents: Arc<String> =
-            String::from_utf8(contents).map_err(|_| "the file is not UTF-8 text".to_owned())?.into();
+        let contents = data_file(&profile, "a track profile of the scenario")?;
         profiles.push((name.clone(), Arc::clone(&contents)));
         as_written.push((relative.to_owned(), name.clone(), Arc::clone(&contents)));
         Ok((name, contents))
