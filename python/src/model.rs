@@ -300,12 +300,6 @@ impl PyModel {
             }
         };
         source.check().map_err(|error| compute::failure(self, error))?;
-        if let Some(bad) = frequencies.iter().find(|f| !(f.is_finite() && **f >= 0.0)) {
-            return Err(errors::request_error(
-                &format!("the frequency {bad} Hz is not finite and ≥ 0"),
-                None,
-            ));
-        }
         let model = self.model.clone();
         let file = self.file.to_string();
         let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));

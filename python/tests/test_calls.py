@@ -61,6 +61,10 @@ def test_bad_arguments_are_refused_before_any_work(wagon, wedges):
         wagon.frf("body.bounce", [1.0], track="left", speed=-3.0)
     with pytest.raises(TypeError, match="either input=LINK, or track=KIND and speed=V"):
         wagon.frf("body.bounce", [1.0])
+    # The library's own rule (no pre-check of Python's): finite, ≥ 0.
+    for bad in (-1.0, float("nan"), float("inf")):
+        with pytest.raises(railmodal.RequestError, match="is not finite and ≥ 0"):
+            wagon.frf("body.bounce", [1.0, bad], input="primary-11L")
     with pytest.raises(railmodal.RequestError, match="not a finite number"):
         wagon.sweep("k_s", [1e5, float("nan")])
     with pytest.raises(railmodal.RequestError, match="`k_x` is not a parameter"):

@@ -217,6 +217,14 @@ impl FrfReport {
         output: &str,
         frequencies: Vec<f64>,
     ) -> Result<Self, ReportError> {
+        // The request's own rule, for every front end (Python passes any
+        // list): a frequency is finite and not negative.
+        if let Some(bad) = frequencies.iter().find(|f| !(f.is_finite() && **f >= 0.0)) {
+            return Err(ReportError::request(
+                format!("the frequency {bad} Hz is not finite and ≥ 0"),
+                Some("give frequencies in Hz, from 0 up".into()),
+            ));
+        }
         let system = System::new(model);
         crate::usable(model, &system)?;
         let channel = find_output(model, label, output)?;

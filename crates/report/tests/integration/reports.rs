@@ -92,6 +92,21 @@ fn every_report_writes_its_keys_in_the_order_the_contract_always_had() {
     let frf =
         FrfReport::new(&wagon, "wagon", FrfSource::Link("primary-11L".to_owned()), "body.bounce", &grid);
     assert_sorted(&json(&frf.expect("frf")), "frf");
+    // The frequencies a caller lists are judged by the report itself.
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        let refused = FrfReport::at(
+            &wagon,
+            "wagon",
+            FrfSource::Link("primary-11L".to_owned()),
+            "body.bounce",
+            vec![1.0, bad],
+        );
+        assert!(
+            matches!(&refused, Err(railmodal_report::ReportError::Request { .. })),
+            "{bad}: {:?}",
+            refused.map(|_| ())
+        );
+    }
     let sweep = SweepRequest { parameter: "k_s", from: 1e5, to: 1e6, steps: 3, shard: (1, 1) };
     assert_sorted(&json(&SweepReport::new(&wagon, "wagon", &sweep, |_| {}).expect("sweep")), "sweep");
     let symbolic =
