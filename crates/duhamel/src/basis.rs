@@ -409,9 +409,14 @@ impl ModalBasis {
             + self.blocks.iter().map(|block| 16 * block.triangular.len()).sum::<usize>()
     }
 
+    /// The index of the block coordinate k belongs to, and its place in it.
+    pub(crate) fn block_index(&self, k: usize) -> Option<(usize, usize)> {
+        self.blocks.iter().position(|block| block.range().contains(&k)).map(|b| (b, k - self.blocks[b].first))
+    }
+
     /// The block coordinate k belongs to, and its place in it.
     pub(crate) fn block_of(&self, k: usize) -> Option<(&ModeBlock, usize)> {
-        self.blocks.iter().find(|block| block.range().contains(&k)).map(|block| (block, k - block.first))
+        self.block_index(k).map(|(b, row)| (&self.blocks[b], row))
     }
 
     /// `Λ z`, or `R z` on a block's coordinates: the modal dynamics

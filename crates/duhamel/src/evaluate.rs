@@ -263,9 +263,7 @@ impl Trajectory<'_> {
                     match *feature {
                         Feature::Real(k) | Feature::Imaginary(k) => {
                             let real = matches!(feature, Feature::Real(_));
-                            if let Some(index) =
-                                basis.blocks.iter().position(|block| block.range().contains(&k))
-                            {
+                            if let Some((index, row)) = basis.block_index(k) {
                                 let range = basis.blocks[index].range();
                                 let forcing: Vec<c64> = range
                                     .clone()
@@ -274,7 +272,7 @@ impl Trajectory<'_> {
                                 block_tables[index].fill(
                                     target,
                                     real,
-                                    k - range.start,
+                                    row,
                                     &state[range.clone()],
                                     &forcing,
                                     &anchor.forcing_slope[range],

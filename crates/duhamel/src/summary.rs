@@ -700,19 +700,18 @@ fn curvature_bounds(trajectory: &Trajectory<'_>, channel_maps: &[OutputMap]) -> 
                     let coefficient = map.coefficients[(f, 0)].abs();
                     coefficient
                         * match *feature {
-                            Feature::Real(k) | Feature::Imaginary(k) if basis.block_of(k).is_some() => {
-                                let (block, _) = basis.block_of(k).unwrap_or_else(|| unreachable!());
-                                block_curvature(block, anchor) * block.growth(span)
-                            }
-                            Feature::Real(k) | Feature::Imaginary(k) => {
-                                let lambda = basis.eigenvalues[k];
-                                let growth = (lambda.re * span).exp().max(1.0);
-                                growth
-                                    * (lambda * lambda * anchor.state[k]
-                                        + lambda * anchor.forcing[k]
-                                        + anchor.forcing_slope[k])
-                                        .norm()
-                            }
+                            Feature::Real(k) | Feature::Imaginary(k) => match basis.block_of(k) {
+                                Some((block, _)) => block_curvature(block, anchor) * block.growth(span),
+                                None => {
+                                    let lambda = basis.eigenvalues[k];
+                                    let growth = (lambda.re * span).exp().max(1.0);
+                                    growth
+                                        * (lambda * lambda * anchor.state[k]
+                                            + lambda * anchor.forcing[k]
+                                            + anchor.forcing_slope[k])
+                                            .norm()
+                                }
+                            },
                             Feature::Rigid(j) => {
                                 anchor.rigid_forcing[j].abs() + anchor.rigid_forcing_slope[j].abs() * span
                             }
@@ -817,8 +816,7 @@ impl Formula {
             })
             .collect();
         for &(k, c) in &self.modes {
-            if let Some(index) = basis.blocks.iter().position(|block| block.range().contains(&k)) {
-                let row = k - basis.blocks[index].first;
+            if let Some((index, row)) = basis.block_index(k) {
                 let [z, rate, curvature] = &blocks[index];
                 out[0] += (c * z[row]).re;
                 out[1] += (c * rate[row]).re;
