@@ -169,6 +169,11 @@ pub struct ModeBlock {
     /// ‖A Q − Q R‖_F in the scaled state: how far the block's subspace is
     /// from invariant, the backward error of its dynamics.
     pub residual: f64,
+    /// κ₂ of R's own unit eigenvectors, infinite for a defective R
+    /// ([`railmodal_modal::triangular_eigenvector_condition`]): the growth
+    /// of a block whose roots are far apart beside its nilpotent part is
+    /// bounded by it ([`railmodal_modal::triangular_growth`]).
+    pub eigenvector_condition: f64,
 }
 
 impl ModeBlock {
@@ -204,42 +209,29 @@ impl ModeBlock {
         self.triangular.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt()
     }
 
-    /// A bound on `sup_{0 ≤ s ≤ span} ‖e^{Rs}‖₂` (Van Loan:
-    /// `‖e^{Rs}‖ ≤ e^{αs} Σ_{k<p} (‖N‖s)^k/k!`, α the largest Re of R's
-    /// diagonal, N its strictly upper part, each term bounded at its own
-    /// maximum on the span); infinite for an unbounded span unless α < 0.
-    /// The hump a defective block's coordinates make before they decay
-    /// (1 + ν/(e|α|) for a 2 × 2 block).
+    /// R as a matrix.
+    fn matrix(&self) -> faer::MatRef<'_, c64> {
+        faer::MatRef::from_row_major_slice(&self.triangular, self.len(), self.len())
+    }
+
+    /// A bound on `sup_{0 ≤ s ≤ span} ‖e^{Rs}‖₂`
+    /// ([`railmodal_modal::triangular_growth`]): the hump a defective
+    /// block's coordinates make before they decay.
     pub(crate) fn growth(&self, span: f64) -> f64 {
-        let p = self.len();
-        let alpha = (0..p).map(|i| self.entry(i, i).re).fold(f64::NEG_INFINITY, f64::max);
-        let nilpotent = (0..p)
-            .flat_map(|i| (i + 1..p).map(move |j| (i, j)))
-            .map(|(i, j)| self.entry(i, j).norm_sqr())
-            .sum::<f64>()
-            .sqrt();
-        let mut factorial = 1.0;
-        (0..p)
-            .map(|k| {
-                if k > 0 {
-                    factorial *= k as f64;
-                }
-                // e^{αs} s^k peaks at s = k/|α| when α < 0.
-                let at = if alpha < 0.0 { span.min(k as f64 / -alpha) } else { span };
-                if !at.is_finite() {
-                    return f64::INFINITY;
-                }
-                (alpha * at).exp() * (nilpotent * at).powi(k as i32) / factorial
-            })
-            .sum()
+        railmodal_modal::triangular_growth(self.matrix(), self.eigenvector_condition, span)
     }
 
     /// The bound on how fast the block's computed exponential drifts from
     /// the exact one, 1/s: a backward error E (‖E‖ ≤ r, the residual) moves
     /// `e^{Rt}` by at most `r t sup‖e^{Rs}‖²` to first order, plus the
-    /// rounding of Rs (ε‖R‖).
+    /// rounding of Rs (ε‖R‖). The hump here is Van Loan's alone, never
+    /// κ(V_R)'s: that one bounds the coordinates of a block of distinct
+    /// roots, but charged here it understated a stiff coupled pair's error
+    /// (5.5·10⁻⁹ of the peak against a stated 5.4·10⁻⁹), and a block that
+    /// needs it is not formed (`join_ill_conditioned` in
+    /// railmodal-modal).
     pub fn drift_rate(&self) -> f64 {
-        let hump = self.growth(f64::INFINITY);
+        let hump = railmodal_modal::triangular_growth(self.matrix(), f64::INFINITY, f64::INFINITY);
         (self.residual + f64::EPSILON * self.norm()) * hump * hump
     }
 
@@ -764,6 +756,7 @@ fn damped(parts: &Parts<'_>) -> Result<ModalBasis, DuhamelError> {
                 first: block.first,
                 triangular: (0..p * p).map(|e| block.triangular[(e / p, e % p)]).collect(),
                 residual: block.residual,
+                eigenvector_condition: block.eigenvector_condition,
             }
         })
         .collect();

@@ -97,7 +97,7 @@ pub fn classical_state_eigen(omega: &[f64], damping: &[f64], reference: f64) -> 
             });
             let (unitary, triangular) = small_schur(&state).expect("a 2 × 2 Schur form converges");
             let residual = (&state * &unitary - &unitary * &triangular).norm_l2();
-            blocks.push(StateBlock { first: kept.len(), triangular: triangular.clone(), residual });
+            blocks.push(StateBlock::new(kept.len(), triangular.clone(), residual));
             for j in 0..2 {
                 let mut vector = vec![c64::new(0.0, 0.0); 2 * m];
                 vector[mode] = unitary[(0, j)];

@@ -152,6 +152,9 @@ pub struct StateBlock {
     /// ‖A Q − Q R‖_F: Q is an exact invariant subspace of a matrix this
     /// close to A, and R the exact restriction of that matrix to it.
     pub residual: f64,
+    /// κ₂ of R's own unit eigenvectors, infinite for a defective R
+    /// ([`crate::triangular_eigenvector_condition`]).
+    pub eigenvector_condition: f64,
 }
 
 impl StateEigen {
@@ -162,6 +165,12 @@ impl StateEigen {
 }
 
 impl StateBlock {
+    /// The block of R's group whose first kept root is `first`.
+    pub fn new(first: usize, triangular: Mat<c64>, residual: f64) -> Self {
+        let eigenvector_condition = crate::triangular_eigenvector_condition(triangular.as_ref());
+        Self { first, triangular, residual, eigenvector_condition }
+    }
+
     /// The number of roots in the group.
     pub fn len(&self) -> usize {
         self.triangular.nrows()
@@ -189,10 +198,15 @@ impl StateBlock {
     /// determined only to about r^{1/p}; the block's response is not
     /// affected by that (it is the exponential of R, which r perturbs by
     /// about r, not r^{1/p}).
+    ///
+    /// Where R's own eigenvectors are well conditioned (roots far apart
+    /// beside ‖N‖), Bauer–Fike's `κ(V_R) r` is far smaller, and the
+    /// smaller is taken: Henrici's sum grows as ‖N‖^{p−1}.
     pub fn root_error(&self) -> f64 {
         let nilpotent = self.nilpotent_norm();
         let theta = self.residual * (0..self.len()).map(|k| nilpotent.powi(k as i32)).sum::<f64>();
-        theta.max(theta.powf(1.0 / self.len() as f64))
+        let henrici = theta.max(theta.powf(1.0 / self.len() as f64));
+        henrici.min(self.eigenvector_condition * self.residual)
     }
 }
 
@@ -385,7 +399,7 @@ pub(crate) fn state_eigen(state: &Mat<f64>, reference: f64) -> Result<StateEigen
                         decomposition.columns.push(conjugate);
                     }
                 }
-                decomposition.blocks.push(StateBlock { first, triangular, residual });
+                decomposition.blocks.push(StateBlock::new(first, triangular, residual));
                 continue;
             }
         };
@@ -440,6 +454,10 @@ struct Unit {
 /// outside the 10⁻⁶ of [`NEAR`]) with vectors of κ ≈ 2.6·10⁴, and were
 /// 2.9·10⁻⁹ of the peak off with a stated accuracy of 8·10⁻¹¹.
 pub(crate) const SET_CONDITION: f64 = 1e3;
+
+/// A join removes a set's ill-conditioning when its block's own
+/// eigenvectors are better conditioned than the set by at least this.
+const REMOVED: f64 = 10.0;
 
 /// A root takes part in the most nearly dependent set when its entry in
 /// the smallest singular vector is at least this fraction of the largest.
@@ -560,6 +578,24 @@ fn join_ill_conditioned(
                 },
             }
         };
+        // A join that removed nothing: R's own eigenvectors bound the
+        // block better than Van Loan's sum does (κ(V_R) below it: distinct
+        // roots, not a defect), and they are still about as ill
+        // conditioned as the set was (thirty coupled bodies: a block of 24
+        // with κ(V_R) = 998 from a set of 1193, Van Loan's hump 6·10¹⁸).
+        // The block is only the span of the same nearly dependent vectors,
+        // and its drift bound refused a record the roots' own vectors
+        // answer to 4·10⁻¹³ of the peak: they keep them, and the joining
+        // ends. (A join of a repeated root's parallel null vectors leaves
+        // κ(V_R) ≈ 1 from a set of 10¹⁶, and stands.)
+        if let Group::Block((_, triangular, _)) = &joined.outcome {
+            let pending = involved.iter().any(|&index| matches!(units[index].outcome, Group::Pending(..)));
+            let condition = crate::triangular_eigenvector_condition(triangular.as_ref());
+            let defect = crate::triangular_growth(triangular.as_ref(), f64::INFINITY, f64::INFINITY);
+            if !pending && defect > condition && condition * REMOVED > largest / smallest {
+                break;
+            }
+        }
         involved.sort_unstable();
         let first = involved[0];
         for &index in involved.iter().rev() {

@@ -51,5 +51,6 @@ pub use matching::greedy_match;
 pub use polynomial::{FrequencyPolynomial, aberth_roots, elementary_symmetric, frequency_polynomial};
 pub use quadratic::ModalQuadratic;
 pub use residues::{ModeResidue, residues};
+pub use schur::{triangular_eigenvector_condition, triangular_growth};
 pub use sweep::{BLOCK, SweepError, SweepRow, sweep, sweep_each, sweep_until, sweep_value, sweep_values};
 pub use undamped::{ModeAccuracy, Modes, undamped_modes};

@@ -10,7 +10,7 @@
 //! similarity, so R is the Schur form of a matrix within a few roundings of
 //! ‖T‖ of T (backward stable), however close the eigenvalues are.
 
-use faer::{Mat, c64};
+use faer::{Mat, MatRef, c64};
 
 /// QR steps at most per eigenvalue (quadratic convergence needs a handful;
 /// an exceptional shift is taken every [`EXCEPTIONAL`] steps without a
@@ -19,6 +19,77 @@ const STEPS_PER_ROOT: usize = 60;
 
 /// Steps without a deflation before an exceptional shift.
 const EXCEPTIONAL: usize = 10;
+
+/// κ₂ of the unit eigenvectors of an upper-triangular `triangular` (each by
+/// back substitution from its diagonal entry), infinite where two diagonal
+/// entries coincide or the vectors are dependent to rounding. With it,
+/// `‖e^{Rs}‖ ≤ κ e^{αs}` (α the largest Re of the diagonal) and every root
+/// of R + E lies within `κ‖E‖` of R's diagonal (Bauer–Fike).
+pub fn triangular_eigenvector_condition(triangular: MatRef<'_, c64>) -> f64 {
+    let size = triangular.nrows();
+    assert_eq!(size, triangular.ncols(), "a triangular block is square");
+    if size == 0 {
+        return 1.0;
+    }
+    let mut vectors = Mat::<c64>::zeros(size, size);
+    for k in 0..size {
+        let root = triangular[(k, k)];
+        vectors[(k, k)] = c64::new(1.0, 0.0);
+        for i in (0..k).rev() {
+            let sum =
+                (i + 1..=k).fold(c64::new(0.0, 0.0), |sum, j| sum + triangular[(i, j)] * vectors[(j, k)]);
+            vectors[(i, k)] = -sum / (triangular[(i, i)] - root);
+        }
+        let length = (0..=k).map(|i| vectors[(i, k)].norm_sqr()).sum::<f64>().sqrt();
+        if !length.is_finite() {
+            return f64::INFINITY;
+        }
+        (0..=k).for_each(|i| vectors[(i, k)] /= length);
+    }
+    match vectors.singular_values() {
+        Ok(singular) => {
+            let condition = singular[0] / singular[size - 1];
+            if condition.is_finite() && condition < 1.0 / f64::EPSILON { condition } else { f64::INFINITY }
+        }
+        Err(_) => f64::INFINITY,
+    }
+}
+
+/// A bound on `sup_{0 ≤ s ≤ span} ‖e^{Rs}‖₂` for an upper-triangular R
+/// whose own eigenvectors have condition `eigenvector_condition`
+/// ([`triangular_eigenvector_condition`]): the smaller of Van Loan's
+/// `e^{αs} Σ_{k<p} (‖N‖s)^k/k!` (α the largest Re of R's diagonal, N its
+/// strictly upper part, each term bounded at its own maximum on the span)
+/// and `κ(V_R) e^{αs}`; infinite for an unbounded span unless α < 0. Van
+/// Loan's is the one for a defective block (the hump 1 + ν/(e|α|) of a
+/// 2 × 2 one); it grows as (‖N‖s)^{p−1}/(p−1)!, which for 24 distinct
+/// lightly damped roots 3·10⁻³ apart is 6·10¹⁸ where κ(V_R) is 10³.
+pub fn triangular_growth(triangular: MatRef<'_, c64>, eigenvector_condition: f64, span: f64) -> f64 {
+    let p = triangular.nrows();
+    let alpha = (0..p).map(|i| triangular[(i, i)].re).fold(f64::NEG_INFINITY, f64::max);
+    let nilpotent = (0..p)
+        .flat_map(|i| (i + 1..p).map(move |j| (i, j)))
+        .map(|(i, j)| triangular[(i, j)].norm_sqr())
+        .sum::<f64>()
+        .sqrt();
+    let mut factorial = 1.0;
+    let van_loan: f64 = (0..p)
+        .map(|k| {
+            if k > 0 {
+                factorial *= k as f64;
+            }
+            // e^{αs} s^k peaks at s = k/|α| when α < 0.
+            let at = if alpha < 0.0 { span.min(k as f64 / -alpha) } else { span };
+            if !at.is_finite() {
+                return f64::INFINITY;
+            }
+            (alpha * at).exp() * (nilpotent * at).powi(k as i32) / factorial
+        })
+        .sum();
+    let diagonalised =
+        if alpha <= 0.0 { eigenvector_condition } else { eigenvector_condition * (alpha * span).exp() };
+    van_loan.min(diagonalised)
+}
 
 /// `(U, R)` with `T = U R Uᴴ`, or `None` if the iteration did not converge.
 ///
@@ -103,6 +174,44 @@ fn wilkinson_shift(schur: &Mat<c64>, last: usize) -> c64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn upper(entries: [[f64; 2]; 2]) -> Mat<c64> {
+        Mat::from_fn(2, 2, |i, j| if j < i { c64::new(0.0, 0.0) } else { c64::new(entries[i][j], 0.0) })
+    }
+
+    /// R = [[a, ν], [0, b]] has the unit eigenvectors (1, 0) and
+    /// (x, 1)/√(1 + x²), x = ν/(b − a); two unit columns with |cos| = c
+    /// have singular values √(1 ± c), so κ = √((1 + c)/(1 − c)).
+    #[test]
+    fn a_two_by_two_block_has_its_eigenvectors_condition_written_out() {
+        let (a, b, nu) = (-1.0, -2.0, 3.0);
+        let x: f64 = nu / (b - a);
+        let cosine = x.abs() / (1.0 + x * x).sqrt();
+        let expected = ((1.0 + cosine) / (1.0 - cosine)).sqrt();
+        let condition = triangular_eigenvector_condition(upper([[a, nu], [0.0, b]]).as_ref());
+        assert!((condition - expected).abs() <= 1e-14 * expected, "{condition} against {expected}");
+        // Its growth is the smaller bound: κ (α < 0, so e^{αs} ≤ 1) beside
+        // Van Loan's 1 + ν/(e|α|) = 1 + 3/e.
+        let growth = triangular_growth(upper([[a, nu], [0.0, b]]).as_ref(), condition, f64::INFINITY);
+        assert_eq!(growth, expected.min(1.0 + nu / std::f64::consts::E));
+    }
+
+    #[test]
+    fn a_defective_block_has_no_eigenvector_condition_and_van_loans_growth() {
+        let jordan = upper([[-1.0, 3.0], [0.0, -1.0]]);
+        let condition = triangular_eigenvector_condition(jordan.as_ref());
+        assert_eq!(condition, f64::INFINITY);
+        // sup_s e^{−s}(1 + 3s) is at s = 2/3: e^{−2/3}·3; Van Loan bounds
+        // each term at its own peak, 1 + 3/e.
+        let growth = triangular_growth(jordan.as_ref(), condition, f64::INFINITY);
+        assert_eq!(growth, 1.0 + 3.0 / std::f64::consts::E);
+        assert!(growth >= 3.0 * (-2.0f64 / 3.0).exp());
+        // A diagonal block is its own eigenvector basis: growth 1.
+        let diagonal = upper([[-1.0, 0.0], [0.0, -2.0]]);
+        let condition = triangular_eigenvector_condition(diagonal.as_ref());
+        assert!((condition - 1.0).abs() <= 4.0 * f64::EPSILON);
+        assert!((triangular_growth(diagonal.as_ref(), condition, 10.0) - 1.0).abs() <= 4.0 * f64::EPSILON);
+    }
 
     fn residual(matrix: &Mat<c64>, unitary: &Mat<c64>, schur: &Mat<c64>) -> (f64, f64) {
         let n = matrix.nrows();

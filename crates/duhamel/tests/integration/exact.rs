@@ -496,3 +496,50 @@ proptest! {
         }
     }
 }
+
+/// Thirty light bodies in a row, each on its own rail link (alternately
+/// left and right, masses and stiffnesses 1 % apart) and coupled to the
+/// next: thirty lightly damped roots within 3 % of each other whose
+/// vectors are nearly dependent only as a set (κ ≈ 1.1·10³). Joining them
+/// into one Schur block of 24 gave a growth bound of 10²⁶ (Van Loan's sum
+/// in ‖N‖ᵖ) and refused the record ("phases known to only 3.9·10²⁶ rad")
+/// that the expansion on their own vectors answers.
+fn many_bodies(count: usize) -> Model {
+    let mut bodies = Vec::new();
+    let mut links = Vec::new();
+    for i in 0..count {
+        let x = -0.37 * i as f64;
+        let (rail, y) = if i % 2 == 0 { ("Left", 0.5) } else { ("Right", -0.5) };
+        bodies.push(format!(
+            "Body(name: \"b{i}\", dofs: [Bounce], mass: {:e}, centre_of_mass: ({x}, 0.0, 0.2))",
+            1.0 + 0.01 * i as f64
+        ));
+        links.push(format!(
+            "Link(name: \"k{i}\", at: ({x}, {y}), upper: \"b{i}\", lower: Rail({rail}), stiffness: {:e}, damping: 5.0)",
+            2e4 * (1.0 + 0.003 * i as f64)
+        ));
+        if i > 0 {
+            links.push(format!(
+                "Link(name: \"c{i}\", at: ({}, 0.0), upper: \"b{i}\", lower: Body(\"b{}\"), stiffness: 500.0, damping: 2.0)",
+                x + 0.18,
+                i - 1
+            ));
+        }
+    }
+    let text =
+        format!("Model(name: \"many\", bodies: [{}], links: [{}])", bodies.join(", "), links.join(", "));
+    Model::from_ron("many.ron", &text).unwrap_or_else(|errors| panic!("{errors}\n{text}")).0
+}
+
+#[test]
+fn many_lightly_damped_bodies_nearly_dependent_as_a_set_are_answered() {
+    let model = many_bodies(30);
+    let text = "Scenario(name: \"bumps\", speed: 20.0, start: 0.0, duration: 2.0, step: 0.001, track: (\
+                left: [Wedge(start: 1.0, length: 0.1, height: 0.02), Step(at: 5.0, height: -0.01)], \
+                right: [Wedge(start: 2.0, length: 0.1, height: 0.02), Step(at: 6.0, height: -0.01)]))";
+    let scenario = Scenario::from_ron("bumps.ron", text, &model).expect("a valid scenario").0;
+    let (worst, basis) = worst_difference(&model, &scenario, 201);
+    let stated = basis.phase_accuracy(scenario.duration);
+    assert!(stated <= 1e-6, "the record is kept to its end: phases to {stated:e} rad");
+    assert!(worst <= 1e-9, "{worst:e} of the peak");
+}
