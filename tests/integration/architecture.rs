@@ -37,7 +37,8 @@ fn dependencies() -> BTreeMap<String, Vec<String>> {
 
 /// The library crates and the railmodal crates each may depend on: exactly
 /// these, as ARCHITECTURE.md's invariants state them.
-const LAYERS: [(&str, &[&str]); 8] = [
+const LAYERS: [(&str, &[&str]); 9] = [
+    ("railmodal-roots", &[]),
     ("railmodal-model", &[]),
     ("railmodal-catalogue", &["railmodal-model"]),
     ("railmodal-assembly", &["railmodal-model"]),
@@ -45,9 +46,18 @@ const LAYERS: [(&str, &[&str]); 8] = [
     ("railmodal-modal", &["railmodal-assembly", "railmodal-model", "railmodal-response"]),
     (
         "railmodal-duhamel",
-        &["railmodal-assembly", "railmodal-modal", "railmodal-model", "railmodal-response"],
+        &[
+            "railmodal-assembly",
+            "railmodal-modal",
+            "railmodal-model",
+            "railmodal-response",
+            "railmodal-roots",
+        ],
     ),
-    ("railmodal-timestep", &["railmodal-assembly", "railmodal-model", "railmodal-response"]),
+    (
+        "railmodal-timestep",
+        &["railmodal-assembly", "railmodal-model", "railmodal-response", "railmodal-roots"],
+    ),
     (
         "railmodal-report",
         &[
@@ -56,6 +66,7 @@ const LAYERS: [(&str, &[&str]); 8] = [
             "railmodal-modal",
             "railmodal-model",
             "railmodal-response",
+            "railmodal-roots",
             "railmodal-timestep",
         ],
     ),
@@ -103,4 +114,37 @@ fn each_library_crate_depends_on_the_layers_below_it_only() {
             "{package} has no place in the layers"
         );
     }
+}
+
+/// The searches in one variable live in `railmodal-roots` alone: a library
+/// or front-end source outside it that defines a bisection, a regula falsi
+/// or a golden section is a sixth copy in the making (five were found in
+/// three crates).
+#[test]
+fn only_the_roots_crate_writes_one_dimensional_searches() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let patterns = ["fn bisect", "fn golden", "fn illinois", "fn locate(", "0.618_033", "0.618033"];
+    let mut found = Vec::new();
+    let mut stack: Vec<std::path::PathBuf> =
+        ["src", "crates", "python/src"].iter().map(|dir| root.join(dir)).collect();
+    while let Some(path) = stack.pop() {
+        if path.ends_with("crates/roots") || path.ends_with("target") {
+            continue;
+        }
+        if path.is_dir() {
+            stack.extend(
+                std::fs::read_dir(&path)
+                    .expect("a readable directory")
+                    .map(|entry| entry.expect("an entry").path()),
+            );
+        } else if path.extension().is_some_and(|extension| extension == "rs") {
+            let text = std::fs::read_to_string(&path).expect("a readable source");
+            for pattern in patterns {
+                if text.contains(pattern) {
+                    found.push(format!("{}: {pattern}", path.display()));
+                }
+            }
+        }
+    }
+    assert!(found.is_empty(), "searches outside crates/roots: {found:#?}");
 }

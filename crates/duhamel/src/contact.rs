@@ -469,19 +469,14 @@ fn cubic_step(f: f64, f1: f64, f2: f64, c: f64) -> f64 {
         };
         // A safe step need not be the root to the last digit: a part in 10⁴
         // below it keeps the march's convergence to a zero fast.
-        let (mut a, mut b) = (low, high);
-        for _ in 0..200 {
-            let middle = 0.5 * (a + b);
-            if middle <= a || middle >= b || b - a <= 1e-4 * b {
-                break;
-            }
-            if p(middle) > 0.0 {
-                a = middle;
-            } else {
-                b = middle;
-            }
-        }
-        return a;
+        let (safe, _) = railmodal_roots::bisect(
+            low,
+            high,
+            railmodal_roots::MAX_HALVINGS,
+            |a, b| b - a <= 1e-4 * b,
+            |middle| p(middle) <= 0.0,
+        );
+        return safe;
     }
     low
 }
@@ -523,7 +518,11 @@ fn march(
             let time = if t == anchor.time {
                 t
             } else {
-                locate(|time| rows[w].value_only(basis, anchor, time - anchor.time), safe, t)
+                railmodal_roots::illinois(
+                    |time| rows[w].value_only(basis, anchor, time - anchor.time),
+                    safe,
+                    t,
+                )
             };
             roots.push((time, w));
         }
@@ -545,59 +544,6 @@ fn march(
         t = if step >= until - t { until } else { t + step };
     }
     Err(DuhamelError::Chattering { what: "the event search did not advance", time: t })
-}
-
-/// The first time in (low, high] at which `value` is negative, given
-/// `value(low) ≥ 0` and a crossing by `high`, to the resolution of f64: the
-/// Illinois variant of regula falsi (superlinear on a simple zero) with a
-/// bisection whenever it fails to halve the bracket, so that it never
-/// takes more steps than bisection would.
-fn locate(value: impl Fn(f64) -> f64, mut low: f64, mut high: f64) -> f64 {
-    let (mut f_low, mut f_high) = (value(low).max(0.0), value(high));
-    if f_high >= 0.0 {
-        // Leaving at `high` within rounding: no earlier zero to find.
-        return high;
-    }
-    let mut side = 0i8;
-    for _ in 0..200 {
-        let width = high - low;
-        let secant = low + width * f_low / (f_low - f_high);
-        let mut middle = if secant > low && secant < high { secant } else { 0.5 * (low + high) };
-        if middle <= low || middle >= high {
-            middle = 0.5 * (low + high);
-            if middle <= low || middle >= high {
-                break;
-            }
-        }
-        let f = value(middle);
-        if f < 0.0 {
-            (high, f_high) = (middle, f);
-            if side == -1 {
-                f_low *= 0.5;
-            }
-            side = -1;
-        } else {
-            (low, f_low) = (middle, f);
-            if side == 1 {
-                f_high *= 0.5;
-            }
-            side = 1;
-        }
-        // A bracket that did not halve gets a bisection step next.
-        if high - low > 0.5 * width {
-            let middle = 0.5 * (low + high);
-            if middle <= low || middle >= high {
-                break;
-            }
-            let f = value(middle);
-            if f < 0.0 {
-                (high, f_high) = (middle, f);
-            } else {
-                (low, f_low) = (middle, f);
-            }
-        }
-    }
-    high
 }
 
 /// The regimes met so far, by flying set, with their event rows (rebuilt

@@ -19,6 +19,7 @@
 //! does not grow with the record.
 
 use railmodal_response::{Channel, ChannelRow, ContactMode, Measure, Subject};
+use railmodal_roots::newton_minimum;
 
 use crate::contact::ContactEventKind;
 use crate::evaluate::Grid;
@@ -564,10 +565,10 @@ impl<'t, 'a> Inspector<'t, 'a> {
         match (self.loss_start, negative, self.previous) {
             (None, true, None) => self.loss_start = Some(here.time),
             (None, true, Some(before)) => {
-                self.loss_start = Some(newton_crossing(&|t| self.at(t), before, (here, value), true));
+                self.loss_start = Some(crossing(&|t| self.at(t), before, (here, value), true));
             }
             (Some(begin), false, Some(before)) => {
-                let end = newton_crossing(&|t| self.at(t), before, (here, value), false);
+                let end = crossing(&|t| self.at(t), before, (here, value), false);
                 self.losses.push(ContactLoss { start: begin, end, open: false, max_rise: None });
                 self.loss_start = None;
             }
@@ -653,8 +654,8 @@ impl<'t, 'a> Inspector<'t, 'a> {
             if force < 0.0 && before.1 >= 0.0 && here.1 >= 0.0 && after.1 >= 0.0 {
                 let bottom = (Instant::at(time), force);
                 extra.push(ContactLoss {
-                    start: newton_crossing(&|t| self.at(t), before, bottom, true),
-                    end: newton_crossing(&|t| self.at(t), bottom, after, false),
+                    start: crossing(&|t| self.at(t), before, bottom, true),
+                    end: crossing(&|t| self.at(t), bottom, after, false),
                     open: false,
                     max_rise: None,
                 });
@@ -865,172 +866,12 @@ impl Formula {
     }
 }
 
-/// The smallest value of a function (a force; a flight's rise, negated)
-/// near a sampled local minimum at `here` between `low` and `high`: Newton
-/// on f' = 0 with the exact f'' from `here`, kept inside the bracket; where
-/// f'' ≤ 0, a step leaves the bracket (two minima between samples) or
-/// Newton does not settle (a kink of the rail's profile inside, where f'
-/// jumps), golden section on the value. A few evaluations where the old
-/// search took eighty.
-fn newton_minimum(at: &dyn Fn(f64) -> [f64; 3], low: f64, here: f64, high: f64) -> (f64, f64) {
-    let mut time = here;
-    let [mut value, mut slope, mut curvature] = at(time);
-    let (best_sampled_time, best_sampled) = (here, value);
-    for _ in 0..30 {
-        if curvature <= 0.0 {
-            break;
-        }
-        let next = time - slope / curvature;
-        if !(next > low && next < high) {
-            break;
-        }
-        let settled = (next - time).abs() <= 4.0 * f64::EPSILON * time.abs().max(1.0);
-        time = next;
-        [value, slope, curvature] = at(time);
-        if settled {
-            return if value <= best_sampled { (time, value) } else { (best_sampled_time, best_sampled) };
-        }
-    }
-    let (time, value) = golden_minimum(&|t| at(t)[0], low, high);
-    if value <= best_sampled { (time, value) } else { (best_sampled_time, best_sampled) }
-}
-
-/// Where a force changes sign between two inspection points, as
-/// [`crossing`] gives it (the first f64 time with the new sign), found by
-/// Newton's method on the exact derivative inside the bracket and finished
-/// by bisection of the few ulps left; where Newton does not settle, the
-/// whole bracket is bisected.
-fn newton_crossing(
-    at: &dyn Fn(f64) -> [f64; 3],
-    (from, value_low): (Instant, f64),
-    (to, value_high): (Instant, f64),
-    falling: bool,
-) -> f64 {
-    if from.time == to.time {
-        return to.time;
-    }
-    let new_sign = |value: f64| (value < 0.0) == falling;
-    let (mut low, mut high) = (from.time, to.time);
-    // Start from the chord through the ends' inspected values.
-    let mut time = if value_low != value_high {
-        (low + (high - low) * (value_low / (value_low - value_high))).clamp(low, high)
-    } else {
-        0.5 * (low + high)
-    };
-    for _ in 0..12 {
-        if !(time > low && time < high) {
-            break;
-        }
-        let [value, slope, _] = at(time);
-        if new_sign(value) {
-            high = time;
-        } else {
-            low = time;
-        }
-        if slope == 0.0 {
-            break;
-        }
-        let step = value / slope;
-        let next = time - step;
-        // Within a few ulps of the root: step ulp by ulp to where the sign
-        // changes, two or three evaluations where bisecting a bracket of a
-        // few steps' width took eight.
-        if step.abs() <= 16.0 * f64::EPSILON * time.abs().max(1.0) {
-            if let Some(first) = first_with_new_sign(&|t| at(t)[0], next, low, high, &new_sign) {
-                return first;
-            }
-            break;
-        }
-        time = next;
-    }
-    crossing(&|t| at(t)[0], Instant::at(low), Instant::at(high), falling)
-}
-
-/// The first f64 time after `low` (old sign) and up to `high` (new sign)
-/// at which `value_at` has the new sign while the time one ulp before it
-/// does not, found by stepping ulps from `guess`; `None` if that is more
-/// than a few ulps from `guess`. It is an end of a bisection's last
-/// bracket: where rounding makes the sign change more than once between
-/// ulps, either finds one of the changes.
-fn first_with_new_sign(
-    value_at: &dyn Fn(f64) -> f64,
-    guess: f64,
-    low: f64,
-    high: f64,
-    new_sign: &dyn Fn(f64) -> bool,
-) -> Option<f64> {
-    const ULPS: usize = 8;
-    let mut time = guess.clamp(low.next_up(), high);
-    if new_sign(value_at(time)) {
-        for _ in 0..ULPS {
-            let before = time.next_down();
-            if before <= low || !new_sign(value_at(before)) {
-                return Some(time);
-            }
-            time = before;
-        }
-    } else {
-        for _ in 0..ULPS {
-            let after = time.next_up();
-            if after >= high || new_sign(value_at(after)) {
-                return Some(after.min(high));
-            }
-            time = after;
-        }
-    }
-    None
-}
-
-/// The minimum of `value_at` on [low, high] by golden-section search (the
-/// bracket holds one sampled local minimum and no breakpoint), to 10⁻¹⁰ s:
-/// near a smooth minimum the value is then exact to far below rounding.
-fn golden_minimum(value_at: &dyn Fn(f64) -> f64, mut low: f64, mut high: f64) -> (f64, f64) {
-    const RATIO: f64 = 0.618_033_988_749_894_8; // (√5 − 1)/2
-    let mut left = high - RATIO * (high - low);
-    let mut right = low + RATIO * (high - low);
-    let (mut f_left, mut f_right) = (value_at(left), value_at(right));
-    for _ in 0..80 {
-        if high - low <= 1e-10 * high.abs().max(1.0) {
-            break;
-        }
-        if f_left <= f_right {
-            (high, right, f_right) = (right, left, f_left);
-            left = high - RATIO * (high - low);
-            f_left = value_at(left);
-        } else {
-            (low, left, f_left) = (left, right, f_right);
-            right = low + RATIO * (high - low);
-            f_right = value_at(right);
-        }
-    }
-    if f_left <= f_right { (left, f_left) } else { (right, f_right) }
-}
-
-/// Where the force changes sign between two inspection points: at the jump
-/// if both are limits of the same breakpoint, otherwise by bisection on the
-/// exact response (`falling`: from ≥ 0 to < 0).
-fn crossing(value_at: &dyn Fn(f64) -> f64, from: Instant, to: Instant, falling: bool) -> f64 {
-    if from.time == to.time {
-        return to.time;
-    }
-    // The signs at the ends as inspected; a jump at `to` (inspected as a left
-    // limit then the value) is a separate pair of points, so the open
-    // interval (from, to) holds no jump of its own.
-    let (mut low, mut high) = (from.time, to.time);
-    for _ in 0..200 {
-        let middle = 0.5 * (low + high);
-        if middle <= low || middle >= high {
-            break;
-        }
-        let negative = value_at(middle) < 0.0;
-        if negative == falling {
-            high = middle;
-        } else {
-            low = middle;
-        }
-    }
-    // The first time with the new sign.
-    high
+/// Where a force changes sign between two inspection points: at the jump
+/// if both are limits of the same breakpoint, otherwise the first f64 time
+/// with the new sign ([`railmodal_roots::newton_crossing`] on the exact
+/// response; `falling`: from ≥ 0 to < 0).
+fn crossing(at: &dyn Fn(f64) -> [f64; 3], from: (Instant, f64), to: (Instant, f64), falling: bool) -> f64 {
+    railmodal_roots::newton_crossing(at, (from.0.time, from.1), (to.0.time, to.1), falling)
 }
 
 #[cfg(test)]

@@ -132,27 +132,21 @@ impl<'a> BoundaryPlan<'a> {
                 Cell::Empty,
             ]);
         };
-        let (mut low, mut high) = (self.values[first], self.values[first + 1]);
         let low_lifts = states[first].0;
         let mut lifting = if low_lifts { states[first].1.clone() } else { states[first + 1].1.clone() };
-        for _ in 0..MAX_BISECTIONS {
-            if high - low <= BOUNDARY_TOLERANCE * low.abs().max(high.abs()) {
-                break;
-            }
-            let middle = low + (high - low) / 2.0;
-            if middle <= low || middle >= high {
-                break;
-            }
-            let (lifts, critical) = self.lifts(values, middle)?;
-            if lifts == low_lifts {
-                low = middle;
-            } else {
-                high = middle;
-            }
-            if lifts {
-                lifting = critical;
-            }
-        }
+        let (low, high) = railmodal_roots::try_bisect(
+            self.values[first],
+            self.values[first + 1],
+            MAX_BISECTIONS,
+            |low, high| high - low <= BOUNDARY_TOLERANCE * low.abs().max(high.abs()),
+            |middle| {
+                let (lifts, critical) = self.lifts(values, middle)?;
+                if lifts {
+                    lifting = critical;
+                }
+                Ok::<bool, String>(lifts != low_lifts)
+            },
+        )?;
         let side = if low_lifts { "below" } else { "above" };
         let (wheel, time) = match lifting {
             Some(critical) => (Cell::Text(critical.wheel), Cell::Number(critical.time)),

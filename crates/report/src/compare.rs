@@ -254,35 +254,24 @@ pub(crate) fn best_offset(
     }
     let bracket = (offsets[best.0.saturating_sub(1)], offsets[(best.0 + 1).min(count)]);
     let estimate =
-        golden_section(bracket, tolerance, |offset| misfit(model, scenario, scanned, request, offset))?;
+        least_misfit(bracket, tolerance, |offset| misfit(model, scenario, scanned, request, offset))?;
     if thin.is_none() {
         return Ok(estimate);
     }
     let reach = 0.1 * (high - low) / count as f64;
     let bracket = ((estimate - reach).max(low), (estimate + reach).min(high));
-    golden_section(bracket, tolerance, |offset| misfit(model, scenario, record, request, offset))
+    least_misfit(bracket, tolerance, |offset| misfit(model, scenario, record, request, offset))
 }
 
-/// The minimum of `f` in `(a, b)` by golden-section search, to `tolerance`.
-fn golden_section(
-    (mut a, mut b): (f64, f64),
+/// The minimum of `f` in `(a, b)` by golden-section search, to
+/// `tolerance`: the middle of the last bracket.
+fn least_misfit(
+    (a, b): (f64, f64),
     tolerance: f64,
-    mut f: impl FnMut(f64) -> Result<f64, ReportError>,
+    f: impl FnMut(f64) -> Result<f64, ReportError>,
 ) -> Result<f64, ReportError> {
-    let ratio = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut c, mut d) = (b - ratio * (b - a), a + ratio * (b - a));
-    let (mut fc, mut fd) = (f(c)?, f(d)?);
-    while b - a > tolerance {
-        if fc < fd {
-            (b, d, fd) = (d, c, fc);
-            c = b - ratio * (b - a);
-            fc = f(c)?;
-        } else {
-            (a, c, fc) = (c, d, fd);
-            d = a + ratio * (b - a);
-            fd = f(d)?;
-        }
-    }
+    let minimum = railmodal_roots::golden_minimum(f, a, b, usize::MAX, |a, b| b - a <= tolerance)?;
+    let (a, b) = minimum.bracket;
     Ok(0.5 * (a + b))
 }
 

@@ -365,11 +365,19 @@ impl Wheels {
         let roots: Vec<(usize, f64)> = brackets
             .into_iter()
             .map(|(index, low, high)| {
-                let root = bisect(low, high, &mut |time| {
-                    states.load(Some(((time - start) / length).clamp(0.0, 1.0)));
-                    interval.heights_into(time, heights);
-                    self.current_event(index, flying, &*states, heights, &interval.rates)
-                });
+                // The first time with a negative value (the event
+                // function is taken as ≥ 0 at `low`), to [`resolution`].
+                let (_, root) = railmodal_roots::bisect(
+                    low,
+                    high,
+                    railmodal_roots::MAX_HALVINGS,
+                    |low, high| high - low <= resolution(high),
+                    |time| {
+                        states.load(Some(((time - start) / length).clamp(0.0, 1.0)));
+                        interval.heights_into(time, heights);
+                        self.current_event(index, flying, &*states, heights, &interval.rates) < 0.0
+                    },
+                );
                 (index, root)
             })
             .collect();
@@ -457,22 +465,4 @@ fn resolution(time: f64) -> f64 {
 /// same event function, up to rounding, switch together).
 fn window(time: f64) -> f64 {
     64.0 * resolution(time)
-}
-
-/// The first sign change from ≥ 0 to < 0 of `value` on `(low, high]`,
-/// where `value(high) < 0` and the function is taken as ≥ 0 at `low`, by
-/// bisection to [`resolution`]: the returned time has a negative value.
-fn bisect(mut low: f64, mut high: f64, value: &mut dyn FnMut(f64) -> f64) -> f64 {
-    while high - low > resolution(high) {
-        let middle = 0.5 * (low + high);
-        if middle <= low || middle >= high {
-            break;
-        }
-        if value(middle) < 0.0 {
-            high = middle;
-        } else {
-            low = middle;
-        }
-    }
-    high
 }
