@@ -25,6 +25,7 @@ mod scalar;
 mod statics;
 mod symbolic;
 mod system;
+mod vector_state;
 
 pub use assemble::{
     Assembled, OutputRow, assemble, link_deflection_row, point_row, rail_column, sensor_rail_column,
@@ -45,3 +46,4 @@ pub use symbolic::{
     TERM_BUDGET, derived_symbol,
 };
 pub use system::System;
+pub use vector_state::clear_upper_vector_state;

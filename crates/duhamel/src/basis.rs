@@ -335,7 +335,10 @@ impl ModalBasis {
             .map_err(|_| railmodal_modal::ModalError::MassNotPositiveDefinite)?;
         let rigid = rigid_count(modes, &equations.stiffness);
         let parts = Parts::new(equations, modes, rigid, &factor);
-        if equations.damped { damped(&parts) } else { Ok(undamped(&parts)) }
+        let basis = if equations.damped { damped(&parts) } else { Ok(undamped(&parts)) };
+        // The scalar code of the run follows faer's decompositions.
+        railmodal_assembly::clear_upper_vector_state();
+        basis
     }
 
     /// The number of modal coordinates m.

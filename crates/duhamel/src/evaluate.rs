@@ -309,6 +309,8 @@ impl Trajectory<'_> {
                     1.0,
                     Par::Seq,
                 );
+                // The rows are formatted next, in scalar code.
+                railmodal_assembly::clear_upper_vector_state();
                 for (c, &constant) in map.constants.iter().enumerate() {
                     if constant != 0.0 {
                         rows.as_mut().col_mut(c).iter_mut().for_each(|value| *value += constant);
@@ -500,13 +502,36 @@ impl ModeTable {
         let length = target.len();
         let (er, ei, pr, pi, qr, qi) =
             (&er[..length], &ei[..length], &pr[..length], &pi[..length], &qr[..length], &qi[..length]);
+        // Compiled for the CPU's widest vectors, chosen at run time.
+        pulp::Arch::new().dispatch(FillRow { target, real, z, g, g1, tables: [er, ei, pr, pi, qr, qi] });
+    }
+}
+
+/// [`ModeTable::fill`]'s loop, as pulp compiles it once per instruction
+/// set (the same bits on every one: Rust fuses no multiply-adds).
+struct FillRow<'a> {
+    target: &'a mut [f64],
+    real: bool,
+    z: c64,
+    g: c64,
+    g1: c64,
+    /// Re and Im of e^{λjΔ}, jΔ φ₁, (jΔ)² φ₂, cut to the target's length.
+    tables: [&'a [f64]; 6],
+}
+
+impl pulp::WithSimd for FillRow<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        let FillRow { target, real, z, g, g1, tables: [er, ei, pr, pi, qr, qi] } = self;
         if real {
-            for j in 0..length {
+            for j in 0..target.len() {
                 target[j] =
                     er[j] * z.re - ei[j] * z.im + pr[j] * g.re - pi[j] * g.im + qr[j] * g1.re - qi[j] * g1.im;
             }
         } else {
-            for j in 0..length {
+            for j in 0..target.len() {
                 target[j] =
                     er[j] * z.im + ei[j] * z.re + pr[j] * g.im + pi[j] * g.re + qr[j] * g1.im + qi[j] * g1.re;
             }
