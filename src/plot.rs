@@ -34,7 +34,7 @@ use std::ops::Range;
 
 use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, SegmentValue, ValueFormatter};
 use plotters::prelude::*;
-use railmodal_model::{Model, Quantity};
+use railmodal_model::{Model, Role};
 
 /// Pixels per panel of a line chart, without its legend.
 const LINE_PANEL: (u32, u32) = (900, 420);
@@ -184,33 +184,14 @@ pub(crate) fn power_law_below(points: &[(f64, f64)], exponent: f64, factor: f64)
 /// an inertia kg·m², a length m); `value of NAME` without a unit when it
 /// is used in fields of different units, or nowhere.
 pub(crate) fn parameter_axis(model: &Model, name: &str) -> Axis {
-    let mut roles: Vec<(&str, &str)> = Vec::new();
-    let mut note = |quantity: &Quantity, role: &'static str, unit: &'static str| {
-        if quantity.parameter.as_deref() == Some(name) && !roles.contains(&(role, unit)) {
-            roles.push((role, unit));
+    let mut roles: Vec<Role> = Vec::new();
+    for used in model.parameter_uses(name) {
+        if !roles.contains(&used.role) {
+            roles.push(used.role);
         }
-    };
-    for body in &model.bodies {
-        note(&body.base.mass, "mass", "kg");
-        body.base.centre_of_mass.iter().for_each(|q| note(q, "length", "m"));
-        for inertia in [&body.base.jx, &body.base.jy, &body.base.dxy] {
-            note(inertia, "inertia", "kg·m²");
-        }
-        for load in &body.loads {
-            note(&load.mass, "mass", "kg");
-            load.position.iter().chain(&load.size).for_each(|q| note(q, "length", "m"));
-        }
-    }
-    for link in &model.links {
-        link.at.iter().for_each(|q| note(q, "length", "m"));
-        note(&link.stiffness, "stiffness", "N/m");
-        note(&link.damping, "damping", "N·s/m");
-    }
-    for sensor in &model.sensors {
-        sensor.at.iter().for_each(|q| note(q, "length", "m"));
     }
     match roles.as_slice() {
-        [(role, unit)] => Axis::linear(format!("{role} {name}"), *unit),
+        [role] => Axis::linear(format!("{} {name}", role.as_str()), role.unit()),
         _ => Axis::linear(format!("value of {name}"), ""),
     }
 }

@@ -216,14 +216,11 @@ struct LinearStiffness {
 impl LinearStiffness {
     fn of(model: &Model, parameter: &str) -> Option<Self> {
         let named = |q: &railmodal_model::Quantity| q.parameter.as_deref() == Some(parameter);
-        let elsewhere = model.bodies.iter().any(|body| {
-            let base = &body.base;
-            [&base.mass, &base.jx, &base.jy, &base.dxy].into_iter().chain(&base.centre_of_mass).any(named)
-                || body.loads.iter().any(|load| {
-                    std::iter::once(&load.mass).chain(&load.position).chain(&load.size).any(named)
-                })
-        }) || model.links.iter().any(|link| link.at.iter().any(named))
-            || model.sensors.iter().any(|sensor| sensor.at.iter().any(named));
+        // A damping enters neither K nor M; anything but a stiffness or a
+        // damping enters M, or K nonlinearly.
+        let elsewhere = model.parameter_uses(parameter).iter().any(|used| {
+            !matches!(used.role, railmodal_model::Role::Stiffness | railmodal_model::Role::Damping)
+        });
         let n = model.dofs.len();
         if elsewhere || n > crate::jacobi::CAPACITY {
             return None;

@@ -27,10 +27,12 @@ mod locate;
 mod mass;
 mod model;
 mod number;
+mod rules;
 mod scenario;
 mod signal;
 mod study;
 mod sweep;
+mod uses;
 
 pub use csv::{CsvRow, CsvRows, csv_rows};
 pub use error::{
@@ -57,6 +59,7 @@ pub use study::{
     Design, Factor, FactorFile, Limits, MAX_CONFIGURATIONS, MAX_LATIN_HYPERCUBE_SAMPLES, MAX_SOBOL_FACTORS,
     Sampler, Sampling, Study, StudyContact, StudyFile, Target, Values,
 };
+pub use uses::{Owner, QuantityUse, Role};
 
 /// `text` without a leading UTF-8 byte-order mark, which some editors write
 /// and RON does not read: front ends strip it as they read a file, so that

@@ -10,6 +10,7 @@ use crate::file::{
 use crate::locate::{Path, Seg, SpanTree};
 use crate::mass::MassProperties;
 use crate::number::Num;
+use crate::rules::{BodyValue, LinkValue};
 
 /// The largest magnitude of any number in a model or scenario file (SI
 /// units). A 9-DOF determinant multiplies nine masses or stiffnesses: with
@@ -454,6 +455,19 @@ pub(crate) fn inertia_problems(
     problems
 }
 
+/// A body's mass, jx and jy as the value rules take them.
+pub(crate) fn body_values(base: &BaseBody) -> [f64; 3] {
+    [base.mass.value, base.jx.value, base.jy.value]
+}
+
+/// A body's loads as the value rules take them.
+pub(crate) fn load_values(loads: &[Load]) -> Vec<crate::rules::LoadValues<'_>> {
+    loads
+        .iter()
+        .map(|load| (load.name.as_str(), load.mass.value, load.size.clone().map(|q| q.value)))
+        .collect()
+}
+
 /// Collects the problems of one file, each with its location.
 pub(crate) struct Checker<'a> {
     file: &'a str,
@@ -532,14 +546,12 @@ impl<'a> Checker<'a> {
     /// railmodal computes with; returns it or NaN (NaN marks "already
     /// reported": later checks skip it).
     pub(crate) fn finite(&mut self, path: &[Seg], value: f64, what: impl FnOnce() -> String) -> f64 {
-        if !value.is_finite() {
-            self.error(path, Problem::NonFinite { what: what(), value });
-            f64::NAN
-        } else if value != 0.0 && !(SMALLEST_MAGNITUDE..=LARGEST_MAGNITUDE).contains(&value.abs()) {
-            self.error(path, Problem::OutOfRange { what: what(), value });
-            f64::NAN
-        } else {
-            value
+        match crate::rules::magnitude(value, what) {
+            Some(problem) => {
+                self.error(path, problem);
+                f64::NAN
+            }
+            None => value,
         }
     }
 
@@ -550,8 +562,8 @@ impl<'a> Checker<'a> {
         what: impl FnOnce() -> String,
         unit: &'static str,
     ) {
-        if value.is_finite() && value <= 0.0 {
-            self.error(path, Problem::NotPositive { what: what(), value, unit });
+        if let Some(problem) = crate::rules::positive(value, what, unit) {
+            self.error(path, problem);
         }
     }
 
@@ -562,8 +574,8 @@ impl<'a> Checker<'a> {
         what: impl FnOnce() -> String,
         unit: &'static str,
     ) {
-        if value.is_finite() && value < 0.0 {
-            self.error(path, Problem::Negative { what: what(), value, unit });
+        if let Some(problem) = crate::rules::non_negative(value, what, unit) {
+            self.error(path, problem);
         }
     }
 
@@ -834,7 +846,6 @@ impl<'a> Checker<'a> {
         }
 
         let mass = self.quantity(&here("mass"), &raw.mass, || format!("mass of body `{name}`"));
-        self.positive(&here("mass"), mass.value, || format!("mass of body `{name}`"), " kg");
         let centre_of_mass = self.point3(&here("centre_of_mass"), &raw.centre_of_mass, &|axis| {
             format!("centre of mass {axis} of body `{name}`")
         });
@@ -844,9 +855,7 @@ impl<'a> Checker<'a> {
             path
         };
         let jx = self.quantity(&inertia("jx"), &raw.inertia.jx, || format!("jx of body `{name}`"));
-        self.non_negative(&inertia("jx"), jx.value, || format!("jx of body `{name}`"), " kg·m²");
         let jy = self.quantity(&inertia("jy"), &raw.inertia.jy, || format!("jy of body `{name}`"));
-        self.non_negative(&inertia("jy"), jy.value, || format!("jy of body `{name}`"), " kg·m²");
         let dxy = self.quantity(&inertia("dxy"), &raw.inertia.dxy, || format!("dxy of body `{name}`"));
         let base = BaseBody { mass, centre_of_mass, jx, jy, dxy };
 
@@ -862,17 +871,28 @@ impl<'a> Checker<'a> {
             self.name(&at("name"), NameKind::Load, load_name, &mut seen);
             let describe = |what: &str| format!("{what} of load `{load_name}` on body `{name}`");
             let mass = self.quantity(&at("mass"), &load.mass, || describe("mass"));
-            self.positive(&at("mass"), mass.value, || describe("mass"), " kg");
             let position =
                 self.point3(&at("position"), &load.position, &|axis| describe(&format!("position {axis}")));
             let size = self.point3(&at("size"), &load.size, &|axis| describe(&format!("size along {axis}")));
-            for (axis, extent) in size.iter().enumerate() {
-                let mut path = at("size");
-                path.push(Seg::Index(axis));
-                let axis_name = ["x", "y", "z"][axis];
-                self.non_negative(&path, extent.value, || describe(&format!("size along {axis_name}")), " m");
-            }
             loads.push(Load { name: load_name.clone(), mass, position, size });
+        }
+        for (value, problem) in crate::rules::body_problems(name, body_values(&base), &load_values(&loads)) {
+            let path = match value {
+                BodyValue::Mass => here("mass"),
+                BodyValue::Jx => inertia("jx"),
+                BodyValue::Jy => inertia("jy"),
+                BodyValue::LoadMass(load) => {
+                    let mut path = here("loads");
+                    path.extend([Seg::Index(load), Seg::Field("mass")]);
+                    path
+                }
+                BodyValue::LoadSize(load, axis) => {
+                    let mut path = here("loads");
+                    path.extend([Seg::Index(load), Seg::Field("size"), Seg::Index(axis)]);
+                    path
+                }
+            };
+            self.error(&path, problem);
         }
 
         let values_ok = base.mass.value > 0.0
@@ -948,16 +968,14 @@ impl<'a> Checker<'a> {
         };
         let stiffness =
             self.quantity(&here("stiffness"), &raw.stiffness, || format!("stiffness of link `{name}`"));
-        self.non_negative(
-            &here("stiffness"),
-            stiffness.value,
-            || format!("stiffness of link `{name}`"),
-            " N/m",
-        );
         let damping = self.quantity(&here("damping"), &raw.damping, || format!("damping of link `{name}`"));
-        self.non_negative(&here("damping"), damping.value, || format!("damping of link `{name}`"), " N·s/m");
-        if stiffness.value == 0.0 && damping.value == 0.0 {
-            self.error(&here("name"), Problem::EmptyLink { link: name.clone() });
+        for (value, problem) in crate::rules::link_problems(name, stiffness.value, damping.value) {
+            let field = match value {
+                LinkValue::Stiffness => "stiffness",
+                LinkValue::Damping => "damping",
+                LinkValue::Whole => "name",
+            };
+            self.error(&here(field), problem);
         }
         Link {
             name: name.clone(),

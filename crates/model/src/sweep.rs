@@ -36,13 +36,8 @@ impl Model {
         self.known_parameter(name)?;
         let parameter = self.parameters.iter_mut().find(|p| p.name == name);
         let parameter = parameter.unwrap_or_else(|| unreachable!("`{name}` is known"));
-        if !value.is_finite() {
-            return Err(Problem::NonFinite { what: format!("parameter `{name}`"), value });
-        }
-        if value != 0.0
-            && !(crate::model::SMALLEST_MAGNITUDE..=crate::model::LARGEST_MAGNITUDE).contains(&value.abs())
-        {
-            return Err(Problem::OutOfRange { what: format!("parameter `{name}`"), value });
+        if let Some(problem) = crate::rules::magnitude(value, || format!("parameter `{name}`")) {
+            return Err(problem);
         }
         parameter.value = value;
         let set = |q: &mut Quantity| {
@@ -50,19 +45,19 @@ impl Model {
                 q.value = value;
             }
         };
-        let uses = |q: &Quantity| q.parameter.as_deref() == Some(name);
-        for body in &mut self.bodies {
-            // A body the parameter does not enter is as valid as it was:
-            // only those it enters are judged again (a stiffness sweep
-            // re-checks no body at all).
-            let base = &body.base;
-            let entered = [&base.mass, &base.jx, &base.jy, &base.dxy].into_iter().any(uses)
-                || base.centre_of_mass.iter().any(uses)
-                || body
-                    .loads
-                    .iter()
-                    .any(|load| uses(&load.mass) || load.position.iter().chain(load.size.iter()).any(uses));
-            if !entered {
+        // A body the parameter does not enter is as valid as it was: only
+        // those it enters are judged again (a stiffness sweep re-checks no
+        // body at all).
+        let entered: Vec<usize> = self
+            .parameter_uses(name)
+            .iter()
+            .filter_map(|used| match used.owner {
+                crate::Owner::Body(index) => Some(index),
+                _ => None,
+            })
+            .collect();
+        for (index, body) in self.bodies.iter_mut().enumerate() {
+            if !entered.contains(&index) {
                 continue;
             }
             let base = &mut body.base;
@@ -78,16 +73,12 @@ impl Model {
             link.at.iter_mut().for_each(set);
             set(&mut link.stiffness);
             set(&mut link.damping);
-            let (k, b) = (link.stiffness.value, link.damping.value);
-            let what = |field: &str| format!("{field} of link `{}`", link.name);
-            if k < 0.0 {
-                return Err(Problem::Negative { what: what("stiffness"), value: k, unit: " N/m" });
-            }
-            if b < 0.0 {
-                return Err(Problem::Negative { what: what("damping"), value: b, unit: " N·s/m" });
-            }
-            if k == 0.0 && b == 0.0 {
-                return Err(Problem::EmptyLink { link: link.name.clone() });
+            if let Some((_, problem)) =
+                crate::rules::link_problems(&link.name, link.stiffness.value, link.damping.value)
+                    .into_iter()
+                    .next()
+            {
+                return Err(problem);
             }
         }
         for sensor in &mut self.sensors {
@@ -100,32 +91,13 @@ impl Model {
 fn check_body(body: &mut Body) -> Result<(), Problem> {
     let name = &body.name;
     let base = &body.base;
-    if base.mass.value <= 0.0 {
-        return Err(Problem::NotPositive {
-            what: format!("mass of body `{name}`"),
-            value: base.mass.value,
-            unit: " kg",
-        });
-    }
-    for (field, q) in [("jx", &base.jx), ("jy", &base.jy)] {
-        if q.value < 0.0 {
-            return Err(Problem::Negative {
-                what: format!("{field} of body `{name}`"),
-                value: q.value,
-                unit: " kg·m²",
-            });
-        }
-    }
-    for load in &body.loads {
-        if load.mass.value <= 0.0 {
-            let what = format!("mass of load `{}` on body `{name}`", load.name);
-            return Err(Problem::NotPositive { what, value: load.mass.value, unit: " kg" });
-        }
-        if let Some((axis, extent)) = ["x", "y", "z"].into_iter().zip(&load.size).find(|(_, q)| q.value < 0.0)
-        {
-            let what = format!("size along {axis} of load `{}` on body `{name}`", load.name);
-            return Err(Problem::Negative { what, value: extent.value, unit: " m" });
-        }
+    let own = crate::rules::body_problems(
+        name,
+        crate::model::body_values(base),
+        &crate::model::load_values(&body.loads),
+    );
+    if let Some((_, problem)) = own.into_iter().next() {
+        return Err(problem);
     }
     let mut parts = vec![MassProperties {
         mass: base.mass.value,
