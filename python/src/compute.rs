@@ -143,11 +143,18 @@ pub(crate) fn result<'py>(
 
 /// `one-sided` or `linear`.
 pub(crate) fn contact_mode(text: &str) -> PyResult<railmodal_response::ContactMode> {
-    match text {
-        "one-sided" => Ok(railmodal_response::ContactMode::OneSided),
-        "linear" => Ok(railmodal_response::ContactMode::Linear),
-        other => Err(PyValueError::new_err(format!("contact={other:?}: give \"one-sided\" or \"linear\""))),
-    }
+    choice("contact", text)
+}
+
+/// The value of keyword `keyword` named by `text` (the library's `FromStr`):
+/// a `ValueError` naming the keyword and every choice otherwise.
+pub(crate) fn choice<T>(keyword: &str, text: &str) -> PyResult<T>
+where
+    T: std::str::FromStr<Err = railmodal_model::UnknownChoice>,
+{
+    text.parse().map_err(|error: railmodal_model::UnknownChoice| {
+        PyValueError::new_err(format!("{keyword}={text:?}: give {}", error.choices_text()))
+    })
 }
 
 /// The response of `model` to `scenario` as the `Response` of

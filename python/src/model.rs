@@ -292,7 +292,9 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyAny>> {
         let source = match (input, track, speed) {
             (Some(input), None, None) => FrfSource::Link(input),
-            (None, Some(track), Some(speed)) => FrfSource::Track { track: track_kind(&track)?, speed },
+            (None, Some(track), Some(speed)) => {
+                FrfSource::Track { track: compute::choice("track", &track)?, speed }
+            }
             _ => {
                 return Err(pyo3::exceptions::PyTypeError::new_err(
                     "frf() takes either input=LINK, or track=KIND and speed=V (m/s)",
@@ -391,15 +393,7 @@ impl PyModel {
         rk45_tolerance: f64,
         step: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = match method {
-            "rk45" => Stepper::Rk45,
-            "newmark" => Stepper::Newmark,
-            other => {
-                return Err(pyo3::exceptions::PyValueError::new_err(format!(
-                    "method={other:?}: give \"rk45\" or \"newmark\""
-                )));
-            }
-        };
+        let method: Stepper = compute::choice("method", method)?;
         let request = VerifyRequest {
             method,
             contact: compute::contact_mode(contact)?,
@@ -543,19 +537,6 @@ fn clock(align: bool, offset: Option<f64>) -> PyResult<railmodal_report::Clock> 
         }
         (false, None) => Ok(Clock::AsRecorded),
     }
-}
-
-/// A track input's kind by its command-line name.
-fn track_kind(text: &str) -> PyResult<railmodal_modal::Track> {
-    use railmodal_modal::Track;
-    [Track::InPhase, Track::Antiphase, Track::Left, Track::Right]
-        .into_iter()
-        .find(|track| track.as_str() == text)
-        .ok_or_else(|| {
-            pyo3::exceptions::PyValueError::new_err(format!(
-                "track={text:?}: give \"in-phase\", \"antiphase\", \"left\" or \"right\""
-            ))
-        })
 }
 
 /// A time to evaluate at: a number (the value at T, after any jump) or a

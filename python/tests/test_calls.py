@@ -52,8 +52,13 @@ def test_a_motion_no_spring_holds_is_a_numerical_error_located_at_its_body():
 
 
 def test_bad_arguments_are_refused_before_any_work(wagon, wedges):
-    with pytest.raises(ValueError, match='contact="sideways"'):
+    with pytest.raises(ValueError, match='contact="sideways": give "one-sided" or "linear"'):
         wagon.respond(wedges, contact="sideways")
+    # Every word keyword is the library's `FromStr`, with every choice named.
+    with pytest.raises(ValueError, match='method="euler": give "rk45" or "newmark"'):
+        wagon.verify(wedges, method="euler")
+    with pytest.raises(ValueError, match='track="both": give "in-phase", "antiphase", "left" or "right"'):
+        wagon.frf("body.bounce", [1.0], track="both", speed=10.0)
     with pytest.raises(railmodal.RequestError, match="not a time"):
         wagon.respond(wedges, at=[-1.0])
     # Regression: Python users read the command line's `--speed -3`.

@@ -166,6 +166,15 @@ impl Track {
     }
 }
 
+impl std::str::FromStr for Track {
+    type Err = railmodal_model::UnknownChoice;
+
+    /// `in-phase`, `antiphase`, `left` or `right` ([`Track::as_str`]).
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        railmodal_model::parse_choice(text, &Track::ALL, Track::as_str)
+    }
+}
+
 /// The rail inputs of a harmonic track profile at angular frequency
 /// `omega` (rad/s) under a vehicle at `speed` (m/s, > 0), one weight per
 /// rail link in [`Model::rail_links`] order (the columns of Ke and Be).

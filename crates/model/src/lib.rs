@@ -18,6 +18,7 @@
 
 #![deny(missing_docs)]
 
+mod choice;
 mod csv;
 mod error;
 mod file;
@@ -34,6 +35,7 @@ mod study;
 mod sweep;
 mod uses;
 
+pub use choice::{UnknownChoice, parse_choice};
 pub use csv::{CsvRow, CsvRows, csv_rows};
 pub use error::{
     Location, ModelError, ModelErrors, NameKind, Problem, Warning, closest_name, is_hidden_control,

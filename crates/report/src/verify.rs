@@ -33,12 +33,24 @@ pub enum Stepper {
 }
 
 impl Stepper {
+    /// Every stepper.
+    pub const ALL: [Stepper; 2] = [Stepper::Rk45, Stepper::Newmark];
+
     /// `rk45` or `newmark`, as the command line and JSON name it.
     pub fn name(self) -> &'static str {
         match self {
             Stepper::Rk45 => "rk45",
             Stepper::Newmark => "newmark",
         }
+    }
+}
+
+impl std::str::FromStr for Stepper {
+    type Err = railmodal_model::UnknownChoice;
+
+    /// `rk45` or `newmark` ([`Stepper::name`]).
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        railmodal_model::parse_choice(text, &Stepper::ALL, Stepper::name)
     }
 }
 

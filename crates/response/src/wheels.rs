@@ -27,6 +27,9 @@ pub enum ContactMode {
 }
 
 impl ContactMode {
+    /// Every mode.
+    pub const ALL: [ContactMode; 2] = [ContactMode::OneSided, ContactMode::Linear];
+
     /// The name used on the command line and in JSON (`one-sided`,
     /// `linear`).
     pub fn as_str(self) -> &'static str {
@@ -34,6 +37,15 @@ impl ContactMode {
             ContactMode::OneSided => "one-sided",
             ContactMode::Linear => "linear",
         }
+    }
+}
+
+impl std::str::FromStr for ContactMode {
+    type Err = railmodal_model::UnknownChoice;
+
+    /// `one-sided` or `linear` ([`ContactMode::as_str`]).
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        railmodal_model::parse_choice(text, &ContactMode::ALL, ContactMode::as_str)
     }
 }
 
@@ -113,6 +125,15 @@ pub fn wheels(model: &Model, statics: &StaticEquilibrium) -> Vec<Wheel> {
 mod tests {
     use super::*;
     use railmodal_assembly::{System, static_equilibrium};
+
+    #[test]
+    fn a_contact_mode_is_read_by_its_name() {
+        for mode in ContactMode::ALL {
+            assert_eq!(mode.as_str().parse::<ContactMode>(), Ok(mode));
+        }
+        let refused = "One-sided".parse::<ContactMode>().expect_err("names are exact");
+        assert_eq!(refused.to_string(), "`One-sided` is none of \"one-sided\" or \"linear\"");
+    }
 
     /// Each wheel's row and input are the link's: `k a` is its column of
     /// Ke, `b a` its column of Be, and the static forces carry the weight.
