@@ -199,14 +199,14 @@ impl StateBlock {
     /// affected by that (it is the exponential of R, which r perturbs by
     /// about r, not r^{1/p}).
     ///
-    /// Where R's own eigenvectors are well conditioned (roots far apart
-    /// beside ‖N‖), Bauer–Fike's `κ(V_R) r` is far smaller, and the
-    /// smaller is taken: Henrici's sum grows as ‖N‖^{p−1}.
+    /// (Bauer–Fike's `κ(V_R) r` is no bound here: it bounds R's roots
+    /// against those of R + E, not against A's when the block is close to
+    /// other roots. A block of a repeated root, κ(V_R) = 1, stated 9.5·10⁻¹²
+    /// for roots 2.7·10⁻⁷ off: its twin 1.35/s away was outside it.)
     pub fn root_error(&self) -> f64 {
         let nilpotent = self.nilpotent_norm();
         let theta = self.residual * (0..self.len()).map(|k| nilpotent.powi(k as i32)).sum::<f64>();
-        let henrici = theta.max(theta.powf(1.0 / self.len() as f64));
-        henrici.min(self.eigenvector_condition * self.residual)
+        theta.max(theta.powf(1.0 / self.len() as f64))
     }
 }
 
@@ -536,10 +536,17 @@ fn join_ill_conditioned(
         let mut involved: Vec<usize> = (0..columns.len())
             .filter(|&j| weakest[j].norm() >= PARTICIPATION * peak)
             .map(|j| owners[j].0)
-            .filter(|&index| !units[index].merging)
             .collect();
         involved.sort_unstable();
         involved.dedup();
+        // A repeated root is left as it is on its own, but joins a set it
+        // is nearly dependent with: two bodies' nearly defective pairs at
+        // one frequency are two repeated roots, each with an orthonormal
+        // eigenspace, whose union is nearly defective (κ 7.8·10⁴; kept
+        // apart they were 1.5·10⁻⁹ of the peak off, stated 3·10⁻¹⁰).
+        if involved.len() < 2 {
+            involved.retain(|&index| !units[index].merging);
+        }
         // A set touching only repeated roots, one block or one real root
         // is as good as it gets here (the closed form's condition check
         // has the last word); one complex root alone becomes a block with

@@ -23,8 +23,7 @@ const EXCEPTIONAL: usize = 10;
 /// κ₂ of the unit eigenvectors of an upper-triangular `triangular` (each by
 /// back substitution from its diagonal entry), infinite where two diagonal
 /// entries coincide or the vectors are dependent to rounding. With it,
-/// `‖e^{Rs}‖ ≤ κ e^{αs}` (α the largest Re of the diagonal) and every root
-/// of R + E lies within `κ‖E‖` of R's diagonal (Bauer–Fike).
+/// `‖e^{Rs}‖ ≤ κ e^{αs}` (α the largest Re of the diagonal).
 pub fn triangular_eigenvector_condition(triangular: MatRef<'_, c64>) -> f64 {
     let size = triangular.nrows();
     assert_eq!(size, triangular.ncols(), "a triangular block is square");
