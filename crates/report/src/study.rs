@@ -196,7 +196,7 @@ impl StudyPlan {
             .collect();
         let rail_links: Vec<String> =
             model.rail_links().iter().map(|&l| model.links[l].name.clone()).collect();
-        let columns = layout(&study, &rail_links, &sensors);
+        let columns = layout(&study, &model, &rail_links, &sensors);
         Ok(StudyPlan {
             study,
             model,
@@ -468,12 +468,28 @@ fn first_problem(errors: &ModelErrors) -> String {
     errors.0.first().map_or_else(|| "the scenario is invalid".to_owned(), |error| error.problem.to_string())
 }
 
+/// A factor's unit: that of the one role the model's parameter of its name
+/// plays (a stiffness N/m, a mass kg, a length m); none for a scenario's
+/// parameter or one used in fields of different units.
+fn factor_unit(model: &Model, name: &str) -> &'static str {
+    let uses = model.parameter_uses(name);
+    match uses.split_first() {
+        Some((first, rest)) if rest.iter().all(|used| used.role == first.role) => first.role.unit(),
+        _ => "",
+    }
+}
+
 /// The columns of `study`'s table.
-fn layout(study: &Study, rail_links: &[String], sensors: &[(String, String, String)]) -> Vec<Column> {
+fn layout(
+    study: &Study,
+    model: &Model,
+    rail_links: &[String],
+    sensors: &[(String, String, String)],
+) -> Vec<Column> {
     let column = |name: String, kind, unit| Column { name, kind, unit };
     let mut columns = vec![column("run".to_owned(), ColumnKind::Integer, "")];
     for factor in &study.factors {
-        columns.push(column(factor.name.clone(), ColumnKind::Number, ""));
+        columns.push(column(factor.name.clone(), ColumnKind::Number, factor_unit(model, &factor.name)));
     }
     columns.push(column("status".to_owned(), ColumnKind::Text, ""));
     for link in rail_links {

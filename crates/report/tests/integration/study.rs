@@ -113,6 +113,10 @@ fn a_row_is_the_summary_of_its_configuration() {
             factors: [Factor(name: "m_b", values: List([6000.0, 12000.0])), Factor(name: "k_s", values: Log(from: 1.0e6, to: 1.5e6, steps: 2))])"#,
     );
     assert_eq!(plan.count(), 4);
+    // A factor's unit is its parameter's role's: m_b a mass, k_s a
+    // stiffness.
+    let unit = |name: &str| plan.columns().iter().find(|c| c.name == name).map(|c| c.unit);
+    assert_eq!((unit("m_b"), unit("k_s")), (Some("kg"), Some("N/m")));
     let sampler = plan.study().sampler();
     for index in [0, 3] {
         let row = plan.row(&sampler, index);
