@@ -526,28 +526,20 @@ fn a_table_of_configurations_runs_as_the_grid_of_its_values() {
     assert_eq!(table_rows[0], grid_rows[0]);
     assert_eq!(body(table_rows[1]), body(grid_rows[1]));
     assert_eq!(body(table_rows[2]), body(grid_rows[4]));
-    write("bad.csv", "k,q\n1500,1\n2500\n");
-    let bad = write("bad.ron", &format!("{head}  design: Table(path: \"bad.csv\"))\n"));
-    let run = study(&[&bad]);
-    assert_eq!(run.status, Some(2), "{}", run.stderr);
-    assert!(
-        run.stderr.contains("bad.csv:3:1") && run.stderr.contains("this row has 1 cells"),
-        "{}",
-        run.stderr
-    );
-    write("unknown.csv", "k,q\n1500,1\n");
-    let unknown = write("unknown.ron", &format!("{head}  design: Table(path: \"unknown.csv\"))\n"));
-    let run = study(&[&unknown]);
-    assert_eq!(run.status, Some(2), "{}", run.stderr);
-    assert!(
-        run.stderr.contains("unknown.csv:1:3") && run.stderr.contains("unknown parameter `q`"),
-        "{}",
-        run.stderr
-    );
-    let missing = write("missing.ron", &format!("{head}  design: Table(path: \"nowhere.csv\"))\n"));
-    let run = study(&[&missing]);
-    assert_eq!(run.status, Some(2), "{}", run.stderr);
-    assert!(run.stderr.contains("cannot read the table `nowhere.csv`"), "{}", run.stderr);
+    // A study over table `csv` (written with `contents` unless None) is
+    // refused with exit status 2 and every one of `expected` in its message.
+    let refused = |csv: &str, contents: Option<&str>, expected: &[&str]| {
+        if let Some(contents) = contents {
+            write(csv, contents);
+        }
+        let file = write(&format!("{csv}.ron"), &format!("{head}  design: Table(path: {csv:?}))\n"));
+        let run = study(&[&file]);
+        assert_eq!(run.status, Some(2), "{}", run.stderr);
+        assert!(expected.iter().all(|part| run.stderr.contains(part)), "{expected:?}: {}", run.stderr);
+    };
+    refused("bad.csv", Some("k,q\n1500,1\n2500\n"), &["bad.csv:3:1", "this row has 1 cells"]);
+    refused("unknown.csv", Some("k,q\n1500,1\n"), &["unknown.csv:1:3", "unknown parameter `q`"]);
+    refused("nowhere.csv", None, &["cannot read the table `nowhere.csv`"]);
     let both = write(
         "both.ron",
         &format!(

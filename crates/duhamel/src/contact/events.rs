@@ -354,7 +354,8 @@ fn cubic_step(f: f64, f1: f64, f2: f64, c: f64) -> f64 {
             high,
             railmodal_roots::MAX_HALVINGS,
             |a, b| b - a <= 1e-4 * b,
-            |middle| p(middle) <= 0.0,
+            // Not above zero (NaN included) is the far side.
+            |middle| p(middle).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater),
         );
         return safe;
     }
