@@ -387,8 +387,8 @@ impl ModalBasis {
         self.rigid_input_rate = parts.rigid_input_rate;
     }
 
-    /// The bytes a one-sided record keeps of the basis for the whole
-    /// record: everything but its entry parts (the projection and the
+    /// The bytes a one-sided record's store of regime bases counts for the
+    /// basis: everything but its entry parts (the projection and the
     /// inputs' forcing, which are cached apart).
     pub fn kept_bytes(&self) -> usize {
         let real = |matrix: &Mat<f64>| 8 * matrix.nrows() * matrix.ncols();

@@ -10,12 +10,11 @@
 /// The bytes the evaluators' per-regime caches hold at most, each.
 pub const REGIME_CACHE_BYTES: usize = 64 << 20;
 
-/// The bytes a one-sided record's contact-regime bases may hold together
-/// (each regime's basis without its entry parts, which are cached apart): a
-/// record that would need more is refused as soon as it does, or as soon as
-/// the rate it meets new regimes at says it will, rather than ending in an
-/// allocation failure ([`crate::DuhamelError::TooManyRegimes`]).
-pub const REGIME_BASES_BYTES: usize = 4 << 30;
+/// The bytes a one-sided record's contact-regime bases hold at most (each
+/// regime's basis without its entry parts, which are cached apart): past
+/// it, the least recently used is evicted and built again when the record
+/// comes back to it — the same bits, at the cost of an eigensolution.
+pub const REGIME_BASES_BYTES: usize = 1 << 30;
 
 /// The budget the evaluators give their caches: [`REGIME_CACHE_BYTES`]
 /// (a unit test may shrink it to make every regime change evict).
@@ -47,10 +46,14 @@ thread_local! {
 
 /// Entries by key, evicted least recently used past a budget of bytes (the
 /// entry in use is always kept, however large).
+#[derive(Clone)]
 pub(crate) struct RegimeCache<T> {
     budget: usize,
     held: usize,
     clock: u64,
+    /// How many entries it has taken in (a test's measure of eviction).
+    #[cfg(test)]
+    made: usize,
     /// (key, entry, its bytes, when last used).
     entries: Vec<(usize, T, usize, u64)>,
     /// The index of the entry used last.
@@ -59,7 +62,15 @@ pub(crate) struct RegimeCache<T> {
 
 impl<T> RegimeCache<T> {
     pub(crate) fn new(budget: usize) -> Self {
-        RegimeCache { budget, held: 0, clock: 0, entries: Vec::new(), last: None }
+        RegimeCache {
+            budget,
+            held: 0,
+            clock: 0,
+            #[cfg(test)]
+            made: 0,
+            entries: Vec::new(),
+            last: None,
+        }
     }
 
     /// The entry of `key`, made by `make` (with its size from `bytes`) if
@@ -91,6 +102,13 @@ impl<T> RegimeCache<T> {
         Some(entry)
     }
 
+    /// How many entries the cache has built (`get_or_insert_with`'s misses
+    /// and `insert`s).
+    #[cfg(test)]
+    pub(crate) fn made(&self) -> usize {
+        self.made
+    }
+
     /// Holds `entry` for `key` (which must not be held), evicting the least
     /// recently used past the budget.
     pub(crate) fn insert(&mut self, key: usize, entry: T, bytes: impl Fn(&T) -> usize) {
@@ -106,6 +124,10 @@ impl<T> RegimeCache<T> {
             Some(index) => index,
             None => {
                 let entry = make();
+                #[cfg(test)]
+                {
+                    self.made += 1;
+                }
                 let size = bytes(&entry);
                 while self.held + size > self.budget && !self.entries.is_empty() {
                     let oldest = (0..self.entries.len())

@@ -97,31 +97,6 @@ pub enum DuhamelError {
         /// The limit.
         limit: usize,
     },
-    /// A one-sided record meets more contact regimes (sets of flying
-    /// wheels, each with its own modal basis) than railmodal holds
-    /// ([`crate::REGIME_BASES_BYTES`]), or will at the rate it meets them.
-    #[error(
-        "by t = {time:.6} s the record has met {regimes} contact regimes (sets of flying wheels, each with \
-         its own modal basis of about {} kB), so the record to t = {end} s would hold about {} MB of bases, \
-         more than the {} MB a run may hold",
-        (*bytes_each as f64 / 1e3).ceil(),
-        (*projected / 1e6).ceil(),
-        *limit / 1_000_000
-    )]
-    TooManyRegimes {
-        /// The regimes met so far.
-        regimes: usize,
-        /// Where the record is, s.
-        time: f64,
-        /// Its end, s.
-        end: f64,
-        /// The mean bytes of a regime's basis.
-        bytes_each: usize,
-        /// The bytes the whole record would hold at the rate so far.
-        projected: f64,
-        /// The limit, bytes.
-        limit: usize,
-    },
     /// A record to be held has more values than the memory at hand.
     #[error(
         "not enough memory to hold {samples} samples × {channels} channels ({} MB of doubles)",

@@ -87,19 +87,20 @@ impl Trajectory<'_> {
         let (mut modal, mut features) = (Vec::new(), Vec::new());
         for (row, &instant) in instants.iter().enumerate() {
             let anchor = self.anchor_of(instant);
+            let basis = self.basis_of(anchor);
             let (map, modes) = &*maps.get_or_insert_with(
                 anchor.regime,
                 || {
-                    let map = OutputMap::new(&self.regimes[anchor.regime], &self.wheels, channels);
+                    let map = OutputMap::new(&self.regimes[anchor.regime], &basis, &self.wheels, channels);
                     let modes = map.modes();
                     (map, modes)
                 },
                 |(map, modes)| map.bytes() + 8 * modes.len(),
             );
-            let (basis, tau) = (self.basis_of(anchor), instant.time - anchor.time);
+            let tau = instant.time - anchor.time;
             modal.resize(basis.len(), c64::new(0.0, 0.0));
             for &k in modes {
-                modal[k] = propagate_mode(basis, anchor, tau, k);
+                modal[k] = propagate_mode(&basis, anchor, tau, k);
             }
             // The values `Trajectory::state` gives, feature by feature.
             features.clear();
@@ -223,11 +224,11 @@ impl Trajectory<'_> {
                 continue;
             }
             let regime = &self.regimes[anchor.regime];
-            let basis = &regime.basis;
+            let basis = &*self.basis_of(anchor);
             let Prepared { map, tables, block_tables } = prepared.get_or_insert_with(
                 anchor.regime,
                 || {
-                    let map = OutputMap::new(regime, &self.wheels, channels);
+                    let map = OutputMap::new(regime, basis, &self.wheels, channels);
                     let length = longest[anchor.regime];
                     let tables = basis
                         .eigenvalues
@@ -542,12 +543,12 @@ impl pulp::WithSimd for FillRow<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::maps;
 
-    /// The per-regime caches change nothing but memory: with a budget so
+    /// The per-regime caches change nothing but memory: with budgets so
     /// small that every change of regime evicts (and a return rebuilds),
-    /// the one-sided wagon's events, its record and its values at the
-    /// events' limits are the same bits as with the default budget.
+    /// the one-sided wagon's events, its record, its values at the events'
+    /// limits and its summary are the same bits as with the default
+    /// budgets.
     #[test]
     fn an_evicted_regime_rebuilt_gives_the_same_bits() {
         let case = crate::test_case::Case::new("wagon-B", "wedges-III");
@@ -569,11 +570,24 @@ mod tests {
         let (sampled, evaluated) = run();
         cache::TEST_BUDGET.with(|budget| budget.set(Some(1)));
         let (sampled_evicting, evaluated_evicting) = run();
-        // The event search's rows and the regimes' entry parts are cached
-        // the same way: a regime the run re-enters has its basis rebuilt.
+        // The event search's rows and the regimes' bases are cached the
+        // same way: a regime the run re-enters has its basis rebuilt, and
+        // so has every regime the evaluation reads after the run.
+        cache::TEST_BASES_BUDGET.with(|budget| budget.set(Some(1)));
         let evicting = one_sided();
         let sampled_rebuilt = evicting.sample(grid, all).values;
+        let evaluated_rebuilt = evicting.evaluate(&instants, all).values;
+        let forces: Vec<Channel> = all.iter().filter(|c| c.measure == Measure::Force).cloned().collect();
+        let summary =
+            |trajectory: &Trajectory<'_>| crate::extremes_and_contact(trajectory, grid, all, &forces);
+        let summary_rebuilt = summary(&evicting);
         cache::TEST_BUDGET.with(|budget| budget.set(None));
+        cache::TEST_BASES_BUDGET.with(|budget| budget.set(None));
+        assert_eq!(summary_rebuilt, summary(&trajectory), "the same summary, bit for bit");
+        assert!(
+            evicting.bases.rebuilt() > 2 * trajectory.regimes.len(),
+            "the evaluation rebuilt the evicted bases"
+        );
         assert_eq!(evicting.events(), trajectory.events(), "the same events, bit for bit");
         let reentered = (1..trajectory.anchors.len())
             .filter(|&a| {
@@ -598,12 +612,15 @@ mod tests {
             assert_eq!(bits(a), bits(b), "the state at {}", a.time);
         }
         // A finished run keeps no entry parts but the bonded basis's.
-        for regime in &trajectory.regimes[1..] {
-            assert_eq!(regime.basis.projection.nrows(), 0, "regime {:?}", regime.flying);
+        for (index, regime) in trajectory.regimes.iter().enumerate().skip(1) {
+            assert_eq!(trajectory.regime_basis(index).projection.nrows(), 0, "regime {:?}", regime.flying);
         }
-        for (a, b) in
-            [(&sampled, &sampled_evicting), (&evaluated, &evaluated_evicting), (&sampled, &sampled_rebuilt)]
-        {
+        for (a, b) in [
+            (&sampled, &sampled_evicting),
+            (&evaluated, &evaluated_evicting),
+            (&sampled, &sampled_rebuilt),
+            (&evaluated, &evaluated_rebuilt),
+        ] {
             assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()));
             for i in 0..a.nrows() {
                 for j in 0..a.ncols() {
@@ -632,8 +649,9 @@ mod tests {
             let one_sided =
                 Trajectory::one_sided(basis, &case.system, &case.wheels, &signals, end).expect("one-sided");
             for trajectory in [&linear, &one_sided] {
-                free_motions +=
-                    trajectory.regimes.iter().filter(|regime| regime.basis.rigid_len() > 0).count();
+                free_motions += (0..trajectory.regimes.len())
+                    .filter(|&index| trajectory.regime_basis(index).rigid_len() > 0)
+                    .count();
                 let mut instants: Vec<Instant> =
                     (0..500).map(|i| Instant::at(end * (i as f64 * 0.618_034).fract())).collect();
                 for &time in
@@ -642,7 +660,12 @@ mod tests {
                     instants.extend([Instant::before(time), Instant::at(time)]);
                 }
                 let response = trajectory.evaluate(&instants, all);
-                let maps = maps(&trajectory.regimes, &trajectory.wheels, all);
+                let maps: Vec<OutputMap> = (0..trajectory.regimes.len())
+                    .map(|index| {
+                        let basis = trajectory.regime_basis(index);
+                        OutputMap::new(&trajectory.regimes[index], &basis, &trajectory.wheels, all)
+                    })
+                    .collect();
                 let floors = never_negative(all, &trajectory.wheels);
                 for (row, &instant) in instants.iter().enumerate() {
                     let state = trajectory.state(instant);

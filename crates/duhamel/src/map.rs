@@ -21,6 +21,7 @@ use crate::basis::ModalBasis;
 use crate::contact::Regime;
 #[cfg(test)]
 use crate::trajectory::State;
+use crate::trajectory::Trajectory;
 
 /// One feature of the modal state and inputs that some channel uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -48,7 +49,7 @@ pub(crate) struct RegimeRow {
 }
 
 /// The row of `channel` in `regime` (whose wheels are `wheels`).
-pub(crate) fn regime_row(regime: &Regime<'_>, wheels: &[Wheel], channel: &Channel) -> RegimeRow {
+pub(crate) fn regime_row(regime: &Regime, wheels: &[Wheel], channel: &Channel) -> RegimeRow {
     if let Subject::Link(link) = channel.subject
         && matches!(channel.measure, Measure::Force | Measure::Deflection | Measure::Rise)
         && let Some(wheel) = wheels.iter().position(|wheel| wheel.link == link)
@@ -71,11 +72,11 @@ pub(crate) struct OutputMap {
 }
 
 impl OutputMap {
-    /// The map of `channels` in `regime`.
-    pub(crate) fn new(regime: &Regime<'_>, wheels: &[Wheel], channels: &[Channel]) -> Self {
+    /// The map of `channels` in `regime`, whose basis is `basis`.
+    pub(crate) fn new(regime: &Regime, basis: &ModalBasis, wheels: &[Wheel], channels: &[Channel]) -> Self {
         let rows: Vec<RegimeRow> =
             channels.iter().map(|channel| regime_row(regime, wheels, channel)).collect();
-        Self::of_rows(&regime.basis, &rows)
+        Self::of_rows(basis, &rows)
     }
 
     /// The map of rows in a basis.
@@ -209,8 +210,18 @@ impl OutputMap {
     }
 }
 
-/// One map per regime of a trajectory, for channels evaluated at arbitrary
-/// instants.
-pub(crate) fn maps(regimes: &[Regime<'_>], wheels: &[Wheel], channels: &[Channel]) -> Vec<OutputMap> {
-    regimes.iter().map(|regime| OutputMap::new(regime, wheels, channels)).collect()
+/// Per channel, its one-channel map in every regime of a trajectory
+/// (`[channel][regime]`), for channels evaluated at arbitrary instants:
+/// built in one pass over the regimes, so that a record whose evicted
+/// bases are built again builds each once, not once per channel.
+pub(crate) fn channel_maps(trajectory: &Trajectory<'_>, channels: &[Channel]) -> Vec<Vec<OutputMap>> {
+    let mut maps: Vec<Vec<OutputMap>> =
+        channels.iter().map(|_| Vec::with_capacity(trajectory.regimes().len())).collect();
+    for (index, regime) in trajectory.regimes().iter().enumerate() {
+        let basis = trajectory.regime_basis(index);
+        for (channel, list) in channels.iter().zip(&mut maps) {
+            list.push(OutputMap::new(regime, &basis, trajectory.wheels(), std::slice::from_ref(channel)));
+        }
+    }
+    maps
 }

@@ -15,7 +15,7 @@ use railmodal_model::Signal;
 use railmodal_response::{ContactMode, Wheel};
 
 use crate::basis::ModalBasis;
-use crate::contact::{ContactEvent, Regime};
+use crate::contact::{BasisRef, ContactEvent, Regime, RegimeBases};
 use crate::phi::exp_phi;
 
 /// Which limit of a value that jumps at a breakpoint.
@@ -165,7 +165,8 @@ impl Anchor {
 /// contact regime that holds from there.
 #[derive(Clone, Debug)]
 pub struct Trajectory<'a> {
-    pub(crate) regimes: Vec<Regime<'a>>,
+    pub(crate) regimes: Vec<Regime>,
+    pub(crate) bases: RegimeBases<'a>,
     pub(crate) anchors: Vec<Anchor>,
     pub(crate) wheels: Vec<Wheel>,
     pub(crate) events: Vec<ContactEvent>,
@@ -250,7 +251,8 @@ impl<'a> Trajectory<'a> {
             anchors.push(Anchor::new(basis, 0, time, state, (Vec::new(), Vec::new()), heights, rates));
         }
         Trajectory {
-            regimes: vec![Regime::bonded(basis, 0)],
+            regimes: vec![Regime::bonded(0)],
+            bases: RegimeBases::bonded(basis),
             anchors,
             wheels: Vec::new(),
             events: Vec::new(),
@@ -261,24 +263,44 @@ impl<'a> Trajectory<'a> {
 
     /// Assembles a trajectory from its parts (the one-sided construction).
     pub(crate) fn from_parts(
-        regimes: Vec<Regime<'a>>,
+        regimes: Vec<Regime>,
+        bases: RegimeBases<'a>,
         anchors: Vec<Anchor>,
         wheels: Vec<Wheel>,
         events: Vec<ContactEvent>,
         end: f64,
     ) -> Self {
-        Trajectory { regimes, anchors, wheels, events, contact: ContactMode::OneSided, end }
+        Trajectory { regimes, bases, anchors, wheels, events, contact: ContactMode::OneSided, end }
     }
 
     /// The modal basis with every wheel on its rail.
-    pub fn basis(&self) -> &ModalBasis {
-        &self.regimes[0].basis
+    pub fn basis(&self) -> &'a ModalBasis {
+        self.bases.bonded_basis()
     }
 
     /// The contact regimes the run passed through (the first has every
     /// wheel on its rail).
-    pub fn regimes(&self) -> &[Regime<'a>] {
+    pub fn regimes(&self) -> &[Regime] {
         &self.regimes
+    }
+
+    /// The modal basis of regime `index` (of [`Trajectory::regimes`]), as
+    /// evaluation reads it: without the parts only entering it needs (the
+    /// projection of a state, the inputs' forcing), which are empty. A
+    /// record holds at most [`REGIME_BASES_BYTES`](crate::REGIME_BASES_BYTES)
+    /// of its regimes' bases and builds an evicted one again when it is
+    /// read (the same bits).
+    ///
+    /// # Panics
+    /// If there is no such regime.
+    pub fn regime_basis(&self, index: usize) -> BasisRef<'a> {
+        assert!(
+            index < self.regimes.len(),
+            "the record met {} regimes, not {}",
+            self.regimes.len(),
+            index + 1
+        );
+        self.bases.get(&self.regimes, index)
     }
 
     /// Which contact model the run used.
@@ -343,8 +365,8 @@ impl<'a> Trajectory<'a> {
     }
 
     /// The basis of an anchor's regime.
-    pub(crate) fn basis_of(&self, anchor: &Anchor) -> &ModalBasis {
-        &self.regimes[anchor.regime].basis
+    pub(crate) fn basis_of(&self, anchor: &Anchor) -> BasisRef<'a> {
+        self.bases.get(&self.regimes, anchor.regime)
     }
 
     /// The exact modal state and inputs at an instant.
@@ -353,7 +375,7 @@ impl<'a> Trajectory<'a> {
     /// If the time is outside [0, end].
     pub fn state(&self, instant: Instant) -> State {
         let anchor = self.anchor_of(instant);
-        state_at(self.basis_of(anchor), anchor, instant.time - anchor.time)
+        state_at(&self.basis_of(anchor), anchor, instant.time - anchor.time)
     }
 
     /// The anchor an instant's exact state propagates from.

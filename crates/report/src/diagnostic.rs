@@ -217,10 +217,6 @@ pub fn report_error(file: &str, text: &str, error: &ReportError, name: &dyn Fn(F
                     "\n  = help: compute a shorter record (the events grow with its length), or the linear \
                      model with {linear}"
                 ),
-                DuhamelError::TooManyRegimes { .. } => format!(
-                    "\n  = help: compute a shorter record (new sets of flying wheels keep coming), or the linear \
-                     model with {linear}"
-                ),
                 DuhamelError::Chattering { .. } => format!(
                     "\n  = help: the wheels switch faster than the response can follow; compute the linear \
                      model with {linear}, or check the track for a wheel resting at zero force"

@@ -74,8 +74,8 @@ impl EventRow {
 }
 
 /// The event functions of every wheel in one regime.
-pub(super) fn event_rows(regime: &Regime<'_>, wheels: &[Wheel]) -> Vec<EventRow> {
-    let r = regime.basis.inputs();
+pub(super) fn event_rows(regime: &Regime, basis: &ModalBasis, wheels: &[Wheel]) -> Vec<EventRow> {
+    let r = basis.inputs();
     let rows: Vec<RegimeRow> = (0..wheels.len())
         .map(|w| {
             if regime.flying[w] {
@@ -92,8 +92,8 @@ pub(super) fn event_rows(regime: &Regime<'_>, wheels: &[Wheel]) -> Vec<EventRow>
             }
         })
         .collect();
-    let map = OutputMap::of_rows(&regime.basis, &rows);
-    (0..wheels.len()).map(|w| EventRow::new(&map, w, &regime.basis)).collect()
+    let map = OutputMap::of_rows(basis, &rows);
+    (0..wheels.len()).map(|w| EventRow::new(&map, w, basis)).collect()
 }
 
 /// An event function's value, derivatives, bounds and rounding level at

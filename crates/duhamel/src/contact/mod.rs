@@ -36,8 +36,6 @@
 //! otherwise continuous at every switch (positions and velocities), and is
 //! re-expressed in the new regime's basis.
 
-use std::borrow::Cow;
-
 use faer::c64;
 use railmodal_assembly::System;
 use railmodal_model::Signal;
@@ -50,9 +48,12 @@ use crate::trajectory::{
     Anchor, Trajectory, breakpoints, heights_at, propagate, propagate_rigid, rates_at, state_at,
 };
 
+mod bases;
 mod events;
 mod regimes;
 
+pub use bases::BasisRef;
+pub(crate) use bases::RegimeBases;
 use events::NOISE;
 use regimes::Regimes;
 
@@ -64,24 +65,22 @@ pub const PROBE: f64 = 1e-12;
 /// chattering.
 pub const MAX_EVENTS: usize = 1_000_000;
 
-/// A set of wheels on the rail and the linear equations that hold while it
-/// lasts.
+/// A set of wheels on the rail, whose linear equations hold while it
+/// lasts. Its modal basis is [`Trajectory::regime_basis`] (its last
+/// coordinates are the flying damped wheels' relaxing deflections).
 #[derive(Clone, Debug)]
-pub struct Regime<'a> {
+pub struct Regime {
     /// Per wheel (input order): whether it is off the rail.
     pub flying: Vec<bool>,
-    /// The regime's modal basis (its last coordinates are the flying damped
-    /// wheels' relaxing deflections).
-    pub basis: Cow<'a, ModalBasis>,
     /// Per wheel: the modal coordinate holding its relaxing deflection d
     /// (flying damped wheels only).
     pub relaxation: Vec<Option<usize>>,
 }
 
-impl<'a> Regime<'a> {
+impl Regime {
     /// Every wheel on the rail.
-    pub(crate) fn bonded(basis: &'a ModalBasis, wheels: usize) -> Self {
-        Regime { flying: vec![false; wheels], basis: Cow::Borrowed(basis), relaxation: vec![None; wheels] }
+    pub(crate) fn bonded(wheels: usize) -> Self {
+        Regime { flying: vec![false; wheels], relaxation: vec![None; wheels] }
     }
 
     /// The row of a flying wheel's force, deflection or rise.
@@ -197,7 +196,7 @@ impl<'a> Trajectory<'a> {
             let found = regimes.march(regime, anchor, until, &fresh)?;
             let (time, flying, mut physical, switched, at_jump, heights, rates) = match found {
                 Some((time, ref switching)) => {
-                    let physical = Physical::at(&regimes.list[regime], anchor, time);
+                    let physical = Physical::at(&regimes.list[regime], regimes.basis(regime), anchor, time);
                     let mut flying = regimes.list[regime].flying.clone();
                     for &wheel in switching {
                         flying[wheel] = !flying[wheel];
@@ -216,7 +215,8 @@ impl<'a> Trajectory<'a> {
                 None if next < times.len() => {
                     next += 1;
                     let time = until;
-                    let mut physical = Physical::at(&regimes.list[regime], anchor, time);
+                    let mut physical =
+                        Physical::at(&regimes.list[regime], regimes.basis(regime), anchor, time);
                     let before = anchor.heights_at(time - anchor.time);
                     let mut flying = regimes.list[regime].flying.clone();
                     let mut switched = Vec::new();
@@ -282,18 +282,17 @@ impl<'a> Trajectory<'a> {
             if events.len() > MAX_EVENTS {
                 return Err(DuhamelError::Chattering { what: "more than a million contact events", time });
             }
-            let index = regimes.get(&flying, time, end)?;
-            regimes.enter(index)?;
-            let target = &regimes.list[index];
+            let index = regimes.switch(regime, &flying)?;
+            let (target, target_basis) = (&regimes.list[index], regimes.basis(index));
             let (modal, rigid) = if index == regime {
                 // The same regime across a breakpoint: carried as the linear
                 // trajectory carries it (the impulse U' Δh in modal
                 // coordinates), so that a run on which nothing lifts is the
                 // linear run, value for value.
-                carry(&target.basis, anchor, time, signals)
+                carry(target_basis, anchor, time, signals)
             } else {
                 let (mut modal, rigid, rigid_rate) =
-                    target.basis.coordinates(&physical.q, &physical.velocity);
+                    target_basis.coordinates(&physical.q, &physical.velocity);
                 for (w, slot) in target.relaxation.iter().enumerate() {
                     if let Some(k) = *slot {
                         modal[k] = c64::new(physical.relaxing[w], 0.0);
@@ -301,7 +300,7 @@ impl<'a> Trajectory<'a> {
                 }
                 (modal, (rigid, rigid_rate))
             };
-            let anchor = Anchor::new(&target.basis, index, time, modal, rigid, heights, rates);
+            let anchor = Anchor::new(target_basis, index, time, modal, rigid, heights, rates);
             let previous_time = anchors.last().map_or(f64::NAN, |last| last.time);
             let from_march = found.is_some();
             if previous_time == time && from_march {
@@ -319,12 +318,9 @@ impl<'a> Trajectory<'a> {
                 fresh = Vec::new();
             }
             anchors.push(anchor);
-            if index != regime {
-                regimes.leave(regime);
-            }
         }
-        let list = regimes.finish();
-        Ok(Trajectory::from_parts(list, anchors, wheels.to_vec(), events, end))
+        let (list, bases) = regimes.finish();
+        Ok(Trajectory::from_parts(list, bases, anchors, wheels.to_vec(), events, end))
     }
 }
 
@@ -363,9 +359,9 @@ struct Physical {
 }
 
 impl Physical {
-    fn at(regime: &Regime<'_>, anchor: &Anchor, time: f64) -> Self {
-        let state = state_at(&regime.basis, anchor, time - anchor.time);
-        let (q, velocity) = regime.basis.physical(&state.modal, &state.rigid, &state.rigid_rate);
+    fn at(regime: &Regime, basis: &ModalBasis, anchor: &Anchor, time: f64) -> Self {
+        let state = state_at(basis, anchor, time - anchor.time);
+        let (q, velocity) = basis.physical(&state.modal, &state.rigid, &state.rigid_rate);
         let relaxing = regime.relaxation.iter().map(|slot| slot.map_or(0.0, |k| state.modal[k].re)).collect();
         Physical { q, velocity, relaxing }
     }
@@ -386,53 +382,40 @@ impl Physical {
 
 #[cfg(test)]
 mod tests {
-    use super::regimes::projected_bytes;
     use crate::cache::TEST_BASES_BUDGET;
-    use crate::error::DuhamelError;
     use crate::test_case::Case;
     use crate::trajectory::Trajectory;
 
-    /// A record whose regime bases would pass the budget is refused with
-    /// how many it met and how much the record would hold, at the regime
-    /// that crossed it, long before the record's end: the undamped wagon
-    /// over B-III meets 27 regimes in 30 s, its second within 1.6 s.
+    /// The regimes' bases are held to their budget, the least recently
+    /// used evicted and built again when the record comes back to it: with
+    /// room for three bases, the undamped wagon over B-III (27 regimes in
+    /// 30 s, many re-entered) has the same events and states, bit for bit,
+    /// and its bases read after the run are the ones it built.
     #[test]
-    fn a_record_whose_regimes_cannot_be_afforded_is_refused_early() {
+    fn regime_bases_past_their_budget_are_evicted_and_built_again() {
         let case = Case::new("wagon-B", "wedges-III");
         let end = case.scenario.duration;
         let run = || Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &case.signals(), end);
-        let whole = run().expect("the record fits the budget");
+        let whole = run().expect("the record");
         assert_eq!(whole.regimes().len(), 27);
-        let one = whole.regimes()[1].basis.kept_bytes();
-        // Room for a few regimes' bases, not for 26.
+        let one = whole.regime_basis(1).kept_bytes();
         TEST_BASES_BUDGET.with(|budget| budget.set(Some(3 * one)));
-        let refused = run();
+        let evicting = run();
         TEST_BASES_BUDGET.with(|budget| budget.set(None));
-        match refused {
-            Err(error @ DuhamelError::TooManyRegimes { regimes, time, projected, limit, .. }) => {
-                assert!(error.to_string().contains(&format!("has met {regimes} contact regimes")), "{error}");
-                assert_eq!(
-                    regimes, 5,
-                    "the fourth built regime (the bonded one is the run's own) crosses 3 bases"
-                );
-                assert!(time < 0.25 * end, "refused at t = {time} of {end} s");
-                assert!(projected > limit as f64);
-            }
-            other => {
-                panic!("expected a refusal, got {:?}", other.map(|trajectory| trajectory.regimes().len()))
-            }
+        let evicting = evicting.expect("a record past the budget is answered");
+        assert_eq!(evicting.events(), whole.events());
+        assert_eq!(evicting.anchors.len(), whole.anchors.len());
+        for (a, b) in evicting.anchors.iter().zip(&whole.anchors) {
+            assert_eq!((a.time.to_bits(), a.regime), (b.time.to_bits(), b.regime));
+            assert!(a.state.iter().zip(&b.state).all(|(x, y)| x == y), "the state at {}", a.time);
         }
-    }
-
-    /// The projection written out: only at a doubling of the count past 64,
-    /// and then the bytes so far times end / time (never below them).
-    #[test]
-    fn regime_bytes_are_projected_at_doublings_past_sixty_four() {
-        assert_eq!(projected_bytes(1000, 64, 1.0, 30.0), 30_000.0);
-        assert_eq!(projected_bytes(1000, 128, 10.0, 30.0), 3000.0);
-        assert_eq!(projected_bytes(1000, 65, 1.0, 30.0), 1000.0);
-        assert_eq!(projected_bytes(1000, 32, 1.0, 30.0), 1000.0);
-        assert_eq!(projected_bytes(1000, 64, 0.0, 30.0), 1000.0);
-        assert_eq!(projected_bytes(1000, 64, 40.0, 30.0), 1000.0);
+        let built_during_run = evicting.bases.rebuilt();
+        for index in (1..27).rev() {
+            let (rebuilt, kept) = (evicting.regime_basis(index), whole.regime_basis(index));
+            assert_eq!(rebuilt.eigenvalues, kept.eigenvalues, "regime {index}");
+            assert_eq!(rebuilt.shapes, kept.shapes, "regime {index}");
+            assert_eq!(rebuilt.projection.nrows(), 0, "a kept basis has no entry parts");
+        }
+        assert!(evicting.bases.rebuilt() > built_during_run, "the bases read after the run were rebuilt");
     }
 }

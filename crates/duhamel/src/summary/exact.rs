@@ -9,52 +9,61 @@ use crate::phi::exp_phi;
 use crate::trajectory::{Anchor, Instant, Trajectory};
 use faer::c64;
 
-/// Per anchor of `trajectory`: a bound on the second time derivative of
-/// the one channel of `channel_maps` (one map per regime) over the anchor's
-/// interval. Within an interval a modal coordinate is
-/// `z(τ) = e^{λτ} z₀ + τφ₁(λτ) g₀ + τ²φ₂(λτ) g₁`, so
+/// Per channel of `channel_maps` (each one map per regime, one channel)
+/// and per anchor of `trajectory`: a bound on the channel's second time
+/// derivative over the anchor's interval. Within an interval a modal
+/// coordinate is `z(τ) = e^{λτ} z₀ + τφ₁(λτ) g₀ + τ²φ₂(λτ) g₁`, so
 /// `z''(τ) = e^{λτ} (λ² z₀ + λ g₀ + g₁)`, of modulus at most
 /// `|λ² z₀ + λ g₀ + g₁|` (Re λ ≤ 0; the growth is kept where it is not);
 /// a rigid coordinate's p'' = f₀ + f₁τ and (p')'' = f₁; heights are linear
-/// and their rates constant.
-pub(super) fn curvature_bounds(trajectory: &Trajectory<'_>, channel_maps: &[OutputMap]) -> Vec<f64> {
+/// and their rates constant. One pass over the anchors for every channel:
+/// each anchor's basis is read once.
+pub(super) fn curvature_bounds(
+    trajectory: &Trajectory<'_>,
+    channel_maps: &[Vec<OutputMap>],
+) -> Vec<Vec<f64>> {
     let anchors = &trajectory.anchors;
-    anchors
+    let mut bounds: Vec<Vec<f64>> = channel_maps.iter().map(|_| Vec::with_capacity(anchors.len())).collect();
+    for (index, anchor) in anchors.iter().enumerate() {
+        let span = anchors.get(index + 1).map_or(trajectory.end(), |next| next.time) - anchor.time;
+        let basis = trajectory.basis_of(anchor);
+        for (maps, list) in channel_maps.iter().zip(&mut bounds) {
+            list.push(curvature_bound(&basis, anchor, span, &maps[anchor.regime]));
+        }
+    }
+    bounds
+}
+
+/// The bound of [`curvature_bounds`] for one channel's map over one
+/// anchor's interval, `span` long.
+fn curvature_bound(basis: &ModalBasis, anchor: &Anchor, span: f64, map: &OutputMap) -> f64 {
+    map.features
         .iter()
         .enumerate()
-        .map(|(index, anchor)| {
-            let span = anchors.get(index + 1).map_or(trajectory.end(), |next| next.time) - anchor.time;
-            let basis = trajectory.basis_of(anchor);
-            let map = &channel_maps[anchor.regime];
-            map.features
-                .iter()
-                .enumerate()
-                .map(|(f, feature)| {
-                    let coefficient = map.coefficients[(f, 0)].abs();
-                    coefficient
-                        * match *feature {
-                            Feature::Real(k) | Feature::Imaginary(k) => match basis.block_of(k) {
-                                Some((block, _)) => block_curvature(block, anchor) * block.growth(span),
-                                None => {
-                                    let lambda = basis.eigenvalues[k];
-                                    let growth = (lambda.re * span).exp().max(1.0);
-                                    growth
-                                        * (lambda * lambda * anchor.state[k]
-                                            + lambda * anchor.forcing[k]
-                                            + anchor.forcing_slope[k])
-                                            .norm()
-                                }
-                            },
-                            Feature::Rigid(j) => {
-                                anchor.rigid_forcing[j].abs() + anchor.rigid_forcing_slope[j].abs() * span
-                            }
-                            Feature::RigidRate(j) => anchor.rigid_forcing_slope[j].abs(),
-                            Feature::Height(_) | Feature::Rate(_) => 0.0,
+        .map(|(f, feature)| {
+            let coefficient = map.coefficients[(f, 0)].abs();
+            coefficient
+                * match *feature {
+                    Feature::Real(k) | Feature::Imaginary(k) => match basis.block_of(k) {
+                        Some((block, _)) => block_curvature(block, anchor) * block.growth(span),
+                        None => {
+                            let lambda = basis.eigenvalues[k];
+                            let growth = (lambda.re * span).exp().max(1.0);
+                            growth
+                                * (lambda * lambda * anchor.state[k]
+                                    + lambda * anchor.forcing[k]
+                                    + anchor.forcing_slope[k])
+                                    .norm()
                         }
-                })
-                .sum()
+                    },
+                    Feature::Rigid(j) => {
+                        anchor.rigid_forcing[j].abs() + anchor.rigid_forcing_slope[j].abs() * span
+                    }
+                    Feature::RigidRate(j) => anchor.rigid_forcing_slope[j].abs(),
+                    Feature::Height(_) | Feature::Rate(_) => 0.0,
+                }
         })
-        .collect()
+        .sum()
 }
 
 /// ‖z''(0)‖ of a block's coordinates at an anchor, `R (R z₀ + g₀) + g₁`:
@@ -84,7 +93,7 @@ impl<'t, 'a> ExactChannel<'t, 'a> {
     /// a breakpoint).
     pub(super) fn at(&self, time: f64) -> [f64; 3] {
         let anchor = &self.trajectory.anchors[self.trajectory.interval(Instant::at(time))];
-        self.formulas[anchor.regime].at(self.trajectory.basis_of(anchor), anchor, time - anchor.time)
+        self.formulas[anchor.regime].at(&self.trajectory.basis_of(anchor), anchor, time - anchor.time)
     }
 }
 

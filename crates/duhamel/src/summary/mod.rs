@@ -21,6 +21,7 @@
 use railmodal_response::{Channel, ContactMode};
 
 use crate::evaluate::Grid;
+use crate::map::channel_maps;
 
 use crate::trajectory::{Instant, Side, Trajectory};
 
@@ -28,7 +29,7 @@ mod exact;
 mod wheels;
 
 use exact::{ExactChannel, curvature_bounds};
-use wheels::{Inspector, bonded_contact, flights, one_sided_contact};
+use wheels::{Inspector, bonded_contact, fastest_rate, flights, one_sided_contact, rise_of};
 
 /// The extremes of one channel.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -287,6 +288,15 @@ pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]
         let flown: Vec<Vec<(f64, f64, bool)>> =
             forces.iter().map(|channel| flights(trajectory, channel, grid)).collect();
         if flown.iter().any(|list| !list.is_empty()) {
+            // The flying wheels' rises, mapped in one pass over the regimes.
+            let rises: Vec<Channel> = forces
+                .iter()
+                .zip(&flown)
+                .filter(|(_, list)| !list.is_empty())
+                .map(|(c, _)| rise_of(c))
+                .collect();
+            let mut rise_maps = channel_maps(trajectory, &rises).into_iter();
+            let fastest = fastest_rate(trajectory);
             let grounded: Vec<Channel> = forces
                 .iter()
                 .zip(&flown)
@@ -301,7 +311,9 @@ pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]
                     if list.is_empty() {
                         grounded.next().unwrap_or_else(|| unreachable!("one summary per grounded wheel"))
                     } else {
-                        one_sided_contact(trajectory, channel, list)
+                        let maps =
+                            rise_maps.next().unwrap_or_else(|| unreachable!("one rise per flying wheel"));
+                        one_sided_contact(trajectory, channel, &maps, fastest, list)
                     }
                 })
                 .collect();
@@ -365,7 +377,7 @@ pub fn extremes_and_contact(
     }
     let mut both = Both {
         running: Running(vec![Extremes::UNSEEN; channels.len()]),
-        inspectors: forces.iter().map(|channel| Inspector::new(trajectory, channel)).collect(),
+        inspectors: Inspector::all(trajectory, forces),
         inspector_of: &inspector_of,
     };
     inspect(trajectory, grid, &sampled, &mut both);
@@ -379,10 +391,9 @@ mod tests {
     use railmodal_catalogue as catalogue;
     use railmodal_response::{Measure, Subject, channels, wheels};
 
-    use super::wheels::{fastest_rate, rise_of, scan_pieces};
+    use super::wheels::scan_pieces;
     use super::*;
     use crate::basis::ModalBasis;
-    use crate::map::maps;
 
     proptest::proptest! {
         /// A run of samples judged at once gives what judging them one by
@@ -508,8 +519,7 @@ mod tests {
                     return;
                 }
                 let grid = Grid { step: 0.001, count: (trajectory.end() / 0.001) as usize };
-                let rise_maps =
-                    maps(trajectory.regimes(), trajectory.wheels(), std::slice::from_ref(&rise_of(force)));
+                let rise_maps = channel_maps(trajectory, std::slice::from_ref(&rise_of(force))).remove(0);
                 let rise_at = |time: f64| {
                     let state = trajectory.state(Instant::at(time));
                     rise_maps[state.regime].apply(&state)[0]

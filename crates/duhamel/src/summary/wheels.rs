@@ -8,7 +8,7 @@ use railmodal_roots::newton_minimum;
 
 use crate::contact::ContactEventKind;
 use crate::evaluate::Grid;
-use crate::map::maps;
+use crate::map::{OutputMap, channel_maps};
 use crate::trajectory::{Instant, Trajectory};
 
 use super::*;
@@ -70,26 +70,28 @@ pub(super) fn scan_pieces(span: f64, fastest: f64) -> usize {
 
 /// The largest |λ| of any regime of `trajectory`.
 pub(super) fn fastest_rate(trajectory: &Trajectory<'_>) -> f64 {
-    trajectory
-        .regimes()
-        .iter()
-        .flat_map(|regime| regime.basis.eigenvalues.iter().map(|lambda| lambda.norm()))
+    (0..trajectory.regimes().len())
+        .flat_map(|index| {
+            let basis = trajectory.regime_basis(index);
+            basis.eigenvalues.iter().map(|lambda| lambda.norm()).collect::<Vec<_>>()
+        })
         .fold(1e-9, f64::max)
 }
 
 /// The summary of a wheel that flies: its flights, each with its largest
-/// rise.
+/// rise. `rise_maps` are its rise's map in every regime; `fastest` is
+/// [`fastest_rate`].
 pub(super) fn one_sided_contact(
     trajectory: &Trajectory<'_>,
     channel: &Channel,
+    rise_maps: &[OutputMap],
+    fastest: f64,
     flights: Vec<(f64, f64, bool)>,
 ) -> WheelContact {
-    let rise_maps = maps(trajectory.regimes(), trajectory.wheels(), std::slice::from_ref(&rise_of(channel)));
-    let rise = ExactChannel::new(trajectory, &rise_maps);
+    let rise = ExactChannel::new(trajectory, rise_maps);
     // A scan finer than a tenth of the fastest period, then Newton's method
     // on the exact derivative about the highest sample (golden section
     // where Newton cannot settle: a kink or two maxima in the bracket).
-    let fastest = fastest_rate(trajectory);
     let fall = |time: f64| rise.at(time).map(|derivative| -derivative);
     let losses: Vec<ContactLoss> = flights
         .into_iter()
@@ -141,8 +143,7 @@ pub(super) fn bonded_contact(
     grid: Grid,
     forces: &[Channel],
 ) -> Vec<WheelContact> {
-    let mut inspectors: Vec<Inspector<'_, '_>> =
-        forces.iter().map(|channel| Inspector::new(trajectory, channel)).collect();
+    let mut inspectors = Inspector::all(trajectory, forces);
     struct Each<'i, 't, 'a>(&'i mut [Inspector<'t, 'a>]);
     impl Visitor for Each<'_, '_, '_> {
         fn point(&mut self, c: usize, instant: Instant, value: f64) {
@@ -178,21 +179,34 @@ pub(super) struct Inspector<'t, 'a> {
 }
 
 impl<'t, 'a> Inspector<'t, 'a> {
-    pub(super) fn new(trajectory: &'t Trajectory<'a>, channel: &'t Channel) -> Self {
-        let maps = maps(trajectory.regimes(), trajectory.wheels(), std::slice::from_ref(channel));
+    /// The inspections of `channels`, their maps and bounds built in one
+    /// pass over the regimes and one over the anchors.
+    pub(super) fn all(trajectory: &'t Trajectory<'a>, channels: &'t [Channel]) -> Vec<Self> {
+        let maps = channel_maps(trajectory, channels);
         let curvature = curvature_bounds(trajectory, &maps);
-        Inspector {
-            trajectory,
-            channel,
-            exact: ExactChannel::new(trajectory, &maps),
-            curvature,
-            previous: None,
-            before_previous: None,
-            minimum: (f64::INFINITY, 0.0),
-            loss_start: None,
-            losses: Vec::new(),
-            local_minima: Vec::new(),
-        }
+        channels
+            .iter()
+            .zip(maps.iter().zip(curvature))
+            .map(|(channel, (maps, curvature))| Inspector {
+                trajectory,
+                channel,
+                exact: ExactChannel::new(trajectory, maps),
+                curvature,
+                previous: None,
+                before_previous: None,
+                minimum: (f64::INFINITY, 0.0),
+                loss_start: None,
+                losses: Vec::new(),
+                local_minima: Vec::new(),
+            })
+            .collect()
+    }
+
+    /// One channel's inspection.
+    #[cfg(test)]
+    pub(super) fn new(trajectory: &'t Trajectory<'a>, channel: &'t Channel) -> Self {
+        let mut all = Self::all(trajectory, std::slice::from_ref(channel));
+        all.pop().unwrap_or_else(|| unreachable!("one inspection per channel"))
     }
 
     /// The force and its first two derivatives at `time` (just after it

@@ -246,7 +246,7 @@ fn a_whole_vehicle_in_the_air_falls_freely_and_lands() {
     // Bounce, roll and pitch of the whole, and each bogie's pitch about the
     // line through its two secondary springs, which only the primary
     // suspension holds.
-    assert_eq!(trajectory.regimes()[airborne].basis.rigid_len(), 5);
+    assert_eq!(trajectory.regime_basis(airborne).rigid_len(), 5);
     // The instants at which the run enters and leaves that regime.
     let events = trajectory.events();
     let mut flying = vec![false; case.wheels.len()];

@@ -1,0 +1,236 @@
+//! The modal bases of a record's contact regimes: how one is built from
+//! its set of flying wheels, and the bounded store a finished record reads
+//! them from, the least recently used evicted past
+//! [`REGIME_BASES_BYTES`](crate::REGIME_BASES_BYTES) and rebuilt when the
+//! record's evaluation comes back to it.
+//!
+//! Regression: 200 light bodies bouncing on their own rail links met a new
+//! regime at nearly every event, and the bases (kept whole for the record)
+//! reached 3.7 GB.
+
+use std::ops::Deref;
+use std::sync::{Arc, Mutex, PoisonError};
+
+use faer::{Mat, c64};
+use railmodal_assembly::System;
+use railmodal_response::Wheel;
+
+use crate::basis::{Equations, ModalBasis};
+use crate::cache::RegimeCache;
+use crate::error::DuhamelError;
+
+use super::Regime;
+
+/// A regime's basis as a record reads it: the bonded basis borrowed, any
+/// other shared with the store (an evicted one stays alive while read).
+#[derive(Debug)]
+pub enum BasisRef<'t> {
+    /// Every wheel on the rail: the record's own basis.
+    Borrowed(&'t ModalBasis),
+    /// A regime with flying wheels, from the store.
+    Shared(Arc<ModalBasis>),
+}
+
+impl Deref for BasisRef<'_> {
+    type Target = ModalBasis;
+
+    fn deref(&self) -> &ModalBasis {
+        match self {
+            BasisRef::Borrowed(basis) => basis,
+            BasisRef::Shared(basis) => basis,
+        }
+    }
+}
+
+/// Builds a regime's basis from its flying set: the same arithmetic on the
+/// same equations every time, so a rebuilt basis is the same bits as the
+/// one the run built.
+#[derive(Clone, Debug)]
+pub(crate) struct RegimeBuilder {
+    system: System,
+    wheels: Vec<Wheel>,
+    /// B without the rail links' dampers is zero: only wheels damp.
+    only_wheels_damp: bool,
+}
+
+impl RegimeBuilder {
+    pub(crate) fn new(system: &System, wheels: &[Wheel]) -> Self {
+        let n = system.len();
+        let largest_entry = |matrix: &Mat<f64>| {
+            (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| matrix[(i, j)].abs())
+                .fold(0.0, f64::max)
+        };
+        let only_wheels_damp = largest_entry(&system.body_links.1) <= 1e-12 * largest_entry(&system.damping);
+        RegimeBuilder { system: system.clone(), wheels: wheels.to_vec(), only_wheels_damp }
+    }
+
+    /// The basis of the regime with these wheels flying, and where its
+    /// relaxing coordinates are.
+    pub(crate) fn build(&self, flying: &[bool]) -> Result<(ModalBasis, Vec<Option<usize>>), DuhamelError> {
+        let system = &self.system;
+        let mut equations = Equations::of(system);
+        // The links between bodies plus the wheels still on the rail: built
+        // up, not by subtracting the flying wheels from K and B, so that a
+        // stiff wheel's terms do not cancel to rounding when it flies.
+        (equations.stiffness, equations.damping) = system.body_links.clone();
+        for wheel in self.wheels.iter().filter(|wheel| !flying[wheel.input]) {
+            add_outer(&mut equations.stiffness, wheel.stiffness, &wheel.row);
+            add_outer(&mut equations.damping, wheel.damping, &wheel.row);
+        }
+        for wheel in self.wheels.iter().filter(|wheel| flying[wheel.input]) {
+            for i in 0..system.len() {
+                equations.input_stiffness[(i, wheel.input)] = 0.0;
+                equations.input_damping[(i, wheel.input)] = 0.0;
+                equations.load[i] -= wheel.static_force * wheel.row[i];
+            }
+        }
+        let contact_damps = self.wheels.iter().enumerate().any(|(w, wheel)| !flying[w] && wheel.is_damped());
+        equations.damped = system.is_damped() && (contact_damps || !self.only_wheels_damp);
+        if !equations.damped {
+            equations.damping = Mat::zeros(system.len(), system.len());
+        }
+        let vehicle = ModalBasis::for_equations(system, &equations)?;
+        Ok(with_relaxations(vehicle, &self.wheels, flying))
+    }
+
+    /// The basis a finished record keeps of a regime: built, without its
+    /// entry parts.
+    fn kept(&self, regime: &Regime, index: usize) -> ModalBasis {
+        let (mut basis, _) = self.build(&regime.flying).unwrap_or_else(|error| {
+            unreachable!("regime {index} was built from the same equations during the run: {error}")
+        });
+        drop(basis.take_entry_parts());
+        basis
+    }
+}
+
+/// The bases of a finished record's regimes: the bonded one borrowed, the
+/// others (without their entry parts) in a cache of at most a budget of
+/// bytes, rebuilt on a miss.
+pub(crate) struct RegimeBases<'a> {
+    bonded: &'a ModalBasis,
+    /// None for the linear model, which has only the bonded regime.
+    builder: Option<RegimeBuilder>,
+    held: Mutex<RegimeCache<Arc<ModalBasis>>>,
+}
+
+impl<'a> RegimeBases<'a> {
+    /// The linear model's: every wheel bonded.
+    pub(crate) fn bonded(bonded: &'a ModalBasis) -> Self {
+        RegimeBases { bonded, builder: None, held: Mutex::new(RegimeCache::new(0)) }
+    }
+
+    /// A one-sided record's: the bases its run left in `held`, the others
+    /// rebuilt by `builder` when read.
+    pub(crate) fn one_sided(
+        bonded: &'a ModalBasis,
+        builder: RegimeBuilder,
+        held: RegimeCache<Arc<ModalBasis>>,
+    ) -> Self {
+        RegimeBases { bonded, builder: Some(builder), held: Mutex::new(held) }
+    }
+
+    /// The bonded regime's basis.
+    pub(crate) fn bonded_basis(&self) -> &'a ModalBasis {
+        self.bonded
+    }
+
+    /// Regime `index`'s basis (one of `regimes`), rebuilt if it was evicted.
+    pub(crate) fn get(&self, regimes: &[Regime], index: usize) -> BasisRef<'a> {
+        if index == 0 {
+            return BasisRef::Borrowed(self.bonded);
+        }
+        let Some(builder) = &self.builder else { unreachable!("the linear model has one regime") };
+        let mut held = self.held.lock().unwrap_or_else(PoisonError::into_inner);
+        let basis = held.get_or_insert_with(
+            index,
+            || Arc::new(builder.kept(&regimes[index], index)),
+            |basis| basis.kept_bytes(),
+        );
+        BasisRef::Shared(Arc::clone(basis))
+    }
+
+    /// How many bases have been built again since the run (a test's
+    /// measure of eviction).
+    #[cfg(test)]
+    pub(crate) fn rebuilt(&self) -> usize {
+        self.held.lock().unwrap_or_else(PoisonError::into_inner).made()
+    }
+}
+
+impl Clone for RegimeBases<'_> {
+    fn clone(&self) -> Self {
+        let held = self.held.lock().unwrap_or_else(PoisonError::into_inner).clone();
+        RegimeBases { bonded: self.bonded, builder: self.builder.clone(), held: Mutex::new(held) }
+    }
+}
+
+impl std::fmt::Debug for RegimeBases<'_> {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter
+            .debug_struct("RegimeBases")
+            .field("bonded", &self.bonded.kind)
+            .field("one_sided", &self.builder.is_some())
+            .finish_non_exhaustive()
+    }
+}
+
+/// X += s a aᵀ.
+fn add_outer(matrix: &mut Mat<f64>, scale: f64, row: &[f64]) {
+    if scale == 0.0 {
+        return;
+    }
+    for i in 0..row.len() {
+        for j in 0..row.len() {
+            matrix[(i, j)] += scale * row[i] * row[j];
+        }
+    }
+}
+
+/// The vehicle's basis with one real coordinate more per flying damped
+/// wheel: its relaxing deflection, `d' = −(k/b) d`, which no input drives
+/// and no DOF sees.
+fn with_relaxations(
+    basis: ModalBasis,
+    wheels: &[Wheel],
+    flying: &[bool],
+) -> (ModalBasis, Vec<Option<usize>>) {
+    let relaxing: Vec<usize> = (0..wheels.len()).filter(|&w| flying[w] && wheels[w].is_damped()).collect();
+    let mut relaxation = vec![None; wheels.len()];
+    if relaxing.is_empty() {
+        return (basis, relaxation);
+    }
+    let (m, n) = (basis.len(), basis.dofs());
+    let extra = relaxing.len();
+    let zero = c64::new(0.0, 0.0);
+    let grow = |matrix: &Mat<c64>| {
+        Mat::from_fn(m + extra, matrix.ncols(), |k, j| if k < m { matrix[(k, j)] } else { zero })
+    };
+    let mut eigenvalues = basis.eigenvalues.clone();
+    let mut eigenvalue_errors = basis.eigenvalue_errors.clone();
+    for (offset, &w) in relaxing.iter().enumerate() {
+        let lambda = -wheels[w].stiffness / wheels[w].damping;
+        eigenvalues.push(c64::new(lambda, 0.0));
+        // One division: correctly rounded.
+        eigenvalue_errors.push(0.5 * f64::EPSILON * lambda.abs());
+        relaxation[w] = Some(m + offset);
+    }
+    let mut weights = basis.weights.clone();
+    weights.extend(std::iter::repeat_n(1.0, extra));
+    let mut load = basis.load.clone();
+    load.extend(std::iter::repeat_n(zero, extra));
+    let grown = ModalBasis {
+        eigenvalues,
+        eigenvalue_errors,
+        weights,
+        shapes: Mat::from_fn(n, m + extra, |i, k| if k < m { basis.shapes[(i, k)] } else { zero }),
+        input: grow(&basis.input),
+        input_rate: grow(&basis.input_rate),
+        load,
+        projection: grow(&basis.projection),
+        ..basis
+    };
+    (grown, relaxation)
+}
