@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use railmodal_model::{Model, ModelErrors, Scenario};
-use railmodal_report::{ReportError, Wording, diagnostic};
+use railmodal_report::{LinkedFiles, ReportError, Wording, diagnostic};
 
 /// Why a command failed. Every variant is the user's input at fault and
 /// exits with status 2.
@@ -83,14 +83,7 @@ fn request_argument(message: &Wording, help: Option<&Wording>) -> Failure {
     }
 }
 
-/// The OS error without the "(os error 2)" suffix.
-pub(crate) fn io_reason(error: &std::io::Error) -> String {
-    let text = error.to_string();
-    match text.find(" (os error") {
-        Some(end) => text[..end].to_owned(),
-        None => text,
-    }
-}
+pub(crate) use railmodal_report::io_reason;
 
 /// A model read from a file, with its text for diagnostics.
 pub(crate) struct LoadedModel {
@@ -191,13 +184,21 @@ pub(crate) fn scenario(path: &Path, model: &Model) -> Result<Scenario, Failure> 
     scenario_with_source(path, model).map(|(scenario, _)| scenario)
 }
 
-/// A CSV another file names, as UTF-8 text of bounded size, noted as an
-/// input (`role`) so that no output replaces it; or why it cannot be read.
-fn data_file(path: &Path, role: &'static str) -> Result<Arc<String>, String> {
-    crate::output::note_input(path, role);
-    let contents = railmodal_report::read_bounded(path, railmodal_model::MAX_DATA_FILE_BYTES)
-        .map_err(|error| io_reason(&error))?;
-    Ok(String::from_utf8(contents).map_err(|_| "the file is not UTF-8 text".to_owned())?.into())
+/// The data files another input file names, read relative to it, each
+/// noted as an input (`role`) so that no output replaces it.
+fn linked_read<'l>(
+    files: &'l mut LinkedFiles,
+    role: &'static str,
+) -> impl FnMut(&str) -> Result<(String, Arc<String>), String> + 'l {
+    move |written| files.read(written, |path| crate::output::note_input(path, role))
+}
+
+/// The texts of a file and the data files it named (for errors located in
+/// any).
+fn with_linked(file: &str, text: &str, files: &LinkedFiles) -> Sources {
+    std::iter::once((file.to_owned(), Arc::new(text.to_owned())))
+        .chain(files.texts().into_iter().map(|(name, text)| (name.to_owned(), Arc::clone(text))))
+        .collect()
 }
 
 /// Files read, by name, with their texts (for errors located in any).
@@ -208,25 +209,20 @@ pub(crate) type Sources = Vec<(String, Arc<String>)>;
 pub(crate) fn study(path: &Path) -> Result<(railmodal_model::Study, Sources), Failure> {
     let text = read(path, railmodal_model::MAX_FILE_BYTES, "the study file")?;
     let file = path.display().to_string();
-    let directory = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut tables: Vec<(String, Arc<String>)> = Vec::new();
-    let mut read_table = |relative: &str| -> Result<(String, Arc<String>), String> {
-        let table = directory.join(relative);
-        let name = table.display().to_string();
-        let contents = data_file(&table, "the study's table of configurations")?;
-        tables.push((name.clone(), Arc::clone(&contents)));
-        Ok((name, contents))
-    };
-    let result = railmodal_model::Study::from_ron_reading(&file, &text, &mut read_table);
-    if let Ok((_, warnings)) = &result {
-        for warning in warnings {
-            crate::output::to_stderr(&diagnostic::warning(warning, &text));
-        }
-    }
-    let sources = std::iter::once((file, Arc::new(text))).chain(tables).collect();
+    let mut tables = LinkedFiles::named_by(path);
+    let result = railmodal_model::Study::from_ron_reading(
+        &file,
+        &text,
+        &mut linked_read(&mut tables, "the study's table of configurations"),
+    );
     match result {
-        Ok((study, _)) => Ok((study, sources)),
-        Err(errors) => Err(Failure::InvalidFiles { sources, errors }),
+        Ok((study, warnings)) => {
+            for warning in &warnings {
+                crate::output::to_stderr(&diagnostic::warning(warning, &text));
+            }
+            Ok((study, with_linked(&file, &text, &tables)))
+        }
+        Err(errors) => Err(Failure::InvalidFiles { sources: with_linked(&file, &text, &tables), errors }),
     }
 }
 
@@ -238,45 +234,26 @@ pub(crate) fn scenario_with_source(
 ) -> Result<(Scenario, railmodal_report::ScenarioSource), Failure> {
     let text = read(path, railmodal_model::MAX_FILE_BYTES, "the scenario file")?;
     let file = path.display().to_string();
-    // A `ProfileFile`'s path is relative to the scenario file's directory;
-    // the texts read are kept for the diagnostics that point into them.
-    let directory = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    // A `ProfileFile`'s path is relative to the scenario file's directory.
     // Each text is held once, shared with the parser; a file named twice
     // (both rails of one measured profile) is read once. Regression: every
     // profile was held twice per mention, and the copy's allocation, which
     // cannot fail softly, aborted a run short of memory.
-    let mut profiles: Vec<(String, Arc<String>)> = Vec::new();
-    let mut as_written: Vec<(String, String, Arc<String>)> = Vec::new();
-    let mut read_profile = |relative: &str| -> Result<(String, Arc<String>), String> {
-        let profile = directory.join(relative);
-        let name = profile.display().to_string();
-        if let Some((_, contents)) = profiles.iter().find(|(read, _)| *read == name) {
-            if !as_written.iter().any(|(written, _, _)| written == relative) {
-                as_written.push((relative.to_owned(), name.clone(), Arc::clone(contents)));
-            }
-            return Ok((name, Arc::clone(contents)));
-        }
-        let contents = data_file(&profile, "a track profile of the scenario")?;
-        profiles.push((name.clone(), Arc::clone(&contents)));
-        as_written.push((relative.to_owned(), name.clone(), Arc::clone(&contents)));
-        Ok((name, contents))
-    };
-    let result = Scenario::from_ron_reading(&file, &text, model, &mut read_profile);
-    // The texts shared, not copied: a refusal for want of memory must not
-    // need more to be told.
-    let sources = || {
-        std::iter::once((file.clone(), Arc::new(text.clone())))
-            .chain(profiles.iter().map(|(name, contents)| (name.clone(), Arc::clone(contents))))
-            .collect()
-    };
+    let mut profiles = LinkedFiles::named_by(path);
+    let result = Scenario::from_ron_reading(
+        &file,
+        &text,
+        model,
+        &mut linked_read(&mut profiles, "a track profile of the scenario"),
+    );
     match result {
         Ok((scenario, warnings)) => {
             for warning in &warnings {
                 crate::output::to_stderr(&diagnostic::warning(warning, &text));
             }
-            Ok((scenario, railmodal_report::ScenarioSource { file, text, profiles: as_written }))
+            Ok((scenario, railmodal_report::ScenarioSource { file, text, profiles: profiles.into_files() }))
         }
-        Err(errors) => Err(Failure::InvalidFiles { sources: sources(), errors }),
+        Err(errors) => Err(Failure::InvalidFiles { sources: with_linked(&file, &text, &profiles), errors }),
     }
 }
 

@@ -3,8 +3,11 @@
 
 use std::path::Path;
 
+use std::sync::Arc;
+
 use pyo3::exceptions::{PyOSError, PyUnicodeDecodeError};
 use pyo3::prelude::*;
+use railmodal_report::LinkedFile;
 
 /// The text of the file at `path` (at most `limit` bytes) and its name for
 /// messages (the path as given, as the command line names it).
@@ -18,7 +21,7 @@ pub(crate) fn read(py: Python<'_>, path: &Path, limit: u64) -> PyResult<(String,
     // share should not hold up other threads.
     let bytes = py.detach(|| railmodal_report::read_bounded(path, limit)).map_err(|error| {
         match error.raw_os_error() {
-            Some(errno) => PyOSError::new_err((errno, reason(&error), file.clone())),
+            Some(errno) => PyOSError::new_err((errno, railmodal_report::io_reason(&error), file.clone())),
             None => PyErr::from(error),
         }
     })?;
@@ -31,11 +34,19 @@ pub(crate) fn read(py: Python<'_>, path: &Path, limit: u64) -> PyResult<(String,
     Ok((railmodal_model::without_byte_order_mark(text), file))
 }
 
-/// The OS error without the "(os error 2)" suffix, as Python words it.
-fn reason(error: &std::io::Error) -> String {
-    let text = error.to_string();
-    match text.find(" (os error") {
-        Some(end) => text[..end].to_owned(),
-        None => text,
-    }
+/// The data files an input named, as a pickle carries them: `(path as
+/// written, name in messages, text)` each.
+pub(crate) type PickledFiles = Vec<(String, String, String)>;
+
+/// [`PickledFiles`] of the files read.
+pub(crate) fn pickled(files: &[LinkedFile]) -> PickledFiles {
+    files.iter().map(|file| (file.written.clone(), file.name.clone(), (*file.text).clone())).collect()
+}
+
+/// The files a pickle carried.
+pub(crate) fn unpickled(files: PickledFiles) -> Vec<LinkedFile> {
+    files
+        .into_iter()
+        .map(|(written, name, text)| LinkedFile { written, name, text: Arc::new(text) })
+        .collect()
 }

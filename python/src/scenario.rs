@@ -6,9 +6,11 @@ use std::sync::Arc;
 use pyo3::prelude::*;
 
 use railmodal_model::Scenario;
+use railmodal_report::{LinkedFile, LinkedFiles};
 
 use crate::errors;
 use crate::model::PyModel;
+use crate::read::{PickledFiles, pickled, unpickled};
 
 /// A validated scenario: a run at constant speed over two rail profiles.
 ///
@@ -23,57 +25,26 @@ pub struct PyScenario {
     /// The file's name in messages.
     pub(crate) file: Arc<str>,
     /// What a pickle carries to rebuild it without reading a file: the
-    /// text, the model it was validated for, and each `ProfileFile` it read
-    /// (the path as written, the name in messages, the text).
+    /// text, the model it was validated for, and each `ProfileFile` it read.
     text: Arc<str>,
     model: PyModel,
-    profiles: Vec<(String, String, Arc<String>)>,
+    profiles: Vec<LinkedFile>,
 }
 
 impl PyScenario {
-    /// Validates `text` for `model`, named `file` in messages; warnings go
-    /// to Python's `warnings` as `ModelWarning`s.
-    /// A `ProfileFile`'s path is relative to `directory`.
+    /// Validates `text` for `model`, named `file` in messages, each
+    /// `ProfileFile` read by `files`; warnings go to Python's `warnings` as
+    /// `ModelWarning`s.
     fn parse(
         py: Python<'_>,
         text: String,
         file: String,
         model: &PyModel,
-        directory: &Path,
+        mut files: LinkedFiles,
     ) -> PyResult<Self> {
-        Self::parse_reading(py, text, file, model, &mut |relative| {
-            let path = directory.join(relative);
-            let name = path.display().to_string();
-            let bytes = railmodal_report::read_bounded(&path, railmodal_model::MAX_DATA_FILE_BYTES).map_err(
-                |error| {
-                    let text = error.to_string();
-                    text.find(" (os error").map_or(text.clone(), |end| text[..end].to_owned())
-                },
-            )?;
-            let contents: Arc<String> =
-                String::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned())?.into();
-            Ok((name, contents))
-        })
-    }
-
-    /// [`PyScenario::parse`] with each `ProfileFile` read by `source`
-    /// (given the path as written: the name in messages and the text).
-    fn parse_reading(
-        py: Python<'_>,
-        text: String,
-        file: String,
-        model: &PyModel,
-        source: &mut railmodal_model::ReadProfile<'_>,
-    ) -> PyResult<Self> {
-        // The profiles' texts are shared with the parser, copied only for
-        // the messages of a refusal (as the command line does).
-        let mut profiles: Vec<(String, String, Arc<String>)> = Vec::new();
-        let mut read = |relative: &str| -> Result<(String, Arc<String>), String> {
-            let (name, contents) = source(relative)?;
-            profiles.push((relative.to_owned(), name.clone(), Arc::clone(&contents)));
-            Ok((name, contents))
-        };
-        let result = Scenario::from_ron_reading(&file, &text, &model.model, &mut read);
+        let result = Scenario::from_ron_reading(&file, &text, &model.model, &mut |written| {
+            files.read(written, |_| {})
+        });
         match result {
             Ok((scenario, warnings)) => {
                 errors::warn(py, &text, &warnings)?;
@@ -82,12 +53,13 @@ impl PyScenario {
                     file: file.into(),
                     text: text.into(),
                     model: model.clone(),
-                    profiles,
+                    profiles: files.into_files(),
                 })
             }
             Err(problems) => {
+                let texts = files.texts();
                 let sources: Vec<(&str, &str)> = std::iter::once((file.as_str(), text.as_str()))
-                    .chain(profiles.iter().map(|(_, name, contents)| (name.as_str(), contents.as_str())))
+                    .chain(texts.iter().map(|(name, contents)| (*name, contents.as_str())))
                     .collect();
                 Err(errors::model_errors_in(py, &sources, &problems))
             }
@@ -108,8 +80,7 @@ impl PyScenario {
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf, model: PyRef<'_, PyModel>) -> PyResult<Self> {
         let (text, file) = crate::read::read(py, &path, railmodal_model::MAX_FILE_BYTES)?;
-        let directory = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        Self::parse(py, text, file, &model, &directory)
+        Self::parse(py, text, file, &model, LinkedFiles::named_by(&path))
     }
 
     /// Validates the scenario file text ``text`` for ``model``; ``name`` is
@@ -121,7 +92,7 @@ impl PyScenario {
     #[staticmethod]
     #[pyo3(signature = (text, model, name = "<string>"))]
     fn from_ron(py: Python<'_>, text: String, model: PyRef<'_, PyModel>, name: &str) -> PyResult<Self> {
-        Self::parse(py, text, name.to_owned(), &model, Path::new("."))
+        Self::parse(py, text, name.to_owned(), &model, LinkedFiles::in_directory(Path::new(".")))
     }
 
     /// Rebuilds a pickled scenario from its texts and model (no file is
@@ -132,28 +103,16 @@ impl PyScenario {
         text: String,
         file: String,
         model: PyRef<'_, PyModel>,
-        profiles: Vec<(String, String, String)>,
+        profiles: PickledFiles,
     ) -> PyResult<Self> {
-        let profiles: Vec<(String, String, Arc<String>)> =
-            profiles.into_iter().map(|(path, name, text)| (path, name, Arc::new(text))).collect();
-        Self::parse_reading(py, text, file, &model, &mut |relative| {
-            profiles
-                .iter()
-                .find(|(written, _, _)| written == relative)
-                .map(|(_, name, text)| (name.clone(), Arc::clone(text)))
-                .ok_or_else(|| format!("`{relative}` was not pickled with the scenario"))
-        })
+        Self::parse(py, text, file, &model, LinkedFiles::recorded(unpickled(profiles)))
     }
 
     /// A pickle carries the scenario's text, its model and the profiles it
     /// read, so a worker rebuilds it without reading a file.
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
         let rebuild = py.get_type::<PyScenario>().getattr("_from_texts")?;
-        let profiles: Vec<(String, String, String)> = self
-            .profiles
-            .iter()
-            .map(|(path, name, text)| (path.clone(), name.clone(), (**text).clone()))
-            .collect();
+        let profiles = pickled(&self.profiles);
         let model = Bound::new(py, self.model.clone())?;
         let arguments = (self.text.to_string(), self.file.to_string(), model, profiles).into_pyobject(py)?;
         pyo3::types::PyTuple::new(py, [rebuild.into_any(), arguments.into_any()])

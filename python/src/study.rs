@@ -11,11 +11,12 @@ use pyo3::prelude::*;
 use pyo3::types::{PyAny, PyList, PyTuple};
 
 use railmodal_model::{Model, Scenario, Study};
-use railmodal_report::{Cell, ColumnKind, ScenarioSource, StudyError, StudyPlan};
+use railmodal_report::{Cell, ColumnKind, LinkedFile, LinkedFiles, ScenarioSource, StudyError, StudyPlan};
 
 use crate::compute;
 use crate::errors;
 use crate::model::PyModel;
+use crate::read::{PickledFiles, pickled, unpickled};
 
 /// The texts a study is made from: what a pickle carries, so that a worker
 /// rebuilds the same study without reading a file.
@@ -24,25 +25,18 @@ struct Sources {
     study: (String, String),
     model: (String, String),
     scenario: (String, String),
-    /// Each `ProfileFile` of the scenario: the path as written, the file's
-    /// name in messages, and its text.
-    profiles: Vec<(String, String, String)>,
-    /// A `Table` design's CSV, the same way (none for the other designs).
-    tables: Vec<(String, String, String)>,
+    /// Each `ProfileFile` of the scenario.
+    profiles: Vec<LinkedFile>,
+    /// A `Table` design's CSV (none for the other designs).
+    tables: Vec<LinkedFile>,
 }
 
-/// A reader of the files a study has already read: `(path as written,
-/// name, text)` each.
-fn reader(
-    files: &[(String, String, String)],
-) -> impl FnMut(&str) -> Result<(String, Arc<String>), String> + '_ {
-    move |path: &str| {
-        files
-            .iter()
-            .find(|(written, _, _)| written == path)
-            .map(|(_, name, text)| (name.clone(), Arc::new(text.clone())))
-            .ok_or_else(|| format!("`{path}` was not read with the study"))
-    }
+/// A file's name and text, then those of the data files it named (for
+/// errors located in any).
+fn texts<'s>(file: &'s (String, String), linked: &'s LinkedFiles) -> Vec<(&'s str, &'s str)> {
+    std::iter::once((file.0.as_str(), file.1.as_str()))
+        .chain(linked.texts().into_iter().map(|(name, text)| (name, text.as_str())))
+        .collect()
 }
 
 /// A study: a model, a scenario and the factors varied over them (a study
@@ -61,16 +55,17 @@ pub struct PyStudy {
 impl PyStudy {
     fn build(py: Python<'_>, sources: Sources) -> PyResult<Self> {
         let (study_file, study_text) = &sources.study;
-        // The study file's text and its table's, for errors located in either.
-        let study_texts: Vec<(&str, &str)> = std::iter::once((study_file.as_str(), study_text.as_str()))
-            .chain(sources.tables.iter().map(|(_, name, text)| (name.as_str(), text.as_str())))
-            .collect();
-        let study = match Study::from_ron_reading(study_file, study_text, &mut reader(&sources.tables)) {
+        let mut tables = LinkedFiles::recorded(sources.tables.clone());
+        let study = match Study::from_ron_reading(study_file, study_text, &mut |written| {
+            tables.read(written, |_| {})
+        }) {
             Ok((study, warnings)) => {
                 errors::warn(py, study_text, &warnings)?;
                 study
             }
-            Err(problems) => return Err(errors::model_errors_in(py, &study_texts, &problems)),
+            Err(problems) => {
+                return Err(errors::model_errors_in(py, &texts(&sources.study, &tables), &problems));
+            }
         };
         let (model_file, model_text) = &sources.model;
         let model = match Model::from_ron(model_file, model_text) {
@@ -81,35 +76,29 @@ impl PyStudy {
             Err(problems) => return Err(errors::model_errors(py, model_text, &problems)),
         };
         let (scenario_file, scenario_text) = &sources.scenario;
-        let profiles: Vec<(String, String, Arc<String>)> = sources
-            .profiles
-            .iter()
-            .map(|(path, name, text)| (path.clone(), name.clone(), Arc::new(text.clone())))
-            .collect();
-        let mut read = |path: &str| {
-            profiles
-                .iter()
-                .find(|(written, _, _)| written == path)
-                .map(|(_, name, text)| (name.clone(), Arc::clone(text)))
-                .ok_or_else(|| format!("`{path}` was not read with the study"))
+        let mut profiles = LinkedFiles::recorded(sources.profiles.clone());
+        let scenario =
+            match Scenario::from_ron_reading(scenario_file, scenario_text, &model, &mut |written| {
+                profiles.read(written, |_| {})
+            }) {
+                Ok((scenario, warnings)) => {
+                    errors::warn(py, scenario_text, &warnings)?;
+                    scenario
+                }
+                Err(problems) => {
+                    return Err(errors::model_errors_in(py, &texts(&sources.scenario, &profiles), &problems));
+                }
+            };
+        let source = ScenarioSource {
+            file: scenario_file.clone(),
+            text: scenario_text.clone(),
+            profiles: sources.profiles.clone(),
         };
-        let scenario = match Scenario::from_ron_reading(scenario_file, scenario_text, &model, &mut read) {
-            Ok((scenario, warnings)) => {
-                errors::warn(py, scenario_text, &warnings)?;
-                scenario
-            }
-            Err(problems) => {
-                let texts: Vec<(&str, &str)> =
-                    std::iter::once((scenario_file.as_str(), scenario_text.as_str()))
-                        .chain(sources.profiles.iter().map(|(_, name, text)| (name.as_str(), text.as_str())))
-                        .collect();
-                return Err(errors::model_errors_in(py, &texts, &problems));
-            }
-        };
-        let source = ScenarioSource { file: scenario_file.clone(), text: scenario_text.clone(), profiles };
         let wrapper = PyModel::from_parts(model.clone(), model_text, model_file);
         let plan = StudyPlan::new(study, model, scenario, source).map_err(|error| match error {
-            StudyError::File(problems) => errors::model_errors_in(py, &study_texts, &problems),
+            StudyError::File(problems) => {
+                errors::model_errors_in(py, &texts(&sources.study, &tables), &problems)
+            }
             StudyError::Report(error) => compute::failure(&wrapper, error),
             error => pyo3::exceptions::PyRuntimeError::new_err(error.to_string()),
         })?;
@@ -121,48 +110,26 @@ impl PyStudy {
     /// profile the scenario reads relative to the scenario's.
     fn read_all(py: Python<'_>, file: String, text: String, directory: &Path) -> PyResult<Self> {
         // A `Table` design's CSV, read relative to the study file.
-        let mut tables: Vec<(String, String, String)> = Vec::new();
-        let mut read_table = |relative: &str| -> Result<(String, Arc<String>), String> {
-            let path = directory.join(relative);
-            let name = path.display().to_string();
-            let bytes = railmodal_report::read_bounded(&path, railmodal_model::MAX_DATA_FILE_BYTES)
-                .map_err(|error| error.to_string())?;
-            let contents = String::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned())?;
-            tables.push((relative.to_owned(), name.clone(), contents.clone()));
-            Ok((name, Arc::new(contents)))
-        };
-        let study = match Study::from_ron_reading(&file, &text, &mut read_table) {
+        let mut tables = LinkedFiles::in_directory(directory);
+        let study = match Study::from_ron_reading(&file, &text, &mut |written| tables.read(written, |_| {})) {
             Ok((study, _)) => study,
             Err(problems) => {
-                let texts: Vec<(&str, &str)> = std::iter::once((file.as_str(), text.as_str()))
-                    .chain(tables.iter().map(|(_, name, text)| (name.as_str(), text.as_str())))
-                    .collect();
-                return Err(errors::model_errors_in(py, &texts, &problems));
+                return Err(errors::model_errors_in(py, &texts(&(file, text), &tables), &problems));
             }
         };
         let limit = railmodal_model::MAX_FILE_BYTES;
         let model = crate::read::read(py, &directory.join(&study.model), limit)?;
         let scenario_path = directory.join(&study.scenario);
         let (scenario_text, scenario_file) = crate::read::read(py, &scenario_path, limit)?;
-        let scenario_directory = scenario_path.parent().map(Path::to_path_buf).unwrap_or_default();
         // The profiles the scenario names, read once: parsing the scenario
         // (with the model) finds them.
-        let mut profiles: Vec<(String, String, String)> = Vec::new();
+        let mut profiles = LinkedFiles::named_by(&scenario_path);
         if let Ok((model_value, _)) = Model::from_ron(&model.1, &model.0) {
-            let mut read = |relative: &str| -> Result<(String, Arc<String>), String> {
-                let path = scenario_directory.join(relative);
-                let name = path.display().to_string();
-                let bytes = railmodal_report::read_bounded(&path, railmodal_model::MAX_DATA_FILE_BYTES)
-                    .map_err(|error| error.to_string())?;
-                let contents =
-                    String::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_owned())?;
-                if !profiles.iter().any(|(written, _, _)| written == relative) {
-                    profiles.push((relative.to_owned(), name.clone(), contents.clone()));
-                }
-                Ok((name, Arc::new(contents)))
-            };
             // Its errors are reported by `build`, which parses it again.
-            let _ = Scenario::from_ron_reading(&scenario_file, &scenario_text, &model_value, &mut read);
+            let _ =
+                Scenario::from_ron_reading(&scenario_file, &scenario_text, &model_value, &mut |written| {
+                    profiles.read(written, |_| {})
+                });
         }
         Self::build(
             py,
@@ -170,8 +137,8 @@ impl PyStudy {
                 study: (file, text),
                 model: (model.1, model.0),
                 scenario: (scenario_file, scenario_text),
-                profiles,
-                tables,
+                profiles: profiles.into_files(),
+                tables: tables.into_files(),
             },
         )
     }
@@ -210,17 +177,20 @@ impl PyStudy {
         study: (String, String),
         model: (String, String),
         scenario: (String, String),
-        profiles: Vec<(String, String, String)>,
-        tables: Vec<(String, String, String)>,
+        profiles: PickledFiles,
+        tables: PickledFiles,
     ) -> PyResult<Self> {
-        Self::build(py, Sources { study, model, scenario, profiles, tables })
+        Self::build(
+            py,
+            Sources { study, model, scenario, profiles: unpickled(profiles), tables: unpickled(tables) },
+        )
     }
 
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
         let rebuild = py.get_type::<PyStudy>().getattr("_from_texts")?;
         let s = &self.sources;
         let arguments =
-            (s.study.clone(), s.model.clone(), s.scenario.clone(), s.profiles.clone(), s.tables.clone());
+            (s.study.clone(), s.model.clone(), s.scenario.clone(), pickled(&s.profiles), pickled(&s.tables));
         PyTuple::new(py, [rebuild.into_any(), arguments.into_pyobject(py)?.into_any()])
     }
 

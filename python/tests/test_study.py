@@ -2,8 +2,10 @@
 pickled to workers and partitioned onto a Dask cluster, the same rows."""
 
 import io
+import os
 import pathlib
 import pickle
+import subprocess
 
 import numpy as np
 import pandas
@@ -154,3 +156,27 @@ def test_a_table_design_travels_with_its_csv(tmp_path, cli):
     path.write_text(path.read_text().replace("configs.csv", "bad.csv"))
     with pytest.raises(railmodal.ModelError, match="bad.csv:3:1"):
         railmodal.Study.load(path)
+
+
+def test_a_missing_table_is_refused_in_the_command_lines_words(tmp_path):
+    """Regression: Python read a study's table (and a study scenario's
+    profiles) on its own and said "No such file or directory (os error 2)"
+    where the command line says "No such file or directory"; both now read
+    them through one loader."""
+    model = ROOT / "fixtures" / "models" / "quarter.ron"
+    scenario = ROOT / "fixtures" / "scenarios" / "plate-wedge.ron"
+    path = tmp_path / "table.ron"
+    path.write_text(
+        f'Study(name: "t", model: "{model}", scenario: "{scenario}", contact: Linear,\n'
+        '  design: Table(path: "absent.csv"))\n'
+    )
+    with pytest.raises(railmodal.ModelError) as raised:
+        railmodal.Study.load(path)
+    done = subprocess.run(
+        [os.environ.get("RAILMODAL_BIN", str(ROOT / "target" / "debug" / "railmodal")), "study", str(path)],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 2
+    for message in (str(raised.value), done.stderr):
+        assert "No such file or directory" in message and "os error" not in message, message

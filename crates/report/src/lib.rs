@@ -63,7 +63,7 @@ pub use matrices::{MatricesReport, MatrixColumns, NamedMatrix};
 pub use measured::MeasuredRecord;
 pub use modes::{DampedModeEntry, DominantDof, ModeEntry, ModesReport, NodalLineEntry};
 pub use polynomial::{PolynomialReport, ResidueEntry, ResiduesReport};
-pub use read::read_bounded;
+pub use read::{LinkedFile, LinkedFiles, io_reason, read_bounded};
 pub use request::{Field, Piece, Wording};
 pub use respond::{
     ChannelExtremes, Flight, GROUPS, MAX_VALUES, RespondReport, RespondRequest, RowWriter, RunSummary,

@@ -163,9 +163,8 @@ pub struct ScenarioSource {
     pub file: String,
     /// Its text.
     pub text: String,
-    /// Each `ProfileFile` it reads: the path as written, the file's name for
-    /// messages, and its text.
-    pub profiles: Vec<(String, String, Arc<String>)>,
+    /// Each `ProfileFile` it reads.
+    pub profiles: Vec<crate::LinkedFile>,
 }
 
 impl StudyPlan {
@@ -203,7 +202,11 @@ impl StudyPlan {
             scenario,
             scenario_file: source.file,
             scenario_text: source.text,
-            profiles: source.profiles.into_iter().map(|(path, name, text)| (path, (name, text))).collect(),
+            profiles: source
+                .profiles
+                .into_iter()
+                .map(|file| (file.written, (file.name, file.text)))
+                .collect(),
             targets,
             rail_links,
             sensors,
