@@ -40,7 +40,7 @@ fn dependencies() -> BTreeMap<String, Vec<String>> {
 const LAYERS: [(&str, &[&str]); 9] = [
     ("railmodal-roots", &[]),
     ("railmodal-model", &[]),
-    ("railmodal-catalogue", &["railmodal-model"]),
+    ("railmodal-catalogue", &["railmodal-assembly", "railmodal-model", "railmodal-response"]),
     ("railmodal-assembly", &["railmodal-model"]),
     ("railmodal-response", &["railmodal-assembly", "railmodal-model"]),
     ("railmodal-modal", &["railmodal-assembly", "railmodal-model", "railmodal-response"]),

@@ -4,7 +4,7 @@
 use railmodal_assembly::{System, static_equilibrium};
 use railmodal_catalogue as catalogue;
 use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
-use railmodal_response::{Measure, Subject, channels, wheels};
+use railmodal_response::{Measure, Subject, channels};
 
 #[cfg(unix)]
 use crate::support::railmodal_within;
@@ -72,24 +72,17 @@ fn one_sided_csv_has_rises_and_never_a_tensile_force() {
     assert!(!header.contains(&"secondary-1L:rise"), "body–body links do not lift");
     let rows: Vec<Vec<f64>> =
         lines.map(|line| line.split(',').map(|v| v.parse().expect("a number")).collect()).collect();
-    let model = catalogue::model("wagon-B");
-    let scenario = catalogue::scenario("wedges-III", &model);
-    let system = System::new(&model);
-    let statics = static_equilibrium(&model, &system).expect("statics");
-    let chosen: Vec<_> = channels(&model, &statics)
-        .into_iter()
+    let case = catalogue::Case::new("wagon-B", "wedges-III");
+    let chosen: Vec<_> = case
+        .channels
+        .iter()
         .filter(|c| matches!(c.measure, Measure::Force | Measure::Rise))
+        .cloned()
         .collect();
-    let basis = ModalBasis::new(&system).expect("basis");
-    let grid = Grid { step: scenario.step, count: scenario.sample_count() };
-    let trajectory = Trajectory::one_sided(
-        &basis,
-        &system,
-        &wheels(&model, &statics),
-        &scenario.signals(&model),
-        grid.end(),
-    )
-    .expect("one-sided run");
+    let basis = ModalBasis::new(&case.system).expect("basis");
+    let grid = Grid { step: case.scenario.step, count: case.scenario.sample_count() };
+    let trajectory = Trajectory::one_sided(&basis, &case.system, &case.wheels, &case.signals(), grid.end())
+        .expect("one-sided run");
     let expected = trajectory.sample(grid, &chosen);
     let rise = header.iter().position(|&name| name == "primary-11L:rise").expect("rise column");
     let force = header.iter().position(|&name| name == "primary-11L:force").expect("force column");

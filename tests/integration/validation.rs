@@ -15,11 +15,11 @@
 
 use std::fmt::Write as _;
 
-use railmodal_assembly::{Keep, SymbolicAssembly, System, static_equilibrium};
+use railmodal_assembly::{Keep, SymbolicAssembly, System};
 use railmodal_catalogue as catalogue;
 use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
 use railmodal_modal::{frequency_polynomial, undamped_modes};
-use railmodal_response::{ContactMode, channels, wheels};
+use railmodal_response::ContactMode;
 use railmodal_timestep::{Method, integrate_contact};
 
 /// `< 1e-k`: the smallest power of ten above twice `value` (or "0"): at
@@ -91,28 +91,24 @@ fn published() -> Vec<Published> {
 /// the number of contact events (the two routes must list the same ones)
 /// and the largest difference of their instants.
 fn closed_against_stepper(stem: &str, scenario: &str, contact: ContactMode) -> (f64, usize, f64) {
-    let model = catalogue::model(stem);
-    let run = catalogue::scenario(scenario, &model);
-    let system = System::new(&model);
-    let statics = static_equilibrium(&model, &system).expect("statics");
-    let chosen = channels(&model, &statics);
-    let wheels = wheels(&model, &statics);
-    let signals = run.signals(&model);
-    let grid = Grid { step: run.step, count: run.sample_count() };
-    let basis = ModalBasis::new(&system).expect("basis");
+    let case = catalogue::Case::new(stem, scenario);
+    let (system, chosen, wheels) = (&case.system, &case.channels, &case.wheels);
+    let signals = case.signals();
+    let grid = Grid { step: case.scenario.step, count: case.scenario.sample_count() };
+    let basis = ModalBasis::new(system).expect("basis");
     let trajectory = match contact {
         ContactMode::Linear => Trajectory::new(&basis, &signals, grid.end()),
         ContactMode::OneSided => {
-            Trajectory::one_sided(&basis, &system, &wheels, &signals, grid.end()).expect("one-sided run")
+            Trajectory::one_sided(&basis, system, wheels, &signals, grid.end()).expect("one-sided run")
         }
     };
-    let closed = trajectory.sample(grid, &chosen);
+    let closed = trajectory.sample(grid, chosen);
     let stepped = integrate_contact(
-        &system,
-        &wheels,
+        system,
+        wheels,
         &signals,
         &closed.times,
-        &chosen,
+        chosen,
         Method::Rk45 { tolerance: 1e-10 },
         contact,
     )

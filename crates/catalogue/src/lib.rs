@@ -6,7 +6,10 @@
 
 #![deny(missing_docs)]
 
+mod case;
 pub mod random;
+
+pub use case::Case;
 
 use std::path::PathBuf;
 

@@ -7,32 +7,25 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use railmodal_assembly::{System, static_equilibrium};
 use railmodal_catalogue as catalogue;
 use railmodal_duhamel::{Grid, ModalBasis, Trajectory};
-use railmodal_response::{Measure, Subject, channels, wheels};
 
 fn million_samples(c: &mut Criterion) {
     faer::set_global_parallelism(faer::Par::Seq);
     let mut group = c.benchmark_group("respond");
     group.sample_size(20);
     for stem in ["wagon", "wagon-damped"] {
-        let model = catalogue::model(stem);
-        let scenario = catalogue::scenario("wedges-I", &model);
-        let system = System::new(&model);
-        let statics = static_equilibrium(&model, &system).expect("statics");
-        let displacements: Vec<_> = channels(&model, &statics)
-            .into_iter()
-            .filter(|c| c.measure == Measure::Displacement && matches!(c.subject, Subject::Dof(_)))
-            .collect();
+        let case = catalogue::Case::new(stem, "wedges-I");
+        let (system, scenario) = (&case.system, &case.scenario);
+        let displacements = case.displacements();
         assert_eq!(displacements.len(), 9);
-        let signals = scenario.signals(&model);
+        let signals = case.signals();
         let grid = Grid { step: scenario.duration / 999_999.0, count: 1_000_000 };
         // Into a reused output matrix: the closed form's own cost.
         let mut output = faer::Mat::<f64>::zeros(grid.count, displacements.len());
         group.bench_function(format!("{stem}, wedges-I, 10^6 samples x 9 displacements"), |b| {
             b.iter(|| {
-                let basis = ModalBasis::new(black_box(&system)).expect("basis");
+                let basis = ModalBasis::new(black_box(system)).expect("basis");
                 let trajectory = Trajectory::new(&basis, black_box(&signals), grid.end());
                 trajectory.sample_into(grid, &displacements, output.as_mut());
             })
@@ -43,7 +36,7 @@ fn million_samples(c: &mut Criterion) {
             format!("{stem}, wedges-I, 10^6 samples x 9 displacements, new allocation"),
             |b| {
                 b.iter(|| {
-                    let basis = ModalBasis::new(black_box(&system)).expect("basis");
+                    let basis = ModalBasis::new(black_box(system)).expect("basis");
                     let trajectory = Trajectory::new(&basis, black_box(&signals), grid.end());
                     trajectory.sample(grid, &displacements)
                 })
@@ -56,7 +49,7 @@ fn million_samples(c: &mut Criterion) {
             format!("{stem}, wedges-I, scenario grid (30 001 samples) x 9 displacements"),
             |b| {
                 b.iter(|| {
-                    let basis = ModalBasis::new(black_box(&system)).expect("basis");
+                    let basis = ModalBasis::new(black_box(system)).expect("basis");
                     Trajectory::new(&basis, black_box(&signals), scenario_grid.end())
                         .sample(scenario_grid, &displacements)
                 })
@@ -80,35 +73,27 @@ fn one_sided_against_linear(c: &mut Criterion) {
     let mut group = c.benchmark_group("contact");
     group.sample_size(10);
     for stem in ["wagon-B", "wagon-B-damped"] {
-        let model = catalogue::model(stem);
-        let scenario = catalogue::scenario("wedges-III", &model);
-        let system = System::new(&model);
-        let statics = static_equilibrium(&model, &system).expect("statics");
-        let displacements: Vec<_> = channels(&model, &statics)
-            .into_iter()
-            .filter(|c| c.measure == Measure::Displacement && matches!(c.subject, Subject::Dof(_)))
-            .collect();
-        let wheels = wheels(&model, &statics);
-        let signals = scenario.signals(&model);
+        let case = catalogue::Case::new(stem, "wedges-III");
+        let (system, scenario, wheels) = (&case.system, &case.scenario, &case.wheels);
+        let displacements = case.displacements();
+        let signals = case.signals();
         let grid = Grid { step: scenario.duration / 999_999.0, count: 1_000_000 };
         let mut output = faer::Mat::<f64>::zeros(grid.count, displacements.len());
         group.bench_function(format!("{stem}, wedges-III, 10^6 samples, linear"), |b| {
             b.iter(|| {
-                let basis = ModalBasis::new(black_box(&system)).expect("basis");
+                let basis = ModalBasis::new(black_box(system)).expect("basis");
                 let trajectory = Trajectory::new(&basis, black_box(&signals), grid.end());
                 trajectory.sample_into(grid, &displacements, output.as_mut());
             })
         });
-        let basis = ModalBasis::new(&system).expect("basis");
-        let events = Trajectory::one_sided(&basis, &system, &wheels, &signals, grid.end())
-            .expect("run")
-            .events()
-            .len();
+        let basis = ModalBasis::new(system).expect("basis");
+        let events =
+            Trajectory::one_sided(&basis, system, wheels, &signals, grid.end()).expect("run").events().len();
         group.bench_function(format!("{stem}, wedges-III, 10^6 samples, one-sided ({events} events)"), |b| {
             b.iter(|| {
-                let basis = ModalBasis::new(black_box(&system)).expect("basis");
+                let basis = ModalBasis::new(black_box(system)).expect("basis");
                 let trajectory =
-                    Trajectory::one_sided(&basis, &system, &wheels, black_box(&signals), grid.end())
+                    Trajectory::one_sided(&basis, system, wheels, black_box(&signals), grid.end())
                         .expect("run");
                 trajectory.sample_into(grid, &displacements, output.as_mut());
             })

@@ -6,9 +6,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use railmodal_assembly::{System, static_equilibrium};
 use railmodal_catalogue as catalogue;
-use railmodal_response::{Measure, Subject, channels};
 use railmodal_timestep::{Method, integrate};
 
 fn wagon(c: &mut Criterion) {
@@ -16,16 +14,10 @@ fn wagon(c: &mut Criterion) {
     let mut group = c.benchmark_group("stepper");
     group.sample_size(10);
     for stem in ["wagon", "wagon-damped"] {
-        let model = catalogue::model(stem);
-        let scenario = catalogue::scenario("wedges-I", &model);
-        let system = System::new(&model);
-        let statics = static_equilibrium(&model, &system).expect("statics");
-        let displacements: Vec<_> = channels(&model, &statics)
-            .into_iter()
-            .filter(|c| c.measure == Measure::Displacement && matches!(c.subject, Subject::Dof(_)))
-            .collect();
-        let signals = scenario.signals(&model);
-        let times: Vec<f64> = scenario.times().collect();
+        let case = catalogue::Case::new(stem, "wedges-I");
+        let (system, scenario) = (&case.system, &case.scenario);
+        let displacements = case.displacements();
+        let (signals, times) = (case.signals(), case.times());
         for (name, method) in [
             ("rk45 tolerance 1e-10", Method::Rk45 { tolerance: 1e-10 }),
             ("newmark step 0.1 ms", Method::Newmark { step: scenario.step / 10.0 }),
@@ -34,7 +26,7 @@ fn wagon(c: &mut Criterion) {
                 format!("{stem}, wedges-I, 30 001 samples x 9 displacements, {name}"),
                 |b| {
                     b.iter(|| {
-                        integrate(black_box(&system), &signals, &times, &displacements, method)
+                        integrate(black_box(system), &signals, &times, &displacements, method)
                             .expect("integrates")
                     })
                 },

@@ -5,9 +5,9 @@
 //! give the linear response; the linear mode is `integrate` itself, and a
 //! wheel in tension at the start is refused.
 
-use railmodal_assembly::{System, static_equilibrium};
+use railmodal_catalogue::Case;
 use railmodal_model::{Model, Scenario, Signal};
-use railmodal_response::{Channel, ContactMode, Measure, Subject, Wheel, channels, wheels};
+use railmodal_response::{ContactMode, Measure, Subject};
 use railmodal_timestep::{
     ContactEvent, EventKind, Method, Stepped, TimestepError, integrate, integrate_contact,
 };
@@ -25,28 +25,29 @@ fn compression() -> f64 {
     MASS * GRAVITY / (4.0 * STIFFNESS)
 }
 
-/// A model, its system, wheels and every channel, with the scenario's
-/// signals and sample times.
+/// A model over a scenario (its system, wheels and every channel), with
+/// the scenario's signals and sample times.
 struct Setup {
-    model: Model,
-    system: System,
-    wheels: Vec<Wheel>,
-    channels: Vec<Channel>,
+    case: Case,
     signals: Vec<Signal>,
     times: Vec<f64>,
+}
+
+impl std::ops::Deref for Setup {
+    type Target = Case;
+
+    fn deref(&self) -> &Case {
+        &self.case
+    }
 }
 
 impl Setup {
     fn new(model_text: &str, scenario_text: &str) -> Setup {
         let model = Model::from_ron("model.ron", model_text).expect("valid model").0;
         let scenario = Scenario::from_ron("scenario.ron", scenario_text, &model).expect("valid scenario").0;
-        let system = System::new(&model);
-        let statics = static_equilibrium(&model, &system).expect("statics");
-        let wheels = wheels(&model, &statics);
-        let channels = channels(&model, &statics);
-        let signals = scenario.signals(&model);
-        let times = scenario.times().collect();
-        Setup { model, system, wheels, channels, signals, times }
+        let case = Case::of(model, scenario);
+        let (signals, times) = (case.signals(), case.times());
+        Setup { case, signals, times }
     }
 
     fn run(&self, method: Method, contact: ContactMode) -> Result<Stepped, TimestepError> {
