@@ -3,7 +3,11 @@
 
 use std::path::PathBuf;
 
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use railmodal_modal::Track;
+use railmodal_report::Stepper;
+use railmodal_response::ContactMode;
 
 /// Closed-form modal analysis of the vertical oscillation of asymmetric
 /// rail and road vehicles modelled as rigid plates on springs and dampers.
@@ -138,7 +142,7 @@ pub(crate) struct FrfArgs {
     /// The input is a harmonic track profile of wavelength V/f under every
     /// rail link, each wheel meeting it at its own plan x; phase relative to
     /// the track under the vehicle origin (x = 0). Needs --speed.
-    #[arg(long, value_enum, requires = "speed")]
+    #[arg(long, value_parser = tracks(), requires = "speed")]
     pub(crate) track: Option<Track>,
     /// The vehicle's speed over the --track profile, m/s (> 0).
     #[arg(
@@ -297,8 +301,8 @@ pub(crate) struct RespondArgs {
     /// How the wheels meet the rails: `one-sided` (a wheel lifts when
     /// its force reaches zero and lands again: the physical vehicle) or
     /// `linear` (every wheel bonded to its rail: the source's model).
-    #[arg(long, value_enum, default_value_t = Contact::OneSided)]
-    pub(crate) contact: Contact,
+    #[arg(long, value_parser = contact_modes(), default_value = "one-sided")]
+    pub(crate) contact: ContactMode,
     /// Evaluate at these times (s, comma-separated) instead of the
     /// scenario's grid; `T-` is the value just before T.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
@@ -352,13 +356,13 @@ pub(crate) struct VerifyArgs {
     /// The scenario file (RON).
     pub(crate) scenario: PathBuf,
     /// The stepper.
-    #[arg(long, value_enum, default_value_t = StepperMethod::Rk45)]
-    pub(crate) method: StepperMethod,
+    #[arg(long, value_parser = steppers(), default_value = "rk45")]
+    pub(crate) method: Stepper,
     /// How the wheels meet the rails, on both routes: `one-sided`
     /// (wheels lift and land; the event instants are compared too) or
     /// `linear` (every wheel bonded).
-    #[arg(long, value_enum, default_value_t = Contact::OneSided)]
-    pub(crate) contact: Contact,
+    #[arg(long, value_parser = contact_modes(), default_value = "one-sided")]
+    pub(crate) contact: ContactMode,
     /// The largest accepted difference, relative to each channel's peak.
     #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
     pub(crate) tolerance: f64,
@@ -381,11 +385,11 @@ pub(crate) struct ConvergeArgs {
     /// The scenario file (RON).
     pub(crate) scenario: PathBuf,
     /// The stepper.
-    #[arg(long, value_enum, default_value_t = StepperMethod::Newmark)]
-    pub(crate) method: StepperMethod,
+    #[arg(long, value_parser = steppers(), default_value = "newmark")]
+    pub(crate) method: Stepper,
     /// How the wheels meet the rails, on both routes.
-    #[arg(long, value_enum, default_value_t = Contact::OneSided)]
-    pub(crate) contact: Contact,
+    #[arg(long, value_parser = contact_modes(), default_value = "one-sided")]
+    pub(crate) contact: ContactMode,
     /// Number of refinement levels.
     #[arg(long, default_value_t = 5)]
     pub(crate) levels: usize,
@@ -430,8 +434,8 @@ pub(crate) struct CompareArgs {
     /// The measured record (CSV: header `t,<channel>,…`, one row per instant).
     pub(crate) measured: PathBuf,
     /// How the wheels meet the rails.
-    #[arg(long, value_enum, default_value_t = Contact::OneSided)]
-    pub(crate) contact: Contact,
+    #[arg(long, value_parser = contact_modes(), default_value = "one-sided")]
+    pub(crate) contact: ContactMode,
     /// Compare displacements and deflections from the unloaded geometry
     /// (for traces that include the static seating).
     #[arg(long)]
@@ -473,8 +477,8 @@ pub(crate) struct FitArgs {
     #[arg(long = "parameter", value_name = "NAME", required = true)]
     pub(crate) parameters: Vec<String>,
     /// How the wheels meet the rails.
-    #[arg(long, value_enum, default_value_t = Contact::OneSided)]
-    pub(crate) contact: Contact,
+    #[arg(long, value_parser = contact_modes(), default_value = "one-sided")]
+    pub(crate) contact: ContactMode,
     /// Fit displacements and deflections from the unloaded geometry.
     #[arg(long)]
     pub(crate) absolute: bool,
@@ -614,55 +618,36 @@ pub(crate) enum SweepFormat {
     Npz,
 }
 
-/// The harmonic track input of `frf`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum Track {
-    /// Both rails the same profile.
-    InPhase,
-    /// The left rail the profile, the right rail its negative.
-    Antiphase,
-    /// The left rail only.
-    Left,
-    /// The right rail only.
-    Right,
+/// A flag whose values are a library enum's: the library's names, each
+/// with its description in the help, read by the enum's `FromStr` (so the
+/// command line keeps no second list of them).
+fn library_choice<T>(
+    all: &'static [T],
+    name: fn(T) -> &'static str,
+    description: fn(T) -> &'static str,
+) -> impl TypedValueParser<Value = T>
+where
+    T: Copy + Clone + Send + Sync + 'static + std::str::FromStr,
+{
+    PossibleValuesParser::new(
+        all.iter().map(move |&value| PossibleValue::new(name(value)).help(description(value))),
+    )
+    .map(|text| text.parse::<T>().unwrap_or_else(|_| unreachable!("clap passes only the library's names")))
 }
 
-impl Track {
-    pub(crate) fn input(self) -> railmodal_modal::Track {
-        match self {
-            Track::InPhase => railmodal_modal::Track::InPhase,
-            Track::Antiphase => railmodal_modal::Track::Antiphase,
-            Track::Left => railmodal_modal::Track::Left,
-            Track::Right => railmodal_modal::Track::Right,
-        }
-    }
+/// `--contact`'s values: [`ContactMode`]'s.
+fn contact_modes() -> impl TypedValueParser<Value = ContactMode> {
+    library_choice(&ContactMode::ALL, ContactMode::as_str, ContactMode::description)
 }
 
-/// How the wheels meet the rails in a time response.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum Contact {
-    /// A rail link carries only compression: wheels lift and land.
-    OneSided,
-    /// Every wheel stays bonded to its rail (the source's linear model).
-    Linear,
+/// `--method`'s values: [`Stepper`]'s.
+fn steppers() -> impl TypedValueParser<Value = Stepper> {
+    library_choice(&Stepper::ALL, Stepper::name, Stepper::description)
 }
 
-impl Contact {
-    pub(crate) fn mode(self) -> railmodal_response::ContactMode {
-        match self {
-            Contact::OneSided => railmodal_response::ContactMode::OneSided,
-            Contact::Linear => railmodal_response::ContactMode::Linear,
-        }
-    }
-}
-
-/// The numeric integration scheme of `verify` and `converge`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum StepperMethod {
-    /// Dormand–Prince 5(4), adaptive, with dense output.
-    Rk45,
-    /// Newmark average acceleration, fixed step.
-    Newmark,
+/// `frf --track`'s values: [`Track`]'s.
+fn tracks() -> impl TypedValueParser<Value = Track> {
+    library_choice(&Track::ALL, Track::as_str, Track::description)
 }
 
 /// Output formats of `respond`.
@@ -734,4 +719,42 @@ pub(crate) fn flag(field: railmodal_report::Field) -> String {
         _ => return format!("--{}", field.name().replace(' ', "-")),
     };
     flag.to_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::Parser as _;
+
+    use super::*;
+
+    /// Every value of a library enum is offered by the library's own name
+    /// and read back as itself; the defaults are the library's.
+    #[test]
+    fn library_enums_are_read_by_their_own_names() {
+        let parse = |words: &[&str]| Cli::try_parse_from(words).expect("valid arguments").command;
+        for mode in ContactMode::ALL {
+            let Command::Respond(args) =
+                parse(&["railmodal", "respond", "m", "s", "--contact", mode.as_str()])
+            else {
+                unreachable!()
+            };
+            assert_eq!(args.contact, mode);
+        }
+        let Command::Respond(args) = parse(&["railmodal", "respond", "m", "s"]) else { unreachable!() };
+        assert_eq!(args.contact, ContactMode::default());
+        for stepper in Stepper::ALL {
+            let Command::Verify(args) = parse(&["railmodal", "verify", "m", "s", "--method", stepper.name()])
+            else {
+                unreachable!()
+            };
+            assert_eq!(args.method, stepper);
+        }
+        for track in Track::ALL {
+            let words =
+                ["railmodal", "frf", "m", "--track", track.as_str(), "--speed", "10", "--output", "o.svg"];
+            let Command::Frf(args) = parse(&words) else { unreachable!() };
+            assert_eq!(args.track, Some(track));
+        }
+        assert!(Cli::try_parse_from(["railmodal", "respond", "m", "s", "--contact", "Linear"]).is_err());
+    }
 }

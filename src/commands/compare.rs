@@ -23,11 +23,11 @@ fn maybe(value: Option<f64>, digits: usize) -> String {
 pub(crate) fn compare(args: &CompareArgs) -> Result<Outcome, Failure> {
     let loaded = input::model(&args.model)?;
     let scenario = input::scenario(&args.scenario, &loaded.model)?;
-    let record = input::measured(&args.measured, &loaded, args.contact.mode(), &args.maps)?;
+    let record = input::measured(&args.measured, &loaded, args.contact, &args.maps)?;
     if let Some(plot) = &args.plot {
         output::check_plot_destination(plot)?;
     }
-    let request = CompareRequest { contact: args.contact.mode(), absolute: args.absolute };
+    let request = CompareRequest { contact: args.contact, absolute: args.absolute };
     let clock = clock(args.align, args.offset)?;
     let report = CompareReport::with_clock(&loaded.model, &scenario, &record, &request, clock)
         .map_err(|error| loaded.report_failure(error))?;
@@ -137,7 +137,7 @@ fn clock(align: bool, offset: Option<f64>) -> Result<Clock, Failure> {
 pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
     let loaded = input::model(&args.model)?;
     let scenario = input::scenario(&args.scenario, &loaded.model)?;
-    let record = input::measured(&args.measured, &loaded, args.contact.mode(), &args.maps)?;
+    let record = input::measured(&args.measured, &loaded, args.contact, &args.maps)?;
     if let Some(path) = &args.output {
         output::check_destination(path)?;
     }
@@ -151,7 +151,7 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
     let request = FitRequest {
         parameters: names,
         bounds,
-        run: CompareRequest { contact: args.contact.mode(), absolute: args.absolute },
+        run: CompareRequest { contact: args.contact, absolute: args.absolute },
         max_iterations: args.max_iterations,
         clock: clock(args.align, args.offset)?,
     };

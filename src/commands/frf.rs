@@ -20,7 +20,7 @@ pub(crate) fn run(args: &FrfArgs) -> Result<Outcome, Failure> {
     // --track.
     let source = match (&args.input, args.track, args.speed) {
         (Some(input), None, None) => FrfSource::Link(input.clone()),
-        (None, Some(track), Some(speed)) => FrfSource::Track { track: track.input(), speed },
+        (None, Some(track), Some(speed)) => FrfSource::Track { track, speed },
         _ => {
             return Err(Failure::Argument {
                 message: "frf needs either --input LINK or --track MODE --speed V".to_owned(),

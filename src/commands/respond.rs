@@ -60,7 +60,7 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
     }
     let computation = RespondRequest {
         outputs: request.outputs.clone(),
-        contact: request.contact.mode(),
+        contact: request.contact,
         at: instants,
         extremes: request.summary,
         absolute: request.absolute,
@@ -706,7 +706,7 @@ fn against_run(
     }
     let computation = RespondRequest {
         outputs: names.clone(),
-        contact: request.contact.mode(),
+        contact: request.contact,
         at: None,
         extremes: false,
         absolute: request.absolute,

@@ -6,29 +6,20 @@ use std::fmt::Write as _;
 
 use railmodal_report::{ConvergeReport, Stepper, VerifyReport};
 
-use crate::cli::{ConvergeArgs, Format, StepperMethod, VerifyArgs};
+use crate::cli::{ConvergeArgs, Format, VerifyArgs};
 use crate::commands::json_text;
 use crate::format::{Table, exact, significant};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
 
-impl From<StepperMethod> for Stepper {
-    fn from(method: StepperMethod) -> Self {
-        match method {
-            StepperMethod::Rk45 => Stepper::Rk45,
-            StepperMethod::Newmark => Stepper::Newmark,
-        }
-    }
-}
-
 /// The outcome and whether every channel is within the tolerance.
 pub(crate) fn verify(request: &VerifyArgs) -> Result<(Outcome, bool), Failure> {
     let loaded = input::model(&request.model)?;
     let scenario = input::scenario(&request.scenario, &loaded.model)?;
     let computation = railmodal_report::VerifyRequest {
-        method: request.method.into(),
-        contact: request.contact.mode(),
+        method: request.method,
+        contact: request.contact,
         tolerance: request.tolerance,
         rk45_tolerance: request.rk45_tolerance,
         step: request.step,
@@ -143,8 +134,8 @@ pub(crate) fn converge(request: &ConvergeArgs) -> Result<Outcome, Failure> {
         output::check_plot_destination(plot)?;
     }
     let computation = railmodal_report::ConvergeRequest {
-        method: request.method.into(),
-        contact: request.contact.mode(),
+        method: request.method,
+        contact: request.contact,
         levels: request.levels,
         start: request.start,
     };

@@ -154,6 +154,16 @@ impl Track {
         }
     }
 
+    /// What the input is, in a phrase (a front end's help for its name).
+    pub fn description(self) -> &'static str {
+        match self {
+            Track::InPhase => "Both rails the same profile",
+            Track::Antiphase => "The left rail the profile, the right rail its negative",
+            Track::Left => "The left rail only",
+            Track::Right => "The right rail only",
+        }
+    }
+
     /// The profile's factor on `rail`: 1, −1 or 0.
     pub fn factor(self, rail: Rail) -> f64 {
         match (self, rail) {

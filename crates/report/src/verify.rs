@@ -43,6 +43,14 @@ impl Stepper {
             Stepper::Newmark => "newmark",
         }
     }
+
+    /// What the stepper is, in a phrase (a front end's help for its name).
+    pub fn description(self) -> &'static str {
+        match self {
+            Stepper::Rk45 => "Dormand–Prince 5(4), adaptive, with dense output",
+            Stepper::Newmark => "Newmark average acceleration, fixed step",
+        }
+    }
 }
 
 impl std::str::FromStr for Stepper {

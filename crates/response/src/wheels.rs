@@ -38,6 +38,14 @@ impl ContactMode {
             ContactMode::Linear => "linear",
         }
     }
+
+    /// What the mode means, in a phrase (a front end's help for its name).
+    pub fn description(self) -> &'static str {
+        match self {
+            ContactMode::OneSided => "A rail link carries only compression: wheels lift and land",
+            ContactMode::Linear => "Every wheel stays bonded to its rail (the source's linear model)",
+        }
+    }
 }
 
 impl std::str::FromStr for ContactMode {
