@@ -285,8 +285,9 @@ impl<'a> Trajectory<'a> {
     }
 
     /// The modal basis of regime `index` (of [`Trajectory::regimes`]), as
-    /// evaluation reads it: without the parts only entering it needs (the
-    /// projection of a state, the inputs' forcing), which are empty. A
+    /// evaluation reads it: but for regime 0 (every wheel on the rail, the
+    /// basis the run was given), without the parts only entering it needs
+    /// (the projection of a state, the inputs' forcing), which are empty. A
     /// record holds at most [`REGIME_BASES_BYTES`](crate::REGIME_BASES_BYTES)
     /// of its regimes' bases and builds an evicted one again when it is
     /// read (the same bits).
