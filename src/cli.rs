@@ -627,7 +627,7 @@ fn library_choice<T>(
     description: fn(T) -> &'static str,
 ) -> impl TypedValueParser<Value = T>
 where
-    T: Copy + Clone + Send + Sync + 'static + std::str::FromStr,
+    T: Copy + Send + Sync + 'static + std::str::FromStr,
 {
     PossibleValuesParser::new(
         all.iter().map(move |&value| PossibleValue::new(name(value)).help(description(value))),

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use pyo3::exceptions::{PyOSError, PyUnicodeDecodeError};
 use pyo3::prelude::*;
-use railmodal_report::LinkedFile;
+use railmodal_report::{LinkedFile, LinkedFiles};
 
 /// The text of the file at `path` (at most `limit` bytes) and its name for
 /// messages (the path as given, as the command line names it).
@@ -48,5 +48,17 @@ pub(crate) fn unpickled(files: PickledFiles) -> Vec<LinkedFile> {
     files
         .into_iter()
         .map(|(written, name, text)| LinkedFile { written, name, text: Arc::new(text) })
+        .collect()
+}
+
+/// A file's name and text, then those of the data files it named (for
+/// errors located in any).
+pub(crate) fn with_linked<'s>(
+    file: &'s str,
+    text: &'s str,
+    linked: &'s LinkedFiles,
+) -> Vec<(&'s str, &'s str)> {
+    std::iter::once((file, text))
+        .chain(linked.texts().into_iter().map(|(name, text)| (name, text.as_str())))
         .collect()
 }

@@ -10,7 +10,7 @@ use railmodal_report::{LinkedFile, LinkedFiles};
 
 use crate::errors;
 use crate::model::PyModel;
-use crate::read::{PickledFiles, pickled, unpickled};
+use crate::read::{PickledFiles, pickled, unpickled, with_linked};
 
 /// A validated scenario: a run at constant speed over two rail profiles.
 ///
@@ -56,13 +56,7 @@ impl PyScenario {
                     profiles: files.into_files(),
                 })
             }
-            Err(problems) => {
-                let texts = files.texts();
-                let sources: Vec<(&str, &str)> = std::iter::once((file.as_str(), text.as_str()))
-                    .chain(texts.iter().map(|(name, contents)| (*name, contents.as_str())))
-                    .collect();
-                Err(errors::model_errors_in(py, &sources, &problems))
-            }
+            Err(problems) => Err(errors::model_errors_in(py, &with_linked(&file, &text, &files), &problems)),
         }
     }
 }

@@ -16,7 +16,7 @@ use railmodal_report::{Cell, ColumnKind, LinkedFile, LinkedFiles, ScenarioSource
 use crate::compute;
 use crate::errors;
 use crate::model::PyModel;
-use crate::read::{PickledFiles, pickled, unpickled};
+use crate::read::{PickledFiles, pickled, unpickled, with_linked};
 
 /// The texts a study is made from: what a pickle carries, so that a worker
 /// rebuilds the same study without reading a file.
@@ -29,14 +29,6 @@ struct Sources {
     profiles: Vec<LinkedFile>,
     /// A `Table` design's CSV (none for the other designs).
     tables: Vec<LinkedFile>,
-}
-
-/// A file's name and text, then those of the data files it named (for
-/// errors located in any).
-fn texts<'s>(file: &'s (String, String), linked: &'s LinkedFiles) -> Vec<(&'s str, &'s str)> {
-    std::iter::once((file.0.as_str(), file.1.as_str()))
-        .chain(linked.texts().into_iter().map(|(name, text)| (name, text.as_str())))
-        .collect()
 }
 
 /// A study: a model, a scenario and the factors varied over them (a study
@@ -64,7 +56,11 @@ impl PyStudy {
                 study
             }
             Err(problems) => {
-                return Err(errors::model_errors_in(py, &texts(&sources.study, &tables), &problems));
+                return Err(errors::model_errors_in(
+                    py,
+                    &with_linked(&sources.study.0, &sources.study.1, &tables),
+                    &problems,
+                ));
             }
         };
         let (model_file, model_text) = &sources.model;
@@ -86,7 +82,11 @@ impl PyStudy {
                     scenario
                 }
                 Err(problems) => {
-                    return Err(errors::model_errors_in(py, &texts(&sources.scenario, &profiles), &problems));
+                    return Err(errors::model_errors_in(
+                        py,
+                        &with_linked(&sources.scenario.0, &sources.scenario.1, &profiles),
+                        &problems,
+                    ));
                 }
             };
         let source = ScenarioSource {
@@ -96,9 +96,11 @@ impl PyStudy {
         };
         let wrapper = PyModel::from_parts(model.clone(), model_text, model_file);
         let plan = StudyPlan::new(study, model, scenario, source).map_err(|error| match error {
-            StudyError::File(problems) => {
-                errors::model_errors_in(py, &texts(&sources.study, &tables), &problems)
-            }
+            StudyError::File(problems) => errors::model_errors_in(
+                py,
+                &with_linked(&sources.study.0, &sources.study.1, &tables),
+                &problems,
+            ),
             StudyError::Report(error) => compute::failure(&wrapper, error),
             error => pyo3::exceptions::PyRuntimeError::new_err(error.to_string()),
         })?;
@@ -114,7 +116,7 @@ impl PyStudy {
         let study = match Study::from_ron_reading(&file, &text, &mut |written| tables.read(written, |_| {})) {
             Ok((study, _)) => study,
             Err(problems) => {
-                return Err(errors::model_errors_in(py, &texts(&(file, text), &tables), &problems));
+                return Err(errors::model_errors_in(py, &with_linked(&file, &text, &tables), &problems));
             }
         };
         let limit = railmodal_model::MAX_FILE_BYTES;

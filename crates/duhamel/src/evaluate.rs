@@ -19,6 +19,7 @@ use railmodal_response::{Channel, Measure, Response, Subject, Wheel};
 
 use crate::basis::ModeBlock;
 use crate::cache::{self, RegimeCache};
+use crate::contact::BasisRef;
 use crate::error::DuhamelError;
 use crate::map::{Feature, OutputMap};
 use crate::phi::{block_phi, exp_phi};
@@ -85,13 +86,19 @@ impl Trajectory<'_> {
         let floors = never_negative(channels, &self.wheels);
         let mut values = Mat::<f64>::zeros(instants.len(), channels.len());
         let (mut modal, mut features) = (Vec::new(), Vec::new());
+        // The basis read last, by regime: instants mostly come in time order,
+        // so the store is asked once per change of regime, not per instant.
+        let mut held: Option<(usize, BasisRef<'_>)> = None;
         for (row, &instant) in instants.iter().enumerate() {
             let anchor = self.anchor_of(instant);
-            let basis = self.basis_of(anchor);
+            let basis = match held {
+                Some((regime, ref basis)) if regime == anchor.regime => basis,
+                _ => &held.insert((anchor.regime, self.basis_of(anchor))).1,
+            };
             let (map, modes) = &*maps.get_or_insert_with(
                 anchor.regime,
                 || {
-                    let map = OutputMap::new(&self.regimes[anchor.regime], &basis, &self.wheels, channels);
+                    let map = OutputMap::new(&self.regimes[anchor.regime], basis, &self.wheels, channels);
                     let modes = map.modes();
                     (map, modes)
                 },
@@ -100,7 +107,7 @@ impl Trajectory<'_> {
             let tau = instant.time - anchor.time;
             modal.resize(basis.len(), c64::new(0.0, 0.0));
             for &k in modes {
-                modal[k] = propagate_mode(&basis, anchor, tau, k);
+                modal[k] = propagate_mode(basis, anchor, tau, k);
             }
             // The values `Trajectory::state` gives, feature by feature.
             features.clear();

@@ -66,6 +66,11 @@ impl RegimeBuilder {
         RegimeBuilder { system: system.clone(), wheels: wheels.to_vec(), only_wheels_damp }
     }
 
+    /// The wheels, in input order.
+    pub(crate) fn wheels(&self) -> &[Wheel] {
+        &self.wheels
+    }
+
     /// The basis of the regime with these wheels flying, and where its
     /// relaxing coordinates are.
     pub(crate) fn build(&self, flying: &[bool]) -> Result<(ModalBasis, Vec<Option<usize>>), DuhamelError> {

@@ -23,7 +23,6 @@ use super::events::{EventRow, event_rows, march};
 pub(super) struct Regimes<'a> {
     bonded: &'a ModalBasis,
     builder: RegimeBuilder,
-    wheels: Vec<Wheel>,
     pub(super) list: Vec<Regime>,
     index: HashMap<Vec<bool>, usize>,
     /// The regime the run is in (unless it is the bonded one), whole.
@@ -45,7 +44,6 @@ impl<'a> Regimes<'a> {
         Regimes {
             bonded,
             builder: RegimeBuilder::new(system, wheels),
-            wheels: wheels.to_vec(),
             list: vec![first],
             index,
             current: None,
@@ -70,7 +68,7 @@ impl<'a> Regimes<'a> {
         fresh: &[usize],
     ) -> Result<Option<(f64, Vec<usize>)>, DuhamelError> {
         let basis = in_force(self.bonded, &self.current, regime);
-        let (list, wheels) = (&self.list, &self.wheels);
+        let (list, wheels) = (&self.list, self.builder.wheels());
         let rows = self.rows.get_or_insert_with(
             regime,
             || event_rows(&list[regime], basis, wheels),

@@ -70,12 +70,9 @@ pub(super) fn scan_pieces(span: f64, fastest: f64) -> usize {
 
 /// The largest |λ| of any regime of `trajectory`.
 pub(super) fn fastest_rate(trajectory: &Trajectory<'_>) -> f64 {
-    (0..trajectory.regimes().len())
-        .flat_map(|index| {
-            let basis = trajectory.regime_basis(index);
-            basis.eigenvalues.iter().map(|lambda| lambda.norm()).collect::<Vec<_>>()
-        })
-        .fold(1e-9, f64::max)
+    (0..trajectory.regimes().len()).fold(1e-9, |fastest, index| {
+        trajectory.regime_basis(index).eigenvalues.iter().map(|lambda| lambda.norm()).fold(fastest, f64::max)
+    })
 }
 
 /// The summary of a wheel that flies: its flights, each with its largest
