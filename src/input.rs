@@ -59,6 +59,19 @@ impl Failure {
     }
 }
 
+impl From<railmodal_output::OutputError> for Failure {
+    fn from(error: railmodal_output::OutputError) -> Self {
+        use railmodal_output::OutputError;
+        match error {
+            OutputError::Write { path, reason } => Failure::Write { path, reason },
+            // The data, not the file, is at fault: the model's names.
+            error @ OutputError::Unrepresentable { help, .. } => {
+                Failure::Argument { message: error.to_string(), help: Some(help.to_owned()) }
+            }
+        }
+    }
+}
+
 /// A path as a message shows it: on one line, its control characters
 /// visible (a file may be named `a⏎b` or hold an escape sequence).
 pub(crate) fn shown(path: &Path) -> String {
@@ -105,7 +118,7 @@ impl LoadedModel {
 /// `path`'s text; `role` says what it is to the run ("the model file"),
 /// for the refusal of an output written over it.
 fn read(path: &Path, limit: u64, role: &'static str) -> Result<String, Failure> {
-    crate::output::note_input(path, role);
+    railmodal_output::note_input(path, role);
     railmodal_report::read_bounded(path, limit)
         .map_err(|error| Failure::Read { path: path.to_owned(), error })
         .and_then(|bytes| {
@@ -190,7 +203,7 @@ fn linked_read<'l>(
     files: &'l mut LinkedFiles,
     role: &'static str,
 ) -> impl FnMut(&str) -> Result<(String, Arc<String>), String> + 'l {
-    move |written| files.read(written, |path| crate::output::note_input(path, role))
+    move |written| files.read(written, |path| railmodal_output::note_input(path, role))
 }
 
 /// The texts of a file and the data files it named (for errors located in

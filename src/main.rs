@@ -4,14 +4,9 @@
 
 mod cli;
 mod commands;
-mod csv_text;
-mod format;
 mod input;
-mod json_series;
-mod npz;
 mod output;
 mod plot;
-mod writeback;
 
 use std::io::Write as _;
 use std::process::ExitCode;
@@ -113,7 +108,7 @@ fn run(cli: &Cli) -> ExitCode {
     // Files first: a run whose file cannot be written prints no table that
     // would look like success.
     let result = result.and_then(|mut outcome| {
-        output::write_all_or_none(&outcome.files, std::mem::take(&mut outcome.written))?;
+        railmodal_output::write_all_or_none(&outcome.files, std::mem::take(&mut outcome.written))?;
         Ok(outcome)
     });
     match result {

@@ -6,8 +6,9 @@ use railmodal_report::{CheckQuantity, CheckReport};
 
 use crate::cli::{CheckArgs, CheckFormat};
 use crate::commands::json_text;
-use crate::format::{Align, Table, significant};
 use crate::input::{self, Failure};
+use railmodal_output::number::significant;
+use railmodal_output::table::{Align, Table};
 
 pub(crate) fn run(args: &CheckArgs) -> Result<String, Failure> {
     let loaded = input::model(&args.model)?;

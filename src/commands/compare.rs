@@ -10,10 +10,11 @@ use railmodal_report::{
 
 use crate::cli::{CompareArgs, FitArgs, Format};
 use crate::commands::json_text;
-use crate::format::{Table, csv_field, exact, significant};
 use crate::input::{self, Failure};
-use crate::output::{self, Outcome};
+use crate::output::Outcome;
 use crate::plot;
+use railmodal_output::number::{exact, significant};
+use railmodal_output::table::{Table, csv_field};
 
 /// An optional figure, or a dash.
 fn maybe(value: Option<f64>, digits: usize) -> String {
@@ -25,7 +26,7 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<Outcome, Failure> {
     let scenario = input::scenario(&args.scenario, &loaded.model)?;
     let record = input::measured(&args.measured, &loaded, args.contact, &args.maps)?;
     if let Some(plot) = &args.plot {
-        output::check_plot_destination(plot)?;
+        railmodal_output::check_plot_destination(plot)?;
     }
     let request = CompareRequest { contact: args.contact, absolute: args.absolute };
     let clock = clock(args.align, args.offset)?;
@@ -139,7 +140,7 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
     let scenario = input::scenario(&args.scenario, &loaded.model)?;
     let record = input::measured(&args.measured, &loaded, args.contact, &args.maps)?;
     if let Some(path) = &args.output {
-        output::check_destination(path)?;
+        railmodal_output::check_destination(path)?;
     }
     let mut names = Vec::new();
     let mut bounds = Vec::new();

@@ -8,10 +8,11 @@ use railmodal_report::{FrequencyGrid, FrfReport, FrfSource};
 
 use crate::cli::{FrfArgs, FrfFormat};
 use crate::commands::json_series;
-use crate::format::{Table, exact, significant};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
+use railmodal_output::number::{exact, significant};
+use railmodal_output::table::Table;
 
 pub(crate) fn run(args: &FrfArgs) -> Result<Outcome, Failure> {
     let grid = FrequencyGrid { from: args.from, to: args.to, points: args.points, log: args.log };
@@ -41,10 +42,10 @@ pub(crate) fn run(args: &FrfArgs) -> Result<Outcome, Failure> {
     }
     let loaded = input::model(&args.model)?;
     if let Some(plot) = plot {
-        output::check_plot_destination(plot)?;
+        railmodal_output::check_plot_destination(plot)?;
     }
     if let Some(file) = &args.file {
-        output::check_destination(file)?;
+        railmodal_output::check_destination(file)?;
     }
     let report = FrfReport::at(&loaded.model, &loaded.file, source, output, frequencies)
         .map_err(|error| loaded.report_failure(error))?;
@@ -127,7 +128,7 @@ fn archive(report: &FrfReport) -> Result<Vec<u8>, String> {
         ("real", report.real.as_slice()),
         ("imaginary", report.imaginary.as_slice()),
     ];
-    crate::npz::npz(columns, &metadata)
+    railmodal_output::npz(columns, &metadata)
 }
 
 fn text(report: &FrfReport) -> String {

@@ -6,8 +6,9 @@ use railmodal_report::{MatricesReport, SymbolicRequest};
 
 use crate::cli::{Format, MatricesArgs};
 use crate::commands::{json_text, numeric_format};
-use crate::format::{Table, csv_field, exact, significant};
 use crate::input::{self, Failure};
+use railmodal_output::number::{exact, significant};
+use railmodal_output::table::{Table, csv_field};
 
 pub(crate) fn run(args: &MatricesArgs) -> Result<String, Failure> {
     if args.symbolic {

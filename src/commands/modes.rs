@@ -6,15 +6,16 @@ use railmodal_report::{DampedModeEntry, ModeEntry, ModesReport};
 
 use crate::cli::{ModesArgs, TableFormat};
 use crate::commands::json_text;
-use crate::format::{Table, csv_field, exact, latex_escape, markdown_escape, significant};
 use crate::input::{self, Failure};
-use crate::output::{self, Outcome};
+use crate::output::Outcome;
 use crate::plot;
+use railmodal_output::number::{exact, significant};
+use railmodal_output::table::{Table, csv_field, latex_escape, markdown_escape};
 
 pub(crate) fn run(args: &ModesArgs) -> Result<Outcome, Failure> {
     let loaded = input::model(&args.model)?;
     if let Some(plot) = &args.plot {
-        output::check_plot_destination(plot)?;
+        railmodal_output::check_plot_destination(plot)?;
     }
     let report = ModesReport::new(&loaded.model).map_err(|error| loaded.report_failure(error))?;
     let stdout = match args.format {
@@ -136,9 +137,9 @@ fn text(report: &ModesReport) -> String {
     }
     headers.extend(["dominant DOFs (share of kinetic energy)", "description"]);
     let mut table = Table::new(headers.clone())
-        .align(headers.len() - 2, crate::format::Align::Left)
-        .align(headers.len() - 1, crate::format::Align::Left)
-        .align(0, crate::format::Align::Right);
+        .align(headers.len() - 2, railmodal_output::table::Align::Left)
+        .align(headers.len() - 1, railmodal_output::table::Align::Left)
+        .align(0, railmodal_output::table::Align::Right);
     for mode in &report.modes {
         let mut cells =
             vec![mode.mode.to_string(), significant(mode.frequency_hz, 5), significant(mode.omega_rad_s, 5)];
@@ -170,8 +171,8 @@ fn text(report: &ModesReport) -> String {
     }
     if let Some(damped) = &report.damped_modes {
         let _ = writeln!(out, "\nDamped modes (state space, any damping):");
-        let mut table =
-            Table::new(["mode", "f_n [Hz]", "f_d [Hz]", "ζ", "kind"]).align(0, crate::format::Align::Right);
+        let mut table = Table::new(["mode", "f_n [Hz]", "f_d [Hz]", "ζ", "kind"])
+            .align(0, railmodal_output::table::Align::Right);
         for mode in damped {
             table.row(vec![
                 mode.mode.to_string(),

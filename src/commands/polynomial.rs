@@ -7,8 +7,9 @@ use railmodal_report::{PolynomialReport, ResiduesReport, SymbolicRequest};
 
 use crate::cli::{Format, PolynomialArgs};
 use crate::commands::{json_text, numeric_format};
-use crate::format::{Table, exact, significant};
 use crate::input::{self, Failure};
+use railmodal_output::number::{exact, significant};
+use railmodal_output::table::Table;
 
 pub(crate) fn run(args: &PolynomialArgs) -> Result<String, Failure> {
     if args.symbolic {

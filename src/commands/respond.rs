@@ -11,13 +11,14 @@ use railmodal_response::{Channel, ContactMode, Measure, Response};
 
 use crate::cli::{RespondArgs, RespondFormat};
 use crate::commands::{json_series, json_text};
-use crate::csv_text::CsvText;
-use crate::format::{GridClock, Table, csv_field, significant};
 use crate::input::{self, Failure};
-use crate::json_series::{self, JsonColumns};
 use crate::output::{self, Outcome};
 use crate::plot;
-use crate::writeback::{self, write_behind};
+use railmodal_output::CsvText;
+use railmodal_output::JsonColumns;
+use railmodal_output::number::{GridClock, significant};
+use railmodal_output::table::{Table, csv_field};
+use railmodal_output::{Behind, write_behind};
 
 /// Points per curve beyond which a plot shows each pixel column's minimum
 /// and maximum instead of every sample (peaks stay visible).
@@ -53,10 +54,10 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
     let loaded = input::model(&request.model)?;
     let scenario = input::scenario(&request.scenario, &loaded.model)?;
     if let Some(path) = &request.plot {
-        output::check_plot_destination(path)?;
+        railmodal_output::check_plot_destination(path)?;
     }
     if let Some(path) = &request.output {
-        output::check_destination(path)?;
+        railmodal_output::check_destination(path)?;
     }
     let computation = RespondRequest {
         outputs: request.outputs.clone(),
@@ -153,7 +154,7 @@ fn stream_csv(
 ) -> Result<Outcome, Failure> {
     match &request.output {
         Some(path) => {
-            let mut staged = output::Staged::create(path)?;
+            let mut staged = railmodal_output::Staged::create(path)?;
             // The file's write calls on a thread of their own, behind the
             // formatting of the next block.
             let (streamed, written) = write_behind(staged.writer(), |behind| {
@@ -165,7 +166,7 @@ fn stream_csv(
                 (Err(StreamError::Report(error)), _) => return Err(loaded.report_failure(error)),
                 // The write's own reason, not that the thread stopped.
                 (_, Err(error)) | (Err(StreamError::Write(error)), Ok(())) => {
-                    return Err(staged.failure(&error));
+                    return Err(staged.failure(&error).into());
                 }
                 (Ok(summary), Ok(())) => summary,
             };
@@ -222,7 +223,7 @@ fn stream_json(
         }),
     };
     let gathered = |directory: &std::path::Path| -> Result<(JsonColumns, RunSummary), Failure> {
-        let mut columns = JsonColumns::new(directory, json_series::BUDGET);
+        let mut columns = JsonColumns::new(directory, railmodal_output::SPILL_BUDGET);
         let summary =
             RespondReport::stream(&loaded.model, scenario, computation, &mut columns).map_err(|error| {
                 match error {
@@ -234,7 +235,7 @@ fn stream_json(
     };
     match &request.output {
         Some(path) => {
-            let mut staged = output::Staged::create(path)?;
+            let mut staged = railmodal_output::Staged::create(path)?;
             let (columns, summary) = gathered(&staged.scratch_directory())?;
             columns.finish(&summary, staged.writer()).map_err(|error| staged.failure(&error))?;
             let written = vec![staged.finish()?];
@@ -262,7 +263,7 @@ fn summary_unless_quiet(request: &RespondArgs, summary: &RunSummary) -> String {
 
 /// Streams the grid's `.npz` into `--output`'s temporary (renamed with
 /// the run's other outputs): laid out before the first row, each block's
-/// slice of every column written at its place ([`crate::npz::NpzWriter`]).
+/// slice of every column written at its place ([`railmodal_output::NpzWriter`]).
 fn stream_npz(
     request: &RespondArgs,
     loaded: &input::LoadedModel,
@@ -270,14 +271,14 @@ fn stream_npz(
     computation: &RespondRequest,
     path: &std::path::Path,
 ) -> Result<Outcome, Failure> {
-    let mut staged = output::Staged::create(path)?;
-    let failure = |error: std::io::Error| crate::npz::failure(path, &error);
+    let mut staged = railmodal_output::Staged::create(path)?;
+    let failure = |error: std::io::Error| railmodal_output::npz_error(path, &error);
     let mut writer = NpzRows { out: Some(staged.writer()), archive: None, channels: Vec::new() };
     let result = RespondReport::stream(&loaded.model, scenario, computation, &mut writer);
     let NpzRows { archive, channels, .. } = writer;
     let summary = result.map_err(|error| match error {
         StreamError::Report(error) => loaded.report_failure(error),
-        StreamError::Write(error) => failure(error),
+        StreamError::Write(error) => failure(error).into(),
     })?;
     let metadata = npz_metadata(&channels, None, &summary)?;
     let archive = archive.expect("the stream writes its header before it ends");
@@ -293,7 +294,7 @@ fn stream_npz(
 struct NpzRows<W: std::io::Write + std::io::Seek> {
     /// The destination, until the header lays the archive out in it.
     out: Option<W>,
-    archive: Option<crate::npz::NpzWriter<W>>,
+    archive: Option<railmodal_output::NpzWriter<W>>,
     channels: Vec<Channel>,
 }
 
@@ -303,7 +304,7 @@ impl<W: std::io::Write + std::io::Seek> RowWriter for NpzRows<W> {
     fn header(&mut self, channels: &[Channel], grid: Grid) -> Result<(), std::io::Error> {
         let out = self.out.take().expect("one header");
         let names = std::iter::once("t").chain(channels.iter().map(|channel| channel.name.as_str()));
-        self.archive = Some(crate::npz::NpzWriter::new(out, names, grid.count)?);
+        self.archive = Some(railmodal_output::NpzWriter::new(out, names, grid.count)?);
         self.channels = channels.to_vec();
         Ok(())
     }
@@ -348,7 +349,7 @@ impl<W: std::io::Write> BlockSink for Direct<'_, W> {
 
 /// To the thread of [`write_behind`], the text's bytes themselves (a
 /// written buffer comes back in their place).
-struct WrittenBehind<'a>(&'a writeback::Behind);
+struct WrittenBehind<'a>(&'a Behind);
 
 impl BlockSink for WrittenBehind<'_> {
     fn take(&mut self, text: &mut CsvText) -> std::io::Result<()> {
@@ -386,7 +387,7 @@ fn archive(report: &RespondReport) -> Result<Vec<u8>, String> {
     let columns = std::iter::once(("t", response.times.as_slice())).chain(
         response.channels.iter().enumerate().map(|(c, channel)| (channel.name.as_str(), response.channel(c))),
     );
-    crate::npz::npz(columns, &metadata)
+    railmodal_output::npz(columns, &metadata)
 }
 
 /// The `.npz`'s `metadata.json`: the model, the scenario, each channel's

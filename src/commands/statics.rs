@@ -6,8 +6,9 @@ use railmodal_report::StaticReport;
 
 use crate::cli::{Format, StaticArgs};
 use crate::commands::{json_text, readable_unit};
-use crate::format::{Table, csv_field, exact, significant};
 use crate::input::{self, Failure};
+use railmodal_output::number::{exact, significant};
+use railmodal_output::table::{Table, csv_field};
 
 pub(crate) fn run(args: &StaticArgs) -> Result<String, Failure> {
     let loaded = input::model(&args.model)?;
@@ -33,7 +34,8 @@ impl Render for StaticReport {
             "Static equilibrium of `{}` under gravity (g = {} m/s²) on level track\n",
             self.model, self.gravity
         );
-        let mut dofs = Table::new(["DOF", "displacement", "unit"]).align(2, crate::format::Align::Left);
+        let mut dofs =
+            Table::new(["DOF", "displacement", "unit"]).align(2, railmodal_output::table::Align::Left);
         for ((name, &kind), &value) in self.dofs.iter().zip(&self.kinds).zip(&self.displacement) {
             let (unit, factor) = readable_unit(kind);
             dofs.row(vec![name.clone(), significant(value * factor, 5), unit]);
@@ -41,8 +43,8 @@ impl Render for StaticReport {
         dofs.render(&mut out);
         out.push('\n');
         let mut links = Table::new(["link", "upper", "lower", "k [kN/m]", "deflection [mm]", "force [kN]"])
-            .align(1, crate::format::Align::Left)
-            .align(2, crate::format::Align::Left);
+            .align(1, railmodal_output::table::Align::Left)
+            .align(2, railmodal_output::table::Align::Left);
         for link in &self.links {
             links.row(vec![
                 link.name.clone(),

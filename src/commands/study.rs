@@ -9,10 +9,11 @@ use std::time::{Duration, Instant};
 use railmodal_report::{BoundaryPlan, Cell, Column, ColumnKind, StudyError, StudyPlan};
 
 use crate::cli::{Shard, StudyArgs, StudyFormat};
-use crate::format::{csv_field, push_exact};
 use crate::input::{self, Failure, io_reason};
 use crate::output::{self, Outcome};
 use crate::plot;
+use railmodal_output::number::push_exact;
+use railmodal_output::table::csv_field;
 
 /// A progress bar appears when a study has run this long.
 const PROGRESS_AFTER: Duration = Duration::from_secs(1);
@@ -68,11 +69,11 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
         None => std::thread::available_parallelism().map_or(1, usize::from),
     };
     if let Some(path) = &args.output {
-        output::check_destination(path)?;
+        railmodal_output::check_destination(path)?;
     }
     let mut drawing = match &args.plot {
         Some(path) => {
-            output::check_plot_destination(path)?;
+            railmodal_output::check_plot_destination(path)?;
             if args.resume {
                 return Err(Failure::Argument {
                     message: "--plot with --resume would draw only the rows this run computes".to_owned(),
@@ -103,16 +104,16 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
                     help: Some("run the study into CSV or JSON lines to resume it".to_owned()),
                 });
             }
-            let staged = OwnedStaged(output::Staged::create(path)?);
+            let staged = OwnedStaged(railmodal_output::Staged::create(path)?);
             let rows = (slice.end - slice.start) as usize;
             let names = plan.columns().iter().map(|column| column.name.as_str());
-            let archive = crate::npz::NpzWriter::new(staged, names, rows)
-                .map_err(|error| crate::npz::failure(path, &error))?;
+            let archive = railmodal_output::NpzWriter::new(staged, names, rows)
+                .map_err(|error| railmodal_output::npz_error(path, &error))?;
             Sink::Npz(Box::new(StudyNpz::new(archive, plan.columns(), path)))
         }
         (None, _) => Sink::Stdout(std::io::BufWriter::with_capacity(1 << 16, std::io::stdout().lock())),
         (Some(path), true) if path.exists() => Sink::Resumed(resume(path, &table, slice.clone())?),
-        (Some(path), _) => Sink::Staged(output::Staged::create(path)?),
+        (Some(path), _) => Sink::Staged(railmodal_output::Staged::create(path)?),
     };
     let (next, has_header) = match &sink {
         Sink::Resumed(resumed) => (resumed.next, resumed.has_header),
@@ -334,13 +335,13 @@ fn json_string(text: &str) -> String {
 /// Where the rows go.
 enum Sink {
     Stdout(std::io::BufWriter<std::io::StdoutLock<'static>>),
-    Staged(output::Staged),
+    Staged(railmodal_output::Staged),
     Resumed(Resumed),
     Npz(Box<StudyNpz>),
 }
 
 /// A staged output owned by the archive written into it.
-struct OwnedStaged(output::Staged);
+struct OwnedStaged(railmodal_output::Staged);
 
 impl Write for OwnedStaged {
     fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
@@ -363,7 +364,7 @@ impl Seek for OwnedStaged {
 /// `metadata.json`), NaN where the CSV cell is empty — laid out for the
 /// slice's rows and written a block at a time.
 struct StudyNpz {
-    archive: crate::npz::NpzWriter<OwnedStaged>,
+    archive: railmodal_output::NpzWriter<OwnedStaged>,
     path: PathBuf,
     kinds: Vec<ColumnKind>,
     /// This block's values, a column each.
@@ -377,7 +378,7 @@ struct StudyNpz {
 impl StudyNpz {
     const BLOCK: usize = 1024;
 
-    fn new(archive: crate::npz::NpzWriter<OwnedStaged>, columns: &[Column], path: &Path) -> Self {
+    fn new(archive: railmodal_output::NpzWriter<OwnedStaged>, columns: &[Column], path: &Path) -> Self {
         let rows = archive.rows_laid_out();
         StudyNpz {
             archive,
@@ -422,7 +423,7 @@ impl StudyNpz {
             let block = &self.block;
             self.archive
                 .rows(count, |c| &block[c])
-                .map_err(|error| crate::npz::failure(&self.path, &error))?;
+                .map_err(|error| railmodal_output::npz_error(&self.path, &error))?;
             self.written += count;
             self.block.iter_mut().for_each(Vec::clear);
         }
@@ -434,7 +435,7 @@ impl StudyNpz {
     fn finish(
         mut self,
         metadata: &impl Fn(&[Vec<String>], &[ColumnKind]) -> String,
-    ) -> Result<output::Staged, Failure> {
+    ) -> Result<railmodal_output::Staged, Failure> {
         self.flush()?;
         while self.written < self.rows {
             let count = (self.rows - self.written).min(Self::BLOCK);
@@ -442,7 +443,8 @@ impl StudyNpz {
             self.flush()?;
         }
         let text = metadata(&self.categories, &self.kinds);
-        let staged = self.archive.finish(&text).map_err(|error| crate::npz::failure(&self.path, &error))?;
+        let staged =
+            self.archive.finish(&text).map_err(|error| railmodal_output::npz_error(&self.path, &error))?;
         Ok(staged.0)
     }
 }
@@ -491,7 +493,7 @@ impl Sink {
                 Ok(()) => Ok(true),
                 Err(error) => output::stdout_failure(&error).map_or(Ok(false), Err),
             },
-            Sink::Staged(staged) => staged.write_all(bytes).map(|()| true),
+            Sink::Staged(staged) => Ok(staged.write_all(bytes).map(|()| true)?),
             Sink::Resumed(resumed) => resumed.write(bytes).map(|()| true),
             Sink::Npz(_) => unreachable!("an archive takes rows, not text"),
         }

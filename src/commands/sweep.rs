@@ -8,10 +8,11 @@ use railmodal_report::{StreamError, SweepReport, SweepRequest, SweepWriter};
 
 use crate::cli::{Shard, SweepArgs, SweepFormat};
 use crate::commands::json_series;
-use crate::format::{csv_field, push_exact};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
+use railmodal_output::number::push_exact;
+use railmodal_output::table::csv_field;
 
 /// A progress bar appears when a sweep has run this long.
 const PROGRESS_AFTER: Duration = Duration::from_secs(1);
@@ -39,10 +40,10 @@ pub(crate) fn run(args: &SweepArgs) -> Result<Outcome, Failure> {
     }
     let loaded = input::model(path)?;
     if let Some(plot) = plot {
-        output::check_plot_destination(plot)?;
+        railmodal_output::check_plot_destination(plot)?;
     }
     if let Some(path) = table {
-        output::check_destination(path)?;
+        railmodal_output::check_destination(path)?;
     }
     let started = Instant::now();
     let mut bar: Option<indicatif::ProgressBar> = None;
@@ -181,12 +182,12 @@ fn stream_csv(
     use std::io::Write as _;
     match table {
         Some(path) => {
-            let mut staged = output::Staged::create(path)?;
+            let mut staged = railmodal_output::Staged::create(path)?;
             let mut writer = CsvWriter { out: staged.writer(), text: String::new() };
             SweepReport::stream(&loaded.model, &loaded.file, request, &mut writer, progress).map_err(
                 |error| match error {
                     StreamError::Report(error) => loaded.report_failure(error),
-                    StreamError::Write(error) => staged.failure(&error),
+                    StreamError::Write(error) => staged.failure(&error).into(),
                 },
             )?;
             Ok(Outcome { written: vec![staged.finish()?], ..Outcome::default() })
@@ -217,7 +218,7 @@ fn archive(report: &SweepReport) -> Result<Vec<u8>, String> {
     let names = curve_names(report.frequencies_hz.len());
     let columns = std::iter::once((report.parameter.as_str(), report.values.as_slice()))
         .chain(names.iter().map(String::as_str).zip(report.frequencies_hz.iter().map(Vec::as_slice)));
-    crate::npz::npz(columns, &metadata)
+    railmodal_output::npz(columns, &metadata)
 }
 
 /// `mode1_hz`, `mode2_hz`, …: the curves' columns.
@@ -243,7 +244,7 @@ fn npz_metadata(model: &str, parameter: &str, shard: [usize; 2]) -> Result<Strin
 struct NpzWriter<W: std::io::Write + std::io::Seek> {
     /// The destination, until the header lays the archive out in it.
     out: Option<W>,
-    archive: Option<crate::npz::NpzWriter<W>>,
+    archive: Option<railmodal_output::NpzWriter<W>>,
     /// This block's rows, a column each: the parameter, then the curves.
     columns: Vec<Vec<f64>>,
 }
@@ -269,7 +270,7 @@ impl<W: std::io::Write + std::io::Seek> SweepWriter for NpzWriter<W> {
         let out = self.out.take().expect("one header");
         let names = curve_names(curves);
         let columns = std::iter::once(parameter).chain(names.iter().map(String::as_str));
-        self.archive = Some(crate::npz::NpzWriter::new(out, columns, rows)?);
+        self.archive = Some(railmodal_output::NpzWriter::new(out, columns, rows)?);
         self.columns = vec![Vec::with_capacity(Self::BLOCK); curves + 1];
         Ok(())
     }
@@ -291,13 +292,13 @@ fn stream_npz(
     path: &std::path::Path,
     progress: &mut dyn FnMut(usize),
 ) -> Result<Outcome, Failure> {
-    let mut staged = output::Staged::create(path)?;
-    let failure = |error: std::io::Error| crate::npz::failure(path, &error);
+    let mut staged = railmodal_output::Staged::create(path)?;
+    let failure = |error: std::io::Error| railmodal_output::npz_error(path, &error);
     let mut writer = NpzWriter { out: Some(staged.writer()), archive: None, columns: Vec::new() };
     let streamed = SweepReport::stream(&loaded.model, &loaded.file, request, &mut writer, progress);
     streamed.map_err(|error| match error {
         StreamError::Report(error) => loaded.report_failure(error),
-        StreamError::Write(error) => failure(error),
+        StreamError::Write(error) => failure(error).into(),
     })?;
     writer.flush().map_err(failure)?;
     let metadata = npz_metadata(&loaded.model.name, request.parameter, [request.shard.0, request.shard.1])

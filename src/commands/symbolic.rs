@@ -11,8 +11,9 @@ use railmodal_report::{SymbolicMatricesReport, SymbolicMatrix, SymbolicPolynomia
 
 use crate::cli::MatrixFormat;
 use crate::commands::json_text;
-use crate::format::{csv_field, significant};
 use crate::input::{self, Failure};
+use railmodal_output::number::significant;
+use railmodal_output::table::csv_field;
 
 pub(crate) fn run_matrices(
     path: &Path,

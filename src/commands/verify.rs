@@ -8,10 +8,11 @@ use railmodal_report::{ConvergeReport, Stepper, VerifyReport};
 
 use crate::cli::{ConvergeArgs, Format, VerifyArgs};
 use crate::commands::json_text;
-use crate::format::{Table, exact, significant};
 use crate::input::{self, Failure};
-use crate::output::{self, Outcome};
+use crate::output::Outcome;
 use crate::plot;
+use railmodal_output::number::{exact, significant};
+use railmodal_output::table::Table;
 
 /// The outcome and whether every channel is within the tolerance.
 pub(crate) fn verify(request: &VerifyArgs) -> Result<(Outcome, bool), Failure> {
@@ -47,7 +48,7 @@ impl Render for VerifyReport {
             let _ = writeln!(
                 out,
                 "{},{},{},{},{},{}",
-                crate::format::csv_field(&c.name),
+                railmodal_output::table::csv_field(&c.name),
                 c.unit,
                 exact(c.peak),
                 exact(c.max_abs_difference),
@@ -131,7 +132,7 @@ pub(crate) fn converge(request: &ConvergeArgs) -> Result<Outcome, Failure> {
     let loaded = input::model(&request.model)?;
     let scenario = input::scenario(&request.scenario, &loaded.model)?;
     if let Some(plot) = &request.plot {
-        output::check_plot_destination(plot)?;
+        railmodal_output::check_plot_destination(plot)?;
     }
     let computation = railmodal_report::ConvergeRequest {
         method: request.method,

@@ -2,8 +2,9 @@
 //! decide, read from `cargo metadata` — the workspace as cargo resolves
 //! it, not as a test parses TOML by hand (three such parsers backed these
 //! checks before): which library crate may depend on which, that the two
-//! response paths never meet, that the reports are the top of the library
-//! stack, and that no library crate depends on a front end.
+//! response paths never meet, that the reports (and the output files
+//! written from them) are the top of the library stack, and that no
+//! library crate depends on a front end.
 
 use std::collections::BTreeMap;
 
@@ -37,7 +38,7 @@ fn dependencies() -> BTreeMap<String, Vec<String>> {
 
 /// The library crates and the railmodal crates each may depend on: exactly
 /// these, as ARCHITECTURE.md's invariants state them.
-const LAYERS: [(&str, &[&str]); 9] = [
+const LAYERS: [(&str, &[&str]); 10] = [
     ("railmodal-roots", &[]),
     ("railmodal-model", &[]),
     ("railmodal-catalogue", &["railmodal-assembly", "railmodal-model", "railmodal-response"]),
@@ -70,6 +71,7 @@ const LAYERS: [(&str, &[&str]); 9] = [
             "railmodal-timestep",
         ],
     ),
+    ("railmodal-output", &["railmodal-duhamel", "railmodal-report", "railmodal-response"]),
 ];
 
 /// What only a front end may use: argument parsing, progress bars, plots,
@@ -99,10 +101,10 @@ fn each_library_crate_depends_on_the_layers_below_it_only() {
             .iter()
             .any(|name| name == "railmodal-duhamel" || name == "railmodal-modal")
     );
-    // Nothing but the binary sits on the reports, and only tests, benches
-    // and docs on the catalogue.
+    // Nothing but the binary and the output files it writes sits on the
+    // reports, and only tests, benches and docs on the catalogue.
     for (package, names) in &all {
-        if package != "railmodal" {
+        if package != "railmodal" && package != "railmodal-output" {
             assert!(!names.iter().any(|name| name == "railmodal-report"), "{package} depends on the reports");
         }
         assert!(!names.iter().any(|name| name == "railmodal-catalogue"), "{package} ships the catalogue");

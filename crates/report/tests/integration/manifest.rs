@@ -70,10 +70,18 @@ fn no_library_message_names_a_command_line_flag() {
     assert_eq!(literals(sample), ["one\\\" --x", "--z \"q\"", "two\n --w"]);
     let crates = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let mut offending = Vec::new();
-    for library in ["model", "assembly", "response", "modal", "duhamel", "timestep", "catalogue", "report"] {
+    // Every library crate, so that a new one is checked without being named.
+    let mut libraries: Vec<std::path::PathBuf> = std::fs::read_dir(&crates)
+        .expect("the crates folder")
+        .map(|entry| entry.expect("an entry").path())
+        .filter(|path| path.join("Cargo.toml").is_file())
+        .collect();
+    libraries.sort();
+    assert!(libraries.len() >= 10 && libraries.iter().any(|path| path.ends_with("output")), "{libraries:?}");
+    for library in libraries {
         let mut files = Vec::new();
-        sources(&crates.join(library).join("src"), &mut files);
-        assert!(!files.is_empty(), "{library} has sources");
+        sources(&library.join("src"), &mut files);
+        assert!(!files.is_empty(), "{} has sources", library.display());
         for file in files {
             let text = std::fs::read_to_string(&file).expect("a source");
             // Unit tests may speak of flags; only what ships counts.

@@ -18,6 +18,8 @@
 
 use std::io::{Seek, SeekFrom, Write};
 
+use crate::OutputError;
+
 /// A column's values are written once this many are waiting (64 KiB):
 /// few writes, and a small buffer per column.
 const PENDING: usize = 1 << 13;
@@ -73,7 +75,7 @@ impl Member {
 
 /// An `.npz` of float64 columns of one length, written as their rows
 /// arrive ([`NpzWriter::rows`]), then `metadata.json` ([`NpzWriter::finish`]).
-pub(crate) struct NpzWriter<W: Write + Seek> {
+pub struct NpzWriter<W: Write + Seek> {
     out: W,
     rows: u64,
     rows_written: u64,
@@ -82,16 +84,22 @@ pub(crate) struct NpzWriter<W: Write + Seek> {
     end_of_columns: u64,
 }
 
+impl<W: Write + Seek> std::fmt::Debug for NpzWriter<W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("NpzWriter")
+            .field("columns", &self.members.len())
+            .field("rows", &self.rows)
+            .field("rows_written", &self.rows_written)
+            .finish_non_exhaustive()
+    }
+}
+
 impl<W: Write + Seek> NpzWriter<W> {
     /// An archive of the columns `names` (each stored as `NAME.npy`), of
     /// `rows` values each, written into `out` from its start. A name longer
     /// than a zip member's name may be (65 535 bytes with `.npy`) is an
     /// `InvalidInput` error: a model file may name a body with a megabyte.
-    pub(crate) fn new<'a>(
-        out: W,
-        names: impl IntoIterator<Item = &'a str>,
-        rows: usize,
-    ) -> std::io::Result<Self> {
+    pub fn new<'a>(out: W, names: impl IntoIterator<Item = &'a str>, rows: usize) -> std::io::Result<Self> {
         let rows = rows as u64;
         let header = npy_header(rows);
         let size = header.len() as u64 + 8 * rows;
@@ -133,7 +141,7 @@ impl<W: Write + Seek> NpzWriter<W> {
     }
 
     /// The number of rows the archive is laid out for.
-    pub(crate) fn rows_laid_out(&self) -> usize {
+    pub fn rows_laid_out(&self) -> usize {
         self.rows as usize
     }
 
@@ -143,11 +151,7 @@ impl<W: Write + Seek> NpzWriter<W> {
     /// # Panics
     /// If a column's block is not `count` long, or the rows would be more
     /// than the archive was laid out for.
-    pub(crate) fn rows<'c>(
-        &mut self,
-        count: usize,
-        column: impl Fn(usize) -> &'c [f64],
-    ) -> std::io::Result<()> {
+    pub fn rows<'c>(&mut self, count: usize, column: impl Fn(usize) -> &'c [f64]) -> std::io::Result<()> {
         assert!(self.rows_written + count as u64 <= self.rows, "more rows than the archive was laid out for");
         for c in 0..self.members.len() {
             let values = column(c);
@@ -178,7 +182,7 @@ impl<W: Write + Seek> NpzWriter<W> {
     /// Completes the archive: the columns' headers (their CRCs are known
     /// now), `metadata.json`, and the central directory. Returns the
     /// destination.
-    pub(crate) fn finish(mut self, metadata: &str) -> std::io::Result<W> {
+    pub fn finish(mut self, metadata: &str) -> std::io::Result<W> {
         assert_eq!(self.rows_written, self.rows, "fewer rows than the archive was laid out for");
         let mut directory = Vec::new();
         for member in &mut self.members {
@@ -209,18 +213,20 @@ impl<W: Write + Seek> NpzWriter<W> {
 /// What a failure to write the archive at `path` tells the user: a name
 /// the archive cannot hold is the model's fault, not the file's; a pipe
 /// cannot take an archive written out of order.
-pub(crate) fn failure(path: &std::path::Path, error: &std::io::Error) -> crate::input::Failure {
-    use crate::input::{Failure, io_reason, shown};
+pub fn npz_error(path: &std::path::Path, error: &std::io::Error) -> OutputError {
+    let path = path.to_owned();
     match error.kind() {
-        std::io::ErrorKind::InvalidInput => Failure::Argument {
-            message: format!("cannot write `{}` as .npz: {error}", shown(path)),
-            help: Some("shorten the name in the model, or write CSV".to_owned()),
+        std::io::ErrorKind::InvalidInput => OutputError::Unrepresentable {
+            path,
+            format: ".npz",
+            reason: error.to_string(),
+            help: "shorten the name in the model, or write CSV",
         },
-        std::io::ErrorKind::NotSeekable => Failure::Write {
-            path: path.to_owned(),
+        std::io::ErrorKind::NotSeekable => OutputError::Write {
+            path,
             reason: "an .npz archive is written out of order: it needs a file, not a pipe".to_owned(),
         },
-        _ => Failure::Write { path: path.to_owned(), reason: io_reason(error) },
+        _ => OutputError::Write { path, reason: railmodal_report::io_reason(error) },
     }
 }
 
@@ -339,7 +345,7 @@ fn end_of_directory(entries: u64, size: u64, offset: u64) -> Vec<u8> {
 
 /// An `.npz` archive of the named float64 columns (of one length), `NAME.npy`
 /// each, and `metadata.json`, built in memory.
-pub(crate) fn npz<'a>(
+pub fn npz<'a>(
     columns: impl IntoIterator<Item = (&'a str, &'a [f64])>,
     metadata: &str,
 ) -> Result<Vec<u8>, String> {

@@ -9,7 +9,7 @@
 
 use faer::MatRef;
 
-use crate::format::{GridClock, NUMBER_ROOM, write_exact};
+use crate::number::{GridClock, NUMBER_ROOM, write_exact};
 
 /// CSV text as bytes. A number is written into [`NUMBER_ROOM`] bytes
 /// appended to the text (one vector store: they are in cache, unlike a
@@ -20,10 +20,10 @@ use crate::format::{GridClock, NUMBER_ROOM, write_exact};
 /// it again: a symmetric wagon's left and right wheels, the rails' heights
 /// under them, a sensor on a body's centre and the body's own bounce, about
 /// half the numbers of the wagon's channels. The same bits are the same
-/// text, so the bytes are those of [`crate::format::push_exact`] by
+/// text, so the bytes are those of [`crate::number::push_exact`] by
 /// construction.
-#[derive(Default)]
-pub(crate) struct CsvText {
+#[derive(Debug, Default)]
+pub struct CsvText {
     bytes: Vec<u8>,
     /// Per column of the current block: the earlier column it repeats.
     sources: Vec<Option<usize>>,
@@ -35,46 +35,50 @@ pub(crate) struct CsvText {
 
 impl CsvText {
     /// Empty text with room for `bytes` of it.
-    pub(crate) fn with_capacity(bytes: usize) -> Self {
+    pub fn with_capacity(bytes: usize) -> Self {
         CsvText { bytes: Vec::with_capacity(bytes), ..CsvText::default() }
     }
 
     /// Empties the text, keeping its memory.
-    pub(crate) fn clear(&mut self) {
+    pub fn clear(&mut self) {
         self.bytes.clear();
     }
 
-    pub(crate) fn as_bytes(&self) -> &[u8] {
+    /// The text's bytes.
+    pub fn as_bytes(&self) -> &[u8] {
         &self.bytes
     }
 
-    pub(crate) fn into_bytes(self) -> Vec<u8> {
+    /// The text's bytes, the text gone.
+    pub fn into_bytes(self) -> Vec<u8> {
         self.bytes
     }
 
     /// The text's bytes, `empty` taking their place (the text then empty).
-    pub(crate) fn take_bytes(&mut self, mut empty: Vec<u8>) -> Vec<u8> {
+    pub fn take_bytes(&mut self, mut empty: Vec<u8>) -> Vec<u8> {
         empty.clear();
         std::mem::replace(&mut self.bytes, empty)
     }
 
-    pub(crate) fn push_str(&mut self, text: &str) {
+    /// Appends `text` as it is (a header, a quoted name).
+    pub fn push_str(&mut self, text: &str) {
         self.bytes.extend_from_slice(text.as_bytes());
     }
 
-    pub(crate) fn push_byte(&mut self, byte: u8) {
+    /// Appends one byte (a separator, a line break).
+    pub fn push_byte(&mut self, byte: u8) {
         self.bytes.push(byte);
     }
 
-    /// `value` as [`crate::format::push_exact`] writes it.
-    pub(crate) fn number(&mut self, value: f64) {
+    /// `value` as [`crate::number::push_exact`] writes it.
+    pub fn number(&mut self, value: f64) {
         let start = self.bytes.len();
         let length = write_exact(self.room(), value);
         self.bytes.truncate(start + length);
     }
 
     /// Sample `s`'s time on `clock`'s grid.
-    pub(crate) fn grid_time(&mut self, clock: &GridClock, s: usize) {
+    pub fn grid_time(&mut self, clock: &GridClock, s: usize) {
         let start = self.bytes.len();
         let length = clock.write(self.room(), s);
         self.bytes.truncate(start + length);
@@ -83,7 +87,7 @@ impl CsvText {
     /// One CSV line per row of `values`: `lead(self, row)` writes what
     /// comes before the numbers (the time, a limit), then each number after
     /// a comma, then a line break.
-    pub(crate) fn rows(&mut self, values: MatRef<'_, f64>, mut lead: impl FnMut(&mut CsvText, usize)) {
+    pub fn rows(&mut self, values: MatRef<'_, f64>, mut lead: impl FnMut(&mut CsvText, usize)) {
         self.find_repeated_columns(values);
         for row in 0..values.nrows() {
             lead(self, row);
@@ -145,7 +149,7 @@ mod tests {
     use proptest::prelude::Strategy as _;
 
     use super::*;
-    use crate::format::push_exact;
+    use crate::number::push_exact;
 
     proptest::proptest! {
         /// Rows through `CsvText` are the rows `push_exact` writes, one

@@ -26,10 +26,10 @@ use railmodal_response::Channel;
 /// The text held in memory before it is spilled: 16 MiB (a few hundred
 /// kilobytes a channel for the wagon's 85, so that reading the pieces back
 /// is a few hundred reads, not millions).
-pub(crate) const BUDGET: usize = 16 << 20;
+pub const SPILL_BUDGET: usize = 16 << 20;
 
 /// [`RowWriter`] for the compact columnar JSON of a run on its grid.
-pub(crate) struct JsonColumns {
+pub struct JsonColumns {
     channels: Vec<Channel>,
     grid: Option<Grid>,
     /// Each channel's values not yet spilled, comma-separated.
@@ -39,6 +39,17 @@ pub(crate) struct JsonColumns {
     /// Where the spill file is made, when it is needed.
     directory: PathBuf,
     spill: Option<Spill>,
+}
+
+impl std::fmt::Debug for JsonColumns {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("JsonColumns")
+            .field("channels", &self.channels.len())
+            .field("pending_bytes", &self.pending_bytes)
+            .field("budget", &self.budget)
+            .field("spilled", &self.spill.is_some())
+            .finish_non_exhaustive()
+    }
 }
 
 /// The spilled text: one file, and each channel's pieces in it in order.
@@ -55,7 +66,7 @@ impl Drop for Spill {
     fn drop(&mut self) {
         if let Some(path) = &self.path {
             let _ = std::fs::remove_file(path);
-            crate::output::unregister(path);
+            crate::staging::unregister(path);
         }
     }
 }
@@ -63,7 +74,7 @@ impl Drop for Spill {
 impl JsonColumns {
     /// A writer whose text waits in memory up to `budget` bytes and then
     /// spills into a file made in `directory`.
-    pub(crate) fn new(directory: &Path, budget: usize) -> Self {
+    pub fn new(directory: &Path, budget: usize) -> Self {
         JsonColumns {
             channels: Vec::new(),
             grid: None,
@@ -98,7 +109,7 @@ impl JsonColumns {
 
     /// The whole JSON, with the run's `summary` (the model's and the
     /// scenario's names are its), into `out`, then a newline.
-    pub(crate) fn finish(mut self, summary: &RunSummary, out: &mut impl Write) -> std::io::Result<()> {
+    pub fn finish(mut self, summary: &RunSummary, out: &mut impl Write) -> std::io::Result<()> {
         out.write_all(b"{\"channels\":[")?;
         let mut piece = Vec::new();
         for (c, channel) in self.channels.iter().enumerate() {
@@ -151,7 +162,7 @@ impl JsonColumns {
 
 impl Spill {
     fn create(directory: &Path, channels: usize) -> std::io::Result<Self> {
-        let (file, path) = crate::output::create_exclusive(directory, ".railmodal-json.", ".spill")?;
+        let (file, path) = crate::staging::create_exclusive(directory, ".railmodal-json.", ".spill")?;
         // Where an open file can lose its name, it does at once: nothing is
         // left behind, whatever stops the run.
         // Elsewhere it goes when the spill does, or with the outputs'
@@ -159,7 +170,7 @@ impl Spill {
         let path = if cfg!(unix) && std::fs::remove_file(&path).is_ok() {
             None
         } else {
-            crate::output::register(&path);
+            crate::staging::register(&path);
             Some(path)
         };
         Ok(Spill { file, path, pieces: vec![Vec::new(); channels], length: 0 })
@@ -241,7 +252,7 @@ mod tests {
                 plot: None,
             };
             let held = RespondReport::new(&model, &scenario, &request).expect("held");
-            let expected = crate::commands::json_series(&held, false);
+            let expected = serde_json::to_string(&held).expect("JSON") + "\n";
             for budget in [usize::MAX, 1, 3 << 20] {
                 let mut columns = JsonColumns::new(&directory, budget);
                 let summary =

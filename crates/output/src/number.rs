@@ -1,10 +1,12 @@
-//! Number formatting and aligned text tables.
+//! Numbers as text: the shortest exact text of an f64 (CSV, machine use),
+//! significant digits (tables), and a grid's instants as their decimal
+//! multiples.
 
 use std::fmt::Write;
 
 /// `value` with `digits` significant digits, in fixed notation for
 /// magnitudes from 10⁻³ to 10⁶ and in scientific notation beyond.
-pub(crate) fn significant(value: f64, digits: usize) -> String {
+pub fn significant(value: f64, digits: usize) -> String {
     if value == 0.0 {
         return "0".to_owned();
     }
@@ -26,99 +28,17 @@ pub(crate) fn significant(value: f64, digits: usize) -> String {
     }
 }
 
-/// How a column is aligned.
-#[derive(Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Align {
-    Left,
-    Right,
-}
-
-/// A text table whose columns are padded to a common width.
-pub(crate) struct Table {
-    headers: Vec<String>,
-    align: Vec<Align>,
-    rows: Vec<Vec<String>>,
-}
-
-impl Table {
-    /// A table with these column headers; the first column is left-aligned
-    /// (names), the others right-aligned (numbers).
-    pub(crate) fn new<S: Into<String>>(headers: impl IntoIterator<Item = S>) -> Self {
-        let headers: Vec<String> = headers.into_iter().map(Into::into).collect();
-        let align = (0..headers.len()).map(|i| if i == 0 { Align::Left } else { Align::Right }).collect();
-        Table { headers, align, rows: Vec::new() }
-    }
-
-    /// Sets the alignment of column `column`.
-    pub(crate) fn align(mut self, column: usize, align: Align) -> Self {
-        self.align[column] = align;
-        self
-    }
-
-    pub(crate) fn row(&mut self, cells: Vec<String>) {
-        assert_eq!(cells.len(), self.headers.len(), "row width");
-        self.rows.push(cells);
-    }
-
-    pub(crate) fn render(&self, out: &mut String) {
-        let widths: Vec<usize> = (0..self.headers.len())
-            .map(|column| {
-                std::iter::once(&self.headers[column])
-                    .chain(self.rows.iter().map(|row| &row[column]))
-                    .map(|cell| cell.chars().count())
-                    .max()
-                    .unwrap_or(0)
-            })
-            .collect();
-        let line = |out: &mut String, cells: &[String]| {
-            let mut text = String::new();
-            for (column, cell) in cells.iter().enumerate() {
-                let pad = " ".repeat(widths[column] - cell.chars().count());
-                if column > 0 {
-                    text.push_str("  ");
-                }
-                match self.align[column] {
-                    Align::Left => {
-                        text.push_str(cell);
-                        text.push_str(&pad);
-                    }
-                    Align::Right => {
-                        text.push_str(&pad);
-                        text.push_str(cell);
-                    }
-                }
-            }
-            let _ = writeln!(out, "{}", text.trim_end());
-        };
-        line(out, &self.headers);
-        let rule: Vec<String> = widths.iter().map(|&width| "-".repeat(width)).collect();
-        line(out, &rule);
-        for row in &self.rows {
-            line(out, row);
-        }
-    }
-}
-
-/// A CSV field: quoted when it holds a comma, a quote or a line break.
-pub(crate) fn csv_field(text: &str) -> String {
-    if text.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_owned()
-    }
-}
-
 /// A number for CSV and machine use: the shortest text that reads back as
 /// the same f64, in decimal notation for magnitudes from 10⁻⁵ to 10¹⁵ and
 /// in scientific notation (`1.5e-7`, `2e20`) beyond.
-pub(crate) fn exact(value: f64) -> String {
+pub fn exact(value: f64) -> String {
     let mut out = String::new();
     push_exact(&mut out, value);
     out
 }
 
 /// [`exact`], appended to `out` without allocating.
-pub(crate) fn push_exact(out: &mut String, value: f64) {
+pub fn push_exact(out: &mut String, value: f64) {
     let mut room = [0; NUMBER_ROOM];
     let length = write_exact(&mut room, value);
     out.push_str(ascii(&room[..length]));
@@ -128,14 +48,14 @@ pub(crate) fn push_exact(out: &mut String, value: f64) {
 /// [`write_exact`] and [`GridClock::write`] write is 24 bytes (a sign, 17
 /// digits, a point and `e-324`; or `-0.0000` and 17 digits), and the rest
 /// lets a text be moved in whole 8-byte pieces.
-pub(crate) const NUMBER_ROOM: usize = 32;
+pub const NUMBER_ROOM: usize = 32;
 
 /// [`exact`]'s text at the start of `room`; returns its length. The digits
 /// come from zmij's shortest round-trip conversion (the one serde_json
 /// uses), laid out as Rust's `{}`/`{:e}` would lay out the same digits, so
 /// the text is what `format!` gave before, byte for byte, at a fraction of
 /// the cost.
-pub(crate) fn write_exact(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize {
+pub fn write_exact(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize {
     if !value.is_finite() {
         let text: &[u8] = if value.is_nan() {
             b"NaN"
@@ -256,7 +176,7 @@ fn may_be_a_tie(value: f64) -> bool {
 
 /// [`write_grid_time`] into a new string.
 #[cfg(test)]
-pub(crate) fn grid_time(value: f64) -> String {
+pub fn grid_time(value: f64) -> String {
     let mut room = [0; NUMBER_ROOM];
     let length = write_grid_time(&mut room, value);
     ascii(&room[..length]).to_owned()
@@ -275,7 +195,7 @@ pub(crate) fn grid_time(value: f64) -> String {
 /// interval would be a shorter (or, with 16 digits, a closer) candidate
 /// than S. Only when S is itself that midpoint (16 digits ending in 5) is
 /// the binary value rounded directly.
-pub(crate) fn write_grid_time(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize {
+pub fn write_grid_time(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize {
     if !value.is_finite() || value == 0.0 {
         return write_exact(room, value);
     }
@@ -306,14 +226,16 @@ pub(crate) fn write_grid_time(room: &mut [u8; NUMBER_ROOM], value: f64) -> usize
 /// its 15th digit): the text is s·m's digits with the point put in. Other
 /// steps and times (scientific notation, more digits) are
 /// [`write_grid_time`]'s.
-pub(crate) struct GridClock {
+#[derive(Debug, Clone, Copy)]
+pub struct GridClock {
     step: f64,
     /// The step as `mantissa · 10^-decimals`, if it is short.
     short: Option<(u64, u32)>,
 }
 
 impl GridClock {
-    pub(crate) fn new(step: f64) -> Self {
+    /// The clock of a grid of instants `s · step`.
+    pub fn new(step: f64) -> Self {
         let mut buffer = zmij::Buffer::new();
         let short = (step.is_finite() && step > 0.0)
             .then(|| Decimal::parse(buffer.format_finite(step)))
@@ -328,7 +250,7 @@ impl GridClock {
     }
 
     /// Sample `s`'s time at the start of `room`; returns its length.
-    pub(crate) fn write(&self, room: &mut [u8; NUMBER_ROOM], s: usize) -> usize {
+    pub fn write(&self, room: &mut [u8; NUMBER_ROOM], s: usize) -> usize {
         const LARGEST: u64 = 1_000_000_000_000_000;
         if let Some((mantissa, decimals)) = self.short
             && let Some(n) = (s as u64).checked_mul(mantissa).filter(|&n| n < LARGEST)
@@ -472,44 +394,6 @@ impl Decimal {
             write!(out, "e{}", self.exponent)
         }
     }
-}
-
-/// `text` for LaTeX's text mode: its special characters escaped.
-pub(crate) fn latex_escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '\\' => out.push_str("\\textbackslash{}"),
-            '&' | '%' | '$' | '#' | '_' | '{' | '}' => {
-                out.push('\\');
-                out.push(c);
-            }
-            '~' => out.push_str("\\textasciitilde{}"),
-            '^' => out.push_str("\\textasciicircum{}"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
-
-/// `text` as Markdown's inline text shows it literally: every ASCII
-/// punctuation character with an inline meaning in CommonMark or GitHub's
-/// tables (emphasis, code spans, links, raw HTML and entities, strike-out,
-/// a table cell's `|`) behind a backslash. Regression: a model named with a
-/// backtick closed the heading's code span, and `<img onerror=…>` after it
-/// became raw HTML.
-pub(crate) fn markdown_escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        if matches!(
-            c,
-            '\\' | '`' | '*' | '_' | '[' | ']' | '<' | '>' | '|' | '&' | '~' | '!' | '(' | ')' | '$'
-        ) {
-            out.push('\\');
-        }
-        out.push(c);
-    }
-    out
 }
 
 #[cfg(test)]
@@ -687,22 +571,5 @@ mod tests {
             proptest::prop_assert_eq!(exact(value), exact_by_format(value));
             proptest::prop_assert_eq!(grid_time(value), grid_time_by_format(value));
         }
-    }
-
-    #[test]
-    fn csv_fields_are_quoted_only_when_needed() {
-        assert_eq!(csv_field("body.bounce"), "body.bounce");
-        assert_eq!(csv_field("flat wagon, load B"), "\"flat wagon, load B\"");
-        assert_eq!(csv_field("a\"b"), "\"a\"\"b\"");
-    }
-
-    #[test]
-    fn a_name_cannot_open_raw_html_or_close_a_span_in_markdown() {
-        assert_eq!(
-            markdown_escape("x`<img src=x onerror=alert(1)>"),
-            "x\\`\\<img src=x onerror=alert\\(1\\)\\>"
-        );
-        assert_eq!(markdown_escape("a|b *c* _d_ &amp;"), "a\\|b \\*c\\* \\_d\\_ \\&amp;");
-        assert_eq!(markdown_escape("wagon B, load 1"), "wagon B, load 1");
     }
 }

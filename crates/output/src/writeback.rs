@@ -124,7 +124,8 @@ impl Seek for Writeback {
 /// so that the write calls (the kernel's copy into its page cache, a sixth
 /// of a large CSV's time) overlap the computing of the next buffer.
 /// Written buffers come back for reuse: nothing is copied.
-pub(crate) struct Behind {
+#[derive(Debug)]
+pub struct Behind {
     to_writer: SyncSender<Vec<u8>>,
     returned: Receiver<Vec<u8>>,
 }
@@ -132,18 +133,18 @@ pub(crate) struct Behind {
 /// The writing thread has stopped on an error, which [`write_behind`]
 /// returns.
 #[derive(Debug)]
-pub(crate) struct Stopped;
+pub struct Stopped;
 
 impl Behind {
     /// An empty buffer: one the thread has written, if there is one.
-    pub(crate) fn buffer(&self) -> Vec<u8> {
+    pub fn buffer(&self) -> Vec<u8> {
         let mut buffer = self.returned.try_recv().unwrap_or_default();
         buffer.clear();
         buffer
     }
 
     /// Hands `bytes` to the thread (waiting while two are queued).
-    pub(crate) fn send(&self, bytes: Vec<u8>) -> Result<(), Stopped> {
+    pub fn send(&self, bytes: Vec<u8>) -> Result<(), Stopped> {
         self.to_writer.send(bytes).map_err(|_| Stopped)
     }
 }
@@ -152,7 +153,7 @@ impl Behind {
 /// `out`, in order; returns what `produce` returned and the first error of
 /// a write (the writing stops there, and `produce`'s next
 /// [`Behind::send`] says so).
-pub(crate) fn write_behind<W: Write + Send, T>(
+pub fn write_behind<W: Write + Send, T>(
     out: &mut W,
     produce: impl FnOnce(&Behind) -> T,
 ) -> (T, io::Result<()>) {
