@@ -35,8 +35,15 @@ export VIRTUAL_ENV="$venv"
 export PATH="$venv/bin:$PATH"
 pip=("$python" -m pip --quiet --disable-pip-version-check)
 
-# Already-satisfied requirements are not fetched again.
-"${pip[@]}" install 'maturin>=1.9.4,<2.0' pytest numpy hypothesis scipy pandas matplotlib mypy 'dask[dataframe]' distributed
+# Already-satisfied requirements are not fetched again. The test
+# requirements (half a minute to fetch and unpack on a fresh clone) install
+# while the wheel builds; only maturin is needed first.
+"${pip[@]}" install 'maturin>=1.9.4,<2.0'
+requirements_log="$(mktemp)"
+trap 'rm -f "$requirements_log"' EXIT
+"${pip[@]}" install pytest numpy hypothesis scipy pandas matplotlib mypy 'dask[dataframe]' distributed \
+    >"$requirements_log" 2>&1 &
+requirements=$!
 
 # Build the wheel in the Rust tests' target directory and dev profile, whose
 # dependencies are optimised (python/Cargo.toml, as the root's): faer and the
@@ -47,6 +54,12 @@ wheels="$root/target/python-wheel"
 rm -rf "$wheels"
 "$venv/bin/maturin" build --quiet --profile dev --target-dir "$root/target" --out "$wheels" \
     --manifest-path "$here/Cargo.toml"
+if ! wait "$requirements"; then
+    cat "$requirements_log" >&2
+    echo "python/test.sh: installing the test requirements failed" >&2
+    exit 1
+fi
+cat "$requirements_log"
 "${pip[@]}" install --no-deps --force-reinstall "$wheels"/*.whl
 
 # From the repository root, so that `import railmodal` finds the installed

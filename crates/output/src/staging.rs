@@ -7,6 +7,12 @@
 //! renamed over its destination only once all are complete, so an
 //! interrupted or failed run never leaves half a file or clobbers an
 //! existing one.
+//!
+//! Not the `tempfile` crate: its temporaries either have a name from the
+//! start (left behind by SIGKILL) or never get one (`tempfile()`), and
+//! this needs a file with no name that is named at commit (Linux's
+//! `O_TMPFILE` and `linkat`), besides what a destination is kept as (links,
+//! permissions, owner, other hard links, devices written into).
 
 use std::fs::File;
 use std::io::Write as _;
