@@ -9,6 +9,8 @@ use railmodal_modal::Track;
 use railmodal_report::Stepper;
 use railmodal_response::ContactMode;
 
+pub(crate) use railmodal_output::Format;
+
 /// Closed-form modal analysis of the vertical oscillation of asymmetric
 /// rail and road vehicles modelled as rigid plates on springs and dampers.
 #[derive(Debug, Parser)]
@@ -87,8 +89,8 @@ pub(crate) struct CheckArgs {
     /// A scenario file (RON) to validate against the model.
     pub(crate) scenario: Option<PathBuf>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = CheckFormat::Text)]
-    pub(crate) format: CheckFormat,
+    #[arg(long, value_parser = formats(offered::CHECK), default_value = "text")]
+    pub(crate) format: Format,
 }
 
 /// The arguments of `railmodal modes`.
@@ -100,8 +102,8 @@ pub(crate) struct ModesArgs {
     #[arg(long, value_name = "FILE.svg")]
     pub(crate) plot: Option<PathBuf>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = TableFormat::Text)]
-    pub(crate) format: TableFormat,
+    #[arg(long, value_parser = formats(offered::TABLE), default_value = "text")]
+    pub(crate) format: Format,
 }
 
 /// The arguments of `railmodal polynomial`.
@@ -126,8 +128,8 @@ pub(crate) struct PolynomialArgs {
     #[arg(long, default_value_t = railmodal_assembly::TERM_BUDGET, requires = "symbolic")]
     pub(crate) budget: usize,
     /// Output format (latex with --symbolic only).
-    #[arg(long, value_enum, default_value_t = MatrixFormat::Text)]
-    pub(crate) format: MatrixFormat,
+    #[arg(long, value_parser = formats(offered::MATRIX), default_value = "text")]
+    pub(crate) format: Format,
 }
 
 /// The arguments of `railmodal frf`.
@@ -179,8 +181,8 @@ pub(crate) struct FrfArgs {
     #[arg(long, value_name = "FILE")]
     pub(crate) file: Option<PathBuf>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = FrfFormat::Text)]
-    pub(crate) format: FrfFormat,
+    #[arg(long, value_parser = formats(offered::FRF), default_value = "text")]
+    pub(crate) format: Format,
     /// With --format json: indented for reading (the default is compact,
     /// one line: series are long).
     #[arg(long)]
@@ -216,8 +218,8 @@ pub(crate) struct SweepArgs {
     #[arg(long, value_name = "FILE")]
     pub(crate) output: Option<PathBuf>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
-    pub(crate) format: SweepFormat,
+    #[arg(long, value_parser = formats(offered::SWEEP), default_value = "csv")]
+    pub(crate) format: Format,
     /// With --format json: indented for reading (the default is compact,
     /// one line: series are long).
     #[arg(long)]
@@ -232,8 +234,8 @@ pub(crate) struct StudyArgs {
     pub(crate) study: PathBuf,
     /// Output format: CSV, JSON lines (one object per row, the same keys),
     /// or NPZ (needs --output).
-    #[arg(long, value_enum, default_value_t = StudyFormat::Csv)]
-    pub(crate) format: StudyFormat,
+    #[arg(long, value_parser = formats(offered::STUDY), default_value = "csv")]
+    pub(crate) format: Format,
     /// Write the table to this file instead of standard output. Whole or
     /// not at all, but for an interrupt (SIGINT, SIGTERM): that leaves the
     /// rows finished so far, and --resume completes them.
@@ -270,18 +272,6 @@ pub(crate) struct StudyArgs {
     /// No progress bar.
     #[arg(long)]
     pub(crate) quiet: bool,
-}
-
-/// Output formats of `study`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum StudyFormat {
-    /// CSV: a header, then one row per configuration.
-    Csv,
-    /// JSON lines: one object per configuration.
-    Json,
-    /// A NumPy archive (needs --output): one float64 array per column, text
-    /// as codes into the categories of metadata.json.
-    Npz,
 }
 
 /// The arguments of `railmodal respond`.
@@ -340,8 +330,8 @@ pub(crate) struct RespondArgs {
     #[arg(long, value_name = "FILE")]
     pub(crate) output: Option<PathBuf>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = RespondFormat::Csv)]
-    pub(crate) format: RespondFormat,
+    #[arg(long, value_parser = formats(offered::RESPOND), default_value = "csv")]
+    pub(crate) format: Format,
     /// With --format json: indented for reading (the default is compact,
     /// one line: series are long).
     #[arg(long)]
@@ -373,7 +363,7 @@ pub(crate) struct VerifyArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub(crate) step: Option<f64>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
+    #[arg(long, value_parser = formats(offered::REPORT), default_value = "text")]
     pub(crate) format: Format,
 }
 
@@ -401,7 +391,7 @@ pub(crate) struct ConvergeArgs {
     #[arg(long, value_name = "FILE.svg")]
     pub(crate) plot: Option<PathBuf>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
+    #[arg(long, value_parser = formats(offered::REPORT), default_value = "text")]
     pub(crate) format: Format,
 }
 
@@ -458,7 +448,7 @@ pub(crate) struct CompareArgs {
     #[arg(long, value_name = "FILE.svg")]
     pub(crate) plot: Option<std::path::PathBuf>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
+    #[arg(long, value_parser = formats(offered::REPORT), default_value = "text")]
     pub(crate) format: Format,
 }
 
@@ -503,7 +493,7 @@ pub(crate) struct FitArgs {
     #[arg(long, value_name = "FITTED.ron")]
     pub(crate) output: Option<PathBuf>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
+    #[arg(long, value_parser = formats(offered::REPORT), default_value = "text")]
     pub(crate) format: Format,
 }
 
@@ -513,7 +503,7 @@ pub(crate) struct StaticArgs {
     /// The model file (RON).
     pub(crate) model: PathBuf,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
+    #[arg(long, value_parser = formats(offered::REPORT), default_value = "text")]
     pub(crate) format: Format,
 }
 
@@ -535,87 +525,95 @@ pub(crate) struct MatricesArgs {
     #[arg(long, value_delimiter = ',', requires = "symbolic")]
     pub(crate) symbols: Option<Vec<String>>,
     /// Output format (latex with --symbolic only).
-    #[arg(long, value_enum, default_value_t = MatrixFormat::Text)]
-    pub(crate) format: MatrixFormat,
+    #[arg(long, value_parser = formats(offered::MATRIX), default_value = "text")]
+    pub(crate) format: Format,
 }
 
-/// Output formats of `static`, `verify`, `converge`, `compare` and `fit`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum Format {
-    /// Aligned, readable tables with units.
-    Text,
-    /// JSON on standard output, SI units.
-    Json,
-    /// CSV with a header row, SI units, one row per item the table lists.
-    Csv,
+/// The formats each command offers, with what each gives there: every
+/// command's `--format` takes one [`Format`], the one list of formats.
+mod offered {
+    use railmodal_output::Format;
+
+    pub(super) type Offer = &'static [(Format, &'static str)];
+
+    pub(super) const CHECK: Offer =
+        &[(Format::Text, "A readable summary"), (Format::Json, "JSON on standard output, SI units")];
+
+    /// `static`, `verify`, `converge`, `compare` and `fit`.
+    pub(super) const REPORT: Offer = &[
+        (Format::Text, "Aligned, readable tables with units"),
+        (Format::Json, "JSON on standard output, SI units"),
+        (Format::Csv, "CSV with a header row, SI units, one row per item the table lists"),
+    ];
+
+    /// `matrices` and `polynomial`.
+    pub(super) const MATRIX: Offer = &[
+        (Format::Text, "Aligned, readable text"),
+        (Format::Json, "JSON on standard output"),
+        (Format::Csv, "CSV: one matrix entry or coefficient per row"),
+        (Format::Latex, "LaTeX (`pmatrix` and `align*`, with --symbolic)"),
+    ];
+
+    /// `modes`: tables meant for papers.
+    pub(super) const TABLE: Offer = &[
+        (Format::Text, "Aligned, readable tables with units"),
+        (Format::Markdown, "A Markdown table"),
+        (Format::Csv, "CSV, one row per mode, SI units"),
+        (Format::Json, "JSON on standard output, SI units"),
+        (Format::Latex, "A LaTeX `tabular` to include in a paper as is"),
+    ];
+
+    pub(super) const FRF: Offer = &[
+        (Format::Text, "Aligned, readable tables with units"),
+        (Format::Json, "JSON on standard output, SI units"),
+        (Format::Csv, "CSV with a header row: frequency_hz, magnitude, phase_deg, real, imaginary"),
+        (
+            Format::Npz,
+            "A NumPy `.npz` archive (needs --file): one float64 array per CSV column and `metadata.json` with the model, the input, the output and the unit",
+        ),
+    ];
+
+    pub(super) const SWEEP: Offer = &[
+        (Format::Csv, "CSV: a header (first shard only), then one row per step"),
+        (Format::Json, "JSON on standard output"),
+        (
+            Format::Npz,
+            "A NumPy `.npz` archive (needs --output): one float64 array per CSV column (the parameter, `mode1_hz`, …) and `metadata.json`",
+        ),
+    ];
+
+    pub(super) const STUDY: Offer = &[
+        (Format::Csv, "CSV: a header, then one row per configuration"),
+        (Format::Json, "JSON lines: one object per configuration"),
+        (
+            Format::Npz,
+            "A NumPy archive (needs --output): one float64 array per column, text as codes into the categories of metadata.json",
+        ),
+    ];
+
+    pub(super) const RESPOND: Offer = &[
+        (Format::Csv, "CSV: a header row, then one row per sample, SI units"),
+        (Format::Json, "JSON on standard output, SI units"),
+        (Format::Text, "An aligned, readable table"),
+        (
+            Format::Npz,
+            "A NumPy `.npz` archive (needs --output): one float64 array per CSV column, `t` included, and `metadata.json` with units and names",
+        ),
+    ];
 }
 
-/// Output formats of `matrices` and `polynomial`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum MatrixFormat {
-    /// Aligned, readable text.
-    Text,
-    /// JSON on standard output.
-    Json,
-    /// CSV: one matrix entry or coefficient per row.
-    Csv,
-    /// LaTeX (`pmatrix` and `align*`, with --symbolic).
-    Latex,
-}
-
-impl MatrixFormat {
-    /// The numeric format, or None for LaTeX (symbolic only).
-    pub(crate) fn numeric(self) -> Option<Format> {
-        match self {
-            MatrixFormat::Text => Some(Format::Text),
-            MatrixFormat::Json => Some(Format::Json),
-            MatrixFormat::Csv => Some(Format::Csv),
-            MatrixFormat::Latex => None,
-        }
-    }
-}
-
-/// Output formats of tables meant for papers (`modes`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum TableFormat {
-    /// Aligned, readable tables with units.
-    Text,
-    /// A Markdown table.
-    Markdown,
-    /// CSV, one row per mode, SI units.
-    Csv,
-    /// JSON on standard output, SI units.
-    Json,
-    /// A LaTeX `tabular` to include in a paper as is.
-    Latex,
-}
-
-/// Output formats of `frf`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum FrfFormat {
-    /// Aligned, readable tables with units.
-    Text,
-    /// JSON on standard output, SI units.
-    Json,
-    /// CSV with a header row: frequency_hz, magnitude, phase_deg, real,
-    /// imaginary.
-    Csv,
-    /// A NumPy `.npz` archive (needs --file): one float64 array per CSV
-    /// column and `metadata.json` with the model, the input, the output and
-    /// the unit.
-    Npz,
-}
-
-/// Output formats of `sweep`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum SweepFormat {
-    /// CSV: a header (first shard only), then one row per step.
-    Csv,
-    /// JSON on standard output.
-    Json,
-    /// A NumPy `.npz` archive (needs --output): one float64 array per CSV
-    /// column (the parameter, `mode1_hz`, …) and `metadata.json`.
-    Npz,
+/// `--format`'s values for a command: the formats it offers, by their
+/// names, each with what it gives there.
+fn formats(offer: offered::Offer) -> impl TypedValueParser<Value = Format> {
+    PossibleValuesParser::new(
+        offer.iter().map(|&(format, help)| PossibleValue::new(format.name()).help(help)),
+    )
+    .map(|text| {
+        Format::ALL
+            .into_iter()
+            .find(|format| format.name() == text)
+            .unwrap_or_else(|| unreachable!("clap passes only the offered names"))
+    })
 }
 
 /// A flag whose values are a library enum's: the library's names, each
@@ -650,20 +648,6 @@ fn tracks() -> impl TypedValueParser<Value = Track> {
     library_choice(&Track::ALL, Track::as_str, Track::description)
 }
 
-/// Output formats of `respond`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum RespondFormat {
-    /// CSV: a header row, then one row per sample, SI units.
-    Csv,
-    /// JSON on standard output, SI units.
-    Json,
-    /// An aligned, readable table.
-    Text,
-    /// A NumPy `.npz` archive (needs --output): one float64 array per CSV
-    /// column, `t` included, and `metadata.json` with units and names.
-    Npz,
-}
-
 /// Slice `index` (1-based) of `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Shard {
@@ -680,15 +664,6 @@ fn parse_shard(text: &str) -> Result<Shard, String> {
         return Err(format!("shard {index}/{count}: K must be from 1 to N"));
     }
     Ok(Shard { index, count })
-}
-
-/// Output formats of `check`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum CheckFormat {
-    /// A readable summary.
-    Text,
-    /// JSON on standard output, SI units.
-    Json,
 }
 
 /// A request's field as this command line's flag: the one place the

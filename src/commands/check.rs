@@ -4,11 +4,11 @@ use std::fmt::Write as _;
 
 use railmodal_report::{CheckQuantity, CheckReport};
 
-use crate::cli::{CheckArgs, CheckFormat};
+use crate::cli::{CheckArgs, Format};
 use crate::commands::json_text;
 use crate::input::{self, Failure};
 use railmodal_output::number::significant;
-use railmodal_output::table::{Align, Table};
+use railmodal_output::table::{Align, Cell, Table};
 
 pub(crate) fn run(args: &CheckArgs) -> Result<String, Failure> {
     let loaded = input::model(&args.model)?;
@@ -16,8 +16,9 @@ pub(crate) fn run(args: &CheckArgs) -> Result<String, Failure> {
     let report =
         CheckReport::new(&loaded.model, scenario.as_ref()).map_err(|error| loaded.report_failure(error))?;
     Ok(match args.format {
-        CheckFormat::Text => text(&loaded.file, &report),
-        CheckFormat::Json => json_text(&report),
+        Format::Text => text(&loaded.file, &report),
+        Format::Json => json_text(&report),
+        format => unreachable!("check does not offer {format}"),
     })
 }
 
@@ -54,19 +55,19 @@ fn text(file: &str, report: &CheckReport) -> String {
     .align(1, Align::Left);
     for body in &report.bodies {
         bodies.row(vec![
-            body.name.clone(),
-            body.dofs.join("+"),
-            significant(body.mass, 6),
-            significant(body.centre_of_mass[0], 4),
-            significant(body.centre_of_mass[1], 4),
-            significant(body.centre_of_mass[2], 4),
-            significant(body.jx, 6),
-            significant(body.jy, 6),
-            significant(body.dxy, 6),
-            body.loads.len().to_string(),
+            Cell::name(&body.name),
+            Cell::name(body.dofs.join("+")),
+            Cell::significant(body.mass, 6),
+            Cell::significant(body.centre_of_mass[0], 4),
+            Cell::significant(body.centre_of_mass[1], 4),
+            Cell::significant(body.centre_of_mass[2], 4),
+            Cell::significant(body.jx, 6),
+            Cell::significant(body.jy, 6),
+            Cell::significant(body.dxy, 6),
+            Cell::from(body.loads.len()),
         ]);
     }
-    bodies.render(&mut out);
+    bodies.print(Format::Text, &mut out);
 
     let springs = report.links.iter().filter(|link| link.stiffness.value() > 0.0).count();
     let dampers = report.links.iter().filter(|link| link.damping.value() > 0.0).count();
@@ -80,16 +81,16 @@ fn text(file: &str, report: &CheckReport) -> String {
         .align(4, Align::Left);
     for link in &report.links {
         links.row(vec![
-            link.name.clone(),
-            significant(link.at[0], 4),
-            significant(link.at[1], 4),
-            link.upper.clone(),
-            link.lower.clone(),
-            quantity(&link.stiffness),
-            quantity(&link.damping),
+            Cell::name(&link.name),
+            Cell::significant(link.at[0], 4),
+            Cell::significant(link.at[1], 4),
+            Cell::name(&link.upper),
+            Cell::name(&link.lower),
+            Cell::name(quantity(&link.stiffness)),
+            Cell::name(quantity(&link.damping)),
         ]);
     }
-    links.render(&mut out);
+    links.print(Format::Text, &mut out);
 
     let _ = writeln!(
         out,
@@ -130,17 +131,17 @@ fn text(file: &str, report: &CheckReport) -> String {
             Table::new(["input", "rail", "breakpoints", "first [s]", "last [s]", "largest |h| [mm]"])
                 .align(1, Align::Left);
         for input in &scenario.inputs {
-            let time = |t: Option<&f64>| t.map_or_else(|| "-".to_owned(), |t| significant(*t, 5));
+            let time = |t: Option<&f64>| t.map_or_else(|| Cell::plain("-"), |&t| Cell::significant(t, 5));
             inputs.row(vec![
-                input.link.clone(),
-                input.rail.clone(),
-                input.breakpoints.len().to_string(),
+                Cell::name(&input.link),
+                Cell::name(&input.rail),
+                Cell::from(input.breakpoints.len()),
                 time(input.breakpoints.first()),
                 time(input.breakpoints.last()),
-                significant(input.largest_height * 1e3, 4),
+                Cell::significant(input.largest_height * 1e3, 4),
             ]);
         }
-        inputs.render(&mut out);
+        inputs.print(Format::Text, &mut out);
         let late = scenario
             .inputs
             .iter()

@@ -13,12 +13,17 @@ use crate::commands::json_text;
 use crate::input::{self, Failure};
 use crate::output::Outcome;
 use crate::plot;
-use railmodal_output::number::{exact, significant};
-use railmodal_output::table::{Table, csv_field};
+use railmodal_output::number::significant;
+use railmodal_output::table::{Cell, Table};
 
 /// An optional figure, or a dash.
-fn maybe(value: Option<f64>, digits: usize) -> String {
-    value.map_or_else(|| "—".to_owned(), |value| significant(value, digits))
+fn maybe(value: Option<f64>, digits: usize) -> Cell {
+    value.map_or_else(|| Cell::plain("—"), |value| Cell::significant(value, digits))
+}
+
+/// A value CSV may lack: an empty field.
+fn exact_or_empty(value: Option<f64>) -> Cell {
+    value.map_or(Cell::Empty, Cell::exact)
 }
 
 pub(crate) fn compare(args: &CompareArgs) -> Result<Outcome, Failure> {
@@ -33,22 +38,29 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<Outcome, Failure> {
     let report = CompareReport::with_clock(&loaded.model, &scenario, &record, &request, clock)
         .map_err(|error| loaded.report_failure(error))?;
     let mut outcome = Outcome::from(match args.format {
+        format @ (Format::Markdown | Format::Latex | Format::Npz) => unreachable!("not offered: {format}"),
         Format::Json => json_text(&report),
         Format::Csv => {
-            let mut out =
-                String::from("channel,unit,rms_error,normalised_rms_error,peak_error,correlation\n");
+            let mut table = Table::new([
+                "channel",
+                "unit",
+                "rms_error",
+                "normalised_rms_error",
+                "peak_error",
+                "correlation",
+            ]);
             for c in &report.channels {
-                let _ = writeln!(
-                    out,
-                    "{},{},{},{},{},{}",
-                    csv_field(&c.name),
-                    c.unit,
-                    exact(c.rms_error),
-                    c.normalised_rms_error.map_or(String::new(), exact),
-                    exact(c.peak_error),
-                    c.correlation.map_or(String::new(), exact)
-                );
+                table.row(vec![
+                    Cell::name(&c.name),
+                    Cell::plain(c.unit),
+                    Cell::exact(c.rms_error),
+                    exact_or_empty(c.normalised_rms_error),
+                    Cell::exact(c.peak_error),
+                    exact_or_empty(c.correlation),
+                ]);
             }
+            let mut out = String::new();
+            table.print(Format::Csv, &mut out);
             out
         }
         Format::Text => {
@@ -74,15 +86,15 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<Outcome, Failure> {
             ]);
             for c in &report.channels {
                 table.row(vec![
-                    c.name.clone(),
-                    c.unit.to_owned(),
-                    significant(c.rms_error, 4),
+                    Cell::name(&c.name),
+                    Cell::plain(c.unit),
+                    Cell::significant(c.rms_error, 4),
                     maybe(c.normalised_rms_error, 3),
-                    significant(c.peak_error, 4),
-                    c.correlation.map_or_else(|| "—".to_owned(), |r| format!("{r:.4}")),
+                    Cell::significant(c.peak_error, 4),
+                    c.correlation.map_or_else(|| Cell::plain("—"), |r| Cell::decimals(r, 4)),
                 ]);
             }
-            table.render(&mut out);
+            table.print(Format::Text, &mut out);
             out
         }
     });
@@ -159,20 +171,21 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
     let report = FitReport::new(&loaded.model, &scenario, &record, &request)
         .map_err(|error| loaded.report_failure(error))?;
     let mut outcome = Outcome::from(match args.format {
+        format @ (Format::Markdown | Format::Latex | Format::Npz) => unreachable!("not offered: {format}"),
         Format::Json => json_text(&report),
         Format::Csv => {
-            let mut out = String::from("parameter,initial,value,standard_error,at_bound\n");
+            let mut table = Table::new(["parameter", "initial", "value", "standard_error", "at_bound"]);
             for p in &report.parameters {
-                let _ = writeln!(
-                    out,
-                    "{},{},{},{},{}",
-                    csv_field(&p.name),
-                    exact(p.initial),
-                    exact(p.value),
-                    p.standard_error.map_or(String::new(), exact),
-                    p.at_bound.unwrap_or("")
-                );
+                table.row(vec![
+                    Cell::name(&p.name),
+                    Cell::exact(p.initial),
+                    Cell::exact(p.value),
+                    exact_or_empty(p.standard_error),
+                    Cell::plain(p.at_bound.unwrap_or("")),
+                ]);
             }
+            let mut out = String::new();
+            table.print(Format::Csv, &mut out);
             out
         }
         Format::Text => {
@@ -186,11 +199,13 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
             let mut table = Table::new(["parameter", "initial", "fitted", "standard error"]);
             for p in &report.parameters {
                 table.row(vec![
-                    p.name.clone(),
-                    significant(p.initial, 6),
+                    Cell::name(&p.name),
+                    Cell::significant(p.initial, 6),
                     match p.at_bound {
-                        Some(side) => format!("{} (at its {side} bound)", significant(p.value, 8)),
-                        None => significant(p.value, 8),
+                        Some(side) => {
+                            Cell::plain(format!("{} (at its {side} bound)", significant(p.value, 8)))
+                        }
+                        None => Cell::significant(p.value, 8),
                     },
                     maybe(p.standard_error, 3),
                 ]);
@@ -198,24 +213,26 @@ pub(crate) fn fit(args: &FitArgs) -> Result<Outcome, Failure> {
             if let Some(offset) = report.time_offset {
                 let error = report.time_offset_standard_error.flatten();
                 table.row(vec![
-                    "τ (clock offset, s)".to_owned(),
-                    if args.align { "aligned".to_owned() } else { "given".to_owned() },
-                    significant(offset, 8),
-                    if args.align { maybe(error, 3) } else { "fixed".to_owned() },
+                    Cell::plain("τ (clock offset, s)"),
+                    Cell::plain(if args.align { "aligned" } else { "given" }),
+                    Cell::significant(offset, 8),
+                    if args.align { maybe(error, 3) } else { Cell::plain("fixed") },
                 ]);
             }
-            table.render(&mut out);
+            table.print(Format::Text, &mut out);
             if report.parameters.len() > 1 {
                 let _ = writeln!(out, "\nCorrelation of the estimates:");
                 let mut headers = vec![String::new()];
                 headers.extend(report.parameters.iter().map(|p| p.name.clone()));
                 let mut matrix = Table::new(headers);
                 for (p, row) in report.parameters.iter().zip(&report.correlation) {
-                    let mut cells = vec![p.name.clone()];
-                    cells.extend(row.iter().map(|r| r.map_or_else(|| "—".to_owned(), |r| format!("{r:.3}"))));
+                    let mut cells = vec![Cell::name(&p.name)];
+                    cells.extend(
+                        row.iter().map(|r| r.map_or_else(|| Cell::plain("—"), |r| Cell::decimals(r, 3))),
+                    );
                     matrix.row(cells);
                 }
-                matrix.render(&mut out);
+                matrix.print(Format::Text, &mut out);
             }
             if !report.non_identifiable.is_empty() {
                 let _ = writeln!(

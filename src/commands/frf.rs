@@ -6,13 +6,12 @@ use std::fmt::Write as _;
 
 use railmodal_report::{FrequencyGrid, FrfReport, FrfSource};
 
-use crate::cli::{FrfArgs, FrfFormat};
+use crate::cli::{Format, FrfArgs};
 use crate::commands::json_series;
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
-use railmodal_output::number::{exact, significant};
-use railmodal_output::table::Table;
+use railmodal_output::table::{Cell, Table};
 
 pub(crate) fn run(args: &FrfArgs) -> Result<Outcome, Failure> {
     let grid = FrequencyGrid { from: args.from, to: args.to, points: args.points, log: args.log };
@@ -32,7 +31,7 @@ pub(crate) fn run(args: &FrfArgs) -> Result<Outcome, Failure> {
     // The request's own faults first, before any file is read.
     source.check().map_err(input::request_failure)?;
     let frequencies = grid.frequencies().map_err(input::request_failure)?;
-    if format == FrfFormat::Npz && args.file.is_none() {
+    if format == Format::Npz && args.file.is_none() {
         return Err(Failure::Argument {
             message: "--format npz writes a binary archive: it needs --file FILE.npz".to_owned(),
             help: Some(
@@ -75,24 +74,29 @@ pub(crate) fn run(args: &FrfArgs) -> Result<Outcome, Failure> {
         files.push((path.to_owned(), svg.into_bytes()));
     }
     let contents: Vec<u8> = match format {
-        FrfFormat::Text => text(&report).into_bytes(),
-        FrfFormat::Npz => archive(&report).map_err(|message| Failure::Argument { message, help: None })?,
-        FrfFormat::Csv => {
-            let mut out = String::from("frequency_hz,magnitude,phase_deg,real,imaginary\n");
+        Format::Text => text(&report).into_bytes(),
+        Format::Npz => archive(&report).map_err(|message| Failure::Argument { message, help: None })?,
+        Format::Csv => {
+            let mut table = Table::new(["frequency_hz", "magnitude", "phase_deg", "real", "imaginary"]);
             for i in 0..report.frequency_hz.len() {
-                let _ = writeln!(
-                    out,
-                    "{},{},{},{},{}",
-                    exact(report.frequency_hz[i]),
-                    exact(report.magnitude[i]),
-                    exact(report.phase_deg[i]),
-                    exact(report.real[i]),
-                    exact(report.imaginary[i])
+                table.row(
+                    [
+                        report.frequency_hz[i],
+                        report.magnitude[i],
+                        report.phase_deg[i],
+                        report.real[i],
+                        report.imaginary[i],
+                    ]
+                    .map(Cell::exact)
+                    .to_vec(),
                 );
             }
+            let mut out = String::new();
+            table.print(Format::Csv, &mut out);
             out.into_bytes()
         }
-        FrfFormat::Json => json_series(&report, args.pretty).into_bytes(),
+        Format::Json => json_series(&report, args.pretty).into_bytes(),
+        Format::Markdown | Format::Latex => unreachable!("frf does not offer {format}"),
     };
     match &args.file {
         Some(path) => {
@@ -150,22 +154,26 @@ fn text(report: &FrfReport) -> String {
         let _ = writeln!(out);
         let mut table = Table::new(["f [Hz]", "λ [m]", "|H|", "phase [°]"]);
         for ((f, magnitude), phase) in rows {
-            let wavelength = if *f > 0.0 { significant(speed / f, 5) } else { "∞".to_owned() };
+            let wavelength = if *f > 0.0 { Cell::significant(speed / f, 5) } else { Cell::plain("∞") };
             table.row(vec![
-                significant(*f, 5),
+                Cell::significant(*f, 5),
                 wavelength,
-                significant(*magnitude, 5),
-                format!("{phase:.2}"),
+                Cell::significant(*magnitude, 5),
+                Cell::decimals(*phase, 2),
             ]);
         }
-        table.render(&mut out);
+        table.print(Format::Text, &mut out);
         return out;
     }
     let _ = writeln!(out);
     let mut table = Table::new(["f [Hz]", "|H|", "phase [°]"]);
     for ((f, magnitude), phase) in rows {
-        table.row(vec![significant(*f, 5), significant(*magnitude, 5), format!("{phase:.2}")]);
+        table.row(vec![
+            Cell::significant(*f, 5),
+            Cell::significant(*magnitude, 5),
+            Cell::decimals(*phase, 2),
+        ]);
     }
-    table.render(&mut out);
+    table.print(Format::Text, &mut out);
     out
 }

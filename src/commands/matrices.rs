@@ -7,8 +7,7 @@ use railmodal_report::{MatricesReport, SymbolicRequest};
 use crate::cli::{Format, MatricesArgs};
 use crate::commands::{json_text, numeric_format};
 use crate::input::{self, Failure};
-use railmodal_output::number::{exact, significant};
-use railmodal_output::table::{Table, csv_field};
+use railmodal_output::table::{Cell, Table};
 
 pub(crate) fn run(args: &MatricesArgs) -> Result<String, Failure> {
     if args.symbolic {
@@ -26,6 +25,7 @@ pub(crate) fn run(args: &MatricesArgs) -> Result<String, Failure> {
         Format::Text => text(&report),
         Format::Json => json_text(&report),
         Format::Csv => csv(&report),
+        format => unreachable!("matrices does not offer {format}"),
     })
 }
 
@@ -53,32 +53,31 @@ fn text(report: &MatricesReport) -> String {
         };
         let mut table = Table::new(headers);
         for i in 0..matrix.values.rows() {
-            let mut cells = vec![report.dofs[i].clone()];
-            cells.extend(matrix.values.row(i).iter().map(|&value| significant(value, 6)));
+            let mut cells = vec![Cell::name(&report.dofs[i])];
+            cells.extend(matrix.values.row(i).iter().map(|&value| Cell::significant(value, 6)));
             table.row(cells);
         }
-        table.render(&mut out);
+        table.print(Format::Text, &mut out);
     }
     out
 }
 
 fn csv(report: &MatricesReport) -> String {
-    let mut out = String::from("matrix,row,column,value\n");
+    let mut table = Table::new(["matrix", "row", "column", "value"]);
     for matrix in &report.matrices {
         let columns = report.column_names(matrix);
         for i in 0..matrix.values.rows() {
             for j in 0..matrix.values.cols() {
-                let column = columns.get(j).map_or("", String::as_str);
-                let _ = writeln!(
-                    out,
-                    "{},{},{},{}",
-                    matrix.key,
-                    csv_field(&report.dofs[i]),
-                    csv_field(column),
-                    exact(matrix.values[(i, j)])
-                );
+                table.row(vec![
+                    Cell::plain(matrix.key),
+                    Cell::name(&report.dofs[i]),
+                    Cell::name(columns.get(j).map_or("", String::as_str)),
+                    Cell::exact(matrix.values[(i, j)]),
+                ]);
             }
         }
     }
+    let mut out = String::new();
+    table.print(Format::Csv, &mut out);
     out
 }

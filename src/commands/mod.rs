@@ -26,12 +26,15 @@ pub(crate) fn readable_unit(kind: DofKind) -> (String, f64) {
 /// The numeric counterpart of a `matrices`/`polynomial` format: LaTeX is
 /// for formulas only.
 pub(crate) fn numeric_format(
-    format: crate::cli::MatrixFormat,
+    format: crate::cli::Format,
 ) -> Result<crate::cli::Format, crate::input::Failure> {
-    format.numeric().ok_or_else(|| crate::input::Failure::Argument {
-        message: "--format latex writes formulas: it needs --symbolic".to_owned(),
-        help: Some("add --symbolic, or choose --format text, json or csv".to_owned()),
-    })
+    match format {
+        crate::cli::Format::Latex => Err(crate::input::Failure::Argument {
+            message: "--format latex writes formulas: it needs --symbolic".to_owned(),
+            help: Some("add --symbolic, or choose --format text, json or csv".to_owned()),
+        }),
+        format => Ok(format),
+    }
 }
 
 /// Pretty JSON with a final newline.

@@ -4,13 +4,13 @@ use std::fmt::Write as _;
 
 use railmodal_report::{DampedModeEntry, ModeEntry, ModesReport};
 
-use crate::cli::{ModesArgs, TableFormat};
+use crate::cli::{Format, ModesArgs};
 use crate::commands::json_text;
 use crate::input::{self, Failure};
 use crate::output::Outcome;
 use crate::plot;
-use railmodal_output::number::{exact, significant};
-use railmodal_output::table::{Table, csv_field, latex_escape, markdown_escape};
+use railmodal_output::number::significant;
+use railmodal_output::table::{Align, Cell, Table, escape};
 
 pub(crate) fn run(args: &ModesArgs) -> Result<Outcome, Failure> {
     let loaded = input::model(&args.model)?;
@@ -19,11 +19,12 @@ pub(crate) fn run(args: &ModesArgs) -> Result<Outcome, Failure> {
     }
     let report = ModesReport::new(&loaded.model).map_err(|error| loaded.report_failure(error))?;
     let stdout = match args.format {
-        TableFormat::Text => text(&report),
-        TableFormat::Markdown => markdown(&report),
-        TableFormat::Csv => csv(&report),
-        TableFormat::Json => json_text(&report),
-        TableFormat::Latex => latex(&report),
+        Format::Text => text(&report),
+        Format::Markdown => markdown(&report),
+        Format::Csv => csv(&report),
+        Format::Json => json_text(&report),
+        Format::Latex => latex(&report),
+        Format::Npz => unreachable!("modes does not offer {}", Format::Npz),
     };
     let mut outcome = Outcome::from(stdout);
     if let Some(path) = &args.plot {
@@ -136,21 +137,7 @@ fn text(report: &ModesReport) -> String {
         headers.push("ζ");
     }
     headers.extend(["dominant DOFs (share of kinetic energy)", "description"]);
-    let mut table = Table::new(headers.clone())
-        .align(headers.len() - 2, railmodal_output::table::Align::Left)
-        .align(headers.len() - 1, railmodal_output::table::Align::Left)
-        .align(0, railmodal_output::table::Align::Right);
-    for mode in &report.modes {
-        let mut cells =
-            vec![mode.mode.to_string(), significant(mode.frequency_hz, 5), significant(mode.omega_rad_s, 5)];
-        if let Some(zeta) = mode.damping_ratio {
-            cells.push(format!("{zeta:.4}"));
-        }
-        cells.push(dominant(mode));
-        cells.push(mode.description.clone());
-        table.row(cells);
-    }
-    table.render(&mut out);
+    mode_table(report, headers, true).print(Format::Text, &mut out);
     out.push_str(&accuracy_text(report));
     let nodal: Vec<String> = report
         .modes
@@ -171,23 +158,12 @@ fn text(report: &ModesReport) -> String {
     }
     if let Some(damped) = &report.damped_modes {
         let _ = writeln!(out, "\nDamped modes (state space, any damping):");
-        let mut table = Table::new(["mode", "f_n [Hz]", "f_d [Hz]", "ζ", "kind"])
-            .align(0, railmodal_output::table::Align::Right);
-        for mode in damped {
-            table.row(vec![
-                mode.mode.to_string(),
-                significant(mode.natural_frequency_hz, 5),
-                significant(mode.damped_frequency_hz, 5),
-                format!("{:.4}", mode.damping_ratio),
-                match (mode.nearly_defective, mode.real) {
-                    (true, _) => "nearly defective (Schur block)",
-                    (false, true) => "overdamped (real root)",
-                    (false, false) => "oscillatory",
-                }
-                .to_owned(),
-            ]);
-        }
-        table.render(&mut out);
+        let kind = |mode: &DampedModeEntry| match (mode.nearly_defective, mode.real) {
+            (true, _) => "nearly defective (Schur block)",
+            (false, true) => "overdamped (real root)",
+            (false, false) => "oscillatory",
+        };
+        damped_table(damped, "mode", kind).print(Format::Text, &mut out);
         let defective: Vec<String> =
             damped.iter().filter(|mode| mode.nearly_defective).map(|mode| mode.mode.to_string()).collect();
         if !defective.is_empty() {
@@ -237,99 +213,105 @@ fn markdown(report: &ModesReport) -> String {
     // Names are the user's: escaped, so that a backtick or `<` in one
     // cannot close a span or open raw HTML (no code span: it would show
     // the escapes).
-    let _ = writeln!(out, "{}\n", heading(report, |name| format!("*{}*", markdown_escape(name))));
-    let damped = report.paired();
-    let zeta_header = if damped { " ζ |" } else { "" };
-    let zeta_rule = if damped { "---:|" } else { "" };
-    let _ = writeln!(
-        out,
-        "| mode | f [Hz] | ω [rad/s] |{zeta_header} dominant DOFs (energy share) | description |"
-    );
-    let _ = writeln!(out, "|---:|---:|---:|{zeta_rule}---|---|");
-    for mode in &report.modes {
-        let zeta = mode.damping_ratio.map_or_else(String::new, |z| format!(" {z:.4} |"));
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} |{zeta} {} | {} |",
-            mode.mode,
-            significant(mode.frequency_hz, 5),
-            significant(mode.omega_rad_s, 5),
-            markdown_escape(&dominant(mode)),
-            markdown_escape(&mode.description)
-        );
+    let _ = writeln!(out, "{}\n", heading(report, |name| format!("*{}*", escape(Format::Markdown, name))));
+    let mut headers = vec!["mode", "f [Hz]", "ω [rad/s]"];
+    if report.paired() {
+        headers.push("ζ");
     }
+    headers.extend(["dominant DOFs (energy share)", "description"]);
+    mode_table(report, headers, true).print(Format::Markdown, &mut out);
     if let (Some(damped), false) = (&report.damped_modes, report.paired()) {
-        let _ =
-            writeln!(out, "\n| damped mode | f_n [Hz] | f_d [Hz] | ζ | kind |\n|---:|---:|---:|---:|---|");
-        for mode in damped {
-            let _ = writeln!(
-                out,
-                "| {} | {} | {} | {:.4} | {} |",
-                mode.mode,
-                significant(mode.natural_frequency_hz, 5),
-                significant(mode.damped_frequency_hz, 5),
-                mode.damping_ratio,
-                if mode.real { "overdamped" } else { "oscillatory" }
-            );
-        }
+        out.push('\n');
+        let kind = |mode: &DampedModeEntry| if mode.real { "overdamped" } else { "oscillatory" };
+        // The kind left-aligned here, as a text column.
+        damped_table(damped, "damped mode", kind).align(4, Align::Left).print(Format::Markdown, &mut out);
     }
     out
+}
+
+/// The modes, one row each: number, frequency, ω, ζ where the modes are
+/// paired with damped ones, then (`dominant`) the DOFs that dominate the
+/// kinetic energy, and the description.
+fn mode_table(report: &ModesReport, headers: Vec<&str>, dominant_column: bool) -> Table {
+    let last = headers.len() - 1;
+    let mut table = Table::new(headers).align(0, Align::Right).align(last, Align::Left);
+    if dominant_column {
+        table = table.align(last - 1, Align::Left);
+    }
+    for mode in &report.modes {
+        let mut cells = vec![
+            Cell::from(mode.mode),
+            Cell::significant(mode.frequency_hz, 5),
+            Cell::significant(mode.omega_rad_s, 5),
+        ];
+        if let Some(zeta) = mode.damping_ratio {
+            cells.push(Cell::decimals(zeta, 4));
+        }
+        if dominant_column {
+            cells.push(Cell::name(dominant(mode)));
+        }
+        cells.push(Cell::name(&mode.description));
+        table.row(cells);
+    }
+    table
+}
+
+/// The damped modes of the state space, one row each, `kind` naming what
+/// each is.
+fn damped_table(
+    damped: &[DampedModeEntry],
+    first: &str,
+    kind: impl Fn(&DampedModeEntry) -> &'static str,
+) -> Table {
+    let mut table = Table::new([first, "f_n [Hz]", "f_d [Hz]", "ζ", "kind"]).align(0, Align::Right);
+    for mode in damped {
+        table.row(vec![
+            Cell::from(mode.mode),
+            Cell::significant(mode.natural_frequency_hz, 5),
+            Cell::significant(mode.damped_frequency_hz, 5),
+            Cell::decimals(mode.damping_ratio, 4),
+            Cell::plain(kind(mode)),
+        ]);
+    }
+    table
 }
 
 fn latex(report: &ModesReport) -> String {
     let mut out = String::new();
     let damped = report.paired();
-    let _ = writeln!(out, "% {}", latex_escape(&heading(report, |name| format!("`{name}`"))));
-    let _ = writeln!(out, "\\begin{{tabular}}{{r r r{} l}}", if damped { " r" } else { "" });
-    let _ = writeln!(out, "\\hline");
-    let _ = writeln!(
-        out,
-        "Mode & $f$ [Hz] & $\\omega$ [rad/s]{} & Description \\\\",
-        if damped { " & $\\zeta$" } else { "" }
-    );
-    let _ = writeln!(out, "\\hline");
-    for mode in &report.modes {
-        let zeta = mode.damping_ratio.map_or_else(String::new, |z| format!(" & {z:.4}"));
-        let _ = writeln!(
-            out,
-            "{} & {} & {}{zeta} & {} \\\\",
-            mode.mode,
-            significant(mode.frequency_hz, 5),
-            significant(mode.omega_rad_s, 5),
-            latex_escape(&mode.description)
-        );
+    let _ = writeln!(out, "% {}", escape(Format::Latex, &heading(report, |name| format!("`{name}`"))));
+    let mut headers = vec!["Mode", "f [Hz]", "ω [rad/s]"];
+    if damped {
+        headers.push("ζ");
     }
-    let _ = writeln!(out, "\\hline");
-    let _ = writeln!(out, "\\end{{tabular}}");
+    headers.push("Description");
+    let mut table =
+        mode_table(report, headers, false).latex_header(1, "$f$ [Hz]").latex_header(2, "$\\omega$ [rad/s]");
+    if damped {
+        table = table.latex_header(3, "$\\zeta$");
+    }
+    table.print(Format::Latex, &mut out);
     out
 }
 
 fn csv(report: &ModesReport) -> String {
-    let mut out = String::from("mode,frequency_hz,omega_rad_s,damping_ratio,description");
-    for name in &report.dofs {
-        let _ = write!(out, ",share_{}", csv_field(name));
-    }
-    for name in &report.dofs {
-        let _ = write!(out, ",shape_{}", csv_field(name));
-    }
-    out.push('\n');
+    let mut headers: Vec<String> =
+        ["mode", "frequency_hz", "omega_rad_s", "damping_ratio", "description"].map(String::from).to_vec();
+    headers.extend(report.dofs.iter().map(|name| format!("share_{name}")));
+    headers.extend(report.dofs.iter().map(|name| format!("shape_{name}")));
+    let mut table = Table::new(headers);
     for mode in &report.modes {
-        let zeta = mode.damping_ratio.map_or_else(String::new, exact);
-        let _ = write!(
-            out,
-            "{},{},{},{zeta},{}",
-            mode.mode,
-            exact(mode.frequency_hz),
-            exact(mode.omega_rad_s),
-            csv_field(&mode.description)
-        );
-        for share in &mode.dof_shares {
-            let _ = write!(out, ",{}", exact(*share));
-        }
-        for value in &mode.shape {
-            let _ = write!(out, ",{}", exact(*value));
-        }
-        out.push('\n');
+        let mut cells = vec![
+            Cell::from(mode.mode),
+            Cell::exact(mode.frequency_hz),
+            Cell::exact(mode.omega_rad_s),
+            mode.damping_ratio.map_or(Cell::Empty, Cell::exact),
+            Cell::name(&mode.description),
+        ];
+        cells.extend(mode.dof_shares.iter().chain(&mode.shape).map(|&value| Cell::exact(value)));
+        table.row(cells);
     }
+    let mut out = String::new();
+    table.print(Format::Csv, &mut out);
     out
 }

@@ -8,8 +8,8 @@ use railmodal_report::{PolynomialReport, ResiduesReport, SymbolicRequest};
 use crate::cli::{Format, PolynomialArgs};
 use crate::commands::{json_text, numeric_format};
 use crate::input::{self, Failure};
-use railmodal_output::number::{exact, significant};
-use railmodal_output::table::Table;
+use railmodal_output::number::significant;
+use railmodal_output::table::{Cell, Table};
 
 pub(crate) fn run(args: &PolynomialArgs) -> Result<String, Failure> {
     if args.symbolic {
@@ -31,6 +31,7 @@ pub(crate) fn run(args: &PolynomialArgs) -> Result<String, Failure> {
         }
         Format::Json => json_text(&report),
         Format::Csv => csv(&report),
+        format => unreachable!("polynomial does not offer {format}"),
     })
 }
 
@@ -44,14 +45,15 @@ fn residues_text(out: &mut String, residues: &ResiduesReport) {
     for residue in &residues.modes {
         let scale = residue.modal.iter().flatten().map(|value| value.abs()).fold(0.0, f64::max);
         table.row(vec![
-            residue.mode.to_string(),
-            significant(scale, 5),
-            residue
-                .relative_difference
-                .map_or_else(|| "repeated root: not by Cramer's rule".to_owned(), |d| format!("{d:.1e}")),
+            Cell::from(residue.mode),
+            Cell::significant(scale, 5),
+            residue.relative_difference.map_or_else(
+                || Cell::plain("repeated root: not by Cramer's rule"),
+                |d| Cell::scientific(d, 1),
+            ),
         ]);
     }
-    table.render(out);
+    table.print(Format::Text, out);
     if let Some(worst) = residues.worst_relative_difference {
         let _ = writeln!(out, "\nLargest difference between the routes: {worst:.1e}.");
     }
@@ -78,14 +80,14 @@ fn text(report: &PolynomialReport) -> String {
     ]);
     for k in (0..=n).rev() {
         table.row(vec![
-            k.to_string(),
-            format!("{:.12e}", report.coefficients[k]),
-            format!("{:.12e}", report.coefficients_from_eigenvalues[k]),
-            format!("{:.1e}", report.route_relative_differences[k]),
-            format!("{:.12e}", report.normalised_coefficients[k]),
+            Cell::from(k),
+            Cell::scientific(report.coefficients[k], 12),
+            Cell::scientific(report.coefficients_from_eigenvalues[k], 12),
+            Cell::scientific(report.route_relative_differences[k], 1),
+            Cell::scientific(report.normalised_coefficients[k], 12),
         ]);
     }
-    table.render(&mut out);
+    table.print(Format::Text, &mut out);
     let _ = writeln!(
         out,
         "\n\"matrices\": L⁻¹KL⁻ᵀ (M = LLᵀ) made tridiagonal by Householder reflections, then the recurrence of its\n\
@@ -104,15 +106,15 @@ fn text(report: &PolynomialReport) -> String {
     for k in 0..n {
         let [re, im] = report.roots[k];
         roots.row(vec![
-            (k + 1).to_string(),
-            format!("{:.12}", report.roots_omega_rad_s[k]),
-            format!("{:.12}", report.eigen_omega_rad_s[k]),
-            format!("{:.1e}", report.root_relative_errors[k]),
-            condition_text(report.root_condition_numbers[k]),
-            format!("{:.1e}", im.abs() / re.hypot(im).max(f64::MIN_POSITIVE)),
+            Cell::from(k + 1),
+            Cell::decimals(report.roots_omega_rad_s[k], 12),
+            Cell::decimals(report.eigen_omega_rad_s[k], 12),
+            Cell::scientific(report.root_relative_errors[k], 1),
+            Cell::plain(condition_text(report.root_condition_numbers[k])),
+            Cell::scientific(im.abs() / re.hypot(im).max(f64::MIN_POSITIVE), 1),
         ]);
     }
-    roots.render(&mut out);
+    roots.print(Format::Text, &mut out);
     let _ = writeln!(
         out,
         "\nκ is the root's relative condition number: relative changes δ in the coefficients move it by about κ·δ,\n\
@@ -142,10 +144,10 @@ fn condition_text(kappa: Option<f64>) -> String {
 /// Long form, one value per row: `quantity,index,value`, the index being
 /// the power of λ for coefficients and the 1-based mode for roots.
 fn csv(report: &PolynomialReport) -> String {
-    let mut out = String::from("quantity,index,value\n");
+    let mut table = Table::new(["quantity", "index", "value"]);
     let mut rows = |quantity: &str, first: usize, values: &[f64]| {
         for (index, value) in values.iter().enumerate() {
-            let _ = writeln!(out, "{quantity},{},{}", index + first, exact(*value));
+            table.row(vec![Cell::plain(quantity), Cell::from(index + first), Cell::exact(*value)]);
         }
     };
     rows("monic", 0, &report.coefficients);
@@ -160,9 +162,14 @@ fn csv(report: &PolynomialReport) -> String {
     rows("root_condition_number", 1, &conditions);
     if let Some(residues) = &report.residues {
         for residue in &residues.modes {
-            let value = residue.relative_difference.map_or_else(String::new, exact);
-            let _ = writeln!(out, "residue_relative_difference,{},{value}", residue.mode);
+            table.row(vec![
+                Cell::plain("residue_relative_difference"),
+                Cell::from(residue.mode),
+                residue.relative_difference.map_or(Cell::Empty, Cell::exact),
+            ]);
         }
     }
+    let mut out = String::new();
+    table.print(Format::Csv, &mut out);
     out
 }

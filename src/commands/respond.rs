@@ -9,7 +9,7 @@ use railmodal_report::{
 };
 use railmodal_response::{Channel, ContactMode, Measure, Response};
 
-use crate::cli::{RespondArgs, RespondFormat};
+use crate::cli::{Format, RespondArgs};
 use crate::commands::{json_series, json_text};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
@@ -17,7 +17,7 @@ use crate::plot;
 use railmodal_output::CsvText;
 use railmodal_output::JsonColumns;
 use railmodal_output::number::{GridClock, significant};
-use railmodal_output::table::{Table, csv_field};
+use railmodal_output::table::{Cell, Table, csv_field};
 use railmodal_output::{Behind, write_behind};
 
 /// Points per curve beyond which a plot shows each pixel column's minimum
@@ -37,7 +37,7 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
         Some(times) => Some(times.iter().map(|text| parse_instant(text)).collect::<Result<Vec<_>, _>>()?),
         None => None,
     };
-    if request.format == RespondFormat::Npz && (request.output.is_none() || request.summary) {
+    if request.format == Format::Npz && (request.output.is_none() || request.summary) {
         return Err(Failure::Argument {
             message: if request.summary {
                 "--format npz writes the samples, not the summary".to_owned()
@@ -67,7 +67,7 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
         absolute: request.absolute,
         // The contact summary costs refinements on the exact response:
         // only when something shows it.
-        wheel_contact: request.summary || !request.quiet || request.format == RespondFormat::Json,
+        wheel_contact: request.summary || !request.quiet || request.format == Format::Json,
         plot: request.plot.as_ref().map(|_| request.plot_channels.clone()),
     };
     // The summary alone streams the samples through its extremes.
@@ -75,7 +75,7 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
         let summary = RespondReport::summary(&loaded.model, &scenario, &computation)
             .map_err(|error| loaded.report_failure(error))?;
         let text = match request.format {
-            RespondFormat::Json => json_text(&summary),
+            Format::Json => json_text(&summary),
             _ => summary_text(&summary),
         };
         return Ok(match &request.output {
@@ -88,11 +88,11 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
     // Instants, extremes, plots and the other formats hold the record.
     if !request.summary && request.at.is_none() && request.plot.is_none() {
         match (request.format, &request.output) {
-            (RespondFormat::Csv, _) => return stream_csv(request, &loaded, &scenario, &computation),
-            (RespondFormat::Json, _) if !request.pretty => {
+            (Format::Csv, _) => return stream_csv(request, &loaded, &scenario, &computation),
+            (Format::Json, _) if !request.pretty => {
                 return stream_json(request, &loaded, &scenario, &computation);
             }
-            (RespondFormat::Npz, Some(path)) => {
+            (Format::Npz, Some(path)) => {
                 return stream_npz(request, &loaded, &scenario, &computation, path);
             }
             _ => {}
@@ -114,22 +114,21 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
 
     let text: Vec<u8> = if request.summary {
         match request.format {
-            RespondFormat::Json => json_text(&report.summary),
+            Format::Json => json_text(&report.summary),
             _ => summary_text(&report.summary),
         }
         .into_bytes()
     } else {
         let limits = report.limits.as_deref().filter(|list| list.contains(&Side::Before));
         match request.format {
-            RespondFormat::Csv => {
+            format @ (Format::Markdown | Format::Latex) => unreachable!("respond does not offer {format}"),
+            Format::Csv => {
                 let clock = report.on_grid.then(|| GridClock::new(scenario.step));
                 csv(&report.response, limits, clock.as_ref())
             }
-            RespondFormat::Json => json_series(&report, request.pretty).into_bytes(),
-            RespondFormat::Text => table(&report.response, limits)?.into_bytes(),
-            RespondFormat::Npz => {
-                archive(&report).map_err(|message| Failure::Argument { message, help: None })?
-            }
+            Format::Json => json_series(&report, request.pretty).into_bytes(),
+            Format::Text => table(&report.response, limits)?.into_bytes(),
+            Format::Npz => archive(&report).map_err(|message| Failure::Argument { message, help: None })?,
         }
     };
     let stderr =
@@ -575,18 +574,19 @@ fn summary_text(summary: &RunSummary) -> String {
             writeln!(out, "\nExtremes over the grid and both limits of every breakpoint (`-`: just before):");
         let mut table = Table::new(["channel", "unit", "min", "at t [s]", "max", "at t [s]"]);
         for peak in peaks {
-            let time =
-                |t: f64, before: bool| format!("{}{}", significant(t, 6), if before { "-" } else { "" });
+            let time = |t: f64, before: bool| {
+                Cell::plain(format!("{}{}", significant(t, 6), if before { "-" } else { "" }))
+            };
             table.row(vec![
-                peak.name.clone(),
-                peak.unit.to_owned(),
-                significant(peak.minimum, 5),
+                Cell::name(&peak.name),
+                Cell::plain(peak.unit),
+                Cell::significant(peak.minimum, 5),
                 time(peak.time_of_minimum, peak.minimum_just_before),
-                significant(peak.maximum, 5),
+                Cell::significant(peak.maximum, 5),
                 time(peak.time_of_maximum, peak.maximum_just_before),
             ]);
         }
-        table.render(&mut out);
+        table.print(Format::Text, &mut out);
     }
     if !summary.wheels.is_empty() {
         wheel_table(summary, one_sided, &mut out);
@@ -615,27 +615,27 @@ fn wheel_table(summary: &RunSummary, one_sided: bool, out: &mut String) {
     let mut table = Table::new(headers);
     for wheel in &summary.wheels {
         let mut cells = vec![
-            wheel.link.clone(),
-            significant(wheel.static_force / 1e3, 5),
-            significant(wheel.minimum_force / 1e3, 5),
-            significant(wheel.time_of_minimum, 6),
-            wheel.unloading_ratio.map_or("—".to_owned(), |ratio| format!("{ratio:.3}")),
-            losses_text(wheel),
+            Cell::name(&wheel.link),
+            Cell::significant(wheel.static_force / 1e3, 5),
+            Cell::significant(wheel.minimum_force / 1e3, 5),
+            Cell::significant(wheel.time_of_minimum, 6),
+            wheel.unloading_ratio.map_or(Cell::plain("—"), |ratio| Cell::decimals(ratio, 3)),
+            Cell::plain(losses_text(wheel)),
         ];
         if one_sided {
             let rise = wheel.time_of_largest_rise.zip(wheel.largest_rise);
             cells.extend([
                 match wheel.time_in_air {
-                    Some(time) if !wheel.contact_lost.is_empty() => significant(time, 4),
-                    _ => "0".to_owned(),
+                    Some(time) if !wheel.contact_lost.is_empty() => Cell::significant(time, 4),
+                    _ => Cell::plain("0"),
                 },
-                rise.map_or("—".to_owned(), |(_, rise)| significant(rise * 1e3, 4)),
-                rise.map_or("—".to_owned(), |(time, _)| significant(time, 6)),
+                rise.map_or(Cell::plain("—"), |(_, rise)| Cell::significant(rise * 1e3, 4)),
+                rise.map_or(Cell::plain("—"), |(time, _)| Cell::significant(time, 6)),
             ]);
         }
         table.row(cells);
     }
-    table.render(out);
+    table.print(Format::Text, out);
     if let (Some(Some(wheel)), Some(Some(start))) =
         (&summary.first_tension_wheel, summary.linear_model_valid_until)
     {

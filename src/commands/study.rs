@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use railmodal_report::{BoundaryPlan, Cell, Column, ColumnKind, StudyError, StudyPlan};
 
-use crate::cli::{Shard, StudyArgs, StudyFormat};
+use crate::cli::{Format, Shard, StudyArgs};
 use crate::input::{self, Failure, io_reason};
 use crate::output::{self, Outcome};
 use crate::plot;
@@ -36,7 +36,7 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
                 message: format!("--boundary {name}: {message}"),
                 help: Some("name a factor with at least two grid values".to_owned()),
             };
-            if args.plot.is_some() || args.format == StudyFormat::Npz {
+            if args.plot.is_some() || args.format == Format::Npz {
                 return Err(Failure::Argument {
                     message: "--boundary writes its own table, in CSV or JSON lines, and draws none"
                         .to_owned(),
@@ -88,7 +88,7 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
     };
     let table = Table { columns: rows.columns(), format: args.format, header: shard.index == 1 };
     let mut sink = match (&args.output, args.resume) {
-        (_, _) if args.format == StudyFormat::Npz => {
+        (_, _) if args.format == Format::Npz => {
             let Some(path) = &args.output else {
                 return Err(Failure::Argument {
                     message: "--format npz writes a binary archive: it needs --output FILE.npz".to_owned(),
@@ -119,7 +119,7 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
         Sink::Resumed(resumed) => (resumed.next, resumed.has_header),
         _ => (slice.start, false),
     };
-    if table.header && table.format == StudyFormat::Csv && !has_header {
+    if table.header && table.format == Format::Csv && !has_header {
         let mut text = String::new();
         table.header(&mut text);
         sink.write(text.as_bytes())?;
@@ -211,7 +211,7 @@ pub(crate) fn run(args: &StudyArgs) -> Result<Outcome, Failure> {
         let total = slice.end - slice.start;
         outcome.interrupted = true;
         outcome.stderr = match &args.output {
-            Some(path) if args.format == StudyFormat::Npz => format!(
+            Some(path) if args.format == Format::Npz => format!(
                 "railmodal: stopped by {signal} after {done} of {total} configurations; `{}` holds their rows \
                  (the rest NaN; `rows_computed` in its metadata), and an archive cannot be resumed: \
                  run into CSV or JSON lines for --resume\n",
@@ -272,7 +272,7 @@ fn shard_range(count: u64, shard: Shard) -> std::ops::Range<u64> {
 /// How rows become text.
 struct Table<'a> {
     columns: &'a [Column],
-    format: StudyFormat,
+    format: Format,
     /// Whether this output starts with the CSV header (the first shard's).
     header: bool,
 }
@@ -290,8 +290,11 @@ impl Table<'_> {
 
     fn row(&self, out: &mut String, row: &[Cell]) {
         match self.format {
-            StudyFormat::Npz => unreachable!("an archive takes cells, not text"),
-            StudyFormat::Csv => {
+            Format::Npz => unreachable!("an archive takes cells, not text"),
+            format @ (Format::Text | Format::Markdown | Format::Latex) => {
+                unreachable!("study does not offer {format}")
+            }
+            Format::Csv => {
                 for (index, cell) in row.iter().enumerate() {
                     if index > 0 {
                         out.push(',');
@@ -305,7 +308,7 @@ impl Table<'_> {
                     }
                 }
             }
-            StudyFormat::Json => {
+            Format::Json => {
                 out.push('{');
                 for (index, (cell, column)) in row.iter().zip(self.columns).enumerate() {
                     if index > 0 {
@@ -546,7 +549,7 @@ fn resume(path: &Path, table: &Table<'_>, slice: std::ops::Range<u64>) -> Result
     file.read_to_end(&mut bytes).map_err(|error| Failure::Read { path: path.to_owned(), error })?;
     let mut records = whole_records(&bytes, table.format).into_iter();
     let (mut kept, mut has_header) = (0, false);
-    if table.header && table.format == StudyFormat::Csv {
+    if table.header && table.format == Format::Csv {
         let mut expected = String::new();
         table.header(&mut expected);
         match records.next() {
@@ -566,9 +569,12 @@ fn resume(path: &Path, table: &Table<'_>, slice: std::ops::Range<u64>) -> Result
     for range in records {
         let text = String::from_utf8_lossy(&bytes[range.clone()]);
         let run = match table.format {
-            StudyFormat::Csv => text.split(',').next().and_then(|field| field.trim().parse::<u64>().ok()),
-            StudyFormat::Npz => unreachable!("an archive is not resumed"),
-            StudyFormat::Json => serde_json::from_str::<serde_json::Value>(&text)
+            Format::Csv => text.split(',').next().and_then(|field| field.trim().parse::<u64>().ok()),
+            Format::Npz => unreachable!("an archive is not resumed"),
+            format @ (Format::Text | Format::Markdown | Format::Latex) => {
+                unreachable!("study does not offer {format}")
+            }
+            Format::Json => serde_json::from_str::<serde_json::Value>(&text)
                 .ok()
                 .and_then(|row| row.get("run").and_then(serde_json::Value::as_u64)),
         };
@@ -592,12 +598,12 @@ fn resume(path: &Path, table: &Table<'_>, slice: std::ops::Range<u64>) -> Result
 
 /// The byte ranges of `bytes`' whole records, each with its line break:
 /// CSV records may hold line breaks inside quotes; JSON lines never do.
-fn whole_records(bytes: &[u8], format: StudyFormat) -> Vec<std::ops::Range<usize>> {
+fn whole_records(bytes: &[u8], format: Format) -> Vec<std::ops::Range<usize>> {
     let mut records = Vec::new();
     let (mut start, mut quoted) = (0, false);
     for (index, &byte) in bytes.iter().enumerate() {
         match byte {
-            b'"' if format == StudyFormat::Csv => quoted = !quoted,
+            b'"' if format == Format::Csv => quoted = !quoted,
             b'\n' if !quoted => {
                 records.push(start..index + 1);
                 start = index + 1;
@@ -765,7 +771,7 @@ mod tests {
     #[test]
     fn a_record_ends_at_a_line_break_outside_quotes() {
         let text = b"run,status\n0,\"two\nlines\"\n1,ok\n2,o";
-        assert_eq!(whole_records(text, StudyFormat::Csv), [0..11, 11..25, 25..30]);
-        assert_eq!(whole_records(b"{\"a\":\"\\\"\"}\n{", StudyFormat::Json), vec![(0..11)]);
+        assert_eq!(whole_records(text, Format::Csv), [0..11, 11..25, 25..30]);
+        assert_eq!(whole_records(b"{\"a\":\"\\\"\"}\n{", Format::Json), vec![(0..11)]);
     }
 }

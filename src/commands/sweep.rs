@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use railmodal_report::{StreamError, SweepReport, SweepRequest, SweepWriter};
 
-use crate::cli::{Shard, SweepArgs, SweepFormat};
+use crate::cli::{Format, Shard, SweepArgs};
 use crate::commands::json_series;
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
@@ -30,7 +30,7 @@ pub(crate) fn run(args: &SweepArgs) -> Result<Outcome, Failure> {
     };
     // The request's own faults first, before any file is read.
     request.check().map_err(input::request_failure)?;
-    if format == SweepFormat::Npz && table.is_none() {
+    if format == Format::Npz && table.is_none() {
         return Err(Failure::Argument {
             message: "--format npz writes a binary archive: it needs --output FILE.npz".to_owned(),
             help: Some(
@@ -65,8 +65,8 @@ pub(crate) fn run(args: &SweepArgs) -> Result<Outcome, Failure> {
     // is solved, whatever the number of steps.
     if plot.is_none() {
         let outcome = match (format, table) {
-            (SweepFormat::Csv, _) => Some(stream_csv(&loaded, &request, table, &mut progress)),
-            (SweepFormat::Npz, Some(path)) => Some(stream_npz(&loaded, &request, path, &mut progress)),
+            (Format::Csv, _) => Some(stream_csv(&loaded, &request, table, &mut progress)),
+            (Format::Npz, Some(path)) => Some(stream_npz(&loaded, &request, path, &mut progress)),
             _ => None,
         };
         if let Some(outcome) = outcome {
@@ -101,9 +101,12 @@ pub(crate) fn run(args: &SweepArgs) -> Result<Outcome, Failure> {
         files.push((path.to_owned(), svg.into_bytes()));
     }
     let contents: Vec<u8> = match format {
-        SweepFormat::Csv => csv(&report).into_bytes(),
-        SweepFormat::Json => json_series(&report, args.pretty).into_bytes(),
-        SweepFormat::Npz => archive(&report).map_err(|message| Failure::Argument { message, help: None })?,
+        format @ (Format::Text | Format::Markdown | Format::Latex) => {
+            unreachable!("sweep does not offer {format}")
+        }
+        Format::Csv => csv(&report).into_bytes(),
+        Format::Json => json_series(&report, args.pretty).into_bytes(),
+        Format::Npz => archive(&report).map_err(|message| Failure::Argument { message, help: None })?,
     };
     match table {
         Some(path) => {

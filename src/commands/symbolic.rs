@@ -9,7 +9,7 @@ use railmodal_assembly::{Expression, SymbolicAssembly};
 use railmodal_model::Model;
 use railmodal_report::{SymbolicMatricesReport, SymbolicMatrix, SymbolicPolynomialReport, SymbolicRequest};
 
-use crate::cli::MatrixFormat;
+use crate::cli::Format;
 use crate::commands::json_text;
 use crate::input::{self, Failure};
 use railmodal_output::number::significant;
@@ -18,7 +18,7 @@ use railmodal_output::table::csv_field;
 pub(crate) fn run_matrices(
     path: &Path,
     request: &SymbolicRequest,
-    format: MatrixFormat,
+    format: Format,
 ) -> Result<String, Failure> {
     let loaded = input::model(path)?;
     let model = &loaded.model;
@@ -28,7 +28,8 @@ pub(crate) fn run_matrices(
     let (assembly, definitions, values) = (&report.assembly, &report.definitions, &report.values);
     let list = report.matrices();
     Ok(match format {
-        MatrixFormat::Text => {
+        format @ (Format::Markdown | Format::Npz) => unreachable!("not offered with --symbolic: {format}"),
+        Format::Text => {
             let mut out = String::new();
             let _ = writeln!(
                 out,
@@ -66,8 +67,8 @@ pub(crate) fn run_matrices(
             definitions_text(&mut out, definitions, values);
             out
         }
-        MatrixFormat::Json => json_text(&report),
-        MatrixFormat::Csv => {
+        Format::Json => json_text(&report),
+        Format::Csv => {
             let mut out = String::from("matrix,row,column,value\n");
             for shown in &list {
                 let SymbolicMatrix { key, matrix, .. } = shown;
@@ -90,7 +91,7 @@ pub(crate) fn run_matrices(
             }
             out
         }
-        MatrixFormat::Latex => {
+        Format::Latex => {
             let name = |symbol: &str| assembly.quantities.latex_name(symbol);
             let mut out = String::new();
             let _ = writeln!(
@@ -120,7 +121,7 @@ pub(crate) fn run_matrices(
 pub(crate) fn run_polynomial(
     path: &Path,
     request: &SymbolicRequest,
-    format: MatrixFormat,
+    format: Format,
 ) -> Result<String, Failure> {
     let loaded = input::model(path)?;
     let model = &loaded.model;
@@ -129,7 +130,8 @@ pub(crate) fn run_polynomial(
     let SymbolicPolynomialReport { assembly, terms, evaluated, diagonal, definitions, values, .. } = &report;
     let polynomial = &report;
     Ok(match format {
-        MatrixFormat::Text => {
+        format @ (Format::Markdown | Format::Npz) => unreachable!("not offered with --symbolic: {format}"),
+        Format::Text => {
             let mut out = String::new();
             let _ = writeln!(
                 out,
@@ -150,8 +152,8 @@ pub(crate) fn run_polynomial(
             definitions_text(&mut out, definitions, values);
             out
         }
-        MatrixFormat::Json => json_text(&report),
-        MatrixFormat::Csv => {
+        Format::Json => json_text(&report),
+        Format::Csv => {
             let mut out = String::from("polynomial,power,expression\n");
             for (label, list) in
                 [("det(M λ + K)", &polynomial.coefficients), ("normalised", &polynomial.normalised)]
@@ -166,7 +168,7 @@ pub(crate) fn run_polynomial(
             }
             out
         }
-        MatrixFormat::Latex => {
+        Format::Latex => {
             let name = |symbol: &str| assembly.quantities.latex_name(symbol);
             let mut out = format!(
                 "% Frequency polynomial of `{}`: det(M λ + K) = Σ c_k λ^k (railmodal polynomial --symbolic); needs amsmath.\n",

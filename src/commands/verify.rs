@@ -11,8 +11,8 @@ use crate::commands::json_text;
 use crate::input::{self, Failure};
 use crate::output::Outcome;
 use crate::plot;
-use railmodal_output::number::{exact, significant};
-use railmodal_output::table::Table;
+use railmodal_output::number::significant;
+use railmodal_output::table::{Cell, Table};
 
 /// The outcome and whether every channel is within the tolerance.
 pub(crate) fn verify(request: &VerifyArgs) -> Result<(Outcome, bool), Failure> {
@@ -29,103 +29,93 @@ pub(crate) fn verify(request: &VerifyArgs) -> Result<(Outcome, bool), Failure> {
         .map_err(|error| loaded.report_failure(error))?;
     let stdout = match request.format {
         Format::Json => json_text(&report),
-        Format::Csv => report.csv(),
-        Format::Text => report.text(),
+        Format::Csv => verify_csv(&report),
+        Format::Text => verify_text(&report),
+        format => unreachable!("verify does not offer {format}"),
     };
     Ok((Outcome::from(stdout), report.passed))
 }
 
-/// The renderings of a [`VerifyReport`] (its JSON is its serialisation).
-trait Render {
-    fn csv(&self) -> String;
-    fn text(&self) -> String;
+/// A [`VerifyReport`]'s CSV: one row per channel.
+fn verify_csv(report: &VerifyReport) -> String {
+    let mut table =
+        Table::new(["channel", "unit", "peak", "max_abs_difference", "max_relative_difference", "time"]);
+    for c in &report.channels {
+        let numbers = [c.peak, c.max_abs_difference, c.max_relative_difference, c.time].map(Cell::exact);
+        table.row([Cell::name(&c.name), Cell::plain(c.unit)].into_iter().chain(numbers).collect());
+    }
+    let mut out = String::new();
+    table.print(Format::Csv, &mut out);
+    out
 }
 
-impl Render for VerifyReport {
-    fn csv(&self) -> String {
-        let mut out = String::from("channel,unit,peak,max_abs_difference,max_relative_difference,time\n");
-        for c in &self.channels {
-            let _ = writeln!(
+/// A [`VerifyReport`] as text: what was run, the table, the verdict.
+fn verify_text(report: &VerifyReport) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "verify: `{}` over `{}`, {} samples, {} contact: closed form against {}",
+        report.model, report.scenario, report.samples, report.contact, report.method
+    );
+    let events = &report.events;
+    if report.one_sided {
+        let _ = match events.first_difference {
+            None => writeln!(
                 out,
-                "{},{},{},{},{},{}",
-                railmodal_output::table::csv_field(&c.name),
-                c.unit,
-                exact(c.peak),
-                exact(c.max_abs_difference),
-                exact(c.max_relative_difference),
-                exact(c.time)
-            );
-        }
-        out
-    }
-
-    fn text(&self) -> String {
-        let mut out = String::new();
-        let _ = writeln!(
-            out,
-            "verify: `{}` over `{}`, {} samples, {} contact: closed form against {}",
-            self.model, self.scenario, self.samples, self.contact, self.method
-        );
-        let events = &self.events;
-        if self.one_sided {
-            let _ = match events.first_difference {
-                None => writeln!(
-                    out,
-                    "contact events: {} on both routes, instants within {} s",
-                    events.closed_form,
-                    significant(events.max_time_difference, 3)
-                ),
-                Some(time) => writeln!(
-                    out,
-                    "contact events DIFFER: {} in the closed form, {} in the stepper; they part at t = {} s",
-                    events.closed_form,
-                    events.stepper,
-                    significant(time, 9)
-                ),
-            };
-        }
-        let statistics = &self.statistics;
-        let _ = writeln!(
-            out,
-            "stepper: {} steps accepted, {} rejected, {} evaluations, {} factorisations, {} s\n",
-            statistics.accepted_steps,
-            statistics.rejected_steps,
-            statistics.evaluations,
-            statistics.factorisations,
-            significant(statistics.seconds, 3)
-        );
-        let mut table = Table::new(["channel", "unit", "peak", "max |Δ|", "max |Δ|/peak", "at t [s]"]);
-        for c in &self.channels {
-            table.row(vec![
-                c.name.clone(),
-                c.unit.to_owned(),
-                significant(c.peak, 4),
-                significant(c.max_abs_difference, 3),
-                significant(c.max_relative_difference, 3),
-                significant(c.time, 6),
-            ]);
-        }
-        table.render(&mut out);
-        let _ = writeln!(
-            out,
-            "\nlargest relative difference {} ({}) {} the tolerance {}: {}",
-            significant(self.max_relative_difference, 3),
-            self.worst_channel.as_deref().unwrap_or("—"),
-            if self.passed { "within" } else { "ABOVE" },
-            significant(self.tolerance, 3),
-            if self.passed { "the two routes agree" } else { "the two routes DISAGREE" }
-        );
-        if !self.passed && self.one_sided && events.closed_form > 100 {
-            let _ = writeln!(
+                "contact events: {} on both routes, instants within {} s",
+                events.closed_form,
+                significant(events.max_time_difference, 3)
+            ),
+            Some(time) => writeln!(
                 out,
-                "note: with {} contact events the stepper carries its local error from impact to impact; \
-                 rerun with a tighter --rk45-tolerance (e.g. 1e-12): the stepper's error falls with it, \
-                 a fault of the closed form would not",
-                events.closed_form
-            );
-        }
-        out
+                "contact events DIFFER: {} in the closed form, {} in the stepper; they part at t = {} s",
+                events.closed_form,
+                events.stepper,
+                significant(time, 9)
+            ),
+        };
     }
+    let statistics = &report.statistics;
+    let _ = writeln!(
+        out,
+        "stepper: {} steps accepted, {} rejected, {} evaluations, {} factorisations, {} s\n",
+        statistics.accepted_steps,
+        statistics.rejected_steps,
+        statistics.evaluations,
+        statistics.factorisations,
+        significant(statistics.seconds, 3)
+    );
+    let mut table = Table::new(["channel", "unit", "peak", "max |Δ|", "max |Δ|/peak", "at t [s]"]);
+    for c in &report.channels {
+        table.row(vec![
+            Cell::name(&c.name),
+            Cell::plain(c.unit),
+            Cell::significant(c.peak, 4),
+            Cell::significant(c.max_abs_difference, 3),
+            Cell::significant(c.max_relative_difference, 3),
+            Cell::significant(c.time, 6),
+        ]);
+    }
+    table.print(Format::Text, &mut out);
+    let _ = writeln!(
+        out,
+        "\nlargest relative difference {} ({}) {} the tolerance {}: {}",
+        significant(report.max_relative_difference, 3),
+        report.worst_channel.as_deref().unwrap_or("—"),
+        if report.passed { "within" } else { "ABOVE" },
+        significant(report.tolerance, 3),
+        if report.passed { "the two routes agree" } else { "the two routes DISAGREE" }
+    );
+    if !report.passed && report.one_sided && events.closed_form > 100 {
+        let _ = writeln!(
+            out,
+            "note: with {} contact events the stepper carries its local error from impact to impact; \
+             rerun with a tighter --rk45-tolerance (e.g. 1e-12): the stepper's error falls with it, \
+             a fault of the closed form would not",
+            events.closed_form
+        );
+    }
+    out
 }
 
 pub(crate) fn converge(request: &ConvergeArgs) -> Result<Outcome, Failure> {
@@ -149,21 +139,26 @@ pub(crate) fn converge(request: &ConvergeArgs) -> Result<Outcome, Failure> {
     }
     let stdout = match request.format {
         Format::Csv => {
-            let mut out = format!(
-                "{parameter_name},max_relative_difference,{order_name},accepted_steps,rejected_steps,evaluations\n"
-            );
+            let mut table = Table::new([
+                parameter_name,
+                "max_relative_difference",
+                order_name,
+                "accepted_steps",
+                "rejected_steps",
+                "evaluations",
+            ]);
             for level in &report.levels {
-                let _ = writeln!(
-                    out,
-                    "{},{},{},{},{},{}",
-                    exact(level.parameter),
-                    exact(level.max_relative_difference),
-                    level.order.map_or(String::new(), exact),
-                    level.statistics.accepted,
-                    level.statistics.rejected,
-                    level.statistics.evaluations
-                );
+                table.row(vec![
+                    Cell::exact(level.parameter),
+                    Cell::exact(level.max_relative_difference),
+                    level.order.map_or(Cell::Empty, Cell::exact),
+                    Cell::plain(level.statistics.accepted.to_string()),
+                    Cell::plain(level.statistics.rejected.to_string()),
+                    Cell::plain(level.statistics.evaluations.to_string()),
+                ]);
             }
+            let mut out = String::new();
+            table.print(Format::Csv, &mut out);
             out
         }
         Format::Json => json_text(&report),
@@ -178,16 +173,17 @@ pub(crate) fn converge(request: &ConvergeArgs) -> Result<Outcome, Failure> {
             let mut table = Table::new([parameter_name, "max |Δ|/peak", order_name, "steps", "evaluations"]);
             for level in &report.levels {
                 table.row(vec![
-                    significant(level.parameter, 4),
-                    significant(level.max_relative_difference, 3),
-                    level.order.map_or("—".to_owned(), |o| format!("{o:.2}")),
-                    level.statistics.accepted.to_string(),
-                    level.statistics.evaluations.to_string(),
+                    Cell::significant(level.parameter, 4),
+                    Cell::significant(level.max_relative_difference, 3),
+                    level.order.map_or(Cell::plain("—"), |o| Cell::decimals(o, 2)),
+                    Cell::plain(level.statistics.accepted.to_string()),
+                    Cell::plain(level.statistics.evaluations.to_string()),
                 ]);
             }
-            table.render(&mut out);
+            table.print(Format::Text, &mut out);
             out
         }
+        format => unreachable!("converge does not offer {format}"),
     };
     Ok(Outcome { stdout, files, ..Outcome::default() })
 }

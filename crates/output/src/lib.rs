@@ -32,6 +32,8 @@ mod npz;
 pub mod number;
 mod staging;
 pub mod table;
+
+pub use table::Format;
 mod writeback;
 
 use std::path::{Path, PathBuf};
