@@ -691,6 +691,7 @@ pub(crate) fn flag(field: railmodal_report::Field) -> String {
         Field::Start => "--start",
         Field::Map => "--map",
         Field::LinearContact => "--contact linear",
+        Field::OneSidedContact => "--contact one-sided",
         _ => return format!("--{}", field.name().replace(' ', "-")),
     };
     flag.to_owned()

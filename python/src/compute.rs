@@ -119,6 +119,9 @@ fn keyword(field: railmodal_report::Field) -> String {
     match field {
         Field::Symbolic => "symbolic=True".to_owned(),
         Field::LinearContact => "contact=\"linear\"".to_owned(),
+        Field::OneSidedContact => "contact=\"one-sided\"".to_owned(),
+        Field::Rk45Tolerance => "rk45_tolerance".to_owned(),
+        Field::MaxIterations => "max_iterations".to_owned(),
         Field::Parameter => "parameters".to_owned(),
         field => field.name().to_owned(),
     }

@@ -14,15 +14,6 @@ pub(crate) mod symbolic;
 pub(crate) mod template;
 pub(crate) mod verify;
 
-use railmodal_model::DofKind;
-
-/// The unit to show a displacement in the DOF kind `kind` in, and the
-/// factor from its SI unit ([`DofKind::unit`]): thousandths of it (mm,
-/// mrad).
-pub(crate) fn readable_unit(kind: DofKind) -> (String, f64) {
-    (format!("m{}", kind.unit()), 1e3)
-}
-
 /// The numeric counterpart of a `matrices`/`polynomial` format: LaTeX is
 /// for formulas only.
 pub(crate) fn numeric_format(
@@ -35,22 +26,4 @@ pub(crate) fn numeric_format(
         }),
         format => Ok(format),
     }
-}
-
-/// Pretty JSON with a final newline.
-/// A series as JSON (`respond`, `sweep`, `frf`): compact, one line, unless
-/// `--pretty` asks for the indented form.
-pub(crate) fn json_series(value: &impl serde::Serialize, pretty: bool) -> String {
-    if pretty {
-        return json_text(value);
-    }
-    let mut text = serde_json::to_string(value).unwrap_or_else(|error| panic!("JSON output: {error}"));
-    text.push('\n');
-    text
-}
-
-pub(crate) fn json_text(value: &impl serde::Serialize) -> String {
-    let mut text = serde_json::to_string_pretty(value).unwrap_or_else(|error| panic!("JSON output: {error}"));
-    text.push('\n');
-    text
 }

@@ -1,23 +1,18 @@
 //! `railmodal respond MODEL SCENARIO`: the closed-form time response.
 
-use std::fmt::Write as _;
-
 use faer::MatRef;
 use railmodal_duhamel::{Grid, Instant, Side};
-use railmodal_report::{
-    Flight, RespondReport, RespondRequest, RowWriter, RunSummary, StreamError, WheelSummary, limit_name,
-};
-use railmodal_response::{Channel, ContactMode, Measure, Response};
+use railmodal_report::{RespondReport, RespondRequest, RowWriter, RunSummary, StreamError, limit_name};
+use railmodal_response::{Channel, Measure, Response};
 
 use crate::cli::{Format, RespondArgs};
-use crate::commands::{json_series, json_text};
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
 use railmodal_output::CsvText;
 use railmodal_output::JsonColumns;
 use railmodal_output::number::{GridClock, significant};
-use railmodal_output::table::{Cell, Table, csv_field};
+use railmodal_output::table::csv_field;
 use railmodal_output::{Behind, write_behind};
 
 /// Points per curve beyond which a plot shows each pixel column's minimum
@@ -75,8 +70,8 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
         let summary = RespondReport::summary(&loaded.model, &scenario, &computation)
             .map_err(|error| loaded.report_failure(error))?;
         let text = match request.format {
-            Format::Json => json_text(&summary),
-            _ => summary_text(&summary),
+            Format::Json => railmodal_output::json::pretty(&summary),
+            _ => railmodal_output::render::respond_summary(&summary, crate::cli::flag),
         };
         return Ok(match &request.output {
             Some(path) => Outcome { files: vec![(path.clone(), text.into_bytes())], ..Outcome::default() },
@@ -114,8 +109,8 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
 
     let text: Vec<u8> = if request.summary {
         match request.format {
-            Format::Json => json_text(&report.summary),
-            _ => summary_text(&report.summary),
+            Format::Json => railmodal_output::json::pretty(&report.summary),
+            _ => railmodal_output::render::respond_summary(&report.summary, crate::cli::flag),
         }
         .into_bytes()
     } else {
@@ -126,13 +121,16 @@ pub(crate) fn run(request: &RespondArgs) -> Result<Outcome, Failure> {
                 let clock = report.on_grid.then(|| GridClock::new(scenario.step));
                 csv(&report.response, limits, clock.as_ref())
             }
-            Format::Json => json_series(&report, request.pretty).into_bytes(),
+            Format::Json => railmodal_output::json::series(&report, request.pretty).into_bytes(),
             Format::Text => table(&report.response, limits)?.into_bytes(),
             Format::Npz => archive(&report).map_err(|message| Failure::Argument { message, help: None })?,
         }
     };
-    let stderr =
-        if !request.summary && !request.quiet { summary_text(&report.summary) } else { String::new() };
+    let stderr = if !request.summary && !request.quiet {
+        railmodal_output::render::respond_summary(&report.summary, crate::cli::flag)
+    } else {
+        String::new()
+    };
     match &request.output {
         Some(path) => {
             files.push((path.clone(), text));
@@ -257,7 +255,11 @@ fn stream_json(
 
 /// The summary for standard error, unless `--quiet`.
 fn summary_unless_quiet(request: &RespondArgs, summary: &RunSummary) -> String {
-    if request.quiet { String::new() } else { summary_text(summary) }
+    if request.quiet {
+        String::new()
+    } else {
+        railmodal_output::render::respond_summary(summary, crate::cli::flag)
+    }
 }
 
 /// Streams the grid's `.npz` into `--output`'s temporary (renamed with
@@ -530,141 +532,6 @@ fn table(response: &Response, limits: Option<&[Side]>) -> Result<String, Failure
         line(&mut out, &mut (0..headers.len()).map(|column| cell(row, column)));
     }
     Ok(out)
-}
-
-/// The run's summary as text: the modal basis, extremes (with
-/// `--summary`) and wheel contact.
-fn summary_text(summary: &RunSummary) -> String {
-    let mut out = String::new();
-    let one_sided = summary.contact == ContactMode::OneSided.as_str();
-    let contact = if one_sided {
-        format!(
-            "one-sided contact ({} lift-offs and touchdowns, {} contact regime{})",
-            summary.contact_events,
-            summary.contact_regimes,
-            if summary.contact_regimes == 1 { "" } else { "s" }
-        )
-    } else {
-        "linear contact (every wheel bonded)".to_owned()
-    };
-    let _ = writeln!(
-        out,
-        "respond: `{}` over `{}`: {} samples, t = 0 … {} s, {} breakpoints and events; {}; {} (κ = {}; \
-         phases to {} rad by the end)",
-        summary.model,
-        summary.scenario,
-        summary.samples,
-        significant(summary.end(), 6),
-        summary.breakpoints,
-        contact,
-        summary.modal_basis,
-        significant(summary.modal_condition_number, 3),
-        significant(summary.phase_accuracy_rad, 2)
-    );
-    if summary.breakpoints == 0 {
-        let _ = writeln!(
-            out,
-            "note: no track feature reaches a wheel between t = 0 and {} s: the vehicle stays at rest \
-             (check the scenario's `start`, `speed` and `duration` against the profiles' positions)",
-            significant(summary.end(), 6)
-        );
-    }
-    if let Some(peaks) = &summary.extremes {
-        let _ =
-            writeln!(out, "\nExtremes over the grid and both limits of every breakpoint (`-`: just before):");
-        let mut table = Table::new(["channel", "unit", "min", "at t [s]", "max", "at t [s]"]);
-        for peak in peaks {
-            let time = |t: f64, before: bool| {
-                Cell::plain(format!("{}{}", significant(t, 6), if before { "-" } else { "" }))
-            };
-            table.row(vec![
-                Cell::name(&peak.name),
-                Cell::plain(peak.unit),
-                Cell::significant(peak.minimum, 5),
-                time(peak.time_of_minimum, peak.minimum_just_before),
-                Cell::significant(peak.maximum, 5),
-                time(peak.time_of_maximum, peak.maximum_just_before),
-            ]);
-        }
-        table.print(Format::Text, &mut out);
-    }
-    if !summary.wheels.is_empty() {
-        wheel_table(summary, one_sided, &mut out);
-    }
-    out
-}
-
-/// The wheel table: the same first columns in both modes, then the flights
-/// (one-sided) or the intervals of tension (linear).
-fn wheel_table(summary: &RunSummary, one_sided: bool, out: &mut String) {
-    let _ = writeln!(
-        out,
-        "{}",
-        if one_sided {
-            "\nWheel–rail contact (one-sided: static + dynamic force, compression positive):"
-        } else {
-            "\nWheel–rail forces (static + dynamic, compression positive; linear: wheels bonded):"
-        }
-    );
-    let mut headers = vec!["wheel", "Q₀ [kN]", "Q_min [kN]", "at t [s]", "ΔQ/Q₀"];
-    if one_sided {
-        headers.extend(["flights", "in air [s]", "max rise [mm]", "at t [s]"]);
-    } else {
-        headers.push("rail in tension");
-    }
-    let mut table = Table::new(headers);
-    for wheel in &summary.wheels {
-        let mut cells = vec![
-            Cell::name(&wheel.link),
-            Cell::significant(wheel.static_force / 1e3, 5),
-            Cell::significant(wheel.minimum_force / 1e3, 5),
-            Cell::significant(wheel.time_of_minimum, 6),
-            wheel.unloading_ratio.map_or(Cell::plain("—"), |ratio| Cell::decimals(ratio, 3)),
-            Cell::plain(losses_text(wheel)),
-        ];
-        if one_sided {
-            let rise = wheel.time_of_largest_rise.zip(wheel.largest_rise);
-            cells.extend([
-                match wheel.time_in_air {
-                    Some(time) if !wheel.contact_lost.is_empty() => Cell::significant(time, 4),
-                    _ => Cell::plain("0"),
-                },
-                rise.map_or(Cell::plain("—"), |(_, rise)| Cell::significant(rise * 1e3, 4)),
-                rise.map_or(Cell::plain("—"), |(time, _)| Cell::significant(time, 6)),
-            ]);
-        }
-        table.row(cells);
-    }
-    table.print(Format::Text, out);
-    if let (Some(Some(wheel)), Some(Some(start))) =
-        (&summary.first_tension_wheel, summary.linear_model_valid_until)
-    {
-        let _ = writeln!(
-            out,
-            "\nwarning: the rail pulls wheel `{wheel}` down from t = {} s: a real wheel lifts there, and the \
-             linear model describes no real vehicle after that instant; rerun with --contact one-sided",
-            significant(start, 9)
-        );
-    }
-}
-
-fn losses_text(wheel: &WheelSummary) -> String {
-    if wheel.contact_lost.is_empty() {
-        return "no".to_owned();
-    }
-    let intervals: Vec<String> = wheel
-        .contact_lost
-        .iter()
-        .take(3)
-        .map(|loss: &Flight| {
-            let end = if loss.until_end_of_record { "end".to_owned() } else { significant(loss.end, 6) };
-            format!("{}–{end} s", significant(loss.start, 6))
-        })
-        .collect();
-    let more = wheel.contact_lost.len().saturating_sub(3);
-    // Shown as `start–end s` each: lift-off to touchdown (one-sided) or the
-    // interval of tension (linear).
-    if more > 0 { format!("{} (+{more} more)", intervals.join(", ")) } else { intervals.join(", ") }
 }
 
 /// What a panel of `measure` in `unit` shows: a rotation is not a

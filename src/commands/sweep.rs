@@ -7,7 +7,6 @@ use std::time::{Duration, Instant};
 use railmodal_report::{StreamError, SweepReport, SweepRequest, SweepWriter};
 
 use crate::cli::{Format, Shard, SweepArgs};
-use crate::commands::json_series;
 use crate::input::{self, Failure};
 use crate::output::{self, Outcome};
 use crate::plot;
@@ -105,7 +104,7 @@ pub(crate) fn run(args: &SweepArgs) -> Result<Outcome, Failure> {
             unreachable!("sweep does not offer {format}")
         }
         Format::Csv => csv(&report).into_bytes(),
-        Format::Json => json_series(&report, args.pretty).into_bytes(),
+        Format::Json => railmodal_output::json::series(&report, args.pretty).into_bytes(),
         Format::Npz => archive(&report).map_err(|message| Failure::Argument { message, help: None })?,
     };
     match table {

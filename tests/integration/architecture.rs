@@ -71,7 +71,16 @@ const LAYERS: [(&str, &[&str]); 10] = [
             "railmodal-timestep",
         ],
     ),
-    ("railmodal-output", &["railmodal-duhamel", "railmodal-report", "railmodal-response"]),
+    (
+        "railmodal-output",
+        &[
+            "railmodal-assembly",
+            "railmodal-duhamel",
+            "railmodal-model",
+            "railmodal-report",
+            "railmodal-response",
+        ],
+    ),
 ];
 
 /// What only a front end may use: argument parsing, progress bars, plots,

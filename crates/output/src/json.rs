@@ -177,6 +177,31 @@ impl Spill {
     }
 }
 
+/// `value` as indented JSON and a newline: a report's JSON.
+///
+/// # Panics
+/// If `value` cannot be JSON (a map with keys that are not text): no
+/// report is such.
+pub fn pretty(value: &impl serde::Serialize) -> String {
+    let mut text = serde_json::to_string_pretty(value).unwrap_or_else(|error| panic!("JSON output: {error}"));
+    text.push('\n');
+    text
+}
+
+/// A series as JSON (`respond`, `sweep`, `frf`): compact, one line and a
+/// newline, unless `indented` asks for [`pretty`]'s form.
+///
+/// # Panics
+/// As [`pretty`].
+pub fn series(value: &impl serde::Serialize, indented: bool) -> String {
+    if indented {
+        return pretty(value);
+    }
+    let mut text = serde_json::to_string(value).unwrap_or_else(|error| panic!("JSON output: {error}"));
+    text.push('\n');
+    text
+}
+
 /// `value` as serde_json writes it.
 fn json<W: Write>(value: &(impl serde::Serialize + ?Sized), out: &mut W) -> std::io::Result<()> {
     serde_json::to_writer(&mut *out, value).map_err(std::io::Error::other)

@@ -10,8 +10,11 @@
 //!   need;
 //! - [`CsvText`]: CSV rows of numbers written in place, at the speed of the
 //!   formatter;
-//! - [`JsonColumns`]: a response's columnar JSON, streamed in bounded
-//!   memory (a spill file beside the output);
+//! - [`json`]: a report's JSON ([`json::pretty`]) and [`JsonColumns`], a
+//!   response's columnar JSON streamed in bounded memory (a spill file
+//!   beside the output);
+//! - [`render`]: each report in the formats its command offers, text and
+//!   tables through [`table`];
 //! - [`NpzWriter`] and [`npz()`]: NumPy `.npz` archives, streamed or in
 //!   memory, ZIP64 past 4 GiB;
 //! - [`Staged`], [`Ready`], [`write_all_or_none`]: output files staged in
@@ -27,9 +30,10 @@
 #![deny(missing_docs)]
 
 mod csv;
-mod json;
+pub mod json;
 mod npz;
 pub mod number;
+pub mod render;
 mod staging;
 pub mod table;
 

@@ -50,6 +50,12 @@ pub enum Field {
     Map,
     /// The linear contact model chosen (wheels bonded to the rails).
     LinearContact,
+    /// The one-sided contact model chosen (a wheel may lift).
+    OneSidedContact,
+    /// The numeric stepper's relative tolerance (`verify`).
+    Rk45Tolerance,
+    /// The fit's iteration limit.
+    MaxIterations,
 }
 
 impl Field {
@@ -77,6 +83,9 @@ impl Field {
             Field::Start => "start",
             Field::Map => "map",
             Field::LinearContact => "linear contact",
+            Field::OneSidedContact => "one-sided contact",
+            Field::Rk45Tolerance => "rk45 tolerance",
+            Field::MaxIterations => "max iterations",
         }
     }
 }
