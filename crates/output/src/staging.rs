@@ -294,7 +294,7 @@ enum Temporary {
 /// FIFO) is written into directly, since renaming over it would replace the
 /// device node with a plain file — only such a destination can be left
 /// part-written, by an I/O error. A destination that is one of the run's
-/// input files is refused ([`refuse_an_input`]).
+/// input files is refused ([`note_input`]).
 pub struct Staged {
     path: PathBuf,
     target: PathBuf,
