@@ -464,10 +464,11 @@ fn csv_header(out: &mut CsvText, channels: &[Channel], with_limits: bool) {
     out.push_byte(b'\n');
 }
 
-/// The response as a text table, laid out as [`railmodal_output::table::Table`] lays one out, but
-/// without holding its cells: a first pass finds each column's width, a
-/// second writes the rows (a record near [`railmodal_report::MAX_VALUES`]
-/// would otherwise hold that many strings, several GB).
+/// The response as a text table, laid out as
+/// [`railmodal_output::table::Table`] lays one out, but without holding its
+/// cells: a first pass finds each column's width, a second writes the rows
+/// (a record near [`railmodal_report::MAX_VALUES`] would otherwise hold
+/// that many strings, several GB).
 fn table(response: &Response, limits: Option<&[Side]>) -> Result<String, Failure> {
     let mut headers = vec!["t [s]".to_owned()];
     if limits.is_some() {

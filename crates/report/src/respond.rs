@@ -345,9 +345,12 @@ impl RespondReport {
             "a study's runs: no plot, the wheels' contact"
         );
         prepare(model, scenario, request, |run| {
-            let summary = run.summary_with_extremes();
+            let (summary, contact) = run.summary_and_contact();
             let linear = match request.contact {
-                ContactMode::Linear => wheel_contact(&run.trajectory, run.grid, &run.wheel_forces()),
+                ContactMode::Linear => contact,
+                // No wheel left its rail: the one-sided run is the linear
+                // one, and so is its wheels' contact.
+                ContactMode::OneSided if run.trajectory.events().is_empty() => contact,
                 ContactMode::OneSided => {
                     let signals = scenario.record_signals(model);
                     let trajectory = Trajectory::new(run.basis, &signals, run.grid.end());
@@ -509,15 +512,27 @@ impl Run<'_> {
     /// The summary with the extremes the request asks for, from the
     /// unloaded geometry with `absolute`.
     fn summary_with_extremes(&self) -> RunSummary {
-        let mut summary = match (self.request.extremes, self.request.wheel_contact) {
+        self.summary_and_contact().0
+    }
+
+    /// [`Run::summary_with_extremes`] and the wheels' contact it holds
+    /// (empty unless the request wants it).
+    fn summary_and_contact(&self) -> (RunSummary, Vec<WheelContact>) {
+        let (mut summary, contact) = match (self.request.extremes, self.request.wheel_contact) {
             // Both from one pass over the grid.
             (true, true) => {
                 let (peaks, contact) =
                     extremes_and_contact(&self.trajectory, self.grid, &self.chosen, &self.wheel_forces());
-                self.summary_of(Some(&peaks), contact)
+                (self.summary_of(Some(&peaks), &contact), contact)
             }
-            (true, false) => self.summary(Some(&extremes(&self.trajectory, self.grid, &self.chosen))),
-            (false, _) => self.summary(None),
+            (true, false) => {
+                let peaks = extremes(&self.trajectory, self.grid, &self.chosen);
+                (self.summary_of(Some(&peaks), &[]), Vec::new())
+            }
+            (false, _) => {
+                let contact = self.contact();
+                (self.summary_of(None, &contact), contact)
+            }
         };
         if self.request.absolute
             && let Some(extremes) = &mut summary.extremes
@@ -528,18 +543,22 @@ impl Run<'_> {
                 entry.maximum += offset;
             }
         }
-        summary
+        (summary, contact)
     }
 
     /// The run's summary, with the wheel contact if the request wants it
     /// and these extremes of the chosen channels.
     fn summary(&self, peaks: Option<&[Extremes]>) -> RunSummary {
-        let contact = if self.request.wheel_contact {
+        self.summary_of(peaks, &self.contact())
+    }
+
+    /// The wheels' contact, if the request wants it.
+    fn contact(&self) -> Vec<WheelContact> {
+        if self.request.wheel_contact {
             wheel_contact(&self.trajectory, self.grid, &self.wheel_forces())
         } else {
             Vec::new()
-        };
-        self.summary_of(peaks, contact)
+        }
     }
 
     /// The rail links' total-force channels.
@@ -555,7 +574,7 @@ impl Run<'_> {
     }
 
     /// The summary of these extremes and this wheel contact.
-    fn summary_of(&self, peaks: Option<&[Extremes]>, contact: Vec<WheelContact>) -> RunSummary {
+    fn summary_of(&self, peaks: Option<&[Extremes]>, contact: &[WheelContact]) -> RunSummary {
         let model = self.model;
         let trajectory = &self.trajectory;
         let end = self.grid.end();
@@ -569,7 +588,7 @@ impl Run<'_> {
             regimes: trajectory.regimes().len(),
             breakpoints: trajectory.breakpoints().filter(|&t| t <= end).count(),
             phase_accuracy: trajectory.phase_accuracy(end),
-            contact: &contact,
+            contact,
             peaks: peaks.map(|peaks| (self.chosen.as_slice(), peaks)),
         })
     }

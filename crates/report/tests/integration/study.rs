@@ -66,6 +66,25 @@ fn the_critical_scale_is_where_one_sided_runs_first_lift_a_wheel() {
     }
 }
 
+/// Below the threshold no wheel lifts, and the one-sided run's own wheel
+/// contact stands for the linear run's (none is run a second time): the
+/// same values, bit for bit, as a linear-contact run's.
+#[test]
+fn a_run_that_lifts_no_wheel_is_its_own_linear_run() {
+    let model = model("wagon-B");
+    let scenario = scenario("wedges-III", &model);
+    let (_, linear) =
+        RespondReport::summary_and_linear_contact(&model, &scenario, &wheels_request()).expect("runs");
+    let critical = critical_scale(&model, &scenario, &linear).expect("wedges unload a wheel");
+    let below = scenario.with_heights_scaled(critical.scale * 0.9);
+    let (summary, one_sided) =
+        RespondReport::summary_and_linear_contact(&model, &below, &wheels_request()).expect("runs");
+    assert!(flights(&summary).is_empty() && summary.contact_events == 0, "lifts below the threshold");
+    let bonded = RespondRequest { contact: ContactMode::Linear, ..wheels_request() };
+    let (_, linear) = RespondReport::summary_and_linear_contact(&model, &below, &bonded).expect("runs");
+    assert_eq!(one_sided, linear);
+}
+
 /// A drop of the rail under a damped link lifts its massless wheel at any
 /// height: the threshold is 0 at the first drop, and a run over the track
 /// scaled to a millionth does lift that wheel there.
