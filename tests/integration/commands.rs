@@ -678,3 +678,83 @@ fn respond_help_names_every_channel_group() {
         assert!(help.stdout.contains(&format!("`{group}`")), "`{group}` is not in respond --help");
     }
 }
+
+/// Every format a command's `--format` offers (as its help lists them) is
+/// written: exit 0 and output, or the located refusal of a format that
+/// needs a file or `--symbolic` — never the panic of a format the command
+/// offers but does not render (the offers and the renderings are two lists,
+/// `cli::offered` and `railmodal_output::render`).
+#[test]
+fn every_offered_format_is_written() {
+    let directory = fresh_directory("every-format");
+    let (quarter, wagon) = (model_fixture("quarter"), model_fixture("wagon-damped"));
+    let wedge = scenario_fixture("wedges-I");
+    let measured = directory.join("measured.csv");
+    let made = railmodal([
+        "respond",
+        wagon.as_str(),
+        wedge.as_str(),
+        "--outputs",
+        "body.bounce",
+        "--output",
+        measured.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(made.status, Some(0), "{}", made.stderr);
+    let measured = measured.to_str().expect("utf-8").to_owned();
+    let study = directory.join("study.ron");
+    std::fs::write(
+        &study,
+        format!(
+            "Study(name: \"s\", model: {wagon:?}, scenario: {wedge:?}, \
+             factors: [Factor(name: \"k_s\", values: List([1.0e6, 1.2e6]))])"
+        ),
+    )
+    .expect("the study");
+    let study = study.to_str().expect("utf-8").to_owned();
+    let commands: Vec<Vec<&str>> = vec![
+        vec!["check", &quarter],
+        vec!["modes", &wagon],
+        vec!["static", &wagon],
+        vec!["matrices", &wagon],
+        vec!["matrices", &quarter, "--symbolic"],
+        vec!["polynomial", &wagon],
+        vec!["polynomial", &quarter, "--symbolic"],
+        vec!["frf", &wagon, "--input", "primary-11L", "--output", "body.bounce"],
+        vec!["sweep", &wagon, "--parameter", "k_s", "--from", "1e6", "--to", "2e6", "--steps", "3"],
+        vec!["study", &study],
+        vec!["respond", &wagon, &wedge, "--outputs", "body.bounce"],
+        vec!["verify", &wagon, &wedge],
+        vec!["converge", &wagon, &wedge, "--levels", "2"],
+        vec!["compare", &wagon, &wedge, &measured],
+        vec!["fit", &wagon, &wedge, &measured, "--parameter", "k_s"],
+    ];
+    for command in commands {
+        let help = railmodal([command[0], "-h"]);
+        // The values may wrap onto the line after the flag's.
+        let offered = help
+            .stdout
+            .split_once("--format <FORMAT>")
+            .and_then(|(_, after)| after.split_once("[possible values: "))
+            .and_then(|(_, after)| after.split_once(']'))
+            .map(|(values, _)| values)
+            .unwrap_or_else(|| panic!("{}: no formats in its help:\n{}", command[0], help.stdout));
+        let offered: Vec<&str> = offered.split(", ").collect();
+        assert!(offered.len() >= 2, "{}: {offered:?}", command[0]);
+        for format in offered {
+            let mut args = command.clone();
+            args.extend(["--format", format]);
+            let run = railmodal(&args);
+            assert!(!run.stderr.contains("panicked"), "{args:?}: {}", run.stderr);
+            match run.status {
+                Some(0) => assert!(!run.stdout.is_empty(), "{args:?}: nothing written"),
+                Some(2) => assert!(
+                    (format == "npz" && run.stderr.contains("needs"))
+                        || (format == "latex" && run.stderr.contains("--symbolic")),
+                    "{args:?}: {}",
+                    run.stderr
+                ),
+                status => panic!("{args:?}: status {status:?}: {}", run.stderr),
+            }
+        }
+    }
+}

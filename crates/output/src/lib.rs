@@ -6,8 +6,9 @@
 //! - [`number`]: the shortest exact text of an f64 ([`number::exact`]),
 //!   significant digits for tables, a grid's instants as their decimal
 //!   multiples ([`number::GridClock`]);
-//! - [`table`]: aligned text tables and the escapes CSV, Markdown and LaTeX
-//!   need;
+//! - [`table`]: [`Format`], the one list of formats, and tables of typed
+//!   cells printed as text, Markdown, LaTeX or CSV, the user's text escaped
+//!   for each by [`table::escape`];
 //! - [`CsvText`]: CSV rows of numbers written in place, at the speed of the
 //!   formatter;
 //! - [`json`]: a report's JSON ([`json::pretty`]) and [`JsonColumns`], a
@@ -36,8 +37,6 @@ pub mod number;
 pub mod render;
 mod staging;
 pub mod table;
-
-pub use table::Format;
 mod writeback;
 
 use std::path::{Path, PathBuf};
@@ -49,6 +48,7 @@ pub use staging::{
     Ready, Staged, check_destination, check_plot_destination, note_input, remove_temporaries,
     write_all_or_none,
 };
+pub use table::Format;
 pub use writeback::{Behind, Stopped, write_behind};
 
 /// Why an output could not be written. Either way the destination is as it

@@ -140,7 +140,8 @@ impl Cell {
     fn text(&self, format: Format) -> Cow<'_, str> {
         match self {
             Cell::Name(text) => escape(format, text),
-            Cell::Plain(text) if format == Format::Csv => Cow::Owned(csv_field(text)),
+            // Ours needs no escaping but CSV's quoting.
+            Cell::Plain(text) if format == Format::Csv => escape(format, text),
             Cell::Plain(text) => Cow::Borrowed(text),
             Cell::Number(value, Precision::Significant(digits)) => Cow::Owned(significant(*value, *digits)),
             Cell::Number(value, Precision::Decimals(decimals)) => Cow::Owned(format!("{value:.decimals$}")),
