@@ -6,7 +6,7 @@
 //! written from them) are the top of the library stack, and that no
 //! library crate depends on a front end.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// Every workspace package's normal (not dev, not build) dependencies.
 fn dependencies() -> BTreeMap<String, Vec<String>> {
@@ -158,4 +158,49 @@ fn only_the_roots_crate_writes_one_dimensional_searches() {
         }
     }
     assert!(found.is_empty(), "searches outside crates/roots: {found:#?}");
+}
+
+/// The features cargo builds each package with, `cargo tree`'s resolution
+/// of `arguments` (which, unlike `cargo metadata`'s, keeps the host's
+/// features apart from the target's, as a build does): package id → every
+/// feature set it is built with.
+fn built_features(arguments: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
+    let output = std::process::Command::new(cargo)
+        .args(["tree", "--locked", "--prefix", "none", "--format", "{p}|{f}"])
+        .args(arguments)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("cargo tree runs");
+    assert!(output.status.success(), "cargo tree: {}", String::from_utf8_lossy(&output.stderr));
+    let mut built: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for line in String::from_utf8(output.stdout).expect("UTF-8").lines() {
+        let Some((package, features)) = line.split_once('|') else { continue };
+        // "name vX.Y.Z (proc-macro) (*)" → "name vX.Y.Z"
+        let id = package.split(" (").next().expect("a package").trim().to_owned();
+        built.entry(id).or_default().insert(features.trim_end_matches(" (*)").trim().to_owned());
+    }
+    built
+}
+
+/// python/test.sh builds the extension in the root's target directory so
+/// that the numeric stack (faer, its kernels and what they sit on, compiled
+/// optimised) is built once for both test suites. Cargo builds a package
+/// again for any difference in its features or in its dependencies'
+/// builds: numpy asking for num-complex's default features, which the root
+/// did not, rebuilt the whole stack for the extension and went unseen.
+#[test]
+fn the_python_extension_and_the_workspace_build_faer_alike() {
+    let workspace = built_features(&["--workspace"]);
+    let python = built_features(&["--manifest-path", "python/Cargo.toml"]);
+    let stack = built_features(&["--manifest-path", "python/Cargo.toml", "--package", "faer"]);
+    assert!(stack.len() > 10, "faer's stack is {} packages: {stack:?}", stack.len());
+    let apart: Vec<String> = stack
+        .keys()
+        .filter(|id| workspace.get(*id) != python.get(*id))
+        .map(|id| {
+            format!("{id}: the workspace's {:?}, the extension's {:?}", workspace.get(id), python.get(id))
+        })
+        .collect();
+    assert!(apart.is_empty(), "built with other features for the extension (python/Cargo.toml): {apart:#?}");
 }
