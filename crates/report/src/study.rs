@@ -4,14 +4,15 @@
 //! wheel lifts — computed one configuration at a time, in any order and on
 //! any thread, each row the same whatever else is computed.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::ops::ControlFlow;
-use std::sync::Arc;
+use std::panic::{self, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, mpsc};
 
 use railmodal_duhamel::WheelContact;
 use railmodal_model::{Model, ModelErrors, Sampler, Scenario, Study, StudyContact, Target};
 use railmodal_response::{ContactMode, Measure, Subject};
-use rayon::prelude::*;
 
 use crate::respond::{RespondReport, RespondRequest, RunSummary, run_channels};
 use crate::{ReportError, usable};
@@ -414,8 +415,16 @@ impl StudyPlan {
 }
 
 /// Rows `range` made by `row`, `jobs` at a time on a pool of that many
-/// threads, handed to `each` in order a few per job at a time until it
-/// breaks.
+/// threads, handed to `each` in order, as soon as they and every row before
+/// them are done, until it breaks.
+///
+/// No thread waits for another's row: at most [`ROWS_PER_JOB`] rows per
+/// job are in hand or in progress ahead of the first not yet handed on, and
+/// a thread that finishes starts the next configuration at once. (Batches
+/// of that many rows, each finished before the next began, left a thread
+/// idle at every batch's end while the other ran its slowest
+/// configuration: two jobs ran a damped wagon's study 1.70× faster than
+/// one.)
 pub(crate) fn on_pool(
     range: std::ops::Range<u64>,
     jobs: usize,
@@ -428,15 +437,48 @@ pub(crate) fn on_pool(
         .thread_name(|index| format!("study-{index}"))
         .build()
         .map_err(|error| StudyError::Threads(error.to_string()))?;
-    let mut next = range.start;
-    while next < range.end {
-        let end = range.end.min(next + ROWS_PER_JOB * jobs as u64);
-        let rows = pool.install(|| (next..end).into_par_iter().map(&row).collect());
-        if each(next, rows).is_break() {
-            break;
+    let window = ROWS_PER_JOB * jobs as u64;
+    let stopped = AtomicBool::new(false);
+    let (row, stopped) = (&row, &stopped);
+    // The scope's own work runs here, not on a pool thread: this thread
+    // only waits for rows and hands them on, and every pool thread computes.
+    pool.in_place_scope(|scope| {
+        let (sender, finished) = mpsc::channel();
+        let mut submitted = range.start;
+        let mut submit_up_to = |limit: u64| {
+            while submitted < range.end && submitted < limit {
+                let (index, sender) = (submitted, sender.clone());
+                scope.spawn(move |_| {
+                    if stopped.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    // A panic reaches the waiting thread as its row, and is
+                    // resumed there: otherwise it would wait forever.
+                    let cells = panic::catch_unwind(AssertUnwindSafe(|| row(index)));
+                    let _ = sender.send((index, cells));
+                });
+                submitted += 1;
+            }
+        };
+        let mut next = range.start;
+        submit_up_to(next + window);
+        let mut done: BTreeMap<u64, Vec<Cell>> = BTreeMap::new();
+        while next < range.end {
+            let (index, cells) = finished.recv().expect("a row from every configuration submitted");
+            done.insert(index, cells.unwrap_or_else(|payload| panic::resume_unwind(payload)));
+            let first = next;
+            let mut rows = Vec::new();
+            while let Some(cells) = done.remove(&next) {
+                rows.push(cells);
+                next += 1;
+            }
+            if !rows.is_empty() && each(first, rows).is_break() {
+                stopped.store(true, Ordering::Relaxed);
+                break;
+            }
+            submit_up_to(next + window);
         }
-        next = end;
-    }
+    });
     Ok(())
 }
 
@@ -454,9 +496,10 @@ pub enum StudyError {
     Threads(String),
 }
 
-/// Configurations computed at a time, per job: enough to keep every thread
-/// busy, few enough that a caller that stops is answered within a few
-/// runs.
+/// Configurations in progress or done ahead of the first not yet handed
+/// on, per job: enough to keep every thread busy past a slow
+/// configuration, few enough that a caller that stops is answered within a
+/// few runs.
 const ROWS_PER_JOB: u64 = 4;
 
 fn contact_mode(contact: StudyContact) -> ContactMode {
@@ -535,4 +578,69 @@ fn layout(
         }
     }
     columns
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::AtomicU64;
+
+    /// A row that takes longer for some configurations than others, as one
+    /// that lifts a wheel more often does.
+    fn uneven(index: u64) -> Vec<Cell> {
+        std::thread::sleep(std::time::Duration::from_micros(if index.is_multiple_of(5) { 3000 } else { 200 }));
+        vec![Cell::Integer(index)]
+    }
+
+    #[test]
+    fn the_pool_hands_every_row_on_in_order_for_any_number_of_jobs() {
+        for jobs in 1..=3 {
+            let mut seen = Vec::new();
+            on_pool(7..60, jobs, uneven, |first, rows| {
+                assert_eq!(first, 7 + seen.len() as u64, "the next row after those handed on");
+                seen.extend(rows.into_iter().map(|cells| cells[0].clone()));
+                ControlFlow::Continue(())
+            })
+            .expect("a pool");
+            assert_eq!(seen, (7..60).map(Cell::Integer).collect::<Vec<_>>(), "{jobs} jobs");
+        }
+    }
+
+    #[test]
+    fn the_pool_starts_no_row_past_its_window_once_the_caller_stops() {
+        let started = AtomicU64::new(0);
+        let mut calls = 0;
+        on_pool(
+            0..1000,
+            2,
+            |index| {
+                started.fetch_add(1, Ordering::Relaxed);
+                uneven(index)
+            },
+            |_, _| {
+                calls += 1;
+                ControlFlow::Break(())
+            },
+        )
+        .expect("a pool");
+        assert_eq!(calls, 1);
+        // Nothing is submitted past the window before the first row is
+        // handed on, and nothing after the caller stops.
+        let started = started.load(Ordering::Relaxed);
+        assert!(started <= 2 * ROWS_PER_JOB, "{started} rows started");
+    }
+
+    #[test]
+    #[should_panic(expected = "configuration 13 failed")]
+    fn a_row_that_panics_panics_the_caller_instead_of_hanging_it() {
+        let _ = on_pool(
+            0..40,
+            2,
+            |index| {
+                assert!(index != 13, "configuration 13 failed");
+                uneven(index)
+            },
+            |_, _| ControlFlow::Continue(()),
+        );
+    }
 }
