@@ -76,8 +76,10 @@ fn rail_link(wheel: &str, wheelsets: bool) -> String {
 }
 
 fn run(load: &str, case: &str, variant: Variant) -> Run {
-    let wheelsets = variant.1;
-    let model = catalogue::model(&stem(load, variant));
+    run_model(catalogue::model(&stem(load, variant)), case, variant.1)
+}
+
+fn run_model(model: railmodal_model::Model, case: &str, wheelsets: bool) -> Run {
     let scenario = catalogue::scenario(&format!("wedges-{case}"), &model);
     let names = [
         ONE_L,
@@ -256,6 +258,40 @@ fn table(out: &mut String, (damped, wheelsets): Variant, runs: &[(&str, &str, &R
             run.settles(),
         );
     }
+}
+
+/// How far the chattering runs are determined: A-III, damped, run again
+/// with k_s one part in 10¹³ larger, with wheelsets and with massless
+/// wheels (`wheelsets` and `massless` are the runs as tabled).
+fn sensitivity(out: &mut String, wheelsets: &Run, massless: &Run) {
+    let nudged = |stem: &str, wheelsets: bool| {
+        let mut model = catalogue::model(stem);
+        let k_s = model.parameter("k_s").expect("the wagon has k_s");
+        model.set_parameter("k_s", k_s * (1.0 + 1e-13)).expect("k_s is a parameter");
+        run_model(model, "III", wheelsets)
+    };
+    let (with, without) = (nudged("wagon-A-damped-wheelsets", true), nudged("wagon-A-damped", false));
+    // The paragraph's claims, held: a chattering run moves, the massless
+    // wheels' does not.
+    assert_ne!(with.flights(), wheelsets.flights(), "the chattering run did not move: reword the paragraph");
+    assert_eq!(without.flights(), massless.flights(), "the massless wheels' run moved: reword the paragraph");
+    let [left, right] = wheelsets.flights();
+    let [nudged_left, nudged_right] = with.flights();
+    let [massless_left, massless_right] = massless.flights();
+    let _ = writeln!(
+        out,
+        "\n### How far the chattering runs are determined\n\n\
+         With wheelsets, the wheels chatter on their stiff contacts (hundreds of flights a\n\
+         wheel), and such a run depends on the last bits of its arithmetic, as a ball bouncing\n\
+         on a shaken table does: the same build with k_s one part in 10¹³ larger flies the\n\
+         damped wheelsets of A-III {nudged_left} / {nudged_right} times (left / right) instead of \
+         {left} / {right},\n\
+         while the massless wheels' A-III keeps its {massless_left} / {massless_right}. The \
+         wheelset tables' flights, and\n\
+         the peaks and instants reached while chattering, are one of many equally exact\n\
+         trajectories: orders of magnitude, not digits another build (or another release of\n\
+         railmodal) reproduces."
+    );
 }
 
 /// One statement of the source beside the model's figures: the case, the
@@ -530,6 +566,7 @@ pub(crate) fn section() -> String {
             runs.iter().filter(|(_, _, v, _)| *v == variant).map(|(l, c, _, r)| (*l, *c, r)).collect();
         table(&mut out, variant, &selected);
     }
+    sensitivity(&mut out, find("A", "III", (true, true)), find("A", "III", (true, false)));
     out.push_str(
         "\n### The source's statements beside the model\n\n\
          The source reports its measurements in words and figures without numbers for most\n\

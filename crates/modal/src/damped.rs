@@ -3,7 +3,7 @@
 //! `A = [[0, I], [−M⁻¹K, −M⁻¹B]]`, whose eigenvalues are the roots λ of
 //! `det(M λ² + B λ + K) = 0`.
 
-use faer::{Mat, c64};
+use faer::{Mat, MatRef, Par, c64};
 use railmodal_assembly::System;
 
 use crate::error::ModalError;
@@ -100,6 +100,13 @@ const DISTINCT_CONDITION: f64 = 1e4;
 /// A computed eigenpair is accepted when `‖A w − λ w‖ ≤ RESIDUAL·‖A‖_F` for
 /// unit w (a backward-stable solve gives about n·ε).
 const RESIDUAL: f64 = 1e-10;
+
+/// A lone root's eigenvector from faer's decomposition is kept when its
+/// residual is within this many n·ε‖A‖: it is then an exact eigenvector of
+/// a matrix as close to A as a backward-stable solve's (the SVD's null
+/// vector's included), and it costs nothing more (an SVD per root was a
+/// quarter of a one-sided damped study's time).
+const LONE_RESIDUAL: f64 = 4.0;
 
 /// The eigen decomposition of a real matrix as the damped routes use it.
 #[derive(Clone, Debug, PartialEq)]
@@ -213,13 +220,13 @@ impl StateBlock {
 /// The eigenvalues and checked eigenvectors of a real (state) matrix: a pair's
 /// partner as the exact conjugate, a real root's vector real, unit length.
 ///
-/// faer's eigenvalues are used, but not its eigenvectors: for a repeated
-/// complex pair (the wagon's two identical bogies pitching, in every load
-/// variant) its
-/// back-substitution can return a vector that is not an eigenvector at all
-/// (residual 0.3 ‖A‖ on the damped wagon). Instead each eigenvector is the
-/// null vector of `A − λ I` from an SVD (its smallest singular vector).
-/// Roots within 10⁻⁶ of the largest |λ| of each other are examined as a
+/// faer's eigenvalues are used, and its eigenvectors only for a lone root
+/// whose residual is a backward-stable solve's ([`LONE_RESIDUAL`]): for a
+/// repeated complex pair (the wagon's two identical bogies pitching, in
+/// every load variant) its back-substitution can return a vector that is
+/// not an eigenvector at all (residual 0.3 ‖A‖ on the damped wagon).
+/// Otherwise each eigenvector is the null vector of `A − λ I` from an SVD
+/// (its smallest singular vector). Roots within 10⁻⁶ of the largest |λ| of each other are examined as a
 /// group, judged by Rayleigh–Ritz on its invariant subspace: a `T` scalar
 /// to rounding is one repeated root, its eigenspace orthonormal; a `T`
 /// with well-conditioned eigenvectors (κ₂ ≤ 10⁴) gives distinct roots,
@@ -245,18 +252,19 @@ pub(crate) fn state_eigen(state: &Mat<f64>, reference: f64) -> Result<StateEigen
     // double root that rounding split into a pair, or a pair within 10⁻⁸
     // of critical damping: only the pair's invariant subspace is
     // determined).
-    let upper: Vec<(c64, bool, usize)> = values
+    let (upper, origin): (Vec<(c64, bool, usize)>, Vec<usize>) = values
         .iter()
-        .filter_map(|&lambda| {
+        .enumerate()
+        .filter_map(|(index, &lambda)| {
             if lambda.im.abs() <= REAL_TOLERANCE * lambda.norm() {
-                Some((c64::new(lambda.re, 0.0), true, 1))
+                Some(((c64::new(lambda.re, 0.0), true, 1), index))
             } else if lambda.im > 0.0 && lambda.im * DISTINCT_CONDITION <= lambda.norm() {
-                Some((lambda, true, 2))
+                Some(((lambda, true, 2), index))
             } else {
-                (lambda.im > 0.0).then_some((lambda, false, 1))
+                (lambda.im > 0.0).then_some(((lambda, false, 1), index))
             }
         })
-        .collect();
+        .unzip();
     let mut assigned = vec![false; upper.len()];
     let mut decomposition = StateEigen {
         kept: Vec::new(),
@@ -312,7 +320,23 @@ pub(crate) fn state_eigen(state: &Mat<f64>, reference: f64) -> Result<StateEigen
         let mut merging = false;
         let mut clustered = false;
         let outcome = if count == 1 {
-            Group::Pairs(own_vectors()?)
+            // A lone root: faer's eigenvector where its residual is that of
+            // a backward-stable solve, else the SVD's null vector.
+            let (lambda, _, _) = upper[first];
+            let mut column: Vec<c64> = (0..size).map(|i| eigen.U()[(i, origin[first])]).collect();
+            if real {
+                make_real(&mut column);
+            }
+            let length = column.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+            column.iter_mut().for_each(|z| *z /= length);
+            if length > 0.0
+                && column.iter().all(|z| z.is_finite())
+                && residual(state, &column, lambda) <= LONE_RESIDUAL * size as f64 * f64::EPSILON * norm
+            {
+                Group::Pairs(vec![(lambda, column)])
+            } else {
+                Group::Pairs(own_vectors()?)
+            }
         } else {
             // A group is judged on its invariant subspace, which is well
             // determined however close its roots are: the p smallest
@@ -523,15 +547,14 @@ fn join_ill_conditioned(
             break;
         }
         let matrix = Mat::from_fn(size, columns.len(), |i, j| columns[j][i]);
-        let svd = matrix
-            .svd()
-            .map_err(|_| ModalError::NoConvergence { what: "singular values of the eigenvectors" })?;
+        let (singular, right) = right_singular(matrix.as_ref())
+            .ok_or(ModalError::NoConvergence { what: "singular values of the eigenvectors" })?;
         let last = columns.len() - 1;
-        let (largest, smallest) = (svd.S()[0].re, svd.S()[last].re);
+        let (largest, smallest) = (singular[0].re, singular[last].re);
         if smallest > 0.0 && largest / smallest <= SET_CONDITION {
             break;
         }
-        let weakest = svd.V().col(last);
+        let weakest = right.col(last);
         let peak = (0..columns.len()).map(|j| weakest[j].norm()).fold(0.0, f64::max);
         let mut involved: Vec<usize> = (0..columns.len())
             .filter(|&j| weakest[j].norm() >= PARTICIPATION * peak)
@@ -823,8 +846,8 @@ fn null_space(state: &Mat<f64>, lambda: c64, count: usize, real: bool) -> Result
     let shifted = Mat::from_fn(size, size, |i, j| {
         c64::new(state[(i, j)], 0.0) - if i == j { lambda } else { c64::new(0.0, 0.0) }
     });
-    let svd = shifted.svd().map_err(|_| ModalError::NoConvergence { what: "null space of A − λI" })?;
-    let right = svd.V();
+    let (_, right) = right_singular(shifted.as_ref())
+        .ok_or(ModalError::NoConvergence { what: "null space of A − λI" })?;
     // Singular values come in nonincreasing order: the null space is last.
     Ok((0..count)
         .map(|slot| {
@@ -838,6 +861,40 @@ fn null_space(state: &Mat<f64>, lambda: c64, count: usize, real: bool) -> Result
             column
         })
         .collect())
+}
+
+/// The singular values of `matrix` (nonincreasing, as the diagonal's
+/// entries) and its right singular vectors, or None where the SVD does not
+/// converge: faer's SVD without the left vectors, which no caller reads
+/// (forming them cost a quarter of a one-sided damped study's time, one
+/// SVD per root of every contact regime's basis).
+fn right_singular<T: faer::traits::ComplexField>(matrix: MatRef<'_, T>) -> Option<(Vec<T>, Mat<T>)> {
+    use faer::diag::Diag;
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::svd::{ComputeSvdVectors, svd, svd_scratch};
+    let (rows, columns) = matrix.shape();
+    let mut singular = Diag::<T>::zeros(rows.min(columns));
+    let mut right = Mat::<T>::zeros(columns, columns);
+    let scratch = svd_scratch::<T>(
+        rows,
+        columns,
+        ComputeSvdVectors::No,
+        ComputeSvdVectors::Full,
+        Par::Seq,
+        Default::default(),
+    );
+    let mut buffer = MemBuffer::new(scratch);
+    svd(
+        matrix,
+        singular.as_mut(),
+        None,
+        Some(right.as_mut()),
+        Par::Seq,
+        MemStack::new(&mut buffer),
+        Default::default(),
+    )
+    .ok()?;
+    Some(((0..rows.min(columns)).map(|i| singular[i].clone()).collect(), right))
 }
 
 /// What Rayleigh–Ritz makes of a close group ([`ritz_pairs`]).
@@ -878,8 +935,9 @@ fn ritz_pairs(
         // singular vector's phase out one by one need not keep a cluster
         // of nearly equal singular values' span.
         let shifted = Mat::from_fn(size, size, |i, j| state[(i, j)] - if i == j { mean.re } else { 0.0 });
-        let svd = shifted.svd().map_err(|_| ModalError::NoConvergence { what: "null space of A − λI" })?;
-        Mat::from_fn(size, count, |i, j| c64::new(svd.V()[(i, size - count + j)], 0.0))
+        let (_, right) = right_singular(shifted.as_ref())
+            .ok_or(ModalError::NoConvergence { what: "null space of A − λI" })?;
+        Mat::from_fn(size, count, |i, j| c64::new(right[(i, size - count + j)], 0.0))
     } else {
         let start = null_space(state, mean, count, real)?;
         Mat::from_fn(size, count, |i, j| start[j][i])
@@ -974,4 +1032,35 @@ fn set_condition<'a>(columns: impl Iterator<Item = &'a Vec<c64>>) -> Result<f64,
         .map_err(|_| ModalError::NoConvergence { what: "singular values of close eigenvectors" })?;
     let smallest = singular[columns.len() - 1];
     Ok(if smallest > 0.0 { singular[0] / smallest } else { f64::INFINITY })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The right singular vectors without the left ones are faer's full
+    /// SVD's, bit for bit: the null vectors, and so every damped basis,
+    /// are what they were with the left vectors formed.
+    #[test]
+    fn right_singular_vectors_are_the_full_svds() {
+        // Deterministic, unstructured entries (a linear congruence), for a
+        // square and a tall matrix, real and complex.
+        let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut next = move || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for (rows, columns) in [(18, 18), (18, 11), (40, 40)] {
+            let real = Mat::from_fn(rows, columns, |_, _| next());
+            let complex = Mat::from_fn(rows, columns, |_, _| c64::new(next(), next()));
+            let full = real.svd().expect("an SVD");
+            let (singular, right) = right_singular(real.as_ref()).expect("an SVD");
+            assert_eq!(right, full.V().to_owned(), "real {rows}×{columns}");
+            assert!(singular.iter().zip(full.S().column_vector().iter()).all(|(a, b)| a == b));
+            let full = complex.svd().expect("an SVD");
+            let (singular, right) = right_singular(complex.as_ref()).expect("an SVD");
+            assert_eq!(right, full.V().to_owned(), "complex {rows}×{columns}");
+            assert!(singular.iter().zip(full.S().column_vector().iter()).all(|(a, b)| a == b));
+        }
+    }
 }
