@@ -387,6 +387,19 @@ impl ModalBasis {
         self.rigid_input_rate = parts.rigid_input_rate;
     }
 
+    /// The bytes of the whole basis, its entry parts included.
+    pub(crate) fn whole_bytes(&self) -> usize {
+        let complex = |matrix: &Mat<c64>| 16 * matrix.nrows() * matrix.ncols();
+        let real = |matrix: &Mat<f64>| 8 * matrix.nrows() * matrix.ncols();
+        self.kept_bytes()
+            + complex(&self.projection)
+            + complex(&self.input)
+            + complex(&self.input_rate)
+            + real(&self.rigid_projection)
+            + real(&self.rigid_input)
+            + real(&self.rigid_input_rate)
+    }
+
     /// The bytes a one-sided record's store of regime bases counts for the
     /// basis: everything but its entry parts (the projection and the
     /// inputs' forcing, which are cached apart).

@@ -65,7 +65,7 @@ mod trajectory;
 
 pub use basis::{BasisKind, CONDITION_LIMIT, Equations, ModalBasis, ModeBlock};
 pub use cache::{REGIME_BASES_BYTES, REGIME_CACHE_BYTES};
-pub use contact::{BasisRef, ContactEvent, ContactEventKind, MAX_EVENTS, PROBE, Regime};
+pub use contact::{BasisRef, ContactEvent, ContactEventKind, MAX_EVENTS, PROBE, Regime, RegimeLibrary};
 pub use error::DuhamelError;
 pub use evaluate::{BLOCK, Grid};
 pub use summary::{ContactLoss, Extremes, WheelContact, extremes, extremes_and_contact, wheel_contact};

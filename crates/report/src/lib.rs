@@ -66,8 +66,9 @@ pub use polynomial::{PolynomialReport, ResidueEntry, ResiduesReport};
 pub use read::{LinkedFile, LinkedFiles, io_reason, read_bounded};
 pub use request::{Field, Piece, Wording};
 pub use respond::{
-    ChannelExtremes, Flight, GROUPS, MAX_VALUES, RespondReport, RespondRequest, RowWriter, RunSummary,
-    StreamError, WheelSummary, default_plot_channels, example_channels, limit_name, run_channels, select,
+    ChannelExtremes, Flight, GROUPS, MAX_VALUES, PreparedModel, RespondReport, RespondRequest, RowWriter,
+    RunSummary, StreamError, WheelSummary, default_plot_channels, example_channels, limit_name, run_channels,
+    select,
 };
 pub use statics::{StaticLink, StaticReport, StaticUnits, lower_name};
 pub use study::{

@@ -4,10 +4,10 @@
 use faer::{MatMut, MatRef};
 use railmodal_assembly::{StaticEquilibrium, System, static_equilibrium};
 use railmodal_duhamel::{
-    BasisKind, Extremes, Grid, Instant, ModalBasis, Side, Trajectory, WheelContact, extremes,
-    extremes_and_contact, wheel_contact,
+    BasisKind, DuhamelError, Extremes, Grid, Instant, ModalBasis, RegimeLibrary, Side, Trajectory,
+    WheelContact, extremes, extremes_and_contact, wheel_contact,
 };
-use railmodal_model::{Model, Scenario};
+use railmodal_model::{Model, Scenario, Signal};
 use railmodal_response::{Channel, ContactMode, Measure, Response, Subject, channels, wheels};
 use serde::ser::{SerializeMap, SerializeStruct};
 use serde::{Serialize, Serializer};
@@ -340,24 +340,28 @@ impl RespondReport {
         scenario: &Scenario,
         request: &RespondRequest,
     ) -> Result<(RunSummary, Vec<WheelContact>), ReportError> {
-        assert!(
-            request.plot.is_none() && request.wheel_contact,
-            "a study's runs: no plot, the wheels' contact"
-        );
-        prepare(model, scenario, request, |run| {
-            let (summary, contact) = run.summary_and_contact();
-            let linear = match request.contact {
-                ContactMode::Linear => contact,
-                // No wheel left its rail: the one-sided run is the linear
-                // one, and so is its wheels' contact.
-                ContactMode::OneSided if run.trajectory.events().is_empty() => contact,
-                ContactMode::OneSided => {
-                    let signals = scenario.record_signals(model);
-                    let trajectory = Trajectory::new(run.basis, &signals, run.grid.end());
-                    wheel_contact(&trajectory, run.grid, &run.wheel_forces())
-                }
-            };
-            Ok((summary, linear))
+        prepare(model, scenario, request, |run| Ok(run.summary_and_linear_contact()))
+    }
+
+    /// [`RespondReport::summary_and_linear_contact`] on a model made ready
+    /// once for every run of it ([`PreparedModel`], of this `model`): the
+    /// same values, without its equations, static solve and the contact
+    /// regimes' bases made again.
+    ///
+    /// # Panics
+    /// As [`RespondReport::summary_and_linear_contact`].
+    pub fn summary_and_linear_contact_in(
+        model: &Model,
+        prepared: &PreparedModel,
+        scenario: &Scenario,
+        request: &RespondRequest,
+    ) -> Result<(RunSummary, Vec<WheelContact>), ReportError> {
+        let channels = checked_channels(model, request)?;
+        let one_sided = |signals: &[Signal], end| Trajectory::one_sided_in(&prepared.library, signals, end);
+        let statics = prepared.statics.clone();
+        let basis = prepared.library.basis();
+        run_on(model, scenario, request, statics, channels, basis, one_sided, |run| {
+            Ok(run.summary_and_linear_contact())
         })
     }
 
@@ -453,6 +457,50 @@ fn prepare<R>(
 ) -> Result<R, ReportError> {
     let system = System::new(model);
     let statics = static_equilibrium(model, &system)?;
+    let channels = checked_channels(model, request)?;
+    let basis = ModalBasis::new(&system)?;
+    let wheels = wheels(model, &statics);
+    let one_sided = |signals: &[Signal], end| Trajectory::one_sided(&basis, &system, &wheels, signals, end);
+    run_on(model, scenario, request, statics, channels, &basis, one_sided, body)
+}
+
+/// A model made ready once for every run of it: its equations, static
+/// equilibrium and modal basis, and the bases of the contact regimes its
+/// one-sided runs meet, built when first met
+/// ([`railmodal_duhamel::RegimeLibrary`]). A study whose configurations
+/// share a model (its factors of the scenario alone, or a grid whose
+/// scenario factors vary fastest) makes it once; each run on it gives the
+/// values of a run of its own, bit for bit. Safe to share between threads.
+#[derive(Debug)]
+pub struct PreparedModel {
+    statics: StaticEquilibrium,
+    library: RegimeLibrary,
+}
+
+impl PreparedModel {
+    /// `model` made ready.
+    ///
+    /// # Errors
+    /// As a run of the model: no static equilibrium, or a modal basis that
+    /// cannot be built.
+    pub fn new(model: &Model) -> Result<Self, ReportError> {
+        let system = System::new(model);
+        let statics = static_equilibrium(model, &system)?;
+        let basis = ModalBasis::new(&system)?;
+        let library = RegimeLibrary::new(basis, &system, &wheels(model, &statics));
+        Ok(PreparedModel { statics, library })
+    }
+}
+
+/// The request's channels against the model: every channel of a run, the
+/// chosen ones and those to plot.
+struct Channels {
+    all: Vec<Channel>,
+    chosen: Vec<Channel>,
+    plotted: Option<Vec<Channel>>,
+}
+
+fn checked_channels(model: &Model, request: &RespondRequest) -> Result<Channels, ReportError> {
     let all = run_channels(model, request.contact)?;
     let chosen =
         select(&all, &request.outputs).map_err(|name| unknown_channel(&all, name, Field::Outputs))?;
@@ -469,15 +517,31 @@ fn prepare<R>(
             }),
         ));
     }
-    let plotted_channels = match &request.plot {
+    let plotted = match &request.plot {
         None => None,
         Some(None) => Some(default_plot_channels(&chosen)),
         Some(Some(names)) => {
             Some(select(&all, names).map_err(|name| unknown_channel(&all, name, Field::PlotChannels))?)
         }
     };
+    Ok(Channels { all, chosen, plotted })
+}
+
+/// The run on `basis` (the model's), its one-sided trajectory from
+/// `one_sided`, handed to `body`.
+#[allow(clippy::too_many_arguments)]
+fn run_on<'a, R>(
+    model: &'a Model,
+    scenario: &'a Scenario,
+    request: &'a RespondRequest,
+    statics: StaticEquilibrium,
+    channels: Channels,
+    basis: &'a ModalBasis,
+    one_sided: impl FnOnce(&[Signal], f64) -> Result<Trajectory<'a>, DuhamelError>,
+    body: impl FnOnce(Run<'a>) -> Result<R, ReportError>,
+) -> Result<R, ReportError> {
+    let Channels { all, chosen, plotted: plotted_channels } = channels;
     let grid = Grid { step: scenario.step, count: scenario.sample_count() };
-    let basis = ModalBasis::new(&system)?;
     let end = request.at.iter().flatten().map(|instant| instant.time).fold(grid.end(), f64::max);
     // The closed form evaluates e^{λt}: its phase is known to the
     // basis's phase accuracy (the solver's error in λ and the rounding of
@@ -488,27 +552,36 @@ fn prepare<R>(
     phase_within_reach(basis.phase_accuracy(end), end)?;
     let signals = scenario.record_signals(model);
     let trajectory = match request.contact {
-        ContactMode::Linear => Trajectory::new(&basis, &signals, end),
-        ContactMode::OneSided => {
-            Trajectory::one_sided(&basis, &system, &wheels(model, &statics), &signals, end)?
-        }
+        ContactMode::Linear => Trajectory::new(basis, &signals, end),
+        ContactMode::OneSided => one_sided(&signals, end)?,
     };
     phase_within_reach(trajectory.phase_accuracy(end), end)?;
-    body(Run {
-        model,
-        scenario,
-        request,
-        statics,
-        all,
-        chosen,
-        plotted_channels,
-        grid,
-        basis: &basis,
-        trajectory,
-    })
+    body(Run { model, scenario, request, statics, all, chosen, plotted_channels, grid, basis, trajectory })
 }
 
 impl Run<'_> {
+    /// The summary, and the wheels' contact in the linear model (every
+    /// wheel bonded) from the same basis.
+    fn summary_and_linear_contact(&self) -> (RunSummary, Vec<WheelContact>) {
+        assert!(
+            self.request.plot.is_none() && self.request.wheel_contact,
+            "a study's runs: no plot, the wheels' contact"
+        );
+        let (summary, contact) = self.summary_and_contact();
+        let linear = match self.request.contact {
+            ContactMode::Linear => contact,
+            // No wheel left its rail: the one-sided run is the linear
+            // one, and so is its wheels' contact.
+            ContactMode::OneSided if self.trajectory.events().is_empty() => contact,
+            ContactMode::OneSided => {
+                let signals = self.scenario.record_signals(self.model);
+                let trajectory = Trajectory::new(self.basis, &signals, self.grid.end());
+                wheel_contact(&trajectory, self.grid, &self.wheel_forces())
+            }
+        };
+        (summary, linear)
+    }
+
     /// The summary with the extremes the request asks for, from the
     /// unloaded geometry with `absolute`.
     fn summary_with_extremes(&self) -> RunSummary {

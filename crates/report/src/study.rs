@@ -8,13 +8,13 @@ use std::collections::{BTreeMap, HashMap};
 use std::ops::ControlFlow;
 use std::panic::{self, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, mpsc};
+use std::sync::{Arc, Mutex, PoisonError, mpsc};
 
 use railmodal_duhamel::WheelContact;
 use railmodal_model::{Model, ModelErrors, Sampler, Scenario, Study, StudyContact, Target};
 use railmodal_response::{ContactMode, Measure, Subject};
 
-use crate::respond::{RespondReport, RespondRequest, RunSummary, run_channels};
+use crate::respond::{PreparedModel, RespondReport, RespondRequest, RunSummary, run_channels};
 use crate::{ReportError, usable};
 
 /// What a column holds.
@@ -155,7 +155,15 @@ pub struct StudyPlan {
     rail_links: Vec<String>,
     sensors: Vec<(String, String, String)>,
     columns: Vec<Column>,
+    /// The models of the configurations run last, by the bits of their
+    /// model factors' values, most recent last ([`PREPARED_MODELS`]).
+    prepared: Mutex<Vec<(Vec<u64>, Arc<PreparedModel>)>>,
 }
+
+/// The prepared models a study keeps: configurations that share their
+/// model (a grid whose scenario factors vary fastest, or a study of
+/// scenario factors alone) find it made, on whichever thread they run.
+const PREPARED_MODELS: usize = 4;
 
 /// The scenario file a study reads its configurations from.
 #[derive(Clone, Debug)]
@@ -212,6 +220,7 @@ impl StudyPlan {
             rail_links,
             sensors,
             columns,
+            prepared: Mutex::new(Vec::new()),
         })
     }
 
@@ -318,9 +327,45 @@ impl StudyPlan {
             wheel_contact: true,
             plot: None,
         };
-        let (summary, linear) = RespondReport::summary_and_linear_contact(&model, scenario, &request)
-            .map_err(|error| error.to_string())?;
+        let prepared = self.prepared(&model, values).map_err(|error| error.to_string())?;
+        let (summary, linear) =
+            RespondReport::summary_and_linear_contact_in(&model, &prepared, scenario, &request)
+                .map_err(|error| error.to_string())?;
         Ok(self.cells(&model, scenario, &summary, &linear))
+    }
+
+    /// The prepared model of the configuration whose factors take `values`
+    /// (`model` is its model): kept from an earlier configuration with the
+    /// same model factors, else made (outside the lock: two threads may
+    /// make the same, to the same bits) and kept in place of the least
+    /// recently used.
+    fn prepared(&self, model: &Model, values: &[f64]) -> Result<Arc<PreparedModel>, ReportError> {
+        let key: Vec<u64> = self
+            .targets
+            .iter()
+            .zip(values)
+            .filter(|(target, _)| target.model)
+            .map(|(_, v)| v.to_bits())
+            .collect();
+        let lock = || self.prepared.lock().unwrap_or_else(PoisonError::into_inner);
+        {
+            let mut kept = lock();
+            if let Some(position) = kept.iter().position(|(known, _)| *known == key) {
+                let entry = kept.remove(position);
+                let prepared = Arc::clone(&entry.1);
+                kept.push(entry);
+                return Ok(prepared);
+            }
+        }
+        let prepared = Arc::new(PreparedModel::new(model)?);
+        let mut kept = lock();
+        if !kept.iter().any(|(known, _)| *known == key) {
+            if kept.len() == PREPARED_MODELS {
+                kept.remove(0);
+            }
+            kept.push((key, Arc::clone(&prepared)));
+        }
+        Ok(prepared)
     }
 
     /// The lift-off threshold of the configuration whose factors take
@@ -337,7 +382,8 @@ impl StudyPlan {
             wheel_contact: true,
             plot: None,
         };
-        let (_, linear) = RespondReport::summary_and_linear_contact(&model, scenario, &request)
+        let prepared = self.prepared(&model, values).map_err(|error| error.to_string())?;
+        let (_, linear) = RespondReport::summary_and_linear_contact_in(&model, &prepared, scenario, &request)
             .map_err(|error| error.to_string())?;
         Ok(critical_scale(&model, scenario, &linear))
     }
@@ -588,7 +634,11 @@ mod tests {
     /// A row that takes longer for some configurations than others, as one
     /// that lifts a wheel more often does.
     fn uneven(index: u64) -> Vec<Cell> {
-        std::thread::sleep(std::time::Duration::from_micros(if index.is_multiple_of(5) { 3000 } else { 200 }));
+        std::thread::sleep(std::time::Duration::from_micros(if index.is_multiple_of(5) {
+            3000
+        } else {
+            200
+        }));
         vec![Cell::Integer(index)]
     }
 

@@ -8,6 +8,7 @@
 //! regime at nearly every event, and the bases (kept whole for the record)
 //! reached 3.7 GB.
 
+use std::collections::HashMap;
 use std::ops::Deref;
 use std::sync::{Arc, Mutex, PoisonError};
 
@@ -44,13 +45,75 @@ impl Deref for BasisRef<'_> {
 
 /// Builds a regime's basis from its flying set: the same arithmetic on the
 /// same equations every time, so a rebuilt basis is the same bits as the
-/// one the run built.
+/// one the run built. A builder of a [`RegimeLibrary`] keeps what it built
+/// for every run of the library's.
 #[derive(Clone, Debug)]
 pub(crate) struct RegimeBuilder {
     system: System,
     wheels: Vec<Wheel>,
     /// B without the rail links' dampers is zero: only wheels damp.
     only_wheels_damp: bool,
+    shelf: Option<Arc<Mutex<Shelf>>>,
+}
+
+/// A regime's basis, whole, and where its relaxing coordinates are.
+type Built = (ModalBasis, Vec<Option<usize>>);
+
+/// The bases a [`RegimeLibrary`] has built, by flying set, and their bytes.
+#[derive(Debug, Default)]
+struct Shelf {
+    built: HashMap<Vec<bool>, Arc<Built>>,
+    bytes: usize,
+}
+
+/// The bytes a [`RegimeLibrary`] keeps at most: past them it builds what
+/// it is asked for without keeping it (a study holds a few libraries).
+const LIBRARY_BYTES: usize = 16 << 20;
+
+/// The modal bases of a system's contact regimes, built once for every
+/// one-sided run on the same system and wheels
+/// ([`Trajectory::one_sided_in`](crate::Trajectory::one_sided_in)): the
+/// runs of a study whose configurations differ only in their scenario meet
+/// the same regimes, and each would otherwise solve the same eigenproblems
+/// again. A basis from the library is the same bits as one built afresh
+/// (the same arithmetic on the same equations), so a run's values do not
+/// depend on what ran before it. Safe to share between threads; it keeps
+/// at most 16 MB of bases and builds the rest for each run.
+#[derive(Debug)]
+pub struct RegimeLibrary {
+    basis: ModalBasis,
+    builder: RegimeBuilder,
+}
+
+impl RegimeLibrary {
+    /// The library of `system` with these wheels (in input order, from
+    /// [`railmodal_response::wheels`]) and `basis`, the system's own (every
+    /// wheel on the rail).
+    ///
+    /// # Panics
+    /// If the numbers of wheels and of the basis's rail inputs differ.
+    pub fn new(basis: ModalBasis, system: &System, wheels: &[Wheel]) -> Self {
+        assert_eq!(wheels.len(), basis.inputs(), "one wheel per rail link");
+        let mut builder = RegimeBuilder::new(system, wheels);
+        builder.shelf = Some(Arc::default());
+        RegimeLibrary { basis, builder }
+    }
+
+    /// The system's own basis, every wheel on the rail.
+    pub fn basis(&self) -> &ModalBasis {
+        &self.basis
+    }
+
+    pub(crate) fn builder(&self) -> RegimeBuilder {
+        self.builder.clone()
+    }
+
+    /// How many regimes' bases it holds (a test's measure of sharing).
+    #[cfg(test)]
+    pub(crate) fn held(&self) -> usize {
+        let shelf = self.builder.shelf.as_ref().expect("a library's builder has a shelf");
+        shelf.lock().unwrap_or_else(PoisonError::into_inner).built.len()
+    }
 }
 
 impl RegimeBuilder {
@@ -63,7 +126,7 @@ impl RegimeBuilder {
                 .fold(0.0, f64::max)
         };
         let only_wheels_damp = largest_entry(&system.body_links.1) <= 1e-12 * largest_entry(&system.damping);
-        RegimeBuilder { system: system.clone(), wheels: wheels.to_vec(), only_wheels_damp }
+        RegimeBuilder { system: system.clone(), wheels: wheels.to_vec(), only_wheels_damp, shelf: None }
     }
 
     /// The wheels, in input order.
@@ -72,8 +135,26 @@ impl RegimeBuilder {
     }
 
     /// The basis of the regime with these wheels flying, and where its
-    /// relaxing coordinates are.
-    pub(crate) fn build(&self, flying: &[bool]) -> Result<(ModalBasis, Vec<Option<usize>>), DuhamelError> {
+    /// relaxing coordinates are: the library's, if it has one, else built.
+    pub(crate) fn build(&self, flying: &[bool]) -> Result<Built, DuhamelError> {
+        let Some(shelf) = &self.shelf else { return self.build_afresh(flying) };
+        let held = shelf.lock().unwrap_or_else(PoisonError::into_inner).built.get(flying).cloned();
+        if let Some(built) = held {
+            return Ok((*built).clone());
+        }
+        // Built without the lock: another thread may build the same regime
+        // meanwhile, to the same bits.
+        let built = self.build_afresh(flying)?;
+        let bytes = built.0.whole_bytes() + 8 * flying.len();
+        let mut shelf = shelf.lock().unwrap_or_else(PoisonError::into_inner);
+        if shelf.bytes + bytes <= LIBRARY_BYTES && !shelf.built.contains_key(flying) {
+            shelf.bytes += bytes;
+            shelf.built.insert(flying.to_vec(), Arc::new(built.clone()));
+        }
+        Ok(built)
+    }
+
+    fn build_afresh(&self, flying: &[bool]) -> Result<Built, DuhamelError> {
         let system = &self.system;
         let mut equations = Equations::of(system);
         // The links between bodies plus the wheels still on the rail: built

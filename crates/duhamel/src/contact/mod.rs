@@ -52,8 +52,9 @@ mod bases;
 mod events;
 mod regimes;
 
-pub use bases::BasisRef;
 pub(crate) use bases::RegimeBases;
+use bases::RegimeBuilder;
+pub use bases::{BasisRef, RegimeLibrary};
 use events::NOISE;
 use regimes::Regimes;
 
@@ -158,11 +159,39 @@ impl<'a> Trajectory<'a> {
         signals: &[Signal],
         end: f64,
     ) -> Result<Self, DuhamelError> {
-        assert_eq!(signals.len(), basis.inputs(), "one signal per rail link");
         assert_eq!(wheels.len(), basis.inputs(), "one wheel per rail link");
+        Self::one_sided_with(basis, RegimeBuilder::new(system, wheels), signals, end)
+    }
+
+    /// [`Trajectory::one_sided`] on the system and wheels of `library`,
+    /// whose bases of the contact regimes it meets are built once for
+    /// every run on it (the same values as a run of its own).
+    ///
+    /// # Errors
+    /// As [`Trajectory::one_sided`].
+    ///
+    /// # Panics
+    /// If the numbers of signals and rail inputs differ, or `end` is
+    /// negative or not finite.
+    pub fn one_sided_in(
+        library: &'a RegimeLibrary,
+        signals: &[Signal],
+        end: f64,
+    ) -> Result<Self, DuhamelError> {
+        Self::one_sided_with(library.basis(), library.builder(), signals, end)
+    }
+
+    fn one_sided_with(
+        basis: &'a ModalBasis,
+        builder: RegimeBuilder,
+        signals: &[Signal],
+        end: f64,
+    ) -> Result<Self, DuhamelError> {
+        assert_eq!(signals.len(), basis.inputs(), "one signal per rail link");
         assert!(end.is_finite() && end >= 0.0, "the run must end at a finite time ≥ 0");
         let times = breakpoints(signals, end);
-        let mut regimes = Regimes::new(basis, system, wheels);
+        let wheels = &builder.wheels().to_vec();
+        let mut regimes = Regimes::new(basis, builder);
         let start = heights_at(signals, 0.0);
         let rest = basis.rest(&start);
         let (q, _) = basis.physical(&rest, &[], &[]);
@@ -417,5 +446,40 @@ mod tests {
             assert_eq!(rebuilt.projection.nrows(), 0, "a kept basis has no entry parts");
         }
         assert!(evicting.bases.rebuilt() > built_during_run, "the bases read after the run were rebuilt");
+    }
+
+    /// Runs of one library (the damped wagon over two wedge cases, as a
+    /// study of scenario factors runs it) are the runs of their own, bit
+    /// for bit, and the second finds the regimes the first built.
+    #[test]
+    fn runs_of_a_regime_library_are_their_own_runs() {
+        let first = Case::new("wagon-B-damped", "wedges-III");
+        let second = Case::new("wagon-B-damped", "wedges-IV");
+        let library = super::RegimeLibrary::new(first.basis.clone(), &first.system, &first.wheels);
+        let same = |a: &Trajectory<'_>, b: &Trajectory<'_>| {
+            assert_eq!(a.events(), b.events());
+            assert_eq!(a.anchors.len(), b.anchors.len());
+            for (a, b) in a.anchors.iter().zip(&b.anchors) {
+                assert_eq!((a.time.to_bits(), a.regime), (b.time.to_bits(), b.regime));
+                assert!(a.state.iter().zip(&b.state).all(|(x, y)| x == y), "the state at {}", a.time);
+            }
+        };
+        for (round, case) in [&first, &second, &first].into_iter().enumerate() {
+            let end = case.scenario.duration;
+            let own = Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &case.signals(), end)
+                .expect("the record");
+            let held = library.held();
+            let shared = Trajectory::one_sided_in(&library, &case.signals(), end).expect("the record");
+            same(&shared, &own);
+            // Every regime but the bonded one is in the library after a run
+            // (none is new to it on the third).
+            assert!(library.held() >= own.regimes().len() - 1, "round {round}");
+            if round == 2 {
+                assert_eq!(library.held(), held, "the third run built nothing");
+            }
+            for index in 1..own.regimes().len() {
+                assert_eq!(shared.regime_basis(index).eigenvalues, own.regime_basis(index).eigenvalues);
+            }
+        }
     }
 }

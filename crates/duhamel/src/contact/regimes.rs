@@ -7,9 +7,6 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use railmodal_assembly::System;
-use railmodal_response::Wheel;
-
 use crate::basis::{EntryParts, ModalBasis};
 use crate::cache::{self, RegimeCache};
 use crate::error::DuhamelError;
@@ -37,13 +34,13 @@ pub(super) struct Regimes<'a> {
 }
 
 impl<'a> Regimes<'a> {
-    pub(super) fn new(bonded: &'a ModalBasis, system: &System, wheels: &[Wheel]) -> Self {
-        let first = Regime::bonded(wheels.len());
+    pub(super) fn new(bonded: &'a ModalBasis, builder: RegimeBuilder) -> Self {
+        let first = Regime::bonded(builder.wheels().len());
         let mut index = HashMap::new();
         index.insert(first.flying.clone(), 0);
         Regimes {
             bonded,
-            builder: RegimeBuilder::new(system, wheels),
+            builder,
             list: vec![first],
             index,
             current: None,

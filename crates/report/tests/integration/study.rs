@@ -157,6 +157,51 @@ fn a_row_is_the_summary_of_its_configuration() {
     }
 }
 
+/// A study of scenario factors alone makes its model once and shares the
+/// contact regimes' bases between its configurations and threads: every
+/// row is the row of a plan that ran that configuration alone, bit for
+/// bit (the damped wagon, whose regimes each cost an eigensolution, over
+/// two wedge heights at two speeds).
+#[test]
+fn rows_that_share_their_model_are_the_rows_of_their_own_runs() {
+    let scenario_text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/studies/wedges-III-h.ron"
+    ))
+    .expect("the fixture");
+    let study_text = r#"Study(name: "t", model: "wagon-B-damped", scenario: "wedges-III-h",
+        factors: [Factor(name: "h_w", values: List([0.02, 0.03])), Factor(name: "v", values: List([1.0, 1.5]))])"#;
+    let plan = || {
+        let (study, _) = Study::from_ron("study.ron", study_text).unwrap_or_else(|e| panic!("{e}"));
+        let model = model(&study.model);
+        let (scenario, _) =
+            Scenario::from_ron("wedges-III-h.ron", &scenario_text, &model).unwrap_or_else(|e| panic!("{e}"));
+        let source = ScenarioSource {
+            file: "wedges-III-h.ron".to_owned(),
+            text: scenario_text.clone(),
+            profiles: Vec::new(),
+        };
+        StudyPlan::new(study, model, scenario, source).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let shared = plan();
+    let mut rows = Vec::new();
+    shared
+        .rows(0..4, 2, |_, batch| {
+            rows.extend(batch);
+            std::ops::ControlFlow::Continue(())
+        })
+        .expect("a pool");
+    for (index, row) in rows.iter().enumerate() {
+        let alone = plan();
+        assert_eq!(row, &alone.row(&alone.study().sampler(), index as u64), "configuration {index}");
+        assert_eq!(row[3], Cell::Text("ok".to_owned()));
+    }
+    // The runs lift wheels: the regimes' bases were shared, not only the
+    // bonded one.
+    let flights = shared.columns().iter().position(|c| c.name == "primary-11L:flights").expect("a column");
+    assert!(rows.iter().all(|row| matches!(row[flights], Cell::Integer(n) if n > 0)), "every run lifts 11L");
+}
+
 /// A configuration that makes the model non-physical is a row that says
 /// why, and the study goes on.
 #[test]
