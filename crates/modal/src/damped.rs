@@ -226,8 +226,8 @@ impl StateBlock {
 /// every load variant) its back-substitution can return a vector that is
 /// not an eigenvector at all (residual 0.3 ‖A‖ on the damped wagon).
 /// Otherwise each eigenvector is the null vector of `A − λ I` from an SVD
-/// (its smallest singular vector). Roots within 10⁻⁶ of the largest |λ| of each other are examined as a
-/// group, judged by Rayleigh–Ritz on its invariant subspace: a `T` scalar
+/// (its smallest singular vector). Roots within 10⁻⁶ of the largest |λ| of
+/// each other are examined as a group, judged by Rayleigh–Ritz on its invariant subspace: a `T` scalar
 /// to rounding is one repeated root, its eigenspace orthonormal; a `T`
 /// with well-conditioned eigenvectors (κ₂ ≤ 10⁴) gives distinct roots,
 /// exactly, however close ([`StateEigen::clustered`]). Otherwise the
@@ -866,8 +866,7 @@ fn null_space(state: &Mat<f64>, lambda: c64, count: usize, real: bool) -> Result
 /// The singular values of `matrix` (nonincreasing, as the diagonal's
 /// entries) and its right singular vectors, or None where the SVD does not
 /// converge: faer's SVD without the left vectors, which no caller reads
-/// (forming them cost a quarter of a one-sided damped study's time, one
-/// SVD per root of every contact regime's basis).
+/// (one SVD per close root of every contact regime's basis).
 fn right_singular<T: faer::traits::ComplexField>(matrix: MatRef<'_, T>) -> Option<(Vec<T>, Mat<T>)> {
     use faer::diag::Diag;
     use faer::dyn_stack::{MemBuffer, MemStack};
@@ -1037,6 +1036,39 @@ fn set_condition<'a>(columns: impl Iterator<Item = &'a Vec<c64>>) -> Result<f64,
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A lone root's vector from faer's decomposition is the SVD's null
+    /// vector of `A − λI` up to a unit phase (an independent route), on a
+    /// damped nine-mode plate's state matrix with coupled, distinct modes;
+    /// and it is faer's, not the null vector itself (the cheap route is
+    /// taken).
+    #[test]
+    fn a_lone_roots_vector_is_the_null_vector_of_its_shifted_matrix() {
+        let n = 9;
+        let stiffness = Mat::from_fn(n, n, |i, j| {
+            if i == j { ((i + 1) * (i + 1)) as f64 } else { 0.05 / (1.0 + (i + j) as f64) }
+        });
+        let damping = Mat::from_fn(n, n, |i, j| if i == j { 0.02 * (i + 1) as f64 } else { 0.004 });
+        let state = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+            (true, false) => f64::from(u8::from(j - n == i)),
+            (false, true) => -stiffness[(i - n, j)],
+            (false, false) => -damping[(i - n, j - n)],
+            (true, true) => 0.0,
+        });
+        let eigen = state_eigen(&state, 1.0).expect("distinct roots");
+        assert_eq!(eigen.kept.len(), n, "nine underdamped pairs");
+        let mut from_faer = 0;
+        for (&(lambda, _), &column) in eigen.kept.iter().zip(&eigen.kept_columns) {
+            let ours = &eigen.columns[column];
+            let null = null_space(&state, lambda, 1, false).expect("an SVD").remove(0);
+            let overlap = ours.iter().zip(&null).fold(c64::new(0.0, 0.0), |sum, (a, b)| sum + a.conj() * b);
+            // Both unit vectors of a simple root's eigenspace, each to a few
+            // ε over the root's separation (≥ 1 here).
+            assert!((overlap.norm() - 1.0).abs() < 1e-12, "λ = {lambda}: |⟨v, w⟩| = {}", overlap.norm());
+            from_faer += usize::from(ours != &null);
+        }
+        assert!(from_faer > 0, "every vector was the SVD's: the lone-root route was not taken");
+    }
 
     /// The right singular vectors without the left ones are faer's full
     /// SVD's, bit for bit: the null vectors, and so every damped basis,

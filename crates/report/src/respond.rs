@@ -455,6 +455,8 @@ fn prepare<R>(
     request: &RespondRequest,
     body: impl FnOnce(Run<'_>) -> Result<R, ReportError>,
 ) -> Result<R, ReportError> {
+    // Not through a `PreparedModel`: a request's channels are judged before
+    // the basis is built (a bad `outputs` is told before a defective basis).
     let system = System::new(model);
     let statics = static_equilibrium(model, &system)?;
     let channels = checked_channels(model, request)?;

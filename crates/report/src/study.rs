@@ -469,8 +469,8 @@ impl StudyPlan {
 /// a thread that finishes starts the next configuration at once. (Batches
 /// of that many rows, each finished before the next began, left a thread
 /// idle at every batch's end while the other ran its slowest
-/// configuration: two jobs ran a damped wagon's study 1.70× faster than
-/// one.)
+/// configuration: two jobs ran the undamped wagon's study 1.79× faster
+/// than one, 1.88× now.)
 pub(crate) fn on_pool(
     range: std::ops::Range<u64>,
     jobs: usize,

@@ -33,6 +33,18 @@ fn flights(summary: &RunSummary) -> Vec<(String, f64)> {
         .collect()
 }
 
+/// Fixture model `stem` over the wedges of case III, and its lift-off
+/// threshold from the linear run.
+fn over_case_three(stem: &str) -> (railmodal_model::Model, Scenario, railmodal_report::CriticalScale) {
+    let model = model(stem);
+    let scenario = scenario("wedges-III", &model);
+    let (_, linear) =
+        RespondReport::summary_and_linear_contact(&model, &scenario, &wheels_request()).expect("runs");
+    let critical =
+        critical_scale(&model, &scenario, &linear).unwrap_or_else(|| panic!("{stem}: nothing unloads"));
+    (model, scenario, critical)
+}
+
 /// On every undamped wagon over the wedges of case III, scaling every track
 /// height by `critical_scale`·(1 − 10⁻⁹) keeps every wheel on its rail for
 /// the whole record, and by `critical_scale`·(1 + 10⁻⁹) lifts
@@ -43,11 +55,7 @@ fn flights(summary: &RunSummary) -> Vec<(String, f64)> {
 #[test]
 fn the_critical_scale_is_where_one_sided_runs_first_lift_a_wheel() {
     for stem in ["wagon", "wagon-A", "wagon-B", "wagon-C", "wagon-D"] {
-        let model = model(stem);
-        let scenario = scenario("wedges-III", &model);
-        let (_, linear) =
-            RespondReport::summary_and_linear_contact(&model, &scenario, &wheels_request()).expect("runs");
-        let critical = critical_scale(&model, &scenario, &linear).expect("wedges unload a wheel");
+        let (model, scenario, critical) = over_case_three(stem);
         assert_eq!(critical.cause, CriticalCause::Unloading, "{stem}: no damper");
         assert!(critical.scale > 0.0 && critical.scale < 1.0, "{stem}: {critical:?}");
         let below = one_sided_summary(&model, &scenario.with_heights_scaled(critical.scale * (1.0 - 1e-9)));
@@ -71,11 +79,7 @@ fn the_critical_scale_is_where_one_sided_runs_first_lift_a_wheel() {
 /// same values, bit for bit, as a linear-contact run's.
 #[test]
 fn a_run_that_lifts_no_wheel_is_its_own_linear_run() {
-    let model = model("wagon-B");
-    let scenario = scenario("wedges-III", &model);
-    let (_, linear) =
-        RespondReport::summary_and_linear_contact(&model, &scenario, &wheels_request()).expect("runs");
-    let critical = critical_scale(&model, &scenario, &linear).expect("wedges unload a wheel");
+    let (model, scenario, critical) = over_case_three("wagon-B");
     let below = scenario.with_heights_scaled(critical.scale * 0.9);
     let (summary, one_sided) =
         RespondReport::summary_and_linear_contact(&model, &below, &wheels_request()).expect("runs");
@@ -90,11 +94,7 @@ fn a_run_that_lifts_no_wheel_is_its_own_linear_run() {
 /// scaled to a millionth does lift that wheel there.
 #[test]
 fn under_a_damped_link_the_first_drop_lifts_a_wheel_at_any_scale() {
-    let model = model("wagon-B-damped");
-    let scenario = scenario("wedges-III", &model);
-    let (_, linear) =
-        RespondReport::summary_and_linear_contact(&model, &scenario, &wheels_request()).expect("runs");
-    let critical = critical_scale(&model, &scenario, &linear).expect("a drop");
+    let (model, scenario, critical) = over_case_three("wagon-B-damped");
     assert_eq!((critical.scale, critical.cause), (0.0, CriticalCause::DampedDrop));
     let tiny = one_sided_summary(&model, &scenario.with_heights_scaled(1e-6));
     let first = flights(&tiny).into_iter().min_by(|a, b| a.1.total_cmp(&b.1)).expect("a flight");
