@@ -284,56 +284,94 @@ pub fn extremes(trajectory: &Trajectory<'_>, grid: Grid, channels: &[Channel]) -
 /// # Panics
 /// If a channel of `forces` is not a link's force.
 pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -> Vec<WheelContact> {
-    if trajectory.contact() == ContactMode::OneSided {
-        let flown: Vec<Vec<(f64, f64, bool)>> =
-            forces.iter().map(|channel| flights(trajectory, channel, grid)).collect();
-        if flown.iter().any(|list| !list.is_empty()) {
-            // The flying wheels' rises, mapped in one pass over the regimes.
-            let rises: Vec<Channel> = forces
-                .iter()
-                .zip(&flown)
-                .filter(|(_, list)| !list.is_empty())
-                .map(|(c, _)| rise_of(c))
-                .collect();
-            let mut rise_maps = channel_maps(trajectory, &rises).into_iter();
-            let fastest = fastest_rate(trajectory);
-            let grounded: Vec<Channel> = forces
-                .iter()
-                .zip(&flown)
-                .filter(|(_, list)| list.is_empty())
-                .map(|(c, _)| c.clone())
-                .collect();
-            let mut grounded = bonded_contact(trajectory, grid, &grounded).into_iter();
-            return forces
-                .iter()
-                .zip(flown)
-                .map(|(channel, list)| {
-                    if list.is_empty() {
-                        grounded.next().unwrap_or_else(|| unreachable!("one summary per grounded wheel"))
-                    } else {
-                        let maps =
-                            rise_maps.next().unwrap_or_else(|| unreachable!("one rise per flying wheel"));
-                        one_sided_contact(trajectory, channel, &maps, fastest, list)
-                    }
-                })
-                .collect();
-        }
-    }
-    bonded_contact(trajectory, grid, forces)
+    let wheels = Wheels::of(trajectory, grid, forces);
+    let grounded = bonded_contact(trajectory, grid, &wheels.grounded);
+    wheels.contact(trajectory, forces, grounded)
 }
 
 /// [`extremes`] of `channels` and [`wheel_contact`] of `forces` (the rail
-/// links' total forces), the same values, in one pass over the grid where
-/// both need the samples (bonded wheels): a force among `channels` is
-/// sampled once for both.
+/// links' total forces), the same values, in one pass over the grid: the
+/// wheels that need the samples (every wheel of a linear run, those that
+/// never lift in a one-sided one) are inspected in the pass that takes the
+/// extremes, and a force among `channels` is sampled once for both.
 pub fn extremes_and_contact(
     trajectory: &Trajectory<'_>,
     grid: Grid,
     channels: &[Channel],
     forces: &[Channel],
 ) -> (Vec<Extremes>, Vec<WheelContact>) {
-    if trajectory.contact() == ContactMode::OneSided {
-        return (extremes(trajectory, grid, channels), wheel_contact(trajectory, grid, forces));
+    let wheels = Wheels::of(trajectory, grid, forces);
+    let (peaks, grounded) = extremes_and_bonded(trajectory, grid, channels, &wheels.grounded);
+    (peaks, wheels.contact(trajectory, forces, grounded))
+}
+
+/// A run's wheels split by what their summaries need: the flights of those
+/// that leave the rail (one-sided contact: from the events), and the
+/// force channels of those that do not (every wheel of a linear run),
+/// whose summaries need the samples.
+struct Wheels {
+    /// Per force channel, its flights within the grid.
+    flown: Vec<Vec<(f64, f64, bool)>>,
+    /// The force channels whose wheels never leave the rail, in order.
+    grounded: Vec<Channel>,
+}
+
+impl Wheels {
+    fn of(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -> Self {
+        let flown: Vec<Vec<(f64, f64, bool)>> = if trajectory.contact() == ContactMode::OneSided {
+            forces.iter().map(|channel| flights(trajectory, channel, grid)).collect()
+        } else {
+            vec![Vec::new(); forces.len()]
+        };
+        let grounded =
+            forces.iter().zip(&flown).filter(|(_, list)| list.is_empty()).map(|(c, _)| c.clone()).collect();
+        Wheels { flown, grounded }
+    }
+
+    /// Every wheel's summary, in the order of `forces`: the grounded
+    /// wheels' are `grounded` (in their order), the flying wheels' are
+    /// made from their flights, each with its largest rise.
+    fn contact(
+        self,
+        trajectory: &Trajectory<'_>,
+        forces: &[Channel],
+        grounded: Vec<WheelContact>,
+    ) -> Vec<WheelContact> {
+        let Wheels { flown, .. } = self;
+        if flown.iter().all(Vec::is_empty) {
+            return grounded;
+        }
+        // The flying wheels' rises, mapped in one pass over the regimes.
+        let rises: Vec<Channel> =
+            forces.iter().zip(&flown).filter(|(_, list)| !list.is_empty()).map(|(c, _)| rise_of(c)).collect();
+        let mut rise_maps = channel_maps(trajectory, &rises).into_iter();
+        let fastest = fastest_rate(trajectory);
+        let mut grounded = grounded.into_iter();
+        forces
+            .iter()
+            .zip(flown)
+            .map(|(channel, list)| {
+                if list.is_empty() {
+                    grounded.next().unwrap_or_else(|| unreachable!("one summary per grounded wheel"))
+                } else {
+                    let maps = rise_maps.next().unwrap_or_else(|| unreachable!("one rise per flying wheel"));
+                    one_sided_contact(trajectory, channel, &maps, fastest, list)
+                }
+            })
+            .collect()
+    }
+}
+
+/// [`extremes`] of `channels` and [`bonded_contact`] of `forces`, in one
+/// pass over the grid.
+fn extremes_and_bonded(
+    trajectory: &Trajectory<'_>,
+    grid: Grid,
+    channels: &[Channel],
+    forces: &[Channel],
+) -> (Vec<Extremes>, Vec<WheelContact>) {
+    if forces.is_empty() {
+        return (extremes(trajectory, grid, channels), Vec::new());
     }
     // The channels sampled: `channels`, then the forces not among them;
     // each force's column in that list.

@@ -140,6 +140,9 @@ pub(super) fn bonded_contact(
     grid: Grid,
     forces: &[Channel],
 ) -> Vec<WheelContact> {
+    if forces.is_empty() {
+        return Vec::new();
+    }
     let mut inspectors = Inspector::all(trajectory, forces);
     struct Each<'i, 't, 'a>(&'i mut [Inspector<'t, 'a>]);
     impl Visitor for Each<'_, '_, '_> {
