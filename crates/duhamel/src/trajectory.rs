@@ -409,12 +409,20 @@ pub(crate) fn state_at(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> State {
 
 /// z at τ after an anchor, by the exact formula.
 pub(crate) fn propagate(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> Vec<c64> {
-    let mut z: Vec<c64> = (0..basis.len()).map(|k| propagate_uncoupled(basis, anchor, tau, k)).collect();
+    let mut z = Vec::with_capacity(basis.len());
+    propagate_into(basis, anchor, tau, &mut z);
+    z
+}
+
+/// [`propagate`] into `z` (its old contents replaced): the event search
+/// propagates at every step, and allocating each time cost a tenth of it.
+pub(crate) fn propagate_into(basis: &ModalBasis, anchor: &Anchor, tau: f64, z: &mut Vec<c64>) {
+    z.clear();
+    z.extend((0..basis.len()).map(|k| propagate_uncoupled(basis, anchor, tau, k)));
     for block in &basis.blocks {
         let values = block.propagate(&anchor.state, &anchor.forcing, &anchor.forcing_slope, tau);
         z[block.range()].copy_from_slice(&values);
     }
-    z
 }
 
 /// z_k at τ after an anchor: `e^{λτ} z₀ + τφ₁(λτ) g₀ + τ²φ₂(λτ) g₁`, or
@@ -429,7 +437,7 @@ pub(crate) fn propagate_mode(basis: &ModalBasis, anchor: &Anchor, tau: f64, k: u
 }
 
 /// z_k at τ after an anchor as an uncoupled coordinate.
-fn propagate_uncoupled(basis: &ModalBasis, anchor: &Anchor, tau: f64, k: usize) -> c64 {
+pub(crate) fn propagate_uncoupled(basis: &ModalBasis, anchor: &Anchor, tau: f64, k: usize) -> c64 {
     let x = basis.eigenvalues[k] * tau;
     let (exp, phi1, phi2) = exp_phi(x);
     exp * anchor.state[k] + anchor.forcing[k] * (phi1 * tau) + anchor.forcing_slope[k] * (phi2 * (tau * tau))

@@ -8,7 +8,7 @@ use railmodal_response::{ChannelRow, Measure, Wheel};
 use crate::basis::ModalBasis;
 use crate::error::DuhamelError;
 use crate::map::{Feature, OutputMap, RegimeRow};
-use crate::trajectory::{Anchor, propagate, propagate_rigid};
+use crate::trajectory::{Anchor, propagate, propagate_into, propagate_rigid_one, propagate_uncoupled};
 
 use super::{PROBE, Regime};
 
@@ -128,59 +128,88 @@ struct Derivatives {
     heights: Vec<f64>,
 }
 
-fn derivatives(basis: &ModalBasis, anchor: &Anchor, tau: f64) -> Derivatives {
-    let z = propagate(basis, anchor, tau);
-    let mut z1: Vec<c64> = (0..basis.len())
-        .map(|k| basis.eigenvalues[k] * z[k] + anchor.forcing[k] + anchor.forcing_slope[k] * tau)
-        .collect();
-    // A block's rates couple its coordinates: R z in place of Λ z.
-    for block in &basis.blocks {
-        let range = block.range();
-        for (k, rate) in range.clone().zip(block.apply(&z[range.clone()])) {
-            z1[k] = rate + anchor.forcing[k] + anchor.forcing_slope[k] * tau;
-        }
-    }
-    let mut z2: Vec<c64> =
-        (0..basis.len()).map(|k| basis.eigenvalues[k] * z1[k] + anchor.forcing_slope[k]).collect();
-    for block in &basis.blocks {
-        let range = block.range();
-        for (k, rate) in range.clone().zip(block.apply(&z1[range.clone()])) {
-            z2[k] = rate + anchor.forcing_slope[k];
-        }
-    }
-    let (p, p1) = propagate_rigid(anchor, tau);
-    let p2 = (0..p.len()).map(|j| anchor.rigid_forcing[j] + anchor.rigid_forcing_slope[j] * tau).collect();
-    let mut z2_norm: Vec<f64> = z2.iter().map(|z| z.norm()).collect();
-    let mut lambda_norm: Vec<f64> = basis.eigenvalues.iter().map(|lambda| lambda.norm()).collect();
-    // A block's z'' evolves as e^{Rs} z''(τ): each coordinate is bounded
-    // by the block's norm of it (times the growth), and z''' = R z''.
-    for block in &basis.blocks {
-        let range = block.range();
-        let norm = z2[range.clone()].iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        z2_norm[range.clone()].iter_mut().for_each(|value| *value = norm);
-        lambda_norm[range].iter_mut().for_each(|value| *value = block.norm());
-    }
-    let heights = anchor.heights_at(tau);
-    Derivatives { z, z1, z2, z2_norm, growth: Vec::new(), lambda_norm, p, p1, p2, heights }
-}
-
 impl Derivatives {
-    /// Fills [`Derivatives::growth`] for the `remaining` time of the
-    /// interval (a decaying mode's is 1: exp(0), without the call).
-    fn with_growth(mut self, basis: &ModalBasis, remaining: f64) -> Self {
-        self.growth = basis
-            .eigenvalues
-            .iter()
-            .map(|lambda| {
-                let rate = lambda.re.max(0.0);
-                if rate == 0.0 { 1.0 } else { (rate * remaining).exp() }
-            })
-            .collect();
+    /// A workspace for a march in `basis`: |λ_k| (a block's norm for its
+    /// coordinates) is the basis's, the rest is filled at each step.
+    fn for_basis(basis: &ModalBasis) -> Self {
+        let mut lambda_norm: Vec<f64> = basis.eigenvalues.iter().map(|lambda| lambda.norm()).collect();
+        for block in &basis.blocks {
+            lambda_norm[block.range()].iter_mut().for_each(|value| *value = block.norm());
+        }
+        Derivatives {
+            z: Vec::new(),
+            z1: Vec::new(),
+            z2: Vec::new(),
+            z2_norm: Vec::new(),
+            growth: Vec::new(),
+            lambda_norm,
+            p: Vec::new(),
+            p1: Vec::new(),
+            p2: Vec::new(),
+            heights: Vec::new(),
+        }
+    }
+
+    /// The state and its derivatives at τ after the anchor, and the growth
+    /// over the `remaining` time of the interval, in place of the last
+    /// step's (the march fills it at every step: allocating each time was a
+    /// tenth of the search).
+    fn fill(&mut self, basis: &ModalBasis, anchor: &Anchor, tau: f64, remaining: f64) {
+        let n = basis.len();
+        propagate_into(basis, anchor, tau, &mut self.z);
+        let z = &self.z;
+        self.z1.clear();
+        self.z1.extend(
+            (0..n).map(|k| basis.eigenvalues[k] * z[k] + anchor.forcing[k] + anchor.forcing_slope[k] * tau),
+        );
+        // A block's rates couple its coordinates: R z in place of Λ z.
+        for block in &basis.blocks {
+            let range = block.range();
+            for (k, rate) in range.clone().zip(block.apply(&z[range.clone()])) {
+                self.z1[k] = rate + anchor.forcing[k] + anchor.forcing_slope[k] * tau;
+            }
+        }
+        let z1 = &self.z1;
+        self.z2.clear();
+        self.z2.extend((0..n).map(|k| basis.eigenvalues[k] * z1[k] + anchor.forcing_slope[k]));
+        for block in &basis.blocks {
+            let range = block.range();
+            for (k, rate) in range.clone().zip(block.apply(&z1[range.clone()])) {
+                self.z2[k] = rate + anchor.forcing_slope[k];
+            }
+        }
+        self.p.clear();
+        self.p1.clear();
+        for j in 0..anchor.rigid.len() {
+            let (p, p1) = propagate_rigid_one(anchor, tau, j);
+            self.p.push(p);
+            self.p1.push(p1);
+        }
+        self.p2.clear();
+        self.p2.extend(
+            (0..anchor.rigid.len()).map(|j| anchor.rigid_forcing[j] + anchor.rigid_forcing_slope[j] * tau),
+        );
+        self.z2_norm.clear();
+        self.z2_norm.extend(self.z2.iter().map(|z| z.norm()));
+        // A block's z'' evolves as e^{Rs} z''(τ): each coordinate is bounded
+        // by the block's norm of it (times the growth), and z''' = R z''.
+        for block in &basis.blocks {
+            let range = block.range();
+            let norm = self.z2[range.clone()].iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+            self.z2_norm[range].iter_mut().for_each(|value| *value = norm);
+        }
+        self.heights.clear();
+        self.heights.extend(anchor.heights.iter().zip(&anchor.rates).map(|(h, rate)| h + rate * tau));
+        // A decaying mode's growth is 1: exp(0), without the call.
+        self.growth.clear();
+        self.growth.extend(basis.eigenvalues.iter().map(|lambda| {
+            let rate = lambda.re.max(0.0);
+            if rate == 0.0 { 1.0 } else { (rate * remaining).exp() }
+        }));
         for block in &basis.blocks {
             let growth = block.growth(remaining);
             self.growth[block.range()].iter_mut().for_each(|value| *value = growth);
         }
-        self
     }
 }
 
@@ -189,19 +218,29 @@ pub(super) const NOISE: f64 = 64.0 * f64::EPSILON;
 
 impl EventRow {
     /// The value alone at τ after the anchor (no derivatives).
+    ///
+    /// The root search calls it about ten times an event: it allocates
+    /// nothing where the basis has no blocks, and sums as
+    /// [`EventRow::local`] does.
     fn value_only(&self, basis: &ModalBasis, anchor: &Anchor, tau: f64) -> f64 {
-        let z = propagate(basis, anchor, tau);
-        let (p, p1) = propagate_rigid(anchor, tau);
-        let heights = anchor.heights_at(tau);
         let mut sum = self.constant;
-        for (c, z) in self.modal.iter().zip(&z) {
-            sum += c.re * z.re - c.im * z.im;
+        if basis.blocks.is_empty() {
+            for (k, c) in self.modal.iter().enumerate() {
+                let z = propagate_uncoupled(basis, anchor, tau, k);
+                sum += c.re * z.re - c.im * z.im;
+            }
+        } else {
+            for (c, z) in self.modal.iter().zip(&propagate(basis, anchor, tau)) {
+                sum += c.re * z.re - c.im * z.im;
+            }
         }
         for j in 0..self.rigid.len() {
-            sum += self.rigid[j] * p[j] + self.rigid_rate[j] * p1[j];
+            let (p, p1) = propagate_rigid_one(anchor, tau, j);
+            sum += self.rigid[j] * p + self.rigid_rate[j] * p1;
         }
         for i in 0..self.heights.len() {
-            sum += self.heights[i] * heights[i] + self.rates[i] * anchor.rates[i];
+            let height = anchor.heights[i] + anchor.rates[i] * tau;
+            sum += self.heights[i] * height + self.rates[i] * anchor.rates[i];
         }
         sum
     }
@@ -281,16 +320,35 @@ impl Local {
         self.second < -self.noise[2]
     }
 
-    /// A step over which the function certainly stays positive.
-    fn safe_step(&self) -> f64 {
-        let value = self.value.max(0.0);
-        quadratic_step(value, self.first, self.second_bound).max(cubic_step(
-            value,
-            self.first,
-            self.second,
-            self.third_bound,
-        ))
+    /// [`quadratic_step`] of the function's value, slope and bound on |f''|.
+    fn quadratic_step(&self) -> f64 {
+        quadratic_step(self.value.max(0.0), self.first, self.second_bound)
     }
+
+    /// [`cubic_step`] of the function's value, slopes and bound on |f'''|.
+    fn cubic_step(&self) -> f64 {
+        cubic_step(self.value.max(0.0), self.first, self.second, self.third_bound)
+    }
+}
+
+/// The smallest of the functions' safe steps (steps over which each
+/// certainly stays positive), or, if none is below `reach` (the rest of the
+/// interval), a value not below it: the march goes to the interval's end
+/// either way. Each safe step is the larger of a quadratic and a cubic
+/// bound's, so a function whose quadratic
+/// step already reaches the smallest so far (or `reach`) cannot lower it,
+/// and its cubic step (a bisection, most of a step's cost) is not computed:
+/// the same step as the smallest of them all.
+fn smallest_safe_step(locals: &[Local], reach: f64) -> f64 {
+    let mut smallest = f64::INFINITY;
+    for local in locals {
+        let quadratic = local.quadratic_step();
+        if quadratic >= smallest.min(reach) {
+            continue;
+        }
+        smallest = smallest.min(quadratic.max(local.cubic_step()));
+    }
+    smallest
 }
 
 /// The first positive root of `f + f₁ s − c s²/2` (f ≥ 0, c ≥ 0): where
@@ -382,16 +440,20 @@ pub(super) fn march(
     let mut t = anchor.time;
     // The last time every function was seen on its positive side.
     let mut safe = t;
+    let mut state = Derivatives::for_basis(basis);
+    let mut locals: Vec<Local> = Vec::with_capacity(rows.len());
+    let mut roots: Vec<(f64, usize)> = Vec::new();
     for _ in 0..MAX_STEPS {
         let tau = t - anchor.time;
         let remaining = (until - t).max(0.0);
-        let state = derivatives(basis, anchor, tau).with_growth(basis, remaining);
-        let locals: Vec<Local> = rows.iter().map(|row| row.local(&state, anchor, tau, remaining)).collect();
+        state.fill(basis, anchor, tau, remaining);
+        locals.clear();
+        locals.extend(rows.iter().map(|row| row.local(&state, anchor, tau, remaining)));
         // A function below zero beyond its rounding (or at zero and
         // falling): at the anchor the event is now, later it crossed since
         // the last safe time. Within rounding of zero is not a crossing:
         // a wheel that has just switched starts there.
-        let mut roots: Vec<(f64, usize)> = Vec::new();
+        roots.clear();
         for (w, local) in locals.iter().enumerate() {
             if !local.leaving() || (t == anchor.time && fresh.contains(&w)) {
                 continue;
@@ -421,8 +483,57 @@ pub(super) fn march(
         safe = t;
         // The safe step, or past a touch of zero by the probe length (a dip
         // shorter than that is not resolved).
-        let step = locals.iter().map(Local::safe_step).fold(f64::INFINITY, f64::min).max(probe(t));
+        let step = smallest_safe_step(&locals, until - t).max(probe(t));
         t = if step >= until - t { until } else { t + step };
     }
     Err(DuhamelError::Chattering { what: "the event search did not advance", time: t })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A function's whole safe step: the larger of its quadratic and cubic
+    /// bounds' steps.
+    fn safe_step(local: &Local) -> f64 {
+        local.quadratic_step().max(local.cubic_step())
+    }
+
+    proptest::proptest! {
+        /// The march's step, which skips the cubic bound of functions whose
+        /// quadratic step cannot be the smallest, is the smallest of every
+        /// function's whole safe step, bit for bit, wherever that is below
+        /// the rest of the interval; where it is not, neither is the
+        /// march's (the march then goes to the interval's end). Values of
+        /// both signs and bounds across many scales, zeros among them.
+        #[test]
+        fn the_march_step_is_the_smallest_safe_step(
+            functions in proptest::collection::vec(
+                (-3.0f64..3.0, -3.0f64..3.0, -3.0f64..3.0, -4.0f64..4.0, -4.0f64..4.0, proptest::bool::ANY),
+                1..9,
+            ),
+            reach in -3.0f64..3.0,
+        ) {
+            let scaled = |exponent: f64| if exponent < -3.5 { 0.0 } else { 10f64.powf(exponent) };
+            let locals: Vec<Local> = functions
+                .iter()
+                .map(|&(value, first, second, second_bound, third_bound, negative)| Local {
+                    value: if negative { -scaled(value) } else { scaled(value) },
+                    first: first.signum() * scaled(first.abs() - 1.0),
+                    second: second.signum() * scaled(second.abs() - 1.0),
+                    second_bound: scaled(second_bound),
+                    third_bound: scaled(third_bound),
+                    noise: [0.0; 3],
+                })
+                .collect();
+            let reach = scaled(reach);
+            let every = locals.iter().map(safe_step).fold(f64::INFINITY, f64::min);
+            let march = smallest_safe_step(&locals, reach);
+            if every < reach {
+                proptest::prop_assert_eq!(march.to_bits(), every.to_bits());
+            } else {
+                proptest::prop_assert!(march >= reach, "{march} below the reach {reach}, every {every}");
+            }
+        }
+    }
 }
