@@ -17,7 +17,9 @@ use faer::{Accum, Mat, MatMut, Par, c64};
 use railmodal_model::GridInstants;
 use railmodal_response::{Channel, Measure, Response, Subject, Wheel};
 
-use crate::basis::ModeBlock;
+use std::sync::Arc;
+
+use crate::basis::{ModalBasis, ModeBlock};
 use crate::cache::{self, RegimeCache};
 use crate::contact::BasisRef;
 use crate::error::DuhamelError;
@@ -232,26 +234,17 @@ impl Trajectory<'_> {
             }
             let regime = &self.regimes[anchor.regime];
             let basis = &*self.basis_of(anchor);
-            let Prepared { map, tables, block_tables } = prepared.get_or_insert_with(
+            let Prepared { map, tables } = prepared.get_or_insert_with(
                 anchor.regime,
                 || {
                     let map = OutputMap::new(regime, basis, &self.wheels, channels);
-                    let length = longest[anchor.regime];
-                    let tables = basis
-                        .eigenvalues
-                        .iter()
-                        .map(|&lambda| ModeTable::new(lambda, grid.step, length))
-                        .collect();
-                    let block_tables =
-                        basis.blocks.iter().map(|block| BlockTable::new(block, grid.step, length)).collect();
-                    Prepared { map, tables, block_tables }
+                    let lengths = (longest[anchor.regime], BLOCK.min(grid.count));
+                    let tables = self.bases.tables(&self.regimes, anchor.regime, basis, grid.step, lengths);
+                    Prepared { map, tables }
                 },
-                |prepared| {
-                    prepared.map.bytes()
-                        + prepared.tables.iter().map(|table| 48 * table.exp[0].len()).sum::<usize>()
-                        + prepared.block_tables.iter().map(BlockTable::bytes).sum::<usize>()
-                },
+                |prepared| prepared.map.bytes() + prepared.tables.bytes(),
             );
+            let SamplingTables { modes: tables, blocks: block_tables, .. } = &**tables;
             // One block buffer for every regime, as wide as the widest.
             if block.ncols() < map.features.len() {
                 block = Mat::<f64>::zeros(BLOCK, map.features.len());
@@ -398,8 +391,43 @@ impl<E, F: FnMut(usize, MatMut<'_, f64>) -> Result<(), E>> BlockSink<E> for Thro
 /// What the fast path keeps per regime.
 struct Prepared {
     map: OutputMap,
-    tables: Vec<ModeTable>,
-    block_tables: Vec<BlockTable>,
+    tables: Arc<SamplingTables>,
+}
+
+/// A regime's tables for the fast path at one grid step: per mode `E_j,
+/// P_j, Q_j` ([`ModeTable`]), per block of modes its matrices
+/// ([`BlockTable`]), for j below a length. Entry j depends on the basis,
+/// the step and j alone, so tables of any length serve every shorter block
+/// with the same bits, and a [`crate::RegimeLibrary`] keeps them for every
+/// run on it at that step.
+pub(crate) struct SamplingTables {
+    step: f64,
+    length: usize,
+    modes: Vec<ModeTable>,
+    blocks: Vec<BlockTable>,
+}
+
+impl SamplingTables {
+    /// The tables of `basis` for blocks of at most `length` samples `step`
+    /// apart.
+    pub(crate) fn new(basis: &ModalBasis, step: f64, length: usize) -> Self {
+        SamplingTables {
+            step,
+            length,
+            modes: basis.eigenvalues.iter().map(|&lambda| ModeTable::new(lambda, step, length)).collect(),
+            blocks: basis.blocks.iter().map(|block| BlockTable::new(block, step, length)).collect(),
+        }
+    }
+
+    /// Whether they serve blocks of `length` samples `step` apart.
+    pub(crate) fn serve(&self, step: f64, length: usize) -> bool {
+        self.step.to_bits() == step.to_bits() && self.length >= length
+    }
+
+    pub(crate) fn bytes(&self) -> usize {
+        self.modes.iter().map(|table| 48 * table.exp[0].len()).sum::<usize>()
+            + self.blocks.iter().map(BlockTable::bytes).sum::<usize>()
+    }
 }
 
 /// A [`ModeBlock`]'s `e^{Rs}, s φ₁(Rs), s² φ₂(Rs)` for s = jΔ, j = 0 … length − 1

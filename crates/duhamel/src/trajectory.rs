@@ -15,7 +15,7 @@ use railmodal_model::Signal;
 use railmodal_response::{ContactMode, Wheel};
 
 use crate::basis::ModalBasis;
-use crate::contact::{BasisRef, ContactEvent, Regime, RegimeBases};
+use crate::contact::{BasisRef, ContactEvent, Regime, RegimeBases, RegimeLibrary};
 use crate::phi::exp_phi;
 
 /// Which limit of a value that jumps at a breakpoint.
@@ -222,6 +222,21 @@ impl<'a> Trajectory<'a> {
     /// If the number of signals is not the number of rail inputs, or `end`
     /// is negative or not finite.
     pub fn new(basis: &'a ModalBasis, signals: &[Signal], end: f64) -> Self {
+        Self::linear_with(RegimeBases::bonded(basis), signals, end)
+    }
+
+    /// [`Trajectory::new`] on the basis of `library` (every wheel on the
+    /// rail), whose sampling tables it shares with every other record on
+    /// the library at the same grid step: the same values.
+    ///
+    /// # Panics
+    /// As [`Trajectory::new`].
+    pub fn linear_in(library: &'a RegimeLibrary, signals: &[Signal], end: f64) -> Self {
+        Self::linear_with(RegimeBases::bonded_in(library), signals, end)
+    }
+
+    fn linear_with(bases: RegimeBases<'a>, signals: &[Signal], end: f64) -> Self {
+        let basis = bases.bonded_basis();
         assert_eq!(signals.len(), basis.inputs(), "one signal per rail link");
         assert!(end.is_finite() && end >= 0.0, "the run must end at a finite time ≥ 0");
         let times = breakpoints(signals, end);
@@ -252,7 +267,7 @@ impl<'a> Trajectory<'a> {
         }
         Trajectory {
             regimes: vec![Regime::bonded(0)],
-            bases: RegimeBases::bonded(basis),
+            bases,
             anchors,
             wheels: Vec::new(),
             events: Vec::new(),

@@ -359,8 +359,8 @@ impl RespondReport {
         let channels = checked_channels(model, request)?;
         let one_sided = |signals: &[Signal], end| Trajectory::one_sided_in(&prepared.library, signals, end);
         let statics = prepared.statics.clone();
-        let basis = prepared.library.basis();
-        run_on(model, scenario, request, statics, channels, basis, one_sided, |run| {
+        let bonded = Bonded::Library(&prepared.library);
+        run_on(model, scenario, request, statics, channels, bonded, one_sided, |run| {
             Ok(run.summary_and_linear_contact())
         })
     }
@@ -442,8 +442,35 @@ struct Run<'a> {
     chosen: Vec<Channel>,
     plotted_channels: Option<Vec<Channel>>,
     grid: Grid,
-    basis: &'a ModalBasis,
+    bonded: Bonded<'a>,
     trajectory: Trajectory<'a>,
+}
+
+/// Where a run's basis (every wheel on the rail) comes from.
+#[derive(Clone, Copy)]
+enum Bonded<'a> {
+    /// Its own.
+    Own(&'a ModalBasis),
+    /// A [`PreparedModel`]'s library, whose sampling tables every linear
+    /// run on it shares.
+    Library(&'a RegimeLibrary),
+}
+
+impl<'a> Bonded<'a> {
+    fn basis(self) -> &'a ModalBasis {
+        match self {
+            Bonded::Own(basis) => basis,
+            Bonded::Library(library) => library.basis(),
+        }
+    }
+
+    /// The linear model's trajectory over `signals` to `end`.
+    fn linear(self, signals: &[Signal], end: f64) -> Trajectory<'a> {
+        match self {
+            Bonded::Own(basis) => Trajectory::new(basis, signals, end),
+            Bonded::Library(library) => Trajectory::linear_in(library, signals, end),
+        }
+    }
 }
 
 /// Checks the request, builds the modal basis and the trajectory, and
@@ -463,7 +490,7 @@ fn prepare<R>(
     let basis = ModalBasis::new(&system)?;
     let wheels = wheels(model, &statics);
     let one_sided = |signals: &[Signal], end| Trajectory::one_sided(&basis, &system, &wheels, signals, end);
-    run_on(model, scenario, request, statics, channels, &basis, one_sided, body)
+    run_on(model, scenario, request, statics, channels, Bonded::Own(&basis), one_sided, body)
 }
 
 /// A model made ready once for every run of it: its equations, static
@@ -529,7 +556,7 @@ fn checked_channels(model: &Model, request: &RespondRequest) -> Result<Channels,
     Ok(Channels { all, chosen, plotted })
 }
 
-/// The run on `basis` (the model's), its one-sided trajectory from
+/// The run on `bonded` (the model's basis), its one-sided trajectory from
 /// `one_sided`, handed to `body`.
 #[allow(clippy::too_many_arguments)]
 fn run_on<'a, R>(
@@ -538,7 +565,7 @@ fn run_on<'a, R>(
     request: &'a RespondRequest,
     statics: StaticEquilibrium,
     channels: Channels,
-    basis: &'a ModalBasis,
+    bonded: Bonded<'a>,
     one_sided: impl FnOnce(&[Signal], f64) -> Result<Trajectory<'a>, DuhamelError>,
     body: impl FnOnce(Run<'a>) -> Result<R, ReportError>,
 ) -> Result<R, ReportError> {
@@ -551,14 +578,14 @@ fn run_on<'a, R>(
     // response's, so say so rather than print them: first for the basis
     // with every wheel on its rail, before any work, then, for a one-sided
     // run, over the regimes it met, each over its own spans.
-    phase_within_reach(basis.phase_accuracy(end), end)?;
+    phase_within_reach(bonded.basis().phase_accuracy(end), end)?;
     let signals = scenario.record_signals(model);
     let trajectory = match request.contact {
-        ContactMode::Linear => Trajectory::new(basis, &signals, end),
+        ContactMode::Linear => bonded.linear(&signals, end),
         ContactMode::OneSided => one_sided(&signals, end)?,
     };
     phase_within_reach(trajectory.phase_accuracy(end), end)?;
-    body(Run { model, scenario, request, statics, all, chosen, plotted_channels, grid, basis, trajectory })
+    body(Run { model, scenario, request, statics, all, chosen, plotted_channels, grid, bonded, trajectory })
 }
 
 impl Run<'_> {
@@ -577,7 +604,7 @@ impl Run<'_> {
             ContactMode::OneSided if self.trajectory.events().is_empty() => contact,
             ContactMode::OneSided => {
                 let signals = self.scenario.record_signals(self.model);
-                let trajectory = Trajectory::new(self.basis, &signals, self.grid.end());
+                let trajectory = self.bonded.linear(&signals, self.grid.end());
                 wheel_contact(&trajectory, self.grid, &self.wheel_forces())
             }
         };
@@ -658,7 +685,7 @@ impl Run<'_> {
             scenario: &self.scenario.name,
             contact_mode: self.request.contact,
             grid: self.grid,
-            basis: self.basis,
+            basis: self.bonded.basis(),
             events: trajectory.events().iter().filter(|event| event.time <= end).count(),
             regimes: trajectory.regimes().len(),
             breakpoints: trajectory.breakpoints().filter(|&t| t <= end).count(),

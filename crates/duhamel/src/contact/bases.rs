@@ -19,6 +19,7 @@ use railmodal_response::Wheel;
 use crate::basis::{Equations, ModalBasis};
 use crate::cache::RegimeCache;
 use crate::error::DuhamelError;
+use crate::evaluate::SamplingTables;
 
 use super::Regime;
 
@@ -59,15 +60,32 @@ pub(crate) struct RegimeBuilder {
 /// A regime's basis, whole, and where its relaxing coordinates are.
 type Built = (ModalBasis, Vec<Option<usize>>);
 
-/// The bases a [`RegimeLibrary`] has built, by flying set, and their bytes.
-#[derive(Debug, Default)]
-struct Shelf {
+/// The bases a [`RegimeLibrary`] has built, by flying set, and their bytes;
+/// the sampling tables of the regimes, by flying set (the bonded regime's
+/// under the empty set), and theirs.
+#[derive(Default)]
+pub(crate) struct Shelf {
     built: HashMap<Vec<bool>, Arc<Built>>,
     bytes: usize,
+    tables: HashMap<Vec<bool>, Arc<SamplingTables>>,
+    table_bytes: usize,
 }
 
-/// The bytes a [`RegimeLibrary`] keeps at most: past them it builds what
-/// it is asked for without keeping it (a study holds a few libraries).
+impl std::fmt::Debug for Shelf {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter
+            .debug_struct("Shelf")
+            .field("bases", &self.built.len())
+            .field("bytes", &self.bytes)
+            .field("tables", &self.tables.len())
+            .field("table_bytes", &self.table_bytes)
+            .finish()
+    }
+}
+
+/// The bytes of bases a [`RegimeLibrary`] keeps at most, and as many of
+/// sampling tables: past them it builds what it is asked for without
+/// keeping it (a study holds a few libraries).
 const LIBRARY_BYTES: usize = 16 << 20;
 
 /// The modal bases of a system's contact regimes, built once for every
@@ -77,8 +95,13 @@ const LIBRARY_BYTES: usize = 16 << 20;
 /// the same regimes, and each would otherwise solve the same eigenproblems
 /// again. A basis from the library is the same bits as one built afresh
 /// (the same arithmetic on the same equations), so a run's values do not
-/// depend on what ran before it. Safe to share between threads; it keeps
-/// at most 16 MB of bases and builds the rest for each run.
+/// depend on what ran before it. It keeps the regimes' sampling tables
+/// (the fast path's `e^{λjΔ}` and its companions for each grid step's
+/// blocks) too, for every record on it, one-sided
+/// ([`Trajectory::one_sided_in`](crate::Trajectory::one_sided_in)) or
+/// linear ([`Trajectory::linear_in`](crate::Trajectory::linear_in)). Safe
+/// to share between threads; it keeps at most 16 MB of bases and 16 MB of
+/// tables, and builds the rest for each run.
 #[derive(Debug)]
 pub struct RegimeLibrary {
     basis: ModalBasis,
@@ -104,6 +127,13 @@ impl RegimeLibrary {
         &self.basis
     }
 
+    /// Where the library keeps what it built, for a record on it.
+    pub(crate) fn shelf(&self) -> Arc<Mutex<Shelf>> {
+        let shelf =
+            self.builder.shelf.as_ref().unwrap_or_else(|| unreachable!("a library's builder has a shelf"));
+        Arc::clone(shelf)
+    }
+
     pub(crate) fn builder(&self) -> RegimeBuilder {
         self.builder.clone()
     }
@@ -111,8 +141,14 @@ impl RegimeLibrary {
     /// How many regimes' bases it holds (a test's measure of sharing).
     #[cfg(test)]
     pub(crate) fn held(&self) -> usize {
-        let shelf = self.builder.shelf.as_ref().expect("a library's builder has a shelf");
-        shelf.lock().unwrap_or_else(PoisonError::into_inner).built.len()
+        self.shelf().lock().unwrap_or_else(PoisonError::into_inner).built.len()
+    }
+
+    /// How many regimes' sampling tables it holds (a test's measure of
+    /// sharing).
+    #[cfg(test)]
+    pub(crate) fn tables_held(&self) -> usize {
+        self.shelf().lock().unwrap_or_else(PoisonError::into_inner).tables.len()
     }
 }
 
@@ -200,22 +236,67 @@ pub(crate) struct RegimeBases<'a> {
     /// None for the linear model, which has only the bonded regime.
     builder: Option<RegimeBuilder>,
     held: Mutex<RegimeCache<Arc<ModalBasis>>>,
+    /// A record on a [`RegimeLibrary`]: the library's shelf, which keeps the
+    /// regimes' sampling tables for every record on it.
+    shelf: Option<Arc<Mutex<Shelf>>>,
 }
 
 impl<'a> RegimeBases<'a> {
     /// The linear model's: every wheel bonded.
     pub(crate) fn bonded(bonded: &'a ModalBasis) -> Self {
-        RegimeBases { bonded, builder: None, held: Mutex::new(RegimeCache::new(0)) }
+        RegimeBases { bonded, builder: None, held: Mutex::new(RegimeCache::new(0)), shelf: None }
+    }
+
+    /// The linear model's on a library's basis.
+    pub(crate) fn bonded_in(library: &'a RegimeLibrary) -> Self {
+        RegimeBases { shelf: Some(library.shelf()), ..Self::bonded(library.basis()) }
     }
 
     /// A one-sided record's: the bases its run left in `held`, the others
-    /// rebuilt by `builder` when read.
+    /// rebuilt by `builder` when read (its library's shelf keeps their
+    /// sampling tables, if it has one).
     pub(crate) fn one_sided(
         bonded: &'a ModalBasis,
         builder: RegimeBuilder,
         held: RegimeCache<Arc<ModalBasis>>,
     ) -> Self {
-        RegimeBases { bonded, builder: Some(builder), held: Mutex::new(held) }
+        let shelf = builder.shelf.clone();
+        RegimeBases { bonded, builder: Some(builder), held: Mutex::new(held), shelf }
+    }
+
+    /// Regime `index`'s sampling tables (its basis is `basis`) for blocks
+    /// of `length` samples `step` apart: the library's, if the record is on
+    /// one and it has them, else made (and kept by the library, within its
+    /// bytes, in place of any shorter ones). A library makes the bonded
+    /// regime's `full` long (the grid's longest block): a linear record's
+    /// blocks are, where a one-sided record's may all be shorter.
+    pub(crate) fn tables(
+        &self,
+        regimes: &[Regime],
+        index: usize,
+        basis: &ModalBasis,
+        step: f64,
+        (length, full): (usize, usize),
+    ) -> Arc<SamplingTables> {
+        let Some(shelf) = &self.shelf else { return Arc::new(SamplingTables::new(basis, step, length)) };
+        // The bonded regime under the empty set: a linear record's has no
+        // wheels, a one-sided record's none flying.
+        let key: &[bool] = if index == 0 { &[] } else { &regimes[index].flying };
+        let lock = || shelf.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(tables) = lock().tables.get(key).filter(|tables| tables.serve(step, length)) {
+            return Arc::clone(tables);
+        }
+        // Made without the lock: another thread may make the same tables
+        // meanwhile, to the same bits.
+        let made =
+            Arc::new(SamplingTables::new(basis, step, if index == 0 { full.max(length) } else { length }));
+        let mut shelf = lock();
+        let replaced = shelf.tables.get(key).map_or(0, |tables| tables.bytes());
+        if shelf.table_bytes - replaced + made.bytes() <= LIBRARY_BYTES {
+            shelf.table_bytes = shelf.table_bytes - replaced + made.bytes();
+            shelf.tables.insert(key.to_vec(), Arc::clone(&made));
+        }
+        made
     }
 
     /// The bonded regime's basis.
@@ -249,7 +330,12 @@ impl<'a> RegimeBases<'a> {
 impl Clone for RegimeBases<'_> {
     fn clone(&self) -> Self {
         let held = self.held.lock().unwrap_or_else(PoisonError::into_inner).clone();
-        RegimeBases { bonded: self.bonded, builder: self.builder.clone(), held: Mutex::new(held) }
+        RegimeBases {
+            bonded: self.bonded,
+            builder: self.builder.clone(),
+            held: Mutex::new(held),
+            shelf: self.shelf.clone(),
+        }
     }
 }
 

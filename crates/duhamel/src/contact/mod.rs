@@ -412,6 +412,7 @@ impl Physical {
 #[cfg(test)]
 mod tests {
     use crate::cache::TEST_BASES_BUDGET;
+    use crate::evaluate::Grid;
     use crate::test_case::Case;
     use crate::trajectory::Trajectory;
 
@@ -481,5 +482,48 @@ mod tests {
                 assert_eq!(shared.regime_basis(index).eigenvalues, own.regime_basis(index).eigenvalues);
             }
         }
+    }
+
+    /// The samples of records on a library, whose sampling tables they
+    /// share, are those of records of their own, bit for bit: one-sided
+    /// and linear, two scenarios, a grid whose blocks are short first (its
+    /// tables are replaced by longer ones) and a second step.
+    #[test]
+    fn samples_on_a_regime_library_are_those_of_their_own_runs() {
+        let first = Case::new("wagon-B-damped", "wedges-III");
+        let second = Case::new("wagon-B-damped", "wedges-IV");
+        let library = super::RegimeLibrary::new(first.basis.clone(), &first.system, &first.wheels);
+        let bits = |response: &railmodal_response::Response| {
+            let values = &response.values;
+            (0..values.ncols())
+                .flat_map(|c| (0..values.nrows()).map(move |r| values[(r, c)].to_bits()))
+                .collect::<Vec<u64>>()
+        };
+        let grids = |duration: f64| {
+            [
+                Grid { step: 0.004, count: 300 },
+                Grid { step: 0.001, count: (duration / 0.001) as usize },
+                Grid { step: 0.004, count: (duration / 0.004) as usize },
+            ]
+        };
+        for case in [&first, &second, &first] {
+            let (signals, end) = (case.signals(), case.scenario.duration);
+            let own = Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &signals, end)
+                .expect("the record");
+            let shared = Trajectory::one_sided_in(&library, &signals, end).expect("the record");
+            let own_linear = Trajectory::new(&case.basis, &signals, end);
+            let shared_linear = Trajectory::linear_in(&library, &signals, end);
+            for grid in grids(end) {
+                assert_eq!(
+                    bits(&shared.sample(grid, &case.channels)),
+                    bits(&own.sample(grid, &case.channels))
+                );
+                assert_eq!(
+                    bits(&shared_linear.sample(grid, &case.channels)),
+                    bits(&own_linear.sample(grid, &case.channels))
+                );
+            }
+        }
+        assert!(library.tables_held() > 1, "the library keeps the regimes' tables");
     }
 }
