@@ -490,9 +490,18 @@ mod tests {
             seed ^= seed << 17;
             (seed % bound as u64) as usize
         };
-        for _ in 0..300 {
-            let count = 1 + next(60);
-            let values: Vec<f64> = (0..count).map(|_| choices[next(choices.len())]).collect();
+        for round in 0..300 {
+            // Half the rounds smooth (a slow wave across zero: long runs
+            // with nothing to act on, judged eight at a time), half drawn
+            // from the few values.
+            let count = 1 + next(200);
+            let values: Vec<f64> = if round % 2 == 0 {
+                let (rate, phase, offset) =
+                    (0.01 * next(40) as f64, 0.1 * next(60) as f64, next(5) as f64 - 2.0);
+                (0..count).map(|k| 3.0e4 * ((rate * k as f64 + phase).sin() + offset / 3.0)).collect()
+            } else {
+                (0..count).map(|_| choices[next(choices.len())]).collect()
+            };
             let step = 2.0 / 64.0;
             let (mut by_points, mut by_runs) =
                 (Inspector::new(&trajectory, &force), Inspector::new(&trajectory, &force));
@@ -501,7 +510,7 @@ mod tests {
             }
             let mut start = 0;
             while start < count {
-                let end = (start + 1 + next(12)).min(count);
+                let end = (start + 1 + next(60)).min(count);
                 by_runs.visit_run(start, step, &values[start..end]);
                 start = end;
             }

@@ -257,20 +257,40 @@ impl<'t, 'a> Inspector<'t, 'a> {
         }
         // From here on the last two points are samples of this run, so
         // their times increase strictly, as `visit`'s local minimum asks.
+        let acts = |minimum: f64, (before, middle, value): (f64, f64, f64)| {
+            (value < minimum) | ((value < 0.0) != (middle < 0.0)) | ((middle < before) & (middle <= value))
+        };
         let mut acted_at = head;
-        for k in head..values.len() {
-            let (before, middle, value) = (values[k - 2], values[k - 1], values[k]);
-            if value < self.minimum.0
-                || (value < 0.0) != (middle < 0.0)
-                || (middle < before && middle <= value)
-            {
-                if acted_at < k {
-                    self.before_previous = Some((instant(k - 2), before));
-                    self.previous = Some((instant(k - 1), middle));
+        let mut k = head;
+        while k < values.len() {
+            let end = (k + 8).min(values.len());
+            // Eight samples judged at once, without branches (a loop that
+            // vectorises): most are none `visit` would act on, and the
+            // smallest value, the only state the test reads, changes only
+            // where it acts.
+            if end - k == 8 {
+                let (minimum, window) = (self.minimum.0, &values[k - 2..end]);
+                let mut any = false;
+                for lane in 0..8 {
+                    any |= acts(minimum, (window[lane], window[lane + 1], window[lane + 2]));
                 }
-                self.visit(instant(k), value);
-                acted_at = k + 1;
+                if !any {
+                    k = end;
+                    continue;
+                }
             }
+            for j in k..end {
+                let (before, middle, value) = (values[j - 2], values[j - 1], values[j]);
+                if acts(self.minimum.0, (before, middle, value)) {
+                    if acted_at < j {
+                        self.before_previous = Some((instant(j - 2), before));
+                        self.previous = Some((instant(j - 1), middle));
+                    }
+                    self.visit(instant(j), value);
+                    acted_at = j + 1;
+                }
+            }
+            k = end;
         }
         let n = values.len();
         if acted_at < n {
