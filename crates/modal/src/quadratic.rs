@@ -288,15 +288,18 @@ impl ModalQuadratic {
         let gamma = (m + 4) as f64 * f64::EPSILON;
         let size = lambda.norm();
         let (mut residual, mut length, mut coefficients) = (0.0, 0.0, 0.0);
+        // |v_j| once each, not once per entry of the damping matrix (a
+        // hypot each: most of the bound's cost).
+        let norms: Vec<f64> = vector.iter().map(|v| v.norm()).collect();
         for i in 0..m {
             let square = self.omega[i] * self.omega[i];
             let mut row = vector[i] * (lambda * lambda + square);
-            let mut magnitude = vector[i].norm() * (size * size + square);
+            let mut magnitude = norms[i] * (size * size + square);
             for j in 0..m {
                 let term = vector[j] * lambda * self.damping[(i, j)];
                 row += term;
                 magnitude += term.norm();
-                coefficients += size * self.damping_errors[(i, j)] * vector[i].norm() * vector[j].norm();
+                coefficients += size * self.damping_errors[(i, j)] * norms[i] * norms[j];
             }
             let widened = row.norm() + gamma * magnitude;
             residual += widened * widened;
