@@ -547,11 +547,21 @@ fn join_ill_conditioned(
             break;
         }
         let matrix = Mat::from_fn(size, columns.len(), |i, j| columns[j][i]);
+        let last = columns.len() - 1;
+        let well_conditioned =
+            |largest: f64, smallest: f64| smallest > 0.0 && largest / smallest <= SET_CONDITION;
+        // Nearly every basis's set is well conditioned: its singular values
+        // alone say so, at about half the cost of the SVD with its vectors.
+        let values = matrix
+            .singular_values()
+            .map_err(|_| ModalError::NoConvergence { what: "singular values of the eigenvectors" })?;
+        if well_conditioned(values[0], values[last]) {
+            break;
+        }
         let (singular, right) = right_singular(matrix.as_ref())
             .ok_or(ModalError::NoConvergence { what: "singular values of the eigenvectors" })?;
-        let last = columns.len() - 1;
         let (largest, smallest) = (singular[0].re, singular[last].re);
-        if smallest > 0.0 && largest / smallest <= SET_CONDITION {
+        if well_conditioned(largest, smallest) {
             break;
         }
         let weakest = right.col(last);
