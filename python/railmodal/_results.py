@@ -262,9 +262,10 @@ class Sweep:
         return pandas.DataFrame(self.frequencies_hz, index=pandas.Index(self.values, name=self.parameter), columns=columns)
 
 
-def study_table(columns: Sequence[Tuple[str, str, List[Any]]]) -> Any:
+def study_table(columns: Sequence[Tuple[str, str, Any]]) -> Any:
     """A study's rows (:meth:`Study.run`) as a pandas DataFrame: each
-    column ``(name, kind, values)`` with its dtype — ``integer`` int64,
+    column ``(name, kind, values)`` (numbers and counts as numpy arrays,
+    the rest as lists) with its dtype — ``integer`` int64,
     ``number`` float64 (NaN where ``railmodal study`` leaves the cell
     empty), ``text`` object (None where empty), ``flag`` bool (object with
     None where empty)."""

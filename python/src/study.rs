@@ -265,17 +265,40 @@ impl PyStudy {
         .map_err(|error| pyo3::exceptions::PyRuntimeError::new_err(error.to_string()))?;
         let columns = PyList::empty(py);
         for (index, column) in self.plan.columns().iter().enumerate() {
-            let values = PyList::empty(py);
-            for row in &rows {
-                match &row[index] {
-                    Cell::Integer(value) => values.append(value)?,
-                    Cell::Number(value) => values.append(value)?,
-                    Cell::Text(text) => values.append(text)?,
-                    Cell::Flag(flag) => values.append(flag)?,
-                    Cell::Empty if column.kind == ColumnKind::Number => values.append(f64::NAN)?,
-                    Cell::Empty => values.append(py.None())?,
+            let cells = || rows.iter().map(|row| &row[index]);
+            // Numbers and counts go over as numpy arrays, made here: a
+            // Python float per cell and numpy's conversion of the list were
+            // most of a small run's time outside railmodal.
+            let numbers: Option<Vec<f64>> = (column.kind == ColumnKind::Number).then(|| {
+                cells().map(|cell| if let Cell::Number(value) = cell { *value } else { f64::NAN }).collect()
+            });
+            let counts: Option<Vec<i64>> = (column.kind == ColumnKind::Integer)
+                .then(|| {
+                    cells()
+                        .map(|cell| match cell {
+                            Cell::Integer(value) => i64::try_from(*value).ok(),
+                            _ => None,
+                        })
+                        .collect()
+                })
+                .flatten();
+            let values = match (numbers, counts) {
+                (Some(numbers), _) => numpy::PyArray1::from_vec(py, numbers).into_any(),
+                (_, Some(counts)) => numpy::PyArray1::from_vec(py, counts).into_any(),
+                _ => {
+                    let values = PyList::empty(py);
+                    for cell in cells() {
+                        match cell {
+                            Cell::Integer(value) => values.append(value)?,
+                            Cell::Number(value) => values.append(value)?,
+                            Cell::Text(text) => values.append(text)?,
+                            Cell::Flag(flag) => values.append(flag)?,
+                            Cell::Empty => values.append(py.None())?,
+                        }
+                    }
+                    values.into_any()
                 }
-            }
+            };
             let kind = match column.kind {
                 ColumnKind::Integer => "integer",
                 ColumnKind::Number => "number",
