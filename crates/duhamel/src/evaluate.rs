@@ -26,7 +26,7 @@ use crate::error::DuhamelError;
 use crate::map::{Feature, OutputMap};
 use crate::phi::{block_phi, exp_phi};
 use crate::trajectory::{
-    Instant, Trajectory, propagate, propagate_mode, propagate_rigid, propagate_rigid_one,
+    Anchor, Instant, Trajectory, propagate, propagate_mode, propagate_rigid, propagate_rigid_one,
 };
 
 /// Samples per block of the fast path: large enough that the per-block
@@ -198,6 +198,21 @@ impl Trajectory<'_> {
         self.sample_to(grid, channels, &mut ThroughBuffer { buffer, each })
     }
 
+    /// [`Trajectory::sample_by_blocks`] that may pass over blocks: before
+    /// computing one, `blocks` is shown a rigorous interval of each
+    /// channel over it ([`all_unneeded`]: every sample the fast path would
+    /// compute lies in it, rounding included), and a block no channel
+    /// needs is passed over.
+    pub(crate) fn sample_pruned<E>(
+        &self,
+        grid: Grid,
+        channels: &[Channel],
+        blocks: &mut impl Blocks<E>,
+    ) -> Result<(), E> {
+        let buffer = Mat::<f64>::zeros(BLOCK.min(grid.count), channels.len());
+        self.sample_to(grid, channels, &mut Pruned { buffer, blocks })
+    }
+
     fn sample_to<E>(&self, grid: Grid, channels: &[Channel], sink: &mut impl BlockSink<E>) -> Result<(), E> {
         assert!(grid.step > 0.0, "the grid step must be positive");
         assert!(
@@ -254,6 +269,21 @@ impl Trajectory<'_> {
                 let length = BLOCK.min(last - start);
                 let tau = start as f64 * grid.step - anchor.time;
                 let state = propagate(basis, anchor, tau);
+                if sink.asks_bounds()
+                    && all_unneeded(
+                        basis,
+                        map,
+                        anchor,
+                        (tau, &state),
+                        (length, grid.step),
+                        &floors,
+                        |c, bounds| !sink.needs(c, bounds),
+                    )
+                {
+                    sink.skipped(start, length);
+                    start += length;
+                    continue;
+                }
                 let (rigid, rigid_rate) = propagate_rigid(anchor, tau);
                 for (column, feature) in map.features.iter().enumerate() {
                     let target = &mut block
@@ -357,6 +387,187 @@ trait BlockSink<E> {
     fn rows(&mut self, start: usize, length: usize) -> MatMut<'_, f64>;
     /// Those rows are complete.
     fn filled(&mut self, start: usize, length: usize) -> Result<(), E>;
+    /// Whether [`BlockSink::needs`] is to be asked (the bounds cost a
+    /// little at every block).
+    fn asks_bounds(&self) -> bool {
+        false
+    }
+    /// Whether a block's samples of channel `c`, all within `bounds`, are
+    /// needed.
+    fn needs(&self, _c: usize, _bounds: (f64, f64)) -> bool {
+        true
+    }
+    /// The rows `start .. start + length` are passed over: no channel
+    /// needs them.
+    fn skipped(&mut self, _start: usize, _length: usize) {}
+}
+
+/// What [`Trajectory::sample_pruned`] hands its blocks to.
+pub(crate) trait Blocks<E> {
+    /// Whether a block's samples of channel `c`, all within `bounds`, are
+    /// needed: a block none needs is passed over.
+    fn needs(&self, c: usize, bounds: (f64, f64)) -> bool;
+    /// The block of `length` samples from index `start` is passed over.
+    fn skipped(&mut self, start: usize, length: usize);
+    /// A block computed: its first sample's index and its rows.
+    fn block(&mut self, start: usize, values: MatMut<'_, f64>) -> Result<(), E>;
+}
+
+/// Into one reused block, as [`ThroughBuffer`], asking before each.
+struct Pruned<'b, B> {
+    buffer: Mat<f64>,
+    blocks: &'b mut B,
+}
+
+impl<E, B: Blocks<E>> BlockSink<E> for Pruned<'_, B> {
+    fn rows(&mut self, _: usize, length: usize) -> MatMut<'_, f64> {
+        self.buffer.as_mut().subrows_mut(0, length)
+    }
+
+    fn filled(&mut self, start: usize, length: usize) -> Result<(), E> {
+        self.blocks.block(start, self.buffer.as_mut().subrows_mut(0, length))
+    }
+
+    fn asks_bounds(&self) -> bool {
+        true
+    }
+
+    fn needs(&self, c: usize, bounds: (f64, f64)) -> bool {
+        self.blocks.needs(c, bounds)
+    }
+
+    fn skipped(&mut self, start: usize, length: usize) {
+        self.blocks.skipped(start, length);
+    }
+}
+
+/// Blocks shorter than this are computed without asking: a bound costs
+/// about what a few samples do, and the short blocks between a run's
+/// breakpoints are where the response is busy.
+const BOUNDED_BLOCK: usize = 64;
+
+/// Whether every channel of `map` in a block of `length` samples `step`
+/// apart, from τ after the anchor where the modal state is `state`, lies in
+/// an interval `unneeded` accepts (asked channel by channel, stopping at the
+/// first it does not); false where the basis has blocks of modes or a zero
+/// root (no bound is made for them).
+///
+/// In the block a coordinate driven by `g + g₁s` is
+/// `z(s) = e^{λs} w − (g + g₁s)/λ − g₁/λ²`, `w = z(0) + g/λ + g₁/λ²`: an
+/// affine part and one of modulus at most `|w| e^{max(Re λ, 0) S}`
+/// (S the block's span). A channel is a real combination of such parts,
+/// the rigid coordinates' polynomials (bounded by their terms beyond the
+/// linear ones) and the heights (affine) and rates (constant): its
+/// interval is its affine part's range over the block, widened by the
+/// other parts' bounds and by 10⁻¹² of the sum of every term's magnitude,
+/// far above the rounding of the samples and of the bound itself (tens of
+/// ε of that sum). A channel that can never be negative is clamped at zero
+/// as its samples are.
+fn all_unneeded(
+    basis: &ModalBasis,
+    map: &OutputMap,
+    anchor: &Anchor,
+    (tau, state): (f64, &[c64]),
+    (length, step): (usize, f64),
+    floors: &[usize],
+    mut unneeded: impl FnMut(usize, (f64, f64)) -> bool,
+) -> bool {
+    if !basis.blocks.is_empty() || length < BOUNDED_BLOCK {
+        return false;
+    }
+    let span = (length - 1) as f64 * step;
+    // Per mode, what every channel's bound reads: g/λ + g₁/λ², g₁/λ, and
+    // the magnitudes (the part's bound and the terms' sum).
+    struct Mode {
+        shift: c64,
+        slope: c64,
+        homogeneous: f64,
+        size: f64,
+    }
+    let mut modes = Vec::with_capacity(basis.len());
+    for k in 0..basis.len() {
+        let lambda = basis.eigenvalues[k];
+        if lambda.norm_sqr() == 0.0 {
+            return false;
+        }
+        let (g, g1) = (anchor.forcing[k] + anchor.forcing_slope[k] * tau, anchor.forcing_slope[k]);
+        let inverse = lambda.inv();
+        let (by_rate, by_slope, slope) = (g * inverse, g1 * inverse * inverse, g1 * inverse);
+        let growth = (lambda.re.max(0.0) * span).exp();
+        let z = state[k].norm();
+        modes.push(Mode {
+            shift: by_rate + by_slope,
+            slope,
+            homogeneous: (state[k] + by_rate + by_slope).norm() * growth,
+            size: z
+                + by_rate.norm()
+                + by_slope.norm()
+                + slope.norm() * span
+                + (z + g.norm() * span + g1.norm() * span * span) * growth,
+        });
+    }
+    for (c, &constant) in map.constants.iter().enumerate() {
+        let (mut alpha, mut beta, mut radius, mut size) = (constant, 0.0, 0.0, constant.abs());
+        for (f, feature) in map.features.iter().enumerate() {
+            let coefficient = map.coefficients[(f, c)];
+            if coefficient == 0.0 {
+                continue;
+            }
+            let weight = coefficient.abs();
+            match *feature {
+                Feature::Real(k) | Feature::Imaginary(k) => {
+                    // Re z = Re(1·z), Im z = Re(−i·z).
+                    let part = if matches!(feature, Feature::Real(_)) {
+                        c64::new(coefficient, 0.0)
+                    } else {
+                        c64::new(0.0, -coefficient)
+                    };
+                    let mode = &modes[k];
+                    alpha -= (part * mode.shift).re;
+                    beta -= (part * mode.slope).re;
+                    radius += weight * mode.homogeneous;
+                    size += weight * mode.size;
+                }
+                Feature::Rigid(j) | Feature::RigidRate(j) => {
+                    let (p, p1) = propagate_rigid_one(anchor, tau, j);
+                    let (f0, f1) = (
+                        anchor.rigid_forcing[j] + anchor.rigid_forcing_slope[j] * tau,
+                        anchor.rigid_forcing_slope[j],
+                    );
+                    // p + p′s + f₀s²/2 + f₁s³/6 and its rate p′ + f₀s + f₁s²/2.
+                    let (value, rate, rest) = if matches!(feature, Feature::Rigid(_)) {
+                        (p, p1, f0.abs() * span * span / 2.0 + f1.abs() * span * span * span / 6.0)
+                    } else {
+                        (p1, f0, f1.abs() * span * span / 2.0)
+                    };
+                    alpha += coefficient * value;
+                    beta += coefficient * rate;
+                    radius += weight * rest;
+                    size += weight * (value.abs() + rate.abs() * span + rest);
+                }
+                Feature::Height(r) => {
+                    let height = anchor.heights[r] + anchor.rates[r] * tau;
+                    alpha += coefficient * height;
+                    beta += coefficient * anchor.rates[r];
+                    size += weight * (height.abs() + anchor.rates[r].abs() * span);
+                }
+                Feature::Rate(r) => {
+                    alpha += coefficient * anchor.rates[r];
+                    size += weight * anchor.rates[r].abs();
+                }
+            }
+        }
+        let end = alpha + beta * span;
+        let margin = 1e-12 * (size + radius + alpha.abs() + beta.abs() * span);
+        let (mut low, mut high) = (alpha.min(end) - radius - margin, alpha.max(end) + radius + margin);
+        if floors.contains(&c) {
+            (low, high) = (low.max(0.0), high.max(0.0));
+        }
+        if !unneeded(c, (low, high)) {
+            return false;
+        }
+    }
+    true
 }
 
 /// Straight into a caller's matrix: no copy.

@@ -20,7 +20,7 @@
 
 use railmodal_response::{Channel, ContactMode};
 
-use crate::evaluate::Grid;
+use crate::evaluate::{Blocks, Grid};
 use crate::map::channel_maps;
 
 use crate::trajectory::{Instant, Side, Trajectory};
@@ -141,6 +141,19 @@ trait Visitor {
             self.point(c, Instant::at((first + k) as f64 * step), value);
         }
     }
+
+    /// Whether the visitor may pass over blocks of samples
+    /// ([`Visitor::needs`]): asking costs a bound per channel and block.
+    fn prunes(&self) -> bool {
+        false
+    }
+
+    /// Whether samples of channel `c` that all lie in `bounds` could change
+    /// what the visitor finds (a visitor that [`Visitor::prunes`] says no
+    /// only where they could not).
+    fn needs(&self, _c: usize, _bounds: (f64, f64)) -> bool {
+        true
+    }
 }
 
 /// Visits every channel at every inspection point in time order: the grid's
@@ -149,70 +162,133 @@ trait Visitor {
 /// own time, the left limit, the sample, then the value after. Each
 /// channel's points come in time order; the channels of a block are visited
 /// one after another, a column at a time, the samples between breakpoints
-/// as one run.
+/// as one run. A visitor that [`Visitor::prunes`] is not shown the samples
+/// of a block that no channel [`Visitor::needs`] (the breakpoints' limits
+/// always).
 fn inspect<V: Visitor>(trajectory: &Trajectory<'_>, grid: Grid, channels: &[Channel], visitor: &mut V) {
     let breakpoints: Vec<f64> = trajectory.breakpoints().filter(|&t| t <= grid.end()).collect();
     let limits: Vec<Instant> =
         breakpoints.iter().flat_map(|&time| [Instant::before(time), Instant::at(time)]).collect();
-    let at_breakpoints = trajectory.evaluate(&limits, channels);
-    let limit = |visitor: &mut V, c: usize, index: usize, side: Side| {
-        let row = 2 * index + usize::from(side == Side::After);
-        visitor.point(c, limits[row], at_breakpoints.values[(row, c)]);
+    let at_breakpoints = trajectory.evaluate(&limits, channels).values;
+    let mut walk = Walk { visitor, grid, breakpoints, limits, at_breakpoints, next: 0, marks: Vec::new() };
+    let streamed: Result<(), std::convert::Infallible> = if walk.visitor.prunes() {
+        trajectory.sample_pruned(grid, channels, &mut walk)
+    } else {
+        trajectory.sample_by_blocks(grid, channels, |start, values| walk.block(start, values))
     };
-    let mut next = 0;
-    // The breakpoints a block meets: (the row they come before or are on,
-    // the breakpoint, whether it is on that row's time).
-    let mut marks: Vec<(usize, usize, bool)> = Vec::new();
-    let streamed: Result<(), std::convert::Infallible> =
-        trajectory.sample_by_blocks(grid, channels, |start, values| {
-            marks.clear();
-            for row in 0..values.nrows() {
-                let time = (start + row) as f64 * grid.step;
-                while next < breakpoints.len() && breakpoints[next] < time {
-                    marks.push((row, next, false));
-                    next += 1;
-                }
-                if next < breakpoints.len() && breakpoints[next] == time {
-                    marks.push((row, next, true));
-                    next += 1;
-                }
-            }
-            for c in 0..values.ncols() {
-                let Some(column) = values.as_ref().col(c).try_as_col_major() else {
-                    unreachable!("a block's columns are contiguous")
-                };
-                let column = column.as_slice();
-                let mut row = 0;
-                for &(at, index, on) in &marks {
-                    if at > row {
-                        visitor.samples(c, start + row, grid.step, &column[row..at]);
-                        row = at;
-                    }
-                    limit(visitor, c, index, Side::Before);
-                    if on {
-                        visitor.point(c, Instant::at((start + at) as f64 * grid.step), column[at]);
-                        row = at + 1;
-                    }
-                    limit(visitor, c, index, Side::After);
-                }
-                if row < column.len() {
-                    visitor.samples(c, start + row, grid.step, &column[row..]);
-                }
-            }
-            Ok(())
-        });
     let Ok(()) = streamed;
-    for index in next..breakpoints.len() {
+    for index in walk.next..walk.breakpoints.len() {
         for c in 0..channels.len() {
-            limit(visitor, c, index, Side::Before);
-            limit(visitor, c, index, Side::After);
+            walk.limit(c, index, Side::Before);
+            walk.limit(c, index, Side::After);
         }
+    }
+}
+
+/// [`inspect`]'s walk through the blocks and the breakpoints among them.
+struct Walk<'v, V> {
+    visitor: &'v mut V,
+    grid: Grid,
+    breakpoints: Vec<f64>,
+    /// Both limits of every breakpoint, and every channel's values there.
+    limits: Vec<Instant>,
+    at_breakpoints: faer::Mat<f64>,
+    /// The first breakpoint not yet visited.
+    next: usize,
+    /// The breakpoints a block meets: (the row they come before or are on,
+    /// the breakpoint, whether it is on that row's time).
+    marks: Vec<(usize, usize, bool)>,
+}
+
+impl<V: Visitor> Walk<'_, V> {
+    fn limit(&mut self, c: usize, index: usize, side: Side) {
+        let row = 2 * index + usize::from(side == Side::After);
+        self.visitor.point(c, self.limits[row], self.at_breakpoints[(row, c)]);
+    }
+
+    /// The breakpoints the block of `rows` samples from `start` meets.
+    fn mark(&mut self, start: usize, rows: usize) {
+        self.marks.clear();
+        for row in 0..rows {
+            let time = (start + row) as f64 * self.grid.step;
+            while self.next < self.breakpoints.len() && self.breakpoints[self.next] < time {
+                self.marks.push((row, self.next, false));
+                self.next += 1;
+            }
+            if self.next < self.breakpoints.len() && self.breakpoints[self.next] == time {
+                self.marks.push((row, self.next, true));
+                self.next += 1;
+            }
+        }
+    }
+
+    fn block(&mut self, start: usize, values: faer::MatMut<'_, f64>) -> Result<(), std::convert::Infallible> {
+        self.mark(start, values.nrows());
+        let step = self.grid.step;
+        for c in 0..values.ncols() {
+            let Some(column) = values.as_ref().col(c).try_as_col_major() else {
+                unreachable!("a block's columns are contiguous")
+            };
+            let column = column.as_slice();
+            let mut row = 0;
+            for m in 0..self.marks.len() {
+                let (at, index, on) = self.marks[m];
+                if at > row {
+                    self.visitor.samples(c, start + row, step, &column[row..at]);
+                    row = at;
+                }
+                self.limit(c, index, Side::Before);
+                if on {
+                    self.visitor.point(c, Instant::at((start + at) as f64 * step), column[at]);
+                    row = at + 1;
+                }
+                self.limit(c, index, Side::After);
+            }
+            if row < column.len() {
+                self.visitor.samples(c, start + row, step, &column[row..]);
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<V: Visitor> Blocks<std::convert::Infallible> for Walk<'_, V> {
+    fn needs(&self, c: usize, bounds: (f64, f64)) -> bool {
+        self.visitor.needs(c, bounds)
+    }
+
+    /// A block no channel needs: its breakpoints' limits are visited, its
+    /// samples not.
+    fn skipped(&mut self, start: usize, length: usize) {
+        self.mark(start, length);
+        for c in 0..self.at_breakpoints.ncols() {
+            for m in 0..self.marks.len() {
+                let (_, index, _) = self.marks[m];
+                self.limit(c, index, Side::Before);
+                self.limit(c, index, Side::After);
+            }
+        }
+    }
+
+    fn block(&mut self, start: usize, values: faer::MatMut<'_, f64>) -> Result<(), std::convert::Infallible> {
+        Walk::block(self, start, values)
     }
 }
 
 /// Each channel's extremes so far.
 struct Running(Vec<Extremes>);
 impl Visitor for Running {
+    fn prunes(&self) -> bool {
+        true
+    }
+
+    /// Samples strictly between the extremes so far change neither (a
+    /// tie would not either: the first occurrence is kept).
+    fn needs(&self, c: usize, (low, high): (f64, f64)) -> bool {
+        let entry = &self.0[c];
+        !(low > entry.minimum && high < entry.maximum)
+    }
+
     fn point(&mut self, c: usize, instant: Instant, value: f64) {
         let entry = &mut self.0[c];
         if value < entry.minimum {
@@ -658,6 +734,136 @@ mod tests {
                 check(trajectory, force);
             }
         }
+    }
+
+    /// The runs the pruning tests read: the undamped and the damped wagon
+    /// and the plate, linear and one-sided, every channel (one-sided: the
+    /// wheels' rises too), on the scenario's own grid.
+    fn pruned_cases(mut check: impl FnMut(&str, &Trajectory<'_>, Grid, &[Channel])) {
+        for (stem, scenario) in
+            [("wagon-B", "wedges-III"), ("wagon-B-damped", "wedges-III"), ("spatial", "plate-wedge")]
+        {
+            let case = crate::test_case::Case::new(stem, scenario);
+            let (signals, end) = (case.signals(), case.scenario.duration);
+            let grid = Grid { step: case.scenario.step, count: case.scenario.sample_count() };
+            let linear = Trajectory::new(&case.basis, &signals, end);
+            let one_sided = Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &signals, end)
+                .expect("one-sided");
+            let rises: Vec<Channel> = case
+                .channels
+                .iter()
+                .filter(|c| {
+                    c.measure == Measure::Force
+                        && matches!(c.subject, Subject::Link(link) if case.model.links[link].rail().is_some())
+                })
+                .map(rise_of)
+                .collect();
+            check(stem, &linear, grid, &case.channels);
+            check(stem, &one_sided, grid, &[case.channels.clone(), rises].concat());
+        }
+    }
+
+    /// Every sample the fast path computes lies in its block's bounds (the
+    /// ones a pruning visitor is shown), for every channel of every block
+    /// long enough to be bounded; and most of the samples are in such
+    /// blocks.
+    #[test]
+    fn a_blocks_samples_lie_in_its_bounds() {
+        /// Asked of every channel and passing over every bounded block,
+        /// it keeps the bounds: (first sample, length, per channel).
+        type Bounds = Vec<(f64, f64)>;
+        #[derive(Default)]
+        struct Recorder {
+            pending: std::cell::RefCell<Bounds>,
+            blocks: Vec<(usize, usize, Bounds)>,
+        }
+        impl Blocks<std::convert::Infallible> for Recorder {
+            fn needs(&self, _: usize, bounds: (f64, f64)) -> bool {
+                self.pending.borrow_mut().push(bounds);
+                false
+            }
+            fn skipped(&mut self, start: usize, length: usize) {
+                self.blocks.push((start, length, self.pending.take()));
+            }
+            fn block(&mut self, _: usize, _: faer::MatMut<'_, f64>) -> Result<(), std::convert::Infallible> {
+                Ok(())
+            }
+        }
+        pruned_cases(|stem, trajectory, grid, channels| {
+            let mut recorder = Recorder::default();
+            let Ok(()) = trajectory.sample_pruned(grid, channels, &mut recorder);
+            let values = trajectory.sample(grid, channels).values;
+            let mut bounded = 0;
+            for (start, length, bounds) in &recorder.blocks {
+                assert_eq!(bounds.len(), channels.len());
+                for (c, &(low, high)) in bounds.iter().enumerate() {
+                    for row in *start..start + length {
+                        let value = values[(row, c)];
+                        assert!(
+                            low <= value && value <= high,
+                            "{stem} {:?}: {} at sample {row} is {value}, outside [{low}, {high}]",
+                            trajectory.contact(),
+                            channels[c].name
+                        );
+                    }
+                }
+                bounded += length;
+            }
+            assert!(2 * bounded > grid.count, "{stem}: {bounded} of {} samples bounded", grid.count);
+        });
+    }
+
+    /// The extremes with blocks passed over are those of every sample, bit
+    /// for bit, and the damped wagon's pass over most of its samples.
+    #[test]
+    fn extremes_passing_over_blocks_are_those_of_every_sample() {
+        /// [`Running`] shown every sample, counting them.
+        struct Every(Running, usize);
+        impl Visitor for Every {
+            fn point(&mut self, c: usize, instant: Instant, value: f64) {
+                self.1 += 1;
+                self.0.point(c, instant, value);
+            }
+        }
+        pruned_cases(|stem, trajectory, grid, channels| {
+            let mut every = Every(Running(vec![Extremes::UNSEEN; channels.len()]), 0);
+            inspect(trajectory, grid, channels, &mut every);
+            let pruned = extremes(trajectory, grid, channels);
+            assert_eq!(pruned, every.0.0, "{stem} {:?}", trajectory.contact());
+            assert!(every.1 >= grid.count * channels.len(), "every sample was shown");
+        });
+        // That blocks are passed over at all: the damped wagon's one-sided
+        // extremes of its sensors (a study's channels) are shown fewer than
+        // half the samples.
+        struct Counting(Running, usize);
+        impl Visitor for Counting {
+            fn point(&mut self, c: usize, instant: Instant, value: f64) {
+                self.1 += 1;
+                self.0.point(c, instant, value);
+            }
+            fn prunes(&self) -> bool {
+                true
+            }
+            fn needs(&self, c: usize, bounds: (f64, f64)) -> bool {
+                self.0.needs(c, bounds)
+            }
+        }
+        let case = crate::test_case::Case::new("wagon-B-damped", "wedges-III");
+        let grid = Grid { step: case.scenario.step, count: case.scenario.sample_count() };
+        let one_sided = Trajectory::one_sided(
+            &case.basis,
+            &case.system,
+            &case.wheels,
+            &case.signals(),
+            case.scenario.duration,
+        )
+        .expect("one-sided");
+        let sensors: Vec<Channel> =
+            case.channels.iter().filter(|c| matches!(c.subject, Subject::Sensor(_))).cloned().collect();
+        let mut counting = Counting(Running(vec![Extremes::UNSEEN; sensors.len()]), 0);
+        inspect(&one_sided, grid, &sensors, &mut counting);
+        assert!(2 * counting.1 < grid.count * sensors.len(), "{} points shown", counting.1);
+        assert_eq!(counting.0.0, extremes(&one_sided, grid, &sensors));
     }
 
     /// One pass for the extremes and the wheels gives what the two passes
