@@ -68,5 +68,8 @@ pub use cache::{REGIME_BASES_BYTES, REGIME_CACHE_BYTES};
 pub use contact::{BasisRef, ContactEvent, ContactEventKind, MAX_EVENTS, PROBE, Regime, RegimeLibrary};
 pub use error::DuhamelError;
 pub use evaluate::{BLOCK, Grid};
-pub use summary::{ContactLoss, Extremes, WheelContact, extremes, extremes_and_contact, wheel_contact};
+pub use summary::{
+    ContactLoss, Extremes, SmallestForce, WheelContact, extremes, extremes_and_contact, smallest_forces,
+    wheel_contact,
+};
 pub use trajectory::{Instant, NotAnInstant, Side, State, Trajectory};

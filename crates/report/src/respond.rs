@@ -4,8 +4,8 @@
 use faer::{MatMut, MatRef};
 use railmodal_assembly::{StaticEquilibrium, System, static_equilibrium};
 use railmodal_duhamel::{
-    BasisKind, DuhamelError, Extremes, Grid, Instant, ModalBasis, RegimeLibrary, Side, Trajectory,
-    WheelContact, extremes, extremes_and_contact, wheel_contact,
+    BasisKind, DuhamelError, Extremes, Grid, Instant, ModalBasis, RegimeLibrary, Side, SmallestForce,
+    Trajectory, WheelContact, extremes, extremes_and_contact, smallest_forces, wheel_contact,
 };
 use railmodal_model::{Model, Scenario, Signal};
 use railmodal_response::{Channel, ContactMode, Measure, Response, Subject, channels, wheels};
@@ -339,7 +339,7 @@ impl RespondReport {
         model: &Model,
         scenario: &Scenario,
         request: &RespondRequest,
-    ) -> Result<(RunSummary, Vec<WheelContact>), ReportError> {
+    ) -> Result<(RunSummary, Vec<SmallestForce>), ReportError> {
         prepare(model, scenario, request, |run| Ok(run.summary_and_linear_contact()))
     }
 
@@ -355,7 +355,7 @@ impl RespondReport {
         prepared: &PreparedModel,
         scenario: &Scenario,
         request: &RespondRequest,
-    ) -> Result<(RunSummary, Vec<WheelContact>), ReportError> {
+    ) -> Result<(RunSummary, Vec<SmallestForce>), ReportError> {
         let channels = checked_channels(model, request)?;
         let one_sided = |signals: &[Signal], end| Trajectory::one_sided_in(&prepared.library, signals, end);
         let statics = prepared.statics.clone();
@@ -591,21 +591,23 @@ fn run_on<'a, R>(
 impl Run<'_> {
     /// The summary, and the wheels' contact in the linear model (every
     /// wheel bonded) from the same basis.
-    fn summary_and_linear_contact(&self) -> (RunSummary, Vec<WheelContact>) {
+    fn summary_and_linear_contact(&self) -> (RunSummary, Vec<SmallestForce>) {
         assert!(
             self.request.plot.is_none() && self.request.wheel_contact,
             "a study's runs: no plot, the wheels' contact"
         );
         let (summary, contact) = self.summary_and_contact();
         let linear = match self.request.contact {
-            ContactMode::Linear => contact,
+            ContactMode::Linear => contact.iter().map(SmallestForce::from).collect(),
             // No wheel left its rail: the one-sided run is the linear
             // one, and so is its wheels' contact.
-            ContactMode::OneSided if self.trajectory.events().is_empty() => contact,
+            ContactMode::OneSided if self.trajectory.events().is_empty() => {
+                contact.iter().map(SmallestForce::from).collect()
+            }
             ContactMode::OneSided => {
                 let signals = self.scenario.record_signals(self.model);
                 let trajectory = self.bonded.linear(&signals, self.grid.end());
-                wheel_contact(&trajectory, self.grid, &self.wheel_forces())
+                smallest_forces(&trajectory, self.grid, &self.wheel_forces())
             }
         };
         (summary, linear)

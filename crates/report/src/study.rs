@@ -10,7 +10,7 @@ use std::panic::{self, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, PoisonError, mpsc};
 
-use railmodal_duhamel::WheelContact;
+use railmodal_duhamel::SmallestForce;
 use railmodal_model::{Model, ModelErrors, Sampler, Scenario, Study, StudyContact, Target};
 use railmodal_response::{ContactMode, Measure, Subject};
 
@@ -99,7 +99,7 @@ pub struct CriticalScale {
 /// damped link comes first (scale 0) — after t = 0: a jump at t = 0 is in
 /// the static start the run begins from. Ties go to the earlier instant,
 /// then the first wheel. `None` if no wheel is ever unloaded.
-pub fn critical_scale(model: &Model, scenario: &Scenario, linear: &[WheelContact]) -> Option<CriticalScale> {
+pub fn critical_scale(model: &Model, scenario: &Scenario, linear: &[SmallestForce]) -> Option<CriticalScale> {
     let rail_links = model.rail_links();
     let signals = scenario.record_signals(model);
     let mut best: Option<CriticalScale> = None;
@@ -393,7 +393,7 @@ impl StudyPlan {
         model: &Model,
         scenario: &Scenario,
         summary: &RunSummary,
-        linear: &[WheelContact],
+        linear: &[SmallestForce],
     ) -> Vec<Cell> {
         let number = |value: Option<f64>| value.map_or(Cell::Empty, Cell::Number);
         let mut cells = Vec::new();

@@ -103,6 +103,35 @@ pub struct WheelContact {
     pub losses: Vec<ContactLoss>,
 }
 
+/// A wheel's (rail link's) smallest force over a run, exact over
+/// continuous time, and when: a [`WheelContact`]'s, without its losses of
+/// contact.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SmallestForce {
+    /// The force channel's name.
+    pub channel: String,
+    /// The rail link, by index into the model's links.
+    pub link: usize,
+    /// The static wheel force Q₀, N.
+    pub static_force: f64,
+    /// The smallest total force, N.
+    pub minimum_force: f64,
+    /// When it occurs (the first occurrence).
+    pub time_of_minimum: f64,
+}
+
+impl From<&WheelContact> for SmallestForce {
+    fn from(wheel: &WheelContact) -> Self {
+        SmallestForce {
+            channel: wheel.channel.clone(),
+            link: wheel.link,
+            static_force: wheel.static_force,
+            minimum_force: wheel.minimum_force,
+            time_of_minimum: wheel.time_of_minimum,
+        }
+    }
+}
+
 /// Rises within this fraction of each other are equal but for rounding:
 /// a rise is a sum of terms of centimetres computed to a few ulps
 /// (10⁻¹⁷ m), far below this, and this is far below anything a
@@ -154,6 +183,11 @@ trait Visitor {
     fn needs(&self, _c: usize, _bounds: (f64, f64)) -> bool {
         true
     }
+
+    /// Channel `c`'s samples at the grid's indices `first … first + length
+    /// − 1` were passed over (after the limits of the breakpoints among
+    /// them were shown).
+    fn passed_over(&mut self, _c: usize, _first: usize, _length: usize, _step: f64) {}
 }
 
 /// Visits every channel at every inspection point in time order: the grid's
@@ -267,6 +301,7 @@ impl<V: Visitor> Blocks<std::convert::Infallible> for Walk<'_, V> {
                 self.limit(c, index, Side::Before);
                 self.limit(c, index, Side::After);
             }
+            self.visitor.passed_over(c, start, length, self.grid.step);
         }
     }
 
@@ -363,6 +398,20 @@ pub fn wheel_contact(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]
     let wheels = Wheels::of(trajectory, grid, forces);
     let grounded = bonded_contact(trajectory, grid, &wheels.grounded);
     wheels.contact(trajectory, forces, grounded)
+}
+
+/// Each wheel's smallest force in a linear run (every wheel bonded), given
+/// the rail links' total-force channels: [`wheel_contact`]'s, the same
+/// values, without looking for the losses of contact, and without sampling
+/// the blocks of the grid in which a rigorous bound keeps every force above
+/// its smallest so far.
+///
+/// # Panics
+/// If the run is not linear, or a channel of `forces` is not a link's
+/// force.
+pub fn smallest_forces(trajectory: &Trajectory<'_>, grid: Grid, forces: &[Channel]) -> Vec<SmallestForce> {
+    assert_eq!(trajectory.contact(), ContactMode::Linear, "the smallest forces of a linear run");
+    wheels::inspected(trajectory, grid, forces, false).iter().map(SmallestForce::from).collect()
 }
 
 /// [`extremes`] of `channels` and [`wheel_contact`] of `forces` (the rail
@@ -739,7 +788,7 @@ mod tests {
     /// The runs the pruning tests read: the undamped and the damped wagon
     /// and the plate, linear and one-sided, every channel (one-sided: the
     /// wheels' rises too), on the scenario's own grid.
-    fn pruned_cases(mut check: impl FnMut(&str, &Trajectory<'_>, Grid, &[Channel])) {
+    fn pruned_cases(mut check: impl FnMut(&str, &Trajectory<'_>, Grid, &[Channel], &[Channel])) {
         for (stem, scenario) in
             [("wagon-B", "wedges-III"), ("wagon-B-damped", "wedges-III"), ("spatial", "plate-wedge")]
         {
@@ -749,17 +798,18 @@ mod tests {
             let linear = Trajectory::new(&case.basis, &signals, end);
             let one_sided = Trajectory::one_sided(&case.basis, &case.system, &case.wheels, &signals, end)
                 .expect("one-sided");
-            let rises: Vec<Channel> = case
+            let forces: Vec<Channel> = case
                 .channels
                 .iter()
                 .filter(|c| {
                     c.measure == Measure::Force
                         && matches!(c.subject, Subject::Link(link) if case.model.links[link].rail().is_some())
                 })
-                .map(rise_of)
+                .cloned()
                 .collect();
-            check(stem, &linear, grid, &case.channels);
-            check(stem, &one_sided, grid, &[case.channels.clone(), rises].concat());
+            let rises: Vec<Channel> = forces.iter().map(rise_of).collect();
+            check(stem, &linear, grid, &case.channels, &forces);
+            check(stem, &one_sided, grid, &[case.channels.clone(), rises].concat(), &forces);
         }
     }
 
@@ -789,7 +839,7 @@ mod tests {
                 Ok(())
             }
         }
-        pruned_cases(|stem, trajectory, grid, channels| {
+        pruned_cases(|stem, trajectory, grid, channels, _| {
             let mut recorder = Recorder::default();
             let Ok(()) = trajectory.sample_pruned(grid, channels, &mut recorder);
             let values = trajectory.sample(grid, channels).values;
@@ -825,7 +875,7 @@ mod tests {
                 self.0.point(c, instant, value);
             }
         }
-        pruned_cases(|stem, trajectory, grid, channels| {
+        pruned_cases(|stem, trajectory, grid, channels, _| {
             let mut every = Every(Running(vec![Extremes::UNSEEN; channels.len()]), 0);
             inspect(trajectory, grid, channels, &mut every);
             let pruned = extremes(trajectory, grid, channels);
@@ -864,6 +914,61 @@ mod tests {
         inspect(&one_sided, grid, &sensors, &mut counting);
         assert!(2 * counting.1 < grid.count * sensors.len(), "{} points shown", counting.1);
         assert_eq!(counting.0.0, extremes(&one_sided, grid, &sensors));
+    }
+
+    /// The smallest forces alone, blocks passed over, are those of the
+    /// whole wheel contact, bit for bit, values and times, on the linear
+    /// runs of the three models (over the scenario's grid and over one 7
+    /// times coarser, whose refinements differ); and the damped wagon's
+    /// inspections are shown fewer than half the samples.
+    #[test]
+    fn the_smallest_forces_alone_are_those_of_the_wheel_contact() {
+        pruned_cases(|stem, trajectory, grid, _, forces| {
+            if trajectory.contact() != ContactMode::Linear {
+                return;
+            }
+            for grid in [grid, Grid { step: 7.0 * grid.step, count: grid.count / 7 }] {
+                let whole = wheel_contact(trajectory, grid, forces);
+                let alone = smallest_forces(trajectory, grid, forces);
+                assert_eq!(whole.len(), alone.len());
+                for (whole, alone) in whole.iter().zip(&alone) {
+                    let bits = |f: &SmallestForce| (f.minimum_force.to_bits(), f.time_of_minimum.to_bits());
+                    assert_eq!(bits(alone), bits(&SmallestForce::from(whole)), "{stem} {}", whole.channel);
+                }
+            }
+        });
+        /// The inspections of the smallest forces, counting the points
+        /// they are shown.
+        struct Counting<'i, 't, 'a>(wheels::Each<'i, 't, 'a>, usize);
+        impl Visitor for Counting<'_, '_, '_> {
+            fn point(&mut self, c: usize, instant: Instant, value: f64) {
+                self.1 += 1;
+                self.0.point(c, instant, value);
+            }
+            fn samples(&mut self, c: usize, first: usize, step: f64, values: &[f64]) {
+                self.1 += values.len();
+                self.0.samples(c, first, step, values);
+            }
+            fn prunes(&self) -> bool {
+                self.0.prunes()
+            }
+            fn needs(&self, c: usize, bounds: (f64, f64)) -> bool {
+                self.0.needs(c, bounds)
+            }
+            fn passed_over(&mut self, c: usize, first: usize, length: usize, step: f64) {
+                self.0.passed_over(c, first, length, step);
+            }
+        }
+        pruned_cases(|stem, trajectory, grid, _, forces| {
+            if stem != "wagon-B-damped" || trajectory.contact() != ContactMode::Linear {
+                return;
+            }
+            let mut inspectors = Inspector::all(trajectory, forces);
+            inspectors.iter_mut().for_each(|inspector| inspector.losses_wanted = false);
+            let mut counting = Counting(wheels::Each(&mut inspectors), 0);
+            inspect(trajectory, grid, forces, &mut counting);
+            assert!(2 * counting.1 < grid.count * forces.len(), "{} points shown", counting.1);
+        });
     }
 
     /// One pass for the extremes and the wheels gives what the two passes

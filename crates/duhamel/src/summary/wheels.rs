@@ -140,22 +140,65 @@ pub(super) fn bonded_contact(
     grid: Grid,
     forces: &[Channel],
 ) -> Vec<WheelContact> {
+    inspected(trajectory, grid, forces, true)
+}
+
+/// The inspections of `forces` over the grid, finished: [`bonded_contact`]
+/// if `losses_wanted`, else its smallest forces and their times alone, the
+/// same values (their losses are not looked for, and the blocks of the grid
+/// in which every force lies above its smallest so far are not sampled).
+pub(super) fn inspected(
+    trajectory: &Trajectory<'_>,
+    grid: Grid,
+    forces: &[Channel],
+    losses_wanted: bool,
+) -> Vec<WheelContact> {
     if forces.is_empty() {
         return Vec::new();
     }
     let mut inspectors = Inspector::all(trajectory, forces);
-    struct Each<'i, 't, 'a>(&'i mut [Inspector<'t, 'a>]);
-    impl Visitor for Each<'_, '_, '_> {
-        fn point(&mut self, c: usize, instant: Instant, value: f64) {
-            self.0[c].visit(instant, value);
-        }
-
-        fn samples(&mut self, c: usize, first: usize, step: f64, values: &[f64]) {
-            self.0[c].visit_run(first, step, values);
-        }
-    }
+    inspectors.iter_mut().for_each(|inspector| inspector.losses_wanted = losses_wanted);
     inspect(trajectory, grid, forces, &mut Each(&mut inspectors));
     inspectors.into_iter().map(|inspector| inspector.finish(grid)).collect()
+}
+
+/// Every force's inspection shown its points.
+pub(super) struct Each<'i, 't, 'a>(pub(super) &'i mut [Inspector<'t, 'a>]);
+
+impl Visitor for Each<'_, '_, '_> {
+    fn point(&mut self, c: usize, instant: Instant, value: f64) {
+        self.0[c].visit(instant, value);
+    }
+
+    fn samples(&mut self, c: usize, first: usize, step: f64, values: &[f64]) {
+        self.0[c].visit_run(first, step, values);
+    }
+
+    /// Inspections of the smallest force alone may pass over blocks.
+    fn prunes(&self) -> bool {
+        self.0.iter().all(|inspector| !inspector.losses_wanted)
+    }
+
+    /// The samples are needed unless all of them, and the exact force
+    /// between them (the bounds hold over continuous time), lie above the
+    /// smallest force so far: then neither they nor a refinement of a
+    /// local minimum among them can lower it.
+    fn needs(&self, c: usize, (low, _): (f64, f64)) -> bool {
+        // Not above (NaN included) is needed.
+        low.partial_cmp(&self.0[c].minimum.0) != Some(std::cmp::Ordering::Greater)
+    }
+
+    /// The block's last two samples, from the exact formula, are the last
+    /// two points: a local minimum on the block's edge is still seen.
+    fn passed_over(&mut self, c: usize, first: usize, length: usize, step: f64) {
+        let inspector = &mut self.0[c];
+        let point = |k: usize| {
+            let time = (first + k) as f64 * step;
+            (Instant::at(time), inspector.at(time)[0])
+        };
+        let (before, last) = (point(length - 2), point(length - 1));
+        (inspector.before_previous, inspector.previous) = (Some(before), Some(last));
+    }
 }
 
 /// One wheel force's inspection, point by point in time order.
@@ -176,6 +219,9 @@ pub(super) struct Inspector<'t, 'a> {
     pub(super) losses: Vec<ContactLoss>,
     /// Sampled local minima: (before, here, after) with their values.
     pub(super) local_minima: Vec<[(Instant, f64); 3]>,
+    /// Whether the losses of contact are looked for (else the smallest
+    /// force alone).
+    pub(super) losses_wanted: bool,
 }
 
 impl<'t, 'a> Inspector<'t, 'a> {
@@ -198,6 +244,7 @@ impl<'t, 'a> Inspector<'t, 'a> {
                 loss_start: None,
                 losses: Vec::new(),
                 local_minima: Vec::new(),
+                losses_wanted: true,
             })
             .collect()
     }
@@ -219,7 +266,7 @@ impl<'t, 'a> Inspector<'t, 'a> {
         if value < self.minimum.0 {
             self.minimum = (value, here.time);
         }
-        let negative = value < 0.0;
+        let negative = value < 0.0 && self.losses_wanted;
         match (self.loss_start, negative, self.previous) {
             (None, true, None) => self.loss_start = Some(here.time),
             (None, true, Some(before)) => {
@@ -329,7 +376,7 @@ impl<'t, 'a> Inspector<'t, 'a> {
             if force < minimum_force {
                 (minimum_force, time_of_minimum) = (force, time);
             }
-            if force < 0.0 && before.1 >= 0.0 && here.1 >= 0.0 && after.1 >= 0.0 {
+            if self.losses_wanted && force < 0.0 && before.1 >= 0.0 && here.1 >= 0.0 && after.1 >= 0.0 {
                 let bottom = (Instant::at(time), force);
                 extra.push(ContactLoss {
                     start: crossing(&|t| self.at(t), before, bottom, true),
