@@ -365,6 +365,29 @@ impl RespondReport {
         })
     }
 
+    /// Each wheel's smallest force in the linear model (every wheel bonded)
+    /// on a prepared model, in the order of the model's rail links: the
+    /// values [`RespondReport::summary_and_linear_contact_in`] gives a
+    /// linear request, without the rest of its summary (what a study's
+    /// boundary search reads at every step).
+    ///
+    /// # Panics
+    /// If the request is not for the linear model, or asks for a plot.
+    pub fn linear_smallest_forces_in(
+        model: &Model,
+        prepared: &PreparedModel,
+        scenario: &Scenario,
+        request: &RespondRequest,
+    ) -> Result<Vec<SmallestForce>, ReportError> {
+        assert!(request.contact == ContactMode::Linear && request.plot.is_none(), "a linear run, no plot");
+        let channels = checked_channels(model, request)?;
+        let one_sided = |_: &[Signal], _| unreachable!("a linear run");
+        let bonded = Bonded::Library(&prepared.library);
+        run_on(model, scenario, request, prepared.statics.clone(), channels, bonded, one_sided, |run| {
+            Ok(smallest_forces(&run.trajectory, run.grid, &run.wheel_forces()))
+        })
+    }
+
     /// The response on the scenario's grid, block by block, for output
     /// that streams: `writer` gets the chosen channels, then each block's
     /// times and values (at most [`railmodal_duhamel::BLOCK`] rows, in

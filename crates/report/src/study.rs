@@ -383,7 +383,7 @@ impl StudyPlan {
             plot: None,
         };
         let prepared = self.prepared(&model, values).map_err(|error| error.to_string())?;
-        let (_, linear) = RespondReport::summary_and_linear_contact_in(&model, &prepared, scenario, &request)
+        let linear = RespondReport::linear_smallest_forces_in(&model, &prepared, scenario, &request)
             .map_err(|error| error.to_string())?;
         Ok(critical_scale(&model, scenario, &linear))
     }
