@@ -118,7 +118,7 @@ impl Trajectory<'_> {
                 Feature::Imaginary(k) => modal[k].im,
                 Feature::Rigid(j) => propagate_rigid_one(anchor, tau, j).0,
                 Feature::RigidRate(j) => propagate_rigid_one(anchor, tau, j).1,
-                Feature::Height(r) => anchor.heights[r] + anchor.rates[r] * tau,
+                Feature::Height(r) => anchor.height_at(r, tau),
                 Feature::Rate(r) => anchor.rates[r],
             }));
             for c in 0..channels.len() {
@@ -323,7 +323,7 @@ impl Trajectory<'_> {
                             powers.rate(target, rigid_rate[j], forcing, anchor.rigid_forcing_slope[j]);
                         }
                         Feature::Height(r) => {
-                            let (height, rate) = (anchor.heights[r] + anchor.rates[r] * tau, anchor.rates[r]);
+                            let (height, rate) = (anchor.height_at(r, tau), anchor.rates[r]);
                             for (j, value) in target.iter_mut().enumerate() {
                                 *value = height + rate * (j as f64 * grid.step);
                             }
@@ -546,7 +546,7 @@ fn all_unneeded(
                     size += weight * (value.abs() + rate.abs() * span + rest);
                 }
                 Feature::Height(r) => {
-                    let height = anchor.heights[r] + anchor.rates[r] * tau;
+                    let height = anchor.height_at(r, tau);
                     alpha += coefficient * height;
                     beta += coefficient * anchor.rates[r];
                     size += weight * (height.abs() + anchor.rates[r].abs() * span);

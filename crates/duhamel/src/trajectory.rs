@@ -156,7 +156,13 @@ impl Anchor {
 
     /// h at τ after the anchor.
     pub(crate) fn heights_at(&self, tau: f64) -> Vec<f64> {
-        self.heights.iter().zip(&self.rates).map(|(h, rate)| h + rate * tau).collect()
+        (0..self.heights.len()).map(|r| self.height_at(r, tau)).collect()
+    }
+
+    /// Rail height r at τ after the anchor (the heights are linear between
+    /// anchors).
+    pub(crate) fn height_at(&self, r: usize, tau: f64) -> f64 {
+        self.heights[r] + self.rates[r] * tau
     }
 }
 

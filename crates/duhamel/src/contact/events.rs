@@ -199,7 +199,7 @@ impl Derivatives {
             self.z2_norm[range].iter_mut().for_each(|value| *value = norm);
         }
         self.heights.clear();
-        self.heights.extend(anchor.heights.iter().zip(&anchor.rates).map(|(h, rate)| h + rate * tau));
+        self.heights.extend((0..anchor.heights.len()).map(|r| anchor.height_at(r, tau)));
         // A decaying mode's growth is 1: exp(0), without the call.
         self.growth.clear();
         self.growth.extend(basis.eigenvalues.iter().map(|lambda| {
@@ -239,8 +239,7 @@ impl EventRow {
             sum += self.rigid[j] * p + self.rigid_rate[j] * p1;
         }
         for i in 0..self.heights.len() {
-            let height = anchor.heights[i] + anchor.rates[i] * tau;
-            sum += self.heights[i] * height + self.rates[i] * anchor.rates[i];
+            sum += self.heights[i] * anchor.height_at(i, tau) + self.rates[i] * anchor.rates[i];
         }
         sum
     }
@@ -335,10 +334,10 @@ impl Local {
 /// certainly stays positive), or, if none is below `reach` (the rest of the
 /// interval), a value not below it: the march goes to the interval's end
 /// either way. Each safe step is the larger of a quadratic and a cubic
-/// bound's, so a function whose quadratic
-/// step already reaches the smallest so far (or `reach`) cannot lower it,
-/// and its cubic step (a bisection, most of a step's cost) is not computed:
-/// the same step as the smallest of them all.
+/// bound's, so a function whose quadratic step already reaches the
+/// smallest so far (or `reach`) cannot lower it, and its cubic step (a
+/// bisection, most of a step's cost) is not computed: the same step as the
+/// smallest of them all.
 fn smallest_safe_step(locals: &[Local], reach: f64) -> f64 {
     let mut smallest = f64::INFINITY;
     for local in locals {

@@ -195,7 +195,7 @@ impl Formula {
                         (anchor.rigid_rate[j], anchor.rigid_forcing[j], anchor.rigid_forcing_slope[j]);
                     [rate + f0 * tau + f1 * (0.5 * tau * tau), f0 + f1 * tau, f1]
                 }
-                Feature::Height(r) => [anchor.heights[r] + anchor.rates[r] * tau, anchor.rates[r], 0.0],
+                Feature::Height(r) => [anchor.height_at(r, tau), anchor.rates[r], 0.0],
                 Feature::Rate(r) => [anchor.rates[r], 0.0, 0.0],
                 Feature::Real(_) | Feature::Imaginary(_) => unreachable!("modes are merged above"),
             };

@@ -266,7 +266,8 @@ impl<'t, 'a> Inspector<'t, 'a> {
         if value < self.minimum.0 {
             self.minimum = (value, here.time);
         }
-        let negative = value < 0.0 && self.losses_wanted;
+        // A force below zero starts a loss only where losses are looked for.
+        let negative = self.losses_wanted && value < 0.0;
         match (self.loss_start, negative, self.previous) {
             (None, true, None) => self.loss_start = Some(here.time),
             (None, true, Some(before)) => {
